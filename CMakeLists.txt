@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.25)
+project(heli_hil LANGUAGES CXX VERSION 0.1.0)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Dependencies: Debian packages listed in debian-packages.txt.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(GLES REQUIRED IMPORTED_TARGET glesv2)
+find_library(SUNDIALS_CVODE_LIB sundials_cvode REQUIRED)
+find_library(SUNDIALS_KINSOL_LIB sundials_kinsol REQUIRED)
+find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial REQUIRED)
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+add_library(heli_sundials INTERFACE)
+target_include_directories(heli_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(heli_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_KINSOL_LIB}
+                      ${SUNDIALS_NVECSERIAL_LIB})
+
+include(cmake/HeliModule.cmake)
+
+# The dependency rule of DESIGN.md, made true by the build: each module sees (includes and
+# links) only what the table allows. vision and control are the on-board half.
+heli_module(core    SEES core               LINKS Eigen3::Eigen)
+heli_module(sim     SEES core sim           LINKS heli_core PkgConfig::ODE heli_sundials)
+heli_module(scenes  SEES core scenes        LINKS heli_core PkgConfig::EGL PkgConfig::GLES
+                                                  opencv_core opencv_imgproc opencv_imgcodecs)
+heli_module(vision  SEES core vision ONBOARD LINKS heli_core opencv_core opencv_imgproc)
+heli_module(control SEES core control ONBOARD LINKS heli_core)
+heli_module(hil     SEES core sim scenes vision control hil
+                    LINKS heli_sim heli_scenes heli_vision heli_control nlohmann_json::nlohmann_json
+                          opencv_videoio opencv_imgcodecs)
+target_link_libraries(heli_core PRIVATE yaml-cpp)
+
+add_executable(heli-hil hil/main.cpp)
+target_link_libraries(heli-hil PRIVATE heli_hil CLI11::CLI11)
+heli_sees(heli-hil core sim scenes vision control hil)
+target_compile_definitions(heli_hil PUBLIC HELI_DATA_DIR="${CMAKE_SOURCE_DIR}")
+
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,6 @@
+file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/bench/*_bench.cpp")
+if(sources)
+  add_executable(heli-bench ${sources})
+  target_link_libraries(heli-bench PRIVATE heli_hil benchmark::benchmark_main opencv_imgproc)
+  heli_sees(heli-bench core sim scenes vision control hil)
+endif()

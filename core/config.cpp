@@ -1,0 +1,370 @@
+// The one file in the tree that includes yaml-cpp.
+#include "core/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace heli::config {
+namespace {
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const std::string& line : lines) out += (out.empty() ? "" : "\n") + line;
+  return out;
+}
+
+std::string JoinPath(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::vector<std::string> SplitPath(const std::string& path) {
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  return parts;
+}
+
+bool IsIndex(const std::string& s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
+}
+
+}  // namespace
+
+ConfigError::ConfigError(std::vector<std::string> problems)
+    : std::runtime_error(Join(problems)), problems_(std::move(problems)) {}
+
+// ----------------------------------------------------------------------------- Document
+
+struct Document::Impl {
+  std::string name;
+  YAML::Node root;
+};
+
+Document Document::Load(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw ConfigError({path + ": file not found (expected a YAML file)"});
+  }
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return Parse(text.str(), path);
+}
+
+Document Document::Parse(const std::string& text, const std::string& name) {
+  Document doc;
+  doc.impl_ = std::make_shared<Impl>();
+  doc.impl_->name = name;
+  try {
+    doc.impl_->root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg});
+  }
+  if (doc.impl_->root.IsNull()) doc.impl_->root = YAML::Node(YAML::NodeType::Map);
+  return doc;
+}
+
+const std::string& Document::name() const { return impl_->name; }
+
+void Document::Set(const std::string& path, const std::string& value) {
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({"--set " + path + "=" + value + ": value is not valid YAML: " + e.msg});
+  }
+  const std::vector<std::string> parts = SplitPath(path);
+  if (parts.empty()) throw ConfigError({"--set: empty key path"});
+  // yaml-cpp nodes are handles: walking with operator[] on copies edits the tree in place.
+  YAML::Node node = impl_->root;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (node.IsSequence() && IsIndex(part)) {
+      const size_t index = std::stoul(part);
+      if (index >= node.size()) {
+        throw ConfigError({"--set " + path + ": index " + part + " is past the end of a list of " +
+                           std::to_string(node.size())});
+      }
+      if (last) {
+        node[index] = parsed;
+        return;
+      }
+      YAML::Node next = node[index];
+      node.reset(next);
+      continue;
+    }
+    if (!node.IsMap() && !node.IsNull()) {
+      throw ConfigError({"--set " + path + ": '" + part + "' is not inside a map"});
+    }
+    if (last) {
+      node[part] = parsed;
+      return;
+    }
+    if (!node[part]) node[part] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = node[part];
+    node.reset(next);
+  }
+}
+
+// ------------------------------------------------------------------------------- Reader
+
+struct Reader::Impl {
+  struct Frame {
+    YAML::Node node;
+    std::string path;
+    std::set<std::string> used;
+    bool is_list{false};
+  };
+  std::string file;
+  YAML::Node start;
+  std::string start_path;
+  std::vector<Frame> stack;
+  std::vector<std::string> problems;
+
+  void Problem(const std::string& path, const std::string& what) {
+    problems.push_back(file + ": " + (path.empty() ? "(root)" : path) + ": " + what);
+  }
+
+  // The child `key` of the current map, or an invalid node; marks the key as used.
+  YAML::Node Child(const char* key, std::string* path_out) {
+    Frame& top = stack.back();
+    *path_out = JoinPath(top.path, key);
+    top.used.insert(key);
+    const YAML::Node& map = top.node;  // const access never inserts
+    return map[key];
+  }
+
+  template <class T>
+  bool Scalar(const char* key, T& value, const char* expected) {
+    std::string path;
+    const YAML::Node child = Child(key, &path);
+    if (!child) return false;
+    if (!child.IsScalar()) {
+      Problem(path, std::string("expected ") + expected);
+      return false;
+    }
+    try {
+      value = child.as<T>();
+    } catch (const YAML::Exception&) {
+      Problem(path, std::string("expected ") + expected + ", got '" + child.Scalar() + "'");
+      return false;
+    }
+    return true;
+  }
+};
+
+Reader::Reader(const Document& doc, const std::string& root_path) : impl_(std::make_unique<Impl>()) {
+  impl_->file = doc.name();
+  impl_->start_path = root_path;
+  YAML::Node node = doc.impl()->root;
+  for (const std::string& part : SplitPath(root_path)) {
+    const YAML::Node& parent = node;
+    YAML::Node next = parent[part];
+    node.reset(next);
+  }
+  impl_->start = node;
+}
+
+Reader::~Reader() = default;
+
+bool Reader::BeginRoot() {
+  if (!impl_->start || impl_->start.IsNull()) return false;
+  if (!impl_->start.IsMap()) {
+    impl_->Problem(impl_->start_path, "expected a map of keys");
+    return false;
+  }
+  impl_->stack.push_back({impl_->start, impl_->start_path, {}, false});
+  return true;
+}
+
+bool Reader::EnterMap(const char* key) {
+  std::string path;
+  const YAML::Node child = impl_->Child(key, &path);
+  if (!child || child.IsNull()) return false;
+  if (!child.IsMap()) {
+    impl_->Problem(path, "expected a map of keys");
+    return false;
+  }
+  impl_->stack.push_back({child, path, {}, false});
+  return true;
+}
+
+void Reader::LeaveMap() {
+  Impl::Frame& top = impl_->stack.back();
+  for (const auto& entry : top.node) {
+    const std::string key = entry.first.as<std::string>();
+    if (!top.used.count(key)) impl_->Problem(JoinPath(top.path, key), "unknown key");
+  }
+  impl_->stack.pop_back();
+}
+
+int Reader::EnterList(const char* key) {
+  std::string path;
+  const YAML::Node child = impl_->Child(key, &path);
+  if (!child) return -1;
+  if (child.IsNull()) return 0;
+  if (!child.IsSequence()) {
+    impl_->Problem(path, "expected a list");
+    return -1;
+  }
+  impl_->stack.push_back({child, path, {}, true});
+  return static_cast<int>(child.size());
+}
+
+bool Reader::EnterItem(int index) {
+  const Impl::Frame& list = impl_->stack.back();
+  const YAML::Node& seq = list.node;
+  const YAML::Node item = seq[static_cast<size_t>(index)];
+  const std::string path = list.path + "." + std::to_string(index);
+  if (!item.IsMap()) {
+    impl_->Problem(path, "expected a map of keys");
+    return false;
+  }
+  impl_->stack.push_back({item, path, {}, false});
+  return true;
+}
+
+void Reader::LeaveList() { impl_->stack.pop_back(); }
+
+void Reader::Finish() {
+  if (!impl_->problems.empty()) throw ConfigError(impl_->problems);
+}
+
+void Reader::operator()(const char* key, double& value) { impl_->Scalar(key, value, "a number"); }
+void Reader::operator()(const char* key, bool& value) { impl_->Scalar(key, value, "true or false"); }
+void Reader::operator()(const char* key, std::string& value) { impl_->Scalar(key, value, "a string"); }
+
+void Reader::operator()(const char* key, int& value) {
+  std::int64_t wide = value;
+  (*this)(key, wide);
+  if (wide < std::numeric_limits<int>::min() || wide > std::numeric_limits<int>::max()) {
+    impl_->Problem(JoinPath(impl_->stack.back().path, key), "integer out of range");
+    return;
+  }
+  value = static_cast<int>(wide);
+}
+
+void Reader::operator()(const char* key, std::int64_t& value) {
+  impl_->Scalar(key, value, "an integer");
+}
+
+void Reader::operator()(const char* key, std::uint64_t& value) {
+  impl_->Scalar(key, value, "a non-negative integer");
+}
+
+void Reader::operator()(const char* key, std::vector<double>& value) {
+  std::string path;
+  const YAML::Node child = impl_->Child(key, &path);
+  if (!child) return;
+  if (!child.IsSequence()) {
+    impl_->Problem(path, "expected a list of numbers");
+    return;
+  }
+  std::vector<double> out;
+  for (size_t i = 0; i < child.size(); ++i) {
+    try {
+      out.push_back(child[i].as<double>());
+    } catch (const YAML::Exception&) {
+      impl_->Problem(path + "." + std::to_string(i), "expected a number");
+      return;
+    }
+  }
+  value = std::move(out);
+}
+
+void Reader::operator()(const char* key, Eigen::Vector3d& value) {
+  std::vector<double> list;
+  const size_t before = impl_->problems.size();
+  (*this)(key, list);
+  if (impl_->problems.size() != before || list.empty()) return;
+  if (list.size() != 3) {
+    impl_->Problem(JoinPath(impl_->stack.back().path, key), "expected a list of 3 numbers");
+    return;
+  }
+  value = Eigen::Vector3d(list[0], list[1], list[2]);
+}
+
+// ------------------------------------------------------------------------------- Writer
+
+struct Writer::Impl {
+  YAML::Emitter out;
+};
+
+Writer::Writer() : impl_(std::make_unique<Impl>()) {}
+Writer::~Writer() = default;
+
+namespace {
+template <class T>
+void Emit(YAML::Emitter& out, const char* key, const T& value) {
+  out << YAML::Key << key << YAML::Value << value;
+}
+}  // namespace
+
+namespace {
+// Shortest text that reads back as the same double.
+std::string ExactText(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+}  // namespace
+
+void Writer::operator()(const char* key, const double& value) {
+  Emit(impl_->out, key, ExactText(value));
+}
+void Writer::operator()(const char* key, const int& value) { Emit(impl_->out, key, value); }
+void Writer::operator()(const char* key, const std::int64_t& value) {
+  Emit(impl_->out, key, static_cast<long long>(value));
+}
+void Writer::operator()(const char* key, const std::uint64_t& value) {
+  Emit(impl_->out, key, static_cast<unsigned long long>(value));
+}
+void Writer::operator()(const char* key, const bool& value) { Emit(impl_->out, key, value); }
+void Writer::operator()(const char* key, const std::string& value) { Emit(impl_->out, key, value); }
+
+void Writer::operator()(const char* key, const std::vector<double>& value) {
+  impl_->out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const double x : value) impl_->out << ExactText(x);
+  impl_->out << YAML::EndSeq;
+}
+
+void Writer::operator()(const char* key, const Eigen::Vector3d& value) {
+  (*this)(key, std::vector<double>{value.x(), value.y(), value.z()});
+}
+
+void Writer::BeginMap(const char* key) {
+  if (key) impl_->out << YAML::Key << key << YAML::Value;
+  impl_->out << YAML::BeginMap;
+}
+void Writer::EndMap() { impl_->out << YAML::EndMap; }
+void Writer::BeginList(const char* key) {
+  impl_->out << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+}
+void Writer::EndList() { impl_->out << YAML::EndSeq; }
+std::string Writer::Text() const { return std::string(impl_->out.c_str()) + "\n"; }
+
+// ----------------------------------------------------------------------------- Problems
+
+void Problems::Require(bool ok, const std::string& key, const std::string& message) {
+  if (!ok) list_.push_back(key + ": " + message);
+}
+
+void Problems::Nest(const std::string& prefix, const std::vector<std::string>& sub) {
+  for (const std::string& p : sub) list_.push_back(prefix + "." + p);
+}
+
+void ThrowIfAny(const std::string& file, const std::vector<std::string>& problems) {
+  if (problems.empty()) return;
+  std::vector<std::string> named;
+  for (const std::string& p : problems) named.push_back(file + ": " + p);
+  throw ConfigError(named);
+}
+
+}  // namespace heli::config

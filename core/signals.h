@@ -1,0 +1,95 @@
+#pragma once
+// The signals that cross between stages. Every struct is stamped with the integer clock; SI
+// units unless the name says otherwise; frames in names. Nothing here carries truth: the
+// truth state lives in core/truth.h, which the on-board stages cannot include.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "core/time.h"
+
+namespace heli {
+
+/// Pilot-equivalent controls, each normalized to -1..1 over the servo's travel.
+/// Signs: collective +1 = full up (max blade pitch); lon_cyclic +1 = stick full forward
+/// (nose down); lat_cyclic +1 = stick full right (roll right); pedal +1 = full right pedal
+/// (nose right). The mixing to blade pitch is the plant's (sim/bo105.yaml, `mixing`).
+struct Command {
+  TimeUs t_us{0};
+  double collective{0};
+  double lon_cyclic{0};
+  double lat_cyclic{0};
+  double pedal{0};
+};
+
+/// Strapdown IMU output at the IMU's position, body axes.
+struct ImuSample {
+  TimeUs t_us{0};
+  Eigen::Vector3d f_body{Eigen::Vector3d::Zero()};      ///< specific force [m/s^2]
+  Eigen::Vector3d omega_body{Eigen::Vector3d::Zero()};  ///< angular rate [rad/s]
+  bool valid{false};
+};
+
+/// Attitude and heading reference output.
+struct AhrsSample {
+  TimeUs t_us{0};
+  double phi{0};    ///< roll [rad]
+  double theta{0};  ///< pitch [rad]
+  double psi{0};    ///< heading (true north) [rad]
+  bool valid{false};
+};
+
+/// Radar altimeter: slant range along the body's down axis to the ground.
+struct AltimeterSample {
+  TimeUs t_us{0};
+  double range{0};  ///< [m]
+  bool valid{false};
+};
+
+/// Camera position and orientation in NED at the exposure instant (the truth the renderer
+/// draws from; never seen on board).
+struct CameraPose {
+  TimeUs t_us{0};
+  Eigen::Vector3d p_cam_ned{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond q_cam_to_ned{Eigen::Quaterniond::Identity()};
+};
+
+/// Which lines of the interlaced frame a field holds.
+enum class FieldParity : std::uint8_t { kEven = 0, kOdd = 1 };
+
+/// One 8-bit gray image (a field of the interlaced CCD), row-major, top row first.
+struct Image {
+  int width{0};
+  int height{0};
+  int stride{0};  ///< bytes per row
+  FieldParity parity{FieldParity::kEven};
+  TimeUs exposure_start_us{0};
+  TimeUs exposure_end_us{0};
+  std::vector<std::uint8_t> pixels;
+
+  std::uint8_t at(int row, int col) const { return pixels[static_cast<size_t>(row) * stride + col]; }
+  /// Mid-exposure time: the instant the image's pose belongs to.
+  TimeUs t_us() const { return (exposure_start_us + exposure_end_us) / 2; }
+};
+
+/// Status of the vision sensor's estimate.
+enum class NavStatus : std::uint8_t { kTracking = 0, kCoasting = 1, kLost = 2 };
+
+/// The vision sensor's output. State order of the covariance: north, east, height, heading,
+/// and their rates (the paper's 8-state observer).
+struct NavEstimate {
+  TimeUs t_us{0};          ///< time of the image this estimate belongs to
+  TimeUs available_us{0};  ///< when it reaches the controller (t_us + processing latency)
+  Eigen::Vector2d p_ne{Eigen::Vector2d::Zero()};  ///< north, east of the reference point [m]
+  Eigen::Vector2d v_ne{Eigen::Vector2d::Zero()};  ///< [m/s]
+  double height{0};       ///< above ground [m]
+  double height_rate{0};  ///< up positive [m/s]
+  double psi{0};          ///< heading [rad]
+  double psi_rate{0};     ///< [rad/s]
+  Eigen::Matrix<double, 8, 8> covariance{Eigen::Matrix<double, 8, 8>::Identity()};
+  int features_used{0};
+  NavStatus status{NavStatus::kLost};
+};
+
+}  // namespace heli

@@ -1,0 +1,32 @@
+#pragma once
+// The simulation's truth. Only the simulation half (sim, scenes) and the organizer (hil) may
+// see it; the on-board targets (vision, control) are compiled with HELI_ONBOARD, and a build
+// test proves that including this header there fails.
+#ifdef HELI_ONBOARD
+#error "core/truth.h is not visible on board: vision and control see only sensor signals"
+#endif
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/time.h"
+
+namespace heli {
+
+/// Rigid-body truth and rotor states at one instant.
+struct TruthState {
+  TimeUs t_us{0};
+  Eigen::Vector3d p_ned{Eigen::Vector3d::Zero()};           ///< CG position [m]
+  Eigen::Vector3d v_ned{Eigen::Vector3d::Zero()};           ///< CG velocity [m/s]
+  Eigen::Vector3d a_ned{Eigen::Vector3d::Zero()};           ///< CG acceleration [m/s^2]
+  Eigen::Quaterniond q_body_to_ned{Eigen::Quaterniond::Identity()};
+  Eigen::Vector3d omega_body{Eigen::Vector3d::Zero()};      ///< [rad/s]
+  Eigen::Vector3d f_specific_body{Eigen::Vector3d::Zero()}; ///< non-gravity force / mass [m/s^2]
+  double rotor_omega{0};       ///< main-rotor speed [rad/s]
+  double thrust{0};            ///< main-rotor thrust [N]
+  double inflow{0};            ///< main-rotor uniform inflow ratio lambda_0 [-]
+  Eigen::Vector3d beta_mbc{Eigen::Vector3d::Zero()};  ///< coning, beta_1c, beta_1s [rad]
+  Eigen::Vector4d servo{Eigen::Vector4d::Zero()};     ///< actuator positions, Command order [-]
+};
+
+}  // namespace heli

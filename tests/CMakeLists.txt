@@ -1,0 +1,53 @@
+include(GoogleTest)
+
+# One GoogleTest executable per module: tests/<module>/*_test.cpp.
+function(heli_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/${module}/*_test.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(heli_${module}_tests ${sources})
+  target_link_libraries(heli_${module}_tests PRIVATE heli_${module} GTest::gtest_main GTest::gmock)
+  heli_sees(heli_${module}_tests ${ARGN})
+  target_compile_definitions(heli_${module}_tests PRIVATE
+                             HELI_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             HELI_CLI="$<TARGET_FILE:heli-hil>")
+  gtest_discover_tests(heli_${module}_tests DISCOVERY_TIMEOUT 120
+                       WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}" PROPERTIES LABELS unit)
+endfunction()
+
+heli_tests(core core)
+heli_tests(sim core sim)
+heli_tests(scenes core scenes)
+heli_tests(vision core vision)
+heli_tests(control core control)
+heli_tests(hil core sim scenes vision control hil)
+if(TARGET heli_hil_tests)
+  target_link_libraries(heli_hil_tests PRIVATE CLI11::CLI11)
+  add_dependencies(heli_hil_tests heli-hil)
+endif()
+
+# The stage boundaries, proved by the compiler: what vision and control must not see fails
+# to compile with their own settings; a probe of what they may see builds.
+set(probe_dir "${CMAKE_SOURCE_DIR}/tests/boundary")
+heli_probe(probe_vision_signals vision "${probe_dir}/sees_signals.cpp")
+heli_probe(probe_vision_truth   vision "${probe_dir}/sees_truth.cpp")
+heli_probe(probe_vision_sim     vision "${probe_dir}/sees_sim.cpp")
+heli_probe(probe_vision_scenes  vision "${probe_dir}/sees_scenes.cpp")
+heli_probe(probe_control_signals control "${probe_dir}/sees_signals.cpp")
+heli_probe(probe_control_truth  control "${probe_dir}/sees_truth.cpp")
+heli_probe(probe_control_sim    control "${probe_dir}/sees_sim.cpp")
+heli_probe(probe_control_scenes control "${probe_dir}/sees_scenes.cpp")
+foreach(stage vision control)
+  set(expect_signals SUCCESS)
+  set(expect_truth "not visible on board")
+  set(expect_sim "sim/plant.h: No such file")
+  set(expect_scenes "scenes/renderer.h: No such file")
+  foreach(what signals truth sim scenes)
+    add_test(NAME boundary.${stage}_${what}
+             COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                     -DTARGET=probe_${stage}_${what} "-DEXPECT=${expect_${what}}"
+                     -P ${CMAKE_SOURCE_DIR}/cmake/ExpectBuildFailure.cmake)
+    set_tests_properties(boundary.${stage}_${what} PROPERTIES LABELS unit RESOURCE_LOCK build)
+  endforeach()
+endforeach()

@@ -1,0 +1,2 @@
+// Built with an on-board module's settings: must not compile.
+#include "sim/plant.h"

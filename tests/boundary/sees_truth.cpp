@@ -1,0 +1,3 @@
+// Built with an on-board module's settings: must not compile.
+#include "core/truth.h"
+heli::TruthState probe_truth;
