@@ -1,0 +1,140 @@
+#include "sim/params.h"
+
+#include <cmath>
+
+#include "core/config.h"
+#include "core/rotation.h"
+
+namespace heli::sim {
+namespace {
+constexpr const char* kPositive = "must be > 0";
+constexpr const char* kNonNegative = "must be >= 0";
+}  // namespace
+
+std::vector<std::string> MassParams::Validate() const {
+  config::Problems p;
+  p.Require(mass > 0, "mass", kPositive);
+  p.Require(ixx > 0, "ixx", kPositive);
+  p.Require(iyy > 0, "iyy", kPositive);
+  p.Require(izz > 0, "izz", kPositive);
+  p.Require(ixx * izz > ixz * ixz, "ixz", "makes the inertia tensor not positive definite");
+  return p.Take();
+}
+
+std::vector<std::string> MainRotorParams::Validate() const {
+  config::Problems p;
+  p.Require(radius > 0, "radius", kPositive);
+  p.Require(omega > 0, "omega", kPositive);
+  p.Require(blades >= 2 && blades <= 8, "blades", "must be 2..8");
+  p.Require(chord > 0 && chord < radius, "chord", "must be in (0, radius)");
+  p.Require(lift_slope > 0, "lift_slope", kPositive);
+  p.Require(delta0 >= 0, "delta0", kNonNegative);
+  p.Require(delta2 >= 0, "delta2", kNonNegative);
+  p.Require(flap_inertia > 0, "flap_inertia", kPositive);
+  p.Require(hub_stiffness >= 0, "hub_stiffness", kNonNegative);
+  p.Require(std::abs(shaft_tilt_deg) < 15, "shaft_tilt_deg", "must be within +-15 deg");
+  p.Require(induced_power_factor >= 1 && induced_power_factor < 2, "induced_power_factor",
+            "must be in [1, 2)");
+  return p.Take();
+}
+
+double MainRotorParams::Solidity() const { return blades * chord / (kPi * radius); }
+
+double MainRotorParams::LockNumber(double air_density) const {
+  return air_density * lift_slope * chord * std::pow(radius, 4) / flap_inertia;
+}
+
+double MainRotorParams::FlapFrequencyRatioSquared() const {
+  return 1.0 + hub_stiffness / (flap_inertia * omega * omega);
+}
+
+std::vector<std::string> TailRotorParams::Validate() const {
+  config::Problems p;
+  p.Require(radius > 0, "radius", kPositive);
+  p.Require(omega > 0, "omega", kPositive);
+  p.Require(blades >= 2 && blades <= 8, "blades", "must be 2..8");
+  p.Require(chord > 0 && chord < radius, "chord", "must be in (0, radius)");
+  p.Require(lift_slope > 0, "lift_slope", kPositive);
+  p.Require(delta0 >= 0, "delta0", kNonNegative);
+  p.Require(delta2 >= 0, "delta2", kNonNegative);
+  return p.Take();
+}
+
+double TailRotorParams::Solidity() const { return blades * chord / (kPi * radius); }
+
+std::vector<std::string> FuselageParams::Validate() const {
+  config::Problems p;
+  p.Require(drag_area_m2.minCoeff() >= 0, "drag_area_m2", "areas must be >= 0");
+  return p.Take();
+}
+
+std::vector<std::string> MixingParams::Validate() const {
+  config::Problems p;
+  p.Require(collective_half_range_deg > 0, "collective_half_range_deg", kPositive);
+  p.Require(lon_half_range_deg > 0, "lon_half_range_deg", kPositive);
+  p.Require(lat_half_range_deg > 0, "lat_half_range_deg", kPositive);
+  p.Require(pedal_half_range_deg > 0, "pedal_half_range_deg", kPositive);
+  return p.Take();
+}
+
+std::vector<std::string> ActuatorParams::Validate() const {
+  config::Problems p;
+  p.Require(time_constant_s > 0 && time_constant_s < 1, "time_constant_s", "must be in (0, 1) s");
+  return p.Take();
+}
+
+std::vector<std::string> EnvironmentParams::Validate() const {
+  config::Problems p;
+  p.Require(gravity > 0, "gravity", kPositive);
+  p.Require(ground_elevation_m > -500 && ground_elevation_m < 6000, "ground_elevation_m",
+            "must be in -500..6000 m");
+  p.Require(wind_ned.norm() < 40, "wind_ned", "must be below 40 m/s");
+  return p.Take();
+}
+
+std::vector<std::string> ImuParams::Validate() const {
+  config::Problems p;
+  p.Require(gyro_noise_density >= 0, "gyro_noise_density", kNonNegative);
+  p.Require(gyro_turn_on_bias >= 0, "gyro_turn_on_bias", kNonNegative);
+  p.Require(gyro_bias_random_walk >= 0, "gyro_bias_random_walk", kNonNegative);
+  p.Require(accel_noise_density >= 0, "accel_noise_density", kNonNegative);
+  p.Require(accel_turn_on_bias >= 0, "accel_turn_on_bias", kNonNegative);
+  p.Require(accel_bias_random_walk >= 0, "accel_bias_random_walk", kNonNegative);
+  return p.Take();
+}
+
+std::vector<std::string> AhrsParams::Validate() const {
+  config::Problems p;
+  p.Require(roll_pitch_noise_deg >= 0, "roll_pitch_noise_deg", kNonNegative);
+  p.Require(heading_noise_deg >= 0, "heading_noise_deg", kNonNegative);
+  p.Require(roll_pitch_bias_deg >= 0, "roll_pitch_bias_deg", kNonNegative);
+  p.Require(heading_bias_deg >= 0, "heading_bias_deg", kNonNegative);
+  return p.Take();
+}
+
+std::vector<std::string> AltimeterParams::Validate() const {
+  config::Problems p;
+  p.Require(noise_floor_m >= 0, "noise_floor_m", kNonNegative);
+  p.Require(noise_fraction >= 0 && noise_fraction < 0.5, "noise_fraction", "must be in [0, 0.5)");
+  p.Require(max_range_m > 0, "max_range_m", kPositive);
+  return p.Take();
+}
+
+std::vector<std::string> PlantParams::Validate() const {
+  config::Problems p;
+  p.Nest("mass", mass.Validate());
+  p.Nest("main_rotor", main_rotor.Validate());
+  p.Nest("tail_rotor", tail_rotor.Validate());
+  p.Nest("fuselage", fuselage.Validate());
+  p.Nest("mixing", mixing.Validate());
+  p.Nest("actuators", actuators.Validate());
+  p.Nest("environment", environment.Validate());
+  p.Nest("imu", imu.Validate());
+  p.Nest("ahrs", ahrs.Validate());
+  p.Nest("altimeter", altimeter.Validate());
+  p.Require(max_speed_mps > 0, "max_speed_mps", kPositive);
+  p.Require(max_angle_deg > 0 && max_angle_deg < 90, "max_angle_deg", "must be in (0, 90)");
+  return p.Take();
+}
+
+}  // namespace heli::sim

@@ -1,0 +1,207 @@
+#pragma once
+// Parameters of the BO 105 plant (sim/bo105.yaml). Defaults are Padfield's Helisim BO 105
+// (../shared/reference/bo105.md); assumptions that have no public source say so.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace heli::sim {
+
+/// Rigid-body mass properties about the CG, body axes.
+struct MassParams {
+  double mass{2200};  ///< [kg]
+  double ixx{1433};   ///< [kg m^2]
+  double iyy{4973};
+  double izz{4099};
+  double ixz{660};    ///< product of inertia, Padfield's sign (tensor element is -ixz)
+
+  template <class V>
+  void Visit(V& v) {
+    v("mass", mass); v("ixx", ixx); v("iyy", iyy); v("izz", izz); v("ixz", ixz);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// Hingeless main rotor: centre-spring equivalent, blade element, uniform inflow.
+struct MainRotorParams {
+  double radius{4.91};             ///< [m]
+  double omega{44.4};              ///< rotor speed [rad/s]
+  int blades{4};
+  double chord{0.27};              ///< [m]
+  double twist_rad{-0.14};         ///< linear, tip minus root
+  double lift_slope{6.113};        ///< a0 [1/rad]
+  double delta0{0.0074};           ///< profile drag delta = delta0 + delta2 C_T^2
+  double delta2{38.66};
+  double flap_inertia{231.7};      ///< I_beta [kg m^2]
+  double hub_stiffness{113330};    ///< K_beta [N m/rad]
+  double shaft_tilt_deg{3.0};      ///< forward
+  Eigen::Vector3d p_hub_in_body{-0.08, 0.0, -1.48};  ///< from CG, body axes [m]
+  double induced_power_factor{1.15};  ///< kappa on induced torque (non-uniform inflow, tip loss)
+
+  template <class V>
+  void Visit(V& v) {
+    v("radius", radius); v("omega", omega); v("blades", blades); v("chord", chord);
+    v("twist_rad", twist_rad); v("lift_slope", lift_slope); v("delta0", delta0);
+    v("delta2", delta2); v("flap_inertia", flap_inertia); v("hub_stiffness", hub_stiffness);
+    v("shaft_tilt_deg", shaft_tilt_deg); v("p_hub_in_body", p_hub_in_body);
+    v("induced_power_factor", induced_power_factor);
+  }
+  std::vector<std::string> Validate() const;
+  double Solidity() const;     ///< N c / (pi R)
+  double LockNumber(double air_density) const;  ///< rho a0 c R^4 / I_beta
+  double FlapFrequencyRatioSquared() const;     ///< lambda_beta^2 = 1 + K_beta / (I_beta Omega^2)
+};
+
+/// Tail rotor: thrust along body +y (pushing the tail right) at its position.
+struct TailRotorParams {
+  double radius{0.95};
+  double omega{232.5};
+  int blades{2};
+  double chord{0.18};
+  double lift_slope{5.7};
+  double delta0{0.008};
+  double delta2{9.5};
+  Eigen::Vector3d p_hub_in_body{-6.0, 0.0, -1.72};
+
+  template <class V>
+  void Visit(V& v) {
+    v("radius", radius); v("omega", omega); v("blades", blades); v("chord", chord);
+    v("lift_slope", lift_slope); v("delta0", delta0); v("delta2", delta2);
+    v("p_hub_in_body", p_hub_in_body);
+  }
+  std::vector<std::string> Validate() const;
+  double Solidity() const;
+};
+
+/// Fuselage drag as equivalent flat-plate areas per body axis. Longitudinal from the
+/// reference X_f at alpha = 0 (580.6 N at 1/2 rho 30.48^2); lateral and vertical areas are
+/// assumptions (side and plan areas of a BO 105-sized cabin and tail boom).
+struct FuselageParams {
+  Eigen::Vector3d drag_area_m2{1.02, 7.0, 10.0};
+
+  template <class V>
+  void Visit(V& v) { v("drag_area_m2", drag_area_m2); }
+  std::vector<std::string> Validate() const;
+};
+
+/// From normalized controls (-1..1) to blade pitch: pitch = centre + half_range * control
+/// in the sign stated per channel. Ranges after the FlightGear BO 105 (indicative).
+struct MixingParams {
+  double collective_centre_deg{7.8};    ///< theta_0 range -0.2..15.8 deg
+  double collective_half_range_deg{8.0};
+  double lon_centre_deg{2.9};           ///< forward disc tilt -4.7..10.5 deg; theta_1s = -tilt
+  double lon_half_range_deg{7.6};
+  double lat_centre_deg{0.71};          ///< right disc tilt -4.23..5.65 deg; theta_1c = -tilt
+  double lat_half_range_deg{4.94};
+  double pedal_centre_deg{8.0};         ///< tail collective -4..20 deg; right pedal lowers it
+  double pedal_half_range_deg{12.0};
+
+  template <class V>
+  void Visit(V& v) {
+    v("collective_centre_deg", collective_centre_deg);
+    v("collective_half_range_deg", collective_half_range_deg);
+    v("lon_centre_deg", lon_centre_deg); v("lon_half_range_deg", lon_half_range_deg);
+    v("lat_centre_deg", lat_centre_deg); v("lat_half_range_deg", lat_half_range_deg);
+    v("pedal_centre_deg", pedal_centre_deg); v("pedal_half_range_deg", pedal_half_range_deg);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// Servo actuators, one per channel, first order. Assumption (no public BO 105 servo data):
+/// 30 ms time constant, a typical hydraulic booster bandwidth of about 5 Hz.
+struct ActuatorParams {
+  double time_constant_s{0.03};
+
+  template <class V>
+  void Visit(V& v) { v("time_constant_s", time_constant_s); }
+  std::vector<std::string> Validate() const;
+};
+
+/// ISA atmosphere and steady wind.
+struct EnvironmentParams {
+  double gravity{9.80665};           ///< [m/s^2]
+  double ground_elevation_m{0.0};    ///< above mean sea level, for the ISA density
+  Eigen::Vector3d wind_ned{0, 0, 0}; ///< steady wind, the air's velocity [m/s]
+
+  template <class V>
+  void Visit(V& v) {
+    v("gravity", gravity); v("ground_elevation_m", ground_elevation_m); v("wind_ned", wind_ned);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// Strapdown IMU error model. Defaults: a tactical-grade MEMS unit.
+struct ImuParams {
+  double gyro_noise_density{4.4e-5};   ///< angle random walk [rad/s/sqrt(Hz)] (0.15 deg/sqrt(h))
+  double gyro_turn_on_bias{1.5e-4};    ///< 1-sigma [rad/s] (30 deg/h)
+  double gyro_bias_random_walk{2e-6};  ///< [rad/s^2/sqrt(Hz)]
+  double accel_noise_density{8.3e-4};  ///< velocity random walk [m/s^2/sqrt(Hz)] (0.05 m/s/sqrt(h))
+  double accel_turn_on_bias{0.01};     ///< 1-sigma [m/s^2]
+  double accel_bias_random_walk{1e-4}; ///< [m/s^3/sqrt(Hz)]
+  Eigen::Vector3d p_imu_in_body{0, 0, 0};  ///< lever arm from the CG [m]
+
+  template <class V>
+  void Visit(V& v) {
+    v("gyro_noise_density", gyro_noise_density); v("gyro_turn_on_bias", gyro_turn_on_bias);
+    v("gyro_bias_random_walk", gyro_bias_random_walk);
+    v("accel_noise_density", accel_noise_density); v("accel_turn_on_bias", accel_turn_on_bias);
+    v("accel_bias_random_walk", accel_bias_random_walk); v("p_imu_in_body", p_imu_in_body);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// Attitude and heading reference: white noise plus a turn-on offset per angle.
+struct AhrsParams {
+  double roll_pitch_noise_deg{0.05};  ///< 1-sigma per sample
+  double heading_noise_deg{0.2};
+  double roll_pitch_bias_deg{0.1};    ///< 1-sigma turn-on offset
+  double heading_bias_deg{0.3};
+
+  template <class V>
+  void Visit(V& v) {
+    v("roll_pitch_noise_deg", roll_pitch_noise_deg); v("heading_noise_deg", heading_noise_deg);
+    v("roll_pitch_bias_deg", roll_pitch_bias_deg); v("heading_bias_deg", heading_bias_deg);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// Radar altimeter: slant range along the body's down axis; noise proportional plus floor.
+struct AltimeterParams {
+  double noise_floor_m{0.03};       ///< 1-sigma
+  double noise_fraction{0.005};     ///< 1-sigma per metre of range
+  double max_range_m{750};
+
+  template <class V>
+  void Visit(V& v) {
+    v("noise_floor_m", noise_floor_m); v("noise_fraction", noise_fraction);
+    v("max_range_m", max_range_m);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// The plant: airframe, rotors, actuators, environment and sensors.
+struct PlantParams {
+  MassParams mass;
+  MainRotorParams main_rotor;
+  TailRotorParams tail_rotor;
+  FuselageParams fuselage;
+  MixingParams mixing;
+  ActuatorParams actuators;
+  EnvironmentParams environment;
+  ImuParams imu;
+  AhrsParams ahrs;
+  AltimeterParams altimeter;
+  double max_speed_mps{80};    ///< flight envelope: the run stops beyond this
+  double max_angle_deg{60};    ///< roll or pitch beyond this stops the run
+
+  template <class V>
+  void Visit(V& v) {
+    v("mass", mass); v("main_rotor", main_rotor); v("tail_rotor", tail_rotor);
+    v("fuselage", fuselage); v("mixing", mixing); v("actuators", actuators);
+    v("environment", environment); v("imu", imu); v("ahrs", ahrs); v("altimeter", altimeter);
+    v("max_speed_mps", max_speed_mps); v("max_angle_deg", max_angle_deg);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+}  // namespace heli::sim

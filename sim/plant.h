@@ -1,0 +1,68 @@
+#pragma once
+// The helicopter: an ODE rigid body driven by the rotor, tail-rotor and fuselage loads, with
+// servo actuators integrated by CVODE. Starts trimmed in hover.
+#include <memory>
+#include <stdexcept>
+
+#include "core/signals.h"
+#include "core/truth.h"
+#include "sim/actuators.h"
+#include "sim/loads.h"
+#include "sim/params.h"
+#include "sim/trim.h"
+
+namespace heli::sim {
+
+/// Where the run starts: trimmed hover.
+struct InitialCondition {
+  double altitude_m{20};  ///< CG height above ground
+  double heading_deg{0};
+  double north_m{0};
+  double east_m{0};
+
+  template <class V>
+  void Visit(V& v) {
+    v("altitude_m", altitude_m); v("heading_deg", heading_deg);
+    v("north_m", north_m); v("east_m", east_m);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// The simulation left the modelled envelope (NaN, speed or attitude limits).
+class DivergenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Rigid body + actuators. One Step advances one dynamics tick.
+class Plant {
+ public:
+  Plant(const PlantParams& params, const InitialCondition& initial, TimeUs dt_us);
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  /// Advances one tick with the servo command held (the command of the previous controller
+  /// cycle). Throws DivergenceError when the state leaves the envelope.
+  void Step(const Command& command);
+
+  const TruthState& truth() const { return truth_; }
+  const TrimResult& trim() const { return trim_; }
+  /// The trim servo positions as a Command (the controller's starting point).
+  Command TrimCommand() const;
+
+ private:
+  void ReadTruth();
+  void CheckEnvelope() const;
+
+  struct Body;
+  PlantParams params_;
+  TimeUs dt_us_;
+  TrimResult trim_;
+  std::unique_ptr<Body> body_;
+  std::unique_ptr<ServoBank> servos_;
+  Loads loads_;  ///< at the current state, applied over the next step
+  TruthState truth_;
+};
+
+}  // namespace heli::sim

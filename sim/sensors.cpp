@@ -1,0 +1,94 @@
+#include "sim/sensors.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/rotation.h"
+
+namespace heli::sim {
+namespace {
+
+Eigen::Vector3d GaussianVector(Rng& rng, double sigma) {
+  const double x = rng.Gaussian();
+  const double y = rng.Gaussian();
+  const double z = rng.Gaussian();
+  return sigma * Eigen::Vector3d(x, y, z);
+}
+
+}  // namespace
+
+ImuModel::ImuModel(const ImuParams& params, std::uint64_t seed, double rate_hz)
+    : params_(params), rate_hz_(rate_hz),
+      gyro_rng_(Rng::ForStream(seed, "sim.imu.gyro")),
+      accel_rng_(Rng::ForStream(seed, "sim.imu.accel")) {
+  Rng bias_rng = Rng::ForStream(seed, "sim.imu.turn_on_bias");
+  gyro_bias_ = GaussianVector(bias_rng, params_.gyro_turn_on_bias);
+  accel_bias_ = GaussianVector(bias_rng, params_.accel_turn_on_bias);
+}
+
+ImuSample ImuModel::Sample(const TruthState& truth) {
+  // Discrete white noise of a density N sampled at f: sigma = N sqrt(f); random walk of a
+  // density K over one period: K / sqrt(f).
+  const double sqrt_rate = std::sqrt(rate_hz_);
+  gyro_bias_ += GaussianVector(gyro_rng_, params_.gyro_bias_random_walk / sqrt_rate);
+  accel_bias_ += GaussianVector(accel_rng_, params_.accel_bias_random_walk / sqrt_rate);
+  const Eigen::Vector3d& w = truth.omega_body;
+  // Centripetal term of the lever arm (the angular-acceleration term is left to a later
+  // model; it is zero in steady hover).
+  const Eigen::Vector3d f_at_imu = truth.f_specific_body + w.cross(w.cross(params_.p_imu_in_body));
+  ImuSample s;
+  s.t_us = truth.t_us;
+  s.omega_body = w + gyro_bias_ + GaussianVector(gyro_rng_, params_.gyro_noise_density * sqrt_rate);
+  s.f_body = f_at_imu + accel_bias_ + GaussianVector(accel_rng_, params_.accel_noise_density * sqrt_rate);
+  s.valid = true;
+  return s;
+}
+
+AhrsModel::AhrsModel(const AhrsParams& params, std::uint64_t seed)
+    : params_(params), rng_(Rng::ForStream(seed, "sim.ahrs")) {
+  Rng bias_rng = Rng::ForStream(seed, "sim.ahrs.turn_on_bias");
+  const double roll = bias_rng.Gaussian();
+  const double pitch = bias_rng.Gaussian();
+  const double heading = bias_rng.Gaussian();
+  bias_rad_ = Eigen::Vector3d(Rad(params_.roll_pitch_bias_deg) * roll,
+                              Rad(params_.roll_pitch_bias_deg) * pitch,
+                              Rad(params_.heading_bias_deg) * heading);
+}
+
+AhrsSample AhrsModel::Sample(const TruthState& truth) {
+  const Euler321 e = Euler321FromQuat(truth.q_body_to_ned);
+  AhrsSample s;
+  s.t_us = truth.t_us;
+  const double n_roll = rng_.Gaussian();
+  const double n_pitch = rng_.Gaussian();
+  const double n_heading = rng_.Gaussian();
+  s.phi = e.phi + bias_rad_[0] + Rad(params_.roll_pitch_noise_deg) * n_roll;
+  s.theta = e.theta + bias_rad_[1] + Rad(params_.roll_pitch_noise_deg) * n_pitch;
+  s.psi = WrapPi(e.psi + bias_rad_[2] + Rad(params_.heading_noise_deg) * n_heading);
+  s.valid = true;
+  return s;
+}
+
+AltimeterModel::AltimeterModel(const AltimeterParams& params, std::uint64_t seed)
+    : params_(params), rng_(Rng::ForStream(seed, "sim.altimeter")) {}
+
+double SlantRangeToGround(const TruthState& truth) {
+  const Eigen::Vector3d down_axis_ned = truth.q_body_to_ned * Eigen::Vector3d::UnitZ();
+  const double height = -truth.p_ned.z();
+  if (down_axis_ned.z() <= 1e-6 || height <= 0) return std::numeric_limits<double>::infinity();
+  return height / down_axis_ned.z();
+}
+
+AltimeterSample AltimeterModel::Sample(const TruthState& truth) {
+  const double range = SlantRangeToGround(truth);
+  const double noise = rng_.Gaussian();  // drawn every sample, so validity does not shift the stream
+  AltimeterSample s;
+  s.t_us = truth.t_us;
+  s.valid = range <= params_.max_range_m;
+  if (s.valid) {
+    s.range = range + (params_.noise_floor_m + params_.noise_fraction * range) * noise;
+  }
+  return s;
+}
+
+}  // namespace heli::sim

@@ -1,0 +1,52 @@
+#pragma once
+// Inertial sensors and the radar altimeter, each with its own seeded noise streams.
+#include <cstdint>
+
+#include "core/rng.h"
+#include "core/signals.h"
+#include "core/truth.h"
+#include "sim/params.h"
+
+namespace heli::sim {
+
+/// Strapdown IMU: white noise, turn-on bias and bias random walk on each axis, at the lever arm.
+class ImuModel {
+ public:
+  ImuModel(const ImuParams& params, std::uint64_t seed, double rate_hz);
+  ImuSample Sample(const TruthState& truth);
+
+ private:
+  ImuParams params_;
+  double rate_hz_;
+  Rng gyro_rng_, accel_rng_;
+  Eigen::Vector3d gyro_bias_, accel_bias_;
+};
+
+/// Attitude and heading reference: noise and a turn-on offset on roll, pitch and heading.
+class AhrsModel {
+ public:
+  AhrsModel(const AhrsParams& params, std::uint64_t seed);
+  AhrsSample Sample(const TruthState& truth);
+
+ private:
+  AhrsParams params_;
+  Rng rng_;
+  Eigen::Vector3d bias_rad_;  ///< roll, pitch, heading
+};
+
+/// Radar altimeter over flat ground at down = 0.
+class AltimeterModel {
+ public:
+  AltimeterModel(const AltimeterParams& params, std::uint64_t seed);
+  AltimeterSample Sample(const TruthState& truth);
+
+ private:
+  AltimeterParams params_;
+  Rng rng_;
+};
+
+/// Slant range along the body's down axis from the CG to the plane down = 0 (infinite when
+/// the axis does not point at the ground).
+double SlantRangeToGround(const TruthState& truth);
+
+}  // namespace heli::sim

@@ -1,0 +1,103 @@
+#include "sim/trim.h"
+
+#include <kinsol/kinsol.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "core/rotation.h"
+
+namespace heli::sim {
+namespace {
+
+struct Problem {
+  const PlantParams* params;
+  double air_density;
+};
+
+int KinsolResidual(N_Vector u, N_Vector f, void* user) {
+  const auto* problem = static_cast<const Problem*>(user);
+  const Eigen::Map<const Eigen::Matrix<double, 6, 1>> x(N_VGetArrayPointer(u));
+  Eigen::Map<Eigen::Matrix<double, 6, 1>>(N_VGetArrayPointer(f)) =
+      HoverResidual(*problem->params, problem->air_density, x);
+  return 0;
+}
+
+// RAII for the SUNDIALS objects of one solve.
+struct Kinsol {
+  SUNContext context{nullptr};
+  N_Vector u{nullptr}, scale{nullptr};
+  SUNMatrix jacobian{nullptr};
+  SUNLinearSolver linear{nullptr};
+  void* mem{nullptr};
+  ~Kinsol() {
+    if (mem) KINFree(&mem);
+    if (linear) SUNLinSolFree(linear);
+    if (jacobian) SUNMatDestroy(jacobian);
+    if (scale) N_VDestroy(scale);
+    if (u) N_VDestroy(u);
+    if (context) SUNContext_Free(&context);
+  }
+};
+
+void Check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("trim: KINSOL ") + what + " failed, flag " + std::to_string(flag));
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_density,
+                                          const Eigen::Matrix<double, 6, 1>& x) {
+  AirRelativeMotion air;
+  air.air_density = air_density;
+  const Loads loads = ComputeLoads(params, x.head<4>(), air);
+  const Eigen::Quaterniond q_body_to_ned = QuatFromEuler321({0.0, x[4], x[5]});
+  const double weight = params.mass.mass * params.environment.gravity;
+  const Eigen::Vector3d g_body = q_body_to_ned.conjugate() * Eigen::Vector3d(0, 0, weight);
+  Eigen::Matrix<double, 6, 1> r;
+  r.head<3>() = (loads.f_body + g_body) / weight;
+  r.tail<3>() = loads.tau_body / weight;  // per metre of arm
+  return r;
+}
+
+TrimResult TrimHover(const PlantParams& params, double air_density) {
+  Problem problem{&params, air_density};
+  Kinsol k;
+  Check(SUNContext_Create(nullptr, &k.context), "SUNContext_Create");
+  k.u = N_VNew_Serial(6, k.context);
+  k.scale = N_VNew_Serial(6, k.context);
+  N_VConst(0.0, k.u);
+  N_VConst(1.0, k.scale);
+  k.mem = KINCreate(k.context);
+  Check(KINInit(k.mem, KinsolResidual, k.u), "KINInit");
+  Check(KINSetUserData(k.mem, &problem), "KINSetUserData");
+  Check(KINSetFuncNormTol(k.mem, 1e-12), "KINSetFuncNormTol");
+  Check(KINSetScaledStepTol(k.mem, 1e-14), "KINSetScaledStepTol");
+  Check(KINSetNumMaxIters(k.mem, 200), "KINSetNumMaxIters");
+  k.jacobian = SUNDenseMatrix(6, 6, k.context);
+  k.linear = SUNLinSol_Dense(k.u, k.jacobian, k.context);
+  Check(KINSetLinearSolver(k.mem, k.linear, k.jacobian), "KINSetLinearSolver");
+  Check(KINSol(k.mem, k.u, KIN_LINESEARCH, k.scale, k.scale), "KINSol (no hover trim found)");
+
+  const Eigen::Map<const Eigen::Matrix<double, 6, 1>> x(N_VGetArrayPointer(k.u));
+  TrimResult result;
+  result.servo = x.head<4>();
+  result.theta = x[4];
+  result.phi = x[5];
+  AirRelativeMotion air;
+  air.air_density = air_density;
+  result.loads = ComputeLoads(params, result.servo, air);
+  result.residual_norm = HoverResidual(params, air_density, x).cwiseAbs().maxCoeff();
+  if (result.servo.cwiseAbs().maxCoeff() > 1.0) {
+    throw std::runtime_error("trim: hover needs servo positions beyond their travel");
+  }
+  return result;
+}
+
+}  // namespace heli::sim
