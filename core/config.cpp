@@ -166,6 +166,7 @@ Reader::Reader(const Document& doc, const std::string& root_path) : impl_(std::m
   YAML::Node node = doc.impl()->root;
   for (const std::string& part : SplitPath(root_path)) {
     const YAML::Node& parent = node;
+    if (!parent.IsMap() || !parent[part]) return;  // absent: nothing to read
     YAML::Node next = parent[part];
     node.reset(next);
   }
@@ -175,7 +176,7 @@ Reader::Reader(const Document& doc, const std::string& root_path) : impl_(std::m
 Reader::~Reader() = default;
 
 bool Reader::BeginRoot() {
-  if (!impl_->start || impl_->start.IsNull()) return false;
+  if (!impl_->start.IsDefined() || impl_->start.IsNull()) return false;
   if (!impl_->start.IsMap()) {
     impl_->Problem(impl_->start_path, "expected a map of keys");
     return false;
@@ -279,6 +280,11 @@ void Reader::operator()(const char* key, std::vector<double>& value) {
   value = std::move(out);
 }
 
+void Reader::operator()(const char* key, std::optional<double>& value) {
+  double x = 0;
+  if (impl_->Scalar(key, x, "a number")) value = x;
+}
+
 void Reader::operator()(const char* key, Eigen::Vector3d& value) {
   std::vector<double> list;
   const size_t before = impl_->problems.size();
@@ -333,6 +339,10 @@ void Writer::operator()(const char* key, const std::vector<double>& value) {
   impl_->out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const double x : value) impl_->out << ExactText(x);
   impl_->out << YAML::EndSeq;
+}
+
+void Writer::operator()(const char* key, const std::optional<double>& value) {
+  if (value) (*this)(key, *value);
 }
 
 void Writer::operator()(const char* key, const Eigen::Vector3d& value) {

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -69,6 +70,7 @@ class Reader {
   void operator()(const char* key, std::string& value);
   void operator()(const char* key, Eigen::Vector3d& value);
   void operator()(const char* key, std::vector<double>& value);
+  void operator()(const char* key, std::optional<double>& value);  ///< absent stays unset
 
   template <Visitable T>
   void operator()(const char* key, T& sub) {
@@ -131,6 +133,7 @@ class Writer {
   void operator()(const char* key, const std::string& value);
   void operator()(const char* key, const Eigen::Vector3d& value);
   void operator()(const char* key, const std::vector<double>& value);
+  void operator()(const char* key, const std::optional<double>& value);  ///< unset: omitted
 
   template <class T>
     requires requires(T& t, Writer& w) { t.Visit(w); }

@@ -88,7 +88,8 @@ struct NavEstimate {
   double psi{0};          ///< heading [rad]
   double psi_rate{0};     ///< [rad/s]
   Eigen::Matrix<double, 8, 8> covariance{Eigen::Matrix<double, 8, 8>::Identity()};
-  int features_used{0};
+  int features_used{0};     ///< features whose measurement updated this estimate
+  int features_tracked{0};  ///< features held after the cycle (tracked and newly placed)
   NavStatus status{NavStatus::kLost};
 };
 

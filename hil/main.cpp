@@ -1,1 +1,139 @@
-int main() { return 0; }
+// heli-hil: the command line of the closed-loop simulator.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "core/config.h"
+#include "hil/metrics.h"
+#include "hil/run_config.h"
+#include "hil/simulation.h"
+#include "scenes/renderer.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using heli::hil::RunConfig;
+
+constexpr int kExitCriteriaFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitDiverged = 3;
+constexpr int kExitInternalError = 4;
+
+struct RunOptions {
+  std::string scenario;
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  std::vector<std::string> sets;
+  bool timing{false};
+  bool quiet{false};
+};
+
+void CheckCriteriaNames(const RunConfig& config, const std::string& file) {
+  std::vector<std::string> problems;
+  const auto& known = heli::hil::KnownMetrics();
+  for (size_t i = 0; i < config.criteria.size(); ++i) {
+    const std::string& name = config.criteria[i].metric;
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      problems.push_back("criteria." + std::to_string(i) + ".metric: unknown metric '" + name + "'");
+    }
+  }
+  heli::config::ThrowIfAny(file, problems);
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
+  const heli::hil::StageTimes& t = outcome.times;
+  const std::pair<const char*, double> stages[] = {
+      {"sensors", t.sensors}, {"render", t.render}, {"camera", t.camera}, {"vision", t.vision},
+      {"control", t.control}, {"dynamics", t.dynamics}, {"telemetry", t.telemetry}};
+  double accounted = 0;
+  std::printf("timing (%s):\n", outcome.gl_renderer.c_str());
+  for (const auto& [name, seconds] : stages) {
+    std::printf("  %-10s %9.3f s  %5.1f %%\n", name, seconds, 100.0 * seconds / t.total);
+    accounted += seconds;
+  }
+  std::printf("  %-10s %9.3f s  %5.1f %%\n", "other", t.total - accounted, 100.0 * (t.total - accounted) / t.total);
+  std::printf("  total      %9.3f s for %.1f s simulated: real-time factor %.2f\n", t.total, simulated_s,
+              simulated_s / t.total);
+}
+
+int Run(const RunOptions& options) {
+  std::vector<std::string> sets = options.sets;
+  if (options.seed) sets.insert(sets.begin(), "seed=" + std::to_string(*options.seed));
+  const RunConfig config = heli::hil::LoadRunConfig(options.scenario, sets);
+  CheckCriteriaNames(config, options.scenario);
+
+  const fs::path out = options.out.empty() ? fs::path("runs") / fs::path(options.scenario).stem() : fs::path(options.out);
+  // Written beside the target and moved in place at the end: no half-written run folder.
+  const fs::path partial = out.string() + ".partial";
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  heli::hil::RunOutcome outcome;
+  try {
+    WriteFile(partial / "config.yaml", heli::hil::ResolvedYaml(config));
+    outcome = heli::hil::RunClosedLoop(config, partial.string());
+  } catch (...) {
+    fs::remove_all(partial);
+    throw;
+  }
+  const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
+  WriteFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
+  fs::remove_all(out);
+  fs::rename(partial, out);
+
+  bool all_pass = true;
+  for (const auto& v : verdicts) {
+    all_pass = all_pass && v.pass;
+    if (!options.quiet || !v.pass) {
+      std::printf("%s %-34s %12.4f  (%s%s)\n", v.pass ? "PASS" : "FAIL", v.criterion.metric.c_str(), v.value,
+                  v.criterion.max ? ("max " + std::to_string(*v.criterion.max)).c_str() : "",
+                  v.criterion.min ? (" min " + std::to_string(*v.criterion.min)).c_str() : "");
+    }
+  }
+  if (options.timing) PrintTiming(outcome, outcome.metrics.at("simulated_s"));
+  std::printf("run folder: %s\n", out.string().c_str());
+  if (outcome.diverged) {
+    std::fprintf(stderr, "heli-hil: %s (telemetry kept up to that point)\n", outcome.divergence.c_str());
+    return kExitDiverged;
+  }
+  return all_pass ? 0 : kExitCriteriaFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"heli-hil: closed-loop simulator for vision-based helicopter hover stabilization"};
+  app.require_subcommand(1);
+  RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand("run", "run a scenario and judge its criteria");
+  run_cmd->add_option("scenario", run.scenario, "scenario file (YAML)")->required();
+  run_cmd->add_option("--out", run.out, "run folder (default: runs/<scenario name>)");
+  run_cmd->add_option("--seed", run.seed, "scenario seed (overrides the file's)");
+  run_cmd->add_option("--set", run.sets, "override a parameter: path=value (e.g. vision.tracking.min_peak=0.7)");
+  run_cmd->add_flag("--timing", run.timing, "print time per stage and the real-time factor");
+  run_cmd->add_flag("--quiet", run.quiet, "print only failed criteria and the run folder");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (run_cmd->parsed()) return Run(run);
+  } catch (const heli::config::ConfigError& e) {
+    std::fprintf(stderr, "heli-hil: bad input:\n");
+    for (const std::string& p : e.problems()) std::fprintf(stderr, "  %s\n", p.c_str());
+    return kExitBadInput;
+  } catch (const heli::scenes::RenderError& e) {
+    std::fprintf(stderr, "heli-hil: renderer: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "heli-hil: error: %s\n", e.what());
+    return kExitInternalError;
+  }
+  return 0;
+}

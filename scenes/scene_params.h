@@ -10,14 +10,14 @@ namespace heli::scenes {
 struct GroundLayerParams {
   double tile_m{20.0};              ///< side of the square the texture repeats over [m]
   int texture_px{1024};             ///< texels along a side (a power of two, 16..4096)
-  double contrast{0.4};             ///< weight of the layer's deviation from mid-gray in the albedo
+  double contrast{0.55};            ///< weight of the layer's deviation from mid-gray in the albedo
   double noise_cell_m{0.5};         ///< coarsest value-noise cell; octaves halve it to 2 texels [m]
   double noise_persistence{0.6};    ///< amplitude ratio from one noise octave to the next
-  double patch_weight{0.3};         ///< share of sharp-edged patches (posterized noise) vs smooth noise
+  double patch_weight{0.4};         ///< share of sharp-edged patches (posterized noise) vs smooth noise
   int patch_levels{4};              ///< gray bands of the posterized noise
-  double shapes_per_m2{6.0};        ///< sharp-edged stones/polygons/ellipses per square metre
-  double shape_min_m{0.04};         ///< smallest shape's diameter [m]
-  double shape_max_m{0.3};          ///< largest shape's diameter [m]
+  double shapes_per_m2{3.0};        ///< sharp-edged stones/polygons/ellipses per square metre
+  double shape_min_m{0.06};         ///< smallest shape's diameter [m]
+  double shape_max_m{0.5};          ///< largest shape's diameter [m]
 
   template <class V>
   void Visit(V& v) {
@@ -45,11 +45,11 @@ struct GroundParams {
   /// ~2 cm texels: stones, clods and grass tufts, the corners a 30x28 template locks onto.
   GroundLayerParams fine{};
   /// ~0.2 m texels: worn patches, clover, molehills.
-  GroundLayerParams mid{.tile_m = 111.7, .texture_px = 512, .contrast = 0.3, .noise_cell_m = 8.0,
+  GroundLayerParams mid{.tile_m = 111.7, .texture_px = 512, .contrast = 0.25, .noise_cell_m = 8.0,
                         .noise_persistence = 0.55, .patch_weight = 0.5, .patch_levels = 4,
                         .shapes_per_m2 = 0.02, .shape_min_m = 0.5, .shape_max_m = 2.5};
   /// ~1.4 m texels: fields, tracks and large-scale shading over hundreds of metres.
-  GroundLayerParams large{.tile_m = 733.3, .texture_px = 512, .contrast = 0.25,
+  GroundLayerParams large{.tile_m = 733.3, .texture_px = 512, .contrast = 0.2,
                           .noise_cell_m = 120.0, .noise_persistence = 0.5, .patch_weight = 0.4,
                           .patch_levels = 3, .shapes_per_m2 = 2e-4, .shape_min_m = 10.0,
                           .shape_max_m = 60.0};

@@ -1,0 +1,114 @@
+#include "hil/metrics.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/rotation.h"
+
+namespace heli::hil {
+
+const std::vector<std::string>& KnownMetrics() {
+  static const std::vector<std::string> names = {
+      "horizontal_estimate_error_rms_m", "horizontal_estimate_error_max_m",
+      "height_estimate_error_rms_m",     "height_estimate_error_max_m",
+      "heading_estimate_error_rms_deg",  "heading_estimate_error_max_deg",
+      "hold_horizontal_error_rms_m",     "hold_horizontal_error_max_m",
+      "hold_height_error_max_m",         "hold_heading_error_max_deg",
+      "min_features_tracked",            "mean_features_tracked",
+      "min_features_used",               "time_without_features_s",
+      "vision_cycles",                   "simulated_s",
+      "diverged"};
+  return names;
+}
+
+void MetricsAccumulator::Stat::Add(double x) {
+  sum_sq += x * x;
+  max = std::max(max, std::abs(x));
+  ++n;
+}
+
+double MetricsAccumulator::Stat::Rms() const { return n ? std::sqrt(sum_sq / n) : 0.0; }
+
+MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
+    : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz) {}
+
+void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& truth) {
+  ++cycles_;
+  min_tracked_ = std::min(min_tracked_, nav.features_tracked);
+  min_used_ = std::min(min_used_, nav.features_used);
+  sum_tracked_ += nav.features_tracked;
+  if (nav.features_used == 0) no_feature_s_ += cycle_s_;
+  est_horizontal_.Add((nav.p_ne - truth.p_ned.head<2>()).norm());
+  est_height_.Add(nav.height - (-truth.p_ned.z()));
+  est_heading_deg_.Add(Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi)));
+}
+
+void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, double ref_north_m,
+                                   double ref_east_m, double ref_height_m, double ref_psi) {
+  if (SecondsFromUs(t_us) < settle_s_) return;
+  hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref_north_m, truth.p_ned.y() - ref_east_m));
+  hold_height_.Add(-truth.p_ned.z() - ref_height_m);
+  hold_heading_deg_.Add(Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref_psi)));
+}
+
+Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
+  Metrics m;
+  m["horizontal_estimate_error_rms_m"] = est_horizontal_.Rms();
+  m["horizontal_estimate_error_max_m"] = est_horizontal_.max;
+  m["height_estimate_error_rms_m"] = est_height_.Rms();
+  m["height_estimate_error_max_m"] = est_height_.max;
+  m["heading_estimate_error_rms_deg"] = est_heading_deg_.Rms();
+  m["heading_estimate_error_max_deg"] = est_heading_deg_.max;
+  m["hold_horizontal_error_rms_m"] = hold_horizontal_.Rms();
+  m["hold_horizontal_error_max_m"] = hold_horizontal_.max;
+  m["hold_height_error_max_m"] = hold_height_.max;
+  m["hold_heading_error_max_deg"] = hold_heading_deg_.max;
+  m["min_features_tracked"] = cycles_ ? min_tracked_ : 0;
+  m["mean_features_tracked"] = cycles_ ? sum_tracked_ / cycles_ : 0;
+  m["min_features_used"] = cycles_ ? min_used_ : 0;
+  m["time_without_features_s"] = no_feature_s_;
+  m["vision_cycles"] = static_cast<double>(cycles_);
+  m["simulated_s"] = SecondsFromUs(end_us);
+  m["diverged"] = diverged ? 1.0 : 0.0;
+  return m;
+}
+
+std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics& metrics) {
+  std::vector<Verdict> verdicts;
+  for (const Criterion& c : criteria) {
+    Verdict v;
+    v.criterion = c;
+    const auto it = metrics.find(c.metric);
+    v.found = it != metrics.end();
+    if (v.found) {
+      v.value = it->second;
+      v.pass = (!c.max || v.value <= *c.max) && (!c.min || v.value >= *c.min);
+    }
+    verdicts.push_back(v);
+  }
+  return verdicts;
+}
+
+std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts) {
+  nlohmann::ordered_json j;
+  j["metrics"] = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : metrics) j["metrics"][name] = value;
+  j["criteria"] = nlohmann::ordered_json::array();
+  bool all = true;
+  for (const Verdict& v : verdicts) {
+    nlohmann::ordered_json c;
+    c["metric"] = v.criterion.metric;
+    if (v.criterion.max) c["max"] = *v.criterion.max;
+    if (v.criterion.min) c["min"] = *v.criterion.min;
+    c["value"] = v.value;
+    c["pass"] = v.pass;
+    all = all && v.pass;
+    j["criteria"].push_back(c);
+  }
+  j["pass"] = all;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace heli::hil

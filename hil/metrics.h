@@ -1,0 +1,62 @@
+#pragma once
+// Metrics of a run, computed against the simulation's truth, and the criteria judged on them.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/signals.h"
+#include "core/truth.h"
+#include "hil/run_config.h"
+
+namespace heli::hil {
+
+/// Metric name -> value, as written to metrics.json.
+using Metrics = std::map<std::string, double>;
+
+/// The metrics a criterion may name.
+const std::vector<std::string>& KnownMetrics();
+
+/// Accumulates the metrics over a run.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(const RunConfig& config);
+
+  /// A vision cycle's estimate beside the truth at the estimate's image time.
+  void OnEstimate(const NavEstimate& nav, const TruthState& truth_at_image);
+  /// A controller cycle: the truth beside the reference being held.
+  void OnControl(TimeUs t_us, const TruthState& truth, double ref_north_m, double ref_east_m,
+                 double ref_height_m, double ref_psi);
+  Metrics Finish(bool diverged, TimeUs end_us) const;
+
+ private:
+  struct Stat {
+    double sum_sq{0}, max{0};
+    long n{0};
+    void Add(double x);
+    double Rms() const;
+  };
+  double settle_s_;
+  Stat est_horizontal_, est_height_, est_heading_deg_;
+  Stat hold_horizontal_, hold_height_, hold_heading_deg_;
+  int min_tracked_{1 << 30}, min_used_{1 << 30};
+  double sum_tracked_{0};
+  long cycles_{0};
+  double no_feature_s_{0};
+  double cycle_s_;
+};
+
+/// A criterion's verdict.
+struct Verdict {
+  Criterion criterion;
+  double value{0};
+  bool found{false};
+  bool pass{false};
+};
+
+/// Judges every criterion against the metrics.
+std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics& metrics);
+
+/// metrics.json: the metrics and the verdicts.
+std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts);
+
+}  // namespace heli::hil

@@ -1,0 +1,131 @@
+#include "hil/run_config.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/config.h"
+
+namespace heli::hil {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool Divides(int base_hz, int rate_hz) { return rate_hz > 0 && rate_hz <= base_hz && base_hz % rate_hz == 0; }
+
+}  // namespace
+
+std::vector<std::string> Rates::Validate() const {
+  config::Problems p;
+  p.Require(dynamics_hz > 0 && kUsPerSecond % dynamics_hz == 0, "dynamics_hz",
+            "must divide 1000000 (a whole number of microseconds per tick)");
+  const std::pair<const char*, int> rates[] = {{"imu_hz", imu_hz}, {"ahrs_hz", ahrs_hz},
+                                               {"altimeter_hz", altimeter_hz},
+                                               {"camera_fields_hz", camera_fields_hz},
+                                               {"vision_hz", vision_hz}, {"control_hz", control_hz}};
+  for (const auto& [key, hz] : rates) {
+    p.Require(Divides(dynamics_hz, hz), key, "must divide dynamics_hz (a whole number of ticks per period)");
+  }
+  p.Require(vision_hz <= camera_fields_hz, "vision_hz", "must not exceed camera_fields_hz");
+  p.Require(vision_latency_ms >= 0 && vision_latency_ms < 1000, "vision_latency_ms", "must be in 0..1000 ms");
+  p.Require(exposure_ms > 0 && exposure_ms * camera_fields_hz < 1000, "exposure_ms",
+            "must be > 0 and shorter than a field period");
+  return p.Take();
+}
+
+std::vector<std::string> CameraParams::Validate() const {
+  config::Problems p;
+  p.Nest("geometry", geometry.Validate());
+  p.Nest("effects", effects.Validate());
+  return p.Take();
+}
+
+std::vector<std::string> Event::Validate() const {
+  config::Problems p;
+  p.Require(at_s >= 0, "at_s", "must be >= 0");
+  p.Require(north_m || east_m || altitude_m || heading_deg, "(event)",
+            "must set at least one of north_m, east_m, altitude_m, heading_deg");
+  p.Require(!altitude_m || (*altitude_m > 2 && *altitude_m < 500), "altitude_m", "must be in 2..500 m");
+  return p.Take();
+}
+
+std::vector<std::string> Criterion::Validate() const {
+  config::Problems p;
+  p.Require(!metric.empty(), "metric", "must name a metric of metrics.json");
+  p.Require(max || min, "(criterion)", "must set max or min");
+  return p.Take();
+}
+
+std::vector<std::string> MetricsParams::Validate() const {
+  config::Problems p;
+  p.Require(settle_s >= 0, "settle_s", "must be >= 0");
+  return p.Take();
+}
+
+std::vector<std::string> RunConfig::Validate() const {
+  config::Problems p;
+  p.Require(duration_s > 0 && duration_s <= 3600, "duration_s", "must be in (0, 3600] s");
+  p.Require(render_backend == "software" || render_backend == "device", "render_backend",
+            "must be 'software' or 'device'");
+  p.Nest("initial", initial.Validate());
+  p.Nest("rates", rates.Validate());
+  p.Nest("plant", plant.Validate());
+  p.Nest("camera", camera.Validate());
+  p.Nest("vision", vision.Validate());
+  p.Nest("control", control.Validate());
+  p.Nest("scene_params", scene_params.Validate());
+  p.Nest("metrics", metrics.Validate());
+  for (size_t i = 0; i < events.size(); ++i) {
+    p.Nest("events." + std::to_string(i), events[i].Validate());
+    p.Require(events[i].at_s <= duration_s, "events." + std::to_string(i) + ".at_s", "is after the run's end");
+  }
+  for (size_t i = 0; i < criteria.size(); ++i) p.Nest("criteria." + std::to_string(i), criteria[i].Validate());
+  return p.Take();
+}
+
+std::string DataDir() {
+  if (const char* env = std::getenv("HELI_DATA_DIR")) return env;
+  return HELI_DATA_DIR;
+}
+
+RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std::string>& overrides) {
+  RunConfig rc;
+  const fs::path data(DataDir());
+  config::Load(config::Document::Load((data / "sim/bo105.yaml").string()), rc.plant);
+  config::Load(config::Document::Load((data / "scenes/camera.yaml").string()), rc.camera);
+  config::Load(config::Document::Load((data / "vision/vision.yaml").string()), rc.vision);
+  config::Load(config::Document::Load((data / "control/control.yaml").string()), rc.control);
+
+  config::Document scenario = config::Document::Load(scenario_path);
+  for (const std::string& item : overrides) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw config::ConfigError({"--set " + item + ": expected path=value"});
+    }
+    scenario.Set(item.substr(0, eq), item.substr(eq + 1));
+  }
+  {
+    config::Reader reader(scenario);
+    reader.ReadRoot(rc);
+  }
+  if (!rc.scene.empty()) {
+    // The scene file first, then any inline scene_params of the scenario on top of it.
+    const fs::path scene_path = fs::path(scenario_path).parent_path() / rc.scene;
+    scenes::SceneParams scene;
+    config::Load(config::Document::Load(scene_path.lexically_normal().string()), scene);
+    config::Reader inline_scene(scenario, "scene_params");
+    inline_scene.ReadRoot(scene);
+    rc.scene_params = scene;
+  }
+  config::ThrowIfAny(scenario.name(), rc.Validate());
+  return rc;
+}
+
+std::string ResolvedYaml(const RunConfig& config) {
+  RunConfig resolved = config;
+  resolved.scene.clear();  // inlined as scene_params
+  return "# heli-hil resolved configuration: every parameter of this run; loadable as a scenario\n" +
+         config::Writer::ToYaml(resolved);
+}
+
+}  // namespace heli::hil

@@ -1,0 +1,124 @@
+#pragma once
+// A run's whole configuration: the scenario file layered over the modules' parameter files,
+// with --set overrides. Written back, fully resolved, into every run folder.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/position_hold.h"
+#include "core/camera_model.h"
+#include "scenes/camera_sensor.h"
+#include "scenes/scene_params.h"
+#include "sim/params.h"
+#include "sim/plant.h"
+#include "vision/vision_sensor.h"
+
+namespace heli::hil {
+
+/// Stage rates [Hz]; every period must be a whole number of dynamics ticks.
+struct Rates {
+  int dynamics_hz{1000};
+  int imu_hz{200};
+  int ahrs_hz{50};
+  int altimeter_hz{25};
+  int camera_fields_hz{50};  ///< interlaced PAL: 50 fields (half-images) per second
+  int vision_hz{25};         ///< the paper's 40 ms vision cycle
+  int control_hz{50};
+  double vision_latency_ms{40};  ///< processing latency: an estimate reaches control this late
+  double exposure_ms{2.0};       ///< each field's exposure time
+
+  template <class V>
+  void Visit(V& v) {
+    v("dynamics_hz", dynamics_hz); v("imu_hz", imu_hz); v("ahrs_hz", ahrs_hz);
+    v("altimeter_hz", altimeter_hz); v("camera_fields_hz", camera_fields_hz);
+    v("vision_hz", vision_hz); v("control_hz", control_hz);
+    v("vision_latency_ms", vision_latency_ms); v("exposure_ms", exposure_ms);
+  }
+  std::vector<std::string> Validate() const;
+  TimeUs TickUs() const { return kUsPerSecond / dynamics_hz; }
+  /// Period of a rate in dynamics ticks.
+  int Ticks(int rate_hz) const { return dynamics_hz / rate_hz; }
+};
+
+/// The camera: geometry (core) and sensor effects (scenes), from scenes/camera.yaml.
+struct CameraParams {
+  CameraGeometry geometry;
+  scenes::CameraEffects effects;
+
+  template <class V>
+  void Visit(V& v) { v("geometry", geometry); v("effects", effects); }
+  std::vector<std::string> Validate() const;
+};
+
+/// A timed scenario event: new hold point, height or heading (unset fields keep theirs).
+struct Event {
+  double at_s{0};
+  std::optional<double> north_m, east_m, altitude_m, heading_deg;
+
+  template <class V>
+  void Visit(V& v) {
+    v("at_s", at_s); v("north_m", north_m); v("east_m", east_m);
+    v("altitude_m", altitude_m); v("heading_deg", heading_deg);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// A pass criterion on a metric of metrics.json.
+struct Criterion {
+  std::string metric;
+  std::optional<double> max, min;
+
+  template <class V>
+  void Visit(V& v) { v("metric", metric); v("max", max); v("min", min); }
+  std::vector<std::string> Validate() const;
+};
+
+/// How metrics are windowed.
+struct MetricsParams {
+  double settle_s{5.0};  ///< hold errors are judged from this time on
+
+  template <class V>
+  void Visit(V& v) { v("settle_s", settle_s); }
+  std::vector<std::string> Validate() const;
+};
+
+/// Everything a run needs.
+struct RunConfig {
+  std::uint64_t seed{1};
+  double duration_s{60};
+  std::string scene;  ///< scene file, relative to the scenario file; "" when inline
+  std::string render_backend{"software"};  ///< "software" (Mesa surfaceless) or "device" (GPU)
+  sim::InitialCondition initial;
+  Rates rates;
+  sim::PlantParams plant;
+  CameraParams camera;
+  vision::VisionParams vision;
+  control::PositionHoldParams control;
+  scenes::SceneParams scene_params;
+  MetricsParams metrics;
+  std::vector<Event> events;
+  std::vector<Criterion> criteria;
+
+  template <class V>
+  void Visit(V& v) {
+    v("seed", seed); v("duration_s", duration_s); v("scene", scene);
+    v("render_backend", render_backend); v("initial", initial); v("rates", rates);
+    v("plant", plant); v("camera", camera); v("vision", vision); v("control", control);
+    v("scene_params", scene_params); v("metrics", metrics); v("events", events);
+    v("criteria", criteria);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// Loads a scenario: module defaults, the scenario, `--set` overrides (path=value), the scene
+/// file. Throws config::ConfigError naming the file and key of every problem.
+RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std::string>& overrides);
+
+/// The fully resolved configuration as YAML (scene inlined), loadable as a scenario.
+std::string ResolvedYaml(const RunConfig& config);
+
+/// Root of the data files (module parameter files): $HELI_DATA_DIR, else the source tree.
+std::string DataDir();
+
+}  // namespace heli::hil

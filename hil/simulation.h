@@ -1,0 +1,30 @@
+#pragma once
+// The organizer: owns time, runs the stages in DESIGN.md's fixed order at their rates
+// (events -> sensors -> render -> vision -> control -> actuators -> dynamics), applies
+// scenario events, records telemetry and computes metrics.
+#include <string>
+
+#include "hil/metrics.h"
+#include "hil/run_config.h"
+
+namespace heli::hil {
+
+/// Wall-clock time spent per stage [s] (for --timing; never part of results).
+struct StageTimes {
+  double sensors{0}, render{0}, camera{0}, vision{0}, control{0}, dynamics{0}, telemetry{0};
+  double total{0};
+};
+
+/// How a run ended.
+struct RunOutcome {
+  Metrics metrics;
+  bool diverged{false};
+  std::string divergence;  ///< the reason, when diverged
+  StageTimes times;
+  std::string gl_renderer;
+};
+
+/// Runs the closed loop, streaming telemetry.csv into `run_dir` (which must exist).
+RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir);
+
+}  // namespace heli::hil

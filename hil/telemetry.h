@@ -1,0 +1,34 @@
+#pragma once
+// telemetry.csv: one row per controller cycle, units in the column names. x is north and y
+// east of the start point; h is the CG's height above ground.
+#include <fstream>
+#include <string>
+
+#include "core/signals.h"
+#include "core/truth.h"
+
+namespace heli::hil {
+
+/// One controller cycle's record.
+struct TelemetryRow {
+  TimeUs t_us{0};
+  TruthState truth;
+  NavEstimate nav;  ///< the latest estimate the controller has
+  Command command;
+  AltimeterSample altimeter;
+  AhrsSample ahrs;
+};
+
+/// Streams rows to a CSV file; flushed on every row's batch so a diverged run keeps its record.
+class TelemetryWriter {
+ public:
+  TelemetryWriter(const std::string& path, double start_north_m, double start_east_m);
+  void Write(const TelemetryRow& row);
+  void Flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
+  double start_north_m_, start_east_m_;
+};
+
+}  // namespace heli::hil

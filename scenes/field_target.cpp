@@ -1,0 +1,64 @@
+#include "scenes/field_target.h"
+
+#include <vector>
+
+#include "scenes/gl_util.h"
+#include "scenes/renderer.h"
+
+namespace heli::scenes {
+
+FieldTarget::FieldTarget(int width_px, int height_px) : width_px_(width_px), height_px_(height_px) {
+  glGenTextures(1, &color_);
+  glBindTexture(GL_TEXTURE_2D, color_);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, width_px, height_px);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glGenRenderbuffers(1, &depth_);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth_);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width_px, height_px);
+  glGenFramebuffers(1, &framebuffer_);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    throw RenderError("GL: the R8 + depth framebuffer is incomplete (status " +
+                          std::to_string(status) + ")", false);
+  }
+  GLint format = 0, type = 0;
+  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &format);
+  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+  read_red_ = format == GL_RED && type == GL_UNSIGNED_BYTE;
+  ThrowIfGlError("creating the field framebuffer");
+}
+
+FieldTarget::~FieldTarget() {
+  glDeleteFramebuffers(1, &framebuffer_);
+  glDeleteRenderbuffers(1, &depth_);
+  glDeleteTextures(1, &color_);
+}
+
+void FieldTarget::Bind() {
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  glViewport(0, 0, width_px_, height_px_);
+}
+
+void FieldTarget::ReadInto(Image& image) {
+  image.width = width_px_;
+  image.height = height_px_;
+  image.stride = width_px_;
+  image.pixels.resize(static_cast<size_t>(width_px_) * height_px_);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  if (read_red_) {
+    glReadPixels(0, 0, width_px_, height_px_, GL_RED, GL_UNSIGNED_BYTE, image.pixels.data());
+  } else {
+    // RGBA/UNSIGNED_BYTE is the one read every GLES 3 implementation must accept.
+    std::vector<std::uint8_t> rgba(image.pixels.size() * 4);
+    glReadPixels(0, 0, width_px_, height_px_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = rgba[4 * i];
+  }
+  ThrowIfGlError("reading the field back");
+}
+
+}  // namespace heli::scenes

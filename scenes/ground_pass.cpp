@@ -1,0 +1,148 @@
+#include "scenes/ground_pass.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "scenes/field_projection.h"
+#include "scenes/gl_util.h"
+#include "scenes/ground_shaders.h"
+
+namespace heli::scenes {
+namespace {
+
+// GL_EXT_texture_filter_anisotropic's tokens (not in GLES3/gl3.h).
+constexpr GLenum kTextureMaxAnisotropy = 0x84FE;
+constexpr GLenum kMaxTextureMaxAnisotropy = 0x84FF;
+// Cells per side of the ground mesh: small triangles keep the rasterizer's attribute
+// interpolation and near-plane clipping well-conditioned; the cost is negligible.
+constexpr int kMeshCells = 16;
+
+int MipLevels(int size_px) {
+  int levels = 1;
+  while ((size_px >> levels) > 0) ++levels;
+  return levels;
+}
+
+float SupportedAnisotropy(double wanted) {
+  if (wanted <= 1.0 || !HasGlExtension("GL_EXT_texture_filter_anisotropic")) return 1.0f;
+  GLfloat max_supported = 1.0f;
+  glGetFloatv(kMaxTextureMaxAnisotropy, &max_supported);
+  return std::min(static_cast<float>(wanted), max_supported);
+}
+
+double Fraction(double x) { return x - std::floor(x); }
+
+}  // namespace
+
+GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
+    : scene_(scene), layers_(LayersOf(scene.ground)) {
+  anisotropy_ = SupportedAnisotropy(scene.ground.max_anisotropy);
+  program_ = BuildProgram(kGroundVertexShader, kGroundFragmentShader);
+  clip_from_local_loc_ = glGetUniformLocation(program_, "u_clip_from_local");
+  uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
+  SetConstantUniforms();
+  for (int i = 0; i < kGroundLayerCount; ++i) textures_[i] = UploadLayer(textures.layers[i]);
+  BuildMesh();
+  ThrowIfGlError("setting up the ground");
+}
+
+GroundPass::~GroundPass() {
+  glDeleteTextures(kGroundLayerCount, textures_.data());
+  glDeleteBuffers(1, &index_buffer_);
+  glDeleteBuffers(1, &vertex_buffer_);
+  glDeleteVertexArrays(1, &vertex_array_);
+  glDeleteProgram(program_);
+}
+
+void GroundPass::SetConstantUniforms() {
+  glUseProgram(program_);
+  std::array<GLfloat, kGroundLayerCount> inv_tile{}, contrast{};
+  for (int i = 0; i < kGroundLayerCount; ++i) {
+    inv_tile[i] = static_cast<GLfloat>(1.0 / layers_[i].tile_m);
+    contrast[i] = static_cast<GLfloat>(layers_[i].contrast);
+    glUniform1i(glGetUniformLocation(program_, ("u_layer" + std::to_string(i)).c_str()), i);
+  }
+  glUniform1fv(glGetUniformLocation(program_, "u_inv_tile_m"), kGroundLayerCount, inv_tile.data());
+  glUniform1fv(glGetUniformLocation(program_, "u_contrast"), kGroundLayerCount, contrast.data());
+  glUniform1f(glGetUniformLocation(program_, "u_mean_albedo"), static_cast<GLfloat>(scene_.ground.mean_albedo));
+  glUniform1f(glGetUniformLocation(program_, "u_brightness"), static_cast<GLfloat>(scene_.brightness));
+  glUniform1f(glGetUniformLocation(program_, "u_scene_contrast"), static_cast<GLfloat>(scene_.contrast));
+}
+
+GLuint GroundPass::UploadLayer(const cv::Mat1b& texels) const {
+  GLuint texture = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, MipLevels(texels.cols), GL_R8, texels.cols, texels.rows);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(texels.step[0]));
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, texels.cols, texels.rows, GL_RED, GL_UNSIGNED_BYTE, texels.data);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  if (anisotropy_ > 1.0f) glTexParameterf(GL_TEXTURE_2D, kTextureMaxAnisotropy, anisotropy_);
+  return texture;
+}
+
+void GroundPass::BuildMesh() {
+  const double half = 0.5 * scene_.ground.extent_m;
+  const double step = scene_.ground.extent_m / kMeshCells;
+  std::vector<GLfloat> local_ne;
+  for (int i = 0; i <= kMeshCells; ++i) {
+    for (int j = 0; j <= kMeshCells; ++j) {
+      local_ne.push_back(static_cast<GLfloat>(-half + i * step));
+      local_ne.push_back(static_cast<GLfloat>(-half + j * step));
+    }
+  }
+  std::vector<GLushort> indices;
+  const auto at = [](int i, int j) { return static_cast<GLushort>(i * (kMeshCells + 1) + j); };
+  for (int i = 0; i < kMeshCells; ++i) {
+    for (int j = 0; j < kMeshCells; ++j) {
+      for (const GLushort k : {at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)}) {
+        indices.push_back(k);
+      }
+    }
+  }
+  index_count_ = static_cast<GLsizei>(indices.size());
+  glGenVertexArrays(1, &vertex_array_);
+  glBindVertexArray(vertex_array_);
+  glGenBuffers(1, &vertex_buffer_);
+  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(local_ne.size() * sizeof(GLfloat)), local_ne.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glGenBuffers(1, &index_buffer_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLushort)), indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+}
+
+void GroundPass::Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera) {
+  // The quad follows the camera's nadir so it always covers the view; the texture stays put
+  // in the world because the layers' coordinates are offset by the origin's.
+  const Eigen::Vector3d origin_ned(pose.p_cam_ned.x(), pose.p_cam_ned.y(), 0.0);
+  const Eigen::Matrix4f clip_from_local = (clip_from_camera * CameraFromLocal(pose, origin_ned)).cast<float>();
+  std::array<GLfloat, 2 * kGroundLayerCount> uv_origin{};
+  for (int i = 0; i < kGroundLayerCount; ++i) {
+    const Eigen::Vector2d uv = LayerUv(origin_ned.head<2>(), layers_[i].tile_m);
+    uv_origin[2 * i] = static_cast<GLfloat>(Fraction(uv.x()));
+    uv_origin[2 * i + 1] = static_cast<GLfloat>(Fraction(uv.y()));
+  }
+  glUseProgram(program_);
+  glUniformMatrix4fv(clip_from_local_loc_, 1, GL_FALSE, clip_from_local.data());
+  glUniform2fv(uv_origin_loc_, kGroundLayerCount, uv_origin.data());
+  for (int i = 0; i < kGroundLayerCount; ++i) {
+    glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    glBindTexture(GL_TEXTURE_2D, textures_[i]);
+  }
+  glBindVertexArray(vertex_array_);
+  glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_SHORT, nullptr);
+  glBindVertexArray(0);
+}
+
+}  // namespace heli::scenes

@@ -1,0 +1,45 @@
+#pragma once
+// Draws the ground: a tessellated square re-centred under the camera every field, textured
+// with the three procedural layers. A context must be current for every call.
+#include <GLES3/gl3.h>
+
+#include <Eigen/Core>
+#include <array>
+
+#include "core/signals.h"
+#include "scenes/ground_texture.h"
+#include "scenes/scene_params.h"
+
+namespace heli::scenes {
+
+/// The ground's GL program, mesh and mipmapped layer textures.
+class GroundPass {
+ public:
+  /// Uploads `textures` and compiles the program (RenderError on failure).
+  GroundPass(const SceneParams& scene, const GroundTextures& textures);
+  ~GroundPass();
+  GroundPass(const GroundPass&) = delete;
+  GroundPass& operator=(const GroundPass&) = delete;
+
+  /// Draws the ground seen from `pose` into the bound framebuffer.
+  void Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera);
+
+ private:
+  void SetConstantUniforms();
+  void BuildMesh();
+  GLuint UploadLayer(const cv::Mat1b& texels) const;
+
+  SceneParams scene_;
+  std::array<GroundLayerParams, kGroundLayerCount> layers_;
+  float anisotropy_{1.0f};
+  GLuint program_{0};
+  GLuint vertex_array_{0};
+  GLuint vertex_buffer_{0};
+  GLuint index_buffer_{0};
+  GLsizei index_count_{0};
+  std::array<GLuint, kGroundLayerCount> textures_{};
+  GLint clip_from_local_loc_{-1};
+  GLint uv_origin_loc_{-1};
+};
+
+}  // namespace heli::scenes

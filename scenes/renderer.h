@@ -1,0 +1,68 @@
+#pragma once
+// The view simulation's renderer: OpenGL ES 3 through EGL, off-screen, one interlaced field
+// at a time. It draws the scene radiance (before any sensor effect) exactly through
+// MakeFieldIntrinsics(geometry, parity) from the pose it is given.
+//
+// Determinism: with the software backend (Mesa llvmpipe) the same pose gives bit-identical
+// images, across Renderer instances and processes, on the same build and platform. A GPU
+// (kDevice) gives the same geometry but not the same bits.
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "core/camera_model.h"
+#include "core/signals.h"
+#include "core/time.h"
+#include "scenes/scene_params.h"
+
+namespace heli::scenes {
+
+/// Where the renderer runs.
+enum class RenderBackend : std::uint8_t {
+  kSoftware,  ///< Mesa's surfaceless EGL platform (llvmpipe without a GPU): any Linux, CI
+  kDevice,    ///< an EGL device (a GPU) through EGL_EXT_platform_device
+};
+
+/// The renderer could not be set up or could not draw; the message says what and why.
+class RenderError : public std::runtime_error {
+ public:
+  /// `unavailable`: this machine lacks what the backend needs (no EGL display, device or
+  /// OpenGL ES 3 context), as opposed to a failure of the renderer itself.
+  RenderError(const std::string& message, bool unavailable)
+      : std::runtime_error(message), unavailable_(unavailable) {}
+  /// Whether the backend is missing on this machine (tests skip on this, and only this).
+  bool unavailable() const { return unavailable_; }
+
+ private:
+  bool unavailable_;
+};
+
+/// Renders fields of the downward camera. Each instance owns its own EGL context and makes it
+/// current on the calling thread before every call, so several may live in one process; one
+/// instance must not be used from two threads at once.
+class Renderer {
+ public:
+  /// Validates the parameters (config::ConfigError naming every problem), generates the
+  /// scene's textures from `seed`, and sets up EGL and GL (RenderError on failure).
+  static std::unique_ptr<Renderer> Create(const SceneParams& scene, const CameraGeometry& geometry,
+                                          std::uint64_t seed, RenderBackend backend);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// The field of `parity` seen from `pose`: 8-bit gray radiance, top row first, stamped with
+  /// the exposure interval. The whole exposure is drawn at `pose` (no motion blur yet).
+  Image RenderField(const CameraPose& pose, FieldParity parity, TimeUs exposure_start_us,
+                    TimeUs exposure_end_us);
+
+  /// GL_RENDERER of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"), for run records.
+  const std::string& gl_renderer() const;
+
+ private:
+  struct Impl;
+  explicit Renderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace heli::scenes

@@ -1,0 +1,74 @@
+# BO 105 plant parameters. Source: Padfield, Helicopter Flight Dynamics (2nd ed.), Helisim
+# BO 105 (Appendix 4B), via ../shared/reference/bo105.md, unless a line says otherwise.
+# Units in the key names or in the comment; SI otherwise.
+mass:
+  mass: 2200          # [kg]
+  ixx: 1433           # [kg m^2]
+  iyy: 4973
+  izz: 4099
+  ixz: 660            # product of inertia (Padfield's sign; ODE gets -ixz as the tensor element)
+main_rotor:
+  radius: 4.91        # [m]
+  omega: 44.4         # [rad/s] (424 rpm), held constant in this model
+  blades: 4
+  chord: 0.27         # [m], rectangular; solidity 0.070
+  twist_rad: -0.14    # linear, tip minus root (-8 deg)
+  lift_slope: 6.113   # a0 [1/rad]
+  delta0: 0.0074      # profile drag delta = delta0 + delta2 C_T^2
+  delta2: 38.66
+  flap_inertia: 231.7     # I_beta [kg m^2]
+  hub_stiffness: 113330   # K_beta [N m/rad]: flap frequency ratio 1.117
+  shaft_tilt_deg: 3.0     # forward
+  p_hub_in_body: [-0.08, 0.0, -1.48]  # hub from CG, body axes [m]: CG 0.08 m ahead, hub 1.48 m above
+  induced_power_factor: 1.15  # kappa on induced torque (non-uniform inflow, tip loss): assumption
+tail_rotor:
+  radius: 0.95        # [m]
+  omega: 232.5        # [rad/s] (2220 rpm)
+  blades: 2
+  chord: 0.18         # [m]
+  lift_slope: 5.7     # [1/rad]
+  delta0: 0.008
+  delta2: 9.5
+  p_hub_in_body: [-6.0, 0.0, -1.72]   # 6.0 m aft of, 1.72 m above the CG [m]
+fuselage:
+  # Equivalent flat-plate areas per body axis [m^2]. x from the reference X_f at alpha = 0
+  # (580.6 N at 1/2 rho 30.48^2); y and z are assumptions (cabin and boom side and plan areas).
+  drag_area_m2: [1.02, 7.0, 10.0]
+mixing:
+  # Normalized controls (-1..1) to blade pitch; ranges after the FlightGear BO 105 (indicative).
+  collective_centre_deg: 7.8       # theta_0 -0.2..15.8 deg; +1 = full up
+  collective_half_range_deg: 8.0
+  lon_centre_deg: 2.9              # forward disc tilt -4.7..10.5 deg (theta_1s = -tilt); +1 = stick forward
+  lon_half_range_deg: 7.6
+  lat_centre_deg: 0.71             # right disc tilt -4.23..5.65 deg (theta_1c = -tilt); +1 = stick right
+  lat_half_range_deg: 4.94
+  pedal_centre_deg: 8.0            # tail-rotor collective -4..20 deg; +1 = right pedal (nose right) lowers it
+  pedal_half_range_deg: 12.0
+actuators:
+  # Assumption (no public BO 105 servo data): first-order servos with a 30 ms time constant,
+  # about 5 Hz bandwidth, typical of hydraulic boosters.
+  time_constant_s: 0.03
+environment:
+  gravity: 9.80665            # [m/s^2]
+  ground_elevation_m: 0.0     # ISA density from the ground elevation plus height
+  wind_ned: [0.0, 0.0, 0.0]   # steady wind, the air's velocity [m/s]
+imu:
+  # A tactical-grade MEMS IMU.
+  gyro_noise_density: 4.4e-5     # [rad/s/sqrt(Hz)]: angle random walk 0.15 deg/sqrt(h)
+  gyro_turn_on_bias: 1.5e-4      # 1-sigma [rad/s]: 30 deg/h
+  gyro_bias_random_walk: 2.0e-6  # [rad/s^2/sqrt(Hz)]
+  accel_noise_density: 8.3e-4    # [m/s^2/sqrt(Hz)]: velocity random walk 0.05 m/s/sqrt(h)
+  accel_turn_on_bias: 0.01       # 1-sigma [m/s^2]: 1 mg
+  accel_bias_random_walk: 1.0e-4 # [m/s^3/sqrt(Hz)]
+  p_imu_in_body: [0.0, 0.0, 0.0] # lever arm from the CG [m]
+ahrs:
+  roll_pitch_noise_deg: 0.05  # 1-sigma per sample
+  heading_noise_deg: 0.2
+  roll_pitch_bias_deg: 0.1    # 1-sigma turn-on offset, constant over a run
+  heading_bias_deg: 0.3
+altimeter:
+  noise_floor_m: 0.03         # 1-sigma
+  noise_fraction: 0.005       # 1-sigma per metre of range (0.5 %)
+  max_range_m: 750            # beyond: invalid
+max_speed_mps: 80             # flight envelope: the run stops beyond it
+max_angle_deg: 60             # roll or pitch beyond it stops the run

@@ -1,0 +1,200 @@
+#include "vision/extraction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "core/check.h"
+#include "core/config.h"
+
+namespace heli::vision {
+namespace {
+
+// Candidate top-left corners (whole pixels) whose patch and search window fit in the field.
+struct TopLeftRange {
+  int x_lo{0}, x_hi{-1}, y_lo{0}, y_hi{-1};
+  bool empty() const { return x_hi < x_lo || y_hi < y_lo; }
+};
+
+// Room on each side of a candidate for a centred box of `room_px` (rounded up).
+int Margin(int room_px, int candidate_px) { return (std::max(room_px - candidate_px, 0) + 1) / 2; }
+
+TopLeftRange Admissible(cv::Size field, const ExtractionParams& p) {
+  const int mx = Margin(std::max(p.search_width_px, p.patch_size_px), p.candidate_width_px);
+  const int my = Margin(std::max(p.search_height_px, p.patch_size_px), p.candidate_height_px);
+  return {mx, field.width - p.candidate_width_px - mx, my, field.height - p.candidate_height_px - my};
+}
+
+// The score of a candidate is read at its "anchor" pixel: the one nearest its centre (for even
+// sizes, right of and below it).
+cv::Point AnchorOffset(const ExtractionParams& p) {
+  return {p.candidate_width_px / 2, p.candidate_height_px / 2};
+}
+
+Eigen::Vector2d CentreOfAnchor(cv::Point anchor, const ExtractionParams& p) {
+  const cv::Point top_left = anchor - AnchorOffset(p);
+  return {top_left.x + (p.candidate_width_px - 1) / 2.0, top_left.y + (p.candidate_height_px - 1) / 2.0};
+}
+
+// Per pixel of edges above threshold: weight 1 and the doubled-angle vector (cos 2t, sin 2t),
+// from the gradient without trigonometry. Three planes so that the loop vectorizes.
+void OrientationPlanes(const cv::Mat& gx, const cv::Mat& gy, double threshold, cv::Mat planes[3]) {
+  const float threshold_sq = static_cast<float>(threshold * threshold);
+  for (int i = 0; i < 3; ++i) planes[i].create(gx.size(), CV_32F);
+  for (int y = 0; y < gx.rows; ++y) {
+    const std::int16_t* px = gx.ptr<std::int16_t>(y);
+    const std::int16_t* py = gy.ptr<std::int16_t>(y);
+    float* n = planes[0].ptr<float>(y);
+    float* c = planes[1].ptr<float>(y);
+    float* s = planes[2].ptr<float>(y);
+    for (int x = 0; x < gx.cols; ++x) {
+      const float fx = px[x], fy = py[x];
+      const float m2 = fx * fx + fy * fy;
+      const bool strong = m2 > threshold_sq;  // threshold > 0, so m2 > 0 here
+      const float inv = strong ? 1.0f / m2 : 0.0f;
+      n[x] = strong ? 1.0f : 0.0f;
+      c[x] = (fx * fx - fy * fy) * inv;
+      s[x] = 2.0f * fx * fy * inv;
+    }
+  }
+}
+
+// The meeting score (smaller eigenvalue of the weighted orientation tensor) at every pixel.
+cv::Mat MeetingScore(const cv::Mat& field, const ExtractionParams& p, double threshold) {
+  cv::Mat smooth = field;
+  if (p.median_ksize > 1) cv::medianBlur(field, smooth, p.median_ksize);
+  cv::Mat gx, gy;
+  cv::Sobel(smooth, gx, CV_16S, 1, 0, 3);
+  cv::Sobel(smooth, gy, CV_16S, 0, 1, 3);
+  cv::Mat planes[3];
+  OrientationPlanes(gx, gy, threshold, planes);
+  const int ksize = 2 * static_cast<int>(std::ceil(3 * p.meet_sigma_px)) + 1;
+  for (cv::Mat& plane : planes) {
+    cv::GaussianBlur(plane, plane, cv::Size(ksize, ksize), p.meet_sigma_px, p.meet_sigma_px,
+                     cv::BORDER_REPLICATE);
+  }
+  cv::Mat score(field.size(), CV_32F);
+  for (int y = 0; y < score.rows; ++y) {
+    const float* n = planes[0].ptr<float>(y);
+    const float* c = planes[1].ptr<float>(y);
+    const float* s = planes[2].ptr<float>(y);
+    float* out = score.ptr<float>(y);
+    for (int x = 0; x < score.cols; ++x) {
+      out[x] = std::max(0.0f, 0.5f * (n[x] - std::sqrt(c[x] * c[x] + s[x] * s[x])));
+    }
+  }
+  return score;
+}
+
+// Zeroes the score of every candidate whose centre is within radius_px of a point.
+void Suppress(cv::Mat& score, const std::vector<Eigen::Vector2d>& points_px, double radius_px,
+              const ExtractionParams& p) {
+  const Eigen::Vector2d anchor_minus_centre =
+      Eigen::Vector2d(AnchorOffset(p).x, AnchorOffset(p).y) - CentreOfAnchor(AnchorOffset(p), p);
+  for (const Eigen::Vector2d& point : points_px) {
+    const Eigen::Vector2d a = point + anchor_minus_centre;  // the anchor of a candidate centred there
+    const int x0 = std::max(0, static_cast<int>(std::floor(a.x() - radius_px)));
+    const int x1 = std::min(score.cols - 1, static_cast<int>(std::ceil(a.x() + radius_px)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(a.y() - radius_px)));
+    const int y1 = std::min(score.rows - 1, static_cast<int>(std::ceil(a.y() + radius_px)));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        if ((Eigen::Vector2d(x, y) - a).norm() <= radius_px) score.at<float>(y, x) = 0;
+      }
+    }
+  }
+}
+
+// Offset of window i of n spread evenly over `slack` pixels (centred when alone).
+int Spread(int i, int n, int slack) {
+  return n > 1 ? static_cast<int>(std::lround(static_cast<double>(i) * slack / (n - 1))) : slack / 2;
+}
+
+// The extraction windows as rectangles of anchor pixels, spread over the admissible range
+// (overlapping where they do not fit side by side).
+std::vector<cv::Rect> AnchorWindows(const TopLeftRange& r, const ExtractionParams& p) {
+  const int span_x = r.x_hi - r.x_lo + 1, span_y = r.y_hi - r.y_lo + 1;
+  const int w = std::min(p.window_width_px, span_x), h = std::min(p.window_height_px, span_y);
+  std::vector<cv::Rect> windows;
+  for (int j = 0; j < p.windows_down; ++j) {
+    for (int i = 0; i < p.windows_across; ++i) {
+      const cv::Point top_left(r.x_lo + Spread(i, p.windows_across, span_x - w),
+                               r.y_lo + Spread(j, p.windows_down, span_y - h));
+      windows.emplace_back(top_left + AnchorOffset(p), cv::Size(w, h));
+    }
+  }
+  return windows;
+}
+
+// Best first; a candidate closer than min_separation_px to a better one is dropped.
+std::vector<Candidate> RankAndSeparate(std::vector<Candidate> found, double min_separation_px) {
+  std::stable_sort(found.begin(), found.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::vector<Candidate> kept;
+  for (const Candidate& c : found) {
+    const bool apart = std::none_of(kept.begin(), kept.end(), [&](const Candidate& k) {
+      return (k.uv_px - c.uv_px).norm() < min_separation_px;
+    });
+    if (apart) kept.push_back(c);
+  }
+  return kept;
+}
+
+}  // namespace
+
+std::vector<std::string> ExtractionParams::Validate() const {
+  config::Problems p;
+  p.Require(median_ksize >= 1 && median_ksize <= 7 && median_ksize % 2 == 1, "median_ksize",
+            "must be odd, 1..7 (1: no median filter)");
+  p.Require(edge_threshold_min > 0, "edge_threshold_min", "must be > 0");
+  p.Require(edge_threshold_max >= edge_threshold_min, "edge_threshold_max", "must be >= edge_threshold_min");
+  p.Require(edge_threshold >= edge_threshold_min && edge_threshold <= edge_threshold_max,
+            "edge_threshold", "must be within edge_threshold_min..edge_threshold_max");
+  p.Require(edge_threshold_step > 1, "edge_threshold_step", "must be > 1");
+  p.Require(features_few >= 0, "features_few", "must be >= 0");
+  p.Require(features_many >= features_few, "features_many", "must be >= features_few");
+  p.Require(meet_sigma_px >= 0.5 && meet_sigma_px <= 10, "meet_sigma_px", "must be in 0.5..10");
+  p.Require(min_score > 0 && min_score <= 0.5, "min_score", "must be in (0, 0.5]");
+  p.Require(windows_across >= 1, "windows_across", "must be >= 1");
+  p.Require(windows_down >= 1, "windows_down", "must be >= 1");
+  p.Require(window_width_px >= 1, "window_width_px", "must be >= 1");
+  p.Require(window_height_px >= 1, "window_height_px", "must be >= 1");
+  p.Require(candidate_width_px >= 3, "candidate_width_px", "must be >= 3");
+  p.Require(candidate_height_px >= 3, "candidate_height_px", "must be >= 3");
+  p.Require(patch_size_px >= 1, "patch_size_px", "must be >= 1");
+  p.Require(search_width_px >= candidate_width_px, "search_width_px", "must be >= candidate_width_px");
+  p.Require(search_height_px >= candidate_height_px, "search_height_px",
+            "must be >= candidate_height_px");
+  p.Require(min_separation_px >= 0, "min_separation_px", "must be >= 0");
+  return p.Take();
+}
+
+std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const ExtractionParams& params,
+                                         double edge_threshold,
+                                         const std::vector<Eigen::Vector2d>& avoid_uv_px,
+                                         double avoid_radius_px) {
+  HELI_CHECK(field_u8.type() == CV_8UC1, "field must be CV_8UC1");
+  HELI_CHECK(edge_threshold > 0, "edge threshold " << edge_threshold << " must be > 0");
+  HELI_CHECK(avoid_radius_px >= 0, "avoid radius " << avoid_radius_px << " must be >= 0");
+  const TopLeftRange range = Admissible(field_u8.size(), params);
+  if (range.empty()) return {};  // field too small for a patch and its search window
+  cv::Mat score = MeetingScore(field_u8, params, edge_threshold);
+  Suppress(score, avoid_uv_px, avoid_radius_px, params);
+  std::vector<Candidate> found;
+  for (const cv::Rect& window : AnchorWindows(range, params)) {
+    double best = 0;
+    cv::Point at;
+    cv::minMaxLoc(score(window), nullptr, &best, nullptr, &at);
+    if (best >= params.min_score) found.push_back({CentreOfAnchor(window.tl() + at, params), best});
+  }
+  return RankAndSeparate(std::move(found), params.min_separation_px);
+}
+
+double AdaptThreshold(double threshold, int features_tracked, const ExtractionParams& params) {
+  double next = threshold;
+  if (features_tracked < params.features_few) next = threshold / params.edge_threshold_step;
+  if (features_tracked > params.features_many) next = threshold * params.edge_threshold_step;
+  return std::clamp(next, params.edge_threshold_min, params.edge_threshold_max);
+}
+
+}  // namespace heli::vision

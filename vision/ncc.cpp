@@ -1,0 +1,438 @@
+#include "vision/ncc.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <opencv2/core.hpp>
+
+#include "core/check.h"
+#include "core/config.h"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define HELI_NCC_X86 1
+#endif
+
+// The cross term: with t = gray - 128 (int8, exact) the kernels compute
+//   X = sum t * w = sum T w - 128 * sum w,
+// so sum T w = X + 128 * S_w comes out exact with the window sum S_w that the denominator needs
+// anyway. (A zero-mean template would not be integer; the 128 bias costs nothing and fits int8
+// for any template, which is what AVX-VNNI's uint8 x int8 dot product wants.) With exact integer
+// sums the Pearson numerator N sum T w - S_t S_w and the variances N sum w^2 - S_w^2 are exact
+// in double, so there is no cancellation: the result is as accurate as a double can be.
+
+namespace heli::vision {
+namespace {
+
+constexpr int kBias = 128;              // template stored as gray - kBias
+constexpr int kChunkBytes = 32;         // one AVX2 register of template row
+constexpr int kGroup = 8;               // positions per kernel step: 8 int32 accumulators
+constexpr int kMaxTemplatePixels = 32768;  // keeps every sum of products inside int32
+
+int RoundUp(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
+
+// The window in a zero-padded buffer, so that the kernels' 32-byte loads past the last
+// position stay inside memory (the template's padding columns are zero, so they add nothing).
+struct PackedWindow {
+  int width{0};
+  int height{0};
+  int nx{0};         // positions across
+  int ny{0};         // positions down
+  int pitch{0};      // nx rounded up to kGroup: row pitch of every per-position array
+  int stride{0};     // bytes per row of `pixels`
+  std::vector<std::uint8_t> pixels;
+};
+
+PackedWindow Pack(const cv::Mat& window, const NccTemplate& t) {
+  HELI_CHECK(window.type() == CV_8UC1, "search window must be CV_8UC1");
+  HELI_CHECK(!t.pixels_minus_128.empty(), "template not made by MakeTemplate");
+  HELI_CHECK(window.cols >= t.width_px && window.rows >= t.height_px,
+             "window " << window.cols << "x" << window.rows << " smaller than template "
+                       << t.width_px << "x" << t.height_px);
+  PackedWindow p;
+  p.width = window.cols;
+  p.height = window.rows;
+  p.nx = window.cols - t.width_px + 1;
+  p.ny = window.rows - t.height_px + 1;
+  p.pitch = RoundUp(p.nx, kGroup);
+  p.stride = RoundUp(p.pitch + t.row_bytes, kChunkBytes);
+  p.pixels.assign(static_cast<size_t>(p.stride) * p.height, 0);
+  for (int y = 0; y < p.height; ++y) {
+    std::memcpy(p.pixels.data() + static_cast<size_t>(y) * p.stride, window.ptr(y), p.width);
+  }
+  return p;
+}
+
+// ---- cross-term kernels: out[dy * pitch + dx] = sum t * w, identical integers from each ----
+
+void CrossPortable(const NccTemplate& t, const PackedWindow& w, std::int32_t* out) {
+  for (int dy = 0; dy < w.ny; ++dy) {
+    for (int dx = 0; dx < w.nx; ++dx) {
+      std::int32_t acc = 0;
+      for (int r = 0; r < t.height_px; ++r) {
+        const std::int8_t* tr = t.pixels_minus_128.data() + static_cast<size_t>(r) * t.row_bytes;
+        const std::uint8_t* wr = w.pixels.data() + static_cast<size_t>(dy + r) * w.stride + dx;
+        for (int c = 0; c < t.row_bytes; ++c) acc += tr[c] * wr[c];  // fixed length: vectorizes
+      }
+      out[dy * w.pitch + dx] = acc;
+    }
+  }
+}
+
+#ifdef HELI_NCC_X86
+// The eight lane sums of eight accumulators, in order (one hadd tree instead of eight).
+__attribute__((target("avx2"))) inline __m256i SumEach(const __m256i a[kGroup]) {
+  const __m256i s0123 = _mm256_hadd_epi32(_mm256_hadd_epi32(a[0], a[1]), _mm256_hadd_epi32(a[2], a[3]));
+  const __m256i s4567 = _mm256_hadd_epi32(_mm256_hadd_epi32(a[4], a[5]), _mm256_hadd_epi32(a[6], a[7]));
+  return _mm256_add_epi32(_mm256_permute2x128_si256(s0123, s4567, 0x20),
+                          _mm256_permute2x128_si256(s0123, s4567, 0x31));
+}
+
+__attribute__((target("avx2"))) inline __m256i Load(const void* p) {
+  return _mm256_loadu_si256(static_cast<const __m256i*>(p));
+}
+
+// acc + the int16 pair products of w and t, summed pairwise into int32 lanes.
+__attribute__((target("avx2"))) inline __m256i MaddAdd(__m256i acc, __m256i w, __m256i t) {
+  return _mm256_add_epi32(acc, _mm256_madd_epi16(w, t));
+}
+
+// Eight named accumulators (an array makes GCC copy registers around every dot product).
+#define HELI_NCC_ACCUMULATORS(a) __m256i a##0 = _mm256_setzero_si256(), a##1 = a##0, a##2 = a##0, \
+    a##3 = a##0, a##4 = a##0, a##5 = a##0, a##6 = a##0, a##7 = a##0
+
+// uint8 x int8 dot products, four per int32 lane: one instruction per 32 template bytes and
+// position. Eight neighbouring positions share each template load.
+__attribute__((target("avx2,avxvnni"))) void CrossAvxVnni(const NccTemplate& t,
+                                                           const PackedWindow& w,
+                                                           std::int32_t* out) {
+  for (int dy = 0; dy < w.ny; ++dy) {
+    for (int dx = 0; dx < w.pitch; dx += kGroup) {
+      HELI_NCC_ACCUMULATORS(a);
+      for (int r = 0; r < t.height_px; ++r) {
+        const std::int8_t* tr = t.pixels_minus_128.data() + static_cast<size_t>(r) * t.row_bytes;
+        const std::uint8_t* wr = w.pixels.data() + static_cast<size_t>(dy + r) * w.stride + dx;
+        for (int c = 0; c < t.row_bytes; c += kChunkBytes) {
+          const __m256i tv = Load(tr + c);
+          const std::uint8_t* p = wr + c;
+          a0 = _mm256_dpbusd_avx_epi32(a0, Load(p + 0), tv);
+          a1 = _mm256_dpbusd_avx_epi32(a1, Load(p + 1), tv);
+          a2 = _mm256_dpbusd_avx_epi32(a2, Load(p + 2), tv);
+          a3 = _mm256_dpbusd_avx_epi32(a3, Load(p + 3), tv);
+          a4 = _mm256_dpbusd_avx_epi32(a4, Load(p + 4), tv);
+          a5 = _mm256_dpbusd_avx_epi32(a5, Load(p + 5), tv);
+          a6 = _mm256_dpbusd_avx_epi32(a6, Load(p + 6), tv);
+          a7 = _mm256_dpbusd_avx_epi32(a7, Load(p + 7), tv);
+        }
+      }
+      const __m256i acc[kGroup] = {a0, a1, a2, a3, a4, a5, a6, a7};
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + dy * w.pitch + dx), SumEach(acc));
+    }
+  }
+}
+
+// Without VNNI: int16 pairs (vpmaddwd), the window widened once.
+__attribute__((target("avx2"))) void CrossAvx2(const NccTemplate& t, const PackedWindow& w,
+                                                std::int32_t* out) {
+  const std::vector<std::int16_t> win(w.pixels.begin(), w.pixels.end());
+  const std::vector<std::int16_t> tmpl(t.pixels_minus_128.begin(), t.pixels_minus_128.end());
+  constexpr int kLanes16 = 16;
+  for (int dy = 0; dy < w.ny; ++dy) {
+    for (int dx = 0; dx < w.pitch; dx += kGroup) {
+      HELI_NCC_ACCUMULATORS(a);
+      for (int r = 0; r < t.height_px; ++r) {
+        const std::int16_t* tr = tmpl.data() + static_cast<size_t>(r) * t.row_bytes;
+        const std::int16_t* wr = win.data() + static_cast<size_t>(dy + r) * w.stride + dx;
+        for (int c = 0; c < t.row_bytes; c += kLanes16) {
+          const __m256i tv = Load(tr + c);
+          const std::int16_t* p = wr + c;
+          a0 = MaddAdd(a0, Load(p + 0), tv);
+          a1 = MaddAdd(a1, Load(p + 1), tv);
+          a2 = MaddAdd(a2, Load(p + 2), tv);
+          a3 = MaddAdd(a3, Load(p + 3), tv);
+          a4 = MaddAdd(a4, Load(p + 4), tv);
+          a5 = MaddAdd(a5, Load(p + 5), tv);
+          a6 = MaddAdd(a6, Load(p + 6), tv);
+          a7 = MaddAdd(a7, Load(p + 7), tv);
+        }
+      }
+      const __m256i acc[kGroup] = {a0, a1, a2, a3, a4, a5, a6, a7};
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + dy * w.pitch + dx), SumEach(acc));
+    }
+  }
+}
+#undef HELI_NCC_ACCUMULATORS
+#endif
+
+bool CpuHas(NccKernel kernel) {
+#ifdef HELI_NCC_X86
+  // The CPU does not change while we run: ask once.
+  static const bool avx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
+  static const bool vnni = avx2 && __builtin_cpu_supports("avxvnni") != 0;
+  if (kernel == NccKernel::kAvx2) return avx2;
+  if (kernel == NccKernel::kAvxVnni) return vnni;
+#endif
+  return kernel == NccKernel::kPortable || kernel == NccKernel::kAuto;
+}
+
+NccKernel Resolve(NccKernel kernel) {
+  if (kernel != NccKernel::kAuto) {
+    HELI_CHECK(CpuHas(kernel), "NCC kernel " << static_cast<int>(kernel) << " not supported here");
+    return kernel;
+  }
+  if (CpuHas(NccKernel::kAvxVnni)) return NccKernel::kAvxVnni;
+  if (CpuHas(NccKernel::kAvx2)) return NccKernel::kAvx2;
+  return NccKernel::kPortable;
+}
+
+std::vector<std::int32_t> CrossTerms(const NccTemplate& t, const PackedWindow& w, NccKernel kernel) {
+  std::vector<std::int32_t> out(static_cast<size_t>(w.pitch) * w.ny, 0);
+  switch (Resolve(kernel)) {
+#ifdef HELI_NCC_X86
+    case NccKernel::kAvxVnni: CrossAvxVnni(t, w, out.data()); break;
+    case NccKernel::kAvx2: CrossAvx2(t, w, out.data()); break;
+#endif
+    default: CrossPortable(t, w, out.data()); break;
+  }
+  return out;
+}
+
+// ---- window statistics at every position, laid out like the cross terms ----
+
+struct WindowSums {
+  std::vector<std::int32_t> sum;
+  std::vector<std::int32_t> sum_sq;
+};
+
+// Column sums over the template height, slid down; row sums of those, slid across.
+WindowSums BoxSums(const PackedWindow& w, int tw, int th) {
+  WindowSums s{std::vector<std::int32_t>(static_cast<size_t>(w.pitch) * w.ny, 0),
+               std::vector<std::int32_t>(static_cast<size_t>(w.pitch) * w.ny, 0)};
+  std::vector<std::int32_t> col(w.width, 0), col_sq(w.width, 0);
+  const auto row = [&w](int y) { return w.pixels.data() + static_cast<size_t>(y) * w.stride; };
+  for (int y = 0; y < th; ++y) {
+    for (int x = 0; x < w.width; ++x) {
+      col[x] += row(y)[x];
+      col_sq[x] += row(y)[x] * row(y)[x];
+    }
+  }
+  for (int dy = 0; dy < w.ny; ++dy) {
+    if (dy > 0) {
+      const std::uint8_t* out_row = row(dy - 1);
+      const std::uint8_t* in_row = row(dy + th - 1);
+      for (int x = 0; x < w.width; ++x) {
+        col[x] += in_row[x] - out_row[x];
+        col_sq[x] += in_row[x] * in_row[x] - out_row[x] * out_row[x];
+      }
+    }
+    std::int32_t sum = 0, sum_sq = 0;
+    for (int x = 0; x < tw; ++x) {
+      sum += col[x];
+      sum_sq += col_sq[x];
+    }
+    for (int dx = 0; dx < w.nx; ++dx) {
+      if (dx > 0) {
+        sum += col[dx + tw - 1] - col[dx - 1];
+        sum_sq += col_sq[dx + tw - 1] - col_sq[dx - 1];
+      }
+      s.sum[dy * w.pitch + dx] = sum;
+      s.sum_sq[dy * w.pitch + dx] = sum_sq;
+    }
+  }
+  return s;
+}
+
+// max - min under the template at every position (linear standardization only): sliding
+// maxima and minima along rows, then down columns; the loops over positions vectorize.
+std::vector<std::int32_t> BoxRanges(const PackedWindow& w, int tw, int th) {
+  std::vector<std::uint8_t> row_max(static_cast<size_t>(w.height) * w.nx);
+  std::vector<std::uint8_t> row_min(row_max.size());
+  for (int y = 0; y < w.height; ++y) {
+    const std::uint8_t* px = w.pixels.data() + static_cast<size_t>(y) * w.stride;
+    std::uint8_t* mx = row_max.data() + static_cast<size_t>(y) * w.nx;
+    std::uint8_t* mn = row_min.data() + static_cast<size_t>(y) * w.nx;
+    std::copy(px, px + w.nx, mx);
+    std::copy(px, px + w.nx, mn);
+    for (int c = 1; c < tw; ++c) {
+      for (int dx = 0; dx < w.nx; ++dx) {
+        mx[dx] = std::max(mx[dx], px[dx + c]);
+        mn[dx] = std::min(mn[dx], px[dx + c]);
+      }
+    }
+  }
+  std::vector<std::int32_t> range(static_cast<size_t>(w.pitch) * w.ny, 0);
+  std::vector<std::uint8_t> mx(w.nx), mn(w.nx);
+  for (int dy = 0; dy < w.ny; ++dy) {
+    std::fill(mx.begin(), mx.end(), std::uint8_t{0});
+    std::fill(mn.begin(), mn.end(), std::uint8_t{255});
+    for (int r = 0; r < th; ++r) {
+      const size_t base = static_cast<size_t>(dy + r) * w.nx;
+      for (int dx = 0; dx < w.nx; ++dx) {
+        mx[dx] = std::max(mx[dx], row_max[base + dx]);
+        mn[dx] = std::min(mn[dx], row_min[base + dx]);
+      }
+    }
+    for (int dx = 0; dx < w.nx; ++dx) range[dy * w.pitch + dx] = mx[dx] - mn[dx];
+  }
+  return range;
+}
+
+// ---- the surface ----
+
+// Correlation at every position from the exact integer sums. Products stay below 2^53, so
+// numerator and variances are exact in double.
+void Normalize(const NccTemplate& t, const PackedWindow& w, const std::vector<std::int32_t>& cross,
+               cv::Mat& out) {
+  const WindowSums s = BoxSums(w, t.width_px, t.height_px);
+  const bool linear = t.standardization == Standardization::kLinear;
+  const std::vector<std::int32_t> range = linear ? BoxRanges(w, t.width_px, t.height_px)
+                                                 : std::vector<std::int32_t>();
+  const double n = static_cast<double>(t.width_px) * t.height_px;
+  const double sum_t = static_cast<double>(t.sum);
+  const double var_t = n * static_cast<double>(t.sum_sq) - sum_t * sum_t;  // N^2 x variance
+  out.create(w.ny, w.nx, CV_32F);
+  for (int dy = 0; dy < w.ny; ++dy) {
+    float* row = out.ptr<float>(dy);
+    for (int dx = 0; dx < w.nx; ++dx) {
+      const size_t i = static_cast<size_t>(dy) * w.pitch + dx;
+      const double sum_w = s.sum[i];
+      const double sum_tw = cross[i] + kBias * sum_w;
+      const double num = n * sum_tw - sum_t * sum_w;  // N^2 x covariance
+      const double var_w = n * s.sum_sq[i] - sum_w * sum_w;
+      double r = 0;  // no contrast in template or window: no evidence either way
+      if (linear) {
+        if (var_t > 0 && range[i] > 0) r = num * t.range / (var_t * range[i]);
+      } else if (var_t > 0 && var_w > 0) {
+        r = std::clamp(num / std::sqrt(var_t * var_w), -1.0, 1.0);
+      }
+      row[dx] = static_cast<float>(r);
+    }
+  }
+}
+
+// ---- peak analysis ----
+
+// Offset of the maximum of the least-squares quadratic through the 3x3 values around (x, y);
+// separable parabolas where the quadratic has no maximum; each axis clamped to +-0.5 px.
+Eigen::Vector2d SubPixel(const cv::Mat& s, int x, int y) {
+  const auto z = [&](int i, int j) { return static_cast<double>(s.at<float>(y + j, x + i)); };
+  double col[3] = {0, 0, 0}, row[3] = {0, 0, 0};  // sums over each column / row of the 3x3
+  for (int j = -1; j <= 1; ++j) {
+    for (int i = -1; i <= 1; ++i) {
+      col[i + 1] += z(i, j);
+      row[j + 1] += z(i, j);
+    }
+  }
+  const double bx = (col[2] - col[0]) / 6, by = (row[2] - row[0]) / 6;
+  const double dxx = (col[0] - 2 * col[1] + col[2]) / 6, dyy = (row[0] - 2 * row[1] + row[2]) / 6;
+  const double exy = (z(1, 1) - z(1, -1) - z(-1, 1) + z(-1, -1)) / 4;
+  const double det = 4 * dxx * dyy - exy * exy;
+  Eigen::Vector2d d = Eigen::Vector2d::Zero();
+  if (dxx < 0 && det > 0) {  // a true maximum: solve grad = 0
+    d = Eigen::Vector2d((-bx * 2 * dyy + by * exy) / det, (-by * 2 * dxx + bx * exy) / det);
+  } else {
+    const double cx = z(-1, 0) - 2 * z(0, 0) + z(1, 0), cy = z(0, -1) - 2 * z(0, 0) + z(0, 1);
+    if (cx < 0) d.x() = (z(-1, 0) - z(1, 0)) / (2 * cx);
+    if (cy < 0) d.y() = (z(0, -1) - z(0, 1)) / (2 * cy);
+  }
+  return d.cwiseMax(-0.5).cwiseMin(0.5);
+}
+
+double NeighbourMean(const cv::Mat& s, int x, int y) {
+  double sum = 0;
+  int count = 0;
+  for (int j = std::max(0, y - 1); j <= std::min(s.rows - 1, y + 1); ++j) {
+    for (int i = std::max(0, x - 1); i <= std::min(s.cols - 1, x + 1); ++i) {
+      if (i == x && j == y) continue;
+      sum += s.at<float>(j, i);
+      ++count;
+    }
+  }
+  return count > 0 ? sum / count : s.at<float>(y, x);
+}
+
+double BestOutside(const cv::Mat& s, int x, int y, int radius_px) {
+  double best = -1;
+  for (int j = 0; j < s.rows; ++j) {
+    const float* row = s.ptr<float>(j);
+    for (int i = 0; i < s.cols; ++i) {
+      if (std::abs(i - x) > radius_px || std::abs(j - y) > radius_px) best = std::max(best, double(row[i]));
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<std::string> NccParams::Validate() const {
+  config::Problems p;
+  p.Require(template_width_px >= 3, "template_width_px", "must be >= 3");
+  p.Require(template_height_px >= 3, "template_height_px", "must be >= 3");
+  p.Require(template_width_px * template_height_px <= kMaxTemplatePixels, "template_height_px",
+            "template_width_px x template_height_px must be at most 32768 pixels");
+  p.Require(window_width_px >= template_width_px, "window_width_px", "must be >= template_width_px");
+  p.Require(window_height_px >= template_height_px, "window_height_px", "must be >= template_height_px");
+  p.Require(standardization == "euclidean" || standardization == "linear", "standardization",
+            "must be \"euclidean\" or \"linear\"");
+  p.Require(peak_exclusion_px >= 1, "peak_exclusion_px", "must be >= 1");
+  return p.Take();
+}
+
+Standardization NccParams::Mode() const {
+  HELI_CHECK(standardization == "euclidean" || standardization == "linear",
+             "unvalidated standardization '" << standardization << "'");
+  return standardization == "linear" ? Standardization::kLinear : Standardization::kEuclidean;
+}
+
+NccTemplate MakeTemplate(const cv::Mat& patch_u8, Standardization standardization) {
+  HELI_CHECK(patch_u8.type() == CV_8UC1, "template patch must be CV_8UC1");
+  HELI_CHECK(patch_u8.cols >= 1 && patch_u8.rows >= 1 &&
+                 patch_u8.cols * patch_u8.rows <= kMaxTemplatePixels,
+             "template " << patch_u8.cols << "x" << patch_u8.rows << " out of range");
+  NccTemplate t;
+  t.width_px = patch_u8.cols;
+  t.height_px = patch_u8.rows;
+  t.standardization = standardization;
+  t.row_bytes = RoundUp(t.width_px, kChunkBytes);
+  t.pixels_minus_128.assign(static_cast<size_t>(t.row_bytes) * t.height_px, 0);
+  int lo = 255, hi = 0;
+  for (int y = 0; y < t.height_px; ++y) {
+    const std::uint8_t* px = patch_u8.ptr<std::uint8_t>(y);
+    for (int x = 0; x < t.width_px; ++x) {
+      t.pixels_minus_128[static_cast<size_t>(y) * t.row_bytes + x] = static_cast<std::int8_t>(px[x] - kBias);
+      t.sum += px[x];
+      t.sum_sq += px[x] * px[x];
+      lo = std::min<int>(lo, px[x]);
+      hi = std::max<int>(hi, px[x]);
+    }
+  }
+  t.range = hi - lo;
+  return t;
+}
+
+bool NccKernelSupported(NccKernel kernel) { return CpuHas(kernel); }
+
+void CorrelationSurface(const NccTemplate& tmpl, const cv::Mat& window_u8, cv::Mat& out_f32,
+                        NccKernel kernel) {
+  const PackedWindow w = Pack(window_u8, tmpl);
+  Normalize(tmpl, w, CrossTerms(tmpl, w, kernel), out_f32);
+}
+
+NccMatch MatchInWindow(const NccTemplate& tmpl, const cv::Mat& window_u8, int peak_exclusion_px) {
+  cv::Mat surface;
+  CorrelationSurface(tmpl, window_u8, surface);
+  double peak = 0;
+  cv::Point at;
+  cv::minMaxLoc(surface, nullptr, &peak, nullptr, &at);
+  NccMatch m;
+  m.peak = peak;
+  m.offset_px = Eigen::Vector2d(at.x, at.y);
+  m.second_peak = BestOutside(surface, at.x, at.y, peak_exclusion_px);
+  m.sharpness = peak - NeighbourMean(surface, at.x, at.y);
+  const bool interior = at.x > 0 && at.y > 0 && at.x < surface.cols - 1 && at.y < surface.rows - 1;
+  m.valid = interior && peak > 0;  // 0 everywhere when template or every window lacks contrast
+  if (interior) m.offset_px += SubPixel(surface, at.x, at.y);
+  return m;
+}
+
+}  // namespace heli::vision

@@ -1,0 +1,155 @@
+#include "vision/observer.h"
+
+#include <cmath>
+
+#include "core/config.h"
+#include "core/rotation.h"
+
+namespace heli::vision {
+namespace {
+
+Eigen::Matrix3d BodyToNed(double psi, const TiltAngles& tilt) {
+  return QuatFromEuler321({psi, tilt.theta, tilt.phi}).toRotationMatrix();
+}
+
+}  // namespace
+
+std::vector<std::string> ObserverParams::Validate() const {
+  config::Problems p;
+  p.Require(horizontal_accel_noise > 0, "horizontal_accel_noise", "must be > 0");
+  p.Require(vertical_accel_noise > 0, "vertical_accel_noise", "must be > 0");
+  p.Require(yaw_accel_noise > 0, "yaw_accel_noise", "must be > 0");
+  p.Require(pixel_noise_px > 0, "pixel_noise_px", "must be > 0");
+  p.Require(height_noise_m > 0, "height_noise_m", "must be > 0");
+  p.Require(heading_noise_deg > 0, "heading_noise_deg", "must be > 0");
+  p.Require(gate_chi2 > 0, "gate_chi2", "must be > 0");
+  p.Require(initial_position_sigma_m > 0, "initial_position_sigma_m", "must be > 0");
+  p.Require(initial_velocity_sigma_mps > 0, "initial_velocity_sigma_mps", "must be > 0");
+  return p.Take();
+}
+
+CameraPoseEstimate CameraPoseFromState(const StateVector& x, const TiltAngles& tilt,
+                                       const CameraGeometry& camera) {
+  const Eigen::Matrix3d r_body_to_ned = BodyToNed(x[kHeading], tilt);
+  const Eigen::Vector3d p_cg_ned(x[kNorth], x[kEast], -x[kHeight]);
+  return {p_cg_ned + r_body_to_ned * camera.p_cam_in_body,
+          r_body_to_ned * CameraToBody(camera).toRotationMatrix()};
+}
+
+std::optional<FeatureProjection> ProjectFeature(const StateVector& x, const TiltAngles& tilt,
+                                                const CameraGeometry& camera,
+                                                const FieldIntrinsics& intrinsics,
+                                                const Eigen::Vector3d& p_feature_ned) {
+  const Eigen::Matrix3d r_body_to_ned = BodyToNed(x[kHeading], tilt);
+  const Eigen::Matrix3d r_cam_to_body = CameraToBody(camera).toRotationMatrix();
+  const Eigen::Matrix3d r_ned_to_cam = (r_body_to_ned * r_cam_to_body).transpose();
+  const Eigen::Vector3d p_cg_ned(x[kNorth], x[kEast], -x[kHeight]);
+  const Eigen::Vector3d v_ned = p_feature_ned - p_cg_ned;  // CG to feature
+  const Eigen::Vector3d p_in_cam = r_ned_to_cam * v_ned - r_cam_to_body.transpose() * camera.p_cam_in_body;
+  const std::optional<Eigen::Vector2d> uv = intrinsics.Project(p_in_cam);
+  if (!uv) return std::nullopt;
+
+  // d(p_in_cam)/d(state): north and east move the CG, height moves it up (down = -h), the
+  // heading rotates the body about NED down: d(R^T v)/d(psi) = -R^T (e_z x v).
+  Eigen::Matrix3d d_p_d_neh;
+  d_p_d_neh.col(0) = -r_ned_to_cam * Eigen::Vector3d::UnitX();
+  d_p_d_neh.col(1) = -r_ned_to_cam * Eigen::Vector3d::UnitY();
+  d_p_d_neh.col(2) = r_ned_to_cam * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d d_p_d_psi = -r_cam_to_body.transpose() * r_body_to_ned.transpose() *
+                                    Eigen::Vector3d::UnitZ().cross(v_ned);
+  const Eigen::Matrix<double, 2, 3> j_proj = intrinsics.ProjectJacobian(p_in_cam);
+  FeatureProjection out;
+  out.uv_px = *uv;
+  out.h.setZero();
+  out.h.block<2, 3>(0, kNorth) = j_proj * d_p_d_neh;
+  out.h.col(kHeading) = j_proj * d_p_d_psi;
+  return out;
+}
+
+std::optional<Eigen::Vector3d> GroundPointOfPixel(const StateVector& x, const TiltAngles& tilt,
+                                                  const CameraGeometry& camera,
+                                                  const FieldIntrinsics& intrinsics,
+                                                  const Eigen::Vector2d& uv_px) {
+  const CameraPoseEstimate pose = CameraPoseFromState(x, tilt, camera);
+  const Eigen::Vector3d ray_ned = pose.r_cam_to_ned * intrinsics.Ray(uv_px);
+  if (ray_ned.z() <= 1e-6 || pose.p_cam_ned.z() >= 0) return std::nullopt;
+  const double s = -pose.p_cam_ned.z() / ray_ned.z();
+  Eigen::Vector3d p = pose.p_cam_ned + s * ray_ned;
+  p.z() = 0.0;  // exactly on the ground plane
+  return p;
+}
+
+Observer::Observer(const ObserverParams& params, const StateVector& x0, TimeUs t0_us)
+    : params_(params), x_(x0), t_us_(t0_us) {
+  p_.setZero();
+  const double sp = params_.initial_position_sigma_m;
+  const double sv = params_.initial_velocity_sigma_mps;
+  p_.diagonal() << sp * sp, sp * sp, sp * sp, std::pow(Rad(params_.heading_noise_deg), 2), sv * sv,
+      sv * sv, sv * sv, 0.01;
+}
+
+void Observer::Predict(TimeUs t_us) {
+  if (t_us <= t_us_) return;
+  const double dt = SecondsFromUs(t_us - t_us_);
+  StateMatrix f = StateMatrix::Identity();
+  for (int i = 0; i < 4; ++i) f(i, i + 4) = dt;
+  // Discrete white-noise acceleration model per axis: Q = q [dt^3/3 dt^2/2; dt^2/2 dt].
+  const double q_axis[4] = {std::pow(params_.horizontal_accel_noise, 2),
+                            std::pow(params_.horizontal_accel_noise, 2),
+                            std::pow(params_.vertical_accel_noise, 2),
+                            std::pow(params_.yaw_accel_noise, 2)};
+  StateMatrix q = StateMatrix::Zero();
+  for (int i = 0; i < 4; ++i) {
+    q(i, i) = q_axis[i] * dt * dt * dt / 3.0;
+    q(i, i + 4) = q(i + 4, i) = q_axis[i] * dt * dt / 2.0;
+    q(i + 4, i + 4) = q_axis[i] * dt;
+  }
+  x_ = f * x_;
+  x_[kHeading] = WrapPi(x_[kHeading]);
+  p_ = f * p_ * f.transpose() + q;
+  t_us_ = t_us;
+}
+
+void Observer::Update(const Eigen::Ref<const Eigen::MatrixXd>& h,
+                      const Eigen::Ref<const Eigen::VectorXd>& innovation,
+                      const Eigen::Ref<const Eigen::MatrixXd>& r) {
+  const Eigen::MatrixXd s = h * p_ * h.transpose() + r;
+  const Eigen::MatrixXd k = p_ * h.transpose() * s.inverse();
+  x_ += k * innovation;
+  x_[kHeading] = WrapPi(x_[kHeading]);
+  // Joseph form: stays symmetric positive definite under round-off.
+  const StateMatrix i_kh = StateMatrix::Identity() - k * h;
+  p_ = i_kh * p_ * i_kh.transpose() + k * r * k.transpose();
+  p_ = 0.5 * (p_ + p_.transpose()).eval();
+}
+
+void Observer::UpdateHeight(double height_m) {
+  Eigen::Matrix<double, 1, 8> h = Eigen::Matrix<double, 1, 8>::Zero();
+  h(0, kHeight) = 1.0;
+  const Eigen::Matrix<double, 1, 1> innovation(height_m - x_[kHeight]);
+  const Eigen::Matrix<double, 1, 1> r(params_.height_noise_m * params_.height_noise_m);
+  Update(h, innovation, r);
+}
+
+void Observer::UpdateHeading(double psi) {
+  Eigen::Matrix<double, 1, 8> h = Eigen::Matrix<double, 1, 8>::Zero();
+  h(0, kHeading) = 1.0;
+  const Eigen::Matrix<double, 1, 1> innovation(WrapPi(psi - x_[kHeading]));
+  const Eigen::Matrix<double, 1, 1> r(std::pow(Rad(params_.heading_noise_deg), 2));
+  Update(h, innovation, r);
+}
+
+double Observer::FeatureNis(const FeatureProjection& predicted, const Eigen::Vector2d& uv_measured_px) const {
+  const Eigen::Vector2d nu = uv_measured_px - predicted.uv_px;
+  const Eigen::Matrix2d s = predicted.h * p_ * predicted.h.transpose() +
+                            Eigen::Matrix2d::Identity() * std::pow(params_.pixel_noise_px, 2);
+  return nu.dot(s.ldlt().solve(nu));
+}
+
+void Observer::UpdateFeature(const FeatureProjection& predicted, const Eigen::Vector2d& uv_measured_px) {
+  const Eigen::Vector2d nu = uv_measured_px - predicted.uv_px;
+  const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * std::pow(params_.pixel_noise_px, 2);
+  Update(predicted.h, nu, r);
+}
+
+}  // namespace heli::vision

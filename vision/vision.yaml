@@ -1,0 +1,44 @@
+# Vision sensor parameters: the paper's values where it gives them.
+ncc:
+  template_width_px: 30      # the paper's 30 x 28 templates
+  template_height_px: 28
+  window_width_px: 80        # over 80 x 52 search windows at the predicted position
+  window_height_px: 52
+  standardization: euclidean # Pearson correlation; "linear" divides by the gray range instead
+  peak_exclusion_px: 3       # second peak sought farther than this from the best
+extraction:
+  median_ksize: 3            # median filter before Sobel
+  edge_threshold: 100        # initial threshold on the 3x3 Sobel magnitude (a d-gray step gives 4 d)
+  edge_threshold_min: 40     # the threshold adapts within these bounds ...
+  edge_threshold_max: 400
+  edge_threshold_step: 1.25  # ... by this factor per cycle
+  features_few: 8            # lowered while fewer features are tracked
+  features_many: 16          # raised while more are
+  meet_sigma_px: 2.5         # scale at which edge orientations are compared
+  min_score: 0.04            # weakest meeting of orientations accepted (0..0.5; a clean corner ~0.15)
+  windows_across: 8          # the paper's 24 overlapping extraction windows of 90 x 75
+  windows_down: 3
+  window_width_px: 90
+  window_height_px: 75
+  candidate_width_px: 30
+  candidate_height_px: 28
+  patch_size_px: 48          # the stored patch must fit around a candidate ...
+  search_width_px: 80        # ... and so must the search window
+  search_height_px: 52
+  min_separation_px: 20
+observer:
+  horizontal_accel_noise: 0.6   # white-acceleration process noise [m/s^2/sqrt(Hz)]: hover manoeuvring
+  vertical_accel_noise: 0.4
+  yaw_accel_noise: 0.2          # [rad/s^2/sqrt(Hz)]
+  pixel_noise_px: 0.35          # 1-sigma of a matched feature position (sub-pixel NCC, 45 gray levels)
+  height_noise_m: 0.15          # 1-sigma of the attitude-corrected radio height
+  heading_noise_deg: 0.3        # 1-sigma of the AHRS heading as a measurement
+  gate_chi2: 13.8               # per-feature innovation gate, chi-square 2 dof at 99.9 %
+  initial_position_sigma_m: 0.05
+  initial_velocity_sigma_mps: 0.3
+tracking:
+  target_features: 8         # features placed while fewer are tracked
+  min_peak: 0.8              # a match below this correlation is a miss
+  max_misses: 2              # consecutive misses before a feature is dropped
+  new_feature_spacing_px: 60 # new features keep this far from tracked ones
+  lost_after_s: 1.0          # status "lost" after this long without a used feature

@@ -1,0 +1,233 @@
+#include "vision/vision_sensor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/config.h"
+#include "core/rotation.h"
+#include "vision/vision_image.h"
+
+namespace heli::vision {
+namespace {
+
+// Integer top-left of a w x h box centred on a sub-pixel point (the centre of an even-sized
+// box lies between pixels: top-left + (w - 1) / 2).
+cv::Point TopLeftOf(const Eigen::Vector2d& centre_px, int w, int h) {
+  return {static_cast<int>(std::lround(centre_px.x() - 0.5 * (w - 1))),
+          static_cast<int>(std::lround(centre_px.y() - 0.5 * (h - 1)))};
+}
+
+Eigen::Vector2d CentreOf(const cv::Point& top_left, int w, int h) {
+  return {top_left.x + 0.5 * (w - 1), top_left.y + 0.5 * (h - 1)};
+}
+
+bool Inside(const cv::Rect& box, const cv::Mat& image) {
+  return box.x >= 0 && box.y >= 0 && box.x + box.width <= image.cols && box.y + box.height <= image.rows;
+}
+
+}  // namespace
+
+std::vector<std::string> TrackingParams::Validate() const {
+  config::Problems p;
+  p.Require(target_features >= 1 && target_features <= 64, "target_features", "must be in 1..64");
+  p.Require(min_peak > 0 && min_peak < 1, "min_peak", "must be in (0, 1)");
+  p.Require(max_misses >= 0, "max_misses", "must be >= 0");
+  p.Require(new_feature_spacing_px >= 0, "new_feature_spacing_px", "must be >= 0");
+  p.Require(lost_after_s > 0, "lost_after_s", "must be > 0");
+  return p.Take();
+}
+
+std::vector<std::string> VisionParams::Validate() const {
+  config::Problems p;
+  p.Nest("ncc", ncc.Validate());
+  p.Nest("extraction", extraction.Validate());
+  p.Nest("observer", observer.Validate());
+  p.Nest("tracking", tracking.Validate());
+  return p.Take();
+}
+
+VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& camera,
+                           const Eigen::Vector2d& start_ne)
+    : params_(params), camera_(camera), start_ne_(start_ne),
+      edge_threshold_(params.extraction.edge_threshold) {}
+
+void VisionSensor::OnAhrs(const AhrsSample& sample) {
+  if (!sample.valid) return;
+  ahrs_ = sample;
+  ahrs_fresh_ = true;
+}
+
+void VisionSensor::OnAltimeter(const AltimeterSample& sample) {
+  if (!sample.valid) return;
+  altimeter_ = sample;
+  altimeter_fresh_ = true;
+}
+
+bool VisionSensor::Initialize(TimeUs t_us) {
+  if (observer_) return true;
+  if (!ahrs_.valid || !altimeter_.valid) return false;
+  StateVector x0 = StateVector::Zero();
+  x0[kNorth] = start_ne_.x();
+  x0[kEast] = start_ne_.y();
+  x0[kHeight] = altimeter_.range * std::cos(ahrs_.theta) * std::cos(ahrs_.phi);
+  x0[kHeading] = ahrs_.psi;
+  observer_.emplace(params_.observer, x0, t_us);
+  last_used_us_ = t_us;
+  return true;
+}
+
+void VisionSensor::ApplyAidingMeasurements() {
+  // Radio height is a slant range along the body's down axis: the vertical height is its
+  // projection through roll and pitch.
+  if (altimeter_fresh_) {
+    observer_->UpdateHeight(altimeter_.range * std::cos(ahrs_.theta) * std::cos(ahrs_.phi));
+    altimeter_fresh_ = false;
+  }
+  if (ahrs_fresh_) {
+    observer_->UpdateHeading(ahrs_.psi);
+    ahrs_fresh_ = false;
+  }
+}
+
+std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image, const FieldIntrinsics& k,
+                                                           const TiltAngles& tilt) {
+  const NccParams& ncc = params_.ncc;
+  std::vector<Match> matches;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track& track = tracks_[i];
+    FeatureReport report;
+    report.id = track.id;
+    const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
+    const cv::Rect window = predicted ? cv::Rect(TopLeftOf(predicted->uv_px, ncc.window_width_px, ncc.window_height_px),
+                                                 cv::Size(ncc.window_width_px, ncc.window_height_px))
+                                      : cv::Rect();
+    if (!predicted || !Inside(window, image)) {
+      track.misses = params_.tracking.max_misses + 1;  // left the view: drop now
+      report.status = FeatureStatus::kDropped;
+      reports_.push_back(report);
+      continue;
+    }
+    report.predicted_uv_px = predicted->uv_px;
+    const NccMatch m = MatchInWindow(track.templ, image(window), ncc.peak_exclusion_px);
+    report.peak = m.peak;
+    const Eigen::Vector2d uv = Eigen::Vector2d(window.x, window.y) + m.offset_px +
+                               Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
+    report.measured_uv_px = uv;
+    report.status = FeatureStatus::kMissed;
+    reports_.push_back(report);
+    if (m.valid && m.peak >= params_.tracking.min_peak) matches.push_back({i, uv, m.peak});
+  }
+  return matches;
+}
+
+int VisionSensor::UpdateWithMatches(const std::vector<Match>& matches, const FieldIntrinsics& k,
+                                    const TiltAngles& tilt) {
+  int used = 0;
+  std::vector<bool> matched(tracks_.size(), false);
+  for (const Match& match : matches) {
+    Track& track = tracks_[match.track];
+    // Re-linearize at the state updated by the features before this one.
+    const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
+    FeatureReport* report = nullptr;
+    for (FeatureReport& r : reports_) {
+      if (r.id == track.id) report = &r;
+    }
+    if (!predicted) continue;
+    const double nis = observer_->FeatureNis(*predicted, match.uv_px);
+    if (report) report->nis = nis;
+    if (nis > params_.observer.gate_chi2) continue;
+    observer_->UpdateFeature(*predicted, match.uv_px);
+    matched[match.track] = true;
+    if (report) report->status = FeatureStatus::kTracked;
+    ++used;
+  }
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (matched[i]) {
+      tracks_[i].misses = 0;
+    } else {
+      ++tracks_[i].misses;
+    }
+  }
+  return used;
+}
+
+void VisionSensor::DropMissedTracks() {
+  const int max_misses = params_.tracking.max_misses;
+  for (FeatureReport& r : reports_) {
+    for (const Track& t : tracks_) {
+      if (t.id == r.id && t.misses > max_misses) r.status = FeatureStatus::kDropped;
+    }
+  }
+  std::erase_if(tracks_, [max_misses](const Track& t) { return t.misses > max_misses; });
+}
+
+void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt) {
+  const int wanted = params_.tracking.target_features - static_cast<int>(tracks_.size());
+  edge_threshold_ = AdaptThreshold(edge_threshold_, static_cast<int>(tracks_.size()), params_.extraction);
+  if (wanted <= 0) return;
+  std::vector<Eigen::Vector2d> avoid;
+  for (const FeatureReport& r : reports_) {
+    if (r.status == FeatureStatus::kTracked || r.status == FeatureStatus::kMissed) avoid.push_back(r.measured_uv_px);
+  }
+  const std::vector<Candidate> candidates =
+      ExtractCandidates(image, params_.extraction, edge_threshold_, avoid, params_.tracking.new_feature_spacing_px);
+  const int tw = params_.ncc.template_width_px;
+  const int th = params_.ncc.template_height_px;
+  int added = 0;
+  for (const Candidate& c : candidates) {
+    if (added >= wanted) break;
+    const cv::Rect box(TopLeftOf(c.uv_px, tw, th), cv::Size(tw, th));
+    if (!Inside(box, image)) continue;
+    const Eigen::Vector2d centre = CentreOf(box.tl(), tw, th);
+    const auto p_ned = GroundPointOfPixel(observer_->x(), tilt, camera_, k, centre);
+    if (!p_ned) continue;
+    Track track{next_id_++, *p_ned, MakeTemplate(image(box).clone(), params_.ncc.Mode()), 0};
+    FeatureReport report;
+    report.id = track.id;
+    report.status = FeatureStatus::kNew;
+    report.measured_uv_px = centre;
+    report.predicted_uv_px = centre;
+    reports_.push_back(report);
+    tracks_.push_back(std::move(track));
+    ++added;
+  }
+}
+
+NavEstimate VisionSensor::MakeEstimate(TimeUs t_us, int used) const {
+  NavEstimate nav;
+  nav.t_us = t_us;
+  nav.available_us = t_us;
+  if (!observer_) return nav;  // kLost until the aiding sensors have reported
+  const StateVector& x = observer_->x();
+  nav.p_ne = Eigen::Vector2d(x[kNorth], x[kEast]);
+  nav.v_ne = Eigen::Vector2d(x[kNorthRate], x[kEastRate]);
+  nav.height = x[kHeight];
+  nav.height_rate = x[kHeightRate];
+  nav.psi = x[kHeading];
+  nav.psi_rate = x[kHeadingRate];
+  nav.covariance = observer_->p();
+  nav.features_used = used;
+  nav.features_tracked = static_cast<int>(tracks_.size());
+  const bool lost = SecondsFromUs(t_us - last_used_us_) > params_.tracking.lost_after_s;
+  nav.status = used > 0 ? NavStatus::kTracking : (lost ? NavStatus::kLost : NavStatus::kCoasting);
+  return nav;
+}
+
+NavEstimate VisionSensor::ProcessField(const Image& field) {
+  const TimeUs t_us = field.t_us();
+  reports_.clear();
+  if (!Initialize(t_us)) return MakeEstimate(t_us, 0);
+  observer_->Predict(t_us);
+  ApplyAidingMeasurements();
+  const TiltAngles tilt{ahrs_.phi, ahrs_.theta};
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.parity);
+  const cv::Mat image = AsMat(field);
+  const std::vector<Match> matches = MatchTracks(image, k, tilt);
+  const int used = UpdateWithMatches(matches, k, tilt);
+  if (used > 0) last_used_us_ = t_us;
+  DropMissedTracks();
+  AddFeatures(image, k, tilt);
+  return MakeEstimate(t_us, used);
+}
+
+}  // namespace heli::vision

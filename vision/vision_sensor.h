@@ -1,0 +1,109 @@
+#pragma once
+// The vision sensor: per vision cycle, track the features held in world coordinates at the
+// observer's predicted pixels, update the 4D observer with the matches that pass the gate,
+// drop the bad ones, and place new features from extraction where too few are tracked.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera_model.h"
+#include "core/signals.h"
+#include "vision/extraction.h"
+#include "vision/ncc.h"
+#include "vision/observer.h"
+
+namespace heli::vision {
+
+/// Feature management (vision/vision.yaml, `tracking`).
+struct TrackingParams {
+  int target_features{8};        ///< new features are placed while fewer are tracked
+  double min_peak{0.8};          ///< a match below this correlation peak is a miss
+  int max_misses{2};             ///< consecutive misses (low peak or gated out) before dropping
+  double new_feature_spacing_px{60};  ///< new features keep this far from tracked ones
+  double lost_after_s{1.0};      ///< coasting longer than this without features is "lost"
+
+  template <class V>
+  void Visit(V& v) {
+    v("target_features", target_features); v("min_peak", min_peak); v("max_misses", max_misses);
+    v("new_feature_spacing_px", new_feature_spacing_px); v("lost_after_s", lost_after_s);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// All vision parameters.
+struct VisionParams {
+  NccParams ncc;
+  ExtractionParams extraction;
+  ObserverParams observer;
+  TrackingParams tracking;
+
+  template <class V>
+  void Visit(V& v) {
+    v("ncc", ncc); v("extraction", extraction); v("observer", observer); v("tracking", tracking);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// What became of a feature in a cycle.
+enum class FeatureStatus : std::uint8_t { kNew, kTracked, kMissed, kDropped };
+
+/// One feature in one cycle, for telemetry (features.csv).
+struct FeatureReport {
+  int id{0};
+  FeatureStatus status{FeatureStatus::kNew};
+  Eigen::Vector2d predicted_uv_px{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d measured_uv_px{Eigen::Vector2d::Zero()};
+  double peak{0};
+  double nis{0};  ///< normalized innovation squared (0 when not matched)
+};
+
+/// The on-board vision sensor. Sees only sensor signals and camera fields.
+class VisionSensor {
+ public:
+  /// `start_ne`: the reference point the estimate starts from (the run's start point).
+  VisionSensor(const VisionParams& params, const CameraGeometry& camera, const Eigen::Vector2d& start_ne);
+
+  void OnAhrs(const AhrsSample& sample);
+  void OnAltimeter(const AltimeterSample& sample);
+  /// One vision cycle on a field; the estimate belongs to the field's exposure time.
+  NavEstimate ProcessField(const Image& field);
+
+  /// The features of the last cycle.
+  const std::vector<FeatureReport>& reports() const { return reports_; }
+
+ private:
+  struct Track {
+    int id;
+    Eigen::Vector3d p_ned;
+    NccTemplate templ;
+    int misses{0};
+  };
+  struct Match {
+    size_t track;
+    Eigen::Vector2d uv_px;
+    double peak;
+  };
+
+  bool Initialize(TimeUs t_us);
+  void ApplyAidingMeasurements();
+  std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
+  int UpdateWithMatches(const std::vector<Match>& matches, const FieldIntrinsics& k, const TiltAngles& tilt);
+  void DropMissedTracks();
+  void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
+  NavEstimate MakeEstimate(TimeUs t_us, int used) const;
+
+  VisionParams params_;
+  CameraGeometry camera_;
+  Eigen::Vector2d start_ne_;
+  std::optional<Observer> observer_;
+  std::vector<Track> tracks_;
+  std::vector<FeatureReport> reports_;
+  AhrsSample ahrs_;
+  AltimeterSample altimeter_;
+  bool ahrs_fresh_{false}, altimeter_fresh_{false};
+  double edge_threshold_;
+  int next_id_{0};
+  TimeUs last_used_us_{0};
+};
+
+}  // namespace heli::vision
