@@ -80,8 +80,9 @@ void CrossPortable(const NccTemplate& t, const PackedWindow& w, std::int32_t* ou
 }
 
 #ifdef HELI_NCC_X86
-// The eight lane sums of eight accumulators, in order (one hadd tree instead of eight).
-__attribute__((target("avx2"))) inline __m256i SumEach(const __m256i a[kGroup]) {
+// The lane sums of eight accumulators, in order. Not inlined: when the hadd tree sits next to
+// the dot-product loop, GCC 12 copies every accumulator between registers on each step.
+__attribute__((target("avx2"), noinline)) __m256i SumEach(const __m256i* a) {
   const __m256i s0123 = _mm256_hadd_epi32(_mm256_hadd_epi32(a[0], a[1]), _mm256_hadd_epi32(a[2], a[3]));
   const __m256i s4567 = _mm256_hadd_epi32(_mm256_hadd_epi32(a[4], a[5]), _mm256_hadd_epi32(a[6], a[7]));
   return _mm256_add_epi32(_mm256_permute2x128_si256(s0123, s4567, 0x20),
@@ -92,76 +93,73 @@ __attribute__((target("avx2"))) inline __m256i Load(const void* p) {
   return _mm256_loadu_si256(static_cast<const __m256i*>(p));
 }
 
+__attribute__((target("avx2"))) inline void Store(std::int32_t* out, const __m256i acc[kGroup]) {
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), SumEach(acc));
+}
+
 // acc + the int16 pair products of w and t, summed pairwise into int32 lanes.
 __attribute__((target("avx2"))) inline __m256i MaddAdd(__m256i acc, __m256i w, __m256i t) {
   return _mm256_add_epi32(acc, _mm256_madd_epi16(w, t));
 }
 
-// Eight named accumulators (an array makes GCC copy registers around every dot product).
-#define HELI_NCC_ACCUMULATORS(a) __m256i a##0 = _mm256_setzero_si256(), a##1 = a##0, a##2 = a##0, \
-    a##3 = a##0, a##4 = a##0, a##5 = a##0, a##6 = a##0, a##7 = a##0
+// Eight positions at once, one named accumulator each: each template load serves eight
+// dot products. `w` is the window at the first position's top-left.
+#define HELI_NCC_GROUP(Elem, kLanes, Dot)                                              \
+  __m256i a0 = _mm256_setzero_si256(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0,    \
+          a6 = a0, a7 = a0;                                                            \
+  for (int r = 0; r < rows; ++r, t += row_elems, w += stride) {                        \
+    for (int c = 0; c < row_elems; c += kLanes) {                                      \
+      const __m256i tv = Load(t + c);                                                  \
+      const Elem* p = w + c;                                                           \
+      a0 = Dot(a0, Load(p + 0), tv);                                                   \
+      a1 = Dot(a1, Load(p + 1), tv);                                                   \
+      a2 = Dot(a2, Load(p + 2), tv);                                                   \
+      a3 = Dot(a3, Load(p + 3), tv);                                                   \
+      a4 = Dot(a4, Load(p + 4), tv);                                                   \
+      a5 = Dot(a5, Load(p + 5), tv);                                                   \
+      a6 = Dot(a6, Load(p + 6), tv);                                                   \
+      a7 = Dot(a7, Load(p + 7), tv);                                                   \
+    }                                                                                  \
+  }                                                                                    \
+  const __m256i acc[kGroup] = {a0, a1, a2, a3, a4, a5, a6, a7};                        \
+  Store(out, acc)
 
 // uint8 x int8 dot products, four per int32 lane: one instruction per 32 template bytes and
-// position. Eight neighbouring positions share each template load.
-__attribute__((target("avx2,avxvnni"))) void CrossAvxVnni(const NccTemplate& t,
-                                                           const PackedWindow& w,
-                                                           std::int32_t* out) {
+// position.
+__attribute__((target("avx2,avxvnni"))) void GroupAvxVnni(const std::int8_t* t, int rows,
+                                                           int row_elems, const std::uint8_t* w,
+                                                           int stride, std::int32_t* out) {
+  HELI_NCC_GROUP(std::uint8_t, kChunkBytes, _mm256_dpbusd_avx_epi32);
+}
+
+// Without VNNI: int16 pairs (vpmaddwd) on the window and template widened to int16.
+__attribute__((target("avx2"))) void GroupAvx2(const std::int16_t* t, int rows, int row_elems,
+                                                const std::int16_t* w, int stride, std::int32_t* out) {
+  constexpr int kLanes16 = 16;
+  HELI_NCC_GROUP(std::int16_t, kLanes16, MaddAdd);
+}
+#undef HELI_NCC_GROUP
+
+void CrossAvxVnni(const NccTemplate& t, const PackedWindow& w, std::int32_t* out) {
   for (int dy = 0; dy < w.ny; ++dy) {
     for (int dx = 0; dx < w.pitch; dx += kGroup) {
-      HELI_NCC_ACCUMULATORS(a);
-      for (int r = 0; r < t.height_px; ++r) {
-        const std::int8_t* tr = t.pixels_minus_128.data() + static_cast<size_t>(r) * t.row_bytes;
-        const std::uint8_t* wr = w.pixels.data() + static_cast<size_t>(dy + r) * w.stride + dx;
-        for (int c = 0; c < t.row_bytes; c += kChunkBytes) {
-          const __m256i tv = Load(tr + c);
-          const std::uint8_t* p = wr + c;
-          a0 = _mm256_dpbusd_avx_epi32(a0, Load(p + 0), tv);
-          a1 = _mm256_dpbusd_avx_epi32(a1, Load(p + 1), tv);
-          a2 = _mm256_dpbusd_avx_epi32(a2, Load(p + 2), tv);
-          a3 = _mm256_dpbusd_avx_epi32(a3, Load(p + 3), tv);
-          a4 = _mm256_dpbusd_avx_epi32(a4, Load(p + 4), tv);
-          a5 = _mm256_dpbusd_avx_epi32(a5, Load(p + 5), tv);
-          a6 = _mm256_dpbusd_avx_epi32(a6, Load(p + 6), tv);
-          a7 = _mm256_dpbusd_avx_epi32(a7, Load(p + 7), tv);
-        }
-      }
-      const __m256i acc[kGroup] = {a0, a1, a2, a3, a4, a5, a6, a7};
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + dy * w.pitch + dx), SumEach(acc));
+      GroupAvxVnni(t.pixels_minus_128.data(), t.height_px, t.row_bytes,
+                   w.pixels.data() + static_cast<size_t>(dy) * w.stride + dx, w.stride,
+                   out + dy * w.pitch + dx);
     }
   }
 }
 
-// Without VNNI: int16 pairs (vpmaddwd), the window widened once.
-__attribute__((target("avx2"))) void CrossAvx2(const NccTemplate& t, const PackedWindow& w,
-                                                std::int32_t* out) {
+void CrossAvx2(const NccTemplate& t, const PackedWindow& w, std::int32_t* out) {
   const std::vector<std::int16_t> win(w.pixels.begin(), w.pixels.end());
   const std::vector<std::int16_t> tmpl(t.pixels_minus_128.begin(), t.pixels_minus_128.end());
-  constexpr int kLanes16 = 16;
   for (int dy = 0; dy < w.ny; ++dy) {
     for (int dx = 0; dx < w.pitch; dx += kGroup) {
-      HELI_NCC_ACCUMULATORS(a);
-      for (int r = 0; r < t.height_px; ++r) {
-        const std::int16_t* tr = tmpl.data() + static_cast<size_t>(r) * t.row_bytes;
-        const std::int16_t* wr = win.data() + static_cast<size_t>(dy + r) * w.stride + dx;
-        for (int c = 0; c < t.row_bytes; c += kLanes16) {
-          const __m256i tv = Load(tr + c);
-          const std::int16_t* p = wr + c;
-          a0 = MaddAdd(a0, Load(p + 0), tv);
-          a1 = MaddAdd(a1, Load(p + 1), tv);
-          a2 = MaddAdd(a2, Load(p + 2), tv);
-          a3 = MaddAdd(a3, Load(p + 3), tv);
-          a4 = MaddAdd(a4, Load(p + 4), tv);
-          a5 = MaddAdd(a5, Load(p + 5), tv);
-          a6 = MaddAdd(a6, Load(p + 6), tv);
-          a7 = MaddAdd(a7, Load(p + 7), tv);
-        }
-      }
-      const __m256i acc[kGroup] = {a0, a1, a2, a3, a4, a5, a6, a7};
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + dy * w.pitch + dx), SumEach(acc));
+      GroupAvx2(tmpl.data(), t.height_px, t.row_bytes, win.data() + static_cast<size_t>(dy) * w.stride + dx,
+                w.stride, out + dy * w.pitch + dx);
     }
   }
 }
-#undef HELI_NCC_ACCUMULATORS
 #endif
 
 bool CpuHas(NccKernel kernel) {
@@ -279,33 +277,62 @@ std::vector<std::int32_t> BoxRanges(const PackedWindow& w, int tw, int th) {
 
 // ---- the surface ----
 
-// Correlation at every position from the exact integer sums. Products stay below 2^53, so
-// numerator and variances are exact in double.
+// What every position shares: N, the template sum, N^2 x its variance.
+struct TemplateTerms {
+  double n{0};
+  double sum_t{0};
+  double var_t{0};
+  double range_t{0};
+};
+
+TemplateTerms TermsOf(const NccTemplate& t) {
+  const double n = static_cast<double>(t.width_px) * t.height_px;
+  const double sum_t = static_cast<double>(t.sum);
+  return {n, sum_t, n * static_cast<double>(t.sum_sq) - sum_t * sum_t, static_cast<double>(t.range)};
+}
+
+// One row of Pearson correlations from the exact integer sums: numerator N sum T w - S_t S_w
+// and N^2 x variances are exact in double (every product is below 2^53). 0 where template or
+// window has no contrast. Branch-free, so the loop vectorizes.
+void EuclideanRow(const TemplateTerms& k, const std::int32_t* cross, const std::int32_t* sum,
+                  const std::int32_t* sum_sq, int count, float* out) {
+  for (int i = 0; i < count; ++i) {
+    const double sum_w = sum[i];
+    const double num = k.n * (cross[i] + kBias * sum_w) - k.sum_t * sum_w;
+    const double denom = k.var_t * (k.n * sum_sq[i] - sum_w * sum_w);
+    const bool contrast = denom > 0;
+    const double r = std::clamp(num / std::sqrt(contrast ? denom : 1.0), -1.0, 1.0);
+    out[i] = contrast ? static_cast<float>(r) : 0.0f;
+  }
+}
+
+// Linear standardization: covariance over (N x template variance) scaled by range_t / range_w,
+// so that any gain/offset copy of the template scores 1.
+void LinearRow(const TemplateTerms& k, const std::int32_t* cross, const std::int32_t* sum,
+               const std::int32_t* range, int count, float* out) {
+  for (int i = 0; i < count; ++i) {
+    const double sum_w = sum[i];
+    const double num = k.n * (cross[i] + kBias * sum_w) - k.sum_t * sum_w;
+    const double denom = k.var_t * range[i];
+    const bool contrast = denom > 0;
+    out[i] = contrast ? static_cast<float>(num * k.range_t / (contrast ? denom : 1.0)) : 0.0f;
+  }
+}
+
 void Normalize(const NccTemplate& t, const PackedWindow& w, const std::vector<std::int32_t>& cross,
                cv::Mat& out) {
   const WindowSums s = BoxSums(w, t.width_px, t.height_px);
+  const TemplateTerms k = TermsOf(t);
   const bool linear = t.standardization == Standardization::kLinear;
   const std::vector<std::int32_t> range = linear ? BoxRanges(w, t.width_px, t.height_px)
                                                  : std::vector<std::int32_t>();
-  const double n = static_cast<double>(t.width_px) * t.height_px;
-  const double sum_t = static_cast<double>(t.sum);
-  const double var_t = n * static_cast<double>(t.sum_sq) - sum_t * sum_t;  // N^2 x variance
   out.create(w.ny, w.nx, CV_32F);
   for (int dy = 0; dy < w.ny; ++dy) {
-    float* row = out.ptr<float>(dy);
-    for (int dx = 0; dx < w.nx; ++dx) {
-      const size_t i = static_cast<size_t>(dy) * w.pitch + dx;
-      const double sum_w = s.sum[i];
-      const double sum_tw = cross[i] + kBias * sum_w;
-      const double num = n * sum_tw - sum_t * sum_w;  // N^2 x covariance
-      const double var_w = n * s.sum_sq[i] - sum_w * sum_w;
-      double r = 0;  // no contrast in template or window: no evidence either way
-      if (linear) {
-        if (var_t > 0 && range[i] > 0) r = num * t.range / (var_t * range[i]);
-      } else if (var_t > 0 && var_w > 0) {
-        r = std::clamp(num / std::sqrt(var_t * var_w), -1.0, 1.0);
-      }
-      row[dx] = static_cast<float>(r);
+    const size_t row = static_cast<size_t>(dy) * w.pitch;
+    if (linear) {
+      LinearRow(k, &cross[row], &s.sum[row], &range[row], w.nx, out.ptr<float>(dy));
+    } else {
+      EuclideanRow(k, &cross[row], &s.sum[row], &s.sum_sq[row], w.nx, out.ptr<float>(dy));
     }
   }
 }

@@ -1,0 +1,19 @@
+# The downward camera (the paper's): lens, CCD, mounting and sensor effects.
+geometry:
+  focal_length_mm: 8.0        # the paper's 8 mm wide-angle lens
+  sensor_width_mm: 8.8        # 2/3-inch CCD active area
+  sensor_height_mm: 6.6
+  frame_width_px: 756         # PAL CCD frame; each interlaced field has 288 of the 576 lines
+  frame_height_px: 576
+  principal_offset_x_px: 0.0  # principal point from the frame centre [frame px]
+  principal_offset_y_px: 0.0
+  p_cam_in_body: [0.0, 0.0, 1.0]  # camera 1 m below the CG (under the fuselage) [m]
+  mount_roll_deg: 0.0         # mount angles from straight down, image top to the nose
+  mount_pitch_deg: 0.0
+  mount_yaw_deg: 0.0
+effects:
+  gain: 1.0                   # video amplifier gain
+  full_well_electrons: 20000  # electrons at full scale at unit gain: photon shot noise
+  read_noise_dn: 0.8          # readout and amplifier noise [DN rms]
+  vignetting: 0.3             # share of the lens' natural cos^4 falloff
+  gray_levels: 45             # the frame grabber's lookup table (the paper's 45 gray levels)

@@ -1,0 +1,73 @@
+#include "control/position_hold.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rotation.h"
+
+namespace heli::control {
+namespace {
+
+ControlInputs Hovering(double north_m, double east_m, double height_m, double psi) {
+  ControlInputs in;
+  in.t_us = 1'000'000;
+  in.nav.t_us = in.t_us;
+  in.nav.status = NavStatus::kTracking;
+  in.nav.p_ne = Eigen::Vector2d(north_m, east_m);
+  in.nav.height = height_m;
+  in.nav.psi = psi;
+  in.ahrs.psi = psi;
+  in.ahrs.valid = true;
+  in.imu.valid = true;
+  return in;
+}
+
+const DesignPoint kDesign{Command{0, 0.8, -0.5, -0.16, -0.08}, Rad(2.2), Rad(-2.9)};
+
+TEST(PositionHoldTest, AtTheReferenceInTrimItCommandsTrim) {
+  // GIVEN the helicopter exactly at the hold point in its trim attitude
+  const PositionHoldParams params;
+  PositionHoldState state;
+  ControlInputs in = Hovering(0, 0, 20, 0);
+  in.ahrs.theta = kDesign.trim_theta;
+  in.ahrs.phi = kDesign.trim_phi;
+  const Command c = StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  constexpr double kTol = 1e-12;  // no error: exactly the trim
+  EXPECT_NEAR(c.collective, kDesign.trim.collective, kTol);
+  EXPECT_NEAR(c.lon_cyclic, kDesign.trim.lon_cyclic, kTol);
+  EXPECT_NEAR(c.lat_cyclic, kDesign.trim.lat_cyclic, kTol);
+  EXPECT_NEAR(c.pedal, kDesign.trim.pedal, kTol);
+}
+
+TEST(PositionHoldTest, CorrectionsPointTowardsTheReference) {
+  const PositionHoldParams params;
+  // GIVEN a helicopter heading east, 2 m south of the hold point (the point is to its left),
+  // 1 m low, and 10 deg right of the reference heading
+  PositionHoldState state;
+  ControlInputs in = Hovering(-2, 0, 19, Rad(90));
+  in.ahrs.theta = kDesign.trim_theta;
+  in.ahrs.phi = kDesign.trim_phi;
+  const Command c = StepPositionHold(params, kDesign, Reference{0, 0, 20, Rad(80)}, in, state);
+  // THEN it rolls left (stick left), adds collective, and yaws left (left pedal)
+  EXPECT_LT(c.lat_cyclic, kDesign.trim.lat_cyclic);
+  EXPECT_NEAR(c.lon_cyclic, kDesign.trim.lon_cyclic, 1e-9);  // nothing ahead or behind
+  EXPECT_GT(c.collective, kDesign.trim.collective);
+  EXPECT_LT(c.pedal, kDesign.trim.pedal);
+}
+
+TEST(PositionHoldTest, LostEstimateHoldsTrimAttitude) {
+  const PositionHoldParams params;
+  PositionHoldState state;
+  ControlInputs in = Hovering(-50, 30, 20, 0);  // far away, but the estimate is lost
+  in.nav.status = NavStatus::kLost;
+  in.ahrs.theta = kDesign.trim_theta;
+  in.ahrs.phi = kDesign.trim_phi;
+  const Command c = StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  constexpr double kTol = 1e-12;  // no position loop without an estimate
+  EXPECT_NEAR(c.lon_cyclic, kDesign.trim.lon_cyclic, kTol);
+  EXPECT_NEAR(c.lat_cyclic, kDesign.trim.lat_cyclic, kTol);
+}
+
+}  // namespace
+}  // namespace heli::control

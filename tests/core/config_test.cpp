@@ -1,0 +1,140 @@
+#include "core/config.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <optional>
+
+namespace heli::config {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Inner {
+  double gain{1.0};
+  int count{3};
+  template <class V>
+  void Visit(V& v) { v("gain", gain); v("count", count); }
+  std::vector<std::string> Validate() const {
+    Problems p;
+    p.Require(gain > 0, "gain", "must be > 0");
+    return p.Take();
+  }
+};
+
+struct Item {
+  std::string metric;
+  std::optional<double> max;
+  template <class V>
+  void Visit(V& v) { v("metric", metric); v("max", max); }
+};
+
+struct Outer {
+  std::string name{"x"};
+  bool flag{false};
+  Eigen::Vector3d offset{0, 0, 0};
+  Inner inner;
+  std::vector<Item> items;
+  template <class V>
+  void Visit(V& v) {
+    v("name", name); v("flag", flag); v("offset", offset); v("inner", inner); v("items", items);
+  }
+  std::vector<std::string> Validate() const {
+    Problems p;
+    p.Nest("inner", inner.Validate());
+    return p.Take();
+  }
+};
+
+std::vector<std::string> ProblemsOf(const std::string& yaml) {
+  Outer o;
+  try {
+    Load(Document::Parse(yaml, "test.yaml"), o);
+  } catch (const ConfigError& e) {
+    return e.problems();
+  }
+  return {};
+}
+
+TEST(ConfigTest, ReadsPresentKeysAndKeepsDefaults) {
+  // GIVEN a document setting some keys
+  Outer o;
+  Load(Document::Parse("name: hover\ninner: {gain: 2.5}\noffset: [1, 2, 3]\nitems: [{metric: m, max: 0.3}]\n", "t.yaml"), o);
+  // THEN those are read and the others keep their defaults
+  EXPECT_EQ(o.name, "hover");
+  EXPECT_DOUBLE_EQ(o.inner.gain, 2.5);
+  EXPECT_EQ(o.inner.count, 3);
+  EXPECT_EQ(o.offset, Eigen::Vector3d(1, 2, 3));
+  ASSERT_EQ(o.items.size(), 1u);
+  EXPECT_EQ(o.items[0].max, std::optional<double>(0.3));
+}
+
+TEST(ConfigTest, UnknownKeyNamesFileAndFullPath) {
+  EXPECT_THAT(ProblemsOf("inner: {gian: 2}\n"), ::testing::ElementsAre(HasSubstr("test.yaml: inner.gian: unknown key")));
+  EXPECT_THAT(ProblemsOf("items: [{metric: m, mx: 1}]\n"), ::testing::ElementsAre(HasSubstr("items.0.mx: unknown key")));
+}
+
+TEST(ConfigTest, WrongTypeNamesKeyAndExpectation) {
+  EXPECT_THAT(ProblemsOf("inner: {count: many}\n"),
+              ::testing::ElementsAre(HasSubstr("inner.count: expected an integer, got 'many'")));
+  EXPECT_THAT(ProblemsOf("offset: [1, 2]\n"), ::testing::ElementsAre(HasSubstr("offset: expected a list of 3 numbers")));
+  EXPECT_THAT(ProblemsOf("inner: 5\n"), ::testing::ElementsAre(HasSubstr("inner: expected a map of keys")));
+}
+
+TEST(ConfigTest, OutOfRangeValueIsReportedByValidate) {
+  EXPECT_THAT(ProblemsOf("inner: {gain: -1}\n"), ::testing::ElementsAre(HasSubstr("test.yaml: inner.gain: must be > 0")));
+}
+
+TEST(ConfigTest, ReportsEveryProblemAtOnce) {
+  EXPECT_EQ(ProblemsOf("nme: a\ninner: {gian: 1, count: x}\n").size(), 3u);
+}
+
+TEST(ConfigTest, MissingFileAndSyntaxErrorNameTheFile) {
+  EXPECT_THROW(
+      {
+        try {
+          Document::Load("/nonexistent/scenario.yaml");
+        } catch (const ConfigError& e) {
+          EXPECT_THAT(e.what(), HasSubstr("/nonexistent/scenario.yaml: file not found"));
+          throw;
+        }
+      },
+      ConfigError);
+  EXPECT_THROW(Document::Parse("a: [1, 2\n", "broken.yaml"), ConfigError);
+}
+
+TEST(ConfigTest, SetOverridesNestedKeysAndListItems) {
+  // GIVEN a document and overrides by path
+  Document doc = Document::Parse("inner: {gain: 1}\nitems: [{metric: m, max: 1}]\n", "t.yaml");
+  doc.Set("inner.gain", "4");
+  doc.Set("items.0.max", "0.001");
+  doc.Set("name", "set");
+  Outer o;
+  Load(doc, o);
+  // THEN the struct sees the overridden values
+  EXPECT_DOUBLE_EQ(o.inner.gain, 4);
+  EXPECT_EQ(o.items[0].max, std::optional<double>(0.001));
+  EXPECT_EQ(o.name, "set");
+  EXPECT_THROW(doc.Set("items.5.max", "1"), ConfigError);
+}
+
+TEST(ConfigTest, WrittenYamlReadsBackToTheSameValues) {
+  // GIVEN a struct with non-round values
+  Outer o;
+  o.name = "round trip";
+  o.inner.gain = 0.1 + 0.2;  // not exactly representable in short decimal
+  o.offset = Eigen::Vector3d(1e-7, -2.5, 3);
+  o.items = {{"a", 0.3}, {"b", std::nullopt}};
+  // WHEN written and read back
+  Outer back;
+  Load(Document::Parse(Writer::ToYaml(o), "written.yaml"), back);
+  // THEN every value is bit-identical
+  EXPECT_EQ(back.name, o.name);
+  EXPECT_EQ(back.inner.gain, o.inner.gain);
+  EXPECT_EQ(back.offset, o.offset);
+  ASSERT_EQ(back.items.size(), 2u);
+  EXPECT_EQ(back.items[1].max, std::nullopt);
+}
+
+}  // namespace
+}  // namespace heli::config

@@ -1,0 +1,88 @@
+#pragma once
+// Fixtures shared by the scenes tests: poses, image conversion and an independent CPU
+// ray-caster of the ground that the GL renderer is checked against.
+#include <Eigen/Geometry>
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/camera_model.h"
+#include "core/signals.h"
+#include "scenes/ground_texture.h"
+#include "scenes/scene_params.h"
+
+namespace heli::scenes::test_util {
+
+/// Camera axes in NED for a camera looking straight down with the image's top to the north,
+/// then turned by `yaw_rad` about down: x_cam = east, y_cam = south, z_cam = down at yaw 0.
+inline Eigen::Quaterniond DownwardCamera(double yaw_rad) {
+  Eigen::Matrix3d r_cam_to_ned;
+  r_cam_to_ned << 0, -1, 0,  //
+      1, 0, 0,               //
+      0, 0, 1;
+  return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * Eigen::Quaterniond(r_cam_to_ned);
+}
+
+/// A pose at `p_cam_ned` with orientation `q_cam_to_ned`.
+inline CameraPose Pose(const Eigen::Vector3d& p_cam_ned, const Eigen::Quaterniond& q_cam_to_ned) {
+  CameraPose pose;
+  pose.p_cam_ned = p_cam_ned;
+  pose.q_cam_to_ned = q_cam_to_ned;
+  return pose;
+}
+
+/// The image's pixels as floats (row-major, stride honoured).
+inline cv::Mat1f ToFloat(const Image& image) {
+  const cv::Mat view(image.height, image.width, CV_8U, const_cast<std::uint8_t*>(image.pixels.data()),
+                     static_cast<size_t>(image.stride));
+  cv::Mat1f out;
+  view.convertTo(out, CV_32F);
+  return out;
+}
+
+/// Mean absolute difference of two equally sized images [DN].
+inline double MeanAbsDiff(const Image& a, const Image& b) {
+  cv::Mat1f diff;
+  cv::absdiff(ToFloat(a), ToFloat(b), diff);
+  return cv::mean(diff)[0];
+}
+
+/// The field as an independent CPU ray-caster sees it: rays through `samples` x `samples`
+/// points in every pixel (pixel (u, v) spans u +- 0.5, v +- 0.5 around its centre, as
+/// FieldIntrinsics defines), each intersected with the ground and shaded by GroundAlbedo and
+/// LitRadiance, averaged. Values in DN (0..255); sky where a ray misses the ground.
+inline cv::Mat1f ReferenceField(const SceneParams& scene, const GroundTextures& textures,
+                                const FieldIntrinsics& k, const CameraPose& pose, int samples = 4) {
+  cv::Mat1f out(k.height_px, k.width_px);
+  const Eigen::Matrix3d r_cam_to_ned = pose.q_cam_to_ned.normalized().toRotationMatrix();
+  for (int v = 0; v < k.height_px; ++v) {
+    for (int u = 0; u < k.width_px; ++u) {
+      double sum = 0;
+      for (int j = 0; j < samples; ++j) {
+        for (int i = 0; i < samples; ++i) {
+          const Eigen::Vector2d uv(u - 0.5 + (i + 0.5) / samples, v - 0.5 + (j + 0.5) / samples);
+          const Eigen::Vector3d ray_ned = r_cam_to_ned * k.Ray(uv);
+          const double range = -pose.p_cam_ned.z() / ray_ned.z();
+          if (ray_ned.z() <= 0 || range <= 0) {
+            sum += scene.sky_radiance;
+            continue;
+          }
+          const Eigen::Vector3d p_ned = pose.p_cam_ned + range * ray_ned;
+          sum += LitRadiance(scene, GroundAlbedo(scene.ground, textures, p_ned.head<2>()));
+        }
+      }
+      out(v, u) = static_cast<float>(255.0 * sum / (samples * samples));
+    }
+  }
+  return out;
+}
+
+/// Shift of `b` relative to `a` [px] (b(x) ~ a(x - shift)) by windowed phase correlation;
+/// `response` gets the peak's strength (near 1 for the same pattern, near 0 for unrelated).
+inline cv::Point2d MeasureShift(const cv::Mat1f& a, const cv::Mat1f& b, double* response) {
+  cv::Mat window;
+  cv::createHanningWindow(window, a.size(), CV_32F);
+  return cv::phaseCorrelate(a, b, window, response);
+}
+
+}  // namespace heli::scenes::test_util

@@ -1,0 +1,111 @@
+#include "vision/observer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/rotation.h"
+
+namespace heli::vision {
+namespace {
+
+StateVector HoverState() {
+  StateVector x = StateVector::Zero();
+  x[kNorth] = 1.2;
+  x[kEast] = -0.4;
+  x[kHeight] = 20.0;
+  x[kHeading] = Rad(35);
+  return x;
+}
+
+const TiltAngles kTilt{Rad(-2.9), Rad(2.2)};
+
+TEST(ObserverTest, FeatureJacobianMatchesFiniteDifferences) {
+  // GIVEN a hovering state and a ground feature in view
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
+  const StateVector x = HoverState();
+  const Eigen::Vector3d feature(4.0, 2.5, 0.0);
+  const auto p = ProjectFeature(x, kTilt, camera, k, feature);
+  ASSERT_TRUE(p.has_value());
+  ASSERT_TRUE(k.Contains(p->uv_px, 0));
+  // THEN each column of H equals the central difference of the projection
+  constexpr double kStep = 1e-6;
+  constexpr double kTolPx = 1e-4;  // central differences of a smooth map, O(step^2) + round-off
+  for (int i = 0; i < 8; ++i) {
+    StateVector d = StateVector::Zero();
+    d[i] = kStep;
+    const Eigen::Vector2d fd =
+        (ProjectFeature(x + d, kTilt, camera, k, feature)->uv_px - ProjectFeature(x - d, kTilt, camera, k, feature)->uv_px) /
+        (2 * kStep);
+    EXPECT_NEAR((fd - p->h.col(i)).norm(), 0.0, kTolPx) << "state " << i;
+  }
+}
+
+TEST(ObserverTest, GroundPointOfPixelInvertsProjection) {
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kOdd);
+  const StateVector x = HoverState();
+  const Eigen::Vector2d uv(100.5, 250.25);
+  const auto ground = GroundPointOfPixel(x, kTilt, camera, k, uv);
+  ASSERT_TRUE(ground.has_value());
+  constexpr double kTolPx = 1e-9;  // exact geometry
+  EXPECT_NEAR((ProjectFeature(x, kTilt, camera, k, *ground)->uv_px - uv).norm(), 0.0, kTolPx);
+}
+
+TEST(ObserverTest, ConvergesToTruthFromNoisyFeatureMeasurements) {
+  // GIVEN features at known world points, a true state offset from the filter's start, and
+  // pixel measurements with 0.3 px noise
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
+  StateVector truth = HoverState();
+  ObserverParams params;
+  StateVector x0 = truth;
+  x0[kNorth] += 0.10;
+  x0[kEast] -= 0.08;
+  x0[kHeight] += 0.10;
+  x0[kHeading] += Rad(0.3);
+  Observer observer(params, x0, 0);
+  std::mt19937 gen(5);
+  std::normal_distribution<double> noise(0.0, 0.3);  // test data only, not simulation code
+  const std::vector<Eigen::Vector3d> features = {{3, 2, 0}, {-4, 3, 0}, {5, -5, 0}, {-3, -4, 0}, {0, 6, 0}};
+  // WHEN 50 cycles of 40 ms are filtered while the truth stands still
+  for (int cycle = 1; cycle <= 50; ++cycle) {
+    observer.Predict(cycle * 40000);
+    for (const Eigen::Vector3d& f : features) {
+      const Eigen::Vector2d z = ProjectFeature(truth, kTilt, camera, k, f)->uv_px + Eigen::Vector2d(noise(gen), noise(gen));
+      const auto predicted = ProjectFeature(observer.x(), kTilt, camera, k, f);
+      ASSERT_LT(observer.FeatureNis(*predicted, z), params.gate_chi2);
+      observer.UpdateFeature(*predicted, z);
+    }
+  }
+  // THEN the estimate is within a centimetre-level band of the truth and inside its covariance
+  constexpr double kPositionTol = 0.03;  // [m] 0.3 px at ~3 cm/px, averaged over 250 measurements
+  EXPECT_NEAR(observer.x()[kNorth], truth[kNorth], kPositionTol);
+  EXPECT_NEAR(observer.x()[kEast], truth[kEast], kPositionTol);
+  EXPECT_NEAR(observer.x()[kHeight], truth[kHeight], kPositionTol);
+  constexpr double kHeadingTol = 0.002;  // [rad]
+  EXPECT_NEAR(observer.x()[kHeading], truth[kHeading], kHeadingTol);
+  constexpr double kSigmas = 4.0;  // consistency: error within 4 sigma
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(std::abs(observer.x()[i] - truth[i]), kSigmas * std::sqrt(observer.p()(i, i)) + 1e-4) << i;
+  }
+}
+
+TEST(ObserverTest, HeightAndHeadingMeasurementsPullTheState) {
+  ObserverParams params;
+  StateVector x0 = HoverState();
+  Observer observer(params, x0, 0);
+  for (int i = 1; i <= 100; ++i) {
+    observer.Predict(i * 40000);
+    observer.UpdateHeight(21.0);
+    observer.UpdateHeading(x0[kHeading] + Rad(1.0));
+  }
+  constexpr double kTol = 0.02;  // converged to the repeated measurement
+  EXPECT_NEAR(observer.x()[kHeight], 21.0, kTol);
+  EXPECT_NEAR(observer.x()[kHeading], x0[kHeading] + Rad(1.0), kTol);
+}
+
+}  // namespace
+}  // namespace heli::vision
