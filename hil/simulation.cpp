@@ -101,6 +101,7 @@ RunOutcome RunClosedLoop(const RunConfig& c, const std::string& run_dir) {
 
   MetricsAccumulator metrics(c);
   TelemetryWriter telemetry(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m);
+  FeatureLogWriter feature_log(run_dir + "/features.csv");
   TruthHistory history;
   std::deque<NavEstimate> in_flight;  // estimates on their way to the controller
   std::vector<Event> events = c.events;
@@ -149,6 +150,7 @@ RunOutcome RunClosedLoop(const RunConfig& c, const std::string& run_dir) {
         NavEstimate nav = onboard.OnField(field);
         nav.available_us = nav.t_us + latency_us;
         metrics.OnEstimate(nav, history.At(nav.t_us));
+        feature_log.Write(nav.t_us, onboard.vision().reports());
         in_flight.push_back(nav);
       }
       std::optional<Command> next;
@@ -176,6 +178,7 @@ RunOutcome RunClosedLoop(const RunConfig& c, const std::string& run_dir) {
     outcome.divergence = e.what();
   }
   telemetry.Flush();
+  feature_log.Flush();
   times.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
   outcome.metrics = metrics.Finish(outcome.diverged, k * tick_us);
   return outcome;

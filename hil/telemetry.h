@@ -6,6 +6,7 @@
 
 #include "core/signals.h"
 #include "core/truth.h"
+#include "vision/vision_sensor.h"
 
 namespace heli::hil {
 
@@ -29,6 +30,18 @@ class TelemetryWriter {
  private:
   std::ofstream out_;
   double start_north_m_, start_east_m_;
+};
+
+/// features.csv: one row per feature and vision cycle (predicted and measured pixel,
+/// correlation peak, innovation, status).
+class FeatureLogWriter {
+ public:
+  explicit FeatureLogWriter(const std::string& path);
+  void Write(TimeUs image_t_us, const std::vector<vision::FeatureReport>& reports);
+  void Flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
 };
 
 }  // namespace heli::hil

@@ -1,4 +1,6 @@
 # The downward camera (the paper's): lens, CCD, mounting and sensor effects.
+# Every value here is the code's default (core/camera_model.h, scenes/camera_sensor.h);
+# tests/scenes/scene_files_test.cpp keeps the two in step.
 geometry:
   focal_length_mm: 8.0        # the paper's 8 mm wide-angle lens
   sensor_width_mm: 8.8        # 2/3-inch CCD active area
@@ -11,9 +13,11 @@ geometry:
   mount_roll_deg: 0.0         # mount angles from straight down, image top to the nose
   mount_pitch_deg: 0.0
   mount_yaw_deg: 0.0
+# What the CCD and frame grabber do to the rendered radiance, in this order: vignetting,
+# gain, shot + read noise, rounding to 8 bits, the gray-level lookup table.
 effects:
-  gain: 1.0                   # video amplifier gain
-  full_well_electrons: 20000  # electrons at full scale at unit gain: photon shot noise
-  read_noise_dn: 0.8          # readout and amplifier noise [DN rms]
-  vignetting: 0.3             # share of the lens' natural cos^4 falloff
-  gray_levels: 45             # the frame grabber's lookup table (the paper's 45 gray levels)
+  gain: 1.0                   # video amplifier gain [-]; 1 maps radiance 1 to 255 DN
+  full_well_electrons: 20000  # electrons at 255 DN, unit gain: a 1990s interline CCD; shot noise ~1.3 DN rms at mid-gray
+  read_noise_dn: 0.8          # readout and amplifier noise [DN rms]: ~50 dB SNR of analogue PAL video
+  vignetting: 0.3             # share of the lens' natural cos^4 falloff left after the lens design (0 none, 1 all): corners ~15 % darker
+  gray_levels: 45             # outputs of the frame grabber's lookup table, spread over 0..255 (the paper's 45 gray levels)

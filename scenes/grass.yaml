@@ -1,4 +1,47 @@
-# A grass field: the default scene (every key of scenes/scene_params.h may be set here).
+# A grass field: the default scene. Every value here is the code's default
+# (scenes/scene_params.h); tests/scenes/scene_files_test.cpp keeps the two in step.
+# Radiance is a fraction of the camera's full scale (1 = 255 DN at unit gain).
 ground:
-  style: grass
-brightness: 1.0
+  style: grass           # the texture generator
+  extent_m: 600.0        # ground square around the camera's nadir [m]: covers the view up to ~150 m high and +-60 deg tilt at 20 m
+  mean_albedo: 0.5       # albedo where every layer is mid-gray: mid-scale radiance
+  max_anisotropy: 4.0    # anisotropic filtering limit (1 = off): field pixels are 1:2, so 2 keeps horizontal detail; llvmpipe pays ~2x
+  # Three layers; their tiles (20, 111.7, 733.3 m) share no simple ratio, so no repeat shows.
+  fine:                  # ~2 cm texels: stones, clods and tufts, the corners a 30x28 template locks onto at 20 m
+    tile_m: 20.0
+    texture_px: 1024
+    contrast: 0.55       # weight of the layer's deviation from mid-gray in the albedo
+    noise_cell_m: 0.5    # coarsest value-noise cell [m]; octaves halve it down to 2 texels
+    noise_persistence: 0.6  # amplitude ratio from one octave to the next
+    patch_weight: 0.4    # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_levels: 4      # gray bands of the posterized noise
+    shapes_per_m2: 3.0   # sharp-edged polygons/ellipses: ~4 in every 0.9 m x 1.7 m template at 20 m
+    shape_min_m: 0.06    # two pixels across at 20 m
+    shape_max_m: 0.5
+  mid:                   # ~0.2 m texels: worn patches, clover, molehills
+    tile_m: 111.7
+    texture_px: 512
+    contrast: 0.25
+    noise_cell_m: 8.0
+    noise_persistence: 0.55
+    patch_weight: 0.5
+    patch_levels: 4
+    shapes_per_m2: 0.02
+    shape_min_m: 0.5
+    shape_max_m: 2.5
+  large:                 # ~1.4 m texels: fields, tracks and shading over hundreds of metres
+    tile_m: 733.3
+    texture_px: 512
+    contrast: 0.2
+    noise_cell_m: 120.0
+    noise_persistence: 0.5
+    patch_weight: 0.4
+    patch_levels: 3
+    shapes_per_m2: 0.0002
+    shape_min_m: 10.0
+    shape_max_m: 60.0
+brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
+contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)
+sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)
+near_m: 0.05             # near clip plane [m]: closest a surface may come to the lens
+far_m: 5000.0            # far clip plane [m]

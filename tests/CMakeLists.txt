@@ -51,3 +51,17 @@ foreach(stage vision control)
     set_tests_properties(boundary.${stage}_${what} PROPERTIES LABELS unit RESOURCE_LOCK build)
   endforeach()
 endforeach()
+
+add_test(NAME boundary.source_rules
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/ScanSources.cmake)
+set_tests_properties(boundary.source_rules PROPERTIES LABELS unit)
+
+# Closed-loop scenario runs: heli-hil judges the scenario's criteria against the truth and
+# exits non-zero when one fails.
+file(GLOB scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenarios/*.yaml")
+foreach(scenario IN LISTS scenarios)
+  get_filename_component(name "${scenario}" NAME_WE)
+  add_test(NAME scenario.${name}
+           COMMAND heli-hil run "${scenario}" --quiet --out "${CMAKE_BINARY_DIR}/scenario_runs/${name}")
+  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 1800)
+endforeach()

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <numeric>
 #include <opencv2/core.hpp>
 
 #include "core/check.h"
@@ -202,39 +204,40 @@ struct WindowSums {
   std::vector<std::int32_t> sum_sq;
 };
 
-// Column sums over the template height, slid down; row sums of those, slid across.
+// Column sums over the template height, slid down; row sums of those, slid across. (Sizes
+// are copied to locals: stores through int32_t* could alias the struct's ints, which keeps GCC
+// from vectorizing.)
 WindowSums BoxSums(const PackedWindow& w, int tw, int th) {
-  WindowSums s{std::vector<std::int32_t>(static_cast<size_t>(w.pitch) * w.ny, 0),
-               std::vector<std::int32_t>(static_cast<size_t>(w.pitch) * w.ny, 0)};
-  std::vector<std::int32_t> col(w.width, 0), col_sq(w.width, 0);
-  const auto row = [&w](int y) { return w.pixels.data() + static_cast<size_t>(y) * w.stride; };
+  const int width = w.width, nx = w.nx, ny = w.ny, pitch = w.pitch, stride = w.stride;
+  const std::uint8_t* px = w.pixels.data();
+  WindowSums s{std::vector<std::int32_t>(static_cast<size_t>(pitch) * ny, 0),
+               std::vector<std::int32_t>(static_cast<size_t>(pitch) * ny, 0)};
+  std::vector<std::int32_t> col_v(width, 0), col_sq_v(width, 0);
+  std::int32_t* col = col_v.data();
+  std::int32_t* col_sq = col_sq_v.data();
   for (int y = 0; y < th; ++y) {
-    for (int x = 0; x < w.width; ++x) {
-      col[x] += row(y)[x];
-      col_sq[x] += row(y)[x] * row(y)[x];
+    const std::uint8_t* row = px + static_cast<size_t>(y) * stride;
+    for (int x = 0; x < width; ++x) {
+      col[x] += row[x];
+      col_sq[x] += row[x] * row[x];
     }
   }
-  for (int dy = 0; dy < w.ny; ++dy) {
+  for (int dy = 0; dy < ny; ++dy) {
     if (dy > 0) {
-      const std::uint8_t* out_row = row(dy - 1);
-      const std::uint8_t* in_row = row(dy + th - 1);
-      for (int x = 0; x < w.width; ++x) {
+      const std::uint8_t* out_row = px + static_cast<size_t>(dy - 1) * stride;
+      const std::uint8_t* in_row = px + static_cast<size_t>(dy + th - 1) * stride;
+      for (int x = 0; x < width; ++x) {
         col[x] += in_row[x] - out_row[x];
         col_sq[x] += in_row[x] * in_row[x] - out_row[x] * out_row[x];
       }
     }
-    std::int32_t sum = 0, sum_sq = 0;
-    for (int x = 0; x < tw; ++x) {
-      sum += col[x];
-      sum_sq += col_sq[x];
-    }
-    for (int dx = 0; dx < w.nx; ++dx) {
-      if (dx > 0) {
-        sum += col[dx + tw - 1] - col[dx - 1];
-        sum_sq += col_sq[dx + tw - 1] - col_sq[dx - 1];
-      }
-      s.sum[dy * w.pitch + dx] = sum;
-      s.sum_sq[dy * w.pitch + dx] = sum_sq;
+    std::int32_t* sum = s.sum.data() + static_cast<size_t>(dy) * pitch;
+    std::int32_t* sum_sq = s.sum_sq.data() + static_cast<size_t>(dy) * pitch;
+    sum[0] = std::accumulate(col, col + tw, 0);
+    sum_sq[0] = std::accumulate(col_sq, col_sq + tw, 0);
+    for (int dx = 1; dx < nx; ++dx) {
+      sum[dx] = sum[dx - 1] + col[dx + tw - 1] - col[dx - 1];
+      sum_sq[dx] = sum_sq[dx - 1] + col_sq[dx + tw - 1] - col_sq[dx - 1];
     }
   }
   return s;
@@ -243,34 +246,36 @@ WindowSums BoxSums(const PackedWindow& w, int tw, int th) {
 // max - min under the template at every position (linear standardization only): sliding
 // maxima and minima along rows, then down columns; the loops over positions vectorize.
 std::vector<std::int32_t> BoxRanges(const PackedWindow& w, int tw, int th) {
-  std::vector<std::uint8_t> row_max(static_cast<size_t>(w.height) * w.nx);
+  const int height = w.height, nx = w.nx, ny = w.ny, pitch = w.pitch, stride = w.stride;
+  std::vector<std::uint8_t> row_max(static_cast<size_t>(height) * nx);
   std::vector<std::uint8_t> row_min(row_max.size());
-  for (int y = 0; y < w.height; ++y) {
-    const std::uint8_t* px = w.pixels.data() + static_cast<size_t>(y) * w.stride;
-    std::uint8_t* mx = row_max.data() + static_cast<size_t>(y) * w.nx;
-    std::uint8_t* mn = row_min.data() + static_cast<size_t>(y) * w.nx;
-    std::copy(px, px + w.nx, mx);
-    std::copy(px, px + w.nx, mn);
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* px = w.pixels.data() + static_cast<size_t>(y) * stride;
+    std::uint8_t* mx = row_max.data() + static_cast<size_t>(y) * nx;
+    std::uint8_t* mn = row_min.data() + static_cast<size_t>(y) * nx;
+    std::copy(px, px + nx, mx);
+    std::copy(px, px + nx, mn);
     for (int c = 1; c < tw; ++c) {
-      for (int dx = 0; dx < w.nx; ++dx) {
+      for (int dx = 0; dx < nx; ++dx) {
         mx[dx] = std::max(mx[dx], px[dx + c]);
         mn[dx] = std::min(mn[dx], px[dx + c]);
       }
     }
   }
-  std::vector<std::int32_t> range(static_cast<size_t>(w.pitch) * w.ny, 0);
-  std::vector<std::uint8_t> mx(w.nx), mn(w.nx);
-  for (int dy = 0; dy < w.ny; ++dy) {
-    std::fill(mx.begin(), mx.end(), std::uint8_t{0});
-    std::fill(mn.begin(), mn.end(), std::uint8_t{255});
-    for (int r = 0; r < th; ++r) {
-      const size_t base = static_cast<size_t>(dy + r) * w.nx;
-      for (int dx = 0; dx < w.nx; ++dx) {
-        mx[dx] = std::max(mx[dx], row_max[base + dx]);
-        mn[dx] = std::min(mn[dx], row_min[base + dx]);
+  std::vector<std::int32_t> range(static_cast<size_t>(pitch) * ny, 0);
+  std::vector<std::uint8_t> mx(nx), mn(nx);
+  for (int dy = 0; dy < ny; ++dy) {
+    std::copy_n(row_max.data() + static_cast<size_t>(dy) * nx, nx, mx.data());
+    std::copy_n(row_min.data() + static_cast<size_t>(dy) * nx, nx, mn.data());
+    for (int r = 1; r < th; ++r) {
+      const std::uint8_t* rmx = row_max.data() + static_cast<size_t>(dy + r) * nx;
+      const std::uint8_t* rmn = row_min.data() + static_cast<size_t>(dy + r) * nx;
+      for (int dx = 0; dx < nx; ++dx) {
+        mx[dx] = std::max(mx[dx], rmx[dx]);
+        mn[dx] = std::min(mn[dx], rmn[dx]);
       }
     }
-    for (int dx = 0; dx < w.nx; ++dx) range[dy * w.pitch + dx] = mx[dx] - mn[dx];
+    for (int dx = 0; dx < nx; ++dx) range[static_cast<size_t>(dy) * pitch + dx] = mx[dx] - mn[dx];
   }
   return range;
 }
@@ -291,34 +296,12 @@ TemplateTerms TermsOf(const NccTemplate& t) {
   return {n, sum_t, n * static_cast<double>(t.sum_sq) - sum_t * sum_t, static_cast<double>(t.range)};
 }
 
-// One row of Pearson correlations from the exact integer sums: numerator N sum T w - S_t S_w
-// and N^2 x variances are exact in double (every product is below 2^53). 0 where template or
-// window has no contrast. Branch-free, so the loop vectorizes.
-void EuclideanRow(const TemplateTerms& k, const std::int32_t* cross, const std::int32_t* sum,
-                  const std::int32_t* sum_sq, int count, float* out) {
-  for (int i = 0; i < count; ++i) {
-    const double sum_w = sum[i];
-    const double num = k.n * (cross[i] + kBias * sum_w) - k.sum_t * sum_w;
-    const double denom = k.var_t * (k.n * sum_sq[i] - sum_w * sum_w);
-    const bool contrast = denom > 0;
-    const double r = std::clamp(num / std::sqrt(contrast ? denom : 1.0), -1.0, 1.0);
-    out[i] = contrast ? static_cast<float>(r) : 0.0f;
-  }
-}
-
-// Linear standardization: covariance over (N x template variance) scaled by range_t / range_w,
-// so that any gain/offset copy of the template scores 1.
-void LinearRow(const TemplateTerms& k, const std::int32_t* cross, const std::int32_t* sum,
-               const std::int32_t* range, int count, float* out) {
-  for (int i = 0; i < count; ++i) {
-    const double sum_w = sum[i];
-    const double num = k.n * (cross[i] + kBias * sum_w) - k.sum_t * sum_w;
-    const double denom = k.var_t * range[i];
-    const bool contrast = denom > 0;
-    out[i] = contrast ? static_cast<float>(num * k.range_t / (contrast ? denom : 1.0)) : 0.0f;
-  }
-}
-
+// Correlation at every position from the exact integer sums: the numerator N sum T w - S_t S_w
+// and the N^2 x variances are exact in double (every product is below 2^53).
+//   euclidean: num / sqrt(var_t var_w)         linear: num / (var_t range_w) x range_t
+// 0 where template or window has no contrast. The loops are branch-free so that they
+// vectorize; the square roots go through cv::sqrt, which is vectorized where std::sqrt is not
+// (it may set errno).
 void Normalize(const NccTemplate& t, const PackedWindow& w, const std::vector<std::int32_t>& cross,
                cv::Mat& out) {
   const WindowSums s = BoxSums(w, t.width_px, t.height_px);
@@ -326,13 +309,30 @@ void Normalize(const NccTemplate& t, const PackedWindow& w, const std::vector<st
   const bool linear = t.standardization == Standardization::kLinear;
   const std::vector<std::int32_t> range = linear ? BoxRanges(w, t.width_px, t.height_px)
                                                  : std::vector<std::int32_t>();
+  const int count = w.pitch * w.ny;  // padding positions have zero sums: they come out 0
+  std::vector<double> num(count), denom(count);
+  for (int i = 0; i < count; ++i) {
+    const double sum_w = s.sum[i];
+    num[i] = k.n * (cross[i] + kBias * sum_w) - k.sum_t * sum_w;
+    denom[i] = k.var_t * (linear ? range[i] : k.n * s.sum_sq[i] - sum_w * sum_w);
+  }
+  const double scale = linear ? k.range_t : 1.0;
+  const double bound = linear ? std::numeric_limits<double>::infinity() : 1.0;  // |r| <= 1 up to rounding
+  if (!linear) {
+    cv::Mat d(1, count, CV_64F, denom.data());
+    cv::sqrt(d, d);
+  }
   out.create(w.ny, w.nx, CV_32F);
   for (int dy = 0; dy < w.ny; ++dy) {
-    const size_t row = static_cast<size_t>(dy) * w.pitch;
-    if (linear) {
-      LinearRow(k, &cross[row], &s.sum[row], &range[row], w.nx, out.ptr<float>(dy));
-    } else {
-      EuclideanRow(k, &cross[row], &s.sum[row], &s.sum_sq[row], w.nx, out.ptr<float>(dy));
+    float* row = out.ptr<float>(dy);
+    const int base = dy * w.pitch;
+    for (int dx = 0; dx < w.nx; ++dx) {
+      const double d = denom[base + dx];
+      // d >= 0 (exact non-negative integers, or a root of one). Arithmetic instead of a
+      // select keeps the division finite where d = 0 and lets GCC vectorize the loop.
+      const double contrast = d > 0 ? 1.0 : 0.0;
+      const double r = num[base + dx] * contrast / (d + (1.0 - contrast)) * scale;
+      row[dx] = static_cast<float>(std::min(bound, std::max(-bound, r)));
     }
   }
 }

@@ -8,6 +8,12 @@
 namespace heli::vision {
 namespace {
 
+Eigen::Matrix3d Skew(const Eigen::Vector3d& w) {
+  Eigen::Matrix3d s;
+  s << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return s;
+}
+
 Eigen::Matrix3d BodyToNed(double psi, const TiltAngles& tilt) {
   return QuatFromEuler321({psi, tilt.theta, tilt.phi}).toRotationMatrix();
 }
@@ -22,6 +28,7 @@ std::vector<std::string> ObserverParams::Validate() const {
   p.Require(pixel_noise_px > 0, "pixel_noise_px", "must be > 0");
   p.Require(height_noise_m > 0, "height_noise_m", "must be > 0");
   p.Require(heading_noise_deg > 0, "heading_noise_deg", "must be > 0");
+  p.Require(tilt_noise_deg >= 0, "tilt_noise_deg", "must be >= 0");
   p.Require(gate_chi2 > 0, "gate_chi2", "must be > 0");
   p.Require(initial_position_sigma_m > 0, "initial_position_sigma_m", "must be > 0");
   p.Require(initial_velocity_sigma_mps > 0, "initial_velocity_sigma_mps", "must be > 0");
@@ -57,12 +64,21 @@ std::optional<FeatureProjection> ProjectFeature(const StateVector& x, const Tilt
   d_p_d_neh.col(2) = r_ned_to_cam * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d d_p_d_psi = -r_cam_to_body.transpose() * r_body_to_ned.transpose() *
                                     Eigen::Vector3d::UnitZ().cross(v_ned);
+  // Roll and pitch enter through R_body_to_ned = Rz(psi) Ry(theta) Rx(phi).
+  const Eigen::Matrix3d rz = Eigen::AngleAxisd(x[kHeading], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d ry = Eigen::AngleAxisd(tilt.theta, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d rx = Eigen::AngleAxisd(tilt.phi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d d_r_d_phi = rz * ry * rx * Skew(Eigen::Vector3d::UnitX());
+  const Eigen::Matrix3d d_r_d_theta = rz * ry * Skew(Eigen::Vector3d::UnitY()) * rx;
+  const Eigen::Matrix3d r_body_to_cam = r_cam_to_body.transpose();
   const Eigen::Matrix<double, 2, 3> j_proj = intrinsics.ProjectJacobian(p_in_cam);
   FeatureProjection out;
   out.uv_px = *uv;
   out.h.setZero();
   out.h.block<2, 3>(0, kNorth) = j_proj * d_p_d_neh;
   out.h.col(kHeading) = j_proj * d_p_d_psi;
+  out.h_tilt.col(0) = j_proj * (r_body_to_cam * d_r_d_phi.transpose() * v_ned);
+  out.h_tilt.col(1) = j_proj * (r_body_to_cam * d_r_d_theta.transpose() * v_ned);
   return out;
 }
 
@@ -139,17 +155,29 @@ void Observer::UpdateHeading(double psi) {
   Update(h, innovation, r);
 }
 
-double Observer::FeatureNis(const FeatureProjection& predicted, const Eigen::Vector2d& uv_measured_px) const {
-  const Eigen::Vector2d nu = uv_measured_px - predicted.uv_px;
-  const Eigen::Matrix2d s = predicted.h * p_ * predicted.h.transpose() +
+double Observer::FeatureNis(const FeatureMeasurement& m) const {
+  const Eigen::Vector2d nu = m.uv_px - m.predicted.uv_px;
+  const double tilt_var = std::pow(Rad(params_.tilt_noise_deg), 2);
+  const Eigen::Matrix2d s = m.predicted.h * p_ * m.predicted.h.transpose() +
+                            tilt_var * m.predicted.h_tilt * m.predicted.h_tilt.transpose() +
                             Eigen::Matrix2d::Identity() * std::pow(params_.pixel_noise_px, 2);
   return nu.dot(s.ldlt().solve(nu));
 }
 
-void Observer::UpdateFeature(const FeatureProjection& predicted, const Eigen::Vector2d& uv_measured_px) {
-  const Eigen::Vector2d nu = uv_measured_px - predicted.uv_px;
-  const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * std::pow(params_.pixel_noise_px, 2);
-  Update(predicted.h, nu, r);
+void Observer::UpdateFeatures(const std::vector<FeatureMeasurement>& measurements) {
+  const int n = static_cast<int>(measurements.size());
+  if (n == 0) return;
+  Eigen::MatrixXd h(2 * n, 8), h_tilt(2 * n, 2);
+  Eigen::VectorXd nu(2 * n);
+  for (int i = 0; i < n; ++i) {
+    h.block<2, 8>(2 * i, 0) = measurements[i].predicted.h;
+    h_tilt.block<2, 2>(2 * i, 0) = measurements[i].predicted.h_tilt;
+    nu.segment<2>(2 * i) = measurements[i].uv_px - measurements[i].predicted.uv_px;
+  }
+  const double tilt_var = std::pow(Rad(params_.tilt_noise_deg), 2);
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Identity(2 * n, 2 * n) * std::pow(params_.pixel_noise_px, 2) +
+                            tilt_var * h_tilt * h_tilt.transpose();
+  Update(h, nu, r);
 }
 
 }  // namespace heli::vision

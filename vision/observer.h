@@ -27,6 +27,7 @@ struct ObserverParams {
   double pixel_noise_px{0.35};         ///< 1-sigma of a feature's measured position
   double height_noise_m{0.15};         ///< 1-sigma of the radio height after attitude correction
   double heading_noise_deg{0.3};       ///< 1-sigma of the AHRS heading as a measurement
+  double tilt_noise_deg{0.05};         ///< 1-sigma of the AHRS roll and pitch the model uses
   double gate_chi2{13.8};              ///< per-feature innovation gate, 2 dof (99.9 %)
   double initial_position_sigma_m{0.05};
   double initial_velocity_sigma_mps{0.3};
@@ -36,7 +37,8 @@ struct ObserverParams {
     v("horizontal_accel_noise", horizontal_accel_noise);
     v("vertical_accel_noise", vertical_accel_noise); v("yaw_accel_noise", yaw_accel_noise);
     v("pixel_noise_px", pixel_noise_px); v("height_noise_m", height_noise_m);
-    v("heading_noise_deg", heading_noise_deg); v("gate_chi2", gate_chi2);
+    v("heading_noise_deg", heading_noise_deg); v("tilt_noise_deg", tilt_noise_deg);
+    v("gate_chi2", gate_chi2);
     v("initial_position_sigma_m", initial_position_sigma_m);
     v("initial_velocity_sigma_mps", initial_velocity_sigma_mps);
   }
@@ -59,6 +61,13 @@ struct CameraPoseEstimate {
 struct FeatureProjection {
   Eigen::Vector2d uv_px;
   Eigen::Matrix<double, 2, 8> h;  ///< d(uv)/d(state)
+  Eigen::Matrix<double, 2, 2> h_tilt;  ///< d(uv)/d(roll, pitch): the AHRS error enters here
+};
+
+/// A feature's predicted projection beside its measured pixel.
+struct FeatureMeasurement {
+  FeatureProjection predicted;
+  Eigen::Vector2d uv_px;
 };
 
 CameraPoseEstimate CameraPoseFromState(const StateVector& x, const TiltAngles& tilt,
@@ -87,10 +96,12 @@ class Observer {
   void UpdateHeight(double height_m);
   /// AHRS heading as a direct measurement of the heading.
   void UpdateHeading(double psi);
-  /// Normalized innovation squared of a feature measurement (for gating).
-  double FeatureNis(const FeatureProjection& predicted, const Eigen::Vector2d& uv_measured_px) const;
-  /// Applies a feature measurement.
-  void UpdateFeature(const FeatureProjection& predicted, const Eigen::Vector2d& uv_measured_px);
+  /// Normalized innovation squared of a feature measurement (for gating), with the pixel
+  /// noise and the AHRS tilt error in its covariance.
+  double FeatureNis(const FeatureMeasurement& m) const;
+  /// Applies the features of one image together. The AHRS tilt error is common to all of
+  /// them, so their innovations are correlated: one batch update with the full covariance.
+  void UpdateFeatures(const std::vector<FeatureMeasurement>& measurements);
 
   const StateVector& x() const { return x_; }
   const StateMatrix& p() const { return p_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/check.h"
 #include "core/config.h"
 #include "core/rotation.h"
 #include "vision/vision_image.h"
@@ -122,41 +123,37 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
 
 int VisionSensor::UpdateWithMatches(const std::vector<Match>& matches, const FieldIntrinsics& k,
                                     const TiltAngles& tilt) {
-  int used = 0;
-  std::vector<bool> matched(tracks_.size(), false);
+  // Gate each match against the prediction, then update with the accepted ones together.
+  std::vector<FeatureMeasurement> accepted;
+  std::vector<bool> used(tracks_.size(), false);
   for (const Match& match : matches) {
-    Track& track = tracks_[match.track];
-    // Re-linearize at the state updated by the features before this one.
+    const Track& track = tracks_[match.track];
     const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
-    FeatureReport* report = nullptr;
-    for (FeatureReport& r : reports_) {
-      if (r.id == track.id) report = &r;
-    }
     if (!predicted) continue;
-    const double nis = observer_->FeatureNis(*predicted, match.uv_px);
-    if (report) report->nis = nis;
+    const FeatureMeasurement m{*predicted, match.uv_px};
+    const double nis = observer_->FeatureNis(m);
+    FeatureReport& report = ReportOf(track.id);
+    report.nis = nis;
     if (nis > params_.observer.gate_chi2) continue;
-    observer_->UpdateFeature(*predicted, match.uv_px);
-    matched[match.track] = true;
-    if (report) report->status = FeatureStatus::kTracked;
-    ++used;
+    report.status = FeatureStatus::kTracked;
+    used[match.track] = true;
+    accepted.push_back(m);
   }
-  for (size_t i = 0; i < tracks_.size(); ++i) {
-    if (matched[i]) {
-      tracks_[i].misses = 0;
-    } else {
-      ++tracks_[i].misses;
-    }
-  }
-  return used;
+  observer_->UpdateFeatures(accepted);
+  for (size_t i = 0; i < tracks_.size(); ++i) tracks_[i].misses = used[i] ? 0 : tracks_[i].misses + 1;
+  return static_cast<int>(accepted.size());
+}
+
+FeatureReport& VisionSensor::ReportOf(int id) {
+  const auto it = std::find_if(reports_.begin(), reports_.end(), [id](const FeatureReport& r) { return r.id == id; });
+  HELI_CHECK(it != reports_.end(), "no report for feature " << id);
+  return *it;
 }
 
 void VisionSensor::DropMissedTracks() {
   const int max_misses = params_.tracking.max_misses;
-  for (FeatureReport& r : reports_) {
-    for (const Track& t : tracks_) {
-      if (t.id == r.id && t.misses > max_misses) r.status = FeatureStatus::kDropped;
-    }
+  for (const Track& t : tracks_) {
+    if (t.misses > max_misses) ReportOf(t.id).status = FeatureStatus::kDropped;
   }
   std::erase_if(tracks_, [max_misses](const Track& t) { return t.misses > max_misses; });
 }

@@ -89,6 +89,7 @@ class VisionSensor {
   std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
   int UpdateWithMatches(const std::vector<Match>& matches, const FieldIntrinsics& k, const TiltAngles& tilt);
   void DropMissedTracks();
+  FeatureReport& ReportOf(int id);
   void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
   NavEstimate MakeEstimate(TimeUs t_us, int used) const;
 

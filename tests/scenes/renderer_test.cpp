@@ -29,10 +29,10 @@ constexpr std::uint64_t kSeed = 7;
 // The brief's bound on geometric error: well under what the tracker resolves, and well under
 // the half pixel an off-by-half-pixel or parity mistake would cause.
 constexpr double kGeometryTolerancePx = 0.3;
-// Phase correlation of the same pattern peaks near 1 (~0.2-0.5 here, as mipmap blur and a
-// sub-pixel shift spread it); unrelated images stay below ~0.05.
-constexpr double kMinMatchResponse = 0.1;
-// Half a field line is what interlace puts between the fields; measured to far better.
+// Aligned, the render and its CPU reference correlate at ~0.999 (they differ by mipmap blur
+// and 8-bit rounding); unrelated patterns at < 0.1.
+constexpr double kMinMatchNcc = 0.9;
+// Half a field line is what interlace puts between the fields; the shift fit is good to ~0.05.
 constexpr double kInterlaceTolerancePx = 0.1;
 constexpr double kHeight20m = 20.0;
 
@@ -60,10 +60,9 @@ class RendererTest : public ::testing::Test {
     return ReferenceField(scene_, textures_, MakeFieldIntrinsics(geometry_, parity), pose);
   }
   static bool MatchesReference(const cv::Mat1f& reference, const Image& rendered) {
-    double response = 0;
-    const cv::Point2d shift = MeasureShift(reference, ToFloat(rendered), &response);
-    return std::abs(shift.x) < kGeometryTolerancePx && std::abs(shift.y) < kGeometryTolerancePx &&
-           response > kMinMatchResponse;
+    const test_util::ShiftFit fit = MeasureShift(reference, ToFloat(rendered));
+    return std::abs(fit.shift_px.x) < kGeometryTolerancePx && std::abs(fit.shift_px.y) < kGeometryTolerancePx &&
+           fit.ncc > kMinMatchNcc;
   }
 
   static inline SceneParams scene_{};
@@ -113,11 +112,10 @@ TEST_F(RendererTest, MatchesCpuRayCastThroughThePixelCentres) {
     const Image rendered = Render(c.pose, c.parity);
     const cv::Mat1f reference = Reference(c.pose, c.parity);
     // THEN the two patterns coincide to a fraction of a pixel
-    double response = 0;
-    const cv::Point2d shift = MeasureShift(reference, ToFloat(rendered), &response);
-    EXPECT_NEAR(shift.x, 0.0, kGeometryTolerancePx) << c.name;
-    EXPECT_NEAR(shift.y, 0.0, kGeometryTolerancePx) << c.name;
-    EXPECT_GT(response, kMinMatchResponse) << c.name;
+    const test_util::ShiftFit fit = MeasureShift(reference, ToFloat(rendered));
+    EXPECT_NEAR(fit.shift_px.x, 0.0, kGeometryTolerancePx) << c.name;
+    EXPECT_NEAR(fit.shift_px.y, 0.0, kGeometryTolerancePx) << c.name;
+    EXPECT_GT(fit.ncc, kMinMatchNcc) << c.name;
   }
 }
 
@@ -145,8 +143,7 @@ TEST_F(RendererTest, ImageShiftMatchesTheProjectedShiftOfTheGround) {
     const CameraPose a = Pose({2.0, -1.0, -kHeight20m}, DownwardCamera(yaw));
     const CameraPose b = Pose(a.p_cam_ned + Eigen::Vector3d(0.31, 0.17, 0.0), a.q_cam_to_ned);
     // WHEN both are rendered
-    double response = 0;
-    const cv::Point2d measured = MeasureShift(ToFloat(Render(a)), ToFloat(Render(b)), &response);
+    const test_util::ShiftFit measured = MeasureShift(ToFloat(Render(a)), ToFloat(Render(b)));
     // THEN the image moved as FieldIntrinsics::Project moves the ground point in view
     const FieldIntrinsics k = MakeFieldIntrinsics(geometry_, FieldParity::kEven);
     const Eigen::Vector3d p_ground_ned(a.p_cam_ned.x(), a.p_cam_ned.y(), 0.0);
@@ -154,20 +151,19 @@ TEST_F(RendererTest, ImageShiftMatchesTheProjectedShiftOfTheGround) {
       return Eigen::Vector3d(p.q_cam_to_ned.conjugate() * (p_ground_ned - p.p_cam_ned));
     };
     const Eigen::Vector2d expected = *k.Project(in_cam(b)) - *k.Project(in_cam(a));
-    EXPECT_NEAR(measured.x, expected.x(), kGeometryTolerancePx) << "yaw " << yaw;
-    EXPECT_NEAR(measured.y, expected.y(), kGeometryTolerancePx) << "yaw " << yaw;
-    EXPECT_GT(response, kMinMatchResponse);
+    EXPECT_NEAR(measured.shift_px.x, expected.x(), kGeometryTolerancePx) << "yaw " << yaw;
+    EXPECT_NEAR(measured.shift_px.y, expected.y(), kGeometryTolerancePx) << "yaw " << yaw;
+    EXPECT_GT(measured.ncc, kMinMatchNcc) << "yaw " << yaw;
   }
 }
 
 TEST_F(RendererTest, OddFieldLiesHalfAFieldLineBelowTheEven) {
   // GIVEN one pose  WHEN both fields are rendered
-  double response = 0;
-  const cv::Point2d shift = MeasureShift(ToFloat(Render(kDown20m, FieldParity::kEven)),
-                                         ToFloat(Render(kDown20m, FieldParity::kOdd)), &response);
+  const test_util::ShiftFit fit = MeasureShift(ToFloat(Render(kDown20m, FieldParity::kEven)),
+                                               ToFloat(Render(kDown20m, FieldParity::kOdd)));
   // THEN the odd field's lines sample half a field line lower: its content sits 0.5 px higher
-  EXPECT_NEAR(shift.x, 0.0, kInterlaceTolerancePx);
-  EXPECT_NEAR(shift.y, -0.5, kInterlaceTolerancePx);
+  EXPECT_NEAR(fit.shift_px.x, 0.0, kInterlaceTolerancePx);
+  EXPECT_NEAR(fit.shift_px.y, -0.5, kInterlaceTolerancePx);
 }
 
 TEST_F(RendererTest, SkyIsAboveTheHorizonAndGroundBelow) {

@@ -77,12 +77,57 @@ inline cv::Mat1f ReferenceField(const SceneParams& scene, const GroundTextures& 
   return out;
 }
 
-/// Shift of `b` relative to `a` [px] (b(x) ~ a(x - shift)) by windowed phase correlation;
-/// `response` gets the peak's strength (near 1 for the same pattern, near 0 for unrelated).
-inline cv::Point2d MeasureShift(const cv::Mat1f& a, const cv::Mat1f& b, double* response) {
+/// How `b` sits on `a`: b(x) ~ a(x - shift_px), and the normalized cross-correlation of the
+/// two once aligned (near 1 for the same pattern, near 0 for unrelated ones).
+struct ShiftFit {
+  cv::Point2d shift_px;
+  double ncc{0};
+};
+
+/// Zero mean, unit standard deviation over the whole matrix.
+inline cv::Mat1f Normalized(const cv::Mat1f& m) {
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(m, mean, stddev);
+  cv::Mat1f out = (m - mean[0]) / std::max(stddev[0], 1e-9);
+  return out;
+}
+
+/// Measures the shift of `b` relative to `a`: phase correlation for the coarse shift (its
+/// own sub-pixel estimate is biased by ~0.1 px here), then Gauss-Newton least squares of the
+/// normalized images over the interior (Lucas-Kanade for a translation), accurate to ~0.01 px.
+inline ShiftFit MeasureShift(const cv::Mat1f& a, const cv::Mat1f& b) {
+  constexpr int kMaxIterations = 20;
+  constexpr double kConvergedPx = 1e-4;
   cv::Mat window;
   cv::createHanningWindow(window, a.size(), CV_32F);
-  return cv::phaseCorrelate(a, b, window, response);
+  ShiftFit fit;
+  fit.shift_px = cv::phaseCorrelate(a, b, window);
+  const int margin = 8 + static_cast<int>(std::ceil(std::abs(fit.shift_px.x) + std::abs(fit.shift_px.y)));
+  const cv::Rect interior(margin, margin, a.cols - 2 * margin, a.rows - 2 * margin);
+  const cv::Mat1f a_n = Normalized(a(interior).clone());
+  for (int i = 0; i < kMaxIterations; ++i) {
+    // b_back(x) = b(x + shift) ~ a(x)
+    const cv::Mat back = (cv::Mat_<double>(2, 3) << 1, 0, fit.shift_px.x, 0, 1, fit.shift_px.y);
+    cv::Mat1f b_back;
+    cv::warpAffine(b, b_back, back, b.size(), cv::INTER_CUBIC | cv::WARP_INVERSE_MAP, cv::BORDER_REFLECT);
+    cv::Mat1f gx, gy;
+    cv::Sobel(b_back, gx, CV_32F, 1, 0, 3, 1.0 / 8);  // scaled to d/dx per pixel
+    cv::Sobel(b_back, gy, CV_32F, 0, 1, 3, 1.0 / 8);
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(b_back(interior), mean, stddev);
+    const double scale = 1.0 / std::max(stddev[0], 1e-9);
+    const cv::Mat1f b_n = (b_back(interior) - mean[0]) * scale;
+    const cv::Mat1f jx = gx(interior) * scale, jy = gy(interior) * scale;
+    const cv::Mat1f r = b_n - a_n;
+    const double hxx = jx.dot(jx), hxy = jx.dot(jy), hyy = jy.dot(jy);
+    const double gxr = jx.dot(r), gyr = jy.dot(r);
+    const double det = hxx * hyy - hxy * hxy;
+    const cv::Point2d step(-(hyy * gxr - hxy * gyr) / det, -(hxx * gyr - hxy * gxr) / det);
+    fit.shift_px += step;
+    fit.ncc = a_n.dot(b_n) / static_cast<double>(a_n.total());
+    if (std::abs(step.x) + std::abs(step.y) < kConvergedPx) break;
+  }
+  return fit;
 }
 
 }  // namespace heli::scenes::test_util

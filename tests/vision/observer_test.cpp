@@ -43,6 +43,24 @@ TEST(ObserverTest, FeatureJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(ObserverTest, TiltJacobianMatchesFiniteDifferences) {
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
+  const StateVector x = HoverState();
+  const Eigen::Vector3d feature(-3.0, 4.5, 0.0);
+  const auto p = ProjectFeature(x, kTilt, camera, k, feature);
+  constexpr double kStep = 1e-7;
+  constexpr double kTolPx = 1e-3;  // central differences, px per rad
+  for (int i = 0; i < 2; ++i) {
+    TiltAngles plus = kTilt, minus = kTilt;
+    (i == 0 ? plus.phi : plus.theta) += kStep;
+    (i == 0 ? minus.phi : minus.theta) -= kStep;
+    const Eigen::Vector2d fd = (ProjectFeature(x, plus, camera, k, feature)->uv_px -
+                                ProjectFeature(x, minus, camera, k, feature)->uv_px) / (2 * kStep);
+    EXPECT_NEAR((fd - p->h_tilt.col(i)).norm(), 0.0, kTolPx) << (i == 0 ? "roll" : "pitch");
+  }
+}
+
 TEST(ObserverTest, GroundPointOfPixelInvertsProjection) {
   const CameraGeometry camera;
   const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kOdd);
@@ -73,12 +91,13 @@ TEST(ObserverTest, ConvergesToTruthFromNoisyFeatureMeasurements) {
   // WHEN 50 cycles of 40 ms are filtered while the truth stands still
   for (int cycle = 1; cycle <= 50; ++cycle) {
     observer.Predict(cycle * 40000);
+    std::vector<FeatureMeasurement> batch;
     for (const Eigen::Vector3d& f : features) {
       const Eigen::Vector2d z = ProjectFeature(truth, kTilt, camera, k, f)->uv_px + Eigen::Vector2d(noise(gen), noise(gen));
-      const auto predicted = ProjectFeature(observer.x(), kTilt, camera, k, f);
-      ASSERT_LT(observer.FeatureNis(*predicted, z), params.gate_chi2);
-      observer.UpdateFeature(*predicted, z);
+      batch.push_back({*ProjectFeature(observer.x(), kTilt, camera, k, f), z});
+      ASSERT_LT(observer.FeatureNis(batch.back()), params.gate_chi2);
     }
+    observer.UpdateFeatures(batch);
   }
   // THEN the estimate is within a centimetre-level band of the truth and inside its covariance
   constexpr double kPositionTol = 0.03;  // [m] 0.3 px at ~3 cm/px, averaged over 250 measurements

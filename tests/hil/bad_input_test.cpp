@@ -1,0 +1,61 @@
+// Bad input gets a message naming the file and the key path, exit code 2, and no run folder.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cli_support.h"
+
+namespace heli::hil {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace heli::hil::testing;
+
+constexpr int kExitBadInput = 2;
+
+struct BadInput {
+  std::string name;
+  std::string scenario_yaml;  ///< the scenario's text (or "" for a missing file)
+  std::string set;            ///< a --set override, or ""
+  std::string expected;       ///< what the message must contain (after the file name)
+};
+
+class BadInputTest : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadInputTest, NamesFileAndKeyAndExitsTwoWithoutRunFolder) {
+  // GIVEN a scenario with one defect
+  const BadInput& c = GetParam();
+  const auto dir = TempDir("bad_" + c.name);
+  const auto scenario = dir / "scenario.yaml";
+  if (!c.scenario_yaml.empty()) WriteText(scenario, c.scenario_yaml);
+  // WHEN it is run
+  const auto out = dir / "run";
+  const CliResult r = RunCli("run " + scenario.string() + " --out " + out.string() +
+                             (c.set.empty() ? "" : " --set " + c.set));
+  // THEN the message names the file and the key, the exit code is 2, and nothing was written
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(c.expected));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out.string() + ".partial"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadInputTest,
+    ::testing::Values(
+        BadInput{"unknown_key", ShortScenario(1, "vision: {tracking: {min_peek: 0.7}}\n"), "",
+                 "scenario.yaml: vision.tracking.min_peek: unknown key"},
+        BadInput{"wrong_type", ShortScenario(1, "initial: {altitude_m: high}\n"), "",
+                 "scenario.yaml: initial.altitude_m: expected a number, got 'high'"},
+        BadInput{"out_of_range", ShortScenario(1, "rates: {vision_hz: 30}\n"), "",
+                 "scenario.yaml: rates.vision_hz: must divide dynamics_hz"},
+        BadInput{"impossible_parameter", ShortScenario(1, "plant: {mass: {mass: -5}}\n"), "",
+                 "scenario.yaml: plant.mass.mass: must be > 0"},
+        BadInput{"missing_file", "", "", "scenario.yaml: file not found"},
+        BadInput{"missing_scene", "seed: 1\nscene: no_such_scene.yaml\n", "", "no_such_scene.yaml: file not found"},
+        BadInput{"unknown_metric", ShortScenario(1, "criteria: [{metric: horizontal_eror, max: 1}]\n"), "",
+                 "criteria.0.metric: unknown metric 'horizontal_eror'"},
+        BadInput{"bad_set", ShortScenario(1), "vision.ncc.template_width_px=wide",
+                 "vision.ncc.template_width_px: expected an integer, got 'wide'"}),
+    [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace heli::hil
