@@ -16,7 +16,8 @@ const std::vector<std::string>& KnownMetrics() {
       "heading_estimate_error_rms_deg",  "heading_estimate_error_max_deg",
       "hold_horizontal_error_rms_m",     "hold_horizontal_error_max_m",
       "hold_height_error_max_m",         "hold_heading_error_max_deg",
-      "min_features_tracked",            "mean_features_tracked",
+      "capture_time_s",                  "min_features_tracked",
+      "mean_features_tracked",
       "min_features_used",               "time_without_features_s",
       "vision_cycles",                   "simulated_s",
       "diverged"};
@@ -36,8 +37,11 @@ MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
 
 void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& truth) {
   ++cycles_;
-  min_tracked_ = std::min(min_tracked_, nav.features_tracked);
-  min_used_ = std::min(min_used_, nav.features_used);
+  if (capture_s_ < 0 && nav.features_used > 0) capture_s_ = SecondsFromUs(nav.t_us);
+  if (capture_s_ >= 0) {
+    min_tracked_ = std::min(min_tracked_, nav.features_tracked);
+    min_used_ = std::min(min_used_, nav.features_used);
+  }
   sum_tracked_ += nav.features_tracked;
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   est_horizontal_.Add((nav.p_ne - truth.p_ned.head<2>()).norm());
@@ -65,9 +69,11 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["hold_horizontal_error_max_m"] = hold_horizontal_.max;
   m["hold_height_error_max_m"] = hold_height_.max;
   m["hold_heading_error_max_deg"] = hold_heading_deg_.max;
-  m["min_features_tracked"] = cycles_ ? min_tracked_ : 0;
+  const bool captured = capture_s_ >= 0;
+  m["capture_time_s"] = captured ? capture_s_ : SecondsFromUs(end_us);
+  m["min_features_tracked"] = captured ? min_tracked_ : 0;
   m["mean_features_tracked"] = cycles_ ? sum_tracked_ / cycles_ : 0;
-  m["min_features_used"] = cycles_ ? min_used_ : 0;
+  m["min_features_used"] = captured ? min_used_ : 0;
   m["time_without_features_s"] = no_feature_s_;
   m["vision_cycles"] = static_cast<double>(cycles_);
   m["simulated_s"] = SecondsFromUs(end_us);

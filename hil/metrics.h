@@ -38,7 +38,8 @@ class MetricsAccumulator {
   double settle_s_;
   Stat est_horizontal_, est_height_, est_heading_deg_;
   Stat hold_horizontal_, hold_height_, hold_heading_deg_;
-  int min_tracked_{1 << 30}, min_used_{1 << 30};
+  int min_tracked_{1 << 30}, min_used_{1 << 30};  ///< after capture
+  double capture_s_{-1};  ///< first estimate that used features
   double sum_tracked_{0};
   long cycles_{0};
   double no_feature_s_{0};

@@ -10,14 +10,14 @@ ground:
   fine:                  # ~2 cm texels: stones, clods and tufts, the corners a 30x28 template locks onto at 20 m
     tile_m: 20.0
     texture_px: 1024
-    contrast: 0.55       # weight of the layer's deviation from mid-gray in the albedo
+    contrast: 0.6        # weight of the layer's deviation from mid-gray in the albedo
     noise_cell_m: 0.5    # coarsest value-noise cell [m]; octaves halve it down to 2 texels
     noise_persistence: 0.6  # amplitude ratio from one octave to the next
-    patch_weight: 0.4    # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_weight: 0.5    # share of sharp-edged patches (posterized noise) vs smooth noise
     patch_levels: 4      # gray bands of the posterized noise
-    shapes_per_m2: 3.0   # sharp-edged polygons/ellipses: ~4 in every 0.9 m x 1.7 m template at 20 m
+    shapes_per_m2: 8.0   # sharp-edged polygons/ellipses: ~12 in every 0.9 m x 1.7 m template at 20 m
     shape_min_m: 0.06    # two pixels across at 20 m
-    shape_max_m: 0.5
+    shape_max_m: 0.4
   mid:                   # ~0.2 m texels: worn patches, clover, molehills
     tile_m: 111.7
     texture_px: 512

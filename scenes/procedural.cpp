@@ -103,7 +103,7 @@ Shape RandomShape(int size_px, const ShapeSpec& spec, Rng& rng) {
       spec.min_diameter_px + (spec.max_diameter_px - spec.min_diameter_px) * rng.Uniform();
   s.radius_px = 0.5 * diameter;
   s.gray = RandomGray(rng);
-  s.ellipse = rng.Uniform() < 0.3;  // mostly polygons: they carry the corners
+  s.ellipse = rng.Uniform() < 0.2;  // mostly polygons: they carry the corners
   if (s.ellipse) {
     s.minor_ratio = 0.4 + 0.6 * rng.Uniform();
     s.angle_deg = 360.0 * rng.Uniform();

@@ -60,7 +60,8 @@ std::vector<std::string> SceneParams::Validate() const {
   p.Require(Finite(sky_radiance) && sky_radiance >= 0 && sky_radiance <= 1, "sky_radiance",
             "must be in 0..1");
   p.Require(Finite(near_m) && near_m > 0, "near_m", "must be > 0");
-  p.Require(Finite(far_m) && far_m > near_m && far_m / near_m <= 1e7, "far_m",
+  // The ratio only where near_m is valid: a bad near_m is reported once, above.
+  p.Require(Finite(far_m) && far_m > near_m && (near_m <= 0 || far_m / near_m <= 1e7), "far_m",
             "must be > near_m and at most 1e7 * near_m (depth precision)");
   return p.Take();
 }

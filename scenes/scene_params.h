@@ -10,14 +10,14 @@ namespace heli::scenes {
 struct GroundLayerParams {
   double tile_m{20.0};              ///< side of the square the texture repeats over [m]
   int texture_px{1024};             ///< texels along a side (a power of two, 16..4096)
-  double contrast{0.55};            ///< weight of the layer's deviation from mid-gray in the albedo
+  double contrast{0.6};             ///< weight of the layer's deviation from mid-gray in the albedo
   double noise_cell_m{0.5};         ///< coarsest value-noise cell; octaves halve it to 2 texels [m]
   double noise_persistence{0.6};    ///< amplitude ratio from one noise octave to the next
-  double patch_weight{0.4};         ///< share of sharp-edged patches (posterized noise) vs smooth noise
+  double patch_weight{0.5};         ///< share of sharp-edged patches (posterized noise) vs smooth noise
   int patch_levels{4};              ///< gray bands of the posterized noise
-  double shapes_per_m2{3.0};        ///< sharp-edged stones/polygons/ellipses per square metre
+  double shapes_per_m2{8.0};        ///< sharp-edged stones/polygons/ellipses per square metre
   double shape_min_m{0.06};         ///< smallest shape's diameter [m]
-  double shape_max_m{0.5};          ///< largest shape's diameter [m]
+  double shape_max_m{0.4};          ///< largest shape's diameter [m]
 
   template <class V>
   void Visit(V& v) {

@@ -97,11 +97,13 @@ std::optional<Eigen::Vector3d> GroundPointOfPixel(const StateVector& x, const Ti
 
 Observer::Observer(const ObserverParams& params, const StateVector& x0, TimeUs t0_us)
     : params_(params), x_(x0), t_us_(t0_us) {
+  // North and east start at the known start point; height and heading come from one
+  // radio-height and one AHRS sample, so they start with those sensors' uncertainty.
   p_.setZero();
   const double sp = params_.initial_position_sigma_m;
   const double sv = params_.initial_velocity_sigma_mps;
-  p_.diagonal() << sp * sp, sp * sp, sp * sp, std::pow(Rad(params_.heading_noise_deg), 2), sv * sv,
-      sv * sv, sv * sv, 0.01;
+  p_.diagonal() << sp * sp, sp * sp, std::pow(params_.height_noise_m, 2), std::pow(Rad(params_.heading_noise_deg), 2),
+      sv * sv, sv * sv, sv * sv, std::pow(Rad(1.0), 2);
 }
 
 void Observer::Predict(TimeUs t_us) {

@@ -29,7 +29,7 @@ struct ObserverParams {
   double heading_noise_deg{0.3};       ///< 1-sigma of the AHRS heading as a measurement
   double tilt_noise_deg{0.05};         ///< 1-sigma of the AHRS roll and pitch the model uses
   double gate_chi2{13.8};              ///< per-feature innovation gate, 2 dof (99.9 %)
-  double initial_position_sigma_m{0.05};
+  double initial_position_sigma_m{0.05};  ///< of north and east at the start point
   double initial_velocity_sigma_mps{0.3};
 
   template <class V>

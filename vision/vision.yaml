@@ -42,3 +42,4 @@ tracking:
   max_misses: 2              # consecutive misses before a feature is dropped
   new_feature_spacing_px: 60 # new features keep this far from tracked ones
   lost_after_s: 1.0          # status "lost" after this long without a used feature
+  placement_height_sigma_m: 0.08  # features are placed only while the height is known this well (1-sigma)

@@ -35,6 +35,7 @@ std::vector<std::string> TrackingParams::Validate() const {
   p.Require(max_misses >= 0, "max_misses", "must be >= 0");
   p.Require(new_feature_spacing_px >= 0, "new_feature_spacing_px", "must be >= 0");
   p.Require(lost_after_s > 0, "lost_after_s", "must be > 0");
+  p.Require(placement_height_sigma_m > 0, "placement_height_sigma_m", "must be > 0");
   return p.Take();
 }
 
@@ -162,6 +163,7 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
   const int wanted = params_.tracking.target_features - static_cast<int>(tracks_.size());
   edge_threshold_ = AdaptThreshold(edge_threshold_, static_cast<int>(tracks_.size()), params_.extraction);
   if (wanted <= 0) return;
+  if (std::sqrt(observer_->p()(kHeight, kHeight)) > params_.tracking.placement_height_sigma_m) return;
   std::vector<Eigen::Vector2d> avoid;
   for (const FeatureReport& r : reports_) {
     if (r.status == FeatureStatus::kTracked || r.status == FeatureStatus::kMissed) avoid.push_back(r.measured_uv_px);

@@ -21,11 +21,15 @@ struct TrackingParams {
   int max_misses{2};             ///< consecutive misses (low peak or gated out) before dropping
   double new_feature_spacing_px{60};  ///< new features keep this far from tracked ones
   double lost_after_s{1.0};      ///< coasting longer than this without features is "lost"
+  /// New features are placed only while the height is known this well: a feature's world
+  /// position inherits the height error at its placement (the map's scale).
+  double placement_height_sigma_m{0.08};
 
   template <class V>
   void Visit(V& v) {
     v("target_features", target_features); v("min_peak", min_peak); v("max_misses", max_misses);
     v("new_feature_spacing_px", new_feature_spacing_px); v("lost_after_s", lost_after_s);
+    v("placement_height_sigma_m", placement_height_sigma_m);
   }
   std::vector<std::string> Validate() const;
 };

@@ -128,9 +128,8 @@ TEST(CameraSensorTest, GainScalesTheSignal) {
 }
 
 TEST(CameraSensorTest, SameSeedSameFieldsOtherSeedOtherNoise) {
-  // GIVEN two sensors of one seed and one of another
+  // GIVEN two sensors of one seed, and (with an identity table) one more of another
   CameraSensor a(CameraEffects{}, kGeometry, kSeed), b(CameraEffects{}, kGeometry, kSeed);
-  CameraSensor c(CameraEffects{}, kGeometry, kSeed + 1);
   CameraEffects fine_levels;
   fine_levels.gray_levels = 256;  // so that noise is not all swallowed by the 45 levels
   CameraSensor d(fine_levels, kGeometry, kSeed), e(fine_levels, kGeometry, kSeed + 1);
@@ -143,7 +142,6 @@ TEST(CameraSensorTest, SameSeedSameFieldsOtherSeedOtherNoise) {
   // AND successive fields and other seeds get fresh noise
   EXPECT_FALSE(a1.pixels == a2.pixels);
   EXPECT_FALSE(d.Expose(Field(128)).pixels == e.Expose(Field(128)).pixels);
-  (void)c;
 }
 
 TEST(CameraSensorTest, ValidateReportsEveryBadField) {
