@@ -83,7 +83,8 @@ void BM_NccSurfaceKernel(benchmark::State& state) {
 BENCHMARK(BM_NccSurfaceKernel)
     ->Arg(static_cast<int>(NccKernel::kPortable))
     ->Arg(static_cast<int>(NccKernel::kAvx2))
-    ->Arg(static_cast<int>(NccKernel::kAvxVnni));
+    ->Arg(static_cast<int>(NccKernel::kAvxVnni))
+    ->Arg(static_cast<int>(NccKernel::kAvx512Vnni));
 
 void BM_TrackOpenCV(benchmark::State& state) {
   cv::setNumThreads(1);

@@ -1,8 +1,8 @@
 #pragma once
 // 2-D normalized cross-correlation of a small template over a search window, full search: the
 // paper's tracking measure. Computed directly, not through a DFT: the cross term in exact
-// integer arithmetic (an int8 template against the uint8 window, vectorized with AVX-VNNI or
-// AVX2 where the CPU has them, chosen at run time), the window sums from running sums. Every
+// integer arithmetic (8-bit dot products with AVX512-VNNI, AVX-VNNI or AVX2 where the CPU has
+// them, chosen at run time; portable C++ elsewhere), the window sums from running sums. Every
 // kernel gives the same integers, so results do not depend on the machine.
 #include <Eigen/Core>
 #include <cstdint>
@@ -45,11 +45,11 @@ struct NccTemplate {
   int width_px{0};
   int height_px{0};
   Standardization standardization{Standardization::kEuclidean};
-  int row_bytes{0};                           ///< row pitch of `pixels_minus_128` (multiple of 32)
-  std::vector<std::int8_t> pixels_minus_128;  ///< gray - 128 (exact in int8), rows zero-padded
-  std::int64_t sum{0};                        ///< of the gray values
-  std::int64_t sum_sq{0};                     ///< of their squares
-  int range{0};                               ///< max - min gray value
+  int row_bytes{0};                 ///< row pitch of `pixels` (a multiple of 32)
+  std::vector<std::uint8_t> pixels; ///< gray values, rows zero-padded to row_bytes
+  std::int64_t sum{0};              ///< of the gray values
+  std::int64_t sum_sq{0};           ///< of their squares
+  int range{0};                     ///< max - min gray value
 };
 
 /// The template of an 8-bit gray patch (CV_8UC1, at most 32768 pixels).
@@ -69,7 +69,7 @@ struct NccMatch {
 NccMatch MatchInWindow(const NccTemplate& tmpl, const cv::Mat& window_u8, int peak_exclusion_px = 3);
 
 /// The instruction sets the cross term can be computed with (all give identical results).
-enum class NccKernel : std::uint8_t { kAuto, kPortable, kAvx2, kAvxVnni };
+enum class NccKernel : std::uint8_t { kAuto, kPortable, kAvx2, kAvxVnni, kAvx512Vnni };
 
 /// Whether this CPU can run `kernel` (kAuto and kPortable always).
 bool NccKernelSupported(NccKernel kernel);

@@ -19,6 +19,8 @@ struct BadInput {
   std::string expected;       ///< what the message must contain (after the file name)
 };
 
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
 class BadInputTest : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(BadInputTest, NamesFileAndKeyAndExitsTwoWithoutRunFolder) {
@@ -43,8 +45,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadInput{"unknown_key", ShortScenario(1, "vision: {tracking: {min_peek: 0.7}}\n"), "",
                  "scenario.yaml: vision.tracking.min_peek: unknown key"},
-        BadInput{"wrong_type", ShortScenario(1, "initial: {altitude_m: high}\n"), "",
-                 "scenario.yaml: initial.altitude_m: expected a number, got 'high'"},
+        BadInput{"wrong_type", ShortScenario(1, "rates: {imu_hz: fast}\n"), "",
+                 "scenario.yaml: rates.imu_hz: expected an integer, got 'fast'"},
+        BadInput{"out_of_range_altitude", ShortScenario(1, "events: [{at_s: 0.5, altitude_m: 900}]\n"), "",
+                 "scenario.yaml: events.0.altitude_m: must be in 2..500 m"},
         BadInput{"out_of_range", ShortScenario(1, "rates: {vision_hz: 30}\n"), "",
                  "scenario.yaml: rates.vision_hz: must divide dynamics_hz"},
         BadInput{"impossible_parameter", ShortScenario(1, "plant: {mass: {mass: -5}}\n"), "",

@@ -50,3 +50,33 @@ TEST(CriteriaTest, RunFolderHoldsResolvedConfigTelemetryAndMetrics) {
 
 }  // namespace
 }  // namespace heli::hil
+
+namespace heli::hil {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace heli::hil::testing;
+
+constexpr int kExitDiverged = 3;
+
+TEST(DivergenceTest, StopsWithMessageAndKeepsTelemetry) {
+  // GIVEN a flight envelope tighter than the hover's own roll attitude (about -2.9 deg)
+  const auto dir = TempDir("diverge");
+  const auto scenario = dir / "scenario.yaml";
+  WriteText(scenario, ShortScenario(5.0, "plant: {max_angle_deg: 2.0}\n"));
+  const auto out = dir / "run";
+  // WHEN run
+  const CliResult r = RunCli("run " + scenario.string() + " --quiet --out " + out.string());
+  // THEN it stops with the reason, exit 3, and keeps the telemetry recorded until then
+  EXPECT_EQ(r.exit_code, kExitDiverged) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("simulation diverged at t = "));
+  EXPECT_THAT(r.output, HasSubstr("beyond max_angle_deg"));
+  const std::string telemetry = ReadText(out / "telemetry.csv");
+  EXPECT_GT(std::count(telemetry.begin(), telemetry.end(), '\n'), 2);
+  const auto metrics = nlohmann::json::parse(ReadText(out / "metrics.json"));
+  EXPECT_EQ(metrics["metrics"]["diverged"].get<double>(), 1.0);
+  EXPECT_LT(metrics["metrics"]["simulated_s"].get<double>(), 5.0);
+}
+
+}  // namespace
+}  // namespace heli::hil

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
+#include <set>
+#include <vector>
 
 #include "core/rng.h"
 #include "scenes/procedural.h"
@@ -55,16 +58,27 @@ TEST(GroundTextureTest, LayersTileWithoutASeam) {
   EXPECT_LT(mean_step(n - 1, 0, false), kSeamFactor * mean_step(n / 2, n / 2 + 1, false));
 }
 
-TEST(GroundTextureTest, FineLayerHasSharpCornersOfManyOrientations) {
-  // GIVEN the default fine layer (2 cm texels)
-  const cv::Mat1b tex = MakeGroundTextures(GroundParams{}, 6).layers[0];
-  // WHEN Shi-Tomasi corners are counted
-  std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(tex, corners, 100000, 0.05, 5);
-  // THEN there are several per square metre (stones and patch junctions), as the tracker needs
-  constexpr double kMinCornersPerM2 = 3.0;  // ~5 in each 30x28 px template at 20 m
-  const double area_m2 = GroundParams{}.fine.tile_m * GroundParams{}.fine.tile_m;
-  EXPECT_GT(corners.size() / area_m2, kMinCornersPerM2) << corners.size() << " corners";
+TEST(GroundTextureTest, FineLayerHasSharpCornersInEveryTemplateFootprint) {
+  // GIVEN the default fine layer (~2 cm texels), cut into the ground footprints of a 30x28
+  // template at 20 m (0.9 m x 1.7 m: 45 x 85 texels)
+  cv::Mat1f tex;
+  MakeGroundTextures(GroundParams{}, 6).layers[0].convertTo(tex, CV_32F);
+  cv::Mat1f strength;
+  cv::cornerMinEigenVal(tex, strength, 5, 3);
+  std::vector<double> best;
+  for (int y = 0; y + 85 <= tex.rows; y += 85) {
+    for (int x = 0; x + 45 <= tex.cols; x += 45) {
+      double max = 0;
+      cv::minMaxLoc(strength(cv::Rect(x, y, 45, 85)), nullptr, &max);
+      best.push_back(max);
+    }
+  }
+  std::nth_element(best.begin(), best.begin() + best.size() / 10, best.end());
+  // WHEN the strongest corner of each is measured  THEN nine in ten hold a sharp one (edges
+  // of two orientations meeting): the grass reads ~2200 at this percentile, smooth value noise
+  // of the same contrast ~370
+  constexpr double kMinCornerStrength = 1000.0;
+  EXPECT_GT(best[best.size() / 10], kMinCornerStrength);
 }
 
 TEST(GroundTextureTest, AlbedoFollowsLayerContrastAroundTheMean) {

@@ -66,7 +66,7 @@ cv::Mat OpenCvSurface(const cv::Mat& window, const cv::Mat& patch) {
 
 std::vector<NccKernel> SupportedKernels() {
   std::vector<NccKernel> kernels;
-  for (NccKernel k : {NccKernel::kPortable, NccKernel::kAvx2, NccKernel::kAvxVnni}) {
+  for (NccKernel k : {NccKernel::kPortable, NccKernel::kAvx2, NccKernel::kAvxVnni, NccKernel::kAvx512Vnni}) {
     if (NccKernelSupported(k)) kernels.push_back(k);
   }
   return kernels;

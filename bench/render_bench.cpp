@@ -1,0 +1,74 @@
+// The view simulation's cost per field: rendering one 756x288 field (with readback) and
+// exposing it through the camera sensor. Software EGL (llvmpipe) unless HELI_BENCH_DEVICE=1.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+
+#include "core/camera_model.h"
+#include "scenes/camera_sensor.h"
+#include "scenes/renderer.h"
+
+namespace heli::scenes {
+namespace {
+
+constexpr double kHeight20m = 20.0;
+constexpr std::uint64_t kSeed = 1;
+
+RenderBackend BenchBackend() {
+  const char* device = std::getenv("HELI_BENCH_DEVICE");
+  return device != nullptr && device[0] == '1' ? RenderBackend::kDevice : RenderBackend::kSoftware;
+}
+
+// A hover with drift and a slow turn: every field sees a new pose, as in a run.
+CameraPose MovingPose(long field) {
+  const double t_s = field * 0.02;
+  Eigen::Matrix3d r_down;
+  r_down << 0, -1, 0,  //
+      1, 0, 0,         //
+      0, 0, 1;
+  CameraPose pose;
+  pose.p_cam_ned = Eigen::Vector3d(0.5 * t_s, 0.2 * std::sin(t_s), -kHeight20m);
+  pose.q_cam_to_ned = Eigen::AngleAxisd(0.05 * t_s, Eigen::Vector3d::UnitZ()) * Eigen::Quaterniond(r_down);
+  return pose;
+}
+
+void BM_RenderField(benchmark::State& state) {
+  std::unique_ptr<Renderer> renderer;
+  try {
+    renderer = Renderer::Create(SceneParams{}, CameraGeometry{}, kSeed, BenchBackend());
+  } catch (const RenderError& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  long field = 0;
+  for (auto _ : state) {
+    const FieldParity parity = field % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
+    Image image = renderer->RenderField(MovingPose(field), parity, field * 20000, field * 20000 + 2000);
+    benchmark::DoNotOptimize(image.pixels.data());
+    ++field;
+  }
+  state.SetItemsProcessed(state.iterations());  // fields
+  state.SetLabel(renderer->gl_renderer());
+}
+BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_CameraSensorExpose(benchmark::State& state) {
+  const CameraGeometry geometry;
+  CameraSensor sensor(CameraEffects{}, geometry, kSeed);
+  Image radiance;
+  radiance.width = geometry.frame_width_px;
+  radiance.height = geometry.frame_height_px / 2;
+  radiance.stride = radiance.width;
+  radiance.pixels.assign(static_cast<size_t>(radiance.width) * radiance.height, 128);
+  for (auto _ : state) {
+    Image field = sensor.Expose(radiance);
+    benchmark::DoNotOptimize(field.pixels.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CameraSensorExpose)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace heli::scenes
