@@ -52,7 +52,8 @@ void BM_RenderField(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());  // fields
   state.SetLabel(renderer->gl_renderer());
 }
-BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+// Real time: llvmpipe rasterizes on its own threads, which the CPU timer does not see.
+BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 void BM_CameraSensorExpose(benchmark::State& state) {
   const CameraGeometry geometry;

@@ -5,7 +5,6 @@ ground:
   style: grass           # the texture generator
   extent_m: 600.0        # ground square around the camera's nadir [m]: covers the view up to ~150 m high and +-60 deg tilt at 20 m
   mean_albedo: 0.5       # albedo where every layer is mid-gray: mid-scale radiance
-  max_anisotropy: 4.0    # anisotropic filtering limit (1 = off): field pixels are 1:2, so 2 keeps horizontal detail; llvmpipe pays ~2x
   # Three layers; their tiles (20, 111.7, 733.3 m) share no simple ratio, so no repeat shows.
   fine:                  # ~2 cm texels: stones, clods and tufts, the corners a 30x28 template locks onto at 20 m
     tile_m: 20.0
@@ -18,6 +17,7 @@ ground:
     shapes_per_m2: 8.0   # sharp-edged polygons/ellipses: ~12 in every 0.9 m x 1.7 m template at 20 m
     shape_min_m: 0.06    # two pixels across at 20 m
     shape_max_m: 0.4
+    max_anisotropy: 4.0  # anisotropic filtering limit (1 = off): minified here, and field pixels are 1:2 on the ground; llvmpipe pays ~1.6x
   mid:                   # ~0.2 m texels: worn patches, clover, molehills
     tile_m: 111.7
     texture_px: 512
@@ -29,6 +29,7 @@ ground:
     shapes_per_m2: 0.02
     shape_min_m: 0.5
     shape_max_m: 2.5
+    max_anisotropy: 1.0  # magnified below ~70 m: anisotropy would buy nothing
   large:                 # ~1.4 m texels: fields, tracks and shading over hundreds of metres
     tile_m: 733.3
     texture_px: 512
@@ -40,6 +41,7 @@ ground:
     shapes_per_m2: 0.0002
     shape_min_m: 10.0
     shape_max_m: 60.0
+    max_anisotropy: 1.0
 brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
 contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)
 sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)

@@ -25,11 +25,11 @@ int MipLevels(int size_px) {
   return levels;
 }
 
-float SupportedAnisotropy(double wanted) {
-  if (wanted <= 1.0 || !HasGlExtension("GL_EXT_texture_filter_anisotropic")) return 1.0f;
+float MaxSupportedAnisotropy() {
+  if (!HasGlExtension("GL_EXT_texture_filter_anisotropic")) return 1.0f;
   GLfloat max_supported = 1.0f;
   glGetFloatv(kMaxTextureMaxAnisotropy, &max_supported);
-  return std::min(static_cast<float>(wanted), max_supported);
+  return max_supported;
 }
 
 double Fraction(double x) { return x - std::floor(x); }
@@ -38,12 +38,14 @@ double Fraction(double x) { return x - std::floor(x); }
 
 GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
     : scene_(scene), layers_(LayersOf(scene.ground)) {
-  anisotropy_ = SupportedAnisotropy(scene.ground.max_anisotropy);
+  max_supported_anisotropy_ = MaxSupportedAnisotropy();
   program_ = BuildProgram(kGroundVertexShader, kGroundFragmentShader);
   clip_from_local_loc_ = glGetUniformLocation(program_, "u_clip_from_local");
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
   SetConstantUniforms();
-  for (int i = 0; i < kGroundLayerCount; ++i) textures_[i] = UploadLayer(textures.layers[i]);
+  for (int i = 0; i < kGroundLayerCount; ++i) {
+    textures_[i] = UploadLayer(textures.layers[i], layers_[i].max_anisotropy);
+  }
   BuildMesh();
   ThrowIfGlError("setting up the ground");
 }
@@ -71,7 +73,7 @@ void GroundPass::SetConstantUniforms() {
   glUniform1f(glGetUniformLocation(program_, "u_scene_contrast"), static_cast<GLfloat>(scene_.contrast));
 }
 
-GLuint GroundPass::UploadLayer(const cv::Mat1b& texels) const {
+GLuint GroundPass::UploadLayer(const cv::Mat1b& texels, double max_anisotropy) const {
   GLuint texture = 0;
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_2D, texture);
@@ -85,7 +87,8 @@ GLuint GroundPass::UploadLayer(const cv::Mat1b& texels) const {
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-  if (anisotropy_ > 1.0f) glTexParameterf(GL_TEXTURE_2D, kTextureMaxAnisotropy, anisotropy_);
+  const float anisotropy = std::min(static_cast<float>(max_anisotropy), max_supported_anisotropy_);
+  if (anisotropy > 1.0f) glTexParameterf(GL_TEXTURE_2D, kTextureMaxAnisotropy, anisotropy);
   return texture;
 }
 

@@ -27,11 +27,11 @@ class GroundPass {
  private:
   void SetConstantUniforms();
   void BuildMesh();
-  GLuint UploadLayer(const cv::Mat1b& texels) const;
+  GLuint UploadLayer(const cv::Mat1b& texels, double max_anisotropy) const;
 
   SceneParams scene_;
   std::array<GroundLayerParams, kGroundLayerCount> layers_;
-  float anisotropy_{1.0f};
+  float max_supported_anisotropy_{1.0f};  // 1 without GL_EXT_texture_filter_anisotropic
   GLuint program_{0};
   GLuint vertex_array_{0};
   GLuint vertex_buffer_{0};

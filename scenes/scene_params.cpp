@@ -33,6 +33,8 @@ std::vector<std::string> GroundLayerParams::Validate() const {
   p.Require(Finite(shape_min_m) && shape_min_m > 0, "shape_min_m", "must be > 0");
   p.Require(Finite(shape_max_m) && shape_max_m >= shape_min_m && shape_max_m <= tile_m / 2,
             "shape_max_m", "must be in shape_min_m..tile_m/2");
+  p.Require(Finite(max_anisotropy) && max_anisotropy >= 1 && max_anisotropy <= 16,
+            "max_anisotropy", "must be in 1..16");
   return p.Take();
 }
 
@@ -43,8 +45,6 @@ std::vector<std::string> GroundParams::Validate() const {
             "must be in 10..1e5 m");
   p.Require(Finite(mean_albedo) && mean_albedo >= 0 && mean_albedo <= 1, "mean_albedo",
             "must be in 0..1");
-  p.Require(Finite(max_anisotropy) && max_anisotropy >= 1 && max_anisotropy <= 16,
-            "max_anisotropy", "must be in 1..16");
   p.Nest("fine", fine.Validate());
   p.Nest("mid", mid.Validate());
   p.Nest("large", large.Validate());
