@@ -91,6 +91,7 @@ std::string DataDir() {
 RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std::string>& overrides) {
   RunConfig rc;
   const fs::path data(DataDir());
+  config::Load(config::Document::Load((data / "hil/defaults.yaml").string()), rc);
   config::Load(config::Document::Load((data / "sim/bo105.yaml").string()), rc.plant);
   config::Load(config::Document::Load((data / "scenes/camera.yaml").string()), rc.camera);
   config::Load(config::Document::Load((data / "vision/vision.yaml").string()), rc.vision);
