@@ -17,7 +17,8 @@ ground:
     shapes_per_m2: 8.0   # sharp-edged polygons/ellipses: ~12 in every 0.9 m x 1.7 m template at 20 m
     shape_min_m: 0.06    # two pixels across at 20 m
     shape_max_m: 0.4
-    max_anisotropy: 4.0  # anisotropic filtering limit (1 = off): minified here, and field pixels are 1:2 on the ground; llvmpipe pays ~1.6x
+    field_integration: true  # sample both frame rows the CCD sums into a field line: the field pixel's 1:2 footprint, exactly; llvmpipe pays ~1.6x
+    max_anisotropy: 1.0  # anisotropic filtering limit (1 = off): raise for tilted views; llvmpipe pays ~2x
   mid:                   # ~0.2 m texels: worn patches, clover, molehills
     tile_m: 111.7
     texture_px: 512
@@ -29,7 +30,8 @@ ground:
     shapes_per_m2: 0.02
     shape_min_m: 0.5
     shape_max_m: 2.5
-    max_anisotropy: 1.0  # magnified below ~70 m: anisotropy would buy nothing
+    field_integration: false  # magnified below ~70 m: would buy nothing
+    max_anisotropy: 1.0
   large:                 # ~1.4 m texels: fields, tracks and shading over hundreds of metres
     tile_m: 733.3
     texture_px: 512
@@ -41,6 +43,7 @@ ground:
     shapes_per_m2: 0.0002
     shape_min_m: 10.0
     shape_max_m: 60.0
+    field_integration: false
     max_anisotropy: 1.0
 brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
 contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)

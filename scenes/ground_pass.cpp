@@ -39,7 +39,9 @@ double Fraction(double x) { return x - std::floor(x); }
 GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
     : scene_(scene), layers_(LayersOf(scene.ground)) {
   max_supported_anisotropy_ = MaxSupportedAnisotropy();
-  program_ = BuildProgram(kGroundVertexShader, kGroundFragmentShader);
+  std::array<bool, kGroundLayerCount> field_integrated{};
+  for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = layers_[i].field_integration;
+  program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(field_integrated).c_str());
   clip_from_local_loc_ = glGetUniformLocation(program_, "u_clip_from_local");
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
   SetConstantUniforms();

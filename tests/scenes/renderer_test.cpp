@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,9 +13,8 @@
 
 #include "core/check.h"
 #include "core/config.h"
+#include "renderer_fixture.h"
 #include "scene_test_util.h"
-#include "core/rotation.h"
-#include "scenes/camera_sensor.h"
 #include "scenes/ground_texture.h"
 
 namespace heli::scenes {
@@ -27,56 +25,14 @@ using test_util::MeasureShift;
 using test_util::Pose;
 using test_util::ReferenceField;
 using test_util::ToFloat;
+using test_util::kDown20m;
+using test_util::kGeometryTolerancePx;
+using test_util::kHeight20m;
+using test_util::kInterlaceTolerancePx;
+using test_util::kMinMatchNcc;
+using test_util::kSeed;
 
-constexpr std::uint64_t kSeed = 7;
-// The brief's bound on geometric error: well under what the tracker resolves, and well under
-// the half pixel an off-by-half-pixel or parity mistake would cause.
-constexpr double kGeometryTolerancePx = 0.3;
-// Aligned, the render and its CPU reference correlate at ~0.999 (they differ by mipmap blur
-// and 8-bit rounding); unrelated patterns at < 0.1.
-constexpr double kMinMatchNcc = 0.9;
-// Half a field line is what interlace puts between the fields; the shift fit is good to ~0.05.
-constexpr double kInterlaceTolerancePx = 0.1;
-constexpr double kHeight20m = 20.0;
-
-class RendererTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    try {
-      renderer_ = Renderer::Create(scene_, geometry_, kSeed, RenderBackend::kSoftware);
-      textures_ = MakeGroundTextures(scene_.ground, kSeed);
-    } catch (const RenderError& e) {
-      (e.unavailable() ? skip_reason_ : setup_error_) = e.what();
-    }
-  }
-  static void TearDownTestSuite() { renderer_.reset(); }  // before EGL's own exit handlers
-
-  void SetUp() override {
-    if (!skip_reason_.empty()) GTEST_SKIP() << "EGL unavailable: " << skip_reason_;
-    ASSERT_TRUE(setup_error_.empty()) << setup_error_;
-  }
-
-  static Image Render(const CameraPose& pose, FieldParity parity = FieldParity::kEven) {
-    return renderer_->RenderField(pose, parity, 1000, 3000);
-  }
-  static cv::Mat1f Reference(const CameraPose& pose, FieldParity parity) {
-    return ReferenceField(scene_, textures_, MakeFieldIntrinsics(geometry_, parity), pose);
-  }
-  static bool MatchesReference(const cv::Mat1f& reference, const Image& rendered) {
-    const test_util::ShiftFit fit = MeasureShift(reference, ToFloat(rendered));
-    return std::abs(fit.shift_px.x) < kGeometryTolerancePx && std::abs(fit.shift_px.y) < kGeometryTolerancePx &&
-           fit.ncc > kMinMatchNcc;
-  }
-
-  static inline SceneParams scene_{};
-  static inline CameraGeometry geometry_{};
-  static inline std::unique_ptr<Renderer> renderer_;
-  static inline GroundTextures textures_;
-  static inline std::string skip_reason_;
-  static inline std::string setup_error_;
-};
-
-const CameraPose kDown20m = Pose({3.0, 4.0, -kHeight20m}, DownwardCamera(0.0));
+class RendererTest : public test_util::RendererFixture {};
 
 TEST_F(RendererTest, FieldHasTheFieldSizeParityAndExposure) {
   // GIVEN the default camera  WHEN a field is rendered
@@ -120,6 +76,19 @@ TEST_F(RendererTest, MatchesCpuRayCastThroughThePixelCentres) {
     EXPECT_NEAR(fit.shift_px.y, 0.0, kGeometryTolerancePx) << c.name;
     EXPECT_GT(fit.ncc, kMinMatchNcc) << c.name;
   }
+}
+
+TEST_F(RendererTest, FiltersTheGroundAsTheCcdPixelAveragesIt) {
+  // GIVEN a field 20 m up (fine texels 2 cm, field pixels ~3 cm x 6 cm on the ground)
+  const CameraPose pose = Pose({3.0, 4.0, -kHeight20m}, DownwardCamera(0.4));
+  // WHEN rendered, and ray-cast with every pixel's area supersampled
+  const cv::Mat1f rendered = ToFloat(Render(pose));
+  const cv::Mat1f reference = Reference(pose, FieldParity::kEven);
+  // THEN they differ by little more than 8-bit rounding: neither blurred (plain trilinear
+  // filtering of the 1:2 pixel: ~4.4 DN rms) nor aliased
+  constexpr double kMaxRmsDn = 2.0;  // field integration: ~1.1 DN; hardware anisotropy: ~2.0
+  const cv::Mat1f diff = rendered - reference;
+  EXPECT_LT(cv::norm(diff) / std::sqrt(static_cast<double>(diff.total())), kMaxRmsDn);
 }
 
 TEST_F(RendererTest, ReferenceCheckWouldCatchFlipSwapAndHalfPixelErrors) {
@@ -182,100 +151,13 @@ TEST_F(RendererTest, SkyIsAboveTheHorizonAndGroundBelow) {
   // ground quad ends 300 m out, ~23 px below the horizon row)
   constexpr double kUnormRoundingDn = 1.0;  // the GPU's float-to-8-bit rounding
   const int horizon_row = static_cast<int>(k.cy_px);
+  double sky_min = 0, sky_max = 0;
+  cv::minMaxLoc(f.rowRange(0, horizon_row - 2), &sky_min, &sky_max);
+  EXPECT_EQ(sky_min, sky_max) << "flat sky";
+  EXPECT_NEAR(sky_max, 255.0 * scene_.sky_radiance, kUnormRoundingDn);
   cv::Scalar mean, stddev;
-  cv::meanStdDev(f.rowRange(0, horizon_row - 2), mean, stddev);
-  EXPECT_NEAR(mean[0], 255.0 * scene_.sky_radiance, kUnormRoundingDn);
-  EXPECT_EQ(stddev[0], 0.0);
   cv::meanStdDev(f.rowRange(horizon_row + 40, k.height_px), mean, stddev);
   EXPECT_GT(stddev[0], 5.0) << "ground texture below the horizon";
-}
-
-// One template of the paper's tracker: where its NCC peak lies in the next field's search
-// window, and how far above every other peak outside the best one's neighbourhood.
-struct TemplateMatch {
-  cv::Point offset_px;
-  double peak{0};
-  double margin{0};
-};
-
-TemplateMatch MatchTemplate(const cv::Mat1f& image_a, const cv::Mat1f& image_b, cv::Rect tmpl, cv::Size search) {
-  const cv::Rect window(tmpl.x - (search.width - tmpl.width) / 2, tmpl.y - (search.height - tmpl.height) / 2,
-                        search.width, search.height);
-  cv::Mat1f ncc;
-  cv::matchTemplate(image_b(window), image_a(tmpl), ncc, cv::TM_CCOEFF_NORMED);
-  double best = 0;
-  cv::Point at;
-  cv::minMaxLoc(ncc, nullptr, &best, nullptr, &at);
-  constexpr int kPeakRadiusPx = 3;  // the main lobe of a sharp-edged feature's NCC peak
-  cv::rectangle(ncc, cv::Rect(at.x - kPeakRadiusPx, at.y - kPeakRadiusPx, 2 * kPeakRadiusPx + 1, 2 * kPeakRadiusPx + 1),
-                cv::Scalar(-1), cv::FILLED);
-  double second = 0;
-  cv::minMaxLoc(ncc, nullptr, &second);
-  return {at + window.tl() - tmpl.tl(), best, best - second};
-}
-
-// Where the ground seen at pixel `uv_px` from `from` appears from `to` [px].
-Eigen::Vector2d Reprojected(const FieldIntrinsics& k, const CameraPose& from, const CameraPose& to,
-                            const Eigen::Vector2d& uv_px) {
-  const Eigen::Vector3d ray_ned = from.q_cam_to_ned * k.Ray(uv_px);
-  const Eigen::Vector3d p_ground_ned = from.p_cam_ned + (-from.p_cam_ned.z() / ray_ned.z()) * ray_ned;
-  return *k.Project(to.q_cam_to_ned.conjugate() * (p_ground_ned - to.p_cam_ned));
-}
-
-TEST_F(RendererTest, GrassOffersTrackableTemplatesAt20m) {
-  // GIVEN two fields 20 m above the grass as the vision sensor gets them (default sensor
-  // effects, 45 gray levels), the second after a 0.13 m / 0.21 m move, 0.2 m lower, 0.5 deg
-  // turned
-  CameraSensor sensor(CameraEffects{}, geometry_, kSeed);
-  const CameraPose a = Pose({5.0, -3.0, -kHeight20m}, DownwardCamera(0.2));
-  const CameraPose b = Pose(a.p_cam_ned + Eigen::Vector3d(0.13, 0.21, 0.2), DownwardCamera(0.2 + 0.5 * kPi / 180));
-  const cv::Mat1f image_a = ToFloat(sensor.Expose(Render(a))), image_b = ToFloat(sensor.Expose(Render(b)));
-  const FieldIntrinsics k = MakeFieldIntrinsics(geometry_, FieldParity::kEven);
-  // WHEN 30x28 templates on a grid over the first are searched for in 80x52 windows of the second
-  const cv::Size tmpl_size(30, 28), search(80, 52);
-  int tracked = 0, total = 0;
-  for (int y = 14; y + tmpl_size.height + 14 <= k.height_px; y += 40) {
-    for (int x = 27; x + tmpl_size.width + 27 <= k.width_px; x += 60) {
-      const cv::Rect tmpl(cv::Point(x, y), tmpl_size);
-      const Eigen::Vector2d centre(x + 0.5 * (tmpl_size.width - 1), y + 0.5 * (tmpl_size.height - 1));
-      const Eigen::Vector2d shift = Reprojected(k, a, b, centre) - centre;
-      const TemplateMatch m = MatchTemplate(image_a, image_b, tmpl, search);
-      // THEN nearly all lock on where the ground went, with a sharp, unambiguous peak
-      constexpr double kIntegerPeakTolerancePx = 1.0;  // an integer peak vs a fractional shift
-      constexpr double kMinPeakNcc = 0.8;              // noise, gray levels and the turn cost a little
-      constexpr double kMinPeakMarginNcc = 0.1;        // no look-alike elsewhere in the window
-      const bool ok = std::abs(m.offset_px.x - shift.x()) <= kIntegerPeakTolerancePx &&
-                      std::abs(m.offset_px.y - shift.y()) <= kIntegerPeakTolerancePx && m.peak >= kMinPeakNcc &&
-                      m.margin >= kMinPeakMarginNcc;
-      tracked += ok ? 1 : 0;
-      ++total;
-    }
-  }
-  constexpr double kMinTrackedShare = 0.9;  // the paper's tracker keeps most of its features
-  EXPECT_GE(tracked, kMinTrackedShare * total) << tracked << " of " << total << " templates tracked";
-}
-
-TEST_F(RendererTest, GrassHasStrongCornersInNearlyEveryTemplateAt20m) {
-  // GIVEN a field 20 m above the grass as the vision sensor gets it
-  CameraSensor sensor(CameraEffects{}, geometry_, kSeed);
-  const cv::Mat1f image = ToFloat(sensor.Expose(Render(Pose({5.0, -3.0, -kHeight20m}, DownwardCamera(0.2)))));
-  // WHEN each 30x28 template's strongest corner is measured (smallest eigenvalue of the 5x5
-  // structure tensor of 3x3 Sobel gradients, as OpenCV scales it for float images)
-  cv::Mat1f strength;
-  cv::cornerMinEigenVal(image, strength, 5, 3);
-  std::vector<double> best;
-  for (int y = 0; y + 28 <= image.rows; y += 28) {
-    for (int x = 0; x + 30 <= image.cols; x += 30) {
-      double max = 0;
-      cv::minMaxLoc(strength(cv::Rect(x, y, 30, 28)), nullptr, &max);
-      best.push_back(max);
-    }
-  }
-  std::nth_element(best.begin(), best.begin() + best.size() / 10, best.end());
-  // THEN nine templates in ten hold a sharp corner: edges of two orientations meeting. Smooth
-  // value noise of the same contrast reaches ~190 at this percentile, the grass ~450.
-  constexpr double kMinCornerStrength = 320.0;
-  EXPECT_GT(best[best.size() / 10], kMinCornerStrength);
 }
 
 TEST_F(RendererTest, SamePoseTwiceIsBitIdentical) {

@@ -1,0 +1,65 @@
+#include "scenes/ground_shaders.h"
+
+namespace heli::scenes {
+
+const char* const kGroundVertexShader = R"(#version 300 es
+layout(location = 0) in vec2 a_local_ne;
+uniform mat4 u_clip_from_local;
+out vec2 v_local_ne;
+void main() {
+  v_local_ne = a_local_ne;
+  gl_Position = u_clip_from_local * vec4(a_local_ne, 0.0, 1.0);
+}
+)";
+
+namespace {
+
+// Everything up to main(). FieldIntegrated: the two frame rows of a field line lie a quarter
+// field line above and below its centre (window y runs down the image); the LOD bias takes
+// the footprint from a full field pixel to a half-height one (at most one level sharper).
+constexpr const char* kFragmentHead = R"(#version 300 es
+precision highp float;
+in vec2 v_local_ne;
+uniform sampler2D u_layer0;
+uniform sampler2D u_layer1;
+uniform sampler2D u_layer2;
+uniform vec2 u_uv_origin[3];
+uniform float u_inv_tile_m[3];
+uniform float u_contrast[3];
+uniform float u_mean_albedo;
+uniform float u_brightness;
+uniform float u_scene_contrast;
+layout(location = 0) out vec4 o_radiance;
+vec2 LayerUv(int i) { return u_uv_origin[i] + v_local_ne.yx * u_inv_tile_m[i]; }
+float FieldIntegrated(sampler2D layer, vec2 uv) {
+  vec2 du = dFdx(uv);
+  vec2 dv = dFdy(uv);
+  float full = max(dot(du, du), dot(dv, dv));
+  float half_row = max(dot(du, du), 0.25 * dot(dv, dv));
+  float bias = 0.5 * log2(half_row / full);
+  return 0.5 * (texture(layer, uv - 0.25 * dv, bias).r + texture(layer, uv + 0.25 * dv, bias).r);
+}
+)";
+
+std::string LayerSample(int i, bool field_integrated) {
+  const std::string sampler = "u_layer" + std::to_string(i), uv = "LayerUv(" + std::to_string(i) + ")";
+  return field_integrated ? "FieldIntegrated(" + sampler + ", " + uv + ")" : "texture(" + sampler + ", " + uv + ").r";
+}
+
+}  // namespace
+
+std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& field_integrated) {
+  std::string source = kFragmentHead;
+  source += "void main() {\n  float deviation = 0.0;\n";
+  for (int i = 0; i < kGroundLayerCount; ++i) {
+    source += "  deviation += u_contrast[" + std::to_string(i) + "] * (" + LayerSample(i, field_integrated[i]) +
+              " - 0.5);\n";
+  }
+  source += R"(  float radiance = u_brightness * (u_mean_albedo + u_scene_contrast * deviation);
+  o_radiance = vec4(clamp(radiance, 0.0, 1.0), 0.0, 0.0, 1.0);
+}
+)";
+  return source;
+}
+
+}  // namespace heli::scenes
