@@ -17,13 +17,13 @@ class Rng {
   explicit Rng(std::uint64_t state_seed) : engine_(state_seed) {}
 
   double Uniform();          ///< in [0, 1)
-  double Gaussian();         ///< standard normal (Box-Muller, both values used)
+  double Gaussian();         ///< standard normal (Marsaglia-Tsang ziggurat, 128 layers)
   std::uint64_t Bits() { return engine_(); }  ///< 64 raw bits
 
  private:
+  double GaussianTail(std::int64_t hz, int iz);
+
   std::mt19937_64 engine_;
-  double spare_{0};
-  bool has_spare_{false};
 };
 
 }  // namespace heli

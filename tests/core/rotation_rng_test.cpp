@@ -55,6 +55,20 @@ TEST(RngTest, GaussianHasUnitMomentsAndUniformIsInRange) {
   constexpr double kMomentTol = 0.01;  // ~4.5 standard errors at 2e5 samples
   EXPECT_NEAR(sum / kN, 0.0, kMomentTol);
   EXPECT_NEAR(sum_sq / kN, 1.0, kMomentTol);
+  // and its tails are the normal's (a broken ziggurat layer shows here first)
+  Rng tails = Rng::ForStream(2, "test.tails");
+  constexpr int kTailN = 1000000;
+  int beyond1 = 0, beyond2 = 0, beyond3 = 0;
+  for (int i = 0; i < kTailN; ++i) {
+    const double x = std::abs(tails.Gaussian());
+    beyond1 += x > 1.0;
+    beyond2 += x > 2.0;
+    beyond3 += x > 3.0;
+  }
+  constexpr double kTailTol = 0.08;  // relative: 4 standard errors of the 3-sigma count (2700 +- 52)
+  EXPECT_NEAR(beyond1 / (0.317311 * kTailN), 1.0, kTailTol);
+  EXPECT_NEAR(beyond2 / (0.0455003 * kTailN), 1.0, kTailTol);
+  EXPECT_NEAR(beyond3 / (0.0026998 * kTailN), 1.0, kTailTol);
   for (int i = 0; i < 1000; ++i) {
     const double u = rng.Uniform();
     EXPECT_GE(u, 0.0);
