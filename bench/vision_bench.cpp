@@ -2,8 +2,6 @@
 // inputs, both on one core) and the feature extraction of one field.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
-#include <numbers>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -23,7 +21,8 @@ cv::Mat SyntheticField() {
   const auto byte = [&gen] { return static_cast<int>(gen() >> 24); };
   cv::Mat coarse(kFieldH / 8, kFieldW / 8, CV_8UC1);
   for (int y = 0; y < coarse.rows; ++y) {
-    for (int x = 0; x < coarse.cols; ++x) coarse.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(60 + byte() / 2);
+    for (int x = 0; x < coarse.cols; ++x)
+      coarse.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(60 + byte() / 2);
   }
   cv::Mat field;
   cv::resize(coarse, field, cv::Size(kFieldW, kFieldH), 0, 0, cv::INTER_CUBIC);
@@ -46,8 +45,8 @@ cv::Mat SyntheticField() {
   return field;
 }
 
-// The tracking case: a template cut from the field, searched for in an 80x52 window of a
-// slightly shifted copy.
+// The tracking case: a 30x28 template cut from the field, searched for in the 80x52 window
+// around it (true offset (23, 13)).
 struct TrackInputs {
   cv::Mat field = SyntheticField();
   cv::Mat patch = field(cv::Rect(300, 120, 30, 28)).clone();
@@ -113,6 +112,23 @@ void BM_Extract(benchmark::State& state) {
   state.counters["candidates"] = static_cast<double>(found);
 }
 BENCHMARK(BM_Extract)->Unit(benchmark::kMillisecond);
+
+// As the vision sensor runs it: the field-sized buffers kept from field to field.
+void BM_ExtractReusingWorkspace(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const ExtractionParams params;
+  const cv::Mat field = SyntheticField();
+  ExtractionWorkspace workspace;
+  std::size_t found = 0;
+  for (auto _ : state) {
+    const std::vector<Candidate> c =
+        ExtractCandidates(field, params, params.edge_threshold, {}, 0, workspace);
+    found = c.size();
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["candidates"] = static_cast<double>(found);
+}
+BENCHMARK(BM_ExtractReusingWorkspace)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace heli::vision

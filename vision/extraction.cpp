@@ -22,7 +22,8 @@ int Margin(int room_px, int candidate_px) { return (std::max(room_px - candidate
 TopLeftRange Admissible(cv::Size field, const ExtractionParams& p) {
   const int mx = Margin(std::max(p.search_width_px, p.patch_size_px), p.candidate_width_px);
   const int my = Margin(std::max(p.search_height_px, p.patch_size_px), p.candidate_height_px);
-  return {mx, field.width - p.candidate_width_px - mx, my, field.height - p.candidate_height_px - my};
+  return {mx, field.width - p.candidate_width_px - mx, my,
+          field.height - p.candidate_height_px - my};
 }
 
 // The score of a candidate is read at its "anchor" pixel: the one nearest its centre (for even
@@ -33,11 +34,13 @@ cv::Point AnchorOffset(const ExtractionParams& p) {
 
 Eigen::Vector2d CentreOfAnchor(cv::Point anchor, const ExtractionParams& p) {
   const cv::Point top_left = anchor - AnchorOffset(p);
-  return {top_left.x + (p.candidate_width_px - 1) / 2.0, top_left.y + (p.candidate_height_px - 1) / 2.0};
+  return {top_left.x + (p.candidate_width_px - 1) / 2.0,
+          top_left.y + (p.candidate_height_px - 1) / 2.0};
 }
 
 // Per pixel of edges above threshold: weight 1 and the doubled-angle vector (cos 2t, sin 2t),
-// from the gradient without trigonometry. Three planes so that the loop vectorizes.
+// from the gradient without trigonometry. Three planes and arithmetic in place of selects, so
+// that the loop vectorizes.
 void OrientationPlanes(const cv::Mat& gx, const cv::Mat& gy, double threshold, cv::Mat planes[3]) {
   const float threshold_sq = static_cast<float>(threshold * threshold);
   for (int i = 0; i < 3; ++i) planes[i].create(gx.size(), CV_32F);
@@ -50,40 +53,37 @@ void OrientationPlanes(const cv::Mat& gx, const cv::Mat& gy, double threshold, c
     for (int x = 0; x < gx.cols; ++x) {
       const float fx = px[x], fy = py[x];
       const float m2 = fx * fx + fy * fy;
-      const bool strong = m2 > threshold_sq;  // threshold > 0, so m2 > 0 here
-      const float inv = strong ? 1.0f / m2 : 0.0f;
-      n[x] = strong ? 1.0f : 0.0f;
-      c[x] = (fx * fx - fy * fy) * inv;
-      s[x] = 2.0f * fx * fy * inv;
+      const float strong = m2 > threshold_sq ? 1.0f : 0.0f;
+      const float weight = strong / (m2 + (1.0f - strong));  // 1 / m2 on strong edges, else 0
+      n[x] = strong;
+      c[x] = (fx * fx - fy * fy) * weight;
+      s[x] = 2.0f * fx * fy * weight;
     }
   }
 }
 
 // The meeting score (smaller eigenvalue of the weighted orientation tensor) at every pixel.
-cv::Mat MeetingScore(const cv::Mat& field, const ExtractionParams& p, double threshold) {
-  cv::Mat smooth = field;
-  if (p.median_ksize > 1) cv::medianBlur(field, smooth, p.median_ksize);
-  cv::Mat gx, gy;
-  cv::Sobel(smooth, gx, CV_16S, 1, 0, 3);
-  cv::Sobel(smooth, gy, CV_16S, 0, 1, 3);
-  cv::Mat planes[3];
-  OrientationPlanes(gx, gy, threshold, planes);
+void MeetingScore(const cv::Mat& field, const ExtractionParams& p, double threshold,
+                  ExtractionWorkspace& ws) {
+  const cv::Mat* smooth = &field;
+  if (p.median_ksize > 1) {
+    cv::medianBlur(field, ws.smooth, p.median_ksize);
+    smooth = &ws.smooth;
+  }
+  cv::Sobel(*smooth, ws.gx, CV_16S, 1, 0, 3);
+  cv::Sobel(*smooth, ws.gy, CV_16S, 0, 1, 3);
+  OrientationPlanes(ws.gx, ws.gy, threshold, ws.planes);
   const int ksize = 2 * static_cast<int>(std::ceil(3 * p.meet_sigma_px)) + 1;
-  for (cv::Mat& plane : planes) {
+  for (cv::Mat& plane : ws.planes) {
     cv::GaussianBlur(plane, plane, cv::Size(ksize, ksize), p.meet_sigma_px, p.meet_sigma_px,
                      cv::BORDER_REPLICATE);
   }
-  cv::Mat score(field.size(), CV_32F);
-  for (int y = 0; y < score.rows; ++y) {
-    const float* n = planes[0].ptr<float>(y);
-    const float* c = planes[1].ptr<float>(y);
-    const float* s = planes[2].ptr<float>(y);
-    float* out = score.ptr<float>(y);
-    for (int x = 0; x < score.cols; ++x) {
-      out[x] = std::max(0.0f, 0.5f * (n[x] - std::sqrt(c[x] * c[x] + s[x] * s[x])));
-    }
+  cv::magnitude(ws.planes[1], ws.planes[2], ws.score);  // |(sum w cos 2t, sum w sin 2t)|
+  for (int y = 0; y < ws.score.rows; ++y) {
+    const float* n = ws.planes[0].ptr<float>(y);
+    float* out = ws.score.ptr<float>(y);
+    for (int x = 0; x < ws.score.cols; ++x) out[x] = std::max(0.0f, 0.5f * (n[x] - out[x]));
   }
-  return score;
 }
 
 // Zeroes the score of every candidate whose centre is within radius_px of a point.
@@ -92,7 +92,8 @@ void Suppress(cv::Mat& score, const std::vector<Eigen::Vector2d>& points_px, dou
   const Eigen::Vector2d anchor_minus_centre =
       Eigen::Vector2d(AnchorOffset(p).x, AnchorOffset(p).y) - CentreOfAnchor(AnchorOffset(p), p);
   for (const Eigen::Vector2d& point : points_px) {
-    const Eigen::Vector2d a = point + anchor_minus_centre;  // the anchor of a candidate centred there
+    const Eigen::Vector2d a =
+        point + anchor_minus_centre;  // the anchor of a candidate centred there
     const int x0 = std::max(0, static_cast<int>(std::floor(a.x() - radius_px)));
     const int x1 = std::min(score.cols - 1, static_cast<int>(std::ceil(a.x() + radius_px)));
     const int y0 = std::max(0, static_cast<int>(std::floor(a.y() - radius_px)));
@@ -107,7 +108,8 @@ void Suppress(cv::Mat& score, const std::vector<Eigen::Vector2d>& points_px, dou
 
 // Offset of window i of n spread evenly over `slack` pixels (centred when alone).
 int Spread(int i, int n, int slack) {
-  return n > 1 ? static_cast<int>(std::lround(static_cast<double>(i) * slack / (n - 1))) : slack / 2;
+  return n > 1 ? static_cast<int>(std::lround(static_cast<double>(i) * slack / (n - 1)))
+               : slack / 2;
 }
 
 // The extraction windows as rectangles of anchor pixels, spread over the admissible range
@@ -147,7 +149,8 @@ std::vector<std::string> ExtractionParams::Validate() const {
   p.Require(median_ksize >= 1 && median_ksize <= 7 && median_ksize % 2 == 1, "median_ksize",
             "must be odd, 1..7 (1: no median filter)");
   p.Require(edge_threshold_min > 0, "edge_threshold_min", "must be > 0");
-  p.Require(edge_threshold_max >= edge_threshold_min, "edge_threshold_max", "must be >= edge_threshold_min");
+  p.Require(edge_threshold_max >= edge_threshold_min, "edge_threshold_max",
+            "must be >= edge_threshold_min");
   p.Require(edge_threshold >= edge_threshold_min && edge_threshold <= edge_threshold_max,
             "edge_threshold", "must be within edge_threshold_min..edge_threshold_max");
   p.Require(edge_threshold_step > 1, "edge_threshold_step", "must be > 1");
@@ -162,7 +165,8 @@ std::vector<std::string> ExtractionParams::Validate() const {
   p.Require(candidate_width_px >= 3, "candidate_width_px", "must be >= 3");
   p.Require(candidate_height_px >= 3, "candidate_height_px", "must be >= 3");
   p.Require(patch_size_px >= 1, "patch_size_px", "must be >= 1");
-  p.Require(search_width_px >= candidate_width_px, "search_width_px", "must be >= candidate_width_px");
+  p.Require(search_width_px >= candidate_width_px, "search_width_px",
+            "must be >= candidate_width_px");
   p.Require(search_height_px >= candidate_height_px, "search_height_px",
             "must be >= candidate_height_px");
   p.Require(min_separation_px >= 0, "min_separation_px", "must be >= 0");
@@ -173,12 +177,22 @@ std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const Extracti
                                          double edge_threshold,
                                          const std::vector<Eigen::Vector2d>& avoid_uv_px,
                                          double avoid_radius_px) {
+  ExtractionWorkspace workspace;
+  return ExtractCandidates(field_u8, params, edge_threshold, avoid_uv_px, avoid_radius_px,
+                           workspace);
+}
+
+std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const ExtractionParams& params,
+                                         double edge_threshold,
+                                         const std::vector<Eigen::Vector2d>& avoid_uv_px,
+                                         double avoid_radius_px, ExtractionWorkspace& workspace) {
   HELI_CHECK(field_u8.type() == CV_8UC1, "field must be CV_8UC1");
   HELI_CHECK(edge_threshold > 0, "edge threshold " << edge_threshold << " must be > 0");
   HELI_CHECK(avoid_radius_px >= 0, "avoid radius " << avoid_radius_px << " must be >= 0");
   const TopLeftRange range = Admissible(field_u8.size(), params);
   if (range.empty()) return {};  // field too small for a patch and its search window
-  cv::Mat score = MeetingScore(field_u8, params, edge_threshold);
+  MeetingScore(field_u8, params, edge_threshold, workspace);
+  cv::Mat& score = workspace.score;
   Suppress(score, avoid_uv_px, avoid_radius_px, params);
   std::vector<Candidate> found;
   for (const cv::Rect& window : AnchorWindows(range, params)) {

@@ -8,7 +8,7 @@
 // candidate point:  J = sum w (cos t, sin t)(cos t, sin t)^T.  Its smaller eigenvalue,
 //   score = (n - |(sum w cos 2t, sum w sin 2t)|) / 2,   n = sum w  (weights sum to 1),
 // is 0 on a straight edge of any direction and grows with the share of edge pixels that
-// constrain the least constrained direction: 0..0.5, about 0.15 at a clean corner. A small
+// constrain the least constrained direction: 0..0.5, about 0.12 at a clean right angle. A small
 // Gaussian keeps the maximum on the meeting point (a flat 30x28 box would push it half a
 // window away, where the box holds the most of both arms).
 #include <Eigen/Core>
@@ -20,25 +20,25 @@ namespace heli::vision {
 
 /// Extraction settings (YAML `extraction`).
 struct ExtractionParams {
-  int median_ksize{3};             ///< median filter aperture (odd)
-  double edge_threshold{100};      ///< initial, on sqrt(gx^2 + gy^2) of 3x3 Sobel: a step of d grays gives 4 d
-  double edge_threshold_min{40};   ///< bounds of the adapted threshold
+  int median_ksize{3};            ///< median filter aperture (odd)
+  double edge_threshold{100};     ///< initial; on 3x3 Sobel |g|: a step of d grays gives 4 d
+  double edge_threshold_min{40};  ///< bounds of the adapted threshold
   double edge_threshold_max{400};
   double edge_threshold_step{1.25};  ///< factor per adaptation step (> 1)
-  int features_few{8};             ///< fewer tracked: lower the threshold
-  int features_many{16};           ///< more tracked: raise it
-  double meet_sigma_px{2.5};       ///< Gaussian scale at which orientations are compared
-  double min_score{0.05};          ///< candidates below this are dropped (0..0.5)
-  int windows_across{8};           ///< the paper's 24 extraction windows of 90 x 75
+  int features_few{8};               ///< fewer tracked: lower the threshold
+  int features_many{16};             ///< more tracked: raise it
+  double meet_sigma_px{2.5};         ///< Gaussian scale at which orientations are compared
+  double min_score{0.05};            ///< candidates below this are dropped (0..0.5)
+  int windows_across{8};             ///< the paper's 24 extraction windows of 90 x 75
   int windows_down{3};
-  int window_width_px{90};         ///< in candidate centres: where one window may propose
+  int window_width_px{90};  ///< in candidate centres: where one window may propose
   int window_height_px{75};
-  int candidate_width_px{30};      ///< the template cut around a candidate
+  int candidate_width_px{30};  ///< the template cut around a candidate
   int candidate_height_px{28};
-  int patch_size_px{48};           ///< the stored patch (for rotated templates) must fit the field
-  int search_width_px{80};         ///< ... and so must the tracker's search window
+  int patch_size_px{48};    ///< the stored patch (for rotated templates) must fit the field
+  int search_width_px{80};  ///< ... and so must the tracker's search window
   int search_height_px{52};
-  double min_separation_px{20};    ///< between candidates (overlapping windows see the same point)
+  double min_separation_px{20};  ///< between candidates (overlapping windows see the same point)
 
   template <class V>
   void Visit(V& v) {
@@ -72,6 +72,13 @@ struct Candidate {
   double score{0};                                 ///< meeting score, 0..0.5
 };
 
+/// Field-sized buffers ExtractCandidates reuses when given the same workspace again (fresh
+/// ones each call cost page faults: about a millisecond per field). Contents are scratch.
+struct ExtractionWorkspace {
+  cv::Mat smooth, gx, gy, score;
+  cv::Mat planes[3];
+};
+
 /// Candidates of one 8-bit field (CV_8UC1), best first: at most one per extraction window,
 /// none within avoid_radius_px of `avoid_uv_px` (features already tracked), none closer than
 /// min_separation_px to a better one, all with room for the patch and search window.
@@ -79,6 +86,12 @@ std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const Extracti
                                          double edge_threshold,
                                          const std::vector<Eigen::Vector2d>& avoid_uv_px,
                                          double avoid_radius_px);
+
+/// The same, with buffers kept in `workspace` between calls (same results).
+std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const ExtractionParams& params,
+                                         double edge_threshold,
+                                         const std::vector<Eigen::Vector2d>& avoid_uv_px,
+                                         double avoid_radius_px, ExtractionWorkspace& workspace);
 
 /// The next edge threshold: lower (by edge_threshold_step) when fewer than features_few are
 /// tracked, higher when more than features_many, within [edge_threshold_min, edge_threshold_max].

@@ -4,14 +4,29 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
+#include <numeric>
 #include <opencv2/core.hpp>
 
 #include "core/check.h"
 #include "core/config.h"
 
 #if defined(__x86_64__) || defined(__i386__)
+#include <cpuid.h>
 #include <immintrin.h>
 #define HELI_NCC_X86 1
+#endif
+
+// The per-position arithmetic is plain C++; where the toolchain dispatches at load time
+// (ifunc), an AVX2 copy of it runs on CPUs that have AVX2. Same IEEE operations (no FMA), so
+// the same results either way.
+#if defined(HELI_NCC_X86) && defined(__gnu_linux__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define HELI_NCC_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef HELI_NCC_CLONES
+#define HELI_NCC_CLONES
 #endif
 
 // Every kernel computes the raw cross term  sum T w  exactly in int32 (see kMaxTemplatePixels);
@@ -23,11 +38,12 @@
 namespace heli::vision {
 namespace {
 
-constexpr int kChunkBytes = 32;            // one AVX2 register: template rows are padded to this
-constexpr int kLanes = 8;                  // int32 lanes of an AVX2 register
-constexpr int kBlockVectors = 7;           // position vectors a VNNI row kernel keeps in registers
+constexpr int kChunkBytes = 32;   // one AVX2 register: template rows are padded to this
+constexpr int kLanes = 8;         // int32 lanes of an AVX2 register
+constexpr int kBlockVectors = 7;  // position vectors a VNNI row kernel keeps in registers
 constexpr int kBlock = kLanes * kBlockVectors;  // 56 positions: the 51 of an 80-wide window
 constexpr int kMaxTemplatePixels = 32768;  // 32768 x 255 x 255 < 2^31: sums of products fit int32
+constexpr int kMaxTemplateSide = 255;      // 255 x 255 < 2^16: column sums fit uint16
 
 int RoundUp(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
 
@@ -100,21 +116,26 @@ __attribute__((target("avx2"))) inline __m256i Broadcast4(const std::uint8_t* p)
 // The lane sums of eight accumulators, in order. Not inlined: next to the dot-product loop,
 // GCC 12 copies every accumulator between registers on each step.
 __attribute__((target("avx2"), noinline)) __m256i SumEach(const __m256i* a) {
-  const __m256i s0123 = _mm256_hadd_epi32(_mm256_hadd_epi32(a[0], a[1]), _mm256_hadd_epi32(a[2], a[3]));
-  const __m256i s4567 = _mm256_hadd_epi32(_mm256_hadd_epi32(a[4], a[5]), _mm256_hadd_epi32(a[6], a[7]));
+  const __m256i s0123 =
+      _mm256_hadd_epi32(_mm256_hadd_epi32(a[0], a[1]), _mm256_hadd_epi32(a[2], a[3]));
+  const __m256i s4567 =
+      _mm256_hadd_epi32(_mm256_hadd_epi32(a[4], a[5]), _mm256_hadd_epi32(a[6], a[7]));
   return _mm256_add_epi32(_mm256_permute2x128_si256(s0123, s4567, 0x20),
                           _mm256_permute2x128_si256(s0123, s4567, 0x31));
 }
 
-__attribute__((target("avx2"))) inline __m256i MaddAdd(__m256i acc, const std::int16_t* w, __m256i t) {
+__attribute__((target("avx2"))) inline __m256i MaddAdd(__m256i acc, const std::int16_t* w,
+                                                       __m256i t) {
   return _mm256_add_epi32(acc, _mm256_madd_epi16(Load(w), t));
 }
 
 // Eight neighbouring positions (one accumulator each) share every template load.
 __attribute__((target("avx2"))) void GroupAvx2(const std::int16_t* t, int rows, int row_elems,
-                                                const std::int16_t* w, int stride, std::int32_t* out) {
+                                               const std::int16_t* w, int stride,
+                                               std::int32_t* out) {
   constexpr int kLanes16 = 16;
-  __m256i a0 = _mm256_setzero_si256(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
+  __m256i a0 = _mm256_setzero_si256(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0,
+          a7 = a0;
   for (int r = 0; r < rows; ++r, t += row_elems, w += stride) {
     for (int c = 0; c < row_elems; c += kLanes16) {
       const __m256i tv = Load(t + c);
@@ -138,8 +159,9 @@ void CrossAvx2(const NccTemplate& t, const PackedWindow& w, std::int32_t* out) {
   const std::vector<std::int16_t> tmpl(t.pixels.begin(), t.pixels.end());
   for (int dy = 0; dy < w.ny; ++dy) {
     for (int dx = 0; dx < w.pitch; dx += kLanes) {
-      GroupAvx2(tmpl.data(), t.height_px, t.row_bytes, win.data() + static_cast<size_t>(dy) * w.stride + dx,
-                w.stride, out + dy * w.pitch + dx);
+      GroupAvx2(tmpl.data(), t.height_px, t.row_bytes,
+                win.data() + static_cast<size_t>(dy) * w.stride + dx, w.stride,
+                out + dy * w.pitch + dx);
     }
   }
 }
@@ -149,19 +171,20 @@ void CrossAvx2(const NccTemplate& t, const PackedWindow& w, std::int32_t* out) {
 // Quad x of a row: window bytes x..x+3 as int8 (gray - 128), so that a lane holding quad dx + 4g
 // meets template bytes 4g..4g+3. Built once per window (one shuffle per eight quads).
 struct Quads {
-  int stride{0};  // bytes per row
-  std::vector<std::int8_t> bytes;
+  int stride{0};                         // bytes per row
+  std::unique_ptr<std::int8_t[]> bytes;  // every byte is written: no zero-filling
 };
 
 __attribute__((target("avx2"))) Quads BuildQuads(const PackedWindow& w, int row_bytes) {
   const int count = w.pitch + row_bytes;  // quads a row kernel reads
-  Quads q{4 * count, std::vector<std::int8_t>(static_cast<size_t>(4) * count * w.height)};
-  const __m256i spread = _mm256_setr_epi8(0, 1, 2, 3, 1, 2, 3, 4, 2, 3, 4, 5, 3, 4, 5, 6,
-                                          0, 1, 2, 3, 1, 2, 3, 4, 2, 3, 4, 5, 3, 4, 5, 6);
+  Quads q{4 * count,
+          std::make_unique_for_overwrite<std::int8_t[]>(static_cast<size_t>(4) * count * w.height)};
+  const __m256i spread = _mm256_setr_epi8(0, 1, 2, 3, 1, 2, 3, 4, 2, 3, 4, 5, 3, 4, 5, 6, 0, 1, 2,
+                                          3, 1, 2, 3, 4, 2, 3, 4, 5, 3, 4, 5, 6);
   const __m256i to_signed = _mm256_set1_epi8(static_cast<char>(0x80));
   for (int y = 0; y < w.height; ++y) {
     const std::uint8_t* row = w.pixels.data() + static_cast<size_t>(y) * w.stride;
-    std::int8_t* dst = q.bytes.data() + static_cast<size_t>(y) * q.stride;
+    std::int8_t* dst = q.bytes.get() + static_cast<size_t>(y) * q.stride;
     for (int x = 0; x < count; x += kLanes) {
       const __m256i v = _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(row + x + 4),
                                             reinterpret_cast<const __m128i*>(row + x));
@@ -172,76 +195,125 @@ __attribute__((target("avx2"))) Quads BuildQuads(const PackedWindow& w, int row_
   return q;
 }
 
-// One row of positions, kBlock at a time, fully in registers: 7 position vectors x 2 partial
-// sums (even and odd quads), 14 independent chains to hide the dot product's latency. The same
-// body for both VNNI encodings (AVX512-VL has 32 registers: no spills).
-#define HELI_NCC_VNNI_ROW(Dot)                                                             \
-  for (int b = 0; b < pitch; b += kBlock) {                                                \
-    __m256i e0 = _mm256_setzero_si256(), e1 = e0, e2 = e0, e3 = e0, e4 = e0, e5 = e0, e6 = e0; \
-    __m256i o0 = e0, o1 = e0, o2 = e0, o3 = e0, o4 = e0, o5 = e0, o6 = e0;                 \
-    const std::uint8_t* t = tmpl;                                                          \
-    const std::int8_t* q = quads + 4 * b;                                                  \
-    for (int r = 0; r < rows; ++r, t += row_bytes, q += quad_stride) {                     \
-      for (int g = 0; g < row_bytes / 4; g += 2) {                                         \
-        const __m256i te = Broadcast4(t + 4 * g), to = Broadcast4(t + 4 * g + 4);          \
-        const std::int8_t* pe = q + 16 * g;                                                \
-        const std::int8_t* po = pe + 16;                                                   \
-        e0 = Dot(e0, te, Load(pe)), o0 = Dot(o0, to, Load(po));                            \
-        e1 = Dot(e1, te, Load(pe + 32)), o1 = Dot(o1, to, Load(po + 32));                  \
-        e2 = Dot(e2, te, Load(pe + 64)), o2 = Dot(o2, to, Load(po + 64));                  \
-        e3 = Dot(e3, te, Load(pe + 96)), o3 = Dot(o3, to, Load(po + 96));                  \
-        e4 = Dot(e4, te, Load(pe + 128)), o4 = Dot(o4, to, Load(po + 128));                \
-        e5 = Dot(e5, te, Load(pe + 160)), o5 = Dot(o5, to, Load(po + 160));                \
-        e6 = Dot(e6, te, Load(pe + 192)), o6 = Dot(o6, to, Load(po + 192));                \
-      }                                                                                    \
-    }                                                                                      \
-    Store(out + b + 0, _mm256_add_epi32(e0, o0));                                          \
-    Store(out + b + 8, _mm256_add_epi32(e1, o1));                                          \
-    Store(out + b + 16, _mm256_add_epi32(e2, o2));                                         \
-    Store(out + b + 24, _mm256_add_epi32(e3, o3));                                         \
-    Store(out + b + 32, _mm256_add_epi32(e4, o4));                                         \
-    Store(out + b + 40, _mm256_add_epi32(e5, o5));                                         \
-    Store(out + b + 48, _mm256_add_epi32(e6, o6));                                         \
-  }
+// One row of positions, kBlock at a time, fully in registers (7 vectors of 8 positions).
+// HELI_NCC_QUADS adds quad `tv` of the template times the window quads at `p` to acc0..acc6.
+#define HELI_NCC_QUADS(Dot, acc, tv, p)    \
+  acc##0 = Dot(acc##0, tv, Load(p));       \
+  acc##1 = Dot(acc##1, tv, Load(p + 32));  \
+  acc##2 = Dot(acc##2, tv, Load(p + 64));  \
+  acc##3 = Dot(acc##3, tv, Load(p + 96));  \
+  acc##4 = Dot(acc##4, tv, Load(p + 128)); \
+  acc##5 = Dot(acc##5, tv, Load(p + 160)); \
+  acc##6 = Dot(acc##6, tv, Load(p + 192))
 
-__attribute__((target("avx2,avxvnni"))) void RowAvxVnni(const std::uint8_t* tmpl, int rows, int row_bytes,
-                                                         const std::int8_t* quads, int quad_stride,
-                                                         int pitch, std::int32_t* out) {
-  HELI_NCC_VNNI_ROW(_mm256_dpbusd_avx_epi32)
+#define HELI_NCC_SEED(acc, value)                                                               \
+  __m256i acc##0 = _mm256_set1_epi32(value), acc##1 = acc##0, acc##2 = acc##0, acc##3 = acc##0, \
+          acc##4 = acc##0, acc##5 = acc##0, acc##6 = acc##0
+
+#define HELI_NCC_STORE(out, acc) \
+  Store(out + 0, acc##0);        \
+  Store(out + 8, acc##1);        \
+  Store(out + 16, acc##2);       \
+  Store(out + 24, acc##3);       \
+  Store(out + 32, acc##4);       \
+  Store(out + 40, acc##5);       \
+  Store(out + 48, acc##6)
+
+// 7 dependency chains: what 16 registers hold without spilling.
+__attribute__((target("avx2,avxvnni"))) void RowAvxVnni(const std::uint8_t* tmpl, int rows,
+                                                        int row_bytes, const std::int8_t* quads,
+                                                        int quad_stride, int pitch,
+                                                        std::int32_t bias, std::int32_t* out) {
+  for (int b = 0; b < pitch; b += kBlock) {
+    HELI_NCC_SEED(e, bias);
+    const std::uint8_t* t = tmpl;
+    const std::int8_t* q = quads + 4 * b;
+    for (int r = 0; r < rows; ++r, t += row_bytes, q += quad_stride) {
+      for (int g = 0; g < row_bytes / 4; ++g) {
+        const __m256i tv = Broadcast4(t + 4 * g);
+        const std::int8_t* p = q + 16 * g;
+        HELI_NCC_QUADS(_mm256_dpbusd_avx_epi32, e, tv, p);
+      }
+    }
+    HELI_NCC_STORE(out + b, e);
+  }
 }
 
+// 32 registers: even and odd quads into separate sums, 14 chains, enough to hide the dot
+// product's latency.
 __attribute__((target("avx2,avx512f,avx512vl,avx512vnni"))) void RowAvx512Vnni(
     const std::uint8_t* tmpl, int rows, int row_bytes, const std::int8_t* quads, int quad_stride,
-    int pitch, std::int32_t* out) {
-  HELI_NCC_VNNI_ROW(_mm256_dpbusd_epi32)
+    int pitch, std::int32_t bias, std::int32_t* out) {
+  for (int b = 0; b < pitch; b += kBlock) {
+    HELI_NCC_SEED(e, bias);
+    HELI_NCC_SEED(o, 0);
+    const std::uint8_t* t = tmpl;
+    const std::int8_t* q = quads + 4 * b;
+    for (int r = 0; r < rows; ++r, t += row_bytes, q += quad_stride) {
+      for (int g = 0; g < row_bytes / 4; g += 2) {
+        const __m256i te = Broadcast4(t + 4 * g), to = Broadcast4(t + 4 * g + 4);
+        const std::int8_t* p = q + 16 * g;
+        HELI_NCC_QUADS(_mm256_dpbusd_epi32, e, te, p);
+        HELI_NCC_QUADS(_mm256_dpbusd_epi32, o, to, p + 16);
+      }
+    }
+    e0 = _mm256_add_epi32(e0, o0), e1 = _mm256_add_epi32(e1, o1), e2 = _mm256_add_epi32(e2, o2);
+    e3 = _mm256_add_epi32(e3, o3), e4 = _mm256_add_epi32(e4, o4), e5 = _mm256_add_epi32(e5, o5);
+    e6 = _mm256_add_epi32(e6, o6);
+    HELI_NCC_STORE(out + b, e);
+  }
 }
-#undef HELI_NCC_VNNI_ROW
+#undef HELI_NCC_QUADS
+#undef HELI_NCC_SEED
+#undef HELI_NCC_STORE
 
-// The quads hold w - 128, so the rows give sum T (w - 128); adding 128 S_t makes it sum T w.
+// The quads hold w - 128, so the dot products sum to sum T w - 128 S_t: the accumulators start
+// at 128 S_t.
 void CrossVnni(const NccTemplate& t, const PackedWindow& w, bool avx512, std::int32_t* out) {
   const Quads q = BuildQuads(w, t.row_bytes);
   const auto row = avx512 ? RowAvx512Vnni : RowAvxVnni;
-  for (int dy = 0; dy < w.ny; ++dy) {
-    row(t.pixels.data(), t.height_px, t.row_bytes, q.bytes.data() + static_cast<size_t>(dy) * q.stride, q.stride,
-        w.pitch, out + dy * w.pitch);
-  }
   const std::int32_t bias = static_cast<std::int32_t>(128 * t.sum);
-  for (int i = 0; i < w.pitch * w.ny; ++i) out[i] += bias;
+  for (int dy = 0; dy < w.ny; ++dy) {
+    row(t.pixels.data(), t.height_px, t.row_bytes,
+        q.bytes.get() + static_cast<size_t>(dy) * q.stride, q.stride, w.pitch, bias,
+        out + dy * w.pitch);
+  }
+}
+
+// What this CPU and OS can run, from CPUID and XGETBV (the OS must save the registers).
+// Asked once: the CPU does not change while we run.
+struct CpuFeatures {
+  bool avx2{false};
+  bool avx_vnni{false};
+  bool avx512_vnni{false};  // with AVX512-F and -VL, as the EVEX ymm kernel needs
+};
+
+CpuFeatures DetectCpu() {
+  constexpr unsigned kOsxsave = 1u << 27, kAvx = 1u << 28;                        // CPUID 1, ecx
+  constexpr unsigned kAvx2 = 1u << 5, kAvx512F = 1u << 16, kAvx512Vl = 1u << 31;  // CPUID 7.0, ebx
+  constexpr unsigned kAvx512Vnni = 1u << 11;                                      // CPUID 7.0, ecx
+  constexpr unsigned kAvxVnni = 1u << 4;                                          // CPUID 7.1, eax
+  constexpr unsigned kYmmState = 0x6, kZmmState = 0xe6;  // XCR0: SSE+AVX, + opmask and zmm
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (!__get_cpuid(1, &a, &b, &c, &d) || (c & kOsxsave) == 0 || (c & kAvx) == 0) return {};
+  unsigned xcr0 = 0, xcr0_high = 0;
+  asm volatile("xgetbv" : "=a"(xcr0), "=d"(xcr0_high) : "c"(0));
+  if ((xcr0 & kYmmState) != kYmmState || !__get_cpuid_count(7, 0, &a, &b, &c, &d)) return {};
+  CpuFeatures f;
+  f.avx2 = (b & kAvx2) != 0;
+  f.avx512_vnni = f.avx2 && (xcr0 & kZmmState) == kZmmState && (b & kAvx512F) != 0 &&
+                  (b & kAvx512Vl) != 0 && (c & kAvx512Vnni) != 0;
+  if (__get_cpuid_count(7, 1, &a, &b, &c, &d)) f.avx_vnni = f.avx2 && (a & kAvxVnni) != 0;
+  return f;
 }
 #endif
 
 bool CpuHas(NccKernel kernel) {
 #ifdef HELI_NCC_X86
-  // The CPU does not change while we run: ask once. (libgcc also checks that the OS saves the
-  // registers.)
-  static const bool avx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
-  static const bool avx_vnni = avx2 && __builtin_cpu_supports("avxvnni") != 0;
-  static const bool avx512_vnni = avx2 && __builtin_cpu_supports("avx512f") != 0 &&
-                                  __builtin_cpu_supports("avx512vl") != 0 &&
-                                  __builtin_cpu_supports("avx512vnni") != 0;
-  if (kernel == NccKernel::kAvx2) return avx2;
-  if (kernel == NccKernel::kAvxVnni) return avx_vnni;
-  if (kernel == NccKernel::kAvx512Vnni) return avx512_vnni;
+  static const CpuFeatures cpu = DetectCpu();
+  if (kernel == NccKernel::kAvx2) return cpu.avx2;
+  if (kernel == NccKernel::kAvxVnni) return cpu.avx_vnni;
+  if (kernel == NccKernel::kAvx512Vnni) return cpu.avx512_vnni;
 #endif
   return kernel == NccKernel::kPortable || kernel == NccKernel::kAuto;
 }
@@ -257,15 +329,24 @@ NccKernel Resolve(NccKernel kernel) {
   return NccKernel::kPortable;
 }
 
-std::vector<std::int32_t> CrossTerms(const NccTemplate& t, const PackedWindow& w, NccKernel kernel) {
+std::vector<std::int32_t> CrossTerms(const NccTemplate& t, const PackedWindow& w,
+                                     NccKernel kernel) {
   std::vector<std::int32_t> out(static_cast<size_t>(w.pitch) * w.ny, 0);
   switch (Resolve(kernel)) {
 #ifdef HELI_NCC_X86
-    case NccKernel::kAvx512Vnni: CrossVnni(t, w, true, out.data()); break;
-    case NccKernel::kAvxVnni: CrossVnni(t, w, false, out.data()); break;
-    case NccKernel::kAvx2: CrossAvx2(t, w, out.data()); break;
+    case NccKernel::kAvx512Vnni:
+      CrossVnni(t, w, true, out.data());
+      break;
+    case NccKernel::kAvxVnni:
+      CrossVnni(t, w, false, out.data());
+      break;
+    case NccKernel::kAvx2:
+      CrossAvx2(t, w, out.data());
+      break;
 #endif
-    default: CrossPortable(t, w, out.data()); break;
+    default:
+      CrossPortable(t, w, out.data());
+      break;
   }
   return out;
 }
@@ -277,22 +358,24 @@ struct WindowSums {
   std::vector<std::int32_t> sum_sq;
 };
 
-// Column sums over the template height, slid down; their row sums slid across in registers.
-// (Sizes are copied to locals: int32 stores could alias the struct's ints, which would keep
-// GCC from vectorizing.)
-WindowSums BoxSums(const PackedWindow& w, int tw, int th) {
+// Column sums over the template height, slid down; their row sums slid across. Column sums of
+// gray values fit uint16 (th <= 255) and squares of gray values fit uint16, which halves the
+// widening work. (Sizes are copied to locals: int32 stores could alias the struct's ints,
+// which would keep GCC from vectorizing.)
+HELI_NCC_CLONES WindowSums BoxSums(const PackedWindow& w, int tw, int th) {
   const int width = w.width, nx = w.nx, ny = w.ny, pitch = w.pitch, stride = w.stride;
   const std::uint8_t* px = w.pixels.data();
   WindowSums s{std::vector<std::int32_t>(static_cast<size_t>(pitch) * ny, 0),
                std::vector<std::int32_t>(static_cast<size_t>(pitch) * ny, 0)};
-  std::vector<std::int32_t> col_v(width, 0), col_sq_v(width, 0);
-  std::int32_t* col = col_v.data();
+  std::vector<std::uint16_t> col_v(width, 0);
+  std::vector<std::int32_t> col_sq_v(width, 0);
+  std::uint16_t* col = col_v.data();
   std::int32_t* col_sq = col_sq_v.data();
   for (int y = 0; y < th; ++y) {
     const std::uint8_t* row = px + static_cast<size_t>(y) * stride;
     for (int x = 0; x < width; ++x) {
-      col[x] += row[x];
-      col_sq[x] += row[x] * row[x];
+      col[x] = static_cast<std::uint16_t>(col[x] + row[x]);
+      col_sq[x] += static_cast<std::uint16_t>(row[x] * row[x]);
     }
   }
   for (int dy = 0; dy < ny; ++dy) {
@@ -300,22 +383,25 @@ WindowSums BoxSums(const PackedWindow& w, int tw, int th) {
       const std::uint8_t* out_row = px + static_cast<size_t>(dy - 1) * stride;
       const std::uint8_t* in_row = px + static_cast<size_t>(dy + th - 1) * stride;
       for (int x = 0; x < width; ++x) {
-        col[x] += in_row[x] - out_row[x];
-        col_sq[x] += in_row[x] * in_row[x] - out_row[x] * out_row[x];
+        col[x] = static_cast<std::uint16_t>(col[x] + in_row[x] - out_row[x]);
+        col_sq[x] += static_cast<std::uint16_t>(in_row[x] * in_row[x]) -
+                     static_cast<std::uint16_t>(out_row[x] * out_row[x]);
       }
     }
     std::int32_t* sum = s.sum.data() + static_cast<size_t>(dy) * pitch;
     std::int32_t* sum_sq = s.sum_sq.data() + static_cast<size_t>(dy) * pitch;
-    std::int32_t run = 0, run_sq = 0;
-    for (int x = 0; x < tw; ++x) {
-      run += col[x];
-      run_sq += col_sq[x];
+    sum[0] = std::accumulate(col, col + tw, 0);
+    sum_sq[0] = std::accumulate(col_sq, col_sq + tw, 0);
+    for (int dx = 1; dx < nx; ++dx) {  // what slides in minus what slides out (vectorizes)
+      sum[dx] = col[dx + tw - 1] - col[dx - 1];
+      sum_sq[dx] = col_sq[dx + tw - 1] - col_sq[dx - 1];
     }
-    for (int dx = 0; dx < nx; ++dx) {
-      if (dx > 0) {
-        run += col[dx + tw - 1] - col[dx - 1];
-        run_sq += col_sq[dx + tw - 1] - col_sq[dx - 1];
-      }
+    // Both running sums in one loop, in registers (through memory, each step would wait for
+    // the store of the one before).
+    std::int32_t run = sum[0], run_sq = sum_sq[0];
+    for (int dx = 1; dx < nx; ++dx) {
+      run += sum[dx];
+      run_sq += sum_sq[dx];
       sum[dx] = run;
       sum_sq[dx] = run_sq;
     }
@@ -373,46 +459,60 @@ struct TemplateTerms {
 TemplateTerms TermsOf(const NccTemplate& t) {
   const double n = static_cast<double>(t.width_px) * t.height_px;
   const double sum_t = static_cast<double>(t.sum);
-  return {n, sum_t, n * static_cast<double>(t.sum_sq) - sum_t * sum_t, static_cast<double>(t.range)};
+  return {n, sum_t, n * static_cast<double>(t.sum_sq) - sum_t * sum_t,
+          static_cast<double>(t.range)};
 }
 
-// Correlation at every position:
-//   euclidean: num / sqrt(var_t var_w)      linear: num / (var_t range_w) x range_t
-// with num = N sum T w - S_t S_w (exact in double), 0 where template or window has no
-// contrast. The loops are branch-free so that they vectorize; the roots go through cv::sqrt,
-// which is vectorized where std::sqrt is not (it may set errno).
+// Per position, num = N sum T w - S_t S_w (exact in double, then rounded to float) and
+//   euclidean: den = var_t var_w       linear: den = var_t range_w
+// (N^2 x variances, exact integers).
+HELI_NCC_CLONES void Terms(const TemplateTerms& k, const std::int32_t* cross,
+                           const std::int32_t* sum, const std::int32_t* second, bool linear,
+                           int count, float* num, float* den) {
+  for (int i = 0; i < count; ++i) {
+    const double sum_w = sum[i];
+    num[i] = static_cast<float>(k.n * cross[i] - k.sum_t * sum_w);
+    den[i] = static_cast<float>(k.var_t * (linear ? second[i] : k.n * second[i] - sum_w * sum_w));
+  }
+}
+
+// r = num / den x scale within +-bound, 0 where den = 0 (no contrast). den is 0 or at least 1
+// (a non-negative integer or its root): arithmetic instead of a select keeps the division
+// finite where den = 0 and lets GCC vectorize the loop.
+HELI_NCC_CLONES void Ratios(const float* num, const float* den, float scale, float bound, int count,
+                            float* r) {
+  for (int i = 0; i < count; ++i) {
+    const float contrast = den[i] > 0 ? 1.0f : 0.0f;
+    r[i] =
+        std::min(bound, std::max(-bound, num[i] * contrast / (den[i] + (1.0f - contrast)) * scale));
+  }
+}
+
+// Correlation at every position: euclidean num / sqrt(den), linear num / den x range_t, 0 where
+// template or window has no contrast. The roots go through cv::sqrt, which is vectorized where
+// std::sqrt is not (it may set errno).
 void Normalize(const NccTemplate& t, const PackedWindow& w, const std::vector<std::int32_t>& cross,
                cv::Mat& out) {
   const WindowSums s = BoxSums(w, t.width_px, t.height_px);
   const TemplateTerms k = TermsOf(t);
   const bool linear = t.standardization == Standardization::kLinear;
-  const std::vector<std::int32_t> range = linear ? BoxRanges(w, t.width_px, t.height_px)
-                                                 : std::vector<std::int32_t>();
+  const std::vector<std::int32_t> range =
+      linear ? BoxRanges(w, t.width_px, t.height_px) : std::vector<std::int32_t>();
   const int count = w.pitch * w.ny;  // padding positions have zero sums: they come out 0
-  std::vector<float> num(count), denom(count);
-  for (int i = 0; i < count; ++i) {
-    const double sum_w = s.sum[i];
-    num[i] = static_cast<float>(k.n * cross[i] - k.sum_t * sum_w);
-    denom[i] = static_cast<float>(k.var_t * (linear ? range[i] : k.n * s.sum_sq[i] - sum_w * sum_w));
-  }
+  std::vector<float> num(count), den(count);
+  Terms(k, cross.data(), s.sum.data(), linear ? range.data() : s.sum_sq.data(), linear, count,
+        num.data(), den.data());
   if (!linear) {
-    cv::Mat d(1, count, CV_32F, denom.data());
+    cv::Mat d(1, count, CV_32F, den.data());
     cv::sqrt(d, d);
   }
   const float scale = linear ? static_cast<float>(k.range_t) : 1.0f;
-  const float bound = linear ? std::numeric_limits<float>::infinity() : 1.0f;  // |r| <= 1 but for rounding
+  const float bound =
+      linear ? std::numeric_limits<float>::infinity() : 1.0f;  // |r| <= 1 but for rounding
   out.create(w.ny, w.nx, CV_32F);
   for (int dy = 0; dy < w.ny; ++dy) {
-    float* row = out.ptr<float>(dy);
-    const float* n_row = num.data() + static_cast<size_t>(dy) * w.pitch;
-    const float* d_row = denom.data() + static_cast<size_t>(dy) * w.pitch;
-    for (int dx = 0; dx < w.nx; ++dx) {
-      // d is 0 or at least 1 (a non-negative integer or its root). Arithmetic instead of a
-      // select keeps the division finite where d = 0 and lets GCC vectorize the loop.
-      const float contrast = d_row[dx] > 0 ? 1.0f : 0.0f;
-      const float r = n_row[dx] * contrast / (d_row[dx] + (1.0f - contrast)) * scale;
-      row[dx] = std::min(bound, std::max(-bound, r));
-    }
+    const size_t row = static_cast<size_t>(dy) * w.pitch;
+    Ratios(num.data() + row, den.data() + row, scale, bound, w.nx, out.ptr<float>(dy));
   }
 }
 
@@ -457,33 +557,66 @@ double NeighbourMean(const cv::Mat& s, cv::Point at) {
   return count > 0 ? sum / count : s.at<float>(at);
 }
 
-// Best value outside the (2 radius + 1)^2 square around `at`: the rows above and below it, and
-// the parts of its rows left and right of it.
-double BestOutside(const cv::Mat& s, cv::Point at, int radius_px) {
-  const int y0 = std::max(0, at.y - radius_px), y1 = std::min(s.rows, at.y + radius_px + 1);
-  const int x0 = std::max(0, at.x - radius_px), x1 = std::min(s.cols, at.x + radius_px + 1);
-  const cv::Rect parts[4] = {{0, 0, s.cols, y0}, {0, y1, s.cols, s.rows - y1},
-                             {0, y0, x0, y1 - y0}, {x1, y0, s.cols - x1, y1 - y0}};
-  double best = -1;
-  for (const cv::Rect& part : parts) {
-    if (part.area() == 0) continue;
-    double m = 0;
-    cv::minMaxLoc(s(part), nullptr, &m);
-    best = std::max(best, m);
-  }
+// The largest of row[from..to), or -inf when the range is empty. SSE2 (every x86-64 has it):
+// GCC does not vectorize a float max on its own (NaN rules), and this runs on every row.
+float RangeMax(const float* row, int from, int to) {
+  float best = -std::numeric_limits<float>::infinity();
+  int i = from;
+#ifdef __SSE2__
+  __m128 m = _mm_set1_ps(best);
+  for (; i + 4 <= to; i += 4) m = _mm_max_ps(m, _mm_loadu_ps(row + i));
+  float lanes[4];
+  _mm_storeu_ps(lanes, m);
+  best = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+#endif
+  for (; i < to; ++i) best = std::max(best, row[i]);
   return best;
+}
+
+struct Peaks {
+  cv::Point at;  // the maximum, first in raster order on ties (as cv::minMaxLoc)
+  double peak{0};
+  double second{-1};  // the best farther than the radius (Chebyshev), -1 when none is
+};
+
+// Row maxima once; the rows near the peak again without its square.
+Peaks FindPeaks(const cv::Mat& s, int radius_px) {
+  std::vector<float> row_max(s.rows);
+  Peaks p;
+  for (int y = 0; y < s.rows; ++y) {
+    row_max[y] = RangeMax(s.ptr<float>(y), 0, s.cols);
+    if (y == 0 || row_max[y] > p.peak) {
+      p.peak = row_max[y];
+      p.at.y = y;
+    }
+  }
+  const float* peak_row = s.ptr<float>(p.at.y);
+  p.at.x = static_cast<int>(std::find(peak_row, peak_row + s.cols, row_max[p.at.y]) - peak_row);
+  const int x0 = std::max(0, p.at.x - radius_px), x1 = std::min(s.cols, p.at.x + radius_px + 1);
+  for (int y = 0; y < s.rows; ++y) {
+    const float best =
+        std::abs(y - p.at.y) > radius_px
+            ? row_max[y]
+            : std::max(RangeMax(s.ptr<float>(y), 0, x0), RangeMax(s.ptr<float>(y), x1, s.cols));
+    p.second = std::max(p.second, static_cast<double>(best));
+  }
+  return p;
 }
 
 }  // namespace
 
 std::vector<std::string> NccParams::Validate() const {
   config::Problems p;
-  p.Require(template_width_px >= 3, "template_width_px", "must be >= 3");
-  p.Require(template_height_px >= 3, "template_height_px", "must be >= 3");
+  p.Require(template_width_px >= 3 && template_width_px <= kMaxTemplateSide, "template_width_px",
+            "must be in 3..255");
+  p.Require(template_height_px >= 3 && template_height_px <= kMaxTemplateSide, "template_height_px",
+            "must be in 3..255");
   p.Require(template_width_px * template_height_px <= kMaxTemplatePixels, "template_height_px",
             "template_width_px x template_height_px must be at most 32768 pixels");
-  p.Require(window_width_px >= template_width_px, "window_width_px", "must be >= template_width_px");
-  p.Require(window_height_px >= template_height_px, "window_height_px", "must be >= template_height_px");
+  p.Require(window_width_px >= template_width_px, "window_width_px",
+            "must be >= template_width_px");
+  p.Require(window_height_px >= template_height_px, "window_height_px",
+            "must be >= template_height_px");
   p.Require(standardization == "euclidean" || standardization == "linear", "standardization",
             "must be \"euclidean\" or \"linear\"");
   p.Require(peak_exclusion_px >= 1, "peak_exclusion_px", "must be >= 1");
@@ -498,7 +631,9 @@ Standardization NccParams::Mode() const {
 
 NccTemplate MakeTemplate(const cv::Mat& patch_u8, Standardization standardization) {
   HELI_CHECK(patch_u8.type() == CV_8UC1, "template patch must be CV_8UC1");
-  HELI_CHECK(patch_u8.cols >= 1 && patch_u8.rows >= 1 && patch_u8.cols * patch_u8.rows <= kMaxTemplatePixels,
+  HELI_CHECK(patch_u8.cols >= 1 && patch_u8.rows >= 1 && patch_u8.cols <= kMaxTemplateSide &&
+                 patch_u8.rows <= kMaxTemplateSide &&
+                 patch_u8.cols * patch_u8.rows <= kMaxTemplatePixels,
              "template " << patch_u8.cols << "x" << patch_u8.rows << " out of range");
   NccTemplate t;
   t.width_px = patch_u8.cols;
@@ -532,16 +667,16 @@ void CorrelationSurface(const NccTemplate& tmpl, const cv::Mat& window_u8, cv::M
 NccMatch MatchInWindow(const NccTemplate& tmpl, const cv::Mat& window_u8, int peak_exclusion_px) {
   cv::Mat surface;
   CorrelationSurface(tmpl, window_u8, surface);
-  double peak = 0;
-  cv::Point at;
-  cv::minMaxLoc(surface, nullptr, &peak, nullptr, &at);
+  const Peaks peaks = FindPeaks(surface, peak_exclusion_px);
+  const cv::Point at = peaks.at;
   NccMatch m;
-  m.peak = peak;
+  m.peak = peaks.peak;
   m.offset_px = Eigen::Vector2d(at.x, at.y);
-  m.second_peak = BestOutside(surface, at, peak_exclusion_px);
-  m.sharpness = peak - NeighbourMean(surface, at);
+  m.second_peak = peaks.second;
+  m.sharpness = peaks.peak - NeighbourMean(surface, at);
   const bool interior = at.x > 0 && at.y > 0 && at.x < surface.cols - 1 && at.y < surface.rows - 1;
-  m.valid = interior && peak > 0;  // 0 everywhere when template or every window lacks contrast
+  m.valid =
+      interior && peaks.peak > 0;  // 0 everywhere when template or every window lacks contrast
   if (interior) m.offset_px += SubPixel(surface, at.x, at.y);
   return m;
 }

@@ -1,9 +1,15 @@
 #pragma once
 // 2-D normalized cross-correlation of a small template over a search window, full search: the
 // paper's tracking measure. Computed directly, not through a DFT: the cross term in exact
-// integer arithmetic (8-bit dot products with AVX512-VNNI, AVX-VNNI or AVX2 where the CPU has
+// integer arithmetic (integer dot products with AVX512-VNNI, AVX-VNNI or AVX2 where the CPU has
 // them, chosen at run time; portable C++ elsewhere), the window sums from running sums. Every
 // kernel gives the same integers, so results do not depend on the machine.
+//
+// Linear standardization (the paper's alternative to the Euclidean one): template and window
+// deviations from their means are divided by their gray-value ranges (max - min) instead of
+// their Euclidean norms, and the score is scaled so that the template against itself scores 1:
+//   score = cov(T, w) x range_T / (var(T) x range_w).
+// Any gain/offset copy of the template scores 1; unlike Pearson's, the score is not bounded by 1.
 #include <Eigen/Core>
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
@@ -15,17 +21,17 @@ namespace heli::vision {
 /// How template and window are standardized before they are correlated.
 enum class Standardization : std::uint8_t {
   kEuclidean,  ///< Pearson: deviations from the mean over their Euclidean norm (TM_CCOEFF_NORMED)
-  kLinear,     ///< deviations over the gray-value range (max - min); a gain/offset copy scores 1
+  kLinear,     ///< deviations over the gray-value range (max - min); see above
 };
 
 /// Correlation settings of the tracker (YAML `ncc`).
 struct NccParams {
-  int template_width_px{30};   ///< the paper's 30 x 28 template
+  int template_width_px{30};  ///< the paper's 30 x 28 template
   int template_height_px{28};
-  int window_width_px{80};     ///< the paper's 80 x 52 search window
+  int window_width_px{80};  ///< the paper's 80 x 52 search window
   int window_height_px{52};
   std::string standardization{"euclidean"};  ///< "euclidean" or "linear"
-  int peak_exclusion_px{3};    ///< second_peak is sought farther than this from the peak
+  int peak_exclusion_px{3};  ///< second_peak is sought farther than this from the peak
 
   template <class V>
   void Visit(V& v) {
@@ -45,28 +51,30 @@ struct NccTemplate {
   int width_px{0};
   int height_px{0};
   Standardization standardization{Standardization::kEuclidean};
-  int row_bytes{0};                 ///< row pitch of `pixels` (a multiple of 32)
-  std::vector<std::uint8_t> pixels; ///< gray values, rows zero-padded to row_bytes
-  std::int64_t sum{0};              ///< of the gray values
-  std::int64_t sum_sq{0};           ///< of their squares
-  int range{0};                     ///< max - min gray value
+  int row_bytes{0};                  ///< row pitch of `pixels` (a multiple of 32)
+  std::vector<std::uint8_t> pixels;  ///< gray values, rows zero-padded to row_bytes
+  std::int64_t sum{0};               ///< of the gray values
+  std::int64_t sum_sq{0};            ///< of their squares
+  int range{0};                      ///< max - min gray value
 };
 
-/// The template of an 8-bit gray patch (CV_8UC1, at most 32768 pixels).
+/// The template of an 8-bit gray patch (CV_8UC1, sides up to 255, at most 32768 pixels).
 NccTemplate MakeTemplate(const cv::Mat& patch_u8,
                          Standardization standardization = Standardization::kEuclidean);
 
 /// The best match of a template in a search window.
 struct NccMatch {
-  Eigen::Vector2d offset_px{Eigen::Vector2d::Zero()};  ///< template's top-left in the window, sub-pixel
-  double peak{0};         ///< correlation at the best integer position
-  double second_peak{-1}; ///< best correlation farther than the exclusion radius (-1: none)
-  double sharpness{0};    ///< peak minus the mean of its (up to 8) neighbours
-  bool valid{false};      ///< peak > 0 and not on the surface's border (the maximum is bracketed)
+  /// Sub-pixel position of the template's top-left pixel in the window (u right, v down).
+  Eigen::Vector2d offset_px{Eigen::Vector2d::Zero()};
+  double peak{0};          ///< correlation at the best integer position
+  double second_peak{-1};  ///< best correlation farther than the exclusion radius (-1: none)
+  double sharpness{0};     ///< peak minus the mean of its (up to 8) neighbours
+  bool valid{false};       ///< peak > 0 and not on the surface's border (the maximum is bracketed)
 };
 
 /// Full search of `tmpl` over `window_u8` (CV_8UC1, at least the template's size).
-NccMatch MatchInWindow(const NccTemplate& tmpl, const cv::Mat& window_u8, int peak_exclusion_px = 3);
+NccMatch MatchInWindow(const NccTemplate& tmpl, const cv::Mat& window_u8,
+                       int peak_exclusion_px = 3);
 
 /// The instruction sets the cross term can be computed with (all give identical results).
 enum class NccKernel : std::uint8_t { kAuto, kPortable, kAvx2, kAvxVnni, kAvx512Vnni };

@@ -15,7 +15,7 @@ extraction:
   features_few: 8            # lowered while fewer features are tracked
   features_many: 16          # raised while more are
   meet_sigma_px: 2.5         # scale at which edge orientations are compared
-  min_score: 0.04            # weakest meeting of orientations accepted (0..0.5; a clean corner ~0.15)
+  min_score: 0.05            # weakest meeting of orientations accepted (0..0.5; a clean right angle ~0.12)
   windows_across: 8          # the paper's 24 overlapping extraction windows of 90 x 75
   windows_down: 3
   window_width_px: 90

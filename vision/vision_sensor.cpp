@@ -169,7 +169,8 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
     if (r.status == FeatureStatus::kTracked || r.status == FeatureStatus::kMissed) avoid.push_back(r.measured_uv_px);
   }
   const std::vector<Candidate> candidates =
-      ExtractCandidates(image, params_.extraction, edge_threshold_, avoid, params_.tracking.new_feature_spacing_px);
+      ExtractCandidates(image, params_.extraction, edge_threshold_, avoid, params_.tracking.new_feature_spacing_px,
+                        extraction_workspace_);
   const int tw = params_.ncc.template_width_px;
   const int th = params_.ncc.template_height_px;
   int added = 0;

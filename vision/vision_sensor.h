@@ -107,6 +107,7 @@ class VisionSensor {
   AltimeterSample altimeter_;
   bool ahrs_fresh_{false}, altimeter_fresh_{false};
   double edge_threshold_;
+  ExtractionWorkspace extraction_workspace_;  ///< field-sized buffers kept between cycles
   int next_id_{0};
   TimeUs last_used_us_{0};
 };

@@ -16,13 +16,17 @@ namespace {
 constexpr double kOpenCvTolerance = 1e-4;
 // Quadratic peak fit on a band-limited pattern: bias of a few hundredths of a pixel.
 constexpr double kSubPixelTolerancePx = 0.1;
+// The contract: the fit moves at most half a pixel from the integer peak (farther, another
+// integer position would be nearer).
+constexpr double kMaxSubPixelStepPx = 0.5;
 // A periodic pattern repeats exactly inside the window: only gray-level rounding separates
 // the copies.
 constexpr double kPeriodicPeakGap = 0.02;
-// Random texture: off-peak correlations are ~1/sqrt(840) noise, far below a true match.
-constexpr double kUniqueMinPeakGap = 0.3;
-// An exact copy correlates to 1 up to double rounding of exact integer sums.
-constexpr double kExactCopyTolerance = 1e-9;
+// Smooth random texture: beyond 3 px the correlation is noise of ~0.1, far below a true match
+// (the peak's own neighbours, within 3 px, are above 0.7).
+constexpr double kUniqueMinPeakGap = 0.5;
+// An exact copy: exact integer sums, then a float division and root (the surface is float).
+constexpr double kExactCopyTolerance = 1e-6;
 
 constexpr int kTemplateW = 30, kTemplateH = 28, kWindowW = 80, kWindowH = 52;
 
@@ -32,12 +36,14 @@ cv::Mat RandomImage(int rows, int cols, std::uint32_t seed) {
   std::mt19937 gen(seed);
   cv::Mat img(rows, cols, CV_8UC1);
   for (int y = 0; y < rows; ++y) {
-    for (int x = 0; x < cols; ++x) img.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(gen() >> 24);
+    for (int x = 0; x < cols; ++x)
+      img.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(gen() >> 24);
   }
   return img;
 }
 
-// A smooth band-limited pattern (periods 9..29 px) rendered analytically at (x + shift_x, y + shift_y).
+// A smooth band-limited pattern (periods 9..29 px) rendered analytically at (x + shift_x, y +
+// shift_y).
 cv::Mat SmoothPattern(int rows, int cols, double shift_x = 0, double shift_y = 0) {
   constexpr double k2Pi = 2 * std::numbers::pi;
   cv::Mat img(rows, cols, CV_8UC1);
@@ -66,7 +72,8 @@ cv::Mat OpenCvSurface(const cv::Mat& window, const cv::Mat& patch) {
 
 std::vector<NccKernel> SupportedKernels() {
   std::vector<NccKernel> kernels;
-  for (NccKernel k : {NccKernel::kPortable, NccKernel::kAvx2, NccKernel::kAvxVnni, NccKernel::kAvx512Vnni}) {
+  for (NccKernel k :
+       {NccKernel::kPortable, NccKernel::kAvx2, NccKernel::kAvxVnni, NccKernel::kAvx512Vnni}) {
     if (NccKernelSupported(k)) kernels.push_back(k);
   }
   return kernels;
@@ -128,7 +135,8 @@ TEST(NccTest, FindsTemplateCutFromShiftedImageAtIntegerOffset) {
   cv::Mat noisy;
   cv::addWeighted(shifted, 0.9, RandomImage(140, 180, 4), 0.1, 0, noisy);
   // WHEN the template is searched for in a window of the shifted image at (30, 20)
-  const NccMatch m = MatchInWindow(MakeTemplate(patch), noisy(cv::Rect(30, 20, kWindowW, kWindowH)));
+  const NccMatch m =
+      MatchInWindow(MakeTemplate(patch), noisy(cv::Rect(30, 20, kWindowW, kWindowH)));
   // THEN it is found at (50 + 7 - 30, 40 - 4 - 20)
   EXPECT_TRUE(m.valid);
   EXPECT_EQ(std::lround(m.offset_px.x()), 27);
@@ -145,11 +153,73 @@ TEST(NccTest, RecoversSubPixelShift) {
   const cv::Mat patch = image(cv::Rect(60, 40, kTemplateW, kTemplateH)).clone();
   const cv::Mat moved = SmoothPattern(120, 160, shift_px.x(), shift_px.y());
   // WHEN it is searched for in a window at (35, 25)
-  const NccMatch m = MatchInWindow(MakeTemplate(patch), moved(cv::Rect(35, 25, kWindowW, kWindowH)));
+  const NccMatch m =
+      MatchInWindow(MakeTemplate(patch), moved(cv::Rect(35, 25, kWindowW, kWindowH)));
   // THEN the offset is (60 - 35, 40 - 25) minus the shift, to sub-pixel accuracy
   ASSERT_TRUE(m.valid);
   EXPECT_NEAR(m.offset_px.x(), 25 - shift_px.x(), kSubPixelTolerancePx);
   EXPECT_NEAR(m.offset_px.y(), 15 - shift_px.y(), kSubPixelTolerancePx);
+}
+
+// An elongated Gaussian bump (major axis along the diagonal) centred at (cx, cy): its correlation
+// peak is tilted, so the fit's cross term matters.
+cv::Mat DiagonalBlob(int rows, int cols, double cx, double cy) {
+  constexpr double kMajorPx = 4.0, kMinorPx = 2.0;
+  cv::Mat img(rows, cols, CV_8UC1);
+  for (int y = 0; y < rows; ++y) {
+    for (int x = 0; x < cols; ++x) {
+      const double a = (x - cx + y - cy) / std::sqrt(2.0), b = (x - cx - y + cy) / std::sqrt(2.0);
+      const double g =
+          50 +
+          180 * std::exp(-0.5 * (a * a / (kMajorPx * kMajorPx) + b * b / (kMinorPx * kMinorPx)));
+      img.at<std::uint8_t>(y, x) = cv::saturate_cast<std::uint8_t>(std::lround(g));
+    }
+  }
+  return img;
+}
+
+TEST(NccTest, RecoversSubPixelShiftOfTiltedPeak) {
+  // GIVEN a template holding a diagonal blob at its centre (14.5, 13.5)
+  const NccTemplate tmpl = MakeTemplate(DiagonalBlob(kTemplateH, kTemplateW, 14.5, 13.5));
+  for (const Eigen::Vector2d& shift_px :
+       {Eigen::Vector2d(0.3, 0.2), Eigen::Vector2d(-0.4, 0.35), Eigen::Vector2d(0.45, -0.3),
+        Eigen::Vector2d(-0.2, -0.4)}) {
+    // WHEN it is searched for in a window with the blob at (40, 25) + shift
+    const NccMatch m =
+        MatchInWindow(tmpl, DiagonalBlob(kWindowH, kWindowW, 40 + shift_px.x(), 25 + shift_px.y()));
+    // THEN the template's top-left is found at (25.5, 11.5) + shift
+    ASSERT_TRUE(m.valid);
+    EXPECT_NEAR(m.offset_px.x(), 25.5 + shift_px.x(), kSubPixelTolerancePx) << shift_px.transpose();
+    EXPECT_NEAR(m.offset_px.y(), 11.5 + shift_px.y(), kSubPixelTolerancePx) << shift_px.transpose();
+  }
+}
+
+TEST(NccTest, SubPixelOffsetStaysWithinHalfPixelOfIntegerPeak) {
+  std::mt19937 gen(4);
+  const auto edge_with_noise = [&gen](int rows, int cols, int edge_col) {
+    cv::Mat img(rows, cols, CV_8UC1);
+    for (int y = 0; y < rows; ++y) {
+      for (int x = 0; x < cols; ++x)
+        img.at<std::uint8_t>(y, x) =
+            static_cast<std::uint8_t>((x < edge_col ? 60 : 180) + (gen() >> 30));
+    }
+    return img;
+  };
+  for (int trial = 0; trial < 10; ++trial) {
+    // GIVEN a vertical edge with faint noise in template and window: a ridge along v, where a
+    // quadratic fit can put its vertex anywhere
+    const NccTemplate tmpl = MakeTemplate(edge_with_noise(kTemplateH, kTemplateW, 15));
+    const cv::Mat window = edge_with_noise(kWindowH, kWindowW, 40);
+    // WHEN matched
+    const NccMatch m = MatchInWindow(tmpl, window);
+    cv::Mat s;
+    CorrelationSurface(tmpl, window, s);
+    cv::Point at;
+    cv::minMaxLoc(s, nullptr, nullptr, nullptr, &at);
+    // THEN the sub-pixel offset stays within half a pixel of the best integer position
+    EXPECT_LE(std::abs(m.offset_px.x() - at.x), kMaxSubPixelStepPx);
+    EXPECT_LE(std::abs(m.offset_px.y() - at.y), kMaxSubPixelStepPx);
+  }
 }
 
 TEST(NccTest, FlatWindowGivesZeroAndInvalidNotNaN) {
@@ -182,8 +252,10 @@ TEST(NccTest, FlatTemplateIsInvalid) {
 }
 
 TEST(NccTest, SecondPeakFarBelowPeakOnUniquePattern) {
-  // GIVEN a random texture and a template cut from inside the window
-  const cv::Mat window = RandomImage(kWindowH, kWindowW, 21);
+  // GIVEN a smooth random texture (its correlation falls off over a few pixels) and a template
+  // cut from inside the window
+  cv::Mat window;
+  cv::GaussianBlur(RandomImage(kWindowH, kWindowW, 21), window, cv::Size(0, 0), 1.2);
   const cv::Mat patch = window(cv::Rect(20, 10, kTemplateW, kTemplateH)).clone();
   // WHEN it is searched for
   const NccMatch m = MatchInWindow(MakeTemplate(patch), window);
@@ -197,7 +269,8 @@ TEST(NccTest, SecondPeakCloseToPeakOnPeriodicPattern) {
   cv::Mat window(kWindowH, kWindowW, CV_8UC1);
   for (int y = 0; y < kWindowH; ++y) {
     for (int x = 0; x < kWindowW; ++x) {
-      const double g = 128 + 60 * std::sin(2 * std::numbers::pi * x / 10) * std::cos(2 * std::numbers::pi * y / 10);
+      const double g = 128 + 60 * std::sin(2 * std::numbers::pi * x / 10) *
+                                 std::cos(2 * std::numbers::pi * y / 10);
       window.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::lround(g));
     }
   }
