@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-usage() { sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,7p' "$(basename "$0")" | sed 's/^# \{0,1\}//'; }
 
 ensure_packages() {
   local missing=()
