@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <deque>
+#include <memory>
 #include <optional>
 
 #include "core/rotation.h"
@@ -74,113 +75,169 @@ scenes::RenderBackend Backend(const std::string& name) {
   return name == "device" ? scenes::RenderBackend::kDevice : scenes::RenderBackend::kSoftware;
 }
 
+// The loop's stages and state; Tick runs one dynamics tick in DESIGN.md's order.
+class ClosedLoop {
+ public:
+  ClosedLoop(const RunConfig& c, const std::string& run_dir, RunOutcome& outcome)
+      : c_(c), rates_(c.rates), tick_us_(rates_.TickUs()),
+        exposure_us_(UsFromSeconds(rates_.exposure_ms * 1e-3)),
+        latency_us_(UsFromSeconds(rates_.vision_latency_ms * 1e-3)),
+        times_(outcome.times),
+        plant_(c.plant, c.initial, tick_us_),
+        imu_(c.plant.imu, c.seed, rates_.imu_hz),
+        ahrs_(c.plant.ahrs, c.seed),
+        altimeter_(c.plant.altimeter, c.seed),
+        renderer_(scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend))),
+        camera_(c.camera.effects, c.camera.geometry, c.seed),
+        // The on-board half is designed around the model's hover trim.
+        onboard_(c.vision, c.camera.geometry, c.control,
+                 control::DesignPoint{plant_.TrimCommand(), plant_.trim().theta, plant_.trim().phi},
+                 InitialReference(c)),
+        metrics_(c),
+        telemetry_(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m),
+        feature_log_(run_dir + "/features.csv"),
+        events_(c.events),
+        command_(plant_.TrimCommand()) {
+    outcome.gl_renderer = renderer_->gl_renderer();
+    std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.at_s < b.at_s; });
+  }
+
+  long Ticks() const { return static_cast<long>(UsFromSeconds(c_.duration_s) / tick_us_); }
+  TimeUs TickUs() const { return tick_us_; }
+
+  /// One tick: events -> sensors -> render -> vision -> control -> actuators and dynamics.
+  void Tick(long k) {
+    const TimeUs t_us = k * tick_us_;
+    history_.Push(plant_.truth());
+    ApplyEvents(t_us);
+    Sense(k);
+    if (Due(k, rates_.camera_fields_hz)) Render(k, t_us);
+    if (Due(k, rates_.vision_hz)) See();
+    std::optional<Command> next;
+    if (Due(k, rates_.control_hz)) next = Control(t_us);
+    {
+      StageTimer timer(times_.dynamics);
+      plant_.Step(command_);
+    }
+    if (next) command_ = *next;  // computed at tick k, acts from tick k + 1
+  }
+
+  void Flush() {
+    telemetry_.Flush();
+    feature_log_.Flush();
+  }
+  Metrics Finish(bool diverged, TimeUs end_us) const { return metrics_.Finish(diverged, end_us); }
+
+ private:
+  bool Due(long k, int rate_hz) const { return k % rates_.Ticks(rate_hz) == 0; }
+
+  void ApplyEvents(TimeUs t_us) {
+    control::Reference reference = onboard_.reference();
+    bool changed = false;
+    while (next_event_ < events_.size() && UsFromSeconds(events_[next_event_].at_s) <= t_us) {
+      ApplyEvent(events_[next_event_++], reference);
+      changed = true;
+    }
+    if (changed) onboard_.SetReference(reference);
+  }
+
+  void Sense(long k) {
+    StageTimer timer(times_.sensors);
+    const TruthState& truth = plant_.truth();
+    if (Due(k, rates_.imu_hz)) onboard_.OnImu(imu_.Sample(truth));
+    if (Due(k, rates_.ahrs_hz)) onboard_.OnAhrs(last_ahrs_ = ahrs_.Sample(truth));
+    if (Due(k, rates_.altimeter_hz)) onboard_.OnAltimeter(last_altimeter_ = altimeter_.Sample(truth));
+  }
+
+  // The field exposed over [t - exposure, t], drawn at the pose of its mid-exposure; fields
+  // alternate in parity.
+  void Render(long k, TimeUs t_us) {
+    const long field_index = k / rates_.Ticks(rates_.camera_fields_hz);
+    const FieldParity parity = field_index % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
+    const TimeUs mid_us = t_us - exposure_us_ / 2;
+    Image radiance;
+    {
+      StageTimer timer(times_.render);
+      radiance = renderer_->RenderField(CameraPoseOf(history_.At(mid_us), c_.camera.geometry), parity,
+                                        t_us - exposure_us_, t_us);
+    }
+    StageTimer timer(times_.camera);
+    field_ = camera_.Expose(std::move(radiance));
+  }
+
+  // A vision cycle on the latest field; its estimate leaves for the controller with the
+  // modelled latency and is judged against the truth at its image time.
+  void See() {
+    StageTimer timer(times_.vision);
+    NavEstimate nav = onboard_.OnField(field_);
+    nav.available_us = nav.t_us + latency_us_;
+    metrics_.OnEstimate(nav, history_.At(nav.t_us));
+    feature_log_.Write(nav.t_us, onboard_.vision().reports());
+    in_flight_.push_back(nav);
+  }
+
+  Command Control(TimeUs t_us) {
+    Command next;
+    {
+      StageTimer timer(times_.control);
+      while (!in_flight_.empty() && in_flight_.front().available_us <= t_us) {
+        onboard_.OnEstimate(in_flight_.front());
+        in_flight_.pop_front();
+      }
+      next = onboard_.Control(t_us);
+    }
+    const TruthState& truth = plant_.truth();
+    const control::Reference& ref = onboard_.reference();
+    metrics_.OnControl(t_us, truth, ref.north_m, ref.east_m, ref.height_m, ref.psi);
+    StageTimer timer(times_.telemetry);
+    telemetry_.Write({t_us, truth, onboard_.estimate(), next, last_altimeter_, last_ahrs_});
+    return next;
+  }
+
+  const RunConfig& c_;
+  const Rates& rates_;
+  const TimeUs tick_us_, exposure_us_, latency_us_;
+  StageTimes& times_;
+  // The simulation half.
+  sim::Plant plant_;
+  sim::ImuModel imu_;
+  sim::AhrsModel ahrs_;
+  sim::AltimeterModel altimeter_;
+  std::unique_ptr<scenes::Renderer> renderer_;
+  scenes::CameraSensor camera_;
+  // The on-board half and the links to it.
+  Onboard onboard_;
+  std::deque<NavEstimate> in_flight_;  ///< estimates on their way to the controller
+  // The organizer's records.
+  MetricsAccumulator metrics_;
+  TelemetryWriter telemetry_;
+  FeatureLogWriter feature_log_;
+  TruthHistory history_;
+  std::vector<Event> events_;
+  size_t next_event_{0};
+  Command command_;  ///< acting on the current tick
+  Image field_;      ///< the latest field
+  AltimeterSample last_altimeter_;
+  AhrsSample last_ahrs_;
+};
+
 }  // namespace
 
-RunOutcome RunClosedLoop(const RunConfig& c, const std::string& run_dir) {
+RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir) {
   cv::setNumThreads(1);  // bit-exact results whatever the machine's core count
   RunOutcome outcome;
-  const Rates& rates = c.rates;
-  const TimeUs tick_us = rates.TickUs();
-  const long n_ticks = static_cast<long>(UsFromSeconds(c.duration_s) / tick_us);
-  const TimeUs exposure_us = UsFromSeconds(c.rates.exposure_ms * 1e-3);
-  const TimeUs latency_us = UsFromSeconds(c.rates.vision_latency_ms * 1e-3);
-
-  // The simulation half.
-  sim::Plant plant(c.plant, c.initial, tick_us);
-  sim::ImuModel imu(c.plant.imu, c.seed, rates.imu_hz);
-  sim::AhrsModel ahrs(c.plant.ahrs, c.seed);
-  sim::AltimeterModel altimeter(c.plant.altimeter, c.seed);
-  auto renderer = scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend));
-  outcome.gl_renderer = renderer->gl_renderer();
-  scenes::CameraSensor camera(c.camera.effects, c.camera.geometry, c.seed);
-
-  // The on-board half, designed around the model's hover trim.
-  const sim::TrimResult& trim = plant.trim();
-  const control::DesignPoint design{plant.TrimCommand(), trim.theta, trim.phi};
-  Onboard onboard(c.vision, c.camera.geometry, c.control, design, InitialReference(c));
-
-  MetricsAccumulator metrics(c);
-  TelemetryWriter telemetry(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m);
-  FeatureLogWriter feature_log(run_dir + "/features.csv");
-  TruthHistory history;
-  std::deque<NavEstimate> in_flight;  // estimates on their way to the controller
-  std::vector<Event> events = c.events;
-  std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.at_s < b.at_s; });
-  size_t next_event = 0;
-  Command command = plant.TrimCommand();  // acts on the current tick
-  Image field;
-  AltimeterSample last_altimeter;
-  AhrsSample last_ahrs;
-  StageTimes& times = outcome.times;
+  ClosedLoop loop(config, run_dir, outcome);
   const auto wall_start = Clock::now();
-
   long k = 0;
   try {
-    for (; k < n_ticks; ++k) {
-      const TimeUs t_us = k * tick_us;
-      const TruthState& truth = plant.truth();
-      history.Push(truth);
-      control::Reference reference = onboard.reference();
-      while (next_event < events.size() && UsFromSeconds(events[next_event].at_s) <= t_us) {
-        ApplyEvent(events[next_event++], reference);
-        onboard.SetReference(reference);
-      }
-      {
-        StageTimer timer(times.sensors);
-        if (k % rates.Ticks(rates.imu_hz) == 0) onboard.OnImu(imu.Sample(truth));
-        if (k % rates.Ticks(rates.ahrs_hz) == 0) onboard.OnAhrs(last_ahrs = ahrs.Sample(truth));
-        if (k % rates.Ticks(rates.altimeter_hz) == 0) onboard.OnAltimeter(last_altimeter = altimeter.Sample(truth));
-      }
-      if (k % rates.Ticks(rates.camera_fields_hz) == 0) {
-        // The field exposed over [t - exposure, t], drawn at the pose of its mid-exposure.
-        const long field_index = k / rates.Ticks(rates.camera_fields_hz);
-        const FieldParity parity = field_index % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
-        const TimeUs mid_us = t_us - exposure_us / 2;
-        Image radiance;
-        {
-          StageTimer timer(times.render);
-          radiance = renderer->RenderField(CameraPoseOf(history.At(mid_us), c.camera.geometry), parity,
-                                           t_us - exposure_us, t_us);
-        }
-        StageTimer timer(times.camera);
-        field = camera.Expose(std::move(radiance));
-      }
-      if (k % rates.Ticks(rates.vision_hz) == 0) {
-        StageTimer timer(times.vision);
-        NavEstimate nav = onboard.OnField(field);
-        nav.available_us = nav.t_us + latency_us;
-        metrics.OnEstimate(nav, history.At(nav.t_us));
-        feature_log.Write(nav.t_us, onboard.vision().reports());
-        in_flight.push_back(nav);
-      }
-      std::optional<Command> next;
-      if (k % rates.Ticks(rates.control_hz) == 0) {
-        {
-          StageTimer timer(times.control);
-          while (!in_flight.empty() && in_flight.front().available_us <= t_us) {
-            onboard.OnEstimate(in_flight.front());
-            in_flight.pop_front();
-          }
-          next = onboard.Control(t_us);
-        }
-        metrics.OnControl(t_us, truth, reference.north_m, reference.east_m, reference.height_m, reference.psi);
-        StageTimer timer(times.telemetry);
-        telemetry.Write({t_us, truth, onboard.estimate(), *next, last_altimeter, last_ahrs});
-      }
-      {
-        StageTimer timer(times.dynamics);
-        plant.Step(command);
-      }
-      if (next) command = *next;  // computed at tick k, acts from tick k + 1
-    }
+    for (; k < loop.Ticks(); ++k) loop.Tick(k);
   } catch (const sim::DivergenceError& e) {
     outcome.diverged = true;
     outcome.divergence = e.what();
   }
-  telemetry.Flush();
-  feature_log.Flush();
-  times.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  outcome.metrics = metrics.Finish(outcome.diverged, k * tick_us);
+  loop.Flush();
+  outcome.times.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  outcome.metrics = loop.Finish(outcome.diverged, k * loop.TickUs());
   return outcome;
 }
 
