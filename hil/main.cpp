@@ -8,9 +8,11 @@
 
 #include "core/config.h"
 #include "hil/metrics.h"
+#include "hil/plant_tools.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
 #include "scenes/renderer.h"
+#include "sim/trim.h"
 
 namespace {
 
@@ -120,13 +122,31 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "override a parameter: path=value (e.g. vision.tracking.min_peak=0.7)");
   run_cmd->add_flag("--timing", run.timing, "print time per stage and the real-time factor");
   run_cmd->add_flag("--quiet", run.quiet, "print only failed criteria and the run folder");
+
+  heli::hil::PlantToolOptions plant_options;
+  auto add_plant_options = [&plant_options](CLI::App* cmd) {
+    cmd->add_option("--speed-kt", plant_options.speed_kt, "airspeed [kt]");
+    cmd->add_option("--altitude-m", plant_options.altitude_m, "height above the ground elevation [m]");
+    cmd->add_option("--mass-kg", plant_options.mass_kg, "gross mass [kg] (default: sim/bo105.yaml)");
+    cmd->add_option("--format", plant_options.format, "text or json");
+    cmd->add_option("--set", plant_options.sets, "plant parameter override: path=value (e.g. mass.ixx=1500)");
+  };
+  CLI::App* trim_cmd = app.add_subcommand("trim", "solve the trim (KINSOL) and print controls and attitudes");
+  add_plant_options(trim_cmd);
+  CLI::App* linearize_cmd = app.add_subcommand("linearize", "linear 8-state model about the trim (Padfield layout)");
+  add_plant_options(linearize_cmd);
   CLI11_PARSE(app, argc, argv);
 
   try {
     if (run_cmd->parsed()) return Run(run);
+    if (trim_cmd->parsed()) return heli::hil::TrimCommand(plant_options);
+    if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
   } catch (const heli::config::ConfigError& e) {
     std::fprintf(stderr, "heli-hil: bad input:\n");
     for (const std::string& p : e.problems()) std::fprintf(stderr, "  %s\n", p.c_str());
+    return kExitBadInput;
+  } catch (const heli::sim::TrimError& e) {
+    std::fprintf(stderr, "heli-hil: no trim: %s\n", e.what());
     return kExitBadInput;
   } catch (const heli::scenes::RenderError& e) {
     std::fprintf(stderr, "heli-hil: renderer: %s\n", e.what());

@@ -109,7 +109,10 @@ double ComputeTailThrust(const TailRotorParams& p, double theta0_tail, const Air
 }
 
 Loads ComputeLoads(const PlantParams& p, const Eigen::Vector4d& servo, const AirRelativeMotion& air) {
-  const BladePitch pitch = MixControls(p.mixing, servo);
+  return ComputeLoads(p, MixControls(p.mixing, servo), air);
+}
+
+Loads ComputeLoads(const PlantParams& p, const BladePitch& pitch, const AirRelativeMotion& air) {
   Loads loads;
   loads.main_rotor = ComputeMainRotor(p.main_rotor, pitch, air);
   loads.tail_thrust = ComputeTailThrust(p.tail_rotor, pitch.theta0_tail, air);

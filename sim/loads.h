@@ -59,7 +59,10 @@ MainRotorLoads ComputeMainRotor(const MainRotorParams& p, const BladePitch& pitc
 /// Tail-rotor thrust along body +y with its own uniform inflow.
 double ComputeTailThrust(const TailRotorParams& p, double theta0_tail, const AirRelativeMotion& air);
 
-/// Loads of main rotor, tail rotor and fuselage together.
+/// Loads of main rotor, tail rotor and fuselage together, from blade pitch.
+Loads ComputeLoads(const PlantParams& p, const BladePitch& pitch, const AirRelativeMotion& air);
+
+/// The same from the normalized servo positions (through the mixing).
 Loads ComputeLoads(const PlantParams& p, const Eigen::Vector4d& servo, const AirRelativeMotion& air);
 
 }  // namespace heli::sim

@@ -19,7 +19,13 @@ namespace {
 struct Problem {
   const PlantParams* params;
   double air_density;
+  std::string solver_message;  ///< KINSOL's last error text, for our exception
 };
+
+void KeepKinsolMessage(int /*error_code*/, const char* /*module*/, const char* /*function*/, char* message,
+                       void* user) {
+  static_cast<Problem*>(user)->solver_message = message;
+}
 
 int KinsolResidual(N_Vector u, N_Vector f, void* user) {
   const auto* problem = static_cast<const Problem*>(user);
@@ -46,8 +52,11 @@ struct Kinsol {
   }
 };
 
-void Check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("trim: KINSOL ") + what + " failed, flag " + std::to_string(flag));
+void Check(int flag, const char* what, const std::string& detail = "") {
+  if (flag < 0) {
+    throw TrimError(std::string("KINSOL ") + what + " failed (flag " + std::to_string(flag) + ")" +
+                    (detail.empty() ? "" : ": " + detail));
+  }
 }
 
 }  // namespace
@@ -67,7 +76,7 @@ Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_
 }
 
 TrimResult TrimHover(const PlantParams& params, double air_density) {
-  Problem problem{&params, air_density};
+  Problem problem{&params, air_density, ""};
   Kinsol k;
   Check(SUNContext_Create(nullptr, &k.context), "SUNContext_Create");
   k.u = N_VNew_Serial(6, k.context);
@@ -77,13 +86,14 @@ TrimResult TrimHover(const PlantParams& params, double air_density) {
   k.mem = KINCreate(k.context);
   Check(KINInit(k.mem, KinsolResidual, k.u), "KINInit");
   Check(KINSetUserData(k.mem, &problem), "KINSetUserData");
+  Check(KINSetErrHandlerFn(k.mem, KeepKinsolMessage, &problem), "KINSetErrHandlerFn");
   Check(KINSetFuncNormTol(k.mem, 1e-12), "KINSetFuncNormTol");
   Check(KINSetScaledStepTol(k.mem, 1e-14), "KINSetScaledStepTol");
   Check(KINSetNumMaxIters(k.mem, 200), "KINSetNumMaxIters");
   k.jacobian = SUNDenseMatrix(6, 6, k.context);
   k.linear = SUNLinSol_Dense(k.u, k.jacobian, k.context);
   Check(KINSetLinearSolver(k.mem, k.linear, k.jacobian), "KINSetLinearSolver");
-  Check(KINSol(k.mem, k.u, KIN_LINESEARCH, k.scale, k.scale), "KINSol (no hover trim found)");
+  Check(KINSol(k.mem, k.u, KIN_LINESEARCH, k.scale, k.scale), "KINSol", problem.solver_message);
 
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> x(N_VGetArrayPointer(k.u));
   TrimResult result;
@@ -95,7 +105,8 @@ TrimResult TrimHover(const PlantParams& params, double air_density) {
   result.loads = ComputeLoads(params, result.servo, air);
   result.residual_norm = HoverResidual(params, air_density, x).cwiseAbs().maxCoeff();
   if (result.servo.cwiseAbs().maxCoeff() > 1.0) {
-    throw std::runtime_error("trim: hover needs servo positions beyond their travel");
+    throw TrimError("hover needs servo positions beyond their travel (mass " +
+                    std::to_string(params.mass.mass) + " kg, air density " + std::to_string(air_density) + ")");
   }
   return result;
 }

@@ -1,0 +1,128 @@
+#include "hil/plant_tools.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/config.h"
+#include "core/rotation.h"
+#include "hil/run_config.h"
+#include "sim/atmosphere.h"
+#include "sim/linearize.h"
+#include "sim/trim.h"
+
+namespace heli::hil {
+namespace {
+
+sim::PlantParams LoadPlant(const PlantToolOptions& o) {
+  const std::string path = (std::filesystem::path(DataDir()) / "sim/bo105.yaml").string();
+  config::Document doc = config::Document::Load(path);
+  for (const std::string& item : o.sets) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw config::ConfigError({"--set " + item + ": expected path=value"});
+    doc.Set(item.substr(0, eq), item.substr(eq + 1));
+  }
+  sim::PlantParams params;
+  config::Load(doc, params);
+  if (o.mass_kg != 0) params.mass.mass = o.mass_kg;
+  config::ThrowIfAny("--mass-kg", params.mass.Validate());
+  if (o.speed_kt != 0) {
+    // The rotor's flapping is in hover form so far: a forward-flight trim would be fiction.
+    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) +
+                               ": only hover (0 kt) is modelled so far; forward-flight flapping is not"});
+  }
+  if (o.format != "text" && o.format != "json") {
+    throw config::ConfigError({"--format " + o.format + ": expected text or json"});
+  }
+  return params;
+}
+
+double Density(const sim::PlantParams& params, const PlantToolOptions& o) {
+  return sim::IsaDensity(params.environment.ground_elevation_m + o.altitude_m);
+}
+
+nlohmann::ordered_json TrimJson(const sim::PlantParams& params, const sim::TrimResult& t) {
+  const sim::BladePitch b = sim::MixControls(params.mixing, t.servo);
+  const sim::MainRotorLoads& r = t.loads.main_rotor;
+  nlohmann::ordered_json j;
+  j["collective_deg"] = Deg(b.theta0);
+  j["lon_cyclic_deg"] = Deg(b.theta1s);
+  j["lat_cyclic_deg"] = Deg(b.theta1c);
+  j["tail_collective_deg"] = Deg(b.theta0_tail);
+  j["pitch_deg"] = Deg(t.theta);
+  j["roll_deg"] = Deg(t.phi);
+  j["power_kw"] = r.torque * params.main_rotor.omega / 1000.0;
+  j["thrust_n"] = r.thrust;
+  j["tail_thrust_n"] = t.loads.tail_thrust;
+  j["rotor"] = {{"inflow", r.inflow}, {"coning_deg", Deg(r.beta0)}, {"beta_1c_deg", Deg(r.beta1c)},
+                {"beta_1s_deg", Deg(r.beta1s)}, {"omega_rad_s", params.main_rotor.omega}};
+  j["servo"] = {{"collective", t.servo[0]}, {"lon_cyclic", t.servo[1]}, {"lat_cyclic", t.servo[2]},
+                {"pedal", t.servo[3]}};
+  j["residual"] = t.residual_norm;
+  return j;
+}
+
+template <class Matrix>
+nlohmann::json Rows(const Matrix& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+int TrimCommand(const PlantToolOptions& o) {
+  const sim::PlantParams params = LoadPlant(o);
+  const sim::TrimResult trim = sim::TrimHover(params, Density(params, o));
+  const nlohmann::ordered_json j = TrimJson(params, trim);
+  if (o.format == "json") {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("hover trim, %.0f m, %.0f kg\n", o.altitude_m, params.mass.mass);
+  for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
+                          "roll_deg", "power_kw"}) {
+    std::printf("  %-20s %10.3f\n", key, j[key].get<double>());
+  }
+  return 0;
+}
+
+int LinearizeCommand(const PlantToolOptions& o) {
+  const sim::PlantParams params = LoadPlant(o);
+  const double rho = Density(params, o);
+  const sim::TrimResult trim = sim::TrimHover(params, rho);
+  const sim::LinearModel model = sim::LinearizeHover(params, trim, rho);
+  nlohmann::ordered_json j;
+  j["speed_kt"] = o.speed_kt;
+  j["states"] = {"u", "w", "q", "theta", "v", "p", "phi", "r"};
+  j["controls"] = {"theta0", "theta1s", "theta1c", "theta0T"};
+  j["A"] = Rows(model.a);
+  j["B"] = Rows(model.b);
+  j["eigenvalues"] = nlohmann::json::array();
+  for (const auto& e : model.eigenvalues) j["eigenvalues"].push_back({e.real(), e.imag()});
+  j["trim"] = TrimJson(params, trim);
+  if (o.format == "json") {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("hover linearization: states [u w q theta v p phi r], controls [theta0 theta1s theta1c theta0T]\nA =\n");
+  for (int i = 0; i < 8; ++i) {
+    for (int k = 0; k < 8; ++k) std::printf(" %10.4f", model.a(i, k));
+    std::printf("\n");
+  }
+  std::printf("B =\n");
+  for (int i = 0; i < 8; ++i) {
+    for (int k = 0; k < 4; ++k) std::printf(" %10.4f", model.b(i, k));
+    std::printf("\n");
+  }
+  std::printf("eigenvalues:\n");
+  for (const auto& e : model.eigenvalues) std::printf("  %9.4f %+9.4fi\n", e.real(), e.imag());
+  return 0;
+}
+
+}  // namespace heli::hil

@@ -1,0 +1,23 @@
+#pragma once
+// The plant's engineering tools on the command line: trim and linearization.
+#include <string>
+#include <vector>
+
+namespace heli::hil {
+
+/// Options shared by `heli-hil trim` and `heli-hil linearize`.
+struct PlantToolOptions {
+  double speed_kt{0};
+  double altitude_m{0};                 ///< above the ground elevation of sim/bo105.yaml
+  double mass_kg{0};                    ///< 0: the parameter file's mass
+  std::string format{"text"};           ///< "text" or "json"
+  std::vector<std::string> sets;        ///< plant parameter overrides, path=value
+};
+
+/// Prints the trim; returns the exit code (2 on bad input or where no trim exists).
+int TrimCommand(const PlantToolOptions& options);
+
+/// Prints the 8-state linear model about the trim; returns the exit code.
+int LinearizeCommand(const PlantToolOptions& options);
+
+}  // namespace heli::hil

@@ -1,0 +1,38 @@
+#pragma once
+// Linearization of the rigid-body flight dynamics about a trim point by central differences,
+// in Padfield's layout: states [u w q theta v p phi r], controls [theta0 theta1s theta1c
+// theta0T] (SI, rad). Rotor and servo states are quasi-steady in this plant, so the 8-state
+// model is the whole model.
+#include <Eigen/Core>
+#include <complex>
+#include <vector>
+
+#include "sim/loads.h"
+#include "sim/params.h"
+#include "sim/trim.h"
+
+namespace heli::sim {
+
+/// Body-axis rigid-body state: velocity, rates and Euler angles (heading irrelevant here).
+struct RigidBodyState {
+  Eigen::Vector3d v_body{Eigen::Vector3d::Zero()};      ///< u, v, w [m/s], relative to the air
+  Eigen::Vector3d omega_body{Eigen::Vector3d::Zero()};  ///< p, q, r [rad/s]
+  double phi{0}, theta{0};                              ///< [rad]
+};
+
+/// Time derivative of [u v w p q r phi theta] under the aerodynamic loads and gravity
+/// (Newton-Euler in body axes with the full inertia tensor; Euler-angle kinematics).
+Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const RigidBodyState& x,
+                                                const BladePitch& pitch, double air_density);
+
+/// A linear model x' = A x + B u.
+struct LinearModel {
+  Eigen::Matrix<double, 8, 8> a;  ///< Padfield order [u w q theta v p phi r]
+  Eigen::Matrix<double, 8, 4> b;  ///< controls [theta0 theta1s theta1c theta0T] [rad]
+  std::vector<std::complex<double>> eigenvalues;  ///< of A, sorted by real then imaginary part
+};
+
+/// Central-difference linearization about a hover trim.
+LinearModel LinearizeHover(const PlantParams& params, const TrimResult& trim, double air_density);
+
+}  // namespace heli::sim

@@ -1,0 +1,65 @@
+// heli-hil trim and linearize: JSON keys, values against the reference, clear failures.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_support.h"
+
+namespace heli::hil {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace heli::hil::testing;
+
+TEST(PlantToolsTest, TrimJsonHasTheDocumentedKeys) {
+  // WHEN the hover trim is printed as JSON
+  const CliResult r = RunCli("trim --speed-kt 0 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  // THEN it carries the documented keys, with the flight test's collective within 1 deg
+  for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
+                          "roll_deg", "power_kw", "rotor"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  constexpr double kCollectiveTolDeg = 1.0;  // the acceptance band
+  EXPECT_NEAR(j["collective_deg"].get<double>(), 14.26, kCollectiveTolDeg);
+  EXPECT_NEAR(j["pitch_deg"].get<double>(), 2.71, kCollectiveTolDeg);
+}
+
+TEST(PlantToolsTest, HeavierHelicopterNeedsMoreCollective) {
+  const auto light = nlohmann::json::parse(RunCli("trim --format json --mass-kg 2000").output);
+  const auto heavy = nlohmann::json::parse(RunCli("trim --format json --mass-kg 2400").output);
+  EXPECT_GT(heavy["collective_deg"].get<double>(), light["collective_deg"].get<double>());
+  EXPECT_GT(heavy["power_kw"].get<double>(), light["power_kw"].get<double>());
+}
+
+TEST(PlantToolsTest, LinearizeJsonIsPadfieldLayout) {
+  const CliResult r = RunCli("linearize --speed-kt 0 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["A"].size(), 8u);
+  ASSERT_EQ(j["A"][0].size(), 8u);
+  ASSERT_EQ(j["B"].size(), 8u);
+  ASSERT_EQ(j["B"][0].size(), 4u);
+  ASSERT_EQ(j["eigenvalues"].size(), 8u);
+  EXPECT_EQ(j["states"][1], "w");
+  constexpr double kRelativeTol = 0.10;  // Zw and Z_theta0 against Helisim (bo105.md)
+  EXPECT_NEAR(j["A"][1][1].get<double>() / -0.322, 1.0, kRelativeTol);
+  EXPECT_NEAR(j["B"][1][0].get<double>() / -93.0, 1.0, kRelativeTol);
+}
+
+TEST(PlantToolsTest, UnmodelledSpeedAndImpossibleMassFailClearly) {
+  const CliResult speed = RunCli("trim --speed-kt 60");
+  EXPECT_EQ(speed.exit_code, 2);
+  EXPECT_THAT(speed.output, HasSubstr("--speed-kt"));
+  const CliResult mass = RunCli("trim --mass-kg -3");
+  EXPECT_EQ(mass.exit_code, 2);
+  EXPECT_THAT(mass.output, HasSubstr("mass: must be > 0"));
+  const CliResult heavy = RunCli("trim --mass-kg 9000");
+  EXPECT_EQ(heavy.exit_code, 2);
+  EXPECT_THAT(heavy.output, HasSubstr("no trim"));
+}
+
+}  // namespace
+}  // namespace heli::hil

@@ -1,0 +1,129 @@
+#include "sim/linearize.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rotation.h"
+#include "sim/atmosphere.h"
+#include "sim/plant.h"
+
+namespace heli::sim {
+namespace {
+
+constexpr double kSeaLevelDensity = 1.225;
+
+// Padfield indices.
+enum { kU = 0, kW, kQ, kTheta, kV, kP, kPhi, kR };
+
+LinearModel HoverModel(const PlantParams& params) {
+  return LinearizeHover(params, TrimHover(params, kSeaLevelDensity), kSeaLevelDensity);
+}
+
+TEST(LinearizeTest, HeaveDerivativesMatchHelisim) {
+  // GIVEN the hover linearization
+  const PlantParams params;
+  const LinearModel model = HoverModel(params);
+  // THEN Zw and Z_theta0 are within 10 % of Helisim's (bo105.md: -0.322 1/s, -93.0 m/s^2/rad)
+  constexpr double kRelativeTol = 0.10;  // the acceptance band
+  EXPECT_NEAR(model.a(kW, kW) / -0.322, 1.0, kRelativeTol);
+  EXPECT_NEAR(model.b(kW, 0) / -93.0, 1.0, kRelativeTol);
+}
+
+TEST(LinearizeTest, CentralDifferencesHaveConverged) {
+  // GIVEN the model and central differences with half its steps
+  const PlantParams params;
+  const TrimResult trim = TrimHover(params, kSeaLevelDensity);
+  const LinearModel model = LinearizeHover(params, trim, kSeaLevelDensity);
+  const BladePitch u0 = MixControls(params.mixing, trim.servo);
+  RigidBodyState x0;
+  x0.theta = trim.theta;
+  x0.phi = trim.phi;
+  // THEN a few entries agree to 1e-4 relative: the steps are in the flat part of the error curve
+  constexpr double kRelativeTol = 1e-4;
+  auto derivative_wrt_w = [&](double h) {
+    RigidBodyState plus = x0, minus = x0;
+    plus.v_body.z() += h;
+    minus.v_body.z() -= h;
+    return (RigidBodyDerivative(params, plus, u0, kSeaLevelDensity) - RigidBodyDerivative(params, minus, u0, kSeaLevelDensity)) / (2 * h);
+  };
+  const auto d_dw = derivative_wrt_w(0.005);
+  EXPECT_NEAR(d_dw[2] / model.a(kW, kW), 1.0, kRelativeTol);  // Zw
+  EXPECT_NEAR(d_dw[4] / model.a(kQ, kW), 1.0, kRelativeTol);  // Mw
+  BladePitch plus = u0, minus = u0;
+  plus.theta1s += 1e-4;
+  minus.theta1s -= 1e-4;
+  const auto d_dtheta1s = (RigidBodyDerivative(params, x0, plus, kSeaLevelDensity) -
+                           RigidBodyDerivative(params, x0, minus, kSeaLevelDensity)) / 2e-4;
+  EXPECT_NEAR(d_dtheta1s[4] / model.b(kQ, 1), 1.0, kRelativeTol);  // M_theta1s
+}
+
+TEST(LinearizeTest, DampingAndControlSignsArePhysical) {
+  const LinearModel model = HoverModel(PlantParams{});
+  EXPECT_LT(model.a(kQ, kQ), 0.0);  // pitch damping Mq
+  EXPECT_LT(model.a(kP, kP), 0.0);  // roll damping Lp
+  EXPECT_LT(model.a(kR, kR), 0.0);  // yaw damping Nr (tail rotor)
+  EXPECT_GT(model.b(kQ, 1), 0.0);   // theta_1s tilts the disc aft: nose up
+  EXPECT_LT(model.b(kP, 2), 0.0);   // theta_1c tilts the disc left: roll left
+  EXPECT_LT(model.b(kR, 3), 0.0);   // more tail-rotor pitch: nose left
+  EXPECT_DOUBLE_EQ(model.a(kTheta, kQ), std::cos(TrimHover(PlantParams{}, kSeaLevelDensity).phi));
+}
+
+// Padfield state of the plant's truth: body velocity, rates, pitch and roll.
+Eigen::Matrix<double, 8, 1> PadfieldState(const TruthState& t) {
+  const Eigen::Vector3d v = t.q_body_to_ned.conjugate() * t.v_ned;
+  const Euler321 e = Euler321FromQuat(t.q_body_to_ned);
+  const Eigen::Vector3d& w = t.omega_body;
+  Eigen::Matrix<double, 8, 1> x;
+  x << v.x(), v.z(), w.y(), e.theta, v.y(), w.x(), e.phi, w.z();
+  return x;
+}
+
+Eigen::Vector4d PitchVector(const BladePitch& b) { return {b.theta0, b.theta1s, b.theta1c, b.theta0_tail}; }
+
+// Drives the nonlinear plant (ODE body, CVODE servos) with a 1 s doublet on one servo channel
+// and x' = A x + B u with the blade-pitch deviations that came out of the servos; returns the
+// largest error of `state` relative to the largest nonlinear excursion over 2 s.
+double DoubletError(int channel, double amplitude, int state) {
+  constexpr TimeUs kDtUs = 1000;
+  constexpr double kDt = 1e-3;
+  const PlantParams params;
+  const InitialCondition initial;
+  Plant plant(params, initial, kDtUs);
+  const double rho = IsaDensity(initial.altitude_m);
+  const LinearModel model = LinearizeHover(params, plant.trim(), rho);
+  const Eigen::Vector4d pitch0 = PitchVector(MixControls(params.mixing, plant.trim().servo));
+  const Eigen::Matrix<double, 8, 1> x_trim = PadfieldState(plant.truth());
+  Eigen::Matrix<double, 8, 1> x_lin = Eigen::Matrix<double, 8, 1>::Zero();
+  double max_excursion = 0, max_error = 0;
+  for (int k = 0; k < 2000; ++k) {
+    Command c = plant.TrimCommand();
+    const double pulse = k < 500 ? amplitude : (k < 1000 ? -amplitude : 0.0);
+    double* channels[4] = {&c.collective, &c.lon_cyclic, &c.lat_cyclic, &c.pedal};
+    *channels[channel] += pulse;
+    const Eigen::Vector4d du = PitchVector(MixControls(params.mixing, plant.truth().servo)) - pitch0;
+    // Midpoint (RK2) step of the linear model with the input held over the tick, as ODE does.
+    const Eigen::Matrix<double, 8, 1> mid = x_lin + 0.5 * kDt * (model.a * x_lin + model.b * du);
+    x_lin += kDt * (model.a * mid + model.b * du);
+    plant.Step(c);
+    const double nonlinear = PadfieldState(plant.truth())[state] - x_trim[state];
+    max_excursion = std::max(max_excursion, std::abs(nonlinear));
+    max_error = std::max(max_error, std::abs(nonlinear - x_lin[state]));
+  }
+  EXPECT_GT(max_excursion, 0.0);
+  return max_error / max_excursion;
+}
+
+TEST(LinearizeTest, PredictsNonlinearDoubletResponses) {
+  // GIVEN small doublets (2 % of the servo travel) on each control in turn
+  // THEN over 2 s the linear model follows the nonlinear plant's primary response within 10 %
+  constexpr double kRelativeTol = 0.10;  // the acceptance band
+  constexpr double kAmplitude = 0.02;
+  EXPECT_LT(DoubletError(0, kAmplitude, kW), kRelativeTol) << "collective -> w";
+  EXPECT_LT(DoubletError(1, kAmplitude, kQ), kRelativeTol) << "longitudinal cyclic -> q";
+  EXPECT_LT(DoubletError(2, kAmplitude, kP), kRelativeTol) << "lateral cyclic -> p";
+  EXPECT_LT(DoubletError(3, kAmplitude, kR), kRelativeTol) << "pedal -> r";
+}
+
+}  // namespace
+}  // namespace heli::sim
