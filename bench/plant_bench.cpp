@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "sim/plant.h"
+#include "sim/sensors.h"
 
 namespace {
 
@@ -28,5 +29,34 @@ void BM_PlantStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_PlantStep);
+
+}  // namespace
+
+namespace {
+
+// The plant alone at the loop's rates: 1 kHz dynamics, IMU 200 Hz, AHRS 50 Hz, altimeter
+// 25 Hz, trim held (no camera, no on-board half). Reports simulated seconds per wall second.
+void BM_PlantRealTimeFactor(benchmark::State& state) {
+  const heli::sim::PlantParams params;
+  constexpr long kTicks = 2000;  // 2 s per iteration, well before the open-loop hover diverges
+  for (auto _ : state) {
+    state.PauseTiming();
+    heli::sim::Plant plant(params, heli::sim::InitialCondition{}, 1000);
+    heli::sim::ImuModel imu(params.imu, 1, 200);
+    heli::sim::AhrsModel ahrs(params.ahrs, 1);
+    heli::sim::AltimeterModel altimeter(params.altimeter, 1);
+    const heli::Command command = plant.TrimCommand();
+    state.ResumeTiming();
+    for (long k = 0; k < kTicks; ++k) {
+      if (k % 5 == 0) benchmark::DoNotOptimize(imu.Sample(plant.truth()));
+      if (k % 20 == 0) benchmark::DoNotOptimize(ahrs.Sample(plant.truth()));
+      if (k % 40 == 0) benchmark::DoNotOptimize(altimeter.Sample(plant.truth()));
+      plant.Step(command);
+    }
+  }
+  state.counters["real_time_factor"] =
+      benchmark::Counter(2.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PlantRealTimeFactor)->Unit(benchmark::kMillisecond);
 
 }  // namespace
