@@ -83,7 +83,7 @@ class ClosedLoop {
         exposure_us_(UsFromSeconds(rates_.exposure_ms * 1e-3)),
         latency_us_(UsFromSeconds(rates_.vision_latency_ms * 1e-3)),
         times_(outcome.times),
-        plant_(c.plant, c.initial, tick_us_),
+        plant_(c.plant, c.initial, tick_us_, c.seed),
         imu_(c.plant.imu, c.seed, rates_.imu_hz),
         ahrs_(c.plant.ahrs, c.seed),
         altimeter_(c.plant.altimeter, c.seed),

@@ -52,6 +52,11 @@ environment:
   gravity: 9.80665            # [m/s^2]
   ground_elevation_m: 0.0     # ISA density from the ground elevation plus height
   wind_ned: [0.0, 0.0, 0.0]   # steady wind, the air's velocity [m/s]
+  turbulence:                 # Dryden, MIL-F-8785C low-altitude form
+    w20_kt: 0.0               # wind speed at 20 ft setting the intensity (sigma_w = 0.1 W20); 0: off
+    min_advection_mps: 2.0    # frozen turbulence passes the body at least this fast (hover in calm air)
+    min_height_m: 3.0         # scale lengths are evaluated no lower than this
+  gusts: []                   # 1-cosine gusts: {start_s, duration_s, amplitude_mps, from_deg, vertical_mps}
 imu:
   # A tactical-grade MEMS IMU.
   gyro_noise_density: 4.4e-5     # [rad/s/sqrt(Hz)]: angle random walk 0.15 deg/sqrt(h)

@@ -89,6 +89,8 @@ std::vector<std::string> EnvironmentParams::Validate() const {
   p.Require(ground_elevation_m > -500 && ground_elevation_m < 6000, "ground_elevation_m",
             "must be in -500..6000 m");
   p.Require(wind_ned.norm() < 40, "wind_ned", "must be below 40 m/s");
+  p.Nest("turbulence", turbulence.Validate());
+  for (size_t i = 0; i < gusts.size(); ++i) p.Nest("gusts." + std::to_string(i), gusts[i].Validate());
   return p.Take();
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/wind.h"
+
 namespace heli::sim {
 
 /// Rigid-body mass properties about the CG, body axes.
@@ -117,15 +119,18 @@ struct ActuatorParams {
   std::vector<std::string> Validate() const;
 };
 
-/// ISA atmosphere and steady wind.
+/// ISA atmosphere and wind: steady, Dryden turbulence and discrete gusts.
 struct EnvironmentParams {
   double gravity{9.80665};           ///< [m/s^2]
   double ground_elevation_m{0.0};    ///< above mean sea level, for the ISA density
   Eigen::Vector3d wind_ned{0, 0, 0}; ///< steady wind, the air's velocity [m/s]
+  TurbulenceParams turbulence;
+  std::vector<GustParams> gusts;
 
   template <class V>
   void Visit(V& v) {
     v("gravity", gravity); v("ground_elevation_m", ground_elevation_m); v("wind_ned", wind_ned);
+    v("turbulence", turbulence); v("gusts", gusts);
   }
   std::vector<std::string> Validate() const;
 };

@@ -35,8 +35,9 @@ struct Plant::Body {
   }
 };
 
-Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs dt_us)
-    : params_(params), dt_us_(dt_us), body_(std::make_unique<Body>()) {
+Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs dt_us, std::uint64_t seed)
+    : params_(params), dt_us_(dt_us), body_(std::make_unique<Body>()),
+      wind_(params.environment.wind_ned, params.environment.turbulence, params.environment.gusts, seed) {
   InitOdeOnce();
   const double rho = IsaDensity(params_.environment.ground_elevation_m + initial.altitude_m);
   trim_ = TrimHover(params_, rho);
@@ -76,6 +77,7 @@ void Plant::Step(const Command& command) {
   servos_->Advance(truth_.t_us, t_next,
                    Eigen::Vector4d(command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal));
   truth_.t_us = t_next;
+  wind_.Step(t_next, SecondsFromUs(dt_us_), -dBodyGetPosition(body_->body)[2]);
   ReadTruth();
   CheckEnvelope();
 }
@@ -91,7 +93,8 @@ void Plant::ReadTruth() {
   truth_.omega_body = truth_.q_body_to_ned.conjugate() * Eigen::Vector3d(w[0], w[1], w[2]);
 
   AirRelativeMotion air;
-  air.v_air_body = truth_.q_body_to_ned.conjugate() * (truth_.v_ned - params_.environment.wind_ned);
+  truth_.wind_ned = wind_.wind_ned();
+  air.v_air_body = truth_.q_body_to_ned.conjugate() * (truth_.v_ned - truth_.wind_ned);
   air.omega_body = truth_.omega_body;
   air.air_density = IsaDensity(params_.environment.ground_elevation_m - truth_.p_ned.z());
   loads_ = ComputeLoads(params_, servos_->position(), air);

@@ -10,6 +10,7 @@
 #include "sim/loads.h"
 #include "sim/params.h"
 #include "sim/trim.h"
+#include "sim/wind.h"
 
 namespace heli::sim {
 
@@ -37,7 +38,8 @@ class DivergenceError : public std::runtime_error {
 /// Rigid body + actuators. One Step advances one dynamics tick.
 class Plant {
  public:
-  Plant(const PlantParams& params, const InitialCondition& initial, TimeUs dt_us);
+  /// `seed` drives the wind's turbulence stream.
+  Plant(const PlantParams& params, const InitialCondition& initial, TimeUs dt_us, std::uint64_t seed = 0);
   ~Plant();
   Plant(const Plant&) = delete;
   Plant& operator=(const Plant&) = delete;
@@ -61,6 +63,7 @@ class Plant {
   TrimResult trim_;
   std::unique_ptr<Body> body_;
   std::unique_ptr<ServoBank> servos_;
+  WindModel wind_;
   Loads loads_;  ///< at the current state, applied over the next step
   TruthState truth_;
 };
