@@ -97,7 +97,7 @@ class ClosedLoop {
         telemetry_(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m),
         feature_log_(run_dir + "/features.csv"),
         events_(c.events),
-        command_(plant_.TrimCommand()) {
+        command_(plant_.InitialCommand()) {
     outcome.gl_renderer = renderer_->gl_renderer();
     std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.at_s < b.at_s; });
   }

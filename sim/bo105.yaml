@@ -75,5 +75,15 @@ altimeter:
   noise_floor_m: 0.03         # 1-sigma
   noise_fraction: 0.005       # 1-sigma per metre of range (0.5 %)
   max_range_m: 750            # beyond: invalid
+skids:
+  # Skid gear as ODE collision geometry. BO 105-like dimensions (assumption: no public data here).
+  track_m: 2.4                # lateral distance between the skid tubes
+  length_m: 2.6               # tube length on the ground
+  x_offset_m: 0.0             # skid centre ahead of the CG
+  height_below_cg_m: 1.45     # tube axis below the CG
+  tube_radius_m: 0.04
+  friction: 0.8               # Coulomb coefficient, skids on grass
+  stiffness_n_per_m: 1.0e6    # ground + gear stiffness per contact point: ~5 mm static deflection
+  damping_ratio: 1.0          # of one contact carrying a quarter of the mass: no bounce
 max_speed_mps: 80             # flight envelope: the run stops beyond it
 max_angle_deg: 60             # roll or pitch beyond it stops the run

@@ -134,6 +134,7 @@ std::vector<std::string> PlantParams::Validate() const {
   p.Nest("imu", imu.Validate());
   p.Nest("ahrs", ahrs.Validate());
   p.Nest("altimeter", altimeter.Validate());
+  p.Nest("skids", skids.Validate());
   p.Require(max_speed_mps > 0, "max_speed_mps", kPositive);
   p.Require(max_angle_deg > 0 && max_angle_deg < 90, "max_angle_deg", "must be in (0, 90)");
   return p.Take();

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/skids.h"
 #include "sim/wind.h"
 
 namespace heli::sim {
@@ -196,6 +197,7 @@ struct PlantParams {
   ImuParams imu;
   AhrsParams ahrs;
   AltimeterParams altimeter;
+  SkidParams skids;
   double max_speed_mps{80};    ///< flight envelope: the run stops beyond this
   double max_angle_deg{60};    ///< roll or pitch beyond this stops the run
 
@@ -204,7 +206,7 @@ struct PlantParams {
     v("mass", mass); v("main_rotor", main_rotor); v("tail_rotor", tail_rotor);
     v("fuselage", fuselage); v("mixing", mixing); v("actuators", actuators);
     v("environment", environment); v("imu", imu); v("ahrs", ahrs); v("altimeter", altimeter);
-    v("max_speed_mps", max_speed_mps); v("max_angle_deg", max_angle_deg);
+    v("skids", skids); v("max_speed_mps", max_speed_mps); v("max_angle_deg", max_angle_deg);
   }
   std::vector<std::string> Validate() const;
 };

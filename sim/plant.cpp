@@ -22,7 +22,7 @@ void InitOdeOnce() {
 
 std::vector<std::string> InitialCondition::Validate() const {
   config::Problems p;
-  p.Require(altitude_m > 2 && altitude_m < 500, "altitude_m", "must be in 2..500 m (hover)");
+  p.Require(on_ground || (altitude_m > 2 && altitude_m < 500), "altitude_m", "must be in 2..500 m (hover)");
   p.Require(std::abs(heading_deg) <= 360, "heading_deg", "must be within +-360 deg");
   return p.Take();
 }
@@ -30,7 +30,9 @@ std::vector<std::string> InitialCondition::Validate() const {
 struct Plant::Body {
   dWorldID world{nullptr};
   dBodyID body{nullptr};
+  std::unique_ptr<SkidContact> skids;
   ~Body() {
+    skids.reset();  // its space and joints before the world
     if (world) dWorldDestroy(world);
   }
 };
@@ -41,7 +43,10 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
   InitOdeOnce();
   const double rho = IsaDensity(params_.environment.ground_elevation_m + initial.altitude_m);
   trim_ = TrimHover(params_, rho);
-  servos_ = std::make_unique<ServoBank>(params_.actuators, trim_.servo);
+  on_ground_start_ = initial.on_ground;
+  const Command start = InitialCommand();
+  servos_ = std::make_unique<ServoBank>(params_.actuators,
+                                        Eigen::Vector4d(start.collective, start.lon_cyclic, start.lat_cyclic, start.pedal));
 
   dRandSetSeed(0);  // ODE's own RNG is unused by a single body, but fixed all the same
   body_->world = dWorldCreate();
@@ -53,8 +58,12 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
   // ODE takes the inertia tensor: its xz element is minus the product of inertia.
   dMassSetParameters(&mass, m.mass, 0, 0, 0, m.ixx, m.iyy, m.izz, 0, -m.ixz, 0);
   dBodySetMass(body_->body, &mass);
-  dBodySetPosition(body_->body, initial.north_m, initial.east_m, -initial.altitude_m);
-  const Eigen::Quaterniond q = QuatFromEuler321({Rad(initial.heading_deg), trim_.theta, trim_.phi});
+  body_->skids = std::make_unique<SkidContact>(params_.skids, body_->world, body_->body, m.mass);
+  const double height = initial.on_ground ? params_.skids.StandingCgHeight() : initial.altitude_m;
+  dBodySetPosition(body_->body, initial.north_m, initial.east_m, -height);
+  const Euler321 attitude = initial.on_ground ? Euler321{Rad(initial.heading_deg), 0.0, 0.0}
+                                              : Euler321{Rad(initial.heading_deg), trim_.theta, trim_.phi};
+  const Eigen::Quaterniond q = QuatFromEuler321(attitude);
   const dQuaternion q_ode{q.w(), q.x(), q.y(), q.z()};
   dBodySetQuaternion(body_->body, q_ode);
   dBodySetLinearVel(body_->body, 0, 0, 0);
@@ -69,10 +78,20 @@ Command Plant::TrimCommand() const {
   return Command{0, trim_.servo[0], trim_.servo[1], trim_.servo[2], trim_.servo[3]};
 }
 
+Command Plant::InitialCommand() const {
+  Command c = TrimCommand();
+  if (on_ground_start_) c.collective = -1.0;  // flat pitch: the collective fully down
+  return c;
+}
+
 void Plant::Step(const Command& command) {
   dBodyAddRelForce(body_->body, loads_.f_body.x(), loads_.f_body.y(), loads_.f_body.z());
   dBodyAddRelTorque(body_->body, loads_.tau_body.x(), loads_.tau_body.y(), loads_.tau_body.z());
-  dWorldStep(body_->world, SecondsFromUs(dt_us_));
+  const double dt = SecondsFromUs(dt_us_);
+  contacts_ = body_->skids->Collide(dt);
+  dWorldStep(body_->world, dt);
+  f_contact_ned_ = body_->skids->TotalForceNed();
+  body_->skids->Clear();
   const TimeUs t_next = truth_.t_us + dt_us_;
   servos_->Advance(truth_.t_us, t_next,
                    Eigen::Vector4d(command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal));
@@ -99,7 +118,8 @@ void Plant::ReadTruth() {
   air.air_density = IsaDensity(params_.environment.ground_elevation_m - truth_.p_ned.z());
   loads_ = ComputeLoads(params_, servos_->position(), air);
 
-  truth_.f_specific_body = loads_.f_body / params_.mass.mass;
+  // The IMU feels every non-gravity force: the aerodynamic loads and the ground's.
+  truth_.f_specific_body = (loads_.f_body + truth_.q_body_to_ned.conjugate() * f_contact_ned_) / params_.mass.mass;
   truth_.a_ned = truth_.q_body_to_ned * truth_.f_specific_body +
                  Eigen::Vector3d(0, 0, params_.environment.gravity);
   truth_.rotor_omega = params_.main_rotor.omega;
@@ -123,8 +143,8 @@ void Plant::CheckEnvelope() const {
     } else if (std::abs(e.phi) > max_angle || std::abs(e.theta) > max_angle) {
       why << "attitude roll " << Deg(e.phi) << " deg, pitch " << Deg(e.theta)
           << " deg beyond max_angle_deg " << params_.max_angle_deg;
-    } else if (truth_.p_ned.z() > 0) {
-      why << "the helicopter hit the ground (height " << -truth_.p_ned.z() << " m)";
+    } else if (-truth_.p_ned.z() < 0.5 * params_.skids.StandingCgHeight()) {
+      why << "the helicopter crashed: CG " << -truth_.p_ned.z() << " m above the ground";
     }
   }
   if (!why.str().empty()) {

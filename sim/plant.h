@@ -20,11 +20,12 @@ struct InitialCondition {
   double heading_deg{0};
   double north_m{0};
   double east_m{0};
+  bool on_ground{false};  ///< standing on the skids with flat pitch instead (altitude_m unused)
 
   template <class V>
   void Visit(V& v) {
     v("altitude_m", altitude_m); v("heading_deg", heading_deg);
-    v("north_m", north_m); v("east_m", east_m);
+    v("north_m", north_m); v("east_m", east_m); v("on_ground", on_ground);
   }
   std::vector<std::string> Validate() const;
 };
@@ -50,6 +51,10 @@ class Plant {
 
   const TruthState& truth() const { return truth_; }
   const TrimResult& trim() const { return trim_; }
+  /// The servo positions the run starts with: the trim in hover, flat pitch on the ground.
+  Command InitialCommand() const;
+  /// Skid contact points this step (0 in the air).
+  int contacts() const { return contacts_; }
   /// The trim servo positions as a Command (the controller's starting point).
   Command TrimCommand() const;
 
@@ -65,6 +70,9 @@ class Plant {
   std::unique_ptr<ServoBank> servos_;
   WindModel wind_;
   Loads loads_;  ///< at the current state, applied over the next step
+  Eigen::Vector3d f_contact_ned_{Eigen::Vector3d::Zero()};  ///< ground force of the last step [N]
+  int contacts_{0};
+  bool on_ground_start_{false};
   TruthState truth_;
 };
 
