@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -21,7 +22,7 @@ struct ServoBank::Solver {
   void* cvode{nullptr};
   bool started{false};
   Eigen::Vector4d command{Eigen::Vector4d::Zero()};  ///< held over the current interval
-  double time_constant_s{0};
+  ActuatorParams params;
 
   ~Solver() {
     if (cvode) CVodeFree(&cvode);
@@ -34,11 +35,21 @@ struct ServoBank::Solver {
 
 namespace {
 
+// States per channel: position x and the servo's internal rate v. The position moves at v
+// clipped to the rate limit, and stops at the travel limits.
 int ServoRhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
   const auto* solver = static_cast<const ServoBank::Solver*>(user);
-  const sunrealtype* x = N_VGetArrayPointer(y);
-  sunrealtype* dx = N_VGetArrayPointer(ydot);
-  for (int i = 0; i < 4; ++i) dx[i] = (solver->command[i] - x[i]) / solver->time_constant_s;
+  const ActuatorParams& p = solver->params;
+  const sunrealtype* s = N_VGetArrayPointer(y);
+  sunrealtype* ds = N_VGetArrayPointer(ydot);
+  const double w2 = p.natural_frequency_rad_s * p.natural_frequency_rad_s;
+  for (int i = 0; i < 4; ++i) {
+    const double x = s[2 * i], v = s[2 * i + 1];
+    const double x_dot = std::clamp(v, -p.rate_limit_per_s, p.rate_limit_per_s);
+    const bool at_stop = (x >= 1.0 && x_dot > 0) || (x <= -1.0 && x_dot < 0);
+    ds[2 * i] = at_stop ? 0.0 : x_dot;
+    ds[2 * i + 1] = w2 * (solver->command[i] - x) - 2.0 * p.damping_ratio * p.natural_frequency_rad_s * v;
+  }
   return 0;
 }
 
@@ -51,10 +62,10 @@ void CheckFlag(int flag, const char* what) {
 ServoBank::ServoBank(const ActuatorParams& params, const Eigen::Vector4d& initial_position)
     : position_(initial_position), solver_(std::make_unique<Solver>()) {
   CheckFlag(SUNContext_Create(nullptr, &solver_->context), "SUNContext_Create");
-  solver_->y = N_VNew_Serial(4, solver_->context);
-  solver_->jacobian = SUNDenseMatrix(4, 4, solver_->context);
+  solver_->y = N_VNew_Serial(8, solver_->context);
+  solver_->jacobian = SUNDenseMatrix(8, 8, solver_->context);
   solver_->linear = SUNLinSol_Dense(solver_->y, solver_->jacobian, solver_->context);
-  solver_->time_constant_s = params.time_constant_s;
+  solver_->params = params;
   solver_->cvode = CVodeCreate(CV_BDF, solver_->context);
   HELI_CHECK(solver_->cvode != nullptr, "CVodeCreate");
 }
@@ -68,7 +79,10 @@ void ServoBank::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d&
   sunrealtype* y = N_VGetArrayPointer(solver_->y);
   if (!solver_->started || clamped != solver_->command) {
     solver_->command = clamped;
-    for (int i = 0; i < 4; ++i) y[i] = position_[i];
+    for (int i = 0; i < 4; ++i) {
+      y[2 * i] = position_[i];
+      y[2 * i + 1] = rate_[i];
+    }
     if (!solver_->started) {
       CheckFlag(CVodeInit(solver_->cvode, ServoRhs, t0, solver_->y), "CVodeInit");
       CheckFlag(CVodeSetLinearSolver(solver_->cvode, solver_->linear, solver_->jacobian),
@@ -84,7 +98,10 @@ void ServoBank::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d&
   CheckFlag(CVodeSetStopTime(solver_->cvode, t1), "CVodeSetStopTime");
   sunrealtype t_reached = t0;
   CheckFlag(CVode(solver_->cvode, t1, solver_->y, &t_reached, CV_NORMAL), "CVode");
-  for (int i = 0; i < 4; ++i) position_[i] = y[i];
+  for (int i = 0; i < 4; ++i) {
+    position_[i] = y[2 * i];
+    rate_[i] = y[2 * i + 1];
+  }
 }
 
 }  // namespace heli::sim

@@ -1,6 +1,6 @@
 #pragma once
-// Servo actuators: one first-order servo per channel, integrated with SUNDIALS CVODE across
-// each dynamics step.
+// Servo actuators: one second-order servo per channel with rate and position limits,
+// integrated with SUNDIALS CVODE across each dynamics step.
 #include <Eigen/Core>
 #include <memory>
 
@@ -21,11 +21,13 @@ class ServoBank {
   /// value is a discontinuity: the integrator is re-initialized at t_from.
   void Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command);
   const Eigen::Vector4d& position() const { return position_; }
+  const Eigen::Vector4d& rate() const { return rate_; }  ///< internal rate state, before the rate limit [1/s]
 
   struct Solver;  ///< CVODE memory and the held command (defined in actuators.cpp)
 
  private:
   Eigen::Vector4d position_;
+  Eigen::Vector4d rate_{Eigen::Vector4d::Zero()};
   std::unique_ptr<Solver> solver_;
 };
 

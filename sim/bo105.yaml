@@ -45,9 +45,11 @@ mixing:
   pedal_centre_deg: 8.0            # tail-rotor collective -4..20 deg; +1 = right pedal (nose right) lowers it
   pedal_half_range_deg: 12.0
 actuators:
-  # Assumption (no public BO 105 servo data): first-order servos with a 30 ms time constant,
-  # about 5 Hz bandwidth, typical of hydraulic boosters.
-  time_constant_s: 0.03
+  # Assumption (no public BO 105 servo data): second-order hydraulic boosters, one per channel,
+  # ~35 ms equivalent delay, full travel (-1..1) in 1 s at the rate limit; position limits at +-1.
+  natural_frequency_rad_s: 40.0
+  damping_ratio: 0.7
+  rate_limit_per_s: 2.0
 environment:
   gravity: 9.80665            # [m/s^2]
   ground_elevation_m: 0.0     # ISA density from the ground elevation plus height

@@ -110,13 +110,19 @@ struct MixingParams {
   std::vector<std::string> Validate() const;
 };
 
-/// Servo actuators, one per channel, first order. Assumption (no public BO 105 servo data):
-/// 30 ms time constant, a typical hydraulic booster bandwidth of about 5 Hz.
+/// Servo actuators, one per channel: second order with rate and position limits. Assumption
+/// (no public BO 105 servo data): 6.4 Hz natural frequency, damping 0.7 (about 35 ms
+/// equivalent delay, a hydraulic booster's), full travel in 1 s at the rate limit.
 struct ActuatorParams {
-  double time_constant_s{0.03};
+  double natural_frequency_rad_s{40.0};
+  double damping_ratio{0.7};
+  double rate_limit_per_s{2.0};  ///< normalized units per second (travel -1..1 is 2 units)
 
   template <class V>
-  void Visit(V& v) { v("time_constant_s", time_constant_s); }
+  void Visit(V& v) {
+    v("natural_frequency_rad_s", natural_frequency_rad_s); v("damping_ratio", damping_ratio);
+    v("rate_limit_per_s", rate_limit_per_s);
+  }
   std::vector<std::string> Validate() const;
 };
 

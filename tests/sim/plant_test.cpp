@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/rotation.h"
 #include "sim/actuators.h"
@@ -13,18 +15,43 @@ namespace {
 
 constexpr TimeUs kDtUs = 1000;
 
-TEST(ServoBankTest, StepResponseIsFirstOrder) {
-  // GIVEN a servo at 0 and a unit step command
-  ActuatorParams params;
+TEST(ServoBankTest, SmallStepFollowsTheSecondOrderClosedForm) {
+  // GIVEN servos at rest and a step small enough that the rate limit is never reached
+  const ActuatorParams params;
   ServoBank servos(params, Eigen::Vector4d::Zero());
-  const Eigen::Vector4d step(1.0, -0.5, 0.25, 0.0);
-  // WHEN integrated for one time constant in 1 ms steps
-  const int steps = static_cast<int>(std::lround(params.time_constant_s * 1e3));
-  for (int k = 0; k < steps; ++k) servos.Advance(k * kDtUs, (k + 1) * kDtUs, step);
-  // THEN each channel reached 1 - 1/e of its step (closed form)
-  constexpr double kTol = 1e-5;  // CVODE tolerances 1e-8 relative
-  const double fraction = 1.0 - std::exp(-1.0);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(servos.position()[i], fraction * step[i], kTol) << i;
+  constexpr double kStep = 0.01;
+  const Eigen::Vector4d step = Eigen::Vector4d::Constant(kStep);
+  const double w = params.natural_frequency_rad_s, z = params.damping_ratio;
+  const double wd = w * std::sqrt(1 - z * z);
+  // THEN every millisecond the position is the underdamped step response
+  constexpr double kTol = 1e-7;  // CVODE tolerances, relative to a 0.01 step
+  for (int k = 0; k < 200; ++k) {
+    servos.Advance(k * kDtUs, (k + 1) * kDtUs, step);
+    const double t = (k + 1) * 1e-3;
+    const double x = kStep * (1 - std::exp(-z * w * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t)));
+    ASSERT_NEAR(servos.position()[0], x, kTol) << "t = " << t;
+  }
+}
+
+TEST(ServoBankTest, LargeStepIsRateLimitedAndStopsAtTheTravelLimit) {
+  // GIVEN a full-travel step from -1 to a command beyond +1
+  const ActuatorParams params;
+  ServoBank servos(params, Eigen::Vector4d::Constant(-1.0));
+  const Eigen::Vector4d beyond = Eigen::Vector4d::Constant(1.5);  // clamped to +1
+  double max_rate = 0, max_position = -1, previous = -1;
+  for (int k = 0; k < 2000; ++k) {
+    servos.Advance(k * kDtUs, (k + 1) * kDtUs, beyond);
+    max_rate = std::max(max_rate, (servos.position()[0] - previous) / 1e-3);
+    max_position = std::max(max_position, servos.position()[0]);
+    previous = servos.position()[0];
+  }
+  // THEN it moves no faster than the rate limit, reaches it, and never passes the stop
+  constexpr double kRateTol = 1e-4;  // [1/s] CVODE error at the limit corner: 1e-8 of position per 1 ms tick
+  EXPECT_LE(max_rate, params.rate_limit_per_s + kRateTol);
+  EXPECT_GT(max_rate, 0.99 * params.rate_limit_per_s);
+  constexpr double kStopTol = 1e-6;
+  EXPECT_LE(max_position, 1.0 + kStopTol);
+  EXPECT_NEAR(servos.position()[0], 1.0, 1e-3);
 }
 
 TEST(PlantTest, TrimmedHoverStaysPut) {
@@ -89,14 +116,21 @@ TEST(PlantTest, RigidBodyMatchesIndependentNewtonEuler) {
   input.pedal += 0.05;
   NewtonEulerState x{plant.truth().p_ned, plant.truth().v_ned, plant.truth().omega_body,
                      plant.truth().q_body_to_ned};
-  const Eigen::Vector4d servo0 = plant.truth().servo;
-  const Eigen::Vector4d target(input.collective, input.lon_cyclic, input.lat_cyclic, input.pedal);
-  // WHEN both integrate 0.5 s (the reference with RK4 at 0.25 ms)
+  // WHEN both integrate 0.5 s (the reference with RK4 at 0.25 ms, fed the plant's own servo
+  // positions, interpolated between ticks)
   constexpr int kSteps = 500;
-  for (int k = 0; k < kSteps; ++k) plant.Step(input);
+  std::vector<Eigen::Vector4d> servo{plant.truth().servo};
+  for (int k = 0; k < kSteps; ++k) {
+    plant.Step(input);
+    servo.push_back(plant.truth().servo);
+  }
   constexpr double kH = 2.5e-4;
-  const double tau = params.actuators.time_constant_s;
-  auto servo_at = [&](double t) { return (target + (servo0 - target) * std::exp(-t / tau)).eval(); };
+  auto servo_at = [&](double t) {
+    const double ticks = t / 1e-3;
+    const size_t i = std::min(static_cast<size_t>(ticks), servo.size() - 2);
+    const double f = ticks - static_cast<double>(i);
+    return ((1 - f) * servo[i] + f * servo[i + 1]).eval();
+  };
   for (int i = 0; i < kSteps * 4; ++i) {
     const double t = i * kH;
     const NewtonEulerState k1 = Derivative(params, x, servo_at(t));
