@@ -43,7 +43,7 @@ void BM_PlantRealTimeFactor(benchmark::State& state) {
     state.PauseTiming();
     heli::sim::Plant plant(params, heli::sim::InitialCondition{}, 1000);
     heli::sim::ImuModel imu(params.imu, 1, 200);
-    heli::sim::AhrsModel ahrs(params.ahrs, 1);
+    heli::sim::AhrsModel ahrs(params.ahrs, 1, 50);
     heli::sim::AltimeterModel altimeter(params.altimeter, 1);
     const heli::Command command = plant.TrimCommand();
     state.ResumeTiming();

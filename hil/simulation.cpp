@@ -85,7 +85,7 @@ class ClosedLoop {
         times_(outcome.times),
         plant_(c.plant, c.initial, tick_us_, c.seed),
         imu_(c.plant.imu, c.seed, rates_.imu_hz),
-        ahrs_(c.plant.ahrs, c.seed),
+        ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
         renderer_(scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend))),
         camera_(c.camera.effects, c.camera.geometry, c.seed),

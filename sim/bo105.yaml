@@ -67,16 +67,22 @@ imu:
   accel_noise_density: 8.3e-4    # [m/s^2/sqrt(Hz)]: velocity random walk 0.05 m/s/sqrt(h)
   accel_turn_on_bias: 0.01       # 1-sigma [m/s^2]: 1 mg
   accel_bias_random_walk: 1.0e-4 # [m/s^3/sqrt(Hz)]
+  gyro_scale_factor_ppm: 300     # 1-sigma turn-on scale-factor error per axis
+  accel_scale_factor_ppm: 300
+  gyro_quantization: 1.0e-5      # output resolution [rad/s]
+  accel_quantization: 1.0e-3     # [m/s^2]
   p_imu_in_body: [0.0, 0.0, 0.0] # lever arm from the CG [m]
 ahrs:
   roll_pitch_noise_deg: 0.05  # 1-sigma per sample
   heading_noise_deg: 0.2
   roll_pitch_bias_deg: 0.1    # 1-sigma turn-on offset, constant over a run
   heading_bias_deg: 0.3
+  lag_s: 0.0                  # output filter time constant [s] (0: none; a slaved AHRS lags some ms)
 altimeter:
   noise_floor_m: 0.03         # 1-sigma
   noise_fraction: 0.005       # 1-sigma per metre of range (0.5 %)
   max_range_m: 750            # beyond: invalid
+  dropout_probability: 0.0    # chance per sample of a lost return (invalid sample)
 skids:
   # Skid gear as ODE collision geometry. BO 105-like dimensions (assumption: no public data here).
   track_m: 2.4                # lateral distance between the skid tubes

@@ -105,6 +105,10 @@ std::vector<std::string> ImuParams::Validate() const {
   p.Require(accel_noise_density >= 0, "accel_noise_density", kNonNegative);
   p.Require(accel_turn_on_bias >= 0, "accel_turn_on_bias", kNonNegative);
   p.Require(accel_bias_random_walk >= 0, "accel_bias_random_walk", kNonNegative);
+  p.Require(gyro_scale_factor_ppm >= 0, "gyro_scale_factor_ppm", kNonNegative);
+  p.Require(accel_scale_factor_ppm >= 0, "accel_scale_factor_ppm", kNonNegative);
+  p.Require(gyro_quantization >= 0, "gyro_quantization", kNonNegative);
+  p.Require(accel_quantization >= 0, "accel_quantization", kNonNegative);
   return p.Take();
 }
 
@@ -114,6 +118,7 @@ std::vector<std::string> AhrsParams::Validate() const {
   p.Require(heading_noise_deg >= 0, "heading_noise_deg", kNonNegative);
   p.Require(roll_pitch_bias_deg >= 0, "roll_pitch_bias_deg", kNonNegative);
   p.Require(heading_bias_deg >= 0, "heading_bias_deg", kNonNegative);
+  p.Require(lag_s >= 0 && lag_s < 1, "lag_s", "must be in [0, 1) s");
   return p.Take();
 }
 
@@ -122,6 +127,7 @@ std::vector<std::string> AltimeterParams::Validate() const {
   p.Require(noise_floor_m >= 0, "noise_floor_m", kNonNegative);
   p.Require(noise_fraction >= 0 && noise_fraction < 0.5, "noise_fraction", "must be in [0, 0.5)");
   p.Require(max_range_m > 0, "max_range_m", kPositive);
+  p.Require(dropout_probability >= 0 && dropout_probability < 1, "dropout_probability", "must be in [0, 1)");
   return p.Take();
 }
 

@@ -150,6 +150,10 @@ struct ImuParams {
   double accel_noise_density{8.3e-4};  ///< velocity random walk [m/s^2/sqrt(Hz)] (0.05 m/s/sqrt(h))
   double accel_turn_on_bias{0.01};     ///< 1-sigma [m/s^2]
   double accel_bias_random_walk{1e-4}; ///< [m/s^3/sqrt(Hz)]
+  double gyro_scale_factor_ppm{300};   ///< 1-sigma turn-on scale-factor error per axis
+  double accel_scale_factor_ppm{300};
+  double gyro_quantization{1e-5};      ///< output resolution [rad/s] (0: none)
+  double accel_quantization{1e-3};     ///< [m/s^2]
   Eigen::Vector3d p_imu_in_body{0, 0, 0};  ///< lever arm from the CG [m]
 
   template <class V>
@@ -157,22 +161,27 @@ struct ImuParams {
     v("gyro_noise_density", gyro_noise_density); v("gyro_turn_on_bias", gyro_turn_on_bias);
     v("gyro_bias_random_walk", gyro_bias_random_walk);
     v("accel_noise_density", accel_noise_density); v("accel_turn_on_bias", accel_turn_on_bias);
-    v("accel_bias_random_walk", accel_bias_random_walk); v("p_imu_in_body", p_imu_in_body);
+    v("accel_bias_random_walk", accel_bias_random_walk);
+    v("gyro_scale_factor_ppm", gyro_scale_factor_ppm); v("accel_scale_factor_ppm", accel_scale_factor_ppm);
+    v("gyro_quantization", gyro_quantization); v("accel_quantization", accel_quantization);
+    v("p_imu_in_body", p_imu_in_body);
   }
   std::vector<std::string> Validate() const;
 };
 
-/// Attitude and heading reference: white noise plus a turn-on offset per angle.
+/// Attitude and heading reference: first-order lag, white noise and a turn-on offset per angle.
 struct AhrsParams {
   double roll_pitch_noise_deg{0.05};  ///< 1-sigma per sample
   double heading_noise_deg{0.2};
   double roll_pitch_bias_deg{0.1};    ///< 1-sigma turn-on offset
   double heading_bias_deg{0.3};
+  double lag_s{0.0};                  ///< time constant of the output filter (0: none)
 
   template <class V>
   void Visit(V& v) {
     v("roll_pitch_noise_deg", roll_pitch_noise_deg); v("heading_noise_deg", heading_noise_deg);
     v("roll_pitch_bias_deg", roll_pitch_bias_deg); v("heading_bias_deg", heading_bias_deg);
+    v("lag_s", lag_s);
   }
   std::vector<std::string> Validate() const;
 };
@@ -182,11 +191,12 @@ struct AltimeterParams {
   double noise_floor_m{0.03};       ///< 1-sigma
   double noise_fraction{0.005};     ///< 1-sigma per metre of range
   double max_range_m{750};
+  double dropout_probability{0.0};  ///< chance that a sample is invalid (lost return)
 
   template <class V>
   void Visit(V& v) {
     v("noise_floor_m", noise_floor_m); v("noise_fraction", noise_fraction);
-    v("max_range_m", max_range_m);
+    v("max_range_m", max_range_m); v("dropout_probability", dropout_probability);
   }
   std::vector<std::string> Validate() const;
 };

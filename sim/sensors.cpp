@@ -8,6 +8,12 @@
 namespace heli::sim {
 namespace {
 
+double Quantize(double x, double step) { return step > 0 ? step * std::round(x / step) : x; }
+
+Eigen::Vector3d Quantize(const Eigen::Vector3d& v, double step) {
+  return {Quantize(v.x(), step), Quantize(v.y(), step), Quantize(v.z(), step)};
+}
+
 Eigen::Vector3d GaussianVector(Rng& rng, double sigma) {
   const double x = rng.Gaussian();
   const double y = rng.Gaussian();
@@ -24,6 +30,9 @@ ImuModel::ImuModel(const ImuParams& params, std::uint64_t seed, double rate_hz)
   Rng bias_rng = Rng::ForStream(seed, "sim.imu.turn_on_bias");
   gyro_bias_ = GaussianVector(bias_rng, params_.gyro_turn_on_bias);
   accel_bias_ = GaussianVector(bias_rng, params_.accel_turn_on_bias);
+  Rng scale_rng = Rng::ForStream(seed, "sim.imu.scale_factor");
+  gyro_scale_ = Eigen::Vector3d::Ones() + GaussianVector(scale_rng, params_.gyro_scale_factor_ppm * 1e-6);
+  accel_scale_ = Eigen::Vector3d::Ones() + GaussianVector(scale_rng, params_.accel_scale_factor_ppm * 1e-6);
 }
 
 ImuSample ImuModel::Sample(const TruthState& truth) {
@@ -38,14 +47,16 @@ ImuSample ImuModel::Sample(const TruthState& truth) {
   const Eigen::Vector3d f_at_imu = truth.f_specific_body + w.cross(w.cross(params_.p_imu_in_body));
   ImuSample s;
   s.t_us = truth.t_us;
-  s.omega_body = w + gyro_bias_ + GaussianVector(gyro_rng_, params_.gyro_noise_density * sqrt_rate);
-  s.f_body = f_at_imu + accel_bias_ + GaussianVector(accel_rng_, params_.accel_noise_density * sqrt_rate);
+  const Eigen::Vector3d gyro_noise = GaussianVector(gyro_rng_, params_.gyro_noise_density * sqrt_rate);
+  const Eigen::Vector3d accel_noise = GaussianVector(accel_rng_, params_.accel_noise_density * sqrt_rate);
+  s.omega_body = Quantize(gyro_scale_.cwiseProduct(w) + gyro_bias_ + gyro_noise, params_.gyro_quantization);
+  s.f_body = Quantize(accel_scale_.cwiseProduct(f_at_imu) + accel_bias_ + accel_noise, params_.accel_quantization);
   s.valid = true;
   return s;
 }
 
-AhrsModel::AhrsModel(const AhrsParams& params, std::uint64_t seed)
-    : params_(params), rng_(Rng::ForStream(seed, "sim.ahrs")) {
+AhrsModel::AhrsModel(const AhrsParams& params, std::uint64_t seed, double rate_hz)
+    : params_(params), rate_hz_(rate_hz), rng_(Rng::ForStream(seed, "sim.ahrs")) {
   Rng bias_rng = Rng::ForStream(seed, "sim.ahrs.turn_on_bias");
   const double roll = bias_rng.Gaussian();
   const double pitch = bias_rng.Gaussian();
@@ -57,20 +68,34 @@ AhrsModel::AhrsModel(const AhrsParams& params, std::uint64_t seed)
 
 AhrsSample AhrsModel::Sample(const TruthState& truth) {
   const Euler321 e = Euler321FromQuat(truth.q_body_to_ned);
+  const Eigen::Vector3d angles(e.phi, e.theta, e.psi);
+  // First-order lag, discretized exactly over one sample period; the heading's difference is
+  // wrapped so the filter turns the short way.
+  if (!started_ || params_.lag_s <= 0) {
+    filtered_rad_ = angles;
+    started_ = true;
+  } else {
+    const double a = 1.0 - std::exp(-1.0 / (rate_hz_ * params_.lag_s));
+    Eigen::Vector3d delta = angles - filtered_rad_;
+    delta[2] = WrapPi(delta[2]);
+    filtered_rad_ += a * delta;
+    filtered_rad_[2] = WrapPi(filtered_rad_[2]);
+  }
   AhrsSample s;
   s.t_us = truth.t_us;
   const double n_roll = rng_.Gaussian();
   const double n_pitch = rng_.Gaussian();
   const double n_heading = rng_.Gaussian();
-  s.phi = e.phi + bias_rad_[0] + Rad(params_.roll_pitch_noise_deg) * n_roll;
-  s.theta = e.theta + bias_rad_[1] + Rad(params_.roll_pitch_noise_deg) * n_pitch;
-  s.psi = WrapPi(e.psi + bias_rad_[2] + Rad(params_.heading_noise_deg) * n_heading);
+  s.phi = filtered_rad_[0] + bias_rad_[0] + Rad(params_.roll_pitch_noise_deg) * n_roll;
+  s.theta = filtered_rad_[1] + bias_rad_[1] + Rad(params_.roll_pitch_noise_deg) * n_pitch;
+  s.psi = WrapPi(filtered_rad_[2] + bias_rad_[2] + Rad(params_.heading_noise_deg) * n_heading);
   s.valid = true;
   return s;
 }
 
 AltimeterModel::AltimeterModel(const AltimeterParams& params, std::uint64_t seed)
-    : params_(params), rng_(Rng::ForStream(seed, "sim.altimeter")) {}
+    : params_(params), rng_(Rng::ForStream(seed, "sim.altimeter")),
+      dropout_rng_(Rng::ForStream(seed, "sim.altimeter.dropout")) {}
 
 double SlantRangeToGround(const TruthState& truth) {
   const Eigen::Vector3d down_axis_ned = truth.q_body_to_ned * Eigen::Vector3d::UnitZ();
@@ -82,9 +107,10 @@ double SlantRangeToGround(const TruthState& truth) {
 AltimeterSample AltimeterModel::Sample(const TruthState& truth) {
   const double range = SlantRangeToGround(truth);
   const double noise = rng_.Gaussian();  // drawn every sample, so validity does not shift the stream
+  const bool dropped = dropout_rng_.Uniform() < params_.dropout_probability;
   AltimeterSample s;
   s.t_us = truth.t_us;
-  s.valid = range <= params_.max_range_m;
+  s.valid = range <= params_.max_range_m && !dropped;
   if (s.valid) {
     s.range = range + (params_.noise_floor_m + params_.noise_fraction * range) * noise;
   }

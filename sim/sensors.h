@@ -20,18 +20,22 @@ class ImuModel {
   double rate_hz_;
   Rng gyro_rng_, accel_rng_;
   Eigen::Vector3d gyro_bias_, accel_bias_;
+  Eigen::Vector3d gyro_scale_, accel_scale_;  ///< 1 + scale-factor error per axis
 };
 
 /// Attitude and heading reference: noise and a turn-on offset on roll, pitch and heading.
 class AhrsModel {
  public:
-  AhrsModel(const AhrsParams& params, std::uint64_t seed);
+  AhrsModel(const AhrsParams& params, std::uint64_t seed, double rate_hz);
   AhrsSample Sample(const TruthState& truth);
 
  private:
   AhrsParams params_;
+  double rate_hz_;
   Rng rng_;
   Eigen::Vector3d bias_rad_;  ///< roll, pitch, heading
+  Eigen::Vector3d filtered_rad_{Eigen::Vector3d::Zero()};
+  bool started_{false};
 };
 
 /// Radar altimeter over flat ground at down = 0.
@@ -42,7 +46,7 @@ class AltimeterModel {
 
  private:
   AltimeterParams params_;
-  Rng rng_;
+  Rng rng_, dropout_rng_;
 };
 
 /// Slant range along the body's down axis from the CG to the plane down = 0 (infinite when

@@ -1,0 +1,109 @@
+#include "sim/sensors.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rotation.h"
+
+namespace heli::sim {
+namespace {
+
+TruthState Hovering(double height_m, double phi, double theta) {
+  TruthState t;
+  t.p_ned = Eigen::Vector3d(0, 0, -height_m);
+  t.q_body_to_ned = QuatFromEuler321({0.3, theta, phi});
+  t.f_specific_body = t.q_body_to_ned.conjugate() * Eigen::Vector3d(0, 0, -9.80665);
+  return t;
+}
+
+TEST(AltimeterTest, SlantRangeAlongTheBodyDownAxis) {
+  // GIVEN 20 m above flat ground, rolled 10 and pitched 5 deg
+  const TruthState t = Hovering(20.0, Rad(10), Rad(5));
+  // THEN the range along body z is h / (cos(theta) cos(phi)) (closed form)
+  constexpr double kTol = 1e-9;
+  EXPECT_NEAR(SlantRangeToGround(t), 20.0 / (std::cos(Rad(10)) * std::cos(Rad(5))), kTol);
+}
+
+TEST(AltimeterTest, NoiseFollowsFloorPlusProportionalModel) {
+  AltimeterParams params;
+  params.noise_floor_m = 0.05;
+  params.noise_fraction = 0.01;
+  AltimeterModel altimeter(params, 3);
+  const TruthState t = Hovering(40.0, 0, 0);
+  double sum = 0, sum_sq = 0;
+  constexpr int kN = 20000;
+  for (int i = 0; i < kN; ++i) {
+    const double e = altimeter.Sample(t).range - 40.0;
+    sum += e;
+    sum_sq += e * e;
+  }
+  constexpr double kSigmaTol = 0.03;  // relative; 2e4 samples give 0.5 %
+  EXPECT_NEAR(std::sqrt(sum_sq / kN) / (0.05 + 0.01 * 40.0), 1.0, kSigmaTol);
+  EXPECT_NEAR(sum / kN, 0.0, 0.01);
+}
+
+TEST(AltimeterTest, DropoutsAndRangeLimitInvalidateSamples) {
+  AltimeterParams params;
+  params.dropout_probability = 0.2;
+  AltimeterModel altimeter(params, 4);
+  int invalid = 0;
+  constexpr int kN = 10000;
+  for (int i = 0; i < kN; ++i) invalid += !altimeter.Sample(Hovering(20, 0, 0)).valid;
+  constexpr double kRateTol = 0.02;  // 5 standard errors at 1e4 samples
+  EXPECT_NEAR(invalid / static_cast<double>(kN), 0.2, kRateTol);
+  AltimeterModel limited(AltimeterParams{}, 4);
+  EXPECT_FALSE(limited.Sample(Hovering(1000, 0, 0)).valid);
+}
+
+TEST(ImuTest, AtRestMeasuresGravityReactionWithQuantizedOutput) {
+  // GIVEN an IMU with no noise but quantization and scale factor
+  ImuParams params;
+  params.gyro_noise_density = params.accel_noise_density = 0;
+  params.gyro_bias_random_walk = params.accel_bias_random_walk = 0;
+  params.gyro_turn_on_bias = params.accel_turn_on_bias = 0;
+  params.accel_scale_factor_ppm = 0;
+  params.accel_quantization = 0.01;
+  ImuModel imu(params, 5, 200);
+  const TruthState t = Hovering(20, 0, 0);
+  const ImuSample s = imu.Sample(t);
+  // THEN it reads one g up (the rotor's reaction), on the quantization grid
+  constexpr double kTol = 0.005 + 1e-12;  // half a quantization step
+  EXPECT_NEAR(s.f_body.z(), -9.80665, kTol);
+  EXPECT_NEAR(std::remainder(s.f_body.z(), 0.01), 0.0, 1e-9);
+  EXPECT_TRUE(s.valid);
+}
+
+TEST(ImuTest, GyroNoiseDensityGivesTheSampleSigma) {
+  ImuParams params;
+  params.gyro_turn_on_bias = 0;
+  params.gyro_bias_random_walk = 0;
+  params.gyro_scale_factor_ppm = 0;
+  params.gyro_quantization = 0;
+  constexpr double kRateHz = 200;
+  ImuModel imu(params, 6, kRateHz);
+  const TruthState t = Hovering(20, 0, 0);
+  double sum_sq = 0;
+  constexpr int kN = 20000;
+  for (int i = 0; i < kN; ++i) sum_sq += std::pow(imu.Sample(t).omega_body.x(), 2);
+  constexpr double kTol = 0.03;  // relative
+  EXPECT_NEAR(std::sqrt(sum_sq / kN) / (params.gyro_noise_density * std::sqrt(kRateHz)), 1.0, kTol);
+}
+
+TEST(AhrsTest, LagIsFirstOrder) {
+  // GIVEN a noise-free AHRS with a 0.1 s lag sampled at 50 Hz, and a 10 deg roll step
+  AhrsParams params;
+  params.roll_pitch_noise_deg = params.heading_noise_deg = 0;
+  params.roll_pitch_bias_deg = params.heading_bias_deg = 0;
+  params.lag_s = 0.1;
+  AhrsModel ahrs(params, 7, 50);
+  ahrs.Sample(Hovering(20, 0, 0));
+  double phi = 0;
+  for (int i = 0; i < 5; ++i) phi = ahrs.Sample(Hovering(20, Rad(10), 0)).phi;
+  // THEN after 5 samples (one time constant) it shows 1 - 1/e of the step
+  constexpr double kTol = 1e-9;  // exact discretization
+  EXPECT_NEAR(phi, Rad(10) * (1 - std::exp(-1.0)), kTol);
+}
+
+}  // namespace
+}  // namespace heli::sim
