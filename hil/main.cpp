@@ -45,6 +45,17 @@ void CheckCriteriaNames(const RunConfig& config, const std::string& file) {
   heli::config::ThrowIfAny(file, problems);
 }
 
+// A folder may be replaced only if it is absent or a previous run folder: --out must never
+// delete a user's files.
+void CheckReplaceable(const fs::path& out) {
+  if (!fs::exists(out)) return;
+  const bool run_folder = fs::is_directory(out) && fs::exists(out / "config.yaml") &&
+                          (fs::exists(out / "telemetry.csv") || fs::exists(out / "metrics.json"));
+  if (!run_folder) {
+    throw heli::config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil run folder (left untouched)"});
+  }
+}
+
 void WriteFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
@@ -75,6 +86,7 @@ int Run(const RunOptions& options) {
 
   const fs::path out = options.out.empty() ? fs::path("runs") / fs::path(options.scenario).stem() : fs::path(options.out);
   // Written beside the target and moved in place at the end: no half-written run folder.
+  CheckReplaceable(out);
   const fs::path partial = out.string() + ".partial";
   fs::remove_all(partial);
   fs::create_directories(partial);

@@ -40,6 +40,20 @@ TEST_P(BadInputTest, NamesFileAndKeyAndExitsTwoWithoutRunFolder) {
   EXPECT_FALSE(std::filesystem::exists(out.string() + ".partial"));
 }
 
+TEST(OutFolderTest, NeverReplacesAFolderThatIsNotARunFolder) {
+  // GIVEN an existing folder with a user's file in it
+  const auto dir = TempDir("out_folder");
+  WriteText(dir / "precious.txt", "keep me");
+  const auto scenario = dir / "scenario.yaml";
+  WriteText(scenario, ShortScenario(1));
+  // WHEN a run is pointed at it
+  const CliResult r = RunCli("run " + scenario.string() + " --out " + dir.string());
+  // THEN it refuses with exit 2 and the file is still there
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is not a heli-hil run folder"));
+  EXPECT_EQ(ReadText(dir / "precious.txt"), "keep me");
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadInputTest,
     ::testing::Values(
