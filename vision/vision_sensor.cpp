@@ -117,21 +117,18 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
     report.measured_uv_px = uv;
     report.status = FeatureStatus::kMissed;
     reports_.push_back(report);
-    if (m.valid && m.peak >= params_.tracking.min_peak) matches.push_back({i, uv, m.peak});
+    if (m.valid && m.peak >= params_.tracking.min_peak) matches.push_back({i, {*predicted, uv}});
   }
   return matches;
 }
 
-int VisionSensor::UpdateWithMatches(const std::vector<Match>& matches, const FieldIntrinsics& k,
-                                    const TiltAngles& tilt) {
+int VisionSensor::UpdateWithMatches(const std::vector<Match>& matches) {
   // Gate each match against the prediction, then update with the accepted ones together.
   std::vector<FeatureMeasurement> accepted;
   std::vector<bool> used(tracks_.size(), false);
   for (const Match& match : matches) {
     const Track& track = tracks_[match.track];
-    const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
-    if (!predicted) continue;
-    const FeatureMeasurement m{*predicted, match.uv_px};
+    const FeatureMeasurement& m = match.measurement;
     const double nis = observer_->FeatureNis(m);
     FeatureReport& report = ReportOf(track.id);
     report.nis = nis;
@@ -223,7 +220,7 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.parity);
   const cv::Mat image = AsMat(field);
   const std::vector<Match> matches = MatchTracks(image, k, tilt);
-  const int used = UpdateWithMatches(matches, k, tilt);
+  const int used = UpdateWithMatches(matches);
   if (used > 0) last_used_us_ = t_us;
   DropMissedTracks();
   AddFeatures(image, k, tilt);

@@ -84,14 +84,13 @@ class VisionSensor {
   };
   struct Match {
     size_t track;
-    Eigen::Vector2d uv_px;
-    double peak;
+    FeatureMeasurement measurement;  ///< the prediction it was searched at, and where it was found
   };
 
   bool Initialize(TimeUs t_us);
   void ApplyAidingMeasurements();
   std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
-  int UpdateWithMatches(const std::vector<Match>& matches, const FieldIntrinsics& k, const TiltAngles& tilt);
+  int UpdateWithMatches(const std::vector<Match>& matches);
   void DropMissedTracks();
   FeatureReport& ReportOf(int id);
   void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
