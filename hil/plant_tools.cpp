@@ -15,6 +15,9 @@
 namespace heli::hil {
 namespace {
 
+constexpr double kMaxSpeedKt = 120.0;  // the main-rotor model's validity (mu ~ 0.3)
+constexpr double kMpsPerKt = 1852.0 / 3600.0;
+
 sim::PlantParams LoadPlant(const PlantToolOptions& o) {
   const std::string path = (std::filesystem::path(DataDir()) / "sim/bo105.yaml").string();
   config::Document doc = config::Document::Load(path);
@@ -27,10 +30,9 @@ sim::PlantParams LoadPlant(const PlantToolOptions& o) {
   config::Load(doc, params);
   if (o.mass_kg != 0) params.mass.mass = o.mass_kg;
   config::ThrowIfAny("--mass-kg", params.mass.Validate());
-  if (o.speed_kt != 0) {
-    // The rotor's flapping is in hover form so far: a forward-flight trim would be fiction.
-    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) +
-                               ": only hover (0 kt) is modelled so far; forward-flight flapping is not"});
+  if (!(o.speed_kt >= 0 && o.speed_kt <= kMaxSpeedKt)) {
+    // The rotor model (uniform inflow, linear lift, no stall or compressibility) holds to mu ~ 0.3.
+    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": expected 0..120 kt (level flight)"});
   }
   if (o.format != "text" && o.format != "json") {
     throw config::ConfigError({"--format " + o.format + ": expected text or json"});
@@ -78,13 +80,13 @@ nlohmann::json Rows(const Matrix& m) {
 
 int TrimCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
-  const sim::TrimResult trim = sim::TrimHover(params, Density(params, o));
+  const sim::TrimResult trim = sim::TrimFlight(params, Density(params, o), o.speed_kt * kMpsPerKt);
   const nlohmann::ordered_json j = TrimJson(params, trim);
   if (o.format == "json") {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("hover trim, %.0f m, %.0f kg\n", o.altitude_m, params.mass.mass);
+  std::printf("level-flight trim, %.0f kt, %.0f m, %.0f kg\n", o.speed_kt, o.altitude_m, params.mass.mass);
   for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
                           "roll_deg", "power_kw"}) {
     std::printf("  %-20s %10.3f\n", key, j[key].get<double>());
@@ -94,6 +96,9 @@ int TrimCommand(const PlantToolOptions& o) {
 
 int LinearizeCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
+  if (o.speed_kt != 0) {
+    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": linearize is about hover (0 kt) only so far"});
+  }
   const double rho = Density(params, o);
   const sim::TrimResult trim = sim::TrimHover(params, rho);
   const sim::LinearModel model = sim::LinearizeHover(params, trim, rho);

@@ -31,9 +31,42 @@ tail_rotor:
   delta2: 9.5
   p_hub_in_body: [-6.0, 0.0, -1.72]   # 6.0 m aft of, 1.72 m above the CG [m]
 fuselage:
-  # Equivalent flat-plate areas per body axis [m^2]. x from the reference X_f at alpha = 0
-  # (580.6 N at 1/2 rho 30.48^2); y and z are assumptions (cabin and boom side and plan areas).
+  # Below blend_start_mps: equivalent flat-plate areas per body axis [m^2] (well defined in hover
+  # and for any flow direction). x from the reference X_f at alpha = 0 (580.6 N at
+  # 1/2 rho 30.48^2); y and z are assumptions (cabin and boom side and plan areas).
   drag_area_m2: [1.02, 7.0, 10.0]
+  # Above blend_end_mps: bo105.md polynomials (Padfield-style, HEROES PadBo105Fus.m), body axes,
+  # moments about the CG (assumption: the transcription names no other reference point), values
+  # at 1/2 rho 30.48^2 scaled by the dynamic pressure; alpha = atan2(w, u), beta = asin(v / V) [rad].
+  x_coefficients: [-580.6, -454.0, 6.2, 4648.9]     # X_f(alpha) [N]
+  z_coefficients: [-51.1, -1202.0, 1515.7, -604.2]  # Z_f(alpha) [N]
+  m_coefficients: [-1191.8, 12752.0, 8201.3, -5796.7]  # M_f(alpha) [N m]
+  y_coefficients: [-6.9, -2399.0, -1.7, 12.7]       # Y_f(beta) [N]
+  n_coefficients: [0.0, -10028.0, 0.0, 0.0]         # N_f(beta) [N m]
+  reference_speed_mps: 30.48
+  reference_density: 1.225
+  # Smoothstep from flat plate to polynomials over 10..30 kt: below it alpha is ill-defined and the
+  # rotor wash (not modelled) dominates the fuselage flow. Assumption.
+  blend_start_mps: 5.0
+  blend_end_mps: 15.0
+  # The polynomials hold for abs(alpha), abs(beta) < 20 deg: evaluated at the clamped angle and
+  # faded to the flat plate over the next 10 deg (assumption).
+  max_angle_deg: 20.0
+  angle_fade_deg: 10.0
+empennage:
+  # Padfield (bo105.md; HEROES HTPBo105Padf.m, vfBo105Padf.m). No main-rotor wash on either.
+  horizontal:
+    area_m2: 0.803
+    p_in_body: [-4.56, 0.0, 0.0]   # 4.56 m aft of the CG; height not in bo105.md: at CG level (assumption)
+    incidence_deg: 4.0             # lift up at positive incidence
+    lift_slope: 3.262              # [1/rad]
+    max_lift_coefficient: 2.0
+  vertical:
+    area_m2: 0.805
+    p_in_body: [-5.416, 0.0, -0.86]  # 5.416 m aft of, 0.86 m above the CG
+    incidence_deg: 4.65              # sign: side force toward +y (with the tail rotor's) in forward flight
+    lift_slope: 2.704
+    max_lift_coefficient: 2.0
 mixing:
   # Normalized controls (-1..1) to blade pitch; ranges after the FlightGear BO 105 (indicative).
   collective_centre_deg: 7.8       # theta_0 -0.2..15.8 deg; +1 = full up

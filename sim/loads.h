@@ -1,5 +1,5 @@
 #pragma once
-// Forces and moments on the airframe: main rotor, tail rotor and fuselage. Pure functions of
+// Forces and moments on the airframe: main rotor, tail rotor, fuselage and empennage. Pure functions of
 // the parameters, the servo positions and the motion relative to the air. Gravity is not
 // included (the rigid body adds it).
 #include <Eigen/Core>
@@ -51,15 +51,17 @@ BladePitch MixControls(const MixingParams& mixing, const Eigen::Vector4d& servo)
 double SolveInflow(double thrust_slope_term, double half_lift_solidity, double mu, double mu_z,
                    double* ct_out);
 
-/// Quasi-steady hingeless main rotor: uniform inflow, centre-spring flapping in hover form
-/// (cyclic, pitch and roll rate), spring hub moments and thrust tilt.
+/// Quasi-steady hingeless main rotor, hover to 120 kt: blade element integrated over the disc,
+/// centre-spring first-harmonic flapping by harmonic balance (advance ratio, cyclic, pitch and
+/// roll rate), uniform Glauert inflow, hub forces from the tilted lift and profile drag, spring
+/// hub moments (sim/main_rotor.cpp).
 MainRotorLoads ComputeMainRotor(const MainRotorParams& p, const BladePitch& pitch,
                                 const AirRelativeMotion& air);
 
 /// Tail-rotor thrust along body +y with its own uniform inflow.
 double ComputeTailThrust(const TailRotorParams& p, double theta0_tail, const AirRelativeMotion& air);
 
-/// Loads of main rotor, tail rotor and fuselage together, from blade pitch.
+/// Loads of main rotor, tail rotor, fuselage and empennage together, from blade pitch.
 Loads ComputeLoads(const PlantParams& p, const BladePitch& pitch, const AirRelativeMotion& air);
 
 /// The same from the normalized servo positions (through the mixing).

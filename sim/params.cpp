@@ -65,6 +65,34 @@ double TailRotorParams::Solidity() const { return blades * chord / (kPi * radius
 std::vector<std::string> FuselageParams::Validate() const {
   config::Problems p;
   p.Require(drag_area_m2.minCoeff() >= 0, "drag_area_m2", "areas must be >= 0");
+  p.Require(x_coefficients.size() == 4, "x_coefficients", "expected 4 (cubic in alpha)");
+  p.Require(z_coefficients.size() == 4, "z_coefficients", "expected 4 (cubic in alpha)");
+  p.Require(m_coefficients.size() == 4, "m_coefficients", "expected 4 (cubic in alpha)");
+  p.Require(y_coefficients.size() == 4, "y_coefficients", "expected 4 (cubic in beta)");
+  p.Require(n_coefficients.size() == 4, "n_coefficients", "expected 4 (cubic in beta)");
+  p.Require(reference_speed_mps > 0, "reference_speed_mps", kPositive);
+  p.Require(reference_density > 0, "reference_density", kPositive);
+  p.Require(blend_start_mps >= 0, "blend_start_mps", kNonNegative);
+  p.Require(blend_end_mps > blend_start_mps, "blend_end_mps", "must be > blend_start_mps");
+  p.Require(max_angle_deg > 0 && max_angle_deg < 90, "max_angle_deg", "must be in (0, 90)");
+  p.Require(angle_fade_deg > 0 && max_angle_deg + angle_fade_deg <= 90, "angle_fade_deg",
+            "must be > 0 with max_angle_deg + angle_fade_deg <= 90");
+  return p.Take();
+}
+
+std::vector<std::string> LiftingSurfaceParams::Validate() const {
+  config::Problems p;
+  p.Require(area_m2 >= 0, "area_m2", kNonNegative);
+  p.Require(std::abs(incidence_deg) < 30, "incidence_deg", "must be within +-30 deg");
+  p.Require(lift_slope >= 0, "lift_slope", kNonNegative);
+  p.Require(max_lift_coefficient > 0, "max_lift_coefficient", kPositive);
+  return p.Take();
+}
+
+std::vector<std::string> EmpennageParams::Validate() const {
+  config::Problems p;
+  p.Nest("horizontal", horizontal.Validate());
+  p.Nest("vertical", vertical.Validate());
   return p.Take();
 }
 
@@ -137,6 +165,7 @@ std::vector<std::string> PlantParams::Validate() const {
   p.Nest("main_rotor", main_rotor.Validate());
   p.Nest("tail_rotor", tail_rotor.Validate());
   p.Nest("fuselage", fuselage.Validate());
+  p.Nest("empennage", empennage.Validate());
   p.Nest("mixing", mixing.Validate());
   p.Nest("actuators", actuators.Validate());
   p.Nest("environment", environment.Validate());

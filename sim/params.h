@@ -76,14 +76,65 @@ struct TailRotorParams {
   double Solidity() const;
 };
 
-/// Fuselage drag as equivalent flat-plate areas per body axis. Longitudinal from the
-/// reference X_f at alpha = 0 (580.6 N at 1/2 rho 30.48^2); lateral and vertical areas are
-/// assumptions (side and plan areas of a BO 105-sized cabin and tail boom).
+/// Fuselage aerodynamics. Above blend_end_mps: the reference polynomials in alpha, beta
+/// (bo105.md, Padfield-style, body axes, moments about the CG, at 1/2 rho 30.48^2) scaled by the
+/// dynamic pressure. Below blend_start_mps: equivalent flat-plate drag per body axis, defined in
+/// hover and for any flow direction. In between a smoothstep in airspeed; the polynomials also
+/// fade to the flat plate between max_angle_deg and max_angle_deg + angle_fade_deg of alpha or
+/// beta (they are valid for abs < 20 deg) and are evaluated at the clamped angle.
 struct FuselageParams {
+  /// x from the reference X_f at alpha = 0 (580.6 N at 1/2 rho 30.48^2); y and z are
+  /// assumptions (side and plan areas of a BO 105-sized cabin and tail boom).
   Eigen::Vector3d drag_area_m2{1.02, 7.0, 10.0};
+  std::vector<double> x_coefficients{-580.6, -454.0, 6.2, 4648.9};   ///< X_f = c0 + c1 a + c2 a^2 + c3 a^3 [N]
+  std::vector<double> z_coefficients{-51.1, -1202.0, 1515.7, -604.2};
+  std::vector<double> m_coefficients{-1191.8, 12752.0, 8201.3, -5796.7};  ///< [N m]
+  std::vector<double> y_coefficients{-6.9, -2399.0, -1.7, 12.7};    ///< in beta [N]
+  std::vector<double> n_coefficients{0.0, -10028.0, 0.0, 0.0};      ///< in beta [N m]
+  double reference_speed_mps{30.48};
+  double reference_density{1.225};
+  double blend_start_mps{5.0};
+  double blend_end_mps{15.0};
+  double max_angle_deg{20.0};
+  double angle_fade_deg{10.0};
 
   template <class V>
-  void Visit(V& v) { v("drag_area_m2", drag_area_m2); }
+  void Visit(V& v) {
+    v("drag_area_m2", drag_area_m2); v("x_coefficients", x_coefficients);
+    v("z_coefficients", z_coefficients); v("m_coefficients", m_coefficients);
+    v("y_coefficients", y_coefficients); v("n_coefficients", n_coefficients);
+    v("reference_speed_mps", reference_speed_mps); v("reference_density", reference_density);
+    v("blend_start_mps", blend_start_mps); v("blend_end_mps", blend_end_mps);
+    v("max_angle_deg", max_angle_deg); v("angle_fade_deg", angle_fade_deg);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// A tail surface: lift linear in the local angle of attack up to abs(C_L) <= max_lift_coefficient,
+/// no drag (the fuselage polynomials hold it), no main-rotor wash.
+struct LiftingSurfaceParams {
+  double area_m2{0.8};
+  Eigen::Vector3d p_in_body{-4.56, 0.0, 0.0};  ///< aerodynamic centre from the CG, body axes [m]
+  double incidence_deg{0.0};
+  double lift_slope{3.0};          ///< [1/rad]
+  double max_lift_coefficient{2.0};
+
+  template <class V>
+  void Visit(V& v) {
+    v("area_m2", area_m2); v("p_in_body", p_in_body); v("incidence_deg", incidence_deg);
+    v("lift_slope", lift_slope); v("max_lift_coefficient", max_lift_coefficient);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// Horizontal tailplane (lift up, -z, at positive local alpha + incidence) and vertical fin
+/// (lift toward +y, the tail rotor's side, at positive incidence minus local sideslip).
+struct EmpennageParams {
+  LiftingSurfaceParams horizontal{0.803, {-4.56, 0.0, 0.0}, 4.0, 3.262, 2.0};
+  LiftingSurfaceParams vertical{0.805, {-5.416, 0.0, -0.86}, 4.65, 2.704, 2.0};
+
+  template <class V>
+  void Visit(V& v) { v("horizontal", horizontal); v("vertical", vertical); }
   std::vector<std::string> Validate() const;
 };
 
@@ -207,6 +258,7 @@ struct PlantParams {
   MainRotorParams main_rotor;
   TailRotorParams tail_rotor;
   FuselageParams fuselage;
+  EmpennageParams empennage;
   MixingParams mixing;
   ActuatorParams actuators;
   EnvironmentParams environment;
@@ -220,7 +272,7 @@ struct PlantParams {
   template <class V>
   void Visit(V& v) {
     v("mass", mass); v("main_rotor", main_rotor); v("tail_rotor", tail_rotor);
-    v("fuselage", fuselage); v("mixing", mixing); v("actuators", actuators);
+    v("fuselage", fuselage); v("empennage", empennage); v("mixing", mixing); v("actuators", actuators);
     v("environment", environment); v("imu", imu); v("ahrs", ahrs); v("altimeter", altimeter);
     v("skids", skids); v("max_speed_mps", max_speed_mps); v("max_angle_deg", max_angle_deg);
   }

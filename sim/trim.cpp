@@ -7,6 +7,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -16,9 +17,14 @@
 namespace heli::sim {
 namespace {
 
+// Continuation in airspeed: each KINSOL solve starts from the trim 5 m/s (~10 kt) slower, close
+// enough for Newton's basin at every speed up to 120 kt.
+constexpr double kContinuationStepMps = 5.0;
+
 struct Problem {
   const PlantParams* params;
   double air_density;
+  double speed_mps;
   std::string solver_message;  ///< KINSOL's last error text, for our exception
 };
 
@@ -31,7 +37,7 @@ int KinsolResidual(N_Vector u, N_Vector f, void* user) {
   const auto* problem = static_cast<const Problem*>(user);
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> x(N_VGetArrayPointer(u));
   Eigen::Map<Eigen::Matrix<double, 6, 1>>(N_VGetArrayPointer(f)) =
-      HoverResidual(*problem->params, problem->air_density, x);
+      FlightResidual(*problem->params, problem->air_density, problem->speed_mps, x);
   return 0;
 }
 
@@ -61,10 +67,17 @@ void Check(int flag, const char* what, const std::string& detail = "") {
 
 }  // namespace
 
-Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_density,
-                                          const Eigen::Matrix<double, 6, 1>& x) {
+Eigen::Vector3d LevelFlightVelocityBody(double speed_mps, double theta, double phi) {
+  const double slope = std::tan(theta) / std::cos(phi);
+  const double u = speed_mps / std::sqrt(1.0 + slope * slope);
+  return {u, 0.0, u * slope};
+}
+
+Eigen::Matrix<double, 6, 1> FlightResidual(const PlantParams& params, double air_density, double speed_mps,
+                                           const Eigen::Matrix<double, 6, 1>& x) {
   AirRelativeMotion air;
   air.air_density = air_density;
+  air.v_air_body = LevelFlightVelocityBody(speed_mps, x[4], x[5]);
   const Loads loads = ComputeLoads(params, x.head<4>(), air);
   const Eigen::Quaterniond q_body_to_ned = QuatFromEuler321({0.0, x[4], x[5]});
   const double weight = params.mass.mass * params.environment.gravity;
@@ -75,13 +88,21 @@ Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_
   return r;
 }
 
-TrimResult TrimHover(const PlantParams& params, double air_density) {
-  Problem problem{&params, air_density, ""};
+Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_density,
+                                          const Eigen::Matrix<double, 6, 1>& x) {
+  return FlightResidual(params, air_density, 0.0, x);
+}
+
+namespace {
+
+// One KINSOL solve at `speed_mps` from `x`; x holds the solution on return.
+void SolveAt(const PlantParams& params, double air_density, double speed_mps, Eigen::Matrix<double, 6, 1>& x) {
+  Problem problem{&params, air_density, speed_mps, ""};
   Kinsol k;
   Check(SUNContext_Create(nullptr, &k.context), "SUNContext_Create");
   k.u = N_VNew_Serial(6, k.context);
   k.scale = N_VNew_Serial(6, k.context);
-  N_VConst(0.0, k.u);
+  Eigen::Map<Eigen::Matrix<double, 6, 1>>(N_VGetArrayPointer(k.u)) = x;
   N_VConst(1.0, k.scale);
   k.mem = KINCreate(k.context);
   Check(KINInit(k.mem, KinsolResidual, k.u), "KINInit");
@@ -94,21 +115,44 @@ TrimResult TrimHover(const PlantParams& params, double air_density) {
   k.linear = SUNLinSol_Dense(k.u, k.jacobian, k.context);
   Check(KINSetLinearSolver(k.mem, k.linear, k.jacobian), "KINSetLinearSolver");
   Check(KINSol(k.mem, k.u, KIN_LINESEARCH, k.scale, k.scale), "KINSol", problem.solver_message);
+  x = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(N_VGetArrayPointer(k.u));
+}
 
-  const Eigen::Map<const Eigen::Matrix<double, 6, 1>> x(N_VGetArrayPointer(k.u));
+}  // namespace
+
+TrimResult TrimFlight(const PlantParams& params, double air_density, double speed_mps) {
+  if (!(speed_mps >= 0.0) || !std::isfinite(speed_mps)) {
+    throw TrimError("airspeed " + std::to_string(speed_mps) + " m/s: expected a finite value >= 0");
+  }
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
+  const int steps = static_cast<int>(std::ceil(speed_mps / kContinuationStepMps));
+  for (int i = 0; i <= steps; ++i) {
+    const double v = i == steps ? speed_mps : i * kContinuationStepMps;
+    try {
+      SolveAt(params, air_density, v, x);
+    } catch (const TrimError& e) {
+      throw TrimError("no level-flight trim at " + std::to_string(v) + " m/s (" + e.what() + ")");
+    }
+  }
+
   TrimResult result;
   result.servo = x.head<4>();
   result.theta = x[4];
   result.phi = x[5];
   AirRelativeMotion air;
   air.air_density = air_density;
+  air.v_air_body = LevelFlightVelocityBody(speed_mps, result.theta, result.phi);
   result.loads = ComputeLoads(params, result.servo, air);
-  result.residual_norm = HoverResidual(params, air_density, x).cwiseAbs().maxCoeff();
+  result.residual_norm = FlightResidual(params, air_density, speed_mps, x).cwiseAbs().maxCoeff();
   if (result.servo.cwiseAbs().maxCoeff() > 1.0) {
-    throw TrimError("hover needs servo positions beyond their travel (mass " +
+    throw TrimError("trim at " + std::to_string(speed_mps) + " m/s needs servo positions beyond their travel (mass " +
                     std::to_string(params.mass.mass) + " kg, air density " + std::to_string(air_density) + ")");
   }
   return result;
+}
+
+TrimResult TrimHover(const PlantParams& params, double air_density) {
+  return TrimFlight(params, air_density, 0.0);
 }
 
 }  // namespace heli::sim

@@ -1,6 +1,6 @@
 #pragma once
-// Hover trim with SUNDIALS KINSOL: the servo positions and attitude for which forces and
-// moments balance with zero velocity and rates.
+// Trim with SUNDIALS KINSOL: the servo positions and attitude for which forces and moments
+// balance in steady level flight (zero rates, no sideslip) at a true airspeed, hover included.
 #include <Eigen/Core>
 #include <stdexcept>
 
@@ -24,11 +24,24 @@ struct TrimResult {
   double residual_norm{0};  ///< max-norm of the scaled force/moment residual
 };
 
-/// Trims hover at the given air density (still air, zero rates). Throws TrimError
-/// when KINSOL does not converge or the trim lies outside the servo travel.
+/// Trims steady level flight at the given true airspeed [m/s] (still air, zero rates, zero
+/// sideslip, horizontal flight path) and air density. Continues from hover in steps, each from
+/// the last solution. Throws TrimError when KINSOL does not converge or the trim lies outside
+/// the servo travel.
+TrimResult TrimFlight(const PlantParams& params, double air_density, double speed_mps);
+
+/// TrimFlight at zero airspeed.
 TrimResult TrimHover(const PlantParams& params, double air_density);
 
+/// Body-axis air velocity of level flight at `speed_mps` with zero sideslip at pitch theta and
+/// roll phi: (u, 0, w) with the velocity horizontal, w = u tan(theta) / cos(phi).
+Eigen::Vector3d LevelFlightVelocityBody(double speed_mps, double theta, double phi);
+
 /// The scaled residual of the six equilibrium equations at x = (servo[4], theta, phi).
+Eigen::Matrix<double, 6, 1> FlightResidual(const PlantParams& params, double air_density, double speed_mps,
+                                           const Eigen::Matrix<double, 6, 1>& x);
+
+/// FlightResidual at zero airspeed.
 Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_density,
                                           const Eigen::Matrix<double, 6, 1>& x);
 

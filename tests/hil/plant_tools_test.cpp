@@ -27,6 +27,19 @@ TEST(PlantToolsTest, TrimJsonHasTheDocumentedKeys) {
   EXPECT_NEAR(j["pitch_deg"].get<double>(), 2.71, kCollectiveTolDeg);
 }
 
+TEST(PlantToolsTest, ForwardFlightTrimHasTheSameKeys) {
+  // WHEN a 60 kt level-flight trim is printed as JSON
+  const CliResult r = RunCli("trim --speed-kt 60 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  // THEN it has the hover keys, and the nose is down against the drag
+  for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
+                          "roll_deg", "power_kw", "rotor"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_LT(j["pitch_deg"].get<double>(), 0.0);
+}
+
 TEST(PlantToolsTest, HeavierHelicopterNeedsMoreCollective) {
   const auto light = nlohmann::json::parse(RunCli("trim --format json --mass-kg 2000").output);
   const auto heavy = nlohmann::json::parse(RunCli("trim --format json --mass-kg 2400").output);
@@ -50,9 +63,12 @@ TEST(PlantToolsTest, LinearizeJsonIsPadfieldLayout) {
 }
 
 TEST(PlantToolsTest, UnmodelledSpeedAndImpossibleMassFailClearly) {
-  const CliResult speed = RunCli("trim --speed-kt 60");
+  const CliResult speed = RunCli("trim --speed-kt 150");
   EXPECT_EQ(speed.exit_code, 2);
   EXPECT_THAT(speed.output, HasSubstr("--speed-kt"));
+  const CliResult forward_linearization = RunCli("linearize --speed-kt 60");
+  EXPECT_EQ(forward_linearization.exit_code, 2);
+  EXPECT_THAT(forward_linearization.output, HasSubstr("hover (0 kt) only"));
   const CliResult mass = RunCli("trim --mass-kg -3");
   EXPECT_EQ(mass.exit_code, 2);
   EXPECT_THAT(mass.output, HasSubstr("mass: must be > 0"));
