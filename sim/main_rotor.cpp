@@ -51,8 +51,9 @@ constexpr std::array<double, kSpanPoints> kGaussWeights = {0.2369268850561891, 0
 // is ~1e-17; 1e-14 keeps trim and central-difference linearization free of iteration noise).
 constexpr double kInflowTol = 1e-14;
 constexpr int kInflowMaxIterations = 50;
-// Keeps the momentum root's derivative finite at zero velocity through the disc.
-constexpr double kInflowRegularization = 1e-12;
+// Keeps the momentum root's derivative finite at zero velocity through the disc (root >= 1e-8);
+// shifts hover inflow (lambda ~ 0.05) by eps / (2 lambda^2) ~ 2e-14 relative.
+constexpr double kInflowRegularization = 1e-16;
 
 struct SpanPoint {
   double r;       ///< radius / R

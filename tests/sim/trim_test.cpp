@@ -67,3 +67,58 @@ TEST(AtmosphereTest, IsaDensityAtSeaLevelAndAltitude) {
 
 }  // namespace
 }  // namespace heli::sim
+
+namespace heli::sim {
+namespace {
+
+constexpr double kMpsPerKt = 1852.0 / 3600.0;
+
+TEST(TrimFlightTest, LevelFlightVelocityIsHorizontalWithoutSideslip) {
+  // GIVEN a nose-down, rolled attitude
+  const double theta = Rad(-5.0), phi = Rad(-3.0);
+  // WHEN the level-flight body velocity at 50 m/s is formed
+  const Eigen::Vector3d v_body = LevelFlightVelocityBody(50.0, theta, phi);
+  // THEN it has the speed, no side component, and no vertical component in NED
+  const Eigen::Vector3d v_ned = QuatFromEuler321({0.0, theta, phi}) * v_body;
+  constexpr double kVelocityTol = 1e-12;  // round-off [m/s]
+  EXPECT_NEAR(v_body.norm(), 50.0, kVelocityTol);
+  EXPECT_EQ(v_body.y(), 0.0);
+  EXPECT_NEAR(v_ned.z(), 0.0, kVelocityTol);
+}
+
+TEST(TrimFlightTest, ConvergesFromHoverTo120ktWithThePowerBucket) {
+  // GIVEN the BO 105 at sea level
+  const PlantParams params;
+  constexpr double kResidualTol = 1e-9;  // KINSOL converges to 1e-12 on the scaled residual
+  int min_power_kt = -1, min_collective_kt = -1;
+  double min_power = 1e30, min_collective = 1e30, hover_power = 0, hover_pitch = 0, pitch_120 = 0;
+  // WHEN trimmed in level flight from 0 to 120 kt in 10 kt steps
+  for (int kt = 0; kt <= 120; kt += 10) {
+    const TrimResult trim = TrimFlight(params, kSeaLevelDensity, kt * kMpsPerKt);
+    // THEN every trim converges
+    EXPECT_LT(trim.residual_norm, kResidualTol) << kt << " kt";
+    const double power = trim.loads.main_rotor.torque * params.main_rotor.omega;
+    const double collective = MixControls(params.mixing, trim.servo).theta0;
+    if (power < min_power) { min_power = power; min_power_kt = kt; }
+    if (collective < min_collective) { min_collective = collective; min_collective_kt = kt; }
+    if (kt == 0) { hover_power = power; hover_pitch = trim.theta; }
+    if (kt == 120) pitch_120 = trim.theta;
+  }
+  // AND power has its bucket between 40 and 90 kt, well below hover power (induced power falls
+  // as 1/V, parasite rises as V^3), collective its minimum between 50 and 90 kt
+  EXPECT_GE(min_power_kt, 40);
+  EXPECT_LE(min_power_kt, 90);
+  EXPECT_GE(min_collective_kt, 50);
+  EXPECT_LE(min_collective_kt, 90);
+  constexpr double kBucketDepth = 0.75;  // minimum power is typically half to two thirds of hover's
+  EXPECT_LT(min_power, kBucketDepth * hover_power);
+  // AND the nose goes down with speed to tilt the thrust against the drag
+  EXPECT_LT(pitch_120, hover_pitch - Rad(5.0));
+}
+
+TEST(TrimFlightTest, RejectsNegativeSpeed) {
+  EXPECT_THROW(TrimFlight(PlantParams{}, kSeaLevelDensity, -1.0), TrimError);
+}
+
+}  // namespace
+}  // namespace heli::sim
