@@ -36,17 +36,18 @@ namespace {
 
 // Azimuth points: a uniform N-point rule is exact for trigonometric polynomials of degree < N.
 // The linear-lift integrands reach degree 5 (in-plane force: U_P^2 sin psi with U_P carrying
-// beta mu cos psi); 12 points leave a factor two of margin and make the azimuth average exact.
-constexpr int kAzimuthPoints = 12;
+// beta mu cos psi); 8 points make the azimuth average exact with one degree to spare, at the
+// lowest cost per tick (the plant runs at 1 kHz).
+constexpr int kAzimuthPoints = 8;
 // Gauss-Legendre points along the span: exact for polynomials in r of degree < 2n. The
-// integrands reach degree 4 (torque r theta U_T U_P); 5 points are exact to degree 9 and keep
-// the reverse-flow drag term U_T |U_T| (a kink at r = -mu sin psi) accurate to well below 1e-4.
-constexpr int kSpanPoints = 5;
-constexpr std::array<double, kSpanPoints> kGaussNodes = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                                                         0.5384693101056831, 0.9061798459386640};
-constexpr std::array<double, kSpanPoints> kGaussWeights = {0.2369268850561891, 0.4786286704993665,
-                                                           0.5688888888888889, 0.4786286704993665,
-                                                           0.2369268850561891};
+// integrands reach degree 4 (torque r theta U_T U_P); 4 points are exact to degree 7. Only the
+// reverse-flow drag term U_T |U_T| (a kink at r = -mu sin psi, inside r < mu) is not a
+// polynomial: its error is below 1e-3 of a profile torque that is itself a small part there.
+constexpr int kSpanPoints = 4;
+constexpr std::array<double, kSpanPoints> kGaussNodes = {-0.8611363115940526, -0.3399810435848563,
+                                                         0.3399810435848563, 0.8611363115940526};
+constexpr std::array<double, kSpanPoints> kGaussWeights = {0.3478548451374538, 0.6521451548625461,
+                                                           0.6521451548625461, 0.3478548451374538};
 // Newton on Glauert's equation: the step below which lambda0 counts as converged (round-off
 // is ~1e-17; 1e-14 keeps trim and central-difference linearization free of iteration noise).
 constexpr double kInflowTol = 1e-14;

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kSeaLevelDensity = 1.225;
 // The azimuth and span quadratures are exact for the linear-lift integrands of thrust and
-// flapping (trigonometric degree 4 < 12 points, polynomial degree 4 < 10): only round-off
+// flapping (trigonometric degree 4 < 8 points, polynomial degree 4 < 8): only round-off
 // remains, ~1e-15 of quantities of order 0.1.
 constexpr double kQuadratureTol = 1e-12;
 
@@ -181,6 +181,35 @@ TEST(MainRotorTest, ForwardFlightInflowSatisfiesGlauertAndThrustTiltsWithTheDisc
   EXPECT_GT(loads.f_body.x(), 0.0);
   constexpr double kInPlaneFraction = 0.03;  // H_tpp / T ~ (inflow angle, profile drag) ~ 1e-2
   EXPECT_NEAR(loads.f_body.x() / loads.thrust, loads.beta1c, kInPlaneFraction);
+}
+
+TEST(MainRotorTest, ShaftPowerBalancesInducedPropulsiveAndProfilePower) {
+  // GIVEN the rotor at mu = 0.15 with a side velocity, climb and cyclic
+  MainRotorParams p = ShaftAtCg();
+  p.induced_power_factor = 1.0;  // the torque from the integral alone
+  const double omega_r = p.omega * p.radius;
+  BladePitch pitch;
+  pitch.theta0 = Rad(11.0);
+  pitch.theta1s = Rad(-3.0);
+  pitch.theta1c = Rad(1.0);
+  AirRelativeMotion air;
+  const Eigen::Vector3d mu(0.15, 0.03, -0.01);
+  air.v_air_body = mu * omega_r;
+  // WHEN its loads are computed
+  const MainRotorLoads loads = ComputeMainRotor(p, pitch, air);
+  // THEN the torque is the energy balance of the blade element (an identity of the integrand;
+  // flapping does no work over a period): C_Q = lambda C_T + mu_x C_X + mu_y C_Y + C_Q0 with
+  // lambda = lambda0 - mu_z, C_X, C_Y the hub forces, C_Q0 = sigma delta / 8 (1 + 3 mu^2)
+  const double scale = kSeaLevelDensity * kPi * p.radius * p.radius * omega_r * omega_r;
+  const double ct = loads.thrust / scale;
+  const double mu2 = mu.head<2>().squaredNorm();
+  const double delta = p.delta0 + p.delta2 * ct * ct;
+  const double expected = (loads.inflow - mu.z()) * ct + mu.x() * loads.f_body.x() / scale +
+                          mu.y() * loads.f_body.y() / scale + p.Solidity() * delta / 8.0 * (1.0 + 3.0 * mu2);
+  // The profile drag in the reverse-flow circle (r < mu) is U_T |U_T|, not U_T^2: it changes
+  // C_Q0 by ~ sigma delta mu^4 3/64 ~ 1e-8 against C_Q ~ 2e-4
+  constexpr double kReverseFlowTol = 5e-8;
+  EXPECT_NEAR(loads.torque / (scale * p.radius), expected, kReverseFlowTol);
 }
 
 TEST(MainRotorTest, IsDeterministicAndSmoothInSpeed) {
