@@ -96,12 +96,9 @@ int TrimCommand(const PlantToolOptions& o) {
 
 int LinearizeCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
-  if (o.speed_kt != 0) {
-    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": linearize is about hover (0 kt) only so far"});
-  }
   const double rho = Density(params, o);
-  const sim::TrimResult trim = sim::TrimHover(params, rho);
-  const sim::LinearModel model = sim::LinearizeHover(params, trim, rho);
+  const sim::TrimResult trim = sim::TrimFlight(params, rho, o.speed_kt * kMpsPerKt);
+  const sim::LinearModel model = sim::LinearizeTrim(params, trim, rho);
   nlohmann::ordered_json j;
   j["speed_kt"] = o.speed_kt;
   j["states"] = {"u", "w", "q", "theta", "v", "p", "phi", "r"};
@@ -115,7 +112,7 @@ int LinearizeCommand(const PlantToolOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("hover linearization: states [u w q theta v p phi r], controls [theta0 theta1s theta1c theta0T]\nA =\n");
+  std::printf("linearization at %.0f kt: states [u w q theta v p phi r], controls [theta0 theta1s theta1c theta0T]\nA =\n", o.speed_kt);
   for (int i = 0; i < 8; ++i) {
     for (int k = 0; k < 8; ++k) std::printf(" %10.4f", model.a(i, k));
     std::printf("\n");

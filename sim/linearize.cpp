@@ -65,7 +65,12 @@ Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const
 }
 
 LinearModel LinearizeHover(const PlantParams& params, const TrimResult& trim, double air_density) {
+  return LinearizeTrim(params, trim, air_density);
+}
+
+LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, double air_density) {
   RigidBodyState x0;
+  x0.v_body = trim.v_body;
   x0.theta = trim.theta;
   x0.phi = trim.phi;
   const BladePitch u0 = MixControls(params.mixing, trim.servo);

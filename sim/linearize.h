@@ -32,7 +32,11 @@ struct LinearModel {
   std::vector<std::complex<double>> eigenvalues;  ///< of A, sorted by real then imaginary part
 };
 
-/// Central-difference linearization about a hover trim.
+/// Central-difference linearization about a trim, hover or level flight (the trim's body
+/// velocity, attitude and controls).
+LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, double air_density);
+
+/// LinearizeTrim about a hover trim.
 LinearModel LinearizeHover(const PlantParams& params, const TrimResult& trim, double air_density);
 
 }  // namespace heli::sim

@@ -142,6 +142,7 @@ TrimResult TrimFlight(const PlantParams& params, double air_density, double spee
   AirRelativeMotion air;
   air.air_density = air_density;
   air.v_air_body = LevelFlightVelocityBody(speed_mps, result.theta, result.phi);
+  result.v_body = air.v_air_body;
   result.loads = ComputeLoads(params, result.servo, air);
   result.residual_norm = FlightResidual(params, air_density, speed_mps, x).cwiseAbs().maxCoeff();
   if (result.servo.cwiseAbs().maxCoeff() > 1.0) {

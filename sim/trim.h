@@ -20,6 +20,7 @@ struct TrimResult {
   Eigen::Vector4d servo{Eigen::Vector4d::Zero()};  ///< Command order, normalized
   double theta{0};  ///< pitch attitude [rad]
   double phi{0};    ///< roll attitude [rad]
+  Eigen::Vector3d v_body{Eigen::Vector3d::Zero()};  ///< air velocity in body axes (zero in hover) [m/s]
   Loads loads;      ///< at the trim point
   double residual_norm{0};  ///< max-norm of the scaled force/moment residual
 };

@@ -66,9 +66,9 @@ TEST(PlantToolsTest, UnmodelledSpeedAndImpossibleMassFailClearly) {
   const CliResult speed = RunCli("trim --speed-kt 150");
   EXPECT_EQ(speed.exit_code, 2);
   EXPECT_THAT(speed.output, HasSubstr("--speed-kt"));
-  const CliResult forward_linearization = RunCli("linearize --speed-kt 60");
-  EXPECT_EQ(forward_linearization.exit_code, 2);
-  EXPECT_THAT(forward_linearization.output, HasSubstr("hover (0 kt) only"));
+  const CliResult fast_linearization = RunCli("linearize --speed-kt 130");
+  EXPECT_EQ(fast_linearization.exit_code, 2);
+  EXPECT_THAT(fast_linearization.output, HasSubstr("--speed-kt"));
   const CliResult mass = RunCli("trim --mass-kg -3");
   EXPECT_EQ(mass.exit_code, 2);
   EXPECT_THAT(mass.output, HasSubstr("mass: must be > 0"));

@@ -69,6 +69,29 @@ TEST(LinearizeTest, DampingAndControlSignsArePhysical) {
   EXPECT_DOUBLE_EQ(model.a(kTheta, kQ), std::cos(TrimHover(PlantParams{}, kSeaLevelDensity).phi));
 }
 
+TEST(LinearizeTest, ForwardFlightRotorHeaveDampingFollowsPadfieldsApproximation) {
+  // GIVEN the rotor's own heave damping (no tailplane, no fuselage lift slope) in level flight
+  PlantParams params;
+  params.empennage.horizontal.area_m2 = 0.0;
+  params.empennage.vertical.area_m2 = 0.0;
+  params.fuselage.z_coefficients = {params.fuselage.z_coefficients[0], 0.0, 0.0, 0.0};
+  const MainRotorParams& r = params.main_rotor;
+  const double omega_r = r.omega * r.radius;
+  const double a0s = r.lift_slope * r.Solidity();
+  const double scale = kSeaLevelDensity * a0s * kPi * r.radius * r.radius * omega_r / (2.0 * params.mass.mass);
+  for (const double kt : {40.0, 80.0, 120.0}) {
+    const double speed = kt * 1852.0 / 3600.0;
+    // WHEN linearized about the trim
+    const LinearModel model = LinearizeTrim(params, TrimFlight(params, kSeaLevelDensity, speed), kSeaLevelDensity);
+    // THEN Zw is Padfield's forward-flight estimate -rho a0 s A Omega R / (2 M) 4 mu / (8 mu + a0 s)
+    // (Helicopter Flight Dynamics, sec. 4.3.2), which neglects the flapping and inflow-angle terms
+    const double mu = speed / omega_r;
+    const double zw = -scale * 4.0 * mu / (8.0 * mu + a0s);
+    constexpr double kApproximationTol = 0.05;  // the estimate neglects flapping, inflow-angle terms: a few per cent
+    EXPECT_NEAR(model.a(kW, kW) / zw, 1.0, kApproximationTol) << kt << " kt";
+  }
+}
+
 // Padfield state of the plant's truth: body velocity, rates, pitch and roll.
 Eigen::Matrix<double, 8, 1> PadfieldState(const TruthState& t) {
   const Eigen::Vector3d v = t.q_body_to_ned.conjugate() * t.v_ned;
