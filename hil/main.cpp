@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
 
   heli::hil::PlantToolOptions plant_options;
   auto add_plant_options = [&plant_options](CLI::App* cmd) {
-    cmd->add_option("--speed-kt", plant_options.speed_kt, "airspeed [kt]");
+    cmd->add_option("--speed-kt", plant_options.speed_kt, "true airspeed of level flight, 0..120 [kt]");
     cmd->add_option("--altitude-m", plant_options.altitude_m, "height above the ground elevation [m]");
     cmd->add_option("--mass-kg", plant_options.mass_kg, "gross mass [kg] (default: sim/bo105.yaml)");
     cmd->add_option("--format", plant_options.format, "text or json");

@@ -34,8 +34,8 @@ TEST(TrimTest, HoverMatchesFlightTestWithinModelFidelity) {
   // reference signs (nose up; left roll against the tail rotor's side force)
   constexpr double kCollectiveTolDeg = 1.0;  // uniform-inflow blade element vs. flight test
   EXPECT_NEAR(Deg(pitch.theta0), 14.26, kCollectiveTolDeg);
-  // 1.7 deg low: no fin blockage or tip loss yet, and the uniform-inflow main-rotor torque is
-  // 337 kW against the measured 393 kW (the flight-dynamics issue replaces this model)
+  // 1.7 deg low: no fin blockage or tip loss yet, and the uniform-inflow blade-element
+  // main-rotor torque is 337 kW against the measured 393 kW
   constexpr double kTailTolDeg = 2.0;
   EXPECT_NEAR(Deg(pitch.theta0_tail), 10.57, kTailTolDeg);
   EXPECT_GT(trim.theta, 0.0);
