@@ -38,6 +38,11 @@ TEST(PlantToolsTest, ForwardFlightTrimHasTheSameKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_LT(j["pitch_deg"].get<double>(), 0.0);
+  // AND a heavy helicopter at 120 kt, beyond the collective's travel, has no trim: exit 2, why
+  const CliResult heavy_fast = RunCli("trim --speed-kt 120 --mass-kg 3400");
+  EXPECT_EQ(heavy_fast.exit_code, 2);
+  EXPECT_THAT(heavy_fast.output, HasSubstr("no trim"));
+  EXPECT_THAT(heavy_fast.output, HasSubstr("beyond their travel"));
 }
 
 TEST(PlantToolsTest, HeavierHelicopterNeedsMoreCollective) {
