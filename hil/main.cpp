@@ -145,6 +145,12 @@ int main(int argc, char** argv) {
   };
   CLI::App* trim_cmd = app.add_subcommand("trim", "solve the trim (KINSOL) and print controls and attitudes");
   add_plant_options(trim_cmd);
+  CLI::App* sweep_cmd = app.add_subcommand("trim-sweep", "trim over a speed range; table, CSV and a plot of the trim curves");
+  add_plant_options(sweep_cmd);
+  sweep_cmd->add_option("--to-kt", plant_options.to_kt, "last speed [kt] (from --speed-kt)");
+  sweep_cmd->add_option("--step-kt", plant_options.step_kt, "speed step [kt]");
+  sweep_cmd->add_option("--csv", plant_options.csv, "write the table as CSV");
+  sweep_cmd->add_option("--plot", plant_options.plot, "write the trim curves as PNG");
   CLI::App* linearize_cmd = app.add_subcommand("linearize", "linear 8-state model about the trim (Padfield layout)");
   add_plant_options(linearize_cmd);
   CLI11_PARSE(app, argc, argv);
@@ -153,6 +159,7 @@ int main(int argc, char** argv) {
     if (run_cmd->parsed()) return Run(run);
     if (trim_cmd->parsed()) return heli::hil::TrimCommand(plant_options);
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
+    if (sweep_cmd->parsed()) return heli::hil::TrimSweepCommand(plant_options);
   } catch (const heli::config::ConfigError& e) {
     std::fprintf(stderr, "heli-hil: bad input:\n");
     for (const std::string& p : e.problems()) std::fprintf(stderr, "  %s\n", p.c_str());

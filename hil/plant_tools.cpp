@@ -2,11 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <filesystem>
 
 #include "core/config.h"
 #include "core/rotation.h"
+#include "hil/plot.h"
 #include "hil/run_config.h"
 #include "sim/atmosphere.h"
 #include "sim/linearize.h"
@@ -90,6 +93,51 @@ int TrimCommand(const PlantToolOptions& o) {
   for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
                           "roll_deg", "power_kw"}) {
     std::printf("  %-20s %10.3f\n", key, j[key].get<double>());
+  }
+  return 0;
+}
+
+int TrimSweepCommand(const PlantToolOptions& o) {
+  const sim::PlantParams params = LoadPlant(o);
+  if (!(o.step_kt > 0) || o.to_kt < o.speed_kt || o.to_kt > kMaxSpeedKt) {
+    throw config::ConfigError({"--to-kt/--step-kt: expected speed_kt <= to_kt <= 120 kt and step_kt > 0"});
+  }
+  static constexpr const char* kColumns[] = {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg",
+                                             "tail_collective_deg", "pitch_deg", "roll_deg", "power_kw"};
+  std::vector<double> speeds;
+  std::vector<std::vector<double>> columns(std::size(kColumns));
+  const int n = static_cast<int>(std::floor((o.to_kt - o.speed_kt) / o.step_kt + 1e-9)) + 1;
+  std::string table = "speed_kt";
+  for (const char* c : kColumns) table += std::string(",") + c;
+  table += "\n";
+  for (int i = 0; i < n; ++i) {
+    const double kt = o.speed_kt + i * o.step_kt;  // derived from the index, never accumulated
+    const nlohmann::ordered_json j = TrimJson(params, sim::TrimFlight(params, Density(params, o), kt * kMpsPerKt));
+    speeds.push_back(kt);
+    char line[64];
+    std::snprintf(line, sizeof line, "%g", kt);
+    table += line;
+    for (size_t c = 0; c < std::size(kColumns); ++c) {
+      columns[c].push_back(j[kColumns[c]].get<double>());
+      std::snprintf(line, sizeof line, ",%.4f", columns[c].back());
+      table += line;
+    }
+    table += "\n";
+  }
+  std::printf("%s", table.c_str());
+  if (!o.csv.empty()) {
+    std::ofstream out(o.csv);
+    out << table;
+    if (!out) throw std::runtime_error(o.csv + ": cannot write");
+  }
+  if (!o.plot.empty()) {
+    auto series = [&](const char* label, int c) { return Series{label, speeds, columns[c]}; };
+    const std::string x = "true airspeed [kt]";
+    WritePng({{"Collective and tail-rotor collective", x, "[deg]", {series("theta0", 0), series("theta0T", 3)}},
+              {"Cyclic (Padfield signs)", x, "[deg]", {series("theta1s", 1), series("theta1c", 2)}},
+              {"Attitude", x, "[deg]", {series("pitch", 4), series("roll", 5)}},
+              {"Main-rotor power", x, "[kW]", {series("power", 6)}}},
+             o.plot);
   }
   return 0;
 }

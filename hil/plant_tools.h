@@ -12,10 +12,18 @@ struct PlantToolOptions {
   double mass_kg{0};                    ///< 0: the parameter file's mass
   std::string format{"text"};           ///< "text" or "json"
   std::vector<std::string> sets;        ///< plant parameter overrides, path=value
+  double to_kt{120};                    ///< trim-sweep: last speed
+  double step_kt{10};                   ///< trim-sweep: speed step
+  std::string csv;                      ///< trim-sweep: table file ("" none)
+  std::string plot;                     ///< trim-sweep: PNG of the trim curves ("" none)
 };
 
 /// Prints the trim; returns the exit code (2 on bad input or where no trim exists).
 int TrimCommand(const PlantToolOptions& options);
+
+/// Trims from speed_kt to to_kt in step_kt steps; prints the table, optionally writes CSV and
+/// a PNG of the trim curves.
+int TrimSweepCommand(const PlantToolOptions& options);
 
 /// Prints the 8-state linear model about the trim; returns the exit code.
 int LinearizeCommand(const PlantToolOptions& options);

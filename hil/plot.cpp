@@ -1,0 +1,115 @@
+#include "hil/plot.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace heli::hil {
+namespace {
+
+const cv::Scalar kColors[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148}, {75, 86, 140}};
+const cv::Scalar kInk{40, 40, 40};
+const cv::Scalar kGrid{225, 225, 225};
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kFontScale = 0.45;
+
+std::string Format(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return buffer;
+}
+
+struct Range {
+  double lo{std::numeric_limits<double>::infinity()}, hi{-std::numeric_limits<double>::infinity()};
+  void Add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  void Pad() {
+    if (!std::isfinite(lo)) lo = 0, hi = 1;
+    if (hi - lo < 1e-9) lo -= 0.5, hi += 0.5;
+  }
+};
+
+void DrawChart(cv::Mat& canvas, const cv::Rect& panel, const Chart& chart) {
+  Range rx, ry;
+  for (const Series& s : chart.series) {
+    for (double v : s.x) rx.Add(v);
+    for (double v : s.y) ry.Add(v);
+  }
+  rx.Pad();
+  ry.Pad();
+  const std::vector<double> xt = NiceTicks(rx.lo, rx.hi), yt = NiceTicks(ry.lo, ry.hi);
+  const double x0 = std::min(rx.lo, xt.front()), x1 = std::max(rx.hi, xt.back());
+  const double y0 = std::min(ry.lo, yt.front()), y1 = std::max(ry.hi, yt.back());
+  const cv::Rect area(panel.x + 70, panel.y + 30, panel.width - 90, panel.height - 75);
+  auto px = [&](double x) { return area.x + static_cast<int>(std::lround((x - x0) / (x1 - x0) * area.width)); };
+  auto py = [&](double y) { return area.y + area.height - static_cast<int>(std::lround((y - y0) / (y1 - y0) * area.height)); };
+  for (double t : xt) {
+    cv::line(canvas, {px(t), area.y}, {px(t), area.y + area.height}, kGrid, 1);
+    cv::putText(canvas, Format(t), {px(t) - 10, area.y + area.height + 18}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
+  }
+  for (double t : yt) {
+    cv::line(canvas, {area.x, py(t)}, {area.x + area.width, py(t)}, kGrid, 1);
+    cv::putText(canvas, Format(t), {panel.x + 8, py(t) + 5}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
+  }
+  cv::rectangle(canvas, area, kInk, 1);
+  cv::putText(canvas, chart.title, {area.x, panel.y + 20}, kFont, 0.55, kInk, 1, cv::LINE_AA);
+  cv::putText(canvas, chart.x_label, {area.x + area.width / 2 - 40, panel.y + panel.height - 12}, kFont, kFontScale,
+              kInk, 1, cv::LINE_AA);
+  cv::putText(canvas, chart.y_label, {area.x + 6, area.y + 16}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
+  for (size_t i = 0; i < chart.series.size(); ++i) {
+    const Series& s = chart.series[i];
+    const cv::Scalar color = kColors[i % std::size(kColors)];
+    std::vector<cv::Point> points;
+    for (size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
+      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) points.emplace_back(px(s.x[k]), py(s.y[k]));
+    }
+    if (points.size() > 1) cv::polylines(canvas, points, false, color, 2, cv::LINE_AA);
+    const cv::Point legend(area.x + area.width - 170, area.y + 18 + 18 * static_cast<int>(i));
+    cv::line(canvas, legend, legend + cv::Point(24, 0), color, 2, cv::LINE_AA);
+    cv::putText(canvas, s.label, legend + cv::Point(30, 5), kFont, kFontScale, kInk, 1, cv::LINE_AA);
+  }
+}
+
+}  // namespace
+
+std::vector<double> NiceTicks(double lo, double hi, int target) {
+  // The 1-2-5 step whose tick count is nearest the target.
+  const double raw = (hi - lo) / std::max(target - 1, 1);
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  int best = std::numeric_limits<int>::max();
+  for (const double m : {1.0, 2.0, 5.0, 10.0}) {
+    const double candidate = m * magnitude;
+    const int count = static_cast<int>(std::floor(hi / candidate) - std::ceil(lo / candidate)) + 1;
+    if (std::abs(count - target) < best) {
+      best = std::abs(count - target);
+      step = candidate;
+    }
+  }
+  std::vector<double> ticks;
+  const long first = static_cast<long>(std::floor(lo / step));
+  const long last = static_cast<long>(std::ceil(hi / step));
+  for (long i = first; i <= last; ++i) ticks.push_back(static_cast<double>(i) * step);  // no accumulation
+  return ticks;
+}
+
+void WritePng(const std::vector<Chart>& charts, const std::string& path, int columns, int panel_width_px,
+              int panel_height_px) {
+  const int rows = (static_cast<int>(charts.size()) + columns - 1) / columns;
+  cv::Mat canvas(rows * panel_height_px, columns * panel_width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (size_t i = 0; i < charts.size(); ++i) {
+    const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
+    DrawChart(canvas, cv::Rect(c * panel_width_px, r * panel_height_px, panel_width_px, panel_height_px), charts[i]);
+  }
+  if (!cv::imwrite(path, canvas)) throw std::runtime_error(path + ": cannot write the PNG");
+}
+
+}  // namespace heli::hil

@@ -1,0 +1,31 @@
+#pragma once
+// Line charts as PNG (OpenCV drawing): the run folder's plots and the tools' figures.
+// Deterministic: same data, same bytes.
+#include <string>
+#include <vector>
+
+namespace heli::hil {
+
+/// One line of a chart.
+struct Series {
+  std::string label;
+  std::vector<double> x, y;
+};
+
+/// One panel: axes with ticks, labelled lines and a legend.
+struct Chart {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<Series> series;
+};
+
+/// Draws the charts in a grid of `columns` panels of panel_width x panel_height pixels and
+/// writes a PNG; throws std::runtime_error when the file cannot be written.
+void WritePng(const std::vector<Chart>& charts, const std::string& path, int columns = 2,
+              int panel_width_px = 640, int panel_height_px = 360);
+
+/// Tick positions for [lo, hi]: a 1-2-5 step giving about `target` ticks.
+std::vector<double> NiceTicks(double lo, double hi, int target = 6);
+
+}  // namespace heli::hil
