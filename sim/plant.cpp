@@ -3,22 +3,14 @@
 #include <ode/ode.h>
 
 #include <cmath>
-#include <mutex>
 #include <sstream>
 
 #include "core/config.h"
 #include "core/rotation.h"
 #include "sim/atmosphere.h"
+#include "sim/rigid_body.h"
 
 namespace heli::sim {
-namespace {
-
-void InitOdeOnce() {
-  static std::once_flag flag;
-  std::call_once(flag, [] { dInitODE2(0); });
-}
-
-}  // namespace
 
 std::vector<std::string> InitialCondition::Validate() const {
   config::Problems p;
@@ -28,19 +20,14 @@ std::vector<std::string> InitialCondition::Validate() const {
 }
 
 struct Plant::Body {
-  dWorldID world{nullptr};
-  dBodyID body{nullptr};
+  std::unique_ptr<RigidBody> rigid;
   std::unique_ptr<SkidContact> skids;
-  ~Body() {
-    skids.reset();  // its space and joints before the world
-    if (world) dWorldDestroy(world);
-  }
+  ~Body() { skids.reset(); }  // its space and joints before the world
 };
 
 Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs dt_us, std::uint64_t seed)
     : params_(params), dt_us_(dt_us), body_(std::make_unique<Body>()),
       wind_(params.environment.wind_ned, params.environment.turbulence, params.environment.gusts, seed) {
-  InitOdeOnce();
   const double rho = IsaDensity(params_.environment.ground_elevation_m + initial.altitude_m);
   trim_ = TrimHover(params_, rho);
   on_ground_start_ = initial.on_ground;
@@ -48,26 +35,15 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
   servos_ = std::make_unique<ServoBank>(params_.actuators,
                                         Eigen::Vector4d(start.collective, start.lon_cyclic, start.lat_cyclic, start.pedal));
 
-  dRandSetSeed(0);  // ODE's own RNG is unused by a single body, but fixed all the same
-  body_->world = dWorldCreate();
-  dWorldSetGravity(body_->world, 0, 0, params_.environment.gravity);
-  dWorldSetAutoDisableFlag(body_->world, 0);
-  body_->body = dBodyCreate(body_->world);
-  dMass mass;
-  const MassParams& m = params_.mass;
-  // ODE takes the inertia tensor: its xz element is minus the product of inertia.
-  dMassSetParameters(&mass, m.mass, 0, 0, 0, m.ixx, m.iyy, m.izz, 0, -m.ixz, 0);
-  dBodySetMass(body_->body, &mass);
-  body_->skids = std::make_unique<SkidContact>(params_.skids, body_->world, body_->body, m.mass);
   const double height = initial.on_ground ? params_.skids.StandingCgHeight() : initial.altitude_m;
-  dBodySetPosition(body_->body, initial.north_m, initial.east_m, -height);
   const Euler321 attitude = initial.on_ground ? Euler321{Rad(initial.heading_deg), 0.0, 0.0}
                                               : Euler321{Rad(initial.heading_deg), trim_.theta, trim_.phi};
-  const Eigen::Quaterniond q = QuatFromEuler321(attitude);
-  const dQuaternion q_ode{q.w(), q.x(), q.y(), q.z()};
-  dBodySetQuaternion(body_->body, q_ode);
-  dBodySetLinearVel(body_->body, 0, 0, 0);
-  dBodySetAngularVel(body_->body, 0, 0, 0);
+  BodyKinematics start_state;
+  start_state.p_ned = Eigen::Vector3d(initial.north_m, initial.east_m, -height);
+  start_state.q_body_to_ned = QuatFromEuler321(attitude);
+  body_->rigid = std::make_unique<RigidBody>(params_.mass, params_.environment.gravity, start_state);
+  body_->skids = std::make_unique<SkidContact>(params_.skids, body_->rigid->world(), body_->rigid->body(),
+                                               params_.mass.mass);
   truth_.t_us = 0;
   ReadTruth();
 }
@@ -85,31 +61,27 @@ Command Plant::InitialCommand() const {
 }
 
 void Plant::Step(const Command& command) {
-  dBodyAddRelForce(body_->body, loads_.f_body.x(), loads_.f_body.y(), loads_.f_body.z());
-  dBodyAddRelTorque(body_->body, loads_.tau_body.x(), loads_.tau_body.y(), loads_.tau_body.z());
+  body_->rigid->AddLoads(loads_.f_body, loads_.tau_body);
   const double dt = SecondsFromUs(dt_us_);
   contacts_ = body_->skids->Collide(dt);
-  dWorldStep(body_->world, dt);
+  body_->rigid->Step(dt);
   f_contact_ned_ = body_->skids->TotalForceNed();
   body_->skids->Clear();
   const TimeUs t_next = truth_.t_us + dt_us_;
   servos_->Advance(truth_.t_us, t_next,
                    Eigen::Vector4d(command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal));
   truth_.t_us = t_next;
-  wind_.Step(t_next, SecondsFromUs(dt_us_), -dBodyGetPosition(body_->body)[2]);
+  wind_.Step(t_next, SecondsFromUs(dt_us_), -body_->rigid->State().p_ned.z());
   ReadTruth();
   CheckEnvelope();
 }
 
 void Plant::ReadTruth() {
-  const dReal* p = dBodyGetPosition(body_->body);
-  const dReal* v = dBodyGetLinearVel(body_->body);
-  const dReal* q = dBodyGetQuaternion(body_->body);
-  const dReal* w = dBodyGetAngularVel(body_->body);
-  truth_.p_ned = Eigen::Vector3d(p[0], p[1], p[2]);
-  truth_.v_ned = Eigen::Vector3d(v[0], v[1], v[2]);
-  truth_.q_body_to_ned = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-  truth_.omega_body = truth_.q_body_to_ned.conjugate() * Eigen::Vector3d(w[0], w[1], w[2]);
+  const BodyKinematics k = body_->rigid->State();
+  truth_.p_ned = k.p_ned;
+  truth_.v_ned = k.v_ned;
+  truth_.q_body_to_ned = k.q_body_to_ned;
+  truth_.omega_body = k.omega_body;
 
   AirRelativeMotion air;
   truth_.wind_ned = wind_.wind_ned();
