@@ -113,6 +113,14 @@ void Document::Set(const std::string& path, const std::string& value) {
   }
 }
 
+void Document::SetAll(const std::vector<std::string>& path_equals_value) {
+  for (const std::string& item : path_equals_value) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw ConfigError({"--set " + item + ": expected path=value"});
+    Set(item.substr(0, eq), item.substr(eq + 1));
+  }
+}
+
 // ------------------------------------------------------------------------------- Reader
 
 struct Reader::Impl {

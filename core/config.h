@@ -39,6 +39,8 @@ class Document {
   /// Sets `path` (dots between keys, list indices as numbers: "criteria.0.max") to `value`
   /// parsed as YAML; intermediate maps are created.
   void Set(const std::string& path, const std::string& value);
+  /// Applies command-line overrides, each "path=value" (as Set).
+  void SetAll(const std::vector<std::string>& path_equals_value);
 
   struct Impl;
   std::shared_ptr<Impl> impl() const { return impl_; }

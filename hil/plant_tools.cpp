@@ -24,11 +24,7 @@ constexpr double kMpsPerKt = 1852.0 / 3600.0;
 sim::PlantParams LoadPlant(const PlantToolOptions& o) {
   const std::string path = (std::filesystem::path(DataDir()) / "sim/bo105.yaml").string();
   config::Document doc = config::Document::Load(path);
-  for (const std::string& item : o.sets) {
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) throw config::ConfigError({"--set " + item + ": expected path=value"});
-    doc.Set(item.substr(0, eq), item.substr(eq + 1));
-  }
+  doc.SetAll(o.sets);
   sim::PlantParams params;
   config::Load(doc, params);
   if (o.mass_kg != 0) params.mass.mass = o.mass_kg;

@@ -98,13 +98,7 @@ RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std:
   config::Load(config::Document::Load((data / "control/control.yaml").string()), rc.control);
 
   config::Document scenario = config::Document::Load(scenario_path);
-  for (const std::string& item : overrides) {
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw config::ConfigError({"--set " + item + ": expected path=value"});
-    }
-    scenario.Set(item.substr(0, eq), item.substr(eq + 1));
-  }
+  scenario.SetAll(overrides);
   {
     config::Reader reader(scenario);
     reader.ReadRoot(rc);
