@@ -21,6 +21,8 @@ main_rotor:
   shaft_tilt_deg: 3.0     # forward
   p_hub_in_body: [-0.08, 0.0, -1.48]  # hub from CG, body axes [m]: CG 0.08 m ahead, hub 1.48 m above
   induced_power_factor: 1.15  # kappa on induced torque (non-uniform inflow, tip loss): assumption
+  ground_effect: true         # Cheeseman-Bennett: inflow times 1 - (R / 4 z)^2 / (1 + (mu / lambda)^2)
+  ground_effect_min_height_ratio: 0.5  # the factor is held below hub height 0.5 R (singular at 0.25 R)
 tail_rotor:
   radius: 0.95        # [m]
   omega: 232.5        # [rad/s] (2220 rpm)

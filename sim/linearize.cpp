@@ -45,8 +45,10 @@ BladePitch Perturbed(const BladePitch& p, int control, double delta) {
 }  // namespace
 
 Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const RigidBodyState& x,
-                                                const BladePitch& pitch, double air_density) {
-  AirRelativeMotion air{x.v_body, x.omega_body, air_density};
+                                                const BladePitch& pitch, double air_density,
+                                                double cg_height_m) {
+  AirRelativeMotion air{x.v_body, x.omega_body, air_density,
+                        HubHeight(params.main_rotor, cg_height_m, QuatFromEuler321({0.0, x.theta, x.phi}))};
   const Loads loads = ComputeLoads(params, pitch, air);
   const MassParams& m = params.mass;
   Eigen::Matrix3d inertia;
@@ -78,13 +80,13 @@ LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, dou
   for (int j = 0; j < 8; ++j) {
     Eigen::Matrix<double, 8, 1> dx = Eigen::Matrix<double, 8, 1>::Zero();
     dx[j] = kStateStep[j];
-    const auto plus = RigidBodyDerivative(params, FromPadfield(x0, dx), u0, air_density);
-    const auto minus = RigidBodyDerivative(params, FromPadfield(x0, -dx), u0, air_density);
+    const auto plus = RigidBodyDerivative(params, FromPadfield(x0, dx), u0, air_density, trim.cg_height_m);
+    const auto minus = RigidBodyDerivative(params, FromPadfield(x0, -dx), u0, air_density, trim.cg_height_m);
     model.a.col(j) = ToPadfield(plus - minus) / (2.0 * kStateStep[j]);
   }
   for (int j = 0; j < 4; ++j) {
-    const auto plus = RigidBodyDerivative(params, x0, Perturbed(u0, j, kControlStep), air_density);
-    const auto minus = RigidBodyDerivative(params, x0, Perturbed(u0, j, -kControlStep), air_density);
+    const auto plus = RigidBodyDerivative(params, x0, Perturbed(u0, j, kControlStep), air_density, trim.cg_height_m);
+    const auto minus = RigidBodyDerivative(params, x0, Perturbed(u0, j, -kControlStep), air_density, trim.cg_height_m);
     model.b.col(j) = ToPadfield(plus - minus) / (2.0 * kControlStep);
   }
   const Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> solver(model.a);

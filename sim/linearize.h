@@ -23,7 +23,8 @@ struct RigidBodyState {
 /// Time derivative of [u v w p q r phi theta] under the aerodynamic loads and gravity
 /// (Newton-Euler in body axes with the full inertia tensor; Euler-angle kinematics).
 Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const RigidBodyState& x,
-                                                const BladePitch& pitch, double air_density);
+                                                const BladePitch& pitch, double air_density,
+                                                double cg_height_m = kOutOfGroundEffect);
 
 /// A linear model x' = A x + B u.
 struct LinearModel {

@@ -8,6 +8,10 @@
 
 namespace heli::sim {
 
+double HubHeight(const MainRotorParams& rotor, double cg_height_m, const Eigen::Quaterniond& q_body_to_ned) {
+  return cg_height_m - (q_body_to_ned * rotor.p_hub_in_body).z();
+}
+
 BladePitch MixControls(const MixingParams& m, const Eigen::Vector4d& servo) {
   BladePitch b;
   b.theta0 = Rad(m.collective_centre_deg + m.collective_half_range_deg * servo[0]);

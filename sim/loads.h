@@ -3,6 +3,8 @@
 // the parameters, the servo positions and the motion relative to the air. Gravity is not
 // included (the rigid body adds it).
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <limits>
 
 #include "sim/params.h"
 
@@ -17,12 +19,19 @@ struct BladePitch {
   double theta0_tail{0};
 };
 
+/// A height that means "far from the ground": no ground effect.
+inline constexpr double kOutOfGroundEffect = std::numeric_limits<double>::infinity();
+
 /// The body's motion relative to the air.
 struct AirRelativeMotion {
   Eigen::Vector3d v_air_body{Eigen::Vector3d::Zero()};  ///< CG velocity minus wind, body axes
   Eigen::Vector3d omega_body{Eigen::Vector3d::Zero()};
   double air_density{1.225};
+  double hub_height_m{kOutOfGroundEffect};  ///< main-rotor hub above the ground (ground effect)
 };
+
+/// Height of the main-rotor hub above the ground for a CG height and attitude.
+double HubHeight(const MainRotorParams& rotor, double cg_height_m, const Eigen::Quaterniond& q_body_to_ned);
 
 /// Main-rotor state and loads (about the CG, body axes).
 struct MainRotorLoads {

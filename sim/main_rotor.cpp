@@ -25,6 +25,7 @@
 // one scalar Newton iteration on Glauert's equation; a second pass gives hub forces and torque.
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -102,6 +103,16 @@ double SolveGlauert(double ct_a, double ct_b, double mu, double mu_z) {
   return l0;
 }
 
+// Cheeseman and Bennett's image-rotor ground effect on the induced inflow (2 lambda0 |V| =
+// k C_T), k = 1 - (R / 4 z)^2 / (1 + (mu / lambda)^2), 1 out of ground effect.
+double GroundEffectFactor(const MainRotorParams& p, double hub_height_m, double mu, double through_flow) {
+  if (!p.ground_effect || !std::isfinite(hub_height_m)) return 1.0;
+  const double z_over_r = std::max(hub_height_m / p.radius, p.ground_effect_min_height_ratio);
+  const double image = 1.0 / (16.0 * z_over_r * z_over_r);  // (R / 4 z)^2
+  const double speed_ratio = mu / std::max(std::abs(through_flow), 1e-6);
+  return 1.0 - image / (1.0 + speed_ratio * speed_ratio);
+}
+
 }  // namespace
 
 double SolveInflow(double thrust_slope_term, double half_lift_solidity, double mu, double mu_z,
@@ -169,7 +180,11 @@ MainRotorLoads ComputeMainRotor(const MainRotorParams& p, const BladePitch& pitc
   const double ct_a = half_sigma_a * (thrust_f - thrust_m[0] - thrust_m.tail<3>().dot(beta_a));
   const double ct_b = half_sigma_a * (-thrust_m[1] - thrust_m.tail<3>().dot(beta_b));
   const double mu_in_plane = std::hypot(mu_x, mu_y);
-  const double lambda0 = SolveGlauert(ct_a, ct_b, mu_in_plane, mu_z);
+  // The ground-effect factor's speed correction uses the hover-momentum estimate of the
+  // through-flow: smooth in the inputs, and one Newton solve per call.
+  const double through_flow_estimate = std::sqrt(std::max(std::abs(ct_a), 1e-8) / 2.0) - mu_z;
+  const double k_ground = GroundEffectFactor(p, air.hub_height_m, mu_in_plane, through_flow_estimate);
+  const double lambda0 = SolveGlauert(k_ground * ct_a, k_ground * ct_b, mu_in_plane, mu_z);
   const Eigen::Vector3d beta = beta_a + lambda0 * beta_b;
   const double ct = ct_a + ct_b * lambda0;
 

@@ -33,6 +33,8 @@ std::vector<std::string> MainRotorParams::Validate() const {
   p.Require(flap_inertia > 0, "flap_inertia", kPositive);
   p.Require(hub_stiffness >= 0, "hub_stiffness", kNonNegative);
   p.Require(std::abs(shaft_tilt_deg) < 15, "shaft_tilt_deg", "must be within +-15 deg");
+  p.Require(ground_effect_min_height_ratio >= 0.3 && ground_effect_min_height_ratio <= 2,
+            "ground_effect_min_height_ratio", "must be in 0.3..2 (Cheeseman-Bennett is singular at 0.25)");
   p.Require(induced_power_factor >= 1 && induced_power_factor < 2, "induced_power_factor",
             "must be in [1, 2)");
   return p.Take();

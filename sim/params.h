@@ -40,6 +40,8 @@ struct MainRotorParams {
   double shaft_tilt_deg{3.0};      ///< forward
   Eigen::Vector3d p_hub_in_body{-0.08, 0.0, -1.48};  ///< from CG, body axes [m]
   double induced_power_factor{1.15};  ///< kappa on induced torque (non-uniform inflow, tip loss)
+  bool ground_effect{true};           ///< Cheeseman-Bennett reduction of the inflow near the ground
+  double ground_effect_min_height_ratio{0.5};  ///< hub height / R below which the effect stops growing
 
   template <class V>
   void Visit(V& v) {
@@ -47,7 +49,8 @@ struct MainRotorParams {
     v("twist_rad", twist_rad); v("lift_slope", lift_slope); v("delta0", delta0);
     v("delta2", delta2); v("flap_inertia", flap_inertia); v("hub_stiffness", hub_stiffness);
     v("shaft_tilt_deg", shaft_tilt_deg); v("p_hub_in_body", p_hub_in_body);
-    v("induced_power_factor", induced_power_factor);
+    v("induced_power_factor", induced_power_factor); v("ground_effect", ground_effect);
+    v("ground_effect_min_height_ratio", ground_effect_min_height_ratio);
   }
   std::vector<std::string> Validate() const;
   double Solidity() const;     ///< N c / (pi R)

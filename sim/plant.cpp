@@ -29,7 +29,7 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
     : params_(params), dt_us_(dt_us), body_(std::make_unique<Body>()),
       wind_(params.environment.wind_ned, params.environment.turbulence, params.environment.gusts, seed) {
   const double rho = IsaDensity(params_.environment.ground_elevation_m + initial.altitude_m);
-  trim_ = TrimHover(params_, rho);
+  trim_ = TrimHover(params_, rho, initial.altitude_m);  // in the ground effect of that height
   on_ground_start_ = initial.on_ground;
   const Command start = InitialCommand();
   servos_ = std::make_unique<ServoBank>(params_.actuators,
@@ -88,6 +88,7 @@ void Plant::ReadTruth() {
   air.v_air_body = truth_.q_body_to_ned.conjugate() * (truth_.v_ned - truth_.wind_ned);
   air.omega_body = truth_.omega_body;
   air.air_density = IsaDensity(params_.environment.ground_elevation_m - truth_.p_ned.z());
+  air.hub_height_m = HubHeight(params_.main_rotor, -truth_.p_ned.z(), truth_.q_body_to_ned);
   loads_ = ComputeLoads(params_, servos_->position(), air);
 
   // The IMU feels every non-gravity force: the aerodynamic loads and the ground's.

@@ -25,6 +25,7 @@ struct Problem {
   const PlantParams* params;
   double air_density;
   double speed_mps;
+  double cg_height_m;
   std::string solver_message;  ///< KINSOL's last error text, for our exception
 };
 
@@ -37,7 +38,7 @@ int KinsolResidual(N_Vector u, N_Vector f, void* user) {
   const auto* problem = static_cast<const Problem*>(user);
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> x(N_VGetArrayPointer(u));
   Eigen::Map<Eigen::Matrix<double, 6, 1>>(N_VGetArrayPointer(f)) =
-      FlightResidual(*problem->params, problem->air_density, problem->speed_mps, x);
+      FlightResidual(*problem->params, problem->air_density, problem->speed_mps, x, problem->cg_height_m);
   return 0;
 }
 
@@ -74,12 +75,13 @@ Eigen::Vector3d LevelFlightVelocityBody(double speed_mps, double theta, double p
 }
 
 Eigen::Matrix<double, 6, 1> FlightResidual(const PlantParams& params, double air_density, double speed_mps,
-                                           const Eigen::Matrix<double, 6, 1>& x) {
+                                           const Eigen::Matrix<double, 6, 1>& x, double cg_height_m) {
+  const Eigen::Quaterniond q_body_to_ned = QuatFromEuler321({0.0, x[4], x[5]});
   AirRelativeMotion air;
   air.air_density = air_density;
   air.v_air_body = LevelFlightVelocityBody(speed_mps, x[4], x[5]);
+  air.hub_height_m = HubHeight(params.main_rotor, cg_height_m, q_body_to_ned);
   const Loads loads = ComputeLoads(params, x.head<4>(), air);
-  const Eigen::Quaterniond q_body_to_ned = QuatFromEuler321({0.0, x[4], x[5]});
   const double weight = params.mass.mass * params.environment.gravity;
   const Eigen::Vector3d g_body = q_body_to_ned.conjugate() * Eigen::Vector3d(0, 0, weight);
   Eigen::Matrix<double, 6, 1> r;
@@ -96,8 +98,9 @@ Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_
 namespace {
 
 // One KINSOL solve at `speed_mps` from `x`; x holds the solution on return.
-void SolveAt(const PlantParams& params, double air_density, double speed_mps, Eigen::Matrix<double, 6, 1>& x) {
-  Problem problem{&params, air_density, speed_mps, ""};
+void SolveAt(const PlantParams& params, double air_density, double speed_mps, double cg_height_m,
+             Eigen::Matrix<double, 6, 1>& x) {
+  Problem problem{&params, air_density, speed_mps, cg_height_m, ""};
   Kinsol k;
   Check(SUNContext_Create(nullptr, &k.context), "SUNContext_Create");
   k.u = N_VNew_Serial(6, k.context);
@@ -120,7 +123,7 @@ void SolveAt(const PlantParams& params, double air_density, double speed_mps, Ei
 
 }  // namespace
 
-TrimResult TrimFlight(const PlantParams& params, double air_density, double speed_mps) {
+TrimResult TrimFlight(const PlantParams& params, double air_density, double speed_mps, double cg_height_m) {
   if (!(speed_mps >= 0.0) || !std::isfinite(speed_mps)) {
     throw TrimError("airspeed " + std::to_string(speed_mps) + " m/s: expected a finite value >= 0");
   }
@@ -129,7 +132,7 @@ TrimResult TrimFlight(const PlantParams& params, double air_density, double spee
   for (int i = 0; i <= steps; ++i) {
     const double v = i == steps ? speed_mps : i * kContinuationStepMps;
     try {
-      SolveAt(params, air_density, v, x);
+      SolveAt(params, air_density, v, cg_height_m, x);
     } catch (const TrimError& e) {
       throw TrimError("no level-flight trim at " + std::to_string(v) + " m/s (" + e.what() + ")");
     }
@@ -142,9 +145,11 @@ TrimResult TrimFlight(const PlantParams& params, double air_density, double spee
   AirRelativeMotion air;
   air.air_density = air_density;
   air.v_air_body = LevelFlightVelocityBody(speed_mps, result.theta, result.phi);
+  air.hub_height_m = HubHeight(params.main_rotor, cg_height_m, QuatFromEuler321({0.0, result.theta, result.phi}));
   result.v_body = air.v_air_body;
+  result.cg_height_m = cg_height_m;
   result.loads = ComputeLoads(params, result.servo, air);
-  result.residual_norm = FlightResidual(params, air_density, speed_mps, x).cwiseAbs().maxCoeff();
+  result.residual_norm = FlightResidual(params, air_density, speed_mps, x, cg_height_m).cwiseAbs().maxCoeff();
   if (result.servo.cwiseAbs().maxCoeff() > 1.0) {
     throw TrimError("trim at " + std::to_string(speed_mps) + " m/s needs servo positions beyond their travel (mass " +
                     std::to_string(params.mass.mass) + " kg, air density " + std::to_string(air_density) + ")");
@@ -152,8 +157,8 @@ TrimResult TrimFlight(const PlantParams& params, double air_density, double spee
   return result;
 }
 
-TrimResult TrimHover(const PlantParams& params, double air_density) {
-  return TrimFlight(params, air_density, 0.0);
+TrimResult TrimHover(const PlantParams& params, double air_density, double cg_height_m) {
+  return TrimFlight(params, air_density, 0.0, cg_height_m);
 }
 
 }  // namespace heli::sim

@@ -23,16 +23,19 @@ struct TrimResult {
   Eigen::Vector3d v_body{Eigen::Vector3d::Zero()};  ///< air velocity in body axes (zero in hover) [m/s]
   Loads loads;      ///< at the trim point
   double residual_norm{0};  ///< max-norm of the scaled force/moment residual
+  double cg_height_m{kOutOfGroundEffect};  ///< the height it was trimmed at (ground effect)
 };
 
 /// Trims steady level flight at the given true airspeed [m/s] (still air, zero rates, zero
 /// sideslip, horizontal flight path) and air density. Continues from hover in steps, each from
 /// the last solution. Throws TrimError when KINSOL does not converge or the trim lies outside
 /// the servo travel.
-TrimResult TrimFlight(const PlantParams& params, double air_density, double speed_mps);
+/// `cg_height_m` above the ground sets the ground effect (default: out of ground effect).
+TrimResult TrimFlight(const PlantParams& params, double air_density, double speed_mps,
+                      double cg_height_m = kOutOfGroundEffect);
 
 /// TrimFlight at zero airspeed.
-TrimResult TrimHover(const PlantParams& params, double air_density);
+TrimResult TrimHover(const PlantParams& params, double air_density, double cg_height_m = kOutOfGroundEffect);
 
 /// Body-axis air velocity of level flight at `speed_mps` with zero sideslip at pitch theta and
 /// roll phi: (u, 0, w) with the velocity horizontal, w = u tan(theta) / cos(phi).
@@ -40,7 +43,8 @@ Eigen::Vector3d LevelFlightVelocityBody(double speed_mps, double theta, double p
 
 /// The scaled residual of the six equilibrium equations at x = (servo[4], theta, phi).
 Eigen::Matrix<double, 6, 1> FlightResidual(const PlantParams& params, double air_density, double speed_mps,
-                                           const Eigen::Matrix<double, 6, 1>& x);
+                                           const Eigen::Matrix<double, 6, 1>& x,
+                                           double cg_height_m = kOutOfGroundEffect);
 
 /// FlightResidual at zero airspeed.
 Eigen::Matrix<double, 6, 1> HoverResidual(const PlantParams& params, double air_density,

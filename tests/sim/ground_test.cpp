@@ -59,9 +59,10 @@ TEST(GroundTest, LiftsOffAndLandsGently) {
   EXPECT_GT(lifted, standing + 0.5);
   EXPECT_EQ(plant.contacts(), 0);
   // WHEN collective is then lowered below the trim until it is back on the ground, and to flat
-  // pitch once it is
+  // pitch once it is (below the 20 m hover trim by enough to descend through the ground
+  // effect, which near the ground carries the helicopter on less collective)
   Command down = trim;
-  down.collective -= 0.03;
+  down.collective -= 0.05;
   double touchdown_speed = 0;
   bool touched = false;
   int airborne_ms_after_touchdown = 0;
