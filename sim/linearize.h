@@ -1,8 +1,8 @@
 #pragma once
 // Linearization of the rigid-body flight dynamics about a trim point by central differences,
 // in Padfield's layout: states [u w q theta v p phi r], controls [theta0 theta1s theta1c
-// theta0T] (SI, rad). Rotor and servo states are quasi-steady in this plant, so the 8-state
-// model is the whole model.
+// theta0T] (SI, rad). The rotor is quasi-steady in this plant, so the 8-state model holds its
+// whole flight dynamics; the servos lie outside it (its controls are blade pitch).
 #include <Eigen/Core>
 #include <complex>
 #include <vector>
