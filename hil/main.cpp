@@ -140,6 +140,8 @@ int main(int argc, char** argv) {
     cmd->add_option("--speed-kt", plant_options.speed_kt, "true airspeed of level flight, 0..120 [kt]");
     cmd->add_option("--altitude-m", plant_options.altitude_m, "height above the ground elevation [m]");
     cmd->add_option("--mass-kg", plant_options.mass_kg, "gross mass [kg] (default: sim/bo105.yaml)");
+    cmd->add_option("--height-agl-m", plant_options.height_agl_m,
+                    "CG height above ground for the ground effect [m] (default: out of ground effect)");
     cmd->add_option("--format", plant_options.format, "text or json");
     cmd->add_option("--set", plant_options.sets, "plant parameter override: path=value (e.g. mass.ixx=1500)");
   };

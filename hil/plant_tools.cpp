@@ -43,6 +43,9 @@ double Density(const sim::PlantParams& params, const PlantToolOptions& o) {
   return sim::IsaDensity(params.environment.ground_elevation_m + o.altitude_m);
 }
 
+// The CG height for the ground effect: out of it unless --height-agl-m is given.
+double CgHeight(const PlantToolOptions& o) { return o.height_agl_m > 0 ? o.height_agl_m : sim::kOutOfGroundEffect; }
+
 nlohmann::ordered_json TrimJson(const sim::PlantParams& params, const sim::TrimResult& t) {
   const sim::BladePitch b = sim::MixControls(params.mixing, t.servo);
   const sim::MainRotorLoads& r = t.loads.main_rotor;
@@ -79,7 +82,7 @@ nlohmann::json Rows(const Matrix& m) {
 
 int TrimCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
-  const sim::TrimResult trim = sim::TrimFlight(params, Density(params, o), o.speed_kt * kMpsPerKt);
+  const sim::TrimResult trim = sim::TrimFlight(params, Density(params, o), o.speed_kt * kMpsPerKt, CgHeight(o));
   const nlohmann::ordered_json j = TrimJson(params, trim);
   if (o.format == "json") {
     std::printf("%s\n", j.dump(2).c_str());
@@ -108,7 +111,7 @@ int TrimSweepCommand(const PlantToolOptions& o) {
   table += "\n";
   for (int i = 0; i < n; ++i) {
     const double kt = o.speed_kt + i * o.step_kt;  // derived from the index, never accumulated
-    const nlohmann::ordered_json j = TrimJson(params, sim::TrimFlight(params, Density(params, o), kt * kMpsPerKt));
+    const nlohmann::ordered_json j = TrimJson(params, sim::TrimFlight(params, Density(params, o), kt * kMpsPerKt, CgHeight(o)));
     speeds.push_back(kt);
     char line[64];
     std::snprintf(line, sizeof line, "%g", kt);
@@ -141,7 +144,7 @@ int TrimSweepCommand(const PlantToolOptions& o) {
 int LinearizeCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
   const double rho = Density(params, o);
-  const sim::TrimResult trim = sim::TrimFlight(params, rho, o.speed_kt * kMpsPerKt);
+  const sim::TrimResult trim = sim::TrimFlight(params, rho, o.speed_kt * kMpsPerKt, CgHeight(o));
   const sim::LinearModel model = sim::LinearizeTrim(params, trim, rho);
   nlohmann::ordered_json j;
   j["speed_kt"] = o.speed_kt;

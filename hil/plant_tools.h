@@ -10,6 +10,7 @@ struct PlantToolOptions {
   double speed_kt{0};
   double altitude_m{0};                 ///< above the ground elevation of sim/bo105.yaml
   double mass_kg{0};                    ///< 0: the parameter file's mass
+  double height_agl_m{0};               ///< CG height above ground for the ground effect (0: out of it)
   std::string format{"text"};           ///< "text" or "json"
   std::vector<std::string> sets;        ///< plant parameter overrides, path=value
   double to_kt{120};                    ///< trim-sweep: last speed

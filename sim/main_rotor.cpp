@@ -103,8 +103,8 @@ double SolveGlauert(double ct_a, double ct_b, double mu, double mu_z) {
   return l0;
 }
 
-// Cheeseman and Bennett's image-rotor ground effect on the induced inflow (2 lambda0 |V| =
-// k C_T), k = 1 - (R / 4 z)^2 / (1 + (mu / lambda)^2), 1 out of ground effect.
+// Cheeseman and Bennett's image-rotor ground effect: the induced velocity at a given thrust is
+// k times its value out of ground effect, k = 1 - (R / 4 z)^2 / (1 + (mu / lambda)^2).
 double GroundEffectFactor(const MainRotorParams& p, double hub_height_m, double mu, double through_flow) {
   if (!p.ground_effect || !std::isfinite(hub_height_m)) return 1.0;
   const double z_over_r = std::max(hub_height_m / p.radius, p.ground_effect_min_height_ratio);
@@ -184,7 +184,9 @@ MainRotorLoads ComputeMainRotor(const MainRotorParams& p, const BladePitch& pitc
   // through-flow: smooth in the inputs, and one Newton solve per call.
   const double through_flow_estimate = std::sqrt(std::max(std::abs(ct_a), 1e-8) / 2.0) - mu_z;
   const double k_ground = GroundEffectFactor(p, air.hub_height_m, mu_in_plane, through_flow_estimate);
-  const double lambda0 = SolveGlauert(k_ground * ct_a, k_ground * ct_b, mu_in_plane, mu_z);
+  // Cheeseman-Bennett scale the induced velocity: lambda0 = k lambda_Glauert(C_T), i.e. y =
+  // lambda0 / k solves Glauert's equation with C_T = ct_a + ct_b k y.
+  const double lambda0 = k_ground * SolveGlauert(ct_a, k_ground * ct_b, mu_in_plane, mu_z);
   const Eigen::Vector3d beta = beta_a + lambda0 * beta_b;
   const double ct = ct_a + ct_b * lambda0;
 

@@ -52,6 +52,15 @@ TEST(PlantToolsTest, HeavierHelicopterNeedsMoreCollective) {
   EXPECT_GT(heavy["power_kw"].get<double>(), light["power_kw"].get<double>());
 }
 
+TEST(PlantToolsTest, HoverInGroundEffectNeedsLessPower) {
+  // GIVEN hover with the hub about one radius above the ground (CG 3.4 m) and out of ground effect
+  const auto ige = nlohmann::json::parse(RunCli("trim --format json --height-agl-m 3.4").output);
+  const auto oge = nlohmann::json::parse(RunCli("trim --format json").output);
+  // THEN the same thrust takes less collective and less power in ground effect
+  EXPECT_LT(ige["collective_deg"].get<double>(), oge["collective_deg"].get<double>());
+  EXPECT_LT(ige["power_kw"].get<double>(), oge["power_kw"].get<double>());
+}
+
 TEST(PlantToolsTest, LinearizeJsonIsPadfieldLayout) {
   const CliResult r = RunCli("linearize --speed-kt 0 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.output;

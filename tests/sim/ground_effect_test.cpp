@@ -10,13 +10,14 @@ namespace {
 
 constexpr double kDensity = 1.225;
 
-// Hover thrust at fixed collective with Glauert's inflow reduced by k: 2 lambda^2 = k C_T,
-// C_T = (a s / 2)(theta0 / 3 + theta_tw / 4 - lambda / 2): a quadratic in lambda.
+// Hover thrust at fixed collective with the induced velocity k times momentum theory's:
+// lambda = k y, 2 y^2 = C_T = (a s / 2)(theta0 / 3 + theta_tw / 4 - lambda / 2): a quadratic in y.
 double ClosedFormThrust(const MainRotorParams& p, double theta0, double k_ground) {
   const double k = 0.5 * p.lift_slope * p.Solidity();
   const double t = theta0 / 3.0 + p.twist_rad / 4.0;
   const double b = 0.5 * k_ground * k;
-  const double lambda = (-b + std::sqrt(b * b + 8.0 * k_ground * k * t)) / 4.0;
+  const double y = (-b + std::sqrt(b * b + 8.0 * k * t)) / 4.0;
+  const double lambda = k_ground * y;
   const double omega_r = p.omega * p.radius;
   return k * (t - 0.5 * lambda) * kDensity * kPi * p.radius * p.radius * omega_r * omega_r;
 }

@@ -58,16 +58,20 @@ TEST(GroundTest, LiftsOffAndLandsGently) {
   const double lifted = Height(plant);
   EXPECT_GT(lifted, standing + 0.5);
   EXPECT_EQ(plant.contacts(), 0);
-  // WHEN collective is then lowered below the trim until it is back on the ground, and to flat
-  // pitch once it is (below the 20 m hover trim by enough to descend through the ground
-  // effect, which near the ground carries the helicopter on less collective)
+  // WHEN a pilot then lowers the collective to hold a 0.5 m/s descent (through the ground
+  // cushion too) until the skids touch, and to flat pitch once they do
+  constexpr double kSinkTargetMps = 0.5;
+  constexpr double kSinkGain = 0.12;      // stick units per m/s of sink-rate error, as control.yaml
+  constexpr double kSinkIntegral = 0.05;  // per m of accumulated error: lowers through the cushion
+  double sink_error_integral = 0;
   Command down = trim;
-  down.collective -= 0.05;
   double touchdown_speed = 0;
   bool touched = false;
   int airborne_ms_after_touchdown = 0;
-  for (int k = 0; k < 15000; ++k) {
+  for (int k = 0; k < 20000; ++k) {
     const double sink = plant.truth().v_ned.z();
+    sink_error_integral += (kSinkTargetMps - sink) * 1e-3;
+    down.collective = trim.collective - kSinkGain * (kSinkTargetMps - sink) - kSinkIntegral * sink_error_integral;
     plant.Step(touched ? plant.InitialCommand() : down);
     if (!touched && plant.contacts() > 0) {
       touched = true;
