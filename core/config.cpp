@@ -114,6 +114,8 @@ void Document::Set(const std::string& path, const std::string& value) {
 }
 
 void Document::SetAll(const std::vector<std::string>& path_equals_value) {
+  // Problems found later may come from an override: the messages say so.
+  if (!path_equals_value.empty()) impl_->name += " (with --set)";
   for (const std::string& item : path_equals_value) {
     const size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0) throw ConfigError({"--set " + item + ": expected path=value"});

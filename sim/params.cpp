@@ -9,6 +9,18 @@ namespace heli::sim {
 namespace {
 constexpr const char* kPositive = "must be > 0";
 constexpr const char* kNonNegative = "must be >= 0";
+// The checks main and tail rotor share: geometry, speed and blade-section data.
+void RequireBladeSet(config::Problems& p, double radius, double omega, int blades, double chord, double lift_slope,
+                     double delta0, double delta2) {
+  p.Require(radius > 0, "radius", kPositive);
+  p.Require(omega > 0, "omega", kPositive);
+  p.Require(blades >= 2 && blades <= 8, "blades", "must be 2..8");
+  p.Require(chord > 0 && chord < radius, "chord", "must be in (0, radius)");
+  p.Require(lift_slope > 0, "lift_slope", kPositive);
+  p.Require(delta0 >= 0, "delta0", kNonNegative);
+  p.Require(delta2 >= 0, "delta2", kNonNegative);
+}
+
 }  // namespace
 
 std::vector<std::string> MassParams::Validate() const {
@@ -23,13 +35,7 @@ std::vector<std::string> MassParams::Validate() const {
 
 std::vector<std::string> MainRotorParams::Validate() const {
   config::Problems p;
-  p.Require(radius > 0, "radius", kPositive);
-  p.Require(omega > 0, "omega", kPositive);
-  p.Require(blades >= 2 && blades <= 8, "blades", "must be 2..8");
-  p.Require(chord > 0 && chord < radius, "chord", "must be in (0, radius)");
-  p.Require(lift_slope > 0, "lift_slope", kPositive);
-  p.Require(delta0 >= 0, "delta0", kNonNegative);
-  p.Require(delta2 >= 0, "delta2", kNonNegative);
+  RequireBladeSet(p, radius, omega, blades, chord, lift_slope, delta0, delta2);
   p.Require(flap_inertia > 0, "flap_inertia", kPositive);
   p.Require(hub_stiffness >= 0, "hub_stiffness", kNonNegative);
   p.Require(std::abs(shaft_tilt_deg) < 15, "shaft_tilt_deg", "must be within +-15 deg");
@@ -52,13 +58,7 @@ double MainRotorParams::FlapFrequencyRatioSquared() const {
 
 std::vector<std::string> TailRotorParams::Validate() const {
   config::Problems p;
-  p.Require(radius > 0, "radius", kPositive);
-  p.Require(omega > 0, "omega", kPositive);
-  p.Require(blades >= 2 && blades <= 8, "blades", "must be 2..8");
-  p.Require(chord > 0 && chord < radius, "chord", "must be in (0, radius)");
-  p.Require(lift_slope > 0, "lift_slope", kPositive);
-  p.Require(delta0 >= 0, "delta0", kNonNegative);
-  p.Require(delta2 >= 0, "delta2", kNonNegative);
+  RequireBladeSet(p, radius, omega, blades, chord, lift_slope, delta0, delta2);
   return p.Take();
 }
 
