@@ -23,7 +23,7 @@ class ImuModel {
   Eigen::Vector3d gyro_scale_, accel_scale_;  ///< 1 + scale-factor error per axis
 };
 
-/// Attitude and heading reference: noise and a turn-on offset on roll, pitch and heading.
+/// Attitude and heading reference: first-order lag, noise and a turn-on offset on roll, pitch and heading.
 class AhrsModel {
  public:
   AhrsModel(const AhrsParams& params, std::uint64_t seed, double rate_hz);

@@ -12,14 +12,17 @@ namespace {
 using ::testing::HasSubstr;
 using namespace heli::hil::testing;
 
+// The documented keys of `heli-hil trim --format json`.
+constexpr const char* kTrimKeys[] = {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg",
+                                     "pitch_deg",      "roll_deg",       "power_kw",       "rotor"};
+
 TEST(PlantToolsTest, TrimJsonHasTheDocumentedKeys) {
   // WHEN the hover trim is printed as JSON
   const CliResult r = RunCli("trim --speed-kt 0 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   // THEN it carries the documented keys, with the flight test's collective within 1 deg
-  for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
-                          "roll_deg", "power_kw", "rotor"}) {
+  for (const char* key : kTrimKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   constexpr double kCollectiveTolDeg = 1.0;  // the acceptance band
@@ -33,8 +36,7 @@ TEST(PlantToolsTest, ForwardFlightTrimHasTheSameKeys) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   // THEN it has the hover keys, and the nose is down against the drag
-  for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
-                          "roll_deg", "power_kw", "rotor"}) {
+  for (const char* key : kTrimKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_LT(j["pitch_deg"].get<double>(), 0.0);
