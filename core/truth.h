@@ -24,6 +24,7 @@ struct TruthState {
   Eigen::Vector3d f_specific_body{Eigen::Vector3d::Zero()}; ///< non-gravity force / mass [m/s^2]
   Eigen::Vector3d wind_ned{Eigen::Vector3d::Zero()};        ///< the air's velocity at the body [m/s]
   double rotor_omega{0};       ///< main-rotor speed [rad/s]
+  double rotor_power_w{0};     ///< shaft power of both rotors [W]
   double thrust{0};            ///< main-rotor thrust [N]
   double inflow{0};            ///< main-rotor uniform inflow ratio lambda_0 [-]
   Eigen::Vector3d beta_mbc{Eigen::Vector3d::Zero()};  ///< coning, beta_1c, beta_1s [rad]

@@ -155,6 +155,8 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--plot", plant_options.plot, "write the trim curves as PNG");
   CLI::App* linearize_cmd = app.add_subcommand("linearize", "linear 8-state model about the trim (Padfield layout)");
   add_plant_options(linearize_cmd);
+  linearize_cmd->add_flag("--full", plant_options.full,
+                          "also the model with servo, flapping, inflow and engine states");
   CLI11_PARSE(app, argc, argv);
 
   try {

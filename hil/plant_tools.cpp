@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <filesystem>
+#include <optional>
 
 #include "core/config.h"
 #include "core/rotation.h"
@@ -57,10 +58,13 @@ nlohmann::ordered_json TrimJson(const sim::PlantParams& params, const sim::TrimR
   j["pitch_deg"] = Deg(t.theta);
   j["roll_deg"] = Deg(t.phi);
   j["power_kw"] = r.torque * params.main_rotor.omega / 1000.0;
+  j["tail_power_kw"] = t.loads.tail_torque * t.loads.tail_rotor_speed / 1000.0;
   j["thrust_n"] = r.thrust;
   j["tail_thrust_n"] = t.loads.tail_thrust;
-  j["rotor"] = {{"inflow", r.inflow}, {"coning_deg", Deg(r.beta0)}, {"beta_1c_deg", Deg(r.beta1c)},
-                {"beta_1s_deg", Deg(r.beta1s)}, {"omega_rad_s", params.main_rotor.omega}};
+  j["rotor"] = {{"inflow", r.inflow}, {"nu0", t.rotor.inflow[0]}, {"nu1c", t.rotor.inflow[1]},
+                {"nu1s", t.rotor.inflow[2]}, {"coning_deg", Deg(r.beta0)}, {"beta_1c_deg", Deg(r.beta1c)},
+                {"beta_1s_deg", Deg(r.beta1s)}, {"omega_rad_s", params.main_rotor.omega},
+                {"engine_torque_n_m", t.loads.RotorPower(params.main_rotor.omega) / params.main_rotor.omega}};
   j["servo"] = {{"collective", t.servo[0]}, {"lon_cyclic", t.servo[1]}, {"lat_cyclic", t.servo[2]},
                 {"pedal", t.servo[3]}};
   j["residual"] = t.residual_norm;
@@ -90,7 +94,7 @@ int TrimCommand(const PlantToolOptions& o) {
   }
   std::printf("level-flight trim, %.0f kt, %.0f m, %.0f kg\n", o.speed_kt, o.altitude_m, params.mass.mass);
   for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
-                          "roll_deg", "power_kw"}) {
+                          "roll_deg", "power_kw", "tail_power_kw"}) {
     std::printf("  %-20s %10.3f\n", key, j[key].get<double>());
   }
   return 0;
@@ -141,6 +145,29 @@ int TrimSweepCommand(const PlantToolOptions& o) {
   return 0;
 }
 
+namespace {
+
+nlohmann::json EigenvaluesJson(const std::vector<std::complex<double>>& eigenvalues) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& e : eigenvalues) j.push_back({e.real(), e.imag()});
+  return j;
+}
+
+void PrintMatrix(const char* name, const Eigen::MatrixXd& m) {
+  std::printf("%s =\n", name);
+  for (int i = 0; i < m.rows(); ++i) {
+    for (int k = 0; k < m.cols(); ++k) std::printf(" %10.4g", m(i, k));
+    std::printf("\n");
+  }
+}
+
+void PrintEigenvalues(const std::vector<std::complex<double>>& eigenvalues) {
+  std::printf("eigenvalues:\n");
+  for (const auto& e : eigenvalues) std::printf("  %9.4f %+9.4fi\n", e.real(), e.imag());
+}
+
+}  // namespace
+
 int LinearizeCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
   const double rho = Density(params, o);
@@ -152,25 +179,30 @@ int LinearizeCommand(const PlantToolOptions& o) {
   j["controls"] = {"theta0", "theta1s", "theta1c", "theta0T"};
   j["A"] = Rows(model.a);
   j["B"] = Rows(model.b);
-  j["eigenvalues"] = nlohmann::json::array();
-  for (const auto& e : model.eigenvalues) j["eigenvalues"].push_back({e.real(), e.imag()});
+  j["eigenvalues"] = EigenvaluesJson(model.eigenvalues);
+  std::optional<sim::FullLinearModel> full;
+  if (o.full) {
+    full = sim::LinearizeTrimFull(params, trim, rho);
+    j["full"] = {{"states", full->states}, {"controls", {"theta0_command", "theta1s_command", "theta1c_command", "theta0T_command"}},
+                 {"A", Rows(full->a)}, {"B", Rows(full->b)}, {"eigenvalues", EigenvaluesJson(full->eigenvalues)}};
+  }
   j["trim"] = TrimJson(params, trim);
   if (o.format == "json") {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("linearization at %.0f kt: states [u w q theta v p phi r], controls [theta0 theta1s theta1c theta0T]\nA =\n", o.speed_kt);
-  for (int i = 0; i < 8; ++i) {
-    for (int k = 0; k < 8; ++k) std::printf(" %10.4f", model.a(i, k));
-    std::printf("\n");
+  std::printf("linearization at %.0f kt: states [u w q theta v p phi r], controls [theta0 theta1s theta1c theta0T]\n", o.speed_kt);
+  PrintMatrix("A", model.a);
+  PrintMatrix("B", model.b);
+  PrintEigenvalues(model.eigenvalues);
+  if (full) {
+    std::printf("\nfull model, states:");
+    for (const std::string& s : full->states) std::printf(" %s", s.c_str());
+    std::printf("\ncontrols: commanded theta0 theta1s theta1c theta0T\n");
+    PrintMatrix("A", full->a);
+    PrintMatrix("B", full->b);
+    PrintEigenvalues(full->eigenvalues);
   }
-  std::printf("B =\n");
-  for (int i = 0; i < 8; ++i) {
-    for (int k = 0; k < 4; ++k) std::printf(" %10.4f", model.b(i, k));
-    std::printf("\n");
-  }
-  std::printf("eigenvalues:\n");
-  for (const auto& e : model.eigenvalues) std::printf("  %9.4f %+9.4fi\n", e.real(), e.imag());
   return 0;
 }
 

@@ -17,6 +17,7 @@ struct PlantToolOptions {
   double step_kt{10};                   ///< trim-sweep: speed step
   std::string csv;                      ///< trim-sweep: table file ("" none)
   std::string plot;                     ///< trim-sweep: PNG of the trim curves ("" none)
+  bool full{false};                     ///< linearize: also the model with rotor, inflow, engine and servo states
 };
 
 /// Prints the trim; returns the exit code (2 on bad input or where no trim exists).
@@ -26,7 +27,7 @@ int TrimCommand(const PlantToolOptions& options);
 /// a PNG of the trim curves.
 int TrimSweepCommand(const PlantToolOptions& options);
 
-/// Prints the 8-state linear model about the trim; returns the exit code.
+/// Prints the 8-state linear model about the trim (and with `full` the full one); returns the exit code.
 int LinearizeCommand(const PlantToolOptions& options);
 
 }  // namespace heli::hil

@@ -9,7 +9,7 @@ mass:
   ixz: 660            # product of inertia (Padfield's sign; ODE gets -ixz as the tensor element)
 main_rotor:
   radius: 4.91        # [m]
-  omega: 44.4         # [rad/s] (424 rpm), held constant in this model
+  omega: 44.4         # [rad/s] (424 rpm), nominal: the governor's reference
   blades: 4
   chord: 0.27         # [m], rectangular; solidity 0.070
   twist_rad: -0.14    # linear, tip minus root (-8 deg)
@@ -23,6 +23,7 @@ main_rotor:
   induced_power_factor: 1.15  # kappa on induced torque (non-uniform inflow, tip loss): assumption
   ground_effect: true         # Cheeseman-Bennett: inflow times 1 - (R / 4 z)^2 / (1 + (mu / lambda)^2)
   ground_effect_min_height_ratio: 0.5  # the factor is held below hub height 0.5 R (singular at 0.25 R)
+  harmonic_inflow: true       # Pitt-Peters uniform + first-harmonic dynamic inflow (false: uniform only)
 tail_rotor:
   radius: 0.95        # [m]
   omega: 232.5        # [rad/s] (2220 rpm)
@@ -85,6 +86,19 @@ actuators:
   natural_frequency_rad_s: 40.0
   damping_ratio: 0.7
   rate_limit_per_s: 2.0
+engine:
+  # Two turboshafts (Allison 250-C20B, 2 x 313 kW take-off rating) through the main gearbox,
+  # governed to the nominal rotor speed. No public governor data: assumptions.
+  hold_rotor_speed: false          # true: Omega stays nominal (no rotor-speed degree of freedom)
+  # 4 blades x I_beta 231.7 kg m^2 (a rigid blade's polar moment about the shaft equals its flap
+  # inertia about the hub) plus ~10 % for the hub and the drivetrain referred to the rotor.
+  rotor_polar_inertia_kg_m2: 1020
+  engine_time_constant_s: 0.3      # gas-generator spool-up lag, typical of turboshafts (0.2..0.5 s)
+  # Isochronous PI governor: ~2 rad/s crossover with ~50 deg phase margin against the rotor's
+  # inertia, its torque-speed damping (~2 Q / Omega) and the engine lag.
+  governor_gain: 2400              # [N m per rad/s]
+  governor_integral_gain: 1600     # [N m per rad]
+  max_power_kw: 626                # both engines' take-off rating, at the main-rotor shaft
 environment:
   gravity: 9.80665            # [m/s^2]
   ground_elevation_m: 0.0     # ISA density from the ground elevation plus height

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/rotation.h"
+#include "sim/rotor_system.h"
 
 namespace heli::sim {
 namespace {
@@ -42,14 +43,14 @@ BladePitch Perturbed(const BladePitch& p, int control, double delta) {
   return q;
 }
 
-}  // namespace
+AirRelativeMotion AirMotion(const PlantParams& params, const RigidBodyState& x, double air_density,
+                            double cg_height_m) {
+  return {x.v_body, x.omega_body, air_density,
+          HubHeight(params.main_rotor, cg_height_m, QuatFromEuler321({0.0, x.theta, x.phi}))};
+}
 
-Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const RigidBodyState& x,
-                                                const BladePitch& pitch, double air_density,
-                                                double cg_height_m) {
-  AirRelativeMotion air{x.v_body, x.omega_body, air_density,
-                        HubHeight(params.main_rotor, cg_height_m, QuatFromEuler321({0.0, x.theta, x.phi}))};
-  const Loads loads = ComputeLoads(params, pitch, air);
+// d/dt [u v w p q r phi theta] under the loads and gravity.
+Eigen::Matrix<double, 8, 1> RigidBodyDynamics(const PlantParams& params, const RigidBodyState& x, const Loads& loads) {
   const MassParams& m = params.mass;
   Eigen::Matrix3d inertia;
   inertia << m.ixx, 0, -m.ixz, 0, m.iyy, 0, -m.ixz, 0, m.izz;
@@ -64,6 +65,20 @@ Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const
   Eigen::Matrix<double, 8, 1> d;
   d << v_dot, w_dot, phi_dot, theta_dot;
   return d;
+}
+
+void SortEigenvalues(std::vector<std::complex<double>>& e) {
+  std::sort(e.begin(), e.end(), [](const auto& a, const auto& b) {
+    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+  });
+}
+
+}  // namespace
+
+Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const RigidBodyState& x,
+                                                const BladePitch& pitch, double air_density,
+                                                double cg_height_m) {
+  return RigidBodyDynamics(params, x, ComputeLoads(params, pitch, AirMotion(params, x, air_density, cg_height_m)));
 }
 
 LinearModel LinearizeHover(const PlantParams& params, const TrimResult& trim, double air_density) {
@@ -91,9 +106,123 @@ LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, dou
   }
   const Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> solver(model.a);
   for (int i = 0; i < 8; ++i) model.eigenvalues.push_back(solver.eigenvalues()[i]);
-  std::sort(model.eigenvalues.begin(), model.eigenvalues.end(), [](const auto& a, const auto& b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
+  SortEigenvalues(model.eigenvalues);
+  return model;
+}
+
+namespace {
+
+// The full model's state: rigid body (Padfield order) and the rotor system with the servos in
+// blade pitch. `servo_scale` is d(blade pitch)/d(normalized servo) per channel.
+struct FullState {
+  RigidBodyState body;
+  RotorSystemState rotor;
+};
+
+// Central-difference steps of the rotor system's states (in the full model's units): ~1e-3 of
+// each one's trim scale, where curvature and the 1e-14 inflow convergence both stay below
+// 1e-6 of the derivatives.
+constexpr double kServoStep = 1e-4;      // [rad], [rad/s]
+constexpr double kFlapStep = 1e-4;       // [rad]
+constexpr double kFlapRateStep = 1e-3;   // [rad/s]
+constexpr double kInflowStep = 1e-5;
+constexpr double kSpeedStep = 1e-3;      // [rad/s]
+constexpr double kTorqueStep = 1.0;      // [N m]
+
+class FullModel {
+ public:
+  FullModel(const PlantParams& params, const TrimResult& trim, double air_density)
+      : params_(params), trim_(trim), rho_(air_density), engine_(!params.engine.hold_rotor_speed) {
+    const BladePitch zero = MixControls(params.mixing, Eigen::Vector4d::Zero());
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Vector4d unit = Eigen::Vector4d::Zero();
+      unit[i] = 1.0;
+      scale_[i] = PitchVector(MixControls(params.mixing, unit))[i] - PitchVector(zero)[i];
+    }
+    x0_.body.v_body = trim.v_body;
+    x0_.body.theta = trim.theta;
+    x0_.body.phi = trim.phi;
+    x0_.rotor = SteadyRotorSystem(params, trim.servo, AirMotion(params, x0_.body, rho_, trim.cg_height_m));
+  }
+
+  int size() const { return engine_ ? 8 + RotorSystemState::kSize : 8 + RotorSystemState::kSize - 3; }
+
+  std::vector<std::string> Names() const {
+    std::vector<std::string> n = {"u", "w", "q", "theta", "v", "p", "phi", "r",
+                                  "servo_theta0", "servo_theta1s", "servo_theta1c", "servo_theta0T",
+                                  "servo_rate_theta0", "servo_rate_theta1s", "servo_rate_theta1c", "servo_rate_theta0T",
+                                  "beta0", "beta1c", "beta1s", "beta0_rate", "beta1c_rate", "beta1s_rate",
+                                  "nu0", "nu1c", "nu1s"};
+    if (engine_) n.insert(n.end(), {"rotor_speed", "engine_torque", "governor_integral"});
+    return n;
+  }
+
+  double Step(int i) const {
+    if (i < 8) return kStateStep[i];
+    const int k = i - 8;
+    if (k < 8) return kServoStep;
+    if (k < 11) return kFlapStep;
+    if (k < 14) return kFlapRateStep;
+    if (k < 17) return kInflowStep;
+    return k == 17 ? kSpeedStep : kTorqueStep;
+  }
+
+  // d/dt of the full state at trim + dx under commanded blade pitch trim + du [rad].
+  Eigen::VectorXd Derivative(const Eigen::VectorXd& dx, const Eigen::Vector4d& du) const {
+    FullState x = x0_;
+    Eigen::Matrix<double, 8, 1> d_body = dx.head<8>();
+    x.body = FromPadfield(x0_.body, d_body);
+    RotorSystemState::Vector r = x0_.rotor.AsVector();
+    r.segment<4>(0) += dx.segment<4>(8).cwiseQuotient(scale_);
+    r.segment<4>(4) += dx.segment<4>(12).cwiseQuotient(scale_);
+    r.segment(8, size() - 16) += dx.segment(16, size() - 16);
+    x.rotor = RotorSystemState::FromVector(r);
+    const AirRelativeMotion air = AirMotion(params_, x.body, rho_, trim_.cg_height_m);
+    const Eigen::Vector4d command = trim_.servo + du.cwiseQuotient(scale_);
+    const RotorSystemState::Vector rd = RotorSystemDerivative(params_, x.rotor, command, air);
+    Eigen::VectorXd out(size());
+    out.head<8>() = ToPadfield(RigidBodyDynamics(params_, x.body, ComputeLoads(params_, x.rotor, air)));
+    out.segment<4>(8) = rd.segment<4>(0).cwiseProduct(scale_);
+    out.segment<4>(12) = rd.segment<4>(4).cwiseProduct(scale_);
+    out.segment(16, size() - 16) = rd.segment(8, size() - 16);
+    return out;
+  }
+
+ private:
+  static Eigen::Vector4d PitchVector(const BladePitch& b) { return {b.theta0, b.theta1s, b.theta1c, b.theta0_tail}; }
+
+  const PlantParams& params_;
+  const TrimResult& trim_;
+  double rho_;
+  bool engine_;
+  Eigen::Vector4d scale_;
+  FullState x0_;
+};
+
+}  // namespace
+
+FullLinearModel LinearizeTrimFull(const PlantParams& params, const TrimResult& trim, double air_density) {
+  const FullModel full(params, trim, air_density);
+  const int n = full.size();
+  FullLinearModel model;
+  model.states = full.Names();
+  model.a.resize(n, n);
+  model.b.resize(n, 4);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd dx = Eigen::VectorXd::Zero(n);
+    dx[j] = full.Step(j);
+    model.a.col(j) = (full.Derivative(dx, Eigen::Vector4d::Zero()) - full.Derivative(-dx, Eigen::Vector4d::Zero())) /
+                     (2.0 * full.Step(j));
+  }
+  for (int j = 0; j < 4; ++j) {
+    Eigen::Vector4d du = Eigen::Vector4d::Zero();
+    du[j] = kControlStep;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    model.b.col(j) = (full.Derivative(zero, du) - full.Derivative(zero, -du)) / (2.0 * kControlStep);
+  }
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(model.a);
+  for (int i = 0; i < n; ++i) model.eigenvalues.push_back(solver.eigenvalues()[i]);
+  SortEigenvalues(model.eigenvalues);
   return model;
 }
 

@@ -1,10 +1,12 @@
 #pragma once
-// Linearization of the rigid-body flight dynamics about a trim point by central differences,
-// in Padfield's layout: states [u w q theta v p phi r], controls [theta0 theta1s theta1c
-// theta0T] (SI, rad). The rotor is quasi-steady in this plant, so the 8-state model holds its
-// whole flight dynamics; the servos lie outside it (its controls are blade pitch).
+// Linearization about a trim point by central differences. The 8-state rigid-body model in
+// Padfield's layout, states [u w q theta v p phi r], controls [theta0 theta1s theta1c theta0T]
+// (SI, rad), with the rotor quasi-steady (its flapping and inflow at equilibrium for each
+// perturbed motion, as Padfield's derivatives are); and the full model with the servo, rotor,
+// inflow and engine states the plant integrates, its controls the commanded blade pitch.
 #include <Eigen/Core>
 #include <complex>
+#include <string>
 #include <vector>
 
 #include "sim/loads.h"
@@ -36,6 +38,20 @@ struct LinearModel {
 /// Central-difference linearization about a trim, hover or level flight (the trim's body
 /// velocity, attitude and controls).
 LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, double air_density);
+
+/// The full linear model: the 8 rigid-body states (Padfield order) followed by the rotor
+/// system's: servo pistons and rates in blade pitch [rad, rad/s], flapping (beta0 beta1c
+/// beta1s) and its rates, inflow (nu0 nu1c nu1s), and unless the rotor speed is held, Omega,
+/// engine torque and governor integral. Controls: the commanded blade pitch [rad].
+struct FullLinearModel {
+  std::vector<std::string> states;
+  Eigen::MatrixXd a;
+  Eigen::MatrixXd b;
+  std::vector<std::complex<double>> eigenvalues;  ///< sorted as LinearModel's
+};
+
+/// Central-difference linearization of the full model about a trim.
+FullLinearModel LinearizeTrimFull(const PlantParams& params, const TrimResult& trim, double air_density);
 
 /// LinearizeTrim about a hover trim.
 LinearModel LinearizeHover(const PlantParams& params, const TrimResult& trim, double air_density);

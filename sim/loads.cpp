@@ -8,10 +8,6 @@
 
 namespace heli::sim {
 
-double HubHeight(const MainRotorParams& rotor, double cg_height_m, const Eigen::Quaterniond& q_body_to_ned) {
-  return cg_height_m - (q_body_to_ned * rotor.p_hub_in_body).z();
-}
-
 BladePitch MixControls(const MixingParams& m, const Eigen::Vector4d& servo) {
   BladePitch b;
   b.theta0 = Rad(m.collective_centre_deg + m.collective_half_range_deg * servo[0]);
@@ -24,8 +20,9 @@ BladePitch MixControls(const MixingParams& m, const Eigen::Vector4d& servo) {
   return b;
 }
 
-double ComputeTailThrust(const TailRotorParams& p, double theta0_tail, const AirRelativeMotion& air) {
-  const double omega_r = p.omega * p.radius;
+TailRotorLoads ComputeTailRotor(const TailRotorParams& p, double theta0_tail, const AirRelativeMotion& air,
+                                double rotor_speed) {
+  const double omega_r = rotor_speed * p.radius;
   const double area = kPi * p.radius * p.radius;
   const Eigen::Vector3d v_hub = air.v_air_body + air.omega_body.cross(p.p_hub_in_body);
   const double mu = std::hypot(v_hub.x(), v_hub.z()) / omega_r;
@@ -33,8 +30,13 @@ double ComputeTailThrust(const TailRotorParams& p, double theta0_tail, const Air
   const double mu_z = -v_hub.y() / omega_r;
   const double thrust_term = theta0_tail * (1.0 / 3.0 + 0.5 * mu * mu);
   double ct = 0;
-  SolveInflow(thrust_term, 0.5 * p.lift_slope * p.Solidity(), mu, mu_z, &ct);
-  return ct * air.air_density * area * omega_r * omega_r;
+  const double lambda0 = SolveInflow(thrust_term, 0.5 * p.lift_slope * p.Solidity(), mu, mu_z, &ct);
+  // Energy: induced and climb power (lambda0 - mu_z) C_T plus the profile power
+  // sigma delta / 8 (1 + 3 mu^2) (the main rotor's closed forms, uniform inflow).
+  const double delta = p.delta0 + p.delta2 * ct * ct;
+  const double cq = (lambda0 - mu_z) * ct + p.Solidity() * delta / 8.0 * (1.0 + 3.0 * mu * mu);
+  const double dyn = air.air_density * area * omega_r * omega_r;
+  return {ct * dyn, cq * dyn * p.radius};
 }
 
 Loads ComputeLoads(const PlantParams& p, const Eigen::Vector4d& servo, const AirRelativeMotion& air) {
@@ -42,9 +44,18 @@ Loads ComputeLoads(const PlantParams& p, const Eigen::Vector4d& servo, const Air
 }
 
 Loads ComputeLoads(const PlantParams& p, const BladePitch& pitch, const AirRelativeMotion& air) {
+  const double omega = p.main_rotor.omega;
+  return ComputeLoads(p, pitch, air, QuasiSteadyMainRotor(p.main_rotor, pitch, air, omega), omega);
+}
+
+Loads ComputeLoads(const PlantParams& p, const BladePitch& pitch, const AirRelativeMotion& air,
+                   const MainRotorState& rotor, double main_rotor_speed) {
   Loads loads;
-  loads.main_rotor = ComputeMainRotor(p.main_rotor, pitch, air);
-  loads.tail_thrust = ComputeTailThrust(p.tail_rotor, pitch.theta0_tail, air);
+  loads.main_rotor = EvaluateMainRotor(p.main_rotor, pitch, air, rotor, main_rotor_speed);
+  loads.tail_rotor_speed = p.tail_rotor.omega * main_rotor_speed / p.main_rotor.omega;  // geared
+  const TailRotorLoads tail = ComputeTailRotor(p.tail_rotor, pitch.theta0_tail, air, loads.tail_rotor_speed);
+  loads.tail_thrust = tail.thrust;
+  loads.tail_torque = tail.torque;
 
   const Eigen::Vector3d f_tail(0.0, loads.tail_thrust, 0.0);
   const AirframeLoads fuselage = ComputeFuselage(p.fuselage, air);

@@ -49,7 +49,7 @@ std::vector<std::string> MainRotorParams::Validate() const {
 double MainRotorParams::Solidity() const { return blades * chord / (kPi * radius); }
 
 double MainRotorParams::LockNumber(double air_density) const {
-  return air_density * lift_slope * chord * std::pow(radius, 4) / flap_inertia;
+  return air_density * lift_slope * chord * radius * radius * radius * radius / flap_inertia;
 }
 
 double MainRotorParams::FlapFrequencyRatioSquared() const {
@@ -116,6 +116,19 @@ std::vector<std::string> ActuatorParams::Validate() const {
   return p.Take();
 }
 
+std::vector<std::string> EngineParams::Validate() const {
+  config::Problems p;
+  p.Require(rotor_polar_inertia_kg_m2 > 0, "rotor_polar_inertia_kg_m2", kPositive);
+  p.Require(engine_time_constant_s > 0 && engine_time_constant_s < 10, "engine_time_constant_s",
+            "must be in (0, 10) s");
+  p.Require(governor_gain >= 0, "governor_gain", kNonNegative);
+  p.Require(governor_integral_gain >= 0, "governor_integral_gain", kNonNegative);
+  p.Require(governor_gain > 0 || governor_integral_gain > 0 || hold_rotor_speed, "governor_gain",
+            "a governor with no gain cannot hold the rotor speed (set hold_rotor_speed or a gain)");
+  p.Require(max_power_kw > 0, "max_power_kw", kPositive);
+  return p.Take();
+}
+
 std::vector<std::string> EnvironmentParams::Validate() const {
   config::Problems p;
   p.Require(gravity > 0, "gravity", kPositive);
@@ -170,6 +183,7 @@ std::vector<std::string> PlantParams::Validate() const {
   p.Nest("empennage", empennage.Validate());
   p.Nest("mixing", mixing.Validate());
   p.Nest("actuators", actuators.Validate());
+  p.Nest("engine", engine.Validate());
   p.Nest("environment", environment.Validate());
   p.Nest("imu", imu.Validate());
   p.Nest("ahrs", ahrs.Validate());

@@ -25,10 +25,10 @@ struct MassParams {
   std::vector<std::string> Validate() const;
 };
 
-/// Hingeless main rotor: centre-spring equivalent, blade element, uniform inflow.
+/// Hingeless main rotor: centre-spring equivalent, blade element, Pitt-Peters inflow.
 struct MainRotorParams {
   double radius{4.91};             ///< [m]
-  double omega{44.4};              ///< rotor speed [rad/s]
+  double omega{44.4};              ///< nominal rotor speed, the governor's reference [rad/s]
   int blades{4};
   double chord{0.27};              ///< [m]
   double twist_rad{-0.14};         ///< linear, tip minus root
@@ -42,6 +42,7 @@ struct MainRotorParams {
   double induced_power_factor{1.15};  ///< kappa on induced torque (non-uniform inflow, tip loss)
   bool ground_effect{true};           ///< Cheeseman-Bennett reduction of the inflow near the ground
   double ground_effect_min_height_ratio{0.5};  ///< hub height / R below which the effect stops growing
+  bool harmonic_inflow{true};  ///< Pitt-Peters first-harmonic inflow (false: uniform inflow only)
 
   template <class V>
   void Visit(V& v) {
@@ -51,6 +52,7 @@ struct MainRotorParams {
     v("shaft_tilt_deg", shaft_tilt_deg); v("p_hub_in_body", p_hub_in_body);
     v("induced_power_factor", induced_power_factor); v("ground_effect", ground_effect);
     v("ground_effect_min_height_ratio", ground_effect_min_height_ratio);
+    v("harmonic_inflow", harmonic_inflow);
   }
   std::vector<std::string> Validate() const;
   double Solidity() const;     ///< N c / (pi R)
@@ -180,6 +182,26 @@ struct ActuatorParams {
   std::vector<std::string> Validate() const;
 };
 
+/// Rotor speed: the rotor's polar inertia driven by the engines' torque (a first-order lag on
+/// an isochronous PI governor's demand, limited by the available power) against the rotors'
+/// torque. `hold_rotor_speed` keeps Omega at its nominal value instead.
+struct EngineParams {
+  bool hold_rotor_speed{false};
+  double rotor_polar_inertia_kg_m2{1020};  ///< rotor, hub and drivetrain about the shaft
+  double engine_time_constant_s{0.3};      ///< torque response to the governor's demand
+  double governor_gain{2400};              ///< [N m per rad/s of rotor-speed error]
+  double governor_integral_gain{1600};     ///< [N m per rad of integrated error]
+  double max_power_kw{626};                ///< at the main-rotor shaft
+
+  template <class V>
+  void Visit(V& v) {
+    v("hold_rotor_speed", hold_rotor_speed); v("rotor_polar_inertia_kg_m2", rotor_polar_inertia_kg_m2);
+    v("engine_time_constant_s", engine_time_constant_s); v("governor_gain", governor_gain);
+    v("governor_integral_gain", governor_integral_gain); v("max_power_kw", max_power_kw);
+  }
+  std::vector<std::string> Validate() const;
+};
+
 /// ISA atmosphere and wind: steady, Dryden turbulence and discrete gusts.
 struct EnvironmentParams {
   double gravity{9.80665};           ///< [m/s^2]
@@ -264,6 +286,7 @@ struct PlantParams {
   EmpennageParams empennage;
   MixingParams mixing;
   ActuatorParams actuators;
+  EngineParams engine;
   EnvironmentParams environment;
   ImuParams imu;
   AhrsParams ahrs;
@@ -276,7 +299,7 @@ struct PlantParams {
   void Visit(V& v) {
     v("mass", mass); v("main_rotor", main_rotor); v("tail_rotor", tail_rotor);
     v("fuselage", fuselage); v("empennage", empennage); v("mixing", mixing); v("actuators", actuators);
-    v("environment", environment); v("imu", imu); v("ahrs", ahrs); v("altimeter", altimeter);
+    v("engine", engine); v("environment", environment); v("imu", imu); v("ahrs", ahrs); v("altimeter", altimeter);
     v("skids", skids); v("max_speed_mps", max_speed_mps); v("max_angle_deg", max_angle_deg);
   }
   std::vector<std::string> Validate() const;

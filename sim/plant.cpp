@@ -31,9 +31,6 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
   const double rho = IsaDensity(params_.environment.ground_elevation_m + initial.altitude_m);
   trim_ = TrimHover(params_, rho, initial.altitude_m);  // in the ground effect of that height
   on_ground_start_ = initial.on_ground;
-  const Command start = InitialCommand();
-  servos_ = std::make_unique<ServoBank>(params_.actuators,
-                                        Eigen::Vector4d(start.collective, start.lon_cyclic, start.lat_cyclic, start.pedal));
 
   const double height = initial.on_ground ? params_.skids.StandingCgHeight() : initial.altitude_m;
   const Euler321 attitude = initial.on_ground ? Euler321{Rad(initial.heading_deg), 0.0, 0.0}
@@ -45,7 +42,12 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
   body_->skids = std::make_unique<SkidContact>(params_.skids, body_->rigid->world(), body_->rigid->body(),
                                                params_.mass.mass);
   truth_.t_us = 0;
-  ReadTruth();
+  ReadKinematics();
+  const Command start = InitialCommand();
+  const AirRelativeMotion air = AirMotion();
+  rotor_ = std::make_unique<RotorSystem>(
+      params_, SteadyRotorSystem(params_, Eigen::Vector4d(start.collective, start.lon_cyclic, start.lat_cyclic, start.pedal), air));
+  UpdateLoads(air);
 }
 
 Plant::~Plant() = default;
@@ -68,38 +70,48 @@ void Plant::Step(const Command& command) {
   f_contact_ned_ = body_->skids->TotalForceNed();
   body_->skids->Clear();
   const TimeUs t_next = truth_.t_us + dt_us_;
-  servos_->Advance(truth_.t_us, t_next,
-                   Eigen::Vector4d(command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal));
+  wind_.Step(t_next, dt, -body_->rigid->State().p_ned.z());
+  const TimeUs t_now = truth_.t_us;
   truth_.t_us = t_next;
-  wind_.Step(t_next, SecondsFromUs(dt_us_), -body_->rigid->State().p_ned.z());
-  ReadTruth();
+  ReadKinematics();
+  const AirRelativeMotion air = AirMotion();
+  rotor_->Advance(t_now, t_next, Eigen::Vector4d(command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal),
+                  air);
+  UpdateLoads(air);
   CheckEnvelope();
 }
 
-void Plant::ReadTruth() {
+void Plant::ReadKinematics() {
   const BodyKinematics k = body_->rigid->State();
   truth_.p_ned = k.p_ned;
   truth_.v_ned = k.v_ned;
   truth_.q_body_to_ned = k.q_body_to_ned;
   truth_.omega_body = k.omega_body;
-
-  AirRelativeMotion air;
   truth_.wind_ned = wind_.wind_ned();
+}
+
+AirRelativeMotion Plant::AirMotion() const {
+  AirRelativeMotion air;
   air.v_air_body = truth_.q_body_to_ned.conjugate() * (truth_.v_ned - truth_.wind_ned);
   air.omega_body = truth_.omega_body;
   air.air_density = IsaDensity(params_.environment.ground_elevation_m - truth_.p_ned.z());
   air.hub_height_m = HubHeight(params_.main_rotor, -truth_.p_ned.z(), truth_.q_body_to_ned);
-  loads_ = ComputeLoads(params_, servos_->position(), air);
+  return air;
+}
 
+void Plant::UpdateLoads(const AirRelativeMotion& air) {
+  const RotorSystemState& x = rotor_->state();
+  loads_ = ComputeLoads(params_, x, air);
   // The IMU feels every non-gravity force: the aerodynamic loads and the ground's.
   truth_.f_specific_body = (loads_.f_body + truth_.q_body_to_ned.conjugate() * f_contact_ned_) / params_.mass.mass;
   truth_.a_ned = truth_.q_body_to_ned * truth_.f_specific_body +
                  Eigen::Vector3d(0, 0, params_.environment.gravity);
-  truth_.rotor_omega = params_.main_rotor.omega;
+  truth_.rotor_omega = x.engine.rotor_speed;
+  truth_.rotor_power_w = loads_.RotorPower(x.engine.rotor_speed);
   truth_.thrust = loads_.main_rotor.thrust;
   truth_.inflow = loads_.main_rotor.inflow;
-  truth_.beta_mbc = Eigen::Vector3d(loads_.main_rotor.beta0, loads_.main_rotor.beta1c, loads_.main_rotor.beta1s);
-  truth_.servo = servos_->position();
+  truth_.beta_mbc = x.rotor.beta;
+  truth_.servo = x.ServoPosition();
 }
 
 void Plant::CheckEnvelope() const {

@@ -1,14 +1,15 @@
 #pragma once
-// The helicopter: an ODE rigid body driven by the rotor, tail-rotor and fuselage loads, with
-// servo actuators integrated by CVODE. Starts trimmed in hover.
+// The helicopter: an ODE rigid body driven by the rotor, tail-rotor and fuselage loads; servos,
+// rotor flapping and inflow, rotor speed and engines integrated by CVODE across each step.
+// Starts trimmed in hover (or standing on the ground).
 #include <memory>
 #include <stdexcept>
 
 #include "core/signals.h"
 #include "core/truth.h"
-#include "sim/actuators.h"
 #include "sim/loads.h"
 #include "sim/params.h"
+#include "sim/rotor_system.h"
 #include "sim/trim.h"
 #include "sim/wind.h"
 
@@ -36,7 +37,8 @@ class DivergenceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Rigid body + actuators. One Step advances one dynamics tick.
+/// Rigid body + rotor system. One Step advances one dynamics tick: the body under the loads of
+/// the tick's start, then the rotor system with the body's new motion held, then the loads.
 class Plant {
  public:
   /// `seed` drives the wind's turbulence stream.
@@ -50,6 +52,8 @@ class Plant {
   void Step(const Command& command);
 
   const TruthState& truth() const { return truth_; }
+  /// Servo, rotor and engine states.
+  const RotorSystemState& rotor_state() const { return rotor_->state(); }
   const TrimResult& trim() const { return trim_; }
   /// The servo positions the run starts with: the trim in hover, flat pitch on the ground.
   Command InitialCommand() const;
@@ -59,7 +63,9 @@ class Plant {
   Command TrimCommand() const;
 
  private:
-  void ReadTruth();
+  void ReadKinematics();
+  AirRelativeMotion AirMotion() const;
+  void UpdateLoads(const AirRelativeMotion& air);
   void CheckEnvelope() const;
 
   struct Body;
@@ -67,7 +73,7 @@ class Plant {
   TimeUs dt_us_;
   TrimResult trim_;
   std::unique_ptr<Body> body_;
-  std::unique_ptr<ServoBank> servos_;
+  std::unique_ptr<RotorSystem> rotor_;
   WindModel wind_;
   Loads loads_;  ///< at the current state, applied over the next step
   Eigen::Vector3d f_contact_ned_{Eigen::Vector3d::Zero()};  ///< ground force of the last step [N]

@@ -148,7 +148,9 @@ TrimResult TrimFlight(const PlantParams& params, double air_density, double spee
   air.hub_height_m = HubHeight(params.main_rotor, cg_height_m, QuatFromEuler321({0.0, result.theta, result.phi}));
   result.v_body = air.v_air_body;
   result.cg_height_m = cg_height_m;
-  result.loads = ComputeLoads(params, result.servo, air);
+  result.rotor = QuasiSteadyMainRotor(params.main_rotor, MixControls(params.mixing, result.servo), air,
+                                      params.main_rotor.omega);
+  result.loads = ComputeLoads(params, MixControls(params.mixing, result.servo), air, result.rotor, params.main_rotor.omega);
   result.residual_norm = FlightResidual(params, air_density, speed_mps, x, cg_height_m).cwiseAbs().maxCoeff();
   if (result.servo.cwiseAbs().maxCoeff() > 1.0) {
     throw TrimError("trim at " + std::to_string(speed_mps) + " m/s needs servo positions beyond their travel (mass " +

@@ -22,6 +22,7 @@ struct TrimResult {
   double phi{0};    ///< roll attitude [rad]
   Eigen::Vector3d v_body{Eigen::Vector3d::Zero()};  ///< air velocity in body axes (zero in hover) [m/s]
   Loads loads;      ///< at the trim point
+  MainRotorState rotor;     ///< the quasi-steady flapping and inflow at the trim point
   double residual_norm{0};  ///< max-norm of the scaled force/moment residual
   double cg_height_m{kOutOfGroundEffect};  ///< the height it was trimmed at (ground effect)
 };

@@ -104,9 +104,10 @@ Eigen::Matrix<double, 8, 1> PadfieldState(const TruthState& t) {
 
 Eigen::Vector4d PitchVector(const BladePitch& b) { return {b.theta0, b.theta1s, b.theta1c, b.theta0_tail}; }
 
-// Drives the nonlinear plant (ODE body, CVODE servos) with a 1 s doublet on one servo channel
-// and x' = A x + B u with the blade-pitch deviations that came out of the servos; returns the
-// largest error of `state` relative to the largest nonlinear excursion over 2 s.
+// Drives the nonlinear plant (ODE body; servos, rotor, inflow and engines in CVODE) with a 1 s
+// doublet on one servo channel, and the full linear model x' = A x + B u with the commanded
+// blade-pitch deviation; returns the largest error of `state` relative to the largest
+// nonlinear excursion over 2 s.
 double DoubletError(int channel, double amplitude, int state) {
   constexpr TimeUs kDtUs = 1000;
   constexpr double kDt = 1e-3;
@@ -114,19 +115,20 @@ double DoubletError(int channel, double amplitude, int state) {
   const InitialCondition initial;
   Plant plant(params, initial, kDtUs);
   const double rho = IsaDensity(initial.altitude_m);
-  const LinearModel model = LinearizeHover(params, plant.trim(), rho);
+  const FullLinearModel model = LinearizeTrimFull(params, plant.trim(), rho);
   const Eigen::Vector4d pitch0 = PitchVector(MixControls(params.mixing, plant.trim().servo));
   const Eigen::Matrix<double, 8, 1> x_trim = PadfieldState(plant.truth());
-  Eigen::Matrix<double, 8, 1> x_lin = Eigen::Matrix<double, 8, 1>::Zero();
+  Eigen::VectorXd x_lin = Eigen::VectorXd::Zero(model.a.rows());
   double max_excursion = 0, max_error = 0;
   for (int k = 0; k < 2000; ++k) {
     Command c = plant.TrimCommand();
     const double pulse = k < 500 ? amplitude : (k < 1000 ? -amplitude : 0.0);
     double* channels[4] = {&c.collective, &c.lon_cyclic, &c.lat_cyclic, &c.pedal};
     *channels[channel] += pulse;
-    const Eigen::Vector4d du = PitchVector(MixControls(params.mixing, plant.truth().servo)) - pitch0;
-    // Midpoint (RK2) step of the linear model with the input held over the tick, as ODE does.
-    const Eigen::Matrix<double, 8, 1> mid = x_lin + 0.5 * kDt * (model.a * x_lin + model.b * du);
+    const Eigen::Vector4d du =
+        PitchVector(MixControls(params.mixing, Eigen::Vector4d(c.collective, c.lon_cyclic, c.lat_cyclic, c.pedal))) - pitch0;
+    // Midpoint (RK2) step with the command held over the tick, as the plant holds it.
+    const Eigen::VectorXd mid = x_lin + 0.5 * kDt * (model.a * x_lin + model.b * du);
     x_lin += kDt * (model.a * mid + model.b * du);
     plant.Step(c);
     const double nonlinear = PadfieldState(plant.truth())[state] - x_trim[state];
@@ -137,15 +139,41 @@ double DoubletError(int channel, double amplitude, int state) {
   return max_error / max_excursion;
 }
 
-TEST(LinearizeTest, PredictsNonlinearDoubletResponses) {
+TEST(LinearizeTest, FullModelPredictsNonlinearDoubletResponses) {
   // GIVEN small doublets (2 % of the servo travel) on each control in turn
-  // THEN over 2 s the linear model follows the nonlinear plant's primary response within 10 %
+  // THEN over 2 s the full linear model follows the nonlinear plant's primary response within 10 %
   constexpr double kRelativeTol = 0.10;  // the acceptance band
   constexpr double kAmplitude = 0.02;
   EXPECT_LT(DoubletError(0, kAmplitude, kW), kRelativeTol) << "collective -> w";
   EXPECT_LT(DoubletError(1, kAmplitude, kQ), kRelativeTol) << "longitudinal cyclic -> q";
   EXPECT_LT(DoubletError(2, kAmplitude, kP), kRelativeTol) << "lateral cyclic -> p";
   EXPECT_LT(DoubletError(3, kAmplitude, kR), kRelativeTol) << "pedal -> r";
+}
+
+TEST(LinearizeTest, FullModelReducesToTheQuasiSteadyModelAtLowFrequency) {
+  // GIVEN the hover trim, the rotor speed held (the 8-state model has no engine)
+  PlantParams params;
+  params.engine.hold_rotor_speed = true;
+  const TrimResult trim = TrimHover(params, kSeaLevelDensity);
+  // WHEN both models are linearized
+  const LinearModel quasi_steady = LinearizeTrim(params, trim, kSeaLevelDensity);
+  const FullLinearModel full = LinearizeTrimFull(params, trim, kSeaLevelDensity);
+  ASSERT_EQ(full.a.rows(), 25);
+  // THEN the slow rigid-body modes (below 1 rad/s: heave, yaw, the hover oscillations) of the
+  // 8-state model are in the full model: the rotor's (10..100 rad/s) are fast enough to be
+  // residualized there. The faster roll and pitch subsidences couple with the regressing flap
+  // mode and are not compared.
+  constexpr double kSlowMode = 1.0;   // [rad/s]
+  constexpr double kResidualizationTol = 0.05;  // relative: the rotor's lag, ~ |lambda| / 10 rad/s
+  int compared = 0;
+  for (const auto& e : quasi_steady.eigenvalues) {
+    if (std::abs(e) > kSlowMode) continue;
+    double nearest = 1e9;
+    for (const auto& f : full.eigenvalues) nearest = std::min(nearest, std::abs(f - e));
+    EXPECT_LT(nearest / std::abs(e), kResidualizationTol) << e;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 6);
 }
 
 }  // namespace

@@ -3,7 +3,11 @@
 // flap frequency ratio 1.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 
 #include "core/rotation.h"
 #include "sim/loads.h"
@@ -18,9 +22,11 @@ constexpr double kSeaLevelDensity = 1.225;
 constexpr double kQuadratureTol = 1e-12;
 
 // A rotor whose shaft axes are the body axes at the CG: no tilt, no lever arm, so the hub's
-// motion is the body's (the closed forms are written in shaft axes).
+// motion is the body's (the closed forms are written in shaft axes), with uniform inflow (the
+// classical closed forms'; Pitt-Peters's harmonics have their own tests below).
 MainRotorParams ShaftAtCg() {
   MainRotorParams p;
+  p.harmonic_inflow = false;
   p.shaft_tilt_deg = 0.0;
   p.p_hub_in_body = Eigen::Vector3d::Zero();
   return p;
@@ -229,6 +235,191 @@ TEST(MainRotorTest, IsDeterministicAndSmoothInSpeed) {
   constexpr double kSmoothTol = 1e-3;  // dT/du ~ 100 N/(m/s): 1e-4 N per micro-step, plus round-off
   EXPECT_NEAR(c.thrust, a.thrust, kSmoothTol);
   EXPECT_NE(c.thrust, a.thrust);
+}
+
+// ---- Rotor dynamics and Pitt-Peters inflow ----
+
+TEST(RotorDynamicsTest, EquilibriumHasZeroRatesAndTheSameLoadsAsTheQuasiSteadyRotor) {
+  // GIVEN the BO 105 rotor (spring hub, shaft tilt, hub offset, Pitt-Peters) in a general motion
+  // near the ground: forward and side speed, climb, rates
+  const MainRotorParams p;
+  BladePitch pitch;
+  pitch.theta0 = Rad(12.0);
+  pitch.theta1s = Rad(-3.0);
+  pitch.theta1c = Rad(0.8);
+  AirRelativeMotion air;
+  air.v_air_body = Eigen::Vector3d(25.0, 3.0, -1.0);
+  air.omega_body = Eigen::Vector3d(0.1, -0.05, 0.2);
+  air.hub_height_m = 6.0;
+  // WHEN the equilibrium (affine flapping, Newton on the inflow) is evaluated by the one-pass
+  // dynamic model
+  const MainRotorState x = QuasiSteadyMainRotor(p, pitch, air, p.omega);
+  MainRotorRates rates;
+  const MainRotorLoads loads = EvaluateMainRotor(p, pitch, air, x, p.omega, &rates);
+  // THEN every state rate vanishes: the two computations agree
+  constexpr double kAccelTol = 1e-8;  // [rad/s^2] against flap accelerations ~ Omega^2 beta ~ 100
+  constexpr double kInflowRateTol = 1e-10;  // [1/s] against ~ Omega lambda ~ 2
+  EXPECT_LT(rates.beta.norm(), 1e-15);
+  EXPECT_LT(rates.beta_rate.cwiseAbs().maxCoeff(), kAccelTol);
+  EXPECT_LT(rates.inflow.cwiseAbs().maxCoeff(), kInflowRateTol);
+  // AND the quasi-steady loads are the equilibrium's
+  const MainRotorLoads qs = ComputeMainRotor(p, pitch, air);
+  EXPECT_EQ(qs.thrust, loads.thrust);
+  EXPECT_EQ(qs.tau_body, loads.tau_body);
+  EXPECT_GT(x.inflow.tail<2>().norm(), 1e-3);  // the harmonics are there
+}
+
+// Finite-difference Jacobian of the rotor's rates in (beta, beta_rate) [6] or inflow [3],
+// everything else held.
+Eigen::MatrixXd RotorJacobian(const MainRotorParams& p, const BladePitch& pitch, const AirRelativeMotion& air,
+                              const MainRotorState& x0, bool inflow) {
+  const int n = inflow ? 3 : 6;
+  Eigen::MatrixXd j(n, n);
+  const auto rates_at = [&](const MainRotorState& x) {
+    MainRotorRates r;
+    EvaluateMainRotor(p, pitch, air, x, p.omega, &r);
+    Eigen::VectorXd out(n);
+    if (inflow) out = r.inflow;
+    else out << r.beta, r.beta_rate;
+    return out;
+  };
+  constexpr double kStep = 1e-6;
+  for (int k = 0; k < n; ++k) {
+    MainRotorState plus = x0, minus = x0;
+    if (inflow) {
+      plus.inflow[k] += kStep;
+      minus.inflow[k] -= kStep;
+    } else if (k < 3) {
+      plus.beta[k] += kStep;
+      minus.beta[k] -= kStep;
+    } else {
+      plus.beta_rate[k - 3] += kStep;
+      minus.beta_rate[k - 3] -= kStep;
+    }
+    j.col(k) = (rates_at(plus) - rates_at(minus)) / (2.0 * kStep);
+  }
+  return j;
+}
+
+std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXd& m) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(m);
+  std::vector<std::complex<double>> e(solver.eigenvalues().data(), solver.eigenvalues().data() + m.rows());
+  std::sort(e.begin(), e.end(), [](const auto& a, const auto& b) { return a.imag() < b.imag(); });
+  return e;
+}
+
+TEST(RotorDynamicsTest, HoverFlapModesMatchTheClosedForm) {
+  // GIVEN the centre-spring rotor in hover, inflow held
+  const MainRotorParams p = ShaftAtCg();
+  BladePitch pitch;
+  pitch.theta0 = Rad(14.0);
+  const AirRelativeMotion air;
+  const MainRotorState x0 = QuasiSteadyMainRotor(p, pitch, air, p.omega);
+  // WHEN the flapping equations are linearized
+  const auto eigenvalues = SortedEigenvalues(RotorJacobian(p, pitch, air, x0, false));
+  // THEN coning and the two cyclic modes are Padfield's (sec. 3.2.1): damping gamma/16 Omega,
+  // frequencies omega_b, 1 + omega_b and omega_b - 1 (per rev) with
+  // omega_b = sqrt(lambda_beta^2 - (gamma/16)^2), as complex pairs in the non-rotating frame
+  const double g16 = p.LockNumber(kSeaLevelDensity) / 16.0;
+  const double wb = std::sqrt(p.FlapFrequencyRatioSquared() - g16 * g16);
+  const double expected_imag[6] = {-(1 + wb), -wb, -(wb - 1), wb - 1, wb, 1 + wb};
+  constexpr double kModeTol = 1e-6;  // [rad/s] finite differences of an exactly linear system
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(eigenvalues[i].real(), -g16 * p.omega, kModeTol) << i;
+    EXPECT_NEAR(eigenvalues[i].imag(), expected_imag[i] * p.omega, kModeTol) << i;
+  }
+}
+
+TEST(RotorDynamicsTest, HoverInflowTimeConstantsMatchPittPeters) {
+  // GIVEN the rotor in hover with its flapping held
+  MainRotorParams p = ShaftAtCg();
+  p.harmonic_inflow = true;
+  BladePitch pitch;
+  pitch.theta0 = Rad(14.0);
+  const AirRelativeMotion air;
+  const MainRotorState x0 = QuasiSteadyMainRotor(p, pitch, air, p.omega);
+  // WHEN the inflow equations are linearized
+  const Eigen::MatrixXd j = RotorJacobian(p, pitch, air, x0, true);
+  // THEN uniform: -Omega (sigma a / 4 + 4 nu0) / (8 / 3 pi) (the blade element's thrust falls by
+  // sigma a / 4 per unit inflow, momentum's 2 nu0^2 rises by 4 nu0); harmonics: -Omega (sigma a / 16
+  // + nu0) / (16 / 45 pi), decoupled in hover
+  const double nu0 = x0.inflow[0];
+  const double half_sigma_a = 0.5 * p.Solidity() * p.lift_slope;
+  constexpr double kRateTol = 1e-5;  // [1/s] of ~10-30 1/s: finite-difference curvature
+  EXPECT_NEAR(j(0, 0), -p.omega * (half_sigma_a / 2.0 + 4.0 * nu0) / (8.0 / (3.0 * kPi)), kRateTol);
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_NEAR(j(k, k), -p.omega * (half_sigma_a / 8.0 + nu0) / (16.0 / (45.0 * kPi)), kRateTol) << k;
+  }
+  EXPECT_NEAR(j(1, 2), 0.0, kRateTol);
+  EXPECT_NEAR(j(0, 1), 0.0, kRateTol);
+}
+
+TEST(RotorDynamicsTest, HoverHarmonicInflowFollowsTheDiscMoment) {
+  // GIVEN the spring rotor in hover with cyclic and rates, Pitt-Peters inflow
+  MainRotorParams p = ShaftAtCg();
+  p.harmonic_inflow = true;
+  BladePitch pitch;
+  pitch.theta0 = Rad(14.0);
+  pitch.theta1s = Rad(1.5);
+  pitch.theta1c = Rad(-0.7);
+  AirRelativeMotion air;
+  air.omega_body = Eigen::Vector3d(0.2, -0.1, 0.0);
+  // WHEN at equilibrium
+  const MainRotorState x = QuasiSteadyMainRotor(p, pitch, air, p.omega);
+  // THEN the hover harmonic balance holds with the inflow gradient acting as an aerodynamic
+  // rate (U_P gains r (nu1c cos + nu1s sin), as -r (q cos + p sin)): with g = gamma/8,
+  // s = lambda_beta^2 - 1, q_a = q - nu1c, p_a = p - nu1s:
+  //   s b1c + g b1s = g (theta1c + q_a) + 2 p,   -g b1c + s b1s = g (theta1s + p_a) - 2 q
+  // and Pitt-Peters in hover gives nu1c = C_Mc / nu0, nu1s = C_Ms / nu0 with the disc moments
+  // C_Mc = sigma a / 16 (theta1c + q_a - b1s), C_Ms = sigma a / 16 (theta1s + p_a + b1c)
+  const double s = p.FlapFrequencyRatioSquared() - 1.0;
+  const double g = p.LockNumber(kSeaLevelDensity) / 8.0;
+  const double k = 0.5 * p.Solidity() * p.lift_slope / 8.0 / x.inflow[0];
+  const double pb = air.omega_body.x() / p.omega, qb = air.omega_body.y() / p.omega;
+  // Unknowns (b1c, b1s, nu1c, nu1s).
+  Eigen::Matrix4d a;
+  Eigen::Vector4d rhs;
+  a << s, g, g, 0, -g, s, 0, g, 0, k, 1 + k, 0, -k, 0, 0, 1 + k;
+  rhs << g * (pitch.theta1c + qb) + 2 * pb, g * (pitch.theta1s + pb) - 2 * qb, k * (pitch.theta1c + qb),
+      k * (pitch.theta1s + pb);
+  const Eigen::Vector4d expected = a.partialPivLu().solve(rhs);
+  EXPECT_NEAR(x.beta[1], expected[0], kQuadratureTol);
+  EXPECT_NEAR(x.beta[2], expected[1], kQuadratureTol);
+  EXPECT_NEAR(x.inflow[1], expected[2], kQuadratureTol);
+  EXPECT_NEAR(x.inflow[2], expected[3], kQuadratureTol);
+  // AND the gradient follows the loading: the disc's forward tilt command loads the tail side
+  EXPECT_NE(x.inflow[1], 0.0);
+}
+
+TEST(RotorDynamicsTest, ForwardFlightInflowHasPittPetersLongitudinalGradient) {
+  // GIVEN an articulated rotor (no spring: no steady disc moment) at mu = 0.15 with sideslip
+  MainRotorParams p = ShaftAtCg();
+  p.harmonic_inflow = true;
+  p.hub_stiffness = 0.0;
+  const double omega_r = p.omega * p.radius;
+  BladePitch pitch;
+  pitch.theta0 = Rad(10.0);
+  pitch.theta1s = Rad(-3.0);
+  AirRelativeMotion air;
+  const Eigen::Vector3d mu(0.12, -0.09, 0.005);
+  air.v_air_body = mu * omega_r;
+  // WHEN at equilibrium
+  const MainRotorState x = QuasiSteadyMainRotor(p, pitch, air, p.omega);
+  const MainRotorLoads loads = EvaluateMainRotor(p, pitch, air, x, p.omega);
+  // THEN the uniform part satisfies Glauert, and the gradient lies along the wind with
+  // magnitude 15 pi / 32 tan(chi / 2) nu0 (Pitt and Peters; Coleman's kappa), larger downstream:
+  // (nu1c, nu1s) = kappa nu0 (mu_x, -mu_y) / mu (downstream is psi with (-cos, sin) along -mu)
+  const double ct = ThrustCoefficient(p, loads.thrust, kSeaLevelDensity);
+  const double mu_xy = mu.head<2>().norm();
+  const double through = x.inflow[0] - mu.z();
+  constexpr double kInflowTol = 1e-12;
+  EXPECT_NEAR(x.inflow[0], ct / (2.0 * std::hypot(mu_xy, through)), kInflowTol);
+  const double tan_half_chi = mu_xy / (std::hypot(mu_xy, through) + through);
+  const double kappa = 15.0 * kPi / 32.0 * tan_half_chi;
+  // The model smooths |through-flow| by 1e-3 in the skew angle: 1e-3 relative here.
+  constexpr double kSkewTol = 1e-3;
+  EXPECT_NEAR(x.inflow[1], kappa * x.inflow[0] * mu.x() / mu_xy, kSkewTol * std::abs(x.inflow[1]));
+  EXPECT_NEAR(x.inflow[2], -kappa * x.inflow[0] * mu.y() / mu_xy, kSkewTol * std::abs(x.inflow[2]));
 }
 
 }  // namespace

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/rotation.h"
-#include "sim/actuators.h"
+#include "sim/rotor_system.h"
 #include "sim/atmosphere.h"
 
 namespace heli::sim {
@@ -15,10 +15,17 @@ namespace {
 
 constexpr TimeUs kDtUs = 1000;
 
-TEST(ServoBankTest, SmallStepFollowsTheSecondOrderClosedForm) {
+// Servos at rest at `position`, the rotor in equilibrium in still air: the servos' own
+// dynamics do not depend on the rotor's.
+RotorSystem ServosAt(const PlantParams& plant, const Eigen::Vector4d& position) {
+  return RotorSystem(plant, SteadyRotorSystem(plant, position, AirRelativeMotion{}));
+}
+
+TEST(ServoTest, SmallStepFollowsTheSecondOrderClosedForm) {
   // GIVEN servos at rest and a step small enough that the rate limit is never reached
-  const ActuatorParams params;
-  ServoBank servos(params, Eigen::Vector4d::Zero());
+  const PlantParams plant;
+  const ActuatorParams& params = plant.actuators;
+  RotorSystem servos = ServosAt(plant, Eigen::Vector4d::Zero());
   constexpr double kStep = 0.01;
   const Eigen::Vector4d step = Eigen::Vector4d::Constant(kStep);
   const double w = params.natural_frequency_rad_s, z = params.damping_ratio;
@@ -26,24 +33,25 @@ TEST(ServoBankTest, SmallStepFollowsTheSecondOrderClosedForm) {
   // THEN every millisecond the position is the underdamped step response
   constexpr double kTol = 1e-7;  // CVODE tolerances, relative to a 0.01 step
   for (int k = 0; k < 200; ++k) {
-    servos.Advance(k * kDtUs, (k + 1) * kDtUs, step);
+    servos.Advance(k * kDtUs, (k + 1) * kDtUs, step, AirRelativeMotion{});
     const double t = (k + 1) * 1e-3;
     const double x = kStep * (1 - std::exp(-z * w * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t)));
-    ASSERT_NEAR(servos.position()[0], x, kTol) << "t = " << t;
+    ASSERT_NEAR(servos.state().ServoPosition()[0], x, kTol) << "t = " << t;
   }
 }
 
-TEST(ServoBankTest, LargeStepIsRateLimitedAndStopsAtTheTravelLimit) {
+TEST(ServoTest, LargeStepIsRateLimitedAndStopsAtTheTravelLimit) {
   // GIVEN a full-travel step from -1 to a command beyond +1
-  const ActuatorParams params;
-  ServoBank servos(params, Eigen::Vector4d::Constant(-1.0));
+  const PlantParams plant;
+  const ActuatorParams& params = plant.actuators;
+  RotorSystem servos = ServosAt(plant, Eigen::Vector4d::Constant(-1.0));
   const Eigen::Vector4d beyond = Eigen::Vector4d::Constant(1.5);  // clamped to +1
   double max_rate = 0, max_position = -1, previous = -1;
   for (int k = 0; k < 2000; ++k) {
-    servos.Advance(k * kDtUs, (k + 1) * kDtUs, beyond);
-    max_rate = std::max(max_rate, (servos.position()[0] - previous) / 1e-3);
-    max_position = std::max(max_position, servos.position()[0]);
-    previous = servos.position()[0];
+    servos.Advance(k * kDtUs, (k + 1) * kDtUs, beyond, AirRelativeMotion{});
+    max_rate = std::max(max_rate, (servos.state().ServoPosition()[0] - previous) / 1e-3);
+    max_position = std::max(max_position, servos.state().ServoPosition()[0]);
+    previous = servos.state().ServoPosition()[0];
   }
   // THEN it moves no faster than the rate limit, reaches it, and never passes the stop
   constexpr double kRateTol = 1e-4;  // [1/s] CVODE error at the limit corner: 1e-8 of position per 1 ms tick
@@ -51,7 +59,7 @@ TEST(ServoBankTest, LargeStepIsRateLimitedAndStopsAtTheTravelLimit) {
   EXPECT_GT(max_rate, 0.99 * params.rate_limit_per_s);
   constexpr double kStopTol = 1e-6;
   EXPECT_LE(max_position, 1.0 + kStopTol);
-  EXPECT_NEAR(servos.position()[0], 1.0, 1e-3);
+  EXPECT_NEAR(servos.state().ServoPosition()[0], 1.0, 1e-3);
 }
 
 TEST(PlantTest, TrimmedHoverStaysPut) {

@@ -1,0 +1,167 @@
+#include "sim/rotor_system.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "core/check.h"
+#include "sim/actuators.h"
+
+namespace heli::sim {
+namespace {
+
+// CVODE's tolerances: relative, and absolute per state group at ~1e-6 of each one's scale
+// (servo travel 1, flapping 0.05 rad, flap rates 1 rad/s, inflow 0.05, Omega 44 rad/s, torque
+// 8000 N m).
+constexpr double kRelativeTol = 1e-7;
+constexpr double kServoTol = 1e-10, kFlapTol = 1e-9, kFlapRateTol = 1e-7, kInflowTol = 1e-10;
+constexpr double kSpeedTol = 1e-7, kTorqueTol = 1e-4;
+constexpr int kMaxStepsPerTick = 5000;
+constexpr int kFixedPointAcceleration = 0;  // plain fixed-point iteration (Adams' corrector)
+
+void CheckFlag(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed, flag " + std::to_string(flag));
+}
+
+}  // namespace
+
+Eigen::Vector4d RotorSystemState::ServoPosition() const { return servo_piston.unaryExpr(&ServoOutput); }
+
+RotorSystemState::Vector RotorSystemState::AsVector() const {
+  Vector x;
+  x << servo_piston, servo_rate, rotor.beta, rotor.beta_rate, rotor.inflow, engine.AsVector();
+  return x;
+}
+
+RotorSystemState RotorSystemState::FromVector(const Vector& x) {
+  RotorSystemState s;
+  s.servo_piston = x.segment<4>(0);
+  s.servo_rate = x.segment<4>(4);
+  s.rotor.beta = x.segment<3>(8);
+  s.rotor.beta_rate = x.segment<3>(11);
+  s.rotor.inflow = x.segment<3>(14);
+  s.engine = EngineState::FromVector(x.segment<3>(17));
+  return s;
+}
+
+RotorSystemState::Vector RotorSystemDerivative(const PlantParams& p, const RotorSystemState& x,
+                                               const Eigen::Vector4d& servo_command, const AirRelativeMotion& air) {
+  RotorSystemState::Vector d;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d s = ServoDerivative(p.actuators, servo_command[i], x.servo_piston[i], x.servo_rate[i]);
+    d[i] = s[0];
+    d[4 + i] = s[1];
+  }
+  const BladePitch pitch = MixControls(p.mixing, x.ServoPosition());
+  MainRotorRates rates;
+  const double omega = x.engine.rotor_speed;
+  const MainRotorLoads main = EvaluateMainRotor(p.main_rotor, pitch, air, x.rotor, omega, &rates);
+  const double tail_speed = p.tail_rotor.omega * omega / p.main_rotor.omega;
+  const TailRotorLoads tail = ComputeTailRotor(p.tail_rotor, pitch.theta0_tail, air, tail_speed);
+  // Both rotors' load on the main shaft: the tail rotor's torque through the gear ratio.
+  const double load_torque = main.torque + tail.torque * tail_speed / omega;
+  d.segment<3>(8) = rates.beta;
+  d.segment<3>(11) = rates.beta_rate;
+  d.segment<3>(14) = rates.inflow;
+  d.segment<3>(17) = EngineDerivative(p.engine, p.main_rotor.omega, x.engine, load_torque);
+  return d;
+}
+
+RotorSystemState SteadyRotorSystem(const PlantParams& p, const Eigen::Vector4d& servo, const AirRelativeMotion& air) {
+  RotorSystemState x;
+  x.servo_piston = servo;
+  const double omega = p.main_rotor.omega;
+  x.rotor = QuasiSteadyMainRotor(p.main_rotor, MixControls(p.mixing, servo), air, omega);
+  const Loads loads = ComputeLoads(p, MixControls(p.mixing, servo), air, x.rotor, omega);
+  x.engine = TrimEngine(p.engine, omega, loads.RotorPower(omega) / omega);
+  return x;
+}
+
+Loads ComputeLoads(const PlantParams& p, const RotorSystemState& x, const AirRelativeMotion& air) {
+  return ComputeLoads(p, MixControls(p.mixing, x.ServoPosition()), air, x.rotor, x.engine.rotor_speed);
+}
+
+struct RotorSystem::Solver {
+  SUNContext context{nullptr};
+  N_Vector y{nullptr};
+  N_Vector abstol{nullptr};
+  SUNNonlinearSolver nonlinear{nullptr};
+  void* cvode{nullptr};
+  bool started{false};
+  const PlantParams* params{nullptr};
+  Eigen::Vector4d command{Eigen::Vector4d::Zero()};  ///< held over the current interval
+  AirRelativeMotion air;                              ///< held over the current interval
+
+  ~Solver() {
+    if (cvode) CVodeFree(&cvode);
+    if (nonlinear) SUNNonlinSolFree(nonlinear);
+    if (abstol) N_VDestroy(abstol);
+    if (y) N_VDestroy(y);
+    if (context) SUNContext_Free(&context);
+  }
+};
+
+namespace {
+
+int Rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
+  const auto* solver = static_cast<const RotorSystem::Solver*>(user);
+  const Eigen::Map<const RotorSystemState::Vector> x(N_VGetArrayPointer(y));
+  const RotorSystemState::Vector d =
+      RotorSystemDerivative(*solver->params, RotorSystemState::FromVector(x), solver->command, solver->air);
+  if (!d.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
+  Eigen::Map<RotorSystemState::Vector>(N_VGetArrayPointer(ydot)) = d;
+  return 0;
+}
+
+}  // namespace
+
+RotorSystem::RotorSystem(const PlantParams& params, const RotorSystemState& initial)
+    : state_(initial), solver_(std::make_unique<Solver>()) {
+  Solver& s = *solver_;
+  CheckFlag(SUNContext_Create(nullptr, &s.context), "SUNContext_Create");
+  s.params = &params;
+  s.y = N_VNew_Serial(RotorSystemState::kSize, s.context);
+  s.abstol = N_VNew_Serial(RotorSystemState::kSize, s.context);
+  CheckFlag(N_VEnableFusedOps_Serial(s.y, SUNTRUE), "N_VEnableFusedOps_Serial");  // fewer passes per step
+  RotorSystemState tol;
+  tol.servo_piston.setConstant(kServoTol);
+  tol.servo_rate.setConstant(kServoTol);
+  tol.rotor.beta.setConstant(kFlapTol);
+  tol.rotor.beta_rate.setConstant(kFlapRateTol);
+  tol.rotor.inflow.setConstant(kInflowTol);
+  tol.engine = {kSpeedTol, kTorqueTol, kTorqueTol};
+  Eigen::Map<RotorSystemState::Vector>(N_VGetArrayPointer(s.abstol)) = tol.AsVector();
+  s.cvode = CVodeCreate(CV_ADAMS, s.context);
+  HELI_CHECK(s.cvode != nullptr, "CVodeCreate");
+  s.nonlinear = SUNNonlinSol_FixedPoint(s.y, kFixedPointAcceleration, s.context);
+}
+
+RotorSystem::~RotorSystem() = default;
+
+void RotorSystem::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command,
+                          const AirRelativeMotion& air) {
+  Solver& s = *solver_;
+  const double t0 = SecondsFromUs(t_from_us);
+  const double t1 = SecondsFromUs(t_to_us);
+  s.air = air;
+  s.command = command.cwiseMax(-1.0).cwiseMin(1.0);
+  if (!s.started) {  // CVODE starts at the first interval's beginning
+    Eigen::Map<RotorSystemState::Vector>(N_VGetArrayPointer(s.y)) = state_.AsVector();
+    CheckFlag(CVodeInit(s.cvode, Rhs, t0, s.y), "CVodeInit");
+    CheckFlag(CVodeSetNonlinearSolver(s.cvode, s.nonlinear), "CVodeSetNonlinearSolver");
+    CheckFlag(CVodeSVtolerances(s.cvode, kRelativeTol, s.abstol), "CVodeSVtolerances");
+    CheckFlag(CVodeSetMaxNumSteps(s.cvode, kMaxStepsPerTick), "CVodeSetMaxNumSteps");
+    CheckFlag(CVodeSetUserData(s.cvode, solver_.get()), "CVodeSetUserData");
+    s.started = true;
+  }
+  CheckFlag(CVodeSetStopTime(s.cvode, t1), "CVodeSetStopTime");
+  sunrealtype t_reached = t0;
+  CheckFlag(CVode(s.cvode, t1, s.y, &t_reached, CV_NORMAL), "CVode");
+  state_ = RotorSystemState::FromVector(Eigen::Map<const RotorSystemState::Vector>(N_VGetArrayPointer(s.y)));
+}
+
+}  // namespace heli::sim

@@ -1,0 +1,62 @@
+#pragma once
+// The states that CVODE integrates across each dynamics step, with the rigid body's motion
+// held over it: the four servos, the main rotor's flapping and inflow, rotor speed and engines.
+#include <Eigen/Core>
+#include <memory>
+
+#include "core/time.h"
+#include "sim/engine.h"
+#include "sim/loads.h"
+#include "sim/main_rotor.h"
+#include "sim/params.h"
+
+namespace heli::sim {
+
+/// Servo, rotor and engine states.
+struct RotorSystemState {
+  static constexpr int kSize = 20;  ///< servo position and rate (8), rotor (9), engine (3)
+  using Vector = Eigen::Matrix<double, kSize, 1>;
+
+  Eigen::Vector4d servo_piston{Eigen::Vector4d::Zero()};  ///< Command order, normalized (ServoOutput)
+  Eigen::Vector4d servo_rate{Eigen::Vector4d::Zero()};    ///< internal rate, before the rate limit [1/s]
+  MainRotorState rotor;
+  EngineState engine;
+
+  Eigen::Vector4d ServoPosition() const;  ///< the servos' outputs, held at the stops
+  Vector AsVector() const;
+  static RotorSystemState FromVector(const Vector& x);
+};
+
+/// Time derivative of the state under the servo command, with the body moving as `air` says.
+RotorSystemState::Vector RotorSystemDerivative(const PlantParams& p, const RotorSystemState& x,
+                                               const Eigen::Vector4d& servo_command, const AirRelativeMotion& air);
+
+/// The equilibrium for servos at rest at `servo` (within -1..1) and the body moving as `air` says: the
+/// quasi-steady rotor at the nominal speed and the engines carrying its torque.
+RotorSystemState SteadyRotorSystem(const PlantParams& p, const Eigen::Vector4d& servo, const AirRelativeMotion& air);
+
+/// Loads of the airframe with the rotor in this state (blade pitch from the servo positions).
+Loads ComputeLoads(const PlantParams& p, const RotorSystemState& x, const AirRelativeMotion& air);
+
+/// CVODE (Adams, fixed-point iteration: the system is not stiff at a 1 ms step) over the state.
+class RotorSystem {
+ public:
+  RotorSystem(const PlantParams& params, const RotorSystemState& initial);
+  ~RotorSystem();
+  RotorSystem(const RotorSystem&) = delete;
+  RotorSystem& operator=(const RotorSystem&) = delete;
+
+  /// Integrates from t_from to t_to with the command and the body's motion held. Input steps
+  /// (a new command, the body's new motion) are left to CVODE's error control: restarting at
+  /// each would cost more than the few rejected steps they cause. `params` must outlive this.
+  void Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command, const AirRelativeMotion& air);
+  const RotorSystemState& state() const { return state_; }
+
+  struct Solver;  ///< CVODE memory and the held inputs (rotor_system.cpp)
+
+ private:
+  RotorSystemState state_;
+  std::unique_ptr<Solver> solver_;
+};
+
+}  // namespace heli::sim
