@@ -21,6 +21,7 @@ struct TruthState {
   Eigen::Vector3d a_ned{Eigen::Vector3d::Zero()};           ///< CG acceleration [m/s^2]
   Eigen::Quaterniond q_body_to_ned{Eigen::Quaterniond::Identity()};
   Eigen::Vector3d omega_body{Eigen::Vector3d::Zero()};      ///< [rad/s]
+  Eigen::Vector3d omega_dot_body{Eigen::Vector3d::Zero()};  ///< angular acceleration [rad/s^2]
   Eigen::Vector3d f_specific_body{Eigen::Vector3d::Zero()}; ///< non-gravity force / mass [m/s^2]
   Eigen::Vector3d wind_ned{Eigen::Vector3d::Zero()};        ///< the air's velocity at the body [m/s]
   double rotor_omega{0};       ///< main-rotor speed [rad/s]

@@ -52,8 +52,7 @@ AirRelativeMotion AirMotion(const PlantParams& params, const RigidBodyState& x, 
 // d/dt [u v w p q r phi theta] under the loads and gravity.
 Eigen::Matrix<double, 8, 1> RigidBodyDynamics(const PlantParams& params, const RigidBodyState& x, const Loads& loads) {
   const MassParams& m = params.mass;
-  Eigen::Matrix3d inertia;
-  inertia << m.ixx, 0, -m.ixz, 0, m.iyy, 0, -m.ixz, 0, m.izz;
+  const Eigen::Matrix3d inertia = m.InertiaTensor();
   const Eigen::Quaterniond q_body_to_ned = QuatFromEuler321({0.0, x.theta, x.phi});
   const Eigen::Vector3d g_body = q_body_to_ned.conjugate() * Eigen::Vector3d(0, 0, params.environment.gravity);
   const Eigen::Vector3d& v = x.v_body;

@@ -46,6 +46,12 @@ std::vector<std::string> MainRotorParams::Validate() const {
   return p.Take();
 }
 
+Eigen::Matrix3d MassParams::InertiaTensor() const {
+  Eigen::Matrix3d i;
+  i << ixx, 0, -ixz, 0, iyy, 0, -ixz, 0, izz;
+  return i;
+}
+
 double MainRotorParams::Solidity() const { return blades * chord / (kPi * radius); }
 
 double MainRotorParams::LockNumber(double air_density) const {

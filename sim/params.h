@@ -23,6 +23,7 @@ struct MassParams {
     v("mass", mass); v("ixx", ixx); v("iyy", iyy); v("izz", izz); v("ixz", ixz);
   }
   std::vector<std::string> Validate() const;
+  Eigen::Matrix3d InertiaTensor() const;  ///< about the CG, body axes (xz element -ixz)
 };
 
 /// Hingeless main rotor: centre-spring equivalent, blade element, Pitt-Peters inflow.

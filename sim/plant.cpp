@@ -68,6 +68,7 @@ void Plant::Step(const Command& command) {
   contacts_ = body_->skids->Collide(dt);
   body_->rigid->Step(dt);
   f_contact_ned_ = body_->skids->TotalForceNed();
+  tau_contact_ned_ = body_->skids->TotalTorqueNed();
   body_->skids->Clear();
   const TimeUs t_next = truth_.t_us + dt_us_;
   wind_.Step(t_next, dt, -body_->rigid->State().p_ned.z());
@@ -106,6 +107,11 @@ void Plant::UpdateLoads(const AirRelativeMotion& air) {
   truth_.f_specific_body = (loads_.f_body + truth_.q_body_to_ned.conjugate() * f_contact_ned_) / params_.mass.mass;
   truth_.a_ned = truth_.q_body_to_ned * truth_.f_specific_body +
                  Eigen::Vector3d(0, 0, params_.environment.gravity);
+  // Euler's equation with the same loads (the ground's of the last step).
+  const Eigen::Matrix3d inertia = params_.mass.InertiaTensor();
+  const Eigen::Vector3d& w = truth_.omega_body;
+  const Eigen::Vector3d tau_body = loads_.tau_body + truth_.q_body_to_ned.conjugate() * tau_contact_ned_;
+  truth_.omega_dot_body = inertia.ldlt().solve(tau_body - w.cross(inertia * w));
   truth_.rotor_omega = x.engine.rotor_speed;
   truth_.rotor_power_w = loads_.RotorPower(x.engine.rotor_speed);
   truth_.thrust = loads_.main_rotor.thrust;

@@ -77,6 +77,7 @@ class Plant {
   WindModel wind_;
   Loads loads_;  ///< at the current state, applied over the next step
   Eigen::Vector3d f_contact_ned_{Eigen::Vector3d::Zero()};  ///< ground force of the last step [N]
+  Eigen::Vector3d tau_contact_ned_{Eigen::Vector3d::Zero()};  ///< ground moment of the last step [N m]
   int contacts_{0};
   bool on_ground_start_{false};
   TruthState truth_;

@@ -42,9 +42,9 @@ ImuSample ImuModel::Sample(const TruthState& truth) {
   gyro_bias_ += GaussianVector(gyro_rng_, params_.gyro_bias_random_walk / sqrt_rate);
   accel_bias_ += GaussianVector(accel_rng_, params_.accel_bias_random_walk / sqrt_rate);
   const Eigen::Vector3d& w = truth.omega_body;
-  // Centripetal term of the lever arm (the angular-acceleration term is left to a later
-  // model; it is zero in steady hover).
-  const Eigen::Vector3d f_at_imu = truth.f_specific_body + w.cross(w.cross(params_.p_imu_in_body));
+  // Rigid-body lever arm: tangential (angular acceleration) and centripetal terms.
+  const Eigen::Vector3d& r = params_.p_imu_in_body;
+  const Eigen::Vector3d f_at_imu = truth.f_specific_body + truth.omega_dot_body.cross(r) + w.cross(w.cross(r));
   ImuSample s;
   s.t_us = truth.t_us;
   const Eigen::Vector3d gyro_noise = GaussianVector(gyro_rng_, params_.gyro_noise_density * sqrt_rate);

@@ -58,6 +58,15 @@ Eigen::Vector3d SkidContact::TotalForceNed() const {
   return f;
 }
 
+Eigen::Vector3d SkidContact::TotalTorqueNed() const {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (int i = 0; i < count_; ++i) {
+    const dReal* ti = body_is_first_[i] ? feedback_[i].t1 : feedback_[i].t2;
+    t += Eigen::Vector3d(ti[0], ti[1], ti[2]);
+  }
+  return t;
+}
+
 void SkidContact::NearCallback(void* data, dGeomID a, dGeomID b) {
   auto* self = static_cast<SkidContact*>(data);
   if (a != self->ground_ && b != self->ground_) return;  // skid against skid: same body

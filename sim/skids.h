@@ -44,6 +44,8 @@ class SkidContact {
   int Collide(double dt_s);
   /// The ground's force on the body over the last dWorldStep, NED [N].
   Eigen::Vector3d TotalForceNed() const;
+  /// The ground's moment about the CG over the last dWorldStep, NED axes [N m].
+  Eigen::Vector3d TotalTorqueNed() const;
   /// Removes the contact joints (call after dWorldStep).
   void Clear();
 

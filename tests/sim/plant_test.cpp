@@ -165,5 +165,26 @@ TEST(PlantTest, RigidBodyMatchesIndependentNewtonEuler) {
   EXPECT_LT(truth.q_body_to_ned.angularDistance(x.q_body_to_ned), kAttitudeTol);
 }
 
+TEST(PlantTest, AngularAccelerationIsTheRateOfChangeOfTheBodyRates) {
+  // GIVEN the plant in hover with a lateral and a pedal input (rates build up over 0.3 s)
+  const PlantParams params;
+  Plant plant(params, InitialCondition{}, kDtUs);
+  Command c = plant.TrimCommand();
+  c.lat_cyclic += 0.1;
+  c.pedal -= 0.1;
+  for (int k = 0; k < 300; ++k) plant.Step(c);
+  // WHEN stepped once more
+  const Eigen::Vector3d w0 = plant.truth().omega_body;
+  const Eigen::Vector3d w_dot0 = plant.truth().omega_dot_body;
+  plant.Step(c);
+  const Eigen::Vector3d w_dot1 = plant.truth().omega_dot_body;
+  // THEN the rate change over the step is the trapezoid of the angular accelerations
+  // reported before and after it (Euler's equation with the loads)
+  const Eigen::Vector3d finite_difference = (plant.truth().omega_body - w0) / 1e-3;
+  constexpr double kTol = 0.02;  // [rad/s^2]: the step's coupling lag against accelerations ~ 1
+  EXPECT_GT(w_dot0.norm(), 0.2);
+  EXPECT_LT((finite_difference - 0.5 * (w_dot0 + w_dot1)).norm(), kTol);
+}
+
 }  // namespace
 }  // namespace heli::sim

@@ -74,6 +74,27 @@ TEST(ImuTest, AtRestMeasuresGravityReactionWithQuantizedOutput) {
   EXPECT_TRUE(s.valid);
 }
 
+TEST(ImuTest, LeverArmAddsTangentialAndCentripetalAcceleration) {
+  // GIVEN an ideal IMU 1 m ahead of, 0.5 m right of and 0.3 m below the CG
+  ImuParams params;
+  params.gyro_noise_density = params.accel_noise_density = 0;
+  params.gyro_bias_random_walk = params.accel_bias_random_walk = 0;
+  params.gyro_turn_on_bias = params.accel_turn_on_bias = 0;
+  params.gyro_scale_factor_ppm = params.accel_scale_factor_ppm = 0;
+  params.gyro_quantization = params.accel_quantization = 0;
+  params.p_imu_in_body = Eigen::Vector3d(1.0, 0.5, 0.3);
+  ImuModel imu(params, 5, 200);
+  // WHEN the body rolls at p = 0.2 rad/s and pitches up with q' = 1.5 rad/s^2
+  TruthState t = Hovering(20, 0, 0);
+  t.omega_body = Eigen::Vector3d(0.2, 0.0, 0.0);
+  t.omega_dot_body = Eigen::Vector3d(0.0, 1.5, 0.0);
+  const ImuSample s = imu.Sample(t);
+  // THEN by components (hand-expanded): tangential q' x r = (q' r_z, 0, -q' r_x), centripetal
+  // p x (p x r) = (0, -p^2 r_y, -p^2 r_z)
+  const Eigen::Vector3d expected = t.f_specific_body + Eigen::Vector3d(1.5 * 0.3, -0.04 * 0.5, -1.5 * 1.0 - 0.04 * 0.3);
+  EXPECT_NEAR((s.f_body - expected).norm(), 0.0, 1e-12);
+}
+
 TEST(ImuTest, GyroNoiseDensityGivesTheSampleSigma) {
   ImuParams params;
   params.gyro_turn_on_bias = 0;
