@@ -137,7 +137,9 @@ int main(int argc, char** argv) {
 
   heli::hil::PlantToolOptions plant_options;
   auto add_plant_options = [&plant_options](CLI::App* cmd) {
-    cmd->add_option("--speed-kt", plant_options.speed_kt, "true airspeed of level flight, 0..120 [kt]");
+    cmd->add_option("--speed-kt", plant_options.speed_kt, "horizontal true airspeed, 0..120 [kt]");
+    cmd->add_option("--climb-mps", plant_options.climb_mps, "climb rate through the air, -5..15 [m/s]");
+    cmd->add_option("--sideslip-deg", plant_options.sideslip_deg, "sideslip, positive: air from the right [deg]");
     cmd->add_option("--altitude-m", plant_options.altitude_m, "height above the ground elevation [m]");
     cmd->add_option("--mass-kg", plant_options.mass_kg, "gross mass [kg] (default: sim/bo105.yaml)");
     cmd->add_option("--height-agl-m", plant_options.height_agl_m,

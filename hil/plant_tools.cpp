@@ -22,6 +22,17 @@ namespace {
 constexpr double kMaxSpeedKt = 120.0;  // the main-rotor model's validity (mu ~ 0.3)
 constexpr double kMpsPerKt = 1852.0 / 3600.0;
 
+// The flight condition of the options at `speed_kt`; the CG height for the ground effect out of
+// it unless --height-agl-m is given.
+sim::FlightCondition Condition(const PlantToolOptions& o, double speed_kt) {
+  sim::FlightCondition c;
+  c.speed_mps = speed_kt * kMpsPerKt;
+  c.climb_rate_mps = o.climb_mps;
+  c.sideslip_rad = Rad(o.sideslip_deg);
+  c.cg_height_m = o.height_agl_m > 0 ? o.height_agl_m : sim::kOutOfGroundEffect;
+  return c;
+}
+
 sim::PlantParams LoadPlant(const PlantToolOptions& o) {
   const std::string path = (std::filesystem::path(DataDir()) / "sim/bo105.yaml").string();
   config::Document doc = config::Document::Load(path);
@@ -34,6 +45,9 @@ sim::PlantParams LoadPlant(const PlantToolOptions& o) {
     // The rotor model (uniform inflow, linear lift, no stall or compressibility) holds to mu ~ 0.3.
     throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": expected 0..120 kt (level flight)"});
   }
+  std::vector<std::string> flight = Condition(o, o.speed_kt).Validate();
+  for (std::string& p : flight) p = "--climb-mps/--sideslip-deg: " + p;
+  config::ThrowIfAny("command line", flight);
   if (o.format != "text" && o.format != "json") {
     throw config::ConfigError({"--format " + o.format + ": expected text or json"});
   }
@@ -43,9 +57,6 @@ sim::PlantParams LoadPlant(const PlantToolOptions& o) {
 double Density(const sim::PlantParams& params, const PlantToolOptions& o) {
   return sim::IsaDensity(params.environment.ground_elevation_m + o.altitude_m);
 }
-
-// The CG height for the ground effect: out of it unless --height-agl-m is given.
-double CgHeight(const PlantToolOptions& o) { return o.height_agl_m > 0 ? o.height_agl_m : sim::kOutOfGroundEffect; }
 
 nlohmann::ordered_json TrimJson(const sim::PlantParams& params, const sim::TrimResult& t) {
   const sim::BladePitch b = sim::MixControls(params.mixing, t.servo);
@@ -86,13 +97,14 @@ nlohmann::json Rows(const Matrix& m) {
 
 int TrimCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
-  const sim::TrimResult trim = sim::TrimFlight(params, Density(params, o), o.speed_kt * kMpsPerKt, CgHeight(o));
+  const sim::TrimResult trim = sim::TrimFlight(params, Density(params, o), Condition(o, o.speed_kt));
   const nlohmann::ordered_json j = TrimJson(params, trim);
   if (o.format == "json") {
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
   }
-  std::printf("level-flight trim, %.0f kt, %.0f m, %.0f kg\n", o.speed_kt, o.altitude_m, params.mass.mass);
+  std::printf("trim, %.0f kt, climb %.1f m/s, sideslip %.1f deg, %.0f m, %.0f kg\n", o.speed_kt, o.climb_mps,
+              o.sideslip_deg, o.altitude_m, params.mass.mass);
   for (const char* key : {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg", "tail_collective_deg", "pitch_deg",
                           "roll_deg", "power_kw", "tail_power_kw"}) {
     std::printf("  %-20s %10.3f\n", key, j[key].get<double>());
@@ -115,7 +127,7 @@ int TrimSweepCommand(const PlantToolOptions& o) {
   table += "\n";
   for (int i = 0; i < n; ++i) {
     const double kt = o.speed_kt + i * o.step_kt;  // derived from the index, never accumulated
-    const nlohmann::ordered_json j = TrimJson(params, sim::TrimFlight(params, Density(params, o), kt * kMpsPerKt, CgHeight(o)));
+    const nlohmann::ordered_json j = TrimJson(params, sim::TrimFlight(params, Density(params, o), Condition(o, kt)));
     speeds.push_back(kt);
     char line[64];
     std::snprintf(line, sizeof line, "%g", kt);
@@ -171,7 +183,7 @@ void PrintEigenvalues(const std::vector<std::complex<double>>& eigenvalues) {
 int LinearizeCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
   const double rho = Density(params, o);
-  const sim::TrimResult trim = sim::TrimFlight(params, rho, o.speed_kt * kMpsPerKt, CgHeight(o));
+  const sim::TrimResult trim = sim::TrimFlight(params, rho, Condition(o, o.speed_kt));
   const sim::LinearModel model = sim::LinearizeTrim(params, trim, rho);
   nlohmann::ordered_json j;
   j["speed_kt"] = o.speed_kt;

@@ -11,6 +11,8 @@ struct PlantToolOptions {
   double altitude_m{0};                 ///< above the ground elevation of sim/bo105.yaml
   double mass_kg{0};                    ///< 0: the parameter file's mass
   double height_agl_m{0};               ///< CG height above ground for the ground effect (0: out of it)
+  double climb_mps{0};                  ///< vertical airspeed, up positive
+  double sideslip_deg{0};               ///< body sideslip, positive: air from the right
   std::string format{"text"};           ///< "text" or "json"
   std::vector<std::string> sets;        ///< plant parameter overrides, path=value
   double to_kt{120};                    ///< trim-sweep: last speed

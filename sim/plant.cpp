@@ -29,7 +29,8 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
     : params_(params), dt_us_(dt_us), body_(std::make_unique<Body>()),
       wind_(params.environment.wind_ned, params.environment.turbulence, params.environment.gusts, seed) {
   const double rho = IsaDensity(params_.environment.ground_elevation_m + initial.altitude_m);
-  trim_ = TrimHover(params_, rho, initial.altitude_m);  // in the ground effect of that height
+  // In the steady wind over the ground, in the ground effect of that height.
+  trim_ = TrimHoverInWind(params_, rho, params_.environment.wind_ned, Rad(initial.heading_deg), initial.altitude_m);
   on_ground_start_ = initial.on_ground;
 
   const double height = initial.on_ground ? params_.skids.StandingCgHeight() : initial.altitude_m;

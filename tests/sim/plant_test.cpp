@@ -165,6 +165,20 @@ TEST(PlantTest, RigidBodyMatchesIndependentNewtonEuler) {
   EXPECT_LT(truth.q_body_to_ned.angularDistance(x.q_body_to_ned), kAttitudeTol);
 }
 
+TEST(PlantTest, TrimmedHoverInASteadyWindStaysPut) {
+  // GIVEN a 10 m/s wind from the north-east, the plant started facing north
+  PlantParams params;
+  params.environment.wind_ned = Eigen::Vector3d(-7.07, -7.07, 0.0);
+  Plant plant(params, InitialCondition{}, kDtUs);
+  const Command trim = plant.TrimCommand();
+  // WHEN one second is simulated with the trim held
+  for (int k = 0; k < 1000; ++k) plant.Step(trim);
+  // THEN it hovers over the same point: trimmed against the wind, not in still air
+  constexpr double kDriftTol = 0.05;  // [m] an unstable hover's first second
+  EXPECT_LT((plant.truth().p_ned - Eigen::Vector3d(0, 0, -20)).norm(), kDriftTol);
+  EXPECT_LT(plant.truth().omega_body.norm(), 0.02);
+}
+
 TEST(PlantTest, AngularAccelerationIsTheRateOfChangeOfTheBodyRates) {
   // GIVEN the plant in hover with a lateral and a pedal input (rates build up over 0.3 s)
   const PlantParams params;

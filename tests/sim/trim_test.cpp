@@ -120,6 +120,83 @@ TEST(TrimFlightTest, ConvergesFromHoverTo120ktWithThePowerBucket) {
   EXPECT_LT(pitch_120, hover_pitch - Rad(5.0));
 }
 
+TEST(TrimFlightTest, FlightConditionWithoutSideslipOrClimbIsLevelFlight) {
+  // GIVEN a nose-down, rolled attitude and a zero-sideslip level condition at 50 m/s
+  const double theta = Rad(-5.0), phi = Rad(-3.0);
+  FlightCondition c;
+  c.speed_mps = 50.0;
+  // THEN its body velocity is LevelFlightVelocityBody's
+  EXPECT_LT((FlightVelocityBody(c, theta, phi) - LevelFlightVelocityBody(50.0, theta, phi)).norm(), 1e-12);
+}
+
+double SideslipDeg(const TrimResult& t) { return Deg(std::asin(t.v_body.y() / t.v_body.norm())); }
+
+TEST(TrimFlightTest, SideslipTrimHasTheSideslipAndBanksIntoTheRelativeWind) {
+  // GIVEN 60 kt level flight with 10 deg of sideslip (the air from the right), and without
+  const PlantParams params;
+  FlightCondition c;
+  c.speed_mps = 60.0 * kMpsPerKt;
+  const TrimResult straight = TrimFlight(params, kSeaLevelDensity, c);
+  c.sideslip_rad = Rad(10.0);
+  const TrimResult slipping = TrimFlight(params, kSeaLevelDensity, c);
+  // THEN it converges with that sideslip, the flight path horizontal at the speed
+  constexpr double kResidualTol = 1e-9;
+  EXPECT_LT(slipping.residual_norm, kResidualTol);
+  EXPECT_NEAR(SideslipDeg(slipping), 10.0, 1e-9);
+  const Eigen::Vector3d v_ned = QuatFromEuler321({0.0, slipping.theta, slipping.phi}) * slipping.v_body;
+  EXPECT_NEAR(v_ned.z(), 0.0, 1e-9);
+  EXPECT_NEAR(v_ned.head<2>().norm(), c.speed_mps, 1e-9);
+  // AND the fuselage's side force (toward the left, Y_v < 0) is held by banking right
+  EXPECT_GT(slipping.phi, straight.phi + Rad(1.0));
+}
+
+TEST(TrimFlightTest, ClimbPowerFollowsMomentumTheory) {
+  // GIVEN the hover and a 2 m/s vertical climb
+  const PlantParams params;
+  FlightCondition c;
+  const TrimResult hover = TrimFlight(params, kSeaLevelDensity, c);
+  c.climb_rate_mps = 2.0;
+  const TrimResult climb = TrimFlight(params, kSeaLevelDensity, c);
+  // THEN the air comes from above along the body (mostly -w)
+  EXPECT_LT(climb.v_body.z(), -1.9);
+  // AND the main rotor's power rises by T V_c plus kappa T times the change of the induced
+  // velocity, v_c = -V_c / 2 + sqrt(V_c^2 / 4 + v_h^2) (momentum theory in climb)
+  const MainRotorParams& r = params.main_rotor;
+  const double omega_r = r.omega * r.radius;
+  const double v_h = hover.loads.main_rotor.inflow * omega_r;
+  const double v_c = -1.0 + std::sqrt(1.0 + v_h * v_h);
+  const double thrust = climb.loads.main_rotor.thrust;
+  const double expected = thrust * 2.0 + r.induced_power_factor * thrust * (v_c - v_h);
+  const double actual = (climb.loads.main_rotor.torque - hover.loads.main_rotor.torque) * r.omega;
+  // Beyond momentum theory: the profile power's change and the fuselage's vertical drag (a
+  // few per cent of the climb power).
+  constexpr double kClimbPowerTol = 0.05;
+  EXPECT_NEAR(actual / expected, 1.0, kClimbPowerTol) << actual << " vs " << expected;
+}
+
+TEST(TrimFlightTest, HoverInAWindIsFlightThroughTheAir) {
+  // GIVEN a 10 m/s wind from the north, the helicopter facing it
+  const PlantParams params;
+  const TrimResult in_wind = TrimHoverInWind(params, kSeaLevelDensity, Eigen::Vector3d(-10.0, 0, 0), 0.0);
+  // THEN the trim is the 10 m/s forward-flight trim (the track along the nose instead of zero
+  // sideslip: the same within the bank's tiny side component)
+  const TrimResult forward = TrimFlight(params, kSeaLevelDensity, 10.0);
+  EXPECT_LT((in_wind.servo - forward.servo).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_NEAR(in_wind.theta, forward.theta, Rad(0.05));
+  // AND facing east in the same wind the air comes from the left: the nose-left sideslip
+  const TrimResult crosswind = TrimHoverInWind(params, kSeaLevelDensity, Eigen::Vector3d(-10.0, 0, 0), kPi / 2);
+  EXPECT_NEAR(SideslipDeg(crosswind), -90.0, 5.0);
+}
+
+TEST(TrimFlightTest, RejectsImpossibleConditions) {
+  FlightCondition c;
+  c.climb_rate_mps = -8.0;  // vortex-ring state
+  EXPECT_THROW(TrimFlight(PlantParams{}, kSeaLevelDensity, c), TrimError);
+  c = FlightCondition{};
+  c.sideslip_rad = Rad(40.0);
+  EXPECT_THROW(TrimFlight(PlantParams{}, kSeaLevelDensity, c), TrimError);
+}
+
 TEST(TrimFlightTest, RejectsNegativeSpeed) {
   EXPECT_THROW(TrimFlight(PlantParams{}, kSeaLevelDensity, -1.0), TrimError);
 }
