@@ -9,6 +9,7 @@
 #include "core/config.h"
 #include "hil/metrics.h"
 #include "hil/plant_tools.h"
+#include "hil/render_tool.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
 #include "scenes/renderer.h"
@@ -159,6 +160,16 @@ int main(int argc, char** argv) {
   add_plant_options(linearize_cmd);
   linearize_cmd->add_flag("--full", plant_options.full,
                           "also the model with servo, flapping, inflow and engine states");
+  heli::hil::RenderToolOptions render;
+  CLI::App* render_cmd = app.add_subcommand("render", "render a scene from a pose as the camera delivers it (PNG)");
+  render_cmd->add_option("--scene", render.scene, "scene file (scenes/*.yaml)")->required();
+  render_cmd->add_option("--pose", render.pose, "N,E,H,roll_deg,pitch_deg,yaw_deg of the helicopter (H: CG above ground)")
+      ->required();
+  render_cmd->add_option("--out", render.out, "PNG file")->required();
+  render_cmd->add_flag("--frame", render.frame, "both fields interleaved into the 756x576 frame");
+  render_cmd->add_flag("--radiance", render.radiance, "the rendered radiance, before the CCD and frame grabber");
+  render_cmd->add_option("--seed", render.seed, "scene and noise seed");
+  render_cmd->add_option("--set", render.sets, "override a parameter as for run (e.g. camera.effects.gain=1.5)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -166,6 +177,7 @@ int main(int argc, char** argv) {
     if (trim_cmd->parsed()) return heli::hil::TrimCommand(plant_options);
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::hil::TrimSweepCommand(plant_options);
+    if (render_cmd->parsed()) return heli::hil::RenderCommand(render);
   } catch (const heli::config::ConfigError& e) {
     std::fprintf(stderr, "heli-hil: bad input:\n");
     for (const std::string& p : e.problems()) std::fprintf(stderr, "  %s\n", p.c_str());

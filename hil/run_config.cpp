@@ -89,6 +89,11 @@ std::string DataDir() {
 }
 
 RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std::string>& overrides) {
+  return LoadRunConfig(config::Document::Load(scenario_path), fs::path(scenario_path).parent_path().string(), overrides);
+}
+
+RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_dir,
+                        const std::vector<std::string>& overrides) {
   RunConfig rc;
   const fs::path data(DataDir());
   config::Load(config::Document::Load((data / "hil/defaults.yaml").string()), rc);
@@ -97,7 +102,6 @@ RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std:
   config::Load(config::Document::Load((data / "vision/vision.yaml").string()), rc.vision);
   config::Load(config::Document::Load((data / "control/control.yaml").string()), rc.control);
 
-  config::Document scenario = config::Document::Load(scenario_path);
   scenario.SetAll(overrides);
   {
     config::Reader reader(scenario);
@@ -105,7 +109,7 @@ RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std:
   }
   if (!rc.scene.empty()) {
     // The scene file first, then any inline scene_params of the scenario on top of it.
-    const fs::path scene_path = fs::path(scenario_path).parent_path() / rc.scene;
+    const fs::path scene_path = fs::path(scenario_dir) / rc.scene;
     scenes::SceneParams scene;
     config::Load(config::Document::Load(scene_path.lexically_normal().string()), scene);
     config::Reader inline_scene(scenario, "scene_params");

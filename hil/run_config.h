@@ -8,6 +8,7 @@
 
 #include "control/position_hold.h"
 #include "core/camera_model.h"
+#include "core/config.h"
 #include "scenes/camera_sensor.h"
 #include "scenes/scene_params.h"
 #include "sim/params.h"
@@ -114,6 +115,10 @@ struct RunConfig {
 /// Loads a scenario: module defaults, the scenario, `--set` overrides (path=value), the scene
 /// file. Throws config::ConfigError naming the file and key of every problem.
 RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std::string>& overrides);
+
+/// The same from a parsed scenario whose scene file is relative to `scenario_dir`.
+RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_dir,
+                        const std::vector<std::string>& overrides);
 
 /// The fully resolved configuration as YAML (scene inlined), loadable as a scenario.
 std::string ResolvedYaml(const RunConfig& config);

@@ -32,13 +32,6 @@ class StageTimer {
   Clock::time_point start_;
 };
 
-CameraPose CameraPoseOf(const TruthState& truth, const CameraGeometry& camera) {
-  CameraPose pose;
-  pose.t_us = truth.t_us;
-  pose.p_cam_ned = truth.p_ned + truth.q_body_to_ned * camera.p_cam_in_body;
-  pose.q_cam_to_ned = (truth.q_body_to_ned * CameraToBody(camera)).normalized();
-  return pose;
-}
 
 // The last truths, one per tick, so that a field is drawn from the pose at its mid-exposure
 // and estimates are compared with the truth at their image time.
@@ -239,6 +232,14 @@ RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir) {
   outcome.times.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
   outcome.metrics = loop.Finish(outcome.diverged, k * loop.TickUs());
   return outcome;
+}
+
+CameraPose CameraPoseOf(const TruthState& truth, const CameraGeometry& camera) {
+  CameraPose pose;
+  pose.t_us = truth.t_us;
+  pose.p_cam_ned = truth.p_ned + truth.q_body_to_ned * camera.p_cam_in_body;
+  pose.q_cam_to_ned = (truth.q_body_to_ned * CameraToBody(camera)).normalized();
+  return pose;
 }
 
 }  // namespace heli::hil

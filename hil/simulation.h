@@ -4,6 +4,8 @@
 // scenario events, records telemetry and computes metrics.
 #include <string>
 
+#include "core/signals.h"
+#include "core/truth.h"
 #include "hil/metrics.h"
 #include "hil/run_config.h"
 
@@ -26,5 +28,8 @@ struct RunOutcome {
 
 /// Runs the closed loop, streaming telemetry.csv into `run_dir` (which must exist).
 RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir);
+
+/// The camera's pose for the helicopter's true pose (the mounting in `camera`).
+CameraPose CameraPoseOf(const TruthState& truth, const CameraGeometry& camera);
 
 }  // namespace heli::hil
