@@ -47,28 +47,73 @@ fuselage:
   n_coefficients: [0.0, -10028.0, 0.0, 0.0]         # N_f(beta) [N m]
   reference_speed_mps: 30.48
   reference_density: 1.225
-  # Smoothstep from flat plate to polynomials over 10..30 kt: below it alpha is ill-defined and the
-  # rotor wash (not modelled) dominates the fuselage flow. Assumption.
+  # Smoothstep from flat plate to polynomials over 10..30 kt of local airspeed: below it alpha is
+  # ill-defined and the rotor wash dominates the fuselage flow. Assumption.
   blend_start_mps: 5.0
   blend_end_mps: 15.0
   # The polynomials hold for abs(alpha), abs(beta) < 20 deg: evaluated at the clamped angle and
   # faded to the flat plate over the next 10 deg (assumption).
   max_angle_deg: 20.0
   angle_fade_deg: 10.0
+  # Main-rotor wash (rotor_wake below). The immersed part sees the air moving down the shaft at
+  # wash_factor v_i (both the flat plate and the polynomials, alpha and airspeed from that local
+  # flow); in hover that is the download wash_area_fraction 1/2 rho (wash_factor v_i)^2 A_z.
+  # wash_factor 1.2: the axial velocity of a uniformly loaded actuator disc's wake (vortex
+  # cylinder) is v_i (1 + d / sqrt(d^2 + R^2)) at depth d below the disc, 1.12..1.29 over the
+  # cabin roof (d ~ 0.6 m) to the CG's depth (1.48 m); assumption.
+  # wash_area_fraction 0.85: the rear of the boom lies outside the disc and the contracting wake
+  # (about 0.9 R at the cabin's depth); assumption.
+  # Together: a hover download of about 920 N, 4.2 % of the 2200 kg weight, inside the 3..5 % of
+  # thrust usually quoted for conventional single-rotor helicopters (e.g. Leishman, Principles
+  # of Helicopter Aerodynamics; Prouty): a literature range, not a BO 105 measurement.
+  wash_factor: 1.2
+  wash_area_fraction: 0.85
+  # The fuselage samples the wake at one point, the CG (assumption): the download acts there (no
+  # pitching moment from it), and the whole fuselage leaves the wake together when the skewed
+  # wake's axis has moved R aft at the CG's depth (about 37 kt here).
+  p_wash_in_body: [0.0, 0.0, 0.0]
 empennage:
-  # Padfield (bo105.md; HEROES HTPBo105Padf.m, vfBo105Padf.m). No main-rotor wash on either.
+  # Padfield (bo105.md; HEROES HTPBo105Padf.m, vfBo105Padf.m). Angles are the local flow angle
+  # plus incidence. Past stall (the tailplane's C_L reaches its cap of 2 at 35 deg) the force
+  # turns into a flat plate's normal force over 45..70 deg, C_N = 1.2 sin(angle) (Hoerner: plates
+  # of aspect ratio 2..5 across the flow): assumption. It matters in the rotor wash, where the
+  # flow comes from above: a lift-only surface would turn the download into a forward force.
   horizontal:
     area_m2: 0.803
     p_in_body: [-4.56, 0.0, 0.0]   # 4.56 m aft of the CG; height not in bo105.md: at CG level (assumption)
     incidence_deg: 4.0             # lift up at positive incidence
     lift_slope: 3.262              # [1/rad]
     max_lift_coefficient: 2.0
+    post_stall_start_deg: 45.0
+    post_stall_end_deg: 70.0
+    normal_force_coefficient: 1.2
   vertical:
     area_m2: 0.805
     p_in_body: [-5.416, 0.0, -0.86]  # 5.416 m aft of, 0.86 m above the CG
     incidence_deg: 4.65              # sign: side force toward +y (with the tail rotor's) in forward flight
     lift_slope: 2.704
     max_lift_coefficient: 2.0
+    post_stall_start_deg: 45.0
+    post_stall_end_deg: 70.0
+    normal_force_coefficient: 1.2
+  # The tailplane's local flow adds the wash, this factor times v_i where its aerodynamic centre
+  # is in the wake. 1.5 (assumption): 1.33 in hover at its depth (1.71 m below the hub along the
+  # shaft, vortex cylinder as for the fuselage), more at low forward speed, where the rear of the
+  # skewed wake carries the most (Coleman/Drees: inflow lambda0 (1 + tan(chi / 2)) at the
+  # disc's rear edge, 1.5..1.7 lambda0 for chi 45..70 deg). The tailplane sits 4.40 m aft of the
+  # hub axis in shaft axes, inside R = 4.91 m: in the wake from hover until the skewed wake's
+  # front edge passes it (about 55 kt). The fin (above the boom, 5.4 m aft) is taken as out of
+  # the wake: no wash on it.
+  tailplane_wash_factor: 1.5
+rotor_wake:
+  # The main rotor's wake as the fuselage and tailplane see it: a straight cylinder of radius R
+  # (no contraction, no swirl, no tip vortices), uniform velocity v_i = lambda0 Omega R along the
+  # shaft times each surface's factor, its axis leaving the hub skewed downstream by
+  # chi = atan(mu / (lambda0 - mu_z)) (shaft axes). A point at depth d below the disc is in the
+  # wake when its in-plane distance from the displaced axis (d tan chi downstream) is below R;
+  # nothing above the disc; no wake when the air goes up through the disc (lambda0 - mu_z <= 0).
+  enabled: true             # false: no wash on any surface
+  edge_width_ratio: 0.2     # the edge (shear layer) blends wash to free air over R +- 0.1 R, C1 (assumption)
 mixing:
   # Normalized controls (-1..1) to blade pitch; ranges after the FlightGear BO 105 (indicative).
   collective_centre_deg: 7.8       # theta_0 -0.2..15.8 deg; +1 = full up

@@ -47,8 +47,9 @@ Loads ComputeLoads(const PlantParams& p, const BladePitch& pitch, const AirRelat
   loads.tail_thrust = ComputeTailThrust(p.tail_rotor, pitch.theta0_tail, air);
 
   const Eigen::Vector3d f_tail(0.0, loads.tail_thrust, 0.0);
-  const AirframeLoads fuselage = ComputeFuselage(p.fuselage, air);
-  const AirframeLoads empennage = ComputeEmpennage(p.empennage, air);
+  const RotorWake wake = BuildRotorWake(p.main_rotor, p.rotor_wake, air, loads.main_rotor.inflow);
+  const AirframeLoads fuselage = ComputeFuselage(p.fuselage, air, wake);
+  const AirframeLoads empennage = ComputeEmpennage(p.empennage, air, wake);
 
   loads.f_body = loads.main_rotor.f_body + f_tail + fuselage.f_body + empennage.f_body;
   loads.tau_body = loads.main_rotor.tau_body + p.tail_rotor.p_hub_in_body.cross(f_tail) + fuselage.tau_body +

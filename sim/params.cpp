@@ -79,6 +79,9 @@ std::vector<std::string> FuselageParams::Validate() const {
   p.Require(max_angle_deg > 0 && max_angle_deg < 90, "max_angle_deg", "must be in (0, 90)");
   p.Require(angle_fade_deg > 0 && max_angle_deg + angle_fade_deg <= 90, "angle_fade_deg",
             "must be > 0 with max_angle_deg + angle_fade_deg <= 90");
+  p.Require(wash_factor >= 0 && wash_factor <= 2, "wash_factor",
+            "must be in 0..2 (momentum theory: 1 at the disc, 2 in the far wake)");
+  p.Require(wash_area_fraction >= 0 && wash_area_fraction <= 1, "wash_area_fraction", "must be in 0..1");
   return p.Take();
 }
 
@@ -88,6 +91,10 @@ std::vector<std::string> LiftingSurfaceParams::Validate() const {
   p.Require(std::abs(incidence_deg) < 30, "incidence_deg", "must be within +-30 deg");
   p.Require(lift_slope >= 0, "lift_slope", kNonNegative);
   p.Require(max_lift_coefficient > 0, "max_lift_coefficient", kPositive);
+  p.Require(post_stall_start_deg > 0 && post_stall_start_deg < 90, "post_stall_start_deg", "must be in (0, 90)");
+  p.Require(post_stall_end_deg > post_stall_start_deg && post_stall_end_deg <= 90, "post_stall_end_deg",
+            "must be in (post_stall_start_deg, 90]");
+  p.Require(normal_force_coefficient >= 0, "normal_force_coefficient", kNonNegative);
   return p.Take();
 }
 
@@ -95,6 +102,14 @@ std::vector<std::string> EmpennageParams::Validate() const {
   config::Problems p;
   p.Nest("horizontal", horizontal.Validate());
   p.Nest("vertical", vertical.Validate());
+  p.Require(tailplane_wash_factor >= 0 && tailplane_wash_factor <= 2, "tailplane_wash_factor",
+            "must be in 0..2 (momentum theory: 1 at the disc, 2 in the far wake)");
+  return p.Take();
+}
+
+std::vector<std::string> RotorWakeParams::Validate() const {
+  config::Problems p;
+  p.Require(edge_width_ratio > 0 && edge_width_ratio <= 1, "edge_width_ratio", "must be in (0, 1]");
   return p.Take();
 }
 
@@ -168,6 +183,7 @@ std::vector<std::string> PlantParams::Validate() const {
   p.Nest("tail_rotor", tail_rotor.Validate());
   p.Nest("fuselage", fuselage.Validate());
   p.Nest("empennage", empennage.Validate());
+  p.Nest("rotor_wake", rotor_wake.Validate());
   p.Nest("mixing", mixing.Validate());
   p.Nest("actuators", actuators.Validate());
   p.Nest("environment", environment.Validate());

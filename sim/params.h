@@ -101,6 +101,13 @@ struct FuselageParams {
   double max_angle_deg{20.0};
   double angle_fade_deg{10.0};
 
+  /// Rotor wash (sim/airframe.h RotorWake): the fraction wash_area_fraction of the fuselage
+  /// (by plan area) sees the wake's flow at p_wash_in_body, wash_factor times the induced
+  /// velocity along the shaft; the rest sees the free air. wash_factor 0: no wash.
+  double wash_factor{1.2};
+  double wash_area_fraction{0.85};
+  Eigen::Vector3d p_wash_in_body{0.0, 0.0, 0.0};  ///< where the fuselage samples the wake [m]
+
   template <class V>
   void Visit(V& v) {
     v("drag_area_m2", drag_area_m2); v("x_coefficients", x_coefficients);
@@ -109,35 +116,62 @@ struct FuselageParams {
     v("reference_speed_mps", reference_speed_mps); v("reference_density", reference_density);
     v("blend_start_mps", blend_start_mps); v("blend_end_mps", blend_end_mps);
     v("max_angle_deg", max_angle_deg); v("angle_fade_deg", angle_fade_deg);
+    v("wash_factor", wash_factor); v("wash_area_fraction", wash_area_fraction);
+    v("p_wash_in_body", p_wash_in_body);
   }
   std::vector<std::string> Validate() const;
 };
 
 /// A tail surface: lift linear in the local angle of attack up to abs(C_L) <= max_lift_coefficient,
-/// no drag (the fuselage polynomials hold it), no main-rotor wash.
+/// no drag (the fuselage polynomials hold it). Past stall (flow from above or below, as in the
+/// rotor wash) the force turns into a flat plate's normal force, C_N = normal_force_coefficient
+/// sin(angle) along the surface's normal, by a smoothstep in abs(angle) from post_stall_start_deg
+/// to post_stall_end_deg.
 struct LiftingSurfaceParams {
   double area_m2{0.8};
   Eigen::Vector3d p_in_body{-4.56, 0.0, 0.0};  ///< aerodynamic centre from the CG, body axes [m]
   double incidence_deg{0.0};
   double lift_slope{3.0};          ///< [1/rad]
   double max_lift_coefficient{2.0};
+  double post_stall_start_deg{45.0};
+  double post_stall_end_deg{70.0};
+  double normal_force_coefficient{1.2};  ///< flat plate across the flow (90 deg)
 
   template <class V>
   void Visit(V& v) {
     v("area_m2", area_m2); v("p_in_body", p_in_body); v("incidence_deg", incidence_deg);
     v("lift_slope", lift_slope); v("max_lift_coefficient", max_lift_coefficient);
+    v("post_stall_start_deg", post_stall_start_deg); v("post_stall_end_deg", post_stall_end_deg);
+    v("normal_force_coefficient", normal_force_coefficient);
   }
   std::vector<std::string> Validate() const;
 };
 
 /// Horizontal tailplane (lift up, -z, at positive local alpha + incidence) and vertical fin
-/// (lift toward +y, the tail rotor's side, at positive incidence minus local sideslip).
+/// (lift toward +y, the tail rotor's side, at positive incidence minus local sideslip). The
+/// tailplane sees the main-rotor wash, tailplane_wash_factor times the induced velocity where
+/// its aerodynamic centre is in the wake (0: none); the fin is above the boom and aft of the
+/// disc, out of the wake.
 struct EmpennageParams {
   LiftingSurfaceParams horizontal{0.803, {-4.56, 0.0, 0.0}, 4.0, 3.262, 2.0};
   LiftingSurfaceParams vertical{0.805, {-5.416, 0.0, -0.86}, 4.65, 2.704, 2.0};
+  double tailplane_wash_factor{1.5};
 
   template <class V>
-  void Visit(V& v) { v("horizontal", horizontal); v("vertical", vertical); }
+  void Visit(V& v) {
+    v("horizontal", horizontal); v("vertical", vertical); v("tailplane_wash_factor", tailplane_wash_factor);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// The main rotor's wake as the airframe sees it (sim/airframe.h RotorWake): a straight
+/// cylinder of the disc's radius along the skewed wake axis, uniform velocity, a smooth edge.
+struct RotorWakeParams {
+  bool enabled{true};            ///< false: no wash on any surface
+  double edge_width_ratio{0.2};  ///< width of the wake's edge (shear layer), centred on R, / R
+
+  template <class V>
+  void Visit(V& v) { v("enabled", enabled); v("edge_width_ratio", edge_width_ratio); }
   std::vector<std::string> Validate() const;
 };
 
@@ -262,6 +296,7 @@ struct PlantParams {
   TailRotorParams tail_rotor;
   FuselageParams fuselage;
   EmpennageParams empennage;
+  RotorWakeParams rotor_wake;
   MixingParams mixing;
   ActuatorParams actuators;
   EnvironmentParams environment;
@@ -275,7 +310,7 @@ struct PlantParams {
   template <class V>
   void Visit(V& v) {
     v("mass", mass); v("main_rotor", main_rotor); v("tail_rotor", tail_rotor);
-    v("fuselage", fuselage); v("empennage", empennage); v("mixing", mixing); v("actuators", actuators);
+    v("fuselage", fuselage); v("empennage", empennage); v("rotor_wake", rotor_wake); v("mixing", mixing); v("actuators", actuators);
     v("environment", environment); v("imu", imu); v("ahrs", ahrs); v("altimeter", altimeter);
     v("skids", skids); v("max_speed_mps", max_speed_mps); v("max_angle_deg", max_angle_deg);
   }

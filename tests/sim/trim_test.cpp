@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/rotation.h"
+#include "sim/airframe.h"
 #include "sim/atmosphere.h"
 
 namespace heli::sim {
@@ -21,8 +22,28 @@ TEST(TrimTest, HoverBalancesForcesAndMoments) {
   constexpr double kResidualTol = 1e-9;  // KINSOL converges to 1e-12 on the scaled residual
   EXPECT_LT(trim.residual_norm, kResidualTol);
   const double weight = params.mass.mass * params.environment.gravity;
-  constexpr double kThrustTol = 0.01;  // thrust carries the weight up to the tilt's cosine
-  EXPECT_NEAR(trim.loads.main_rotor.thrust / weight, 1.0, kThrustTol);
+  // the airframe's download in the rotor wash (fuselage and tailplane; the tail rotor's force is
+  // along y): the thrust carries it with the weight
+  const double download = (trim.loads.f_body - trim.loads.main_rotor.f_body).z();
+  constexpr double kThrustTol = 0.01;  // thrust carries weight and download up to the tilt's cosine
+  EXPECT_NEAR(trim.loads.main_rotor.thrust / (weight + download), 1.0, kThrustTol);
+}
+
+TEST(TrimTest, HoverFuselageDownloadIsThreeToFivePercentOfTheWeight) {
+  // GIVEN the trimmed hover (the airframe in the main rotor's wash)
+  const PlantParams params;
+  const TrimResult trim = TrimHover(params, kSeaLevelDensity);
+  // WHEN the fuselage's loads are taken apart at the trim's wake
+  AirRelativeMotion air;
+  air.air_density = kSeaLevelDensity;
+  const RotorWake wake = BuildRotorWake(params.main_rotor, params.rotor_wake, air, trim.loads.main_rotor.inflow);
+  const double download = ComputeFuselage(params.fuselage, air, wake).f_body.z();
+  // THEN it pushes down by 3..5 % of the weight (the literature range for conventional
+  // single-rotor helicopters: Leishman, Prouty; an assumption for the BO 105, sim/bo105.yaml)
+  const double weight = params.mass.mass * params.environment.gravity;
+  constexpr double kMinDownloadFraction = 0.03, kMaxDownloadFraction = 0.05;
+  EXPECT_GT(download / weight, kMinDownloadFraction);
+  EXPECT_LT(download / weight, kMaxDownloadFraction);
 }
 
 TEST(TrimTest, HoverMatchesFlightTestWithinModelFidelity) {
@@ -55,8 +76,11 @@ TEST(TrimTest, InflowMatchesMomentumTheory) {
   const double ct = trim.loads.main_rotor.thrust / (kSeaLevelDensity * kPi * r.radius * r.radius * omega_r * omega_r);
   constexpr double kInflowTol = 1e-6;  // Newton iteration converges to 1e-12
   EXPECT_NEAR(trim.loads.main_rotor.inflow, std::sqrt(ct / 2.0), kInflowTol);
+  // AND the weight's share of C_T is bo105.md's (the rest carries the airframe's download)
+  const double weight = params.mass.mass * params.environment.gravity;
+  const double download = (trim.loads.f_body - trim.loads.main_rotor.f_body).z();
   constexpr double kReferenceCtTol = 1e-4;  // bo105.md: C_T ~ 0.0049 at 2200 kg
-  EXPECT_NEAR(ct, 0.0049, kReferenceCtTol);
+  EXPECT_NEAR(ct * weight / (weight + download), 0.0049, kReferenceCtTol);
 }
 
 TEST(AtmosphereTest, IsaDensityAtSeaLevelAndAltitude) {
