@@ -60,11 +60,12 @@ using namespace heli::hil::testing;
 constexpr int kExitDiverged = 3;
 
 TEST(DivergenceTest, StopsWithMessageAndKeepsTelemetry) {
-  // GIVEN a flight envelope just wider than the trim roll (-3.04 deg with the blade-element
-  // rotor): the first few tenths of a degree of manoeuvring leave it
+  // GIVEN a flight envelope just wider than the trim roll (-3.18 deg with the blade-element
+  // rotor and the fuselage's download in its wash): the first tenths of a degree of
+  // manoeuvring leave it
   const auto dir = TempDir("diverge");
   const auto scenario = dir / "scenario.yaml";
-  WriteText(scenario, ShortScenario(5.0, "plant: {max_angle_deg: 3.1}\n"));
+  WriteText(scenario, ShortScenario(5.0, "plant: {max_angle_deg: 3.25}\n"));
   const auto out = dir / "run";
   // WHEN run
   const CliResult r = RunCli("run " + scenario.string() + " --quiet --out " + out.string());
