@@ -45,27 +45,9 @@ Eigen::Vector2d SurfaceForce(const LiftingSurfaceParams& s, double density, doub
   return (1.0 - stalled) * lift + stalled * plate;
 }
 
-// Flat plate blended with the reference polynomials, in the flow velocity v (body axes).
-AirframeLoads FuselageInFlow(const FuselageParams& p, const Eigen::Vector3d& v, double density) {
-  const double speed = v.norm();
-  AirframeLoads flat;
-  flat.f_body = -0.5 * density * speed * p.drag_area_m2.cwiseProduct(v);
-  if (speed < kMinSpeedForAngles) return flat;
-  const double alpha = std::atan2(v.z(), v.x());
-  const double beta = std::asin(std::clamp(v.y() / speed, -1.0, 1.0));
-  const double weight = FuselagePolynomialWeight(p, speed, alpha, beta);
-  if (weight == 0.0) return flat;
-  const double max_angle = Rad(p.max_angle_deg);
-  const double a = std::clamp(alpha, -max_angle, max_angle);
-  const double b = std::clamp(beta, -max_angle, max_angle);
-  const double scale = (density * speed * speed) / (p.reference_density * p.reference_speed_mps * p.reference_speed_mps);
-  AirframeLoads poly;
-  poly.f_body = scale * Eigen::Vector3d(Cubic(p.x_coefficients, a), Cubic(p.y_coefficients, b), Cubic(p.z_coefficients, a));
-  poly.tau_body = scale * Eigen::Vector3d(0.0, Cubic(p.m_coefficients, a), Cubic(p.n_coefficients, b));
-  AirframeLoads out;
-  out.f_body = (1.0 - weight) * flat.f_body + weight * poly.f_body;
-  out.tau_body = weight * poly.tau_body;
-  return out;
+// Equivalent flat-plate drag per body axis in the flow velocity v (body axes).
+Eigen::Vector3d FlatPlateForce(const FuselageParams& p, const Eigen::Vector3d& v, double density) {
+  return -0.5 * density * v.norm() * p.drag_area_m2.cwiseProduct(v);
 }
 
 }  // namespace
@@ -119,16 +101,43 @@ double FuselagePolynomialWeight(const FuselageParams& p, double airspeed, double
   return w_speed * w_alpha * w_beta;
 }
 
+double FuselageImmersedFraction(const FuselageParams& p, const RotorWake& wake) {
+  double fraction = 0.0;
+  for (const WashStation& station : p.wash_stations) fraction += station.area_fraction * WakeImmersion(wake, station.p_in_body);
+  return fraction;
+}
+
 AirframeLoads ComputeFuselage(const FuselageParams& p, const AirRelativeMotion& air, const RotorWake& wake) {
-  const AirframeLoads free_air = FuselageInFlow(p, air.v_air_body, air.air_density);
-  const Eigen::Vector3d v_wash_body = WashVelocityBody(wake, p.p_wash_in_body, p.wash_factor);
-  if (v_wash_body.isZero(0.0) || p.wash_area_fraction == 0.0) return free_air;
-  // The immersed part of the plan area moves through air that itself moves at the wash.
-  const AirframeLoads in_wake = FuselageInFlow(p, air.v_air_body - v_wash_body, air.air_density);
-  const double f = p.wash_area_fraction;
+  const Eigen::Vector3d& v = air.v_air_body;
+  AirframeLoads flat;
+  flat.f_body = FlatPlateForce(p, v, air.air_density);
+  const double immersed = (wake.induced_velocity_mps == 0.0 || p.wash_factor == 0.0) ? 0.0 : FuselageImmersedFraction(p, wake);
+  if (immersed > 0.0) {
+    // The immersed part of the plan area moves through air that itself moves down the shaft at
+    // the wash (the wake's full value: the stations' edges enter through the fraction).
+    const Eigen::Vector3d v_wash_body =
+        wake.r_shaft_to_body * Eigen::Vector3d(0.0, 0.0, p.wash_factor * wake.induced_velocity_mps);
+    flat.f_body = immersed * FlatPlateForce(p, v - v_wash_body, air.air_density) + (1.0 - immersed) * flat.f_body;
+  }
+  // The polynomials are the isolated fuselage's in the free stream: the body's own airspeed and
+  // flow angles, no wash (they take over above blend_end_mps, where the skewed wake has left
+  // most of the cabin and the wash no longer sets a uniform incidence over the body).
+  const double speed = v.norm();
+  if (speed < kMinSpeedForAngles) return flat;
+  const double alpha = std::atan2(v.z(), v.x());
+  const double beta = std::asin(std::clamp(v.y() / speed, -1.0, 1.0));
+  const double weight = FuselagePolynomialWeight(p, speed, alpha, beta);
+  if (weight == 0.0) return flat;
+  const double max_angle = Rad(p.max_angle_deg);
+  const double a = std::clamp(alpha, -max_angle, max_angle);
+  const double b = std::clamp(beta, -max_angle, max_angle);
+  const double scale = (air.air_density * speed * speed) / (p.reference_density * p.reference_speed_mps * p.reference_speed_mps);
+  AirframeLoads poly;
+  poly.f_body = scale * Eigen::Vector3d(Cubic(p.x_coefficients, a), Cubic(p.y_coefficients, b), Cubic(p.z_coefficients, a));
+  poly.tau_body = scale * Eigen::Vector3d(0.0, Cubic(p.m_coefficients, a), Cubic(p.n_coefficients, b));
   AirframeLoads out;
-  out.f_body = f * in_wake.f_body + (1.0 - f) * free_air.f_body;
-  out.tau_body = f * in_wake.tau_body + (1.0 - f) * free_air.tau_body;
+  out.f_body = (1.0 - weight) * flat.f_body + weight * poly.f_body;
+  out.tau_body = weight * poly.tau_body;
   return out;
 }
 

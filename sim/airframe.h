@@ -42,12 +42,15 @@ double WakeImmersion(const RotorWake& wake, const Eigen::Vector3d& p_in_body);
 /// times the immersion [m/s].
 Eigen::Vector3d WashVelocityBody(const RotorWake& wake, const Eigen::Vector3d& p_in_body, double factor);
 
+/// 0..1: the fuselage's plan area in the wake, its stations' area fractions times their immersion.
+double FuselageImmersedFraction(const FuselageParams& p, const RotorWake& wake);
+
 /// Weight of the reference polynomials against the flat-plate drag, 0..1, from airspeed and
 /// the flow angles (FuselageParams states the blend).
 double FuselagePolynomialWeight(const FuselageParams& p, double airspeed, double alpha, double beta);
 
-/// Fuselage: reference polynomials in alpha and beta blended with flat-plate drag at low speed,
-/// evaluated in the local flow; the immersed fraction sees the wash (none by default).
+/// Fuselage: reference polynomials in alpha and beta (free stream) blended with flat-plate drag
+/// at low speed, whose immersed fraction sees the wash (none by default).
 AirframeLoads ComputeFuselage(const FuselageParams& p, const AirRelativeMotion& air,
                               const RotorWake& wake = RotorWake{});
 

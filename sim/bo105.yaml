@@ -47,31 +47,43 @@ fuselage:
   n_coefficients: [0.0, -10028.0, 0.0, 0.0]         # N_f(beta) [N m]
   reference_speed_mps: 30.48
   reference_density: 1.225
-  # Smoothstep from flat plate to polynomials over 10..30 kt of local airspeed: below it alpha is
-  # ill-defined and the rotor wash dominates the fuselage flow. Assumption.
+  # Smoothstep from flat plate to polynomials over 10..30 kt of airspeed: below it alpha is
+  # ill-defined and the rotor wash (on the flat plate) dominates the fuselage flow. Assumption.
   blend_start_mps: 5.0
   blend_end_mps: 15.0
   # The polynomials hold for abs(alpha), abs(beta) < 20 deg: evaluated at the clamped angle and
   # faded to the flat plate over the next 10 deg (assumption).
   max_angle_deg: 20.0
   angle_fade_deg: 10.0
-  # Main-rotor wash (rotor_wake below). The immersed part sees the air moving down the shaft at
-  # wash_factor v_i (both the flat plate and the polynomials, alpha and airspeed from that local
-  # flow); in hover that is the download wash_area_fraction 1/2 rho (wash_factor v_i)^2 A_z.
+  # Main-rotor wash (rotor_wake below). The flat plate's immersed part of the plan area sees the
+  # air moving down the shaft at wash_factor v_i; in hover that is the download
+  # immersed fraction x 1/2 rho (wash_factor v_i)^2 A_z. The polynomials keep the free stream
+  # (the body's own airspeed and flow angles, no wash): they are the isolated fuselage's
+  # wind-tunnel loads in a uniform stream, and between 10 and 30 kt, where they take over, the
+  # wash would give the immersed cabin alpha -20..-30 deg (the polynomials' limit) while the
+  # skewed wake already leaves its front; a uniform wash-induced incidence over the whole body
+  # gave a spurious Mw (+0.08 1/(m s) at 40 kt against +0.02 without wash). Assumption: the
+  # wash's effect on the fuselage fades with the flat plate, 10..30 kt.
   # wash_factor 1.2: the axial velocity of a uniformly loaded actuator disc's wake (vortex
-  # cylinder) is v_i (1 + d / sqrt(d^2 + R^2)) at depth d below the disc, 1.12..1.29 over the
+  # cylinder) is v_i (1 + d / sqrt(d^2 + R^2)) at depth d below the disc, 1.12..1.29 from the
   # cabin roof (d ~ 0.6 m) to the CG's depth (1.48 m); assumption.
-  # wash_area_fraction 0.85: the rear of the boom lies outside the disc and the contracting wake
-  # (about 0.9 R at the cabin's depth); assumption.
-  # Together: a hover download of about 920 N, 4.2 % of the 2200 kg weight, inside the 3..5 % of
-  # thrust usually quoted for conventional single-rotor helicopters (e.g. Leishman, Principles
-  # of Helicopter Aerodynamics; Prouty): a literature range, not a BO 105 measurement.
   wash_factor: 1.2
-  wash_area_fraction: 0.85
-  # The fuselage samples the wake at one point, the CG (assumption): the download acts there (no
-  # pitching moment from it), and the whole fuselage leaves the wake together when the skewed
-  # wake's axis has moved R aft at the CG's depth (about 37 kt here).
-  p_wash_in_body: [0.0, 0.0, 0.0]
+  # The plan area's stations (assumption: BO 105-like, a 4.2 m cabin 1.5 m wide with its nose
+  # tapered, ~5.6 m^2, and a 4.3 m tail boom 0.5 m wide, ~2.2 m^2), each at CG height,
+  # sampling the wake at its centre; the immersed fraction is their area fractions times their
+  # immersion. In hover the boom's rear station (4.7 m aft of the hub axis) sits in the wake's
+  # edge: 0.98 immersed, a download of about 1060 N, 4.9 % of the 2200 kg weight, inside the
+  # 3..5 % of thrust usually quoted for conventional single-rotor helicopters (e.g. Leishman,
+  # Principles of Helicopter Aerodynamics; Prouty): a literature range, not a BO 105
+  # measurement. Geometrically the skewed wake leaves the cabin's front first (~30 kt) and the
+  # boom's rear last (~60 kt) (it matters in sideways and rearward flight and in wind; forward,
+  # the blend to the polynomials retires the wash first). The download acts at the CG (the
+  # flat plate has no moment).
+  wash_stations:
+    - {p_in_body: [1.6, 0.0, 0.0], area_fraction: 0.36}    # cabin, front half
+    - {p_in_body: [-0.6, 0.0, 0.0], area_fraction: 0.36}   # cabin, rear half and engine deck
+    - {p_in_body: [-2.7, 0.0, 0.0], area_fraction: 0.14}   # tail boom, front half
+    - {p_in_body: [-4.8, 0.0, 0.0], area_fraction: 0.14}   # tail boom, rear half
 empennage:
   # Padfield (bo105.md; HEROES HTPBo105Padf.m, vfBo105Padf.m). Angles are the local flow angle
   # plus incidence. Past stall (the tailplane's C_L reaches its cap of 2 at 35 deg) the force

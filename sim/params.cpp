@@ -9,6 +9,7 @@ namespace heli::sim {
 namespace {
 constexpr const char* kPositive = "must be > 0";
 constexpr const char* kNonNegative = "must be >= 0";
+constexpr double kFractionSumSlack = 1e-9;  // fractions written to a few digits may round past 1
 // The checks main and tail rotor share: geometry, speed and blade-section data.
 void RequireBladeSet(config::Problems& p, double radius, double omega, int blades, double chord, double lift_slope,
                      double delta0, double delta2) {
@@ -81,7 +82,18 @@ std::vector<std::string> FuselageParams::Validate() const {
             "must be > 0 with max_angle_deg + angle_fade_deg <= 90");
   p.Require(wash_factor >= 0 && wash_factor <= 2, "wash_factor",
             "must be in 0..2 (momentum theory: 1 at the disc, 2 in the far wake)");
-  p.Require(wash_area_fraction >= 0 && wash_area_fraction <= 1, "wash_area_fraction", "must be in 0..1");
+  double area_fraction_sum = 0.0;
+  for (const WashStation& station : wash_stations) area_fraction_sum += station.area_fraction;
+  p.Require(area_fraction_sum <= 1.0 + kFractionSumSlack, "wash_stations", "area fractions must sum to at most 1");
+  for (size_t i = 0; i < wash_stations.size(); ++i) {
+    p.Nest("wash_stations." + std::to_string(i), wash_stations[i].Validate());
+  }
+  return p.Take();
+}
+
+std::vector<std::string> WashStation::Validate() const {
+  config::Problems p;
+  p.Require(area_fraction >= 0 && area_fraction <= 1, "area_fraction", "must be in 0..1");
   return p.Take();
 }
 

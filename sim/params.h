@@ -79,6 +79,16 @@ struct TailRotorParams {
   double Solidity() const;
 };
 
+/// A part of the fuselage's plan area that samples the main-rotor wake at one point.
+struct WashStation {
+  Eigen::Vector3d p_in_body{0.0, 0.0, 0.0};  ///< from the CG, body axes [m]
+  double area_fraction{0.0};                 ///< its share of the plan area, 0..1
+
+  template <class V>
+  void Visit(V& v) { v("p_in_body", p_in_body); v("area_fraction", area_fraction); }
+  std::vector<std::string> Validate() const;
+};
+
 /// Fuselage aerodynamics. Above blend_end_mps: the reference polynomials in alpha, beta
 /// (bo105.md, Padfield-style, body axes, moments about the CG, at 1/2 rho 30.48^2) scaled by the
 /// dynamic pressure. Below blend_start_mps: equivalent flat-plate drag per body axis, defined in
@@ -101,12 +111,13 @@ struct FuselageParams {
   double max_angle_deg{20.0};
   double angle_fade_deg{10.0};
 
-  /// Rotor wash (sim/airframe.h RotorWake): the fraction wash_area_fraction of the fuselage
-  /// (by plan area) sees the wake's flow at p_wash_in_body, wash_factor times the induced
-  /// velocity along the shaft; the rest sees the free air. wash_factor 0: no wash.
+  /// Rotor wash (sim/airframe.h RotorWake) on the flat plate: the immersed fraction of the plan
+  /// area, the sum of the stations' area fractions times their immersion, sees the air moving
+  /// down the shaft at wash_factor times the induced velocity; the rest, and the polynomials,
+  /// the free air. wash_factor 0: no wash.
   double wash_factor{1.2};
-  double wash_area_fraction{0.85};
-  Eigen::Vector3d p_wash_in_body{0.0, 0.0, 0.0};  ///< where the fuselage samples the wake [m]
+  std::vector<WashStation> wash_stations{{{1.6, 0.0, 0.0}, 0.36}, {{-0.6, 0.0, 0.0}, 0.36},
+                                         {{-2.7, 0.0, 0.0}, 0.14}, {{-4.8, 0.0, 0.0}, 0.14}};
 
   template <class V>
   void Visit(V& v) {
@@ -116,8 +127,7 @@ struct FuselageParams {
     v("reference_speed_mps", reference_speed_mps); v("reference_density", reference_density);
     v("blend_start_mps", blend_start_mps); v("blend_end_mps", blend_end_mps);
     v("max_angle_deg", max_angle_deg); v("angle_fade_deg", angle_fade_deg);
-    v("wash_factor", wash_factor); v("wash_area_fraction", wash_area_fraction);
-    v("p_wash_in_body", p_wash_in_body);
+    v("wash_factor", wash_factor); v("wash_stations", wash_stations);
   }
   std::vector<std::string> Validate() const;
 };

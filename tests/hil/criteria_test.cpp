@@ -60,7 +60,7 @@ using namespace heli::hil::testing;
 constexpr int kExitDiverged = 3;
 
 TEST(DivergenceTest, StopsWithMessageAndKeepsTelemetry) {
-  // GIVEN a flight envelope just wider than the trim roll (-3.18 deg with the blade-element
+  // GIVEN a flight envelope just wider than the trim roll (-3.20 deg with the blade-element
   // rotor and the fuselage's download in its wash): the first tenths of a degree of
   // manoeuvring leave it
   const auto dir = TempDir("diverge");

@@ -131,22 +131,40 @@ Eigen::VectorXd Stack(const AirframeLoads& l) {
 
 TEST(RotorWakeTest, HoverFuselageDownloadIsTheWashDynamicPressureOnTheImmersedArea) {
   // GIVEN the BO 105 in still air with hover inflow: the wake straight down the shaft
-  const PlantParams p;
+  PlantParams p;
   const RotorWake wake = BuildRotorWake(p.main_rotor, p.rotor_wake, StillAir(), kHoverInflow);
   EXPECT_EQ(wake.skew_rad, 0.0);
   const double v_i = kHoverInflow * p.main_rotor.omega * p.main_rotor.radius;
   EXPECT_NEAR(wake.induced_velocity_mps, v_i, kWashTol);
+  // AND a fuselage with 70 % of its plan area sampled near the hub axis, 20 % far outside the disc
+  p.fuselage.wash_stations = {{{0.5, 0.0, 0.0}, 0.3}, {{-1.0, 0.0, 0.0}, 0.4}, {{-12.0, 0.0, 0.0}, 0.2}};
   // WHEN the fuselage's loads are computed in it
   const AirframeLoads loads = ComputeFuselage(p.fuselage, StillAir(), wake);
-  // THEN the immersed fraction of the flat plate carries 1/2 rho (k v_i)^2 A_z, down (+z),
-  // along the shaft (tilted forward by shaft_tilt_deg: cos of it on body z)
+  // THEN the immersed 70 % of the flat plate carries 1/2 rho (k v_i)^2 A_z, down (+z), along
+  // the shaft (tilted forward by shaft_tilt_deg: cos of it on body z)
+  constexpr double kImmersed = 0.7;
+  EXPECT_NEAR(FuselageImmersedFraction(p.fuselage, wake), kImmersed, kWashTol);
   const double wash = p.fuselage.wash_factor * v_i;
-  const double download = p.fuselage.wash_area_fraction * 0.5 * kDensity * wash * wash * p.fuselage.drag_area_m2.z() *
-                          std::cos(Rad(p.main_rotor.shaft_tilt_deg));
+  const double download =
+      kImmersed * 0.5 * kDensity * wash * wash * p.fuselage.drag_area_m2.z() * std::cos(Rad(p.main_rotor.shaft_tilt_deg));
   EXPECT_NEAR(loads.f_body.z(), download, kForceTol);
   EXPECT_GT(loads.f_body.z(), 0.0);
   // AND the flat plate puts no moment about the CG
   EXPECT_EQ(loads.tau_body, Eigen::Vector3d::Zero());
+}
+
+TEST(RotorWakeTest, FuselagePolynomialsKeepTheFreeStreamTheFlatPlateTakesTheWash) {
+  // GIVEN a wake straight down the shaft over the whole fuselage (its stations immersed)
+  const PlantParams p;
+  const RotorWake wake = BuildRotorWake(p.main_rotor, p.rotor_wake, StillAir(), kHoverInflow);
+  constexpr double kEdgeShare = 0.05;  // the boom's rear station sits in the wake's edge
+  ASSERT_NEAR(FuselageImmersedFraction(p.fuselage, wake), 1.0, kEdgeShare);  // the boom's rear station in the edge
+  // WHEN the fuselage flies at 30 m/s, alpha 5 deg (polynomials only), and at 10 m/s (blend)
+  const AirRelativeMotion fast = AtAlpha(30.0, Rad(5.0)), slow = AtAlpha(10.0, Rad(5.0));
+  // THEN at 30 m/s the loads are the free stream's, bit for bit: no wash-induced alpha
+  EXPECT_EQ(Stack(ComputeFuselage(p.fuselage, fast, wake)), Stack(ComputeFuselage(p.fuselage, fast)));
+  // AND at 10 m/s the flat plate's share carries a download from the wash
+  EXPECT_GT(ComputeFuselage(p.fuselage, slow, wake).f_body.z(), ComputeFuselage(p.fuselage, slow).f_body.z());
 }
 
 TEST(RotorWakeTest, NoWashOutsideTheWakeFullWashInsideIt) {
@@ -290,7 +308,7 @@ TEST(RotorWakeTest, LoadsAreContinuousAcrossTheWakeEdge) {
     EmpennageParams e = p.empennage;
     FuselageParams f = p.fuselage;
     e.horizontal.p_in_body = PointBelowDisc(wake, -x, 0.0, 1.7);
-    f.p_wash_in_body = PointBelowDisc(wake, 0.0, x, 1.4);
+    f.wash_stations = {{PointBelowDisc(wake, 0.0, x, 1.4), 1.0}};
     Eigen::VectorXd v(12);
     v << Stack(ComputeEmpennage(e, air, wake)), Stack(ComputeFuselage(f, air, wake));
     return v;
@@ -330,7 +348,7 @@ TEST(RotorWakeTest, LoadsAreContinuousFromHoverIntoForwardFlight) {
   fast.v_air_body = Eigen::Vector3d(40.0, 0.0, 0.0);
   const Loads loads = ComputeLoads(p, pitch, fast);
   const RotorWake wake = BuildRotorWake(p.main_rotor, p.rotor_wake, fast, loads.main_rotor.inflow);
-  EXPECT_EQ(WakeImmersion(wake, p.fuselage.p_wash_in_body), 0.0);
+  EXPECT_EQ(FuselageImmersedFraction(p.fuselage, wake), 0.0);
   EXPECT_EQ(WakeImmersion(wake, p.empennage.horizontal.p_in_body), 0.0);
 }
 
@@ -338,7 +356,7 @@ TEST(RotorWakeTest, ValidateNamesTheBadKeys) {
   // GIVEN wash parameters out of range
   PlantParams p;
   p.fuselage.wash_factor = 2.5;
-  p.fuselage.wash_area_fraction = -0.1;
+  p.fuselage.wash_stations = {{{0.0, 0.0, 0.0}, -0.1}, {{1.0, 0.0, 0.0}, 0.7}, {{2.0, 0.0, 0.0}, 0.7}};
   p.empennage.tailplane_wash_factor = -1.0;
   p.rotor_wake.edge_width_ratio = 0.0;
   p.empennage.horizontal.post_stall_end_deg = 30.0;
@@ -348,7 +366,8 @@ TEST(RotorWakeTest, ValidateNamesTheBadKeys) {
     return std::any_of(problems.begin(), problems.end(), [&](const std::string& m) { return m.find(key) != std::string::npos; });
   };
   EXPECT_TRUE(names("fuselage.wash_factor"));
-  EXPECT_TRUE(names("fuselage.wash_area_fraction"));
+  EXPECT_TRUE(names("fuselage.wash_stations.0.area_fraction"));
+  EXPECT_TRUE(names("fuselage.wash_stations: area fractions must sum"));
   EXPECT_TRUE(names("empennage.tailplane_wash_factor"));
   EXPECT_TRUE(names("rotor_wake.edge_width_ratio"));
   EXPECT_TRUE(names("empennage.horizontal.post_stall_end_deg"));
