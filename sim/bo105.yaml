@@ -48,28 +48,85 @@ fuselage:
   n_coefficients: [0.0, -10028.0, 0.0, 0.0]         # N_f(beta) [N m]
   reference_speed_mps: 30.48
   reference_density: 1.225
-  # Smoothstep from flat plate to polynomials over 10..30 kt: below it alpha is ill-defined and the
-  # rotor wash (not modelled) dominates the fuselage flow. Assumption.
+  # Smoothstep from flat plate to polynomials over 10..30 kt of airspeed: below it alpha is
+  # ill-defined and the rotor wash (on the flat plate) dominates the fuselage flow. Assumption.
   blend_start_mps: 5.0
   blend_end_mps: 15.0
   # The polynomials hold for abs(alpha), abs(beta) < 20 deg: evaluated at the clamped angle and
   # faded to the flat plate over the next 10 deg (assumption).
   max_angle_deg: 20.0
   angle_fade_deg: 10.0
+  # Main-rotor wash (rotor_wake below). The flat plate's immersed part of the plan area sees the
+  # air moving down the shaft at wash_factor v_i; in hover that is the download
+  # immersed fraction x 1/2 rho (wash_factor v_i)^2 A_z. The polynomials keep the free stream
+  # (the body's own airspeed and flow angles, no wash): they are the isolated fuselage's
+  # wind-tunnel loads in a uniform stream, and between 10 and 30 kt, where they take over, the
+  # wash would give the immersed cabin alpha -20..-30 deg (the polynomials' limit) while the
+  # skewed wake already leaves its front; a uniform wash-induced incidence over the whole body
+  # gave a spurious Mw (+0.08 1/(m s) at 40 kt against +0.02 without wash). Assumption: the
+  # wash's effect on the fuselage fades with the flat plate, 10..30 kt.
+  # wash_factor 1.2: the axial velocity of a uniformly loaded actuator disc's wake (vortex
+  # cylinder) is v_i (1 + d / sqrt(d^2 + R^2)) at depth d below the disc, 1.12..1.29 from the
+  # cabin roof (d ~ 0.6 m) to the CG's depth (1.48 m); assumption.
+  wash_factor: 1.2
+  # The plan area's stations (assumption: BO 105-like, a 4.2 m cabin 1.5 m wide with its nose
+  # tapered, ~5.6 m^2, and a 4.3 m tail boom 0.5 m wide, ~2.2 m^2), each at CG height,
+  # sampling the wake at its centre; the immersed fraction is their area fractions times their
+  # immersion. In hover the boom's rear station (4.7 m aft of the hub axis) sits in the wake's
+  # edge: 0.98 immersed, a download of about 1060 N, 4.9 % of the 2200 kg weight, inside the
+  # 3..5 % of thrust usually quoted for conventional single-rotor helicopters (e.g. Leishman,
+  # Principles of Helicopter Aerodynamics; Prouty): a literature range, not a BO 105
+  # measurement. Geometrically the skewed wake leaves the cabin's front first (~30 kt) and the
+  # boom's rear last (~60 kt) (it matters in sideways and rearward flight and in wind; forward,
+  # the blend to the polynomials retires the wash first). The download acts at the CG (the
+  # flat plate has no moment).
+  wash_stations:
+    - {p_in_body: [1.6, 0.0, 0.0], area_fraction: 0.36}    # cabin, front half
+    - {p_in_body: [-0.6, 0.0, 0.0], area_fraction: 0.36}   # cabin, rear half and engine deck
+    - {p_in_body: [-2.7, 0.0, 0.0], area_fraction: 0.14}   # tail boom, front half
+    - {p_in_body: [-4.8, 0.0, 0.0], area_fraction: 0.14}   # tail boom, rear half
 empennage:
-  # Padfield (bo105.md; HEROES HTPBo105Padf.m, vfBo105Padf.m). No main-rotor wash on either.
+  # Padfield (bo105.md; HEROES HTPBo105Padf.m, vfBo105Padf.m). Angles are the local flow angle
+  # plus incidence. Past stall (the tailplane's C_L reaches its cap of 2 at 35 deg) the force
+  # turns into a flat plate's normal force over 45..70 deg, C_N = 1.2 sin(angle) (Hoerner: plates
+  # of aspect ratio 2..5 across the flow): assumption. It matters in the rotor wash, where the
+  # flow comes from above: a lift-only surface would turn the download into a forward force.
   horizontal:
     area_m2: 0.803
     p_in_body: [-4.56, 0.0, 0.0]   # 4.56 m aft of the CG; height not in bo105.md: at CG level (assumption)
     incidence_deg: 4.0             # lift up at positive incidence
     lift_slope: 3.262              # [1/rad]
     max_lift_coefficient: 2.0
+    post_stall_start_deg: 45.0
+    post_stall_end_deg: 70.0
+    normal_force_coefficient: 1.2
   vertical:
     area_m2: 0.805
     p_in_body: [-5.416, 0.0, -0.86]  # 5.416 m aft of, 0.86 m above the CG
     incidence_deg: 4.65              # sign: side force toward +y (with the tail rotor's) in forward flight
     lift_slope: 2.704
     max_lift_coefficient: 2.0
+    post_stall_start_deg: 45.0
+    post_stall_end_deg: 70.0
+    normal_force_coefficient: 1.2
+  # The tailplane's local flow adds the wash, this factor times v_i where its aerodynamic centre
+  # is in the wake. 1.5 (assumption): 1.33 in hover at its depth (1.71 m below the hub along the
+  # shaft, vortex cylinder as for the fuselage), more at low forward speed, where the rear of the
+  # skewed wake carries the most (Coleman/Drees: inflow lambda0 (1 + tan(chi / 2)) at the
+  # disc's rear edge, 1.5..1.7 lambda0 for chi 45..70 deg). The tailplane sits 4.40 m aft of the
+  # hub axis in shaft axes, inside R = 4.91 m: in the wake from hover until the skewed wake's
+  # front edge passes it (about 55 kt). The fin (above the boom, 5.4 m aft) is taken as out of
+  # the wake: no wash on it.
+  tailplane_wash_factor: 1.5
+rotor_wake:
+  # The main rotor's wake as the fuselage and tailplane see it: a straight cylinder of radius R
+  # (no contraction, no swirl, no tip vortices), uniform velocity v_i = lambda0 Omega R along the
+  # shaft times each surface's factor, its axis leaving the hub skewed downstream by
+  # chi = atan(mu / (lambda0 - mu_z)) (shaft axes). A point at depth d below the disc is in the
+  # wake when its in-plane distance from the displaced axis (d tan chi downstream) is below R;
+  # nothing above the disc; no wake when the air goes up through the disc (lambda0 - mu_z <= 0).
+  enabled: true             # false: no wash on any surface
+  edge_width_ratio: 0.2     # the edge (shear layer) blends wash to free air over R +- 0.1 R, C1 (assumption)
 mixing:
   # Normalized controls (-1..1) to blade pitch; ranges after the FlightGear BO 105 (indicative).
   collective_centre_deg: 7.8       # theta_0 -0.2..15.8 deg; +1 = full up

@@ -60,11 +60,12 @@ using namespace heli::hil::testing;
 constexpr int kExitDiverged = 3;
 
 TEST(DivergenceTest, StopsWithMessageAndKeepsTelemetry) {
-  // GIVEN a flight envelope just wider than the trim roll (-3.04 deg with the blade-element
-  // rotor): the first few tenths of a degree of manoeuvring leave it
+  // GIVEN a 25 m/s side gust from the east at 1 s, against a 10 deg roll envelope: the hover
+  // controller cannot hold the attitude inside it
   const auto dir = TempDir("diverge");
   const auto scenario = dir / "scenario.yaml";
-  WriteText(scenario, ShortScenario(5.0, "plant: {max_angle_deg: 3.1}\n"));
+  WriteText(scenario, ShortScenario(5.0, "plant: {max_angle_deg: 10, environment: {gusts: "
+                                         "[{start_s: 1.0, duration_s: 2.0, amplitude_mps: 25, from_deg: 90}]}}\n"));
   const auto out = dir / "run";
   // WHEN run
   const CliResult r = RunCli("run " + scenario.string() + " --quiet --out " + out.string());
@@ -76,6 +77,7 @@ TEST(DivergenceTest, StopsWithMessageAndKeepsTelemetry) {
   EXPECT_GT(std::count(telemetry.begin(), telemetry.end(), '\n'), 2);
   const auto metrics = nlohmann::json::parse(ReadText(out / "metrics.json"));
   EXPECT_EQ(metrics["metrics"]["diverged"].get<double>(), 1.0);
+  EXPECT_GT(metrics["metrics"]["simulated_s"].get<double>(), 1.0);  // the gust, not the start, did it
   EXPECT_LT(metrics["metrics"]["simulated_s"].get<double>(), 5.0);
 }
 
