@@ -9,6 +9,15 @@ geometry:
   frame_height_px: 576
   principal_offset_x_px: 0.0  # principal point from the frame centre [frame px]
   principal_offset_y_px: 0.0
+  # Brown-Conrady distortion (OpenCV's convention, normalized coordinates; the same for both
+  # fields). Assumption: a 1990s 8 mm C-mount lens on a 2/3-inch CCD has mild barrel distortion,
+  # ~1.6 % of the radius at the corners (~10 px); no public data for the paper's lens. The
+  # vision sensor knows these values (a calibrated camera).
+  distortion_k1: -0.05
+  distortion_k2: 0.0
+  distortion_k3: 0.0
+  distortion_p1: 0.0
+  distortion_p2: 0.0
   p_cam_in_body: [0.0, 0.0, 1.0]  # camera 1 m below the CG (under the fuselage) [m]
   mount_roll_deg: 0.0         # mount angles from straight down, image top to the nose
   mount_pitch_deg: 0.0

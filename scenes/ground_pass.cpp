@@ -1,11 +1,11 @@
 #include "scenes/ground_pass.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "scenes/field_projection.h"
 #include "scenes/gl_util.h"
 #include "scenes/ground_shaders.h"
 
@@ -15,9 +15,11 @@ namespace {
 // GL_EXT_texture_filter_anisotropic's tokens (not in GLES3/gl3.h).
 constexpr GLenum kTextureMaxAnisotropy = 0x84FE;
 constexpr GLenum kMaxTextureMaxAnisotropy = 0x84FF;
-// Cells per side of the ground mesh: small triangles keep the rasterizer's attribute
-// interpolation and near-plane clipping well-conditioned; the cost is negligible.
-constexpr int kMeshCells = 16;
+// View-grid spacing across and down [field px]: the lens's distortion is exact at the vertices
+// and interpolated between them to ~0.03 px for the default lens (tests/scenes/view_grid_test.cpp).
+// Cells this large keep llvmpipe's per-triangle cost and the overshading along edges small.
+constexpr int kGridStepXPx = 24;
+constexpr int kGridStepYPx = 12;
 
 int MipLevels(int size_px) {
   int levels = 1;
@@ -36,13 +38,14 @@ double Fraction(double x) { return x - std::floor(x); }
 
 }  // namespace
 
-GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
-    : scene_(scene), layers_(LayersOf(scene.ground)) {
+GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures,
+                       const std::array<FieldIntrinsics, 2>& intrinsics_by_parity)
+    : scene_(scene), grid_(intrinsics_by_parity, kGridStepXPx, kGridStepYPx, scene.near_m, scene.far_m),
+      layers_(LayersOf(scene.ground)) {
   max_supported_anisotropy_ = MaxSupportedAnisotropy();
   std::array<bool, kGroundLayerCount> field_integrated{};
   for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = layers_[i].field_integration;
   program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(field_integrated).c_str());
-  clip_from_local_loc_ = glGetUniformLocation(program_, "u_clip_from_local");
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
   SetConstantUniforms();
   for (int i = 0; i < kGroundLayerCount; ++i) {
@@ -95,43 +98,35 @@ GLuint GroundPass::UploadLayer(const cv::Mat1b& texels, double max_anisotropy) c
 }
 
 void GroundPass::BuildMesh() {
-  const double half = 0.5 * scene_.ground.extent_m;
-  const double step = scene_.ground.extent_m / kMeshCells;
-  std::vector<GLfloat> local_ne;
-  for (int i = 0; i <= kMeshCells; ++i) {
-    for (int j = 0; j <= kMeshCells; ++j) {
-      local_ne.push_back(static_cast<GLfloat>(-half + i * step));
-      local_ne.push_back(static_cast<GLfloat>(-half + j * step));
-    }
-  }
-  std::vector<GLushort> indices;
-  const auto at = [](int i, int j) { return static_cast<GLushort>(i * (kMeshCells + 1) + j); };
-  for (int i = 0; i < kMeshCells; ++i) {
-    for (int j = 0; j < kMeshCells; ++j) {
-      for (const GLushort k : {at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)}) {
-        indices.push_back(k);
-      }
-    }
-  }
+  const std::vector<unsigned short>& indices = grid_.indices();
   index_count_ = static_cast<GLsizei>(indices.size());
   glGenVertexArrays(1, &vertex_array_);
   glBindVertexArray(vertex_array_);
   glGenBuffers(1, &vertex_buffer_);
   glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(local_ne.size() * sizeof(GLfloat)), local_ne.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(grid_.vertex_count() * sizeof(ViewGridVertex)), nullptr,
+               GL_STREAM_DRAW);
+  constexpr GLsizei kStride = sizeof(ViewGridVertex);
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<const void*>(offsetof(ViewGridVertex, clip)));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, kStride,
+                        reinterpret_cast<const void*>(offsetof(ViewGridVertex, local_ne)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<const void*>(offsetof(ViewGridVertex, ground)));
   glGenBuffers(1, &index_buffer_);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLushort)), indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned short)), indices.data(),
+               GL_STATIC_DRAW);
   glBindVertexArray(0);
 }
 
-void GroundPass::Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera) {
-  // The quad follows the camera's nadir so it always covers the view; the texture stays put
-  // in the world because the layers' coordinates are offset by the origin's.
+void GroundPass::Draw(const CameraPose& pose, FieldParity parity) {
+  // Ground points relative to the camera's nadir keep float precision independent of how far
+  // the camera is from the scenario's reference point; the texture stays put in the world
+  // because the layers' coordinates are offset by the origin's.
   const Eigen::Vector3d origin_ned(pose.p_cam_ned.x(), pose.p_cam_ned.y(), 0.0);
-  const Eigen::Matrix4f clip_from_local = (clip_from_camera * CameraFromLocal(pose, origin_ned)).cast<float>();
+  grid_.Compute(pose, parity, origin_ned, vertices_);
   std::array<GLfloat, 2 * kGroundLayerCount> uv_origin{};
   for (int i = 0; i < kGroundLayerCount; ++i) {
     const Eigen::Vector2d uv = LayerUv(origin_ned.head<2>(), layers_[i].tile_m);
@@ -139,13 +134,14 @@ void GroundPass::Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_c
     uv_origin[2 * i + 1] = static_cast<GLfloat>(Fraction(uv.y()));
   }
   glUseProgram(program_);
-  glUniformMatrix4fv(clip_from_local_loc_, 1, GL_FALSE, clip_from_local.data());
   glUniform2fv(uv_origin_loc_, kGroundLayerCount, uv_origin.data());
   for (int i = 0; i < kGroundLayerCount; ++i) {
     glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
     glBindTexture(GL_TEXTURE_2D, textures_[i]);
   }
   glBindVertexArray(vertex_array_);
+  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertices_.size() * sizeof(ViewGridVertex)), vertices_.data());
   glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_SHORT, nullptr);
   glBindVertexArray(0);
 }

@@ -1,28 +1,33 @@
 #pragma once
-// Draws the ground: a tessellated square re-centred under the camera every field, textured
-// with the three procedural layers. A context must be current for every call.
+// Draws the ground: the image-space view grid (scenes/view_grid.h) recomputed for every field,
+// textured with the three procedural layers. A context must be current for every call.
 #include <GLES3/gl3.h>
 
 #include <Eigen/Core>
 #include <array>
+#include <vector>
 
+#include "core/camera_model.h"
 #include "core/signals.h"
 #include "scenes/ground_texture.h"
 #include "scenes/scene_params.h"
+#include "scenes/view_grid.h"
 
 namespace heli::scenes {
 
 /// The ground's GL program, mesh and mipmapped layer textures.
 class GroundPass {
  public:
-  /// Uploads `textures` and compiles the program (RenderError on failure).
-  GroundPass(const SceneParams& scene, const GroundTextures& textures);
+  /// Uploads `textures` and compiles the program (RenderError on failure); the view grid for
+  /// the fields' intrinsics (by parity).
+  GroundPass(const SceneParams& scene, const GroundTextures& textures,
+             const std::array<FieldIntrinsics, 2>& intrinsics_by_parity);
   ~GroundPass();
   GroundPass(const GroundPass&) = delete;
   GroundPass& operator=(const GroundPass&) = delete;
 
-  /// Draws the ground seen from `pose` into the bound framebuffer.
-  void Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera);
+  /// Draws the ground seen from `pose` in the field of `parity` into the bound framebuffer.
+  void Draw(const CameraPose& pose, FieldParity parity);
 
  private:
   void SetConstantUniforms();
@@ -30,6 +35,8 @@ class GroundPass {
   GLuint UploadLayer(const cv::Mat1b& texels, double max_anisotropy) const;
 
   SceneParams scene_;
+  ViewGrid grid_;
+  std::vector<ViewGridVertex> vertices_;  ///< this field's, reused
   std::array<GroundLayerParams, kGroundLayerCount> layers_;
   float max_supported_anisotropy_{1.0f};  // 1 without GL_EXT_texture_filter_anisotropic
   GLuint program_{0};
@@ -38,7 +45,6 @@ class GroundPass {
   GLuint index_buffer_{0};
   GLsizei index_count_{0};
   std::array<GLuint, kGroundLayerCount> textures_{};
-  GLint clip_from_local_loc_{-1};
   GLint uv_origin_loc_{-1};
 };
 

@@ -2,13 +2,18 @@
 
 namespace heli::scenes {
 
+// The view grid's vertices arrive in clip space (scenes/view_grid.h): the lens's distortion
+// and the projection are done on the CPU, in double.
 const char* const kGroundVertexShader = R"(#version 300 es
-layout(location = 0) in vec2 a_local_ne;
-uniform mat4 u_clip_from_local;
+layout(location = 0) in vec4 a_clip;
+layout(location = 1) in vec2 a_local_ne;
+layout(location = 2) in float a_ground;
 out vec2 v_local_ne;
+out float v_ground;
 void main() {
   v_local_ne = a_local_ne;
-  gl_Position = u_clip_from_local * vec4(a_local_ne, 0.0, 1.0);
+  v_ground = a_ground;
+  gl_Position = a_clip;
 }
 )";
 
@@ -20,6 +25,7 @@ namespace {
 constexpr const char* kFragmentHead = R"(#version 300 es
 precision highp float;
 in vec2 v_local_ne;
+in float v_ground;
 uniform sampler2D u_layer0;
 uniform sampler2D u_layer1;
 uniform sampler2D u_layer2;
@@ -50,7 +56,8 @@ std::string LayerSample(int i, bool field_integrated) {
 
 std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& field_integrated) {
   std::string source = kFragmentHead;
-  source += "void main() {\n  float deviation = 0.0;\n";
+  // Sky where the view grid's cell reaches above the horizon: the clear colour shows.
+  source += "void main() {\n  if (v_ground < 0.5) discard;\n  float deviation = 0.0;\n";
   for (int i = 0; i < kGroundLayerCount; ++i) {
     source += "  deviation += u_contrast[" + std::to_string(i) + "] * (" + LayerSample(i, field_integrated[i]) +
               " - 0.5);\n";

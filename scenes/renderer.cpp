@@ -8,7 +8,6 @@
 #include "core/check.h"
 #include "core/config.h"
 #include "scenes/egl_context.h"
-#include "scenes/field_projection.h"
 #include "scenes/field_target.h"
 #include "scenes/gl_util.h"
 #include "scenes/ground_pass.h"
@@ -19,7 +18,6 @@ namespace heli::scenes {
 struct Renderer::Impl {
   SceneParams scene;
   std::array<FieldIntrinsics, 2> intrinsics;  // by parity
-  std::array<Eigen::Matrix4d, 2> clip_from_camera;
   // Declaration order is construction order: the context before anything GL.
   std::unique_ptr<EglContext> context;
   std::unique_ptr<FieldTarget> target;
@@ -61,13 +59,12 @@ std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const Camer
   for (const FieldParity parity : {FieldParity::kEven, FieldParity::kOdd}) {
     const auto i = static_cast<size_t>(parity);
     impl->intrinsics[i] = MakeFieldIntrinsics(geometry, parity);
-    impl->clip_from_camera[i] = ClipFromCamera(impl->intrinsics[i], scene.near_m, scene.far_m);
   }
   const GroundTextures textures = MakeGroundTextures(scene.ground, seed);
   impl->context = std::make_unique<EglContext>(backend);
   const FieldIntrinsics& k = impl->intrinsics[0];
   impl->target = std::make_unique<FieldTarget>(k.width_px, k.height_px);
-  impl->ground = std::make_unique<GroundPass>(scene, textures);
+  impl->ground = std::make_unique<GroundPass>(scene, textures, impl->intrinsics);
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -91,7 +88,7 @@ Image Renderer::RenderField(const CameraPose& pose, FieldParity parity, TimeUs e
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);     // dithering may perturb the quantization to 8 bits
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  impl_->ground->Draw(pose, impl_->clip_from_camera[static_cast<size_t>(parity)]);
+  impl_->ground->Draw(pose, parity);
   ThrowIfGlError("drawing the field");
   Image image;
   image.parity = parity;

@@ -17,6 +17,8 @@ function(heli_tests module)
 endfunction()
 
 heli_tests(core core)
+# The camera model is checked against OpenCV's projection (cv::projectPoints).
+target_link_libraries(heli_core_tests PRIVATE opencv_calib3d)
 heli_tests(sim core sim)
 heli_tests(scenes core scenes)
 heli_tests(vision core vision)

@@ -2,6 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/calib3d.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
 namespace heli {
 namespace {
 
@@ -34,6 +41,74 @@ TEST(CameraModelTest, ProjectionJacobianMatchesFiniteDifferences) {
     EXPECT_NEAR((fd - j.col(i)).norm(), 0.0, kTol) << i;
   }
   EXPECT_FALSE(k.Project(Eigen::Vector3d(0, 0, -1)).has_value());
+}
+
+// A lens with every Brown-Conrady term, stronger than the default, so each term shows.
+CameraGeometry DistortedGeometry() {
+  CameraGeometry g;
+  g.distortion = {-0.21, 0.09, -0.02, 0.0012, -0.0008};
+  g.principal_offset_x_px = 3.5;
+  g.principal_offset_y_px = -2.0;
+  return g;
+}
+
+TEST(CameraModelTest, ProjectionMatchesOpenCvForBothFields) {
+  // GIVEN the camera with a distorting lens and an offset principal point, and world points
+  // spread over the whole view (corners included) in front of it
+  const CameraGeometry g = DistortedGeometry();
+  std::vector<cv::Point3d> points;
+  for (int i = -6; i <= 6; ++i) {
+    for (int j = -5; j <= 5; ++j) points.emplace_back(0.55 * i / 6.0 * 20.0, 0.41 * j / 5.0 * 20.0, 20.0 + 0.3 * i);
+  }
+  for (const FieldParity parity : {FieldParity::kEven, FieldParity::kOdd}) {
+    const FieldIntrinsics k = MakeFieldIntrinsics(g, parity);
+    // WHEN OpenCV projects them with the same field camera matrix and coefficients
+    const cv::Matx33d camera(k.fx_px, 0, k.cx_px, 0, k.fy_px, k.cy_px, 0, 0, 1);
+    const std::vector<double> coefficients = {g.distortion.k1, g.distortion.k2, g.distortion.p1, g.distortion.p2,
+                                              g.distortion.k3};  // OpenCV's order
+    std::vector<cv::Point2d> expected;
+    cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera, coefficients, expected);
+    // THEN every pixel agrees within 0.1 px (the bound; in fact to round-off)
+    constexpr double kPixelTol = 0.1;
+    double worst = 0;
+    for (size_t n = 0; n < points.size(); ++n) {
+      const auto uv = k.Project(Eigen::Vector3d(points[n].x, points[n].y, points[n].z));
+      ASSERT_TRUE(uv.has_value());
+      worst = std::max(worst, std::hypot(uv->x() - expected[n].x, uv->y() - expected[n].y));
+    }
+    EXPECT_LT(worst, kPixelTol);
+    EXPECT_LT(worst, 1e-9);
+  }
+}
+
+TEST(CameraModelTest, RayUndoesTheDistortionAndTheJacobianIncludesIt) {
+  // GIVEN the distorting lens
+  const FieldIntrinsics k = MakeFieldIntrinsics(DistortedGeometry(), FieldParity::kOdd);
+  // THEN a pixel's ray projects back onto the pixel, at the corners too
+  for (const Eigen::Vector2d uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(755, 287), Eigen::Vector2d(378, 10),
+                                   Eigen::Vector2d(12, 200)}) {
+    const auto back = k.Project(7.0 * k.Ray(uv));
+    ASSERT_TRUE(back.has_value());
+    EXPECT_LT((*back - uv).norm(), 1e-9) << uv.transpose();
+  }
+  // AND the projection's Jacobian is its central difference
+  const Eigen::Vector3d p(5.1, -3.7, 18.0);
+  const Eigen::Matrix<double, 2, 3> j = k.ProjectJacobian(p);
+  constexpr double kStep = 1e-5;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d[c] = kStep;
+    const Eigen::Vector2d fd = (*k.Project(p + d) - *k.Project(p - d)) / (2 * kStep);
+    EXPECT_LT((fd - j.col(c)).norm(), 1e-6) << c;
+  }
+}
+
+TEST(CameraModelTest, RejectsALensThatFoldsTheImage) {
+  CameraGeometry g;
+  g.distortion.k1 = -1.5;  // the radial factor turns back inside the view
+  const std::vector<std::string> problems = g.Validate();
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("distortion_k1"), std::string::npos);
 }
 
 TEST(CameraModelTest, DefaultMountLooksDownWithImageTopForward) {

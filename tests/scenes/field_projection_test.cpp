@@ -15,8 +15,9 @@ Eigen::Vector3d WindowOf(const Eigen::Matrix4d& clip, const Eigen::Vector3d& p_i
 }
 
 TEST(FieldProjectionTest, ClipMatrixPutsProjectedPixelCentresAtWindowPixelCentres) {
-  // GIVEN the odd field of a camera with an off-centre principal point
+  // GIVEN the odd field of a pinhole camera with an off-centre principal point
   CameraGeometry g;
+  g.distortion = LensDistortion{};
   g.principal_offset_x_px = 3.25;
   g.principal_offset_y_px = -7.5;
   const FieldIntrinsics k = MakeFieldIntrinsics(g, FieldParity::kOdd);

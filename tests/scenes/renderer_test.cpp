@@ -78,6 +78,29 @@ TEST_F(RendererTest, MatchesCpuRayCastThroughThePixelCentres) {
   }
 }
 
+TEST_F(RendererTest, DrawsTheLensDistortionOutToTheCorners) {
+  // GIVEN the default lens (barrel, k1 = -0.05: ~10 px at the field's corners) and a view
+  // straight down
+  ASSERT_LT(CameraGeometry{}.distortion.k1, 0.0);
+  const Image rendered = Render(kDown20m, FieldParity::kEven);
+  const cv::Mat1f reference = Reference(kDown20m, FieldParity::kEven);
+  const cv::Mat1f image = ToFloat(rendered);
+  // WHEN each corner and edge region is compared with the CPU ray-caster's (which undoes the
+  // distortion per pixel with Newton's method)
+  constexpr int kPatchW = 128, kPatchH = 64;
+  const int w = image.cols, h = image.rows;
+  const cv::Rect patches[] = {{0, 0, kPatchW, kPatchH},          {w - kPatchW, 0, kPatchW, kPatchH},
+                              {0, h - kPatchH, kPatchW, kPatchH}, {w - kPatchW, h - kPatchH, kPatchW, kPatchH},
+                              {0, h / 2 - kPatchH / 2, kPatchW, kPatchH}, {w / 2 - kPatchW / 2, 0, kPatchW, kPatchH}};
+  for (const cv::Rect& r : patches) {
+    const test_util::ShiftFit fit = MeasureShift(reference(r).clone(), image(r).clone());
+    // THEN they coincide there too: the view grid draws the distortion, not just the pinhole
+    EXPECT_NEAR(fit.shift_px.x, 0.0, kGeometryTolerancePx) << r;
+    EXPECT_NEAR(fit.shift_px.y, 0.0, kGeometryTolerancePx) << r;
+    EXPECT_GT(fit.ncc, kMinMatchNcc) << r;
+  }
+}
+
 TEST_F(RendererTest, FiltersTheGroundAsTheCcdPixelAveragesIt) {
   // GIVEN a field 20 m up (fine texels 2 cm, field pixels ~3 cm x 6 cm on the ground)
   const CameraPose pose = Pose({3.0, 4.0, -kHeight20m}, DownwardCamera(0.4));
