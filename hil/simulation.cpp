@@ -142,17 +142,18 @@ class ClosedLoop {
     if (Due(k, rates_.altimeter_hz)) onboard_.OnAltimeter(last_altimeter_ = altimeter_.Sample(truth));
   }
 
-  // The field exposed over [t - exposure, t], drawn at the pose of its mid-exposure; fields
-  // alternate in parity.
+  // The field exposed over [t - exposure, t] while the camera moves from its pose at the start
+  // to its pose at the end (motion blur); fields alternate in parity.
   void Render(long k, TimeUs t_us) {
     const long field_index = k / rates_.Ticks(rates_.camera_fields_hz);
     const FieldParity parity = field_index % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
-    const TimeUs mid_us = t_us - exposure_us_ / 2;
+    const TimeUs start_us = t_us - exposure_us_;
+    const scenes::ExposureMotion motion{CameraPoseOf(history_.At(start_us), c_.camera.geometry),
+                                        CameraPoseOf(history_.At(t_us), c_.camera.geometry)};
     Image radiance;
     {
       StageTimer timer(times_.render);
-      radiance = renderer_->RenderField(CameraPoseOf(history_.At(mid_us), c_.camera.geometry), parity,
-                                        t_us - exposure_us_, t_us);
+      radiance = renderer_->RenderField(motion, parity, start_us, t_us);
     }
     StageTimer timer(times_.camera);
     field_ = camera_.Expose(std::move(radiance));

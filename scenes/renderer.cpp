@@ -2,8 +2,12 @@
 
 #include <GLES3/gl3.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <optional>
+#include <vector>
 
 #include "core/check.h"
 #include "core/config.h"
@@ -22,6 +26,8 @@ struct Renderer::Impl {
   std::unique_ptr<EglContext> context;
   std::unique_ptr<FieldTarget> target;
   std::unique_ptr<GroundPass> ground;
+  int last_sub_exposures{0};
+  std::vector<std::uint16_t> accumulator;  // sums of the sub-exposures, reused
 
   ~Impl() {
     // GL objects die with their context current; a failure here must not escape.
@@ -49,6 +55,43 @@ bool IsFinite(const CameraPose& pose) {
          pose.q_cam_to_ned.norm() > 0.5;
 }
 
+// Sub-exposures at most this far apart in the image: half a pixel, finer than the pixel's own
+// footprint, so their sum is the continuous blur.
+constexpr double kMaxSubExposureStepPx = 0.5;
+
+// How far the image moves over the exposure [px]: the largest displacement of the ground
+// points seen at 3 x 3 pixels spread over the field (points at infinity where a pixel sees
+// the sky: rotation only).
+double BlurLengthPx(const FieldIntrinsics& k, const ExposureMotion& m) {
+  const Eigen::Matrix3d r_start = m.start.q_cam_to_ned.normalized().toRotationMatrix();
+  const Eigen::Matrix3d r_end = m.end.q_cam_to_ned.normalized().toRotationMatrix();
+  double longest = 0;
+  for (const double fu : {0.02, 0.5, 0.98}) {
+    for (const double fv : {0.02, 0.5, 0.98}) {
+      const Eigen::Vector2d uv(fu * (k.width_px - 1), fv * (k.height_px - 1));
+      const Eigen::Vector3d d_ned = r_start * k.Ray(uv);
+      const double height = -m.start.p_cam_ned.z();
+      std::optional<Eigen::Vector2d> moved;
+      if (d_ned.z() > 0 && height > 0) {
+        const Eigen::Vector3d p_ned = m.start.p_cam_ned + (height / d_ned.z()) * d_ned;
+        moved = k.Project(r_end.transpose() * (p_ned - m.end.p_cam_ned));
+      } else {
+        moved = k.Project(r_end.transpose() * d_ned);
+      }
+      if (moved) longest = std::max(longest, (*moved - uv).norm());
+    }
+  }
+  return longest;
+}
+
+CameraPose Interpolate(const ExposureMotion& m, double fraction) {
+  CameraPose p;
+  p.t_us = m.start.t_us + static_cast<TimeUs>(std::llround(fraction * static_cast<double>(m.end.t_us - m.start.t_us)));
+  p.p_cam_ned = (1.0 - fraction) * m.start.p_cam_ned + fraction * m.end.p_cam_ned;
+  p.q_cam_to_ned = m.start.q_cam_to_ned.normalized().slerp(fraction, m.end.q_cam_to_ned.normalized());
+  return p;
+}
+
 }  // namespace
 
 std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const CameraGeometry& geometry,
@@ -74,9 +117,40 @@ Renderer::~Renderer() = default;
 
 Image Renderer::RenderField(const CameraPose& pose, FieldParity parity, TimeUs exposure_start_us,
                             TimeUs exposure_end_us) {
-  HELI_CHECK(IsFinite(pose), "camera pose is not finite: p_cam_ned " << pose.p_cam_ned.transpose());
+  return RenderField(ExposureMotion{pose, pose}, parity, exposure_start_us, exposure_end_us);
+}
+
+Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, TimeUs exposure_start_us,
+                            TimeUs exposure_end_us) {
+  HELI_CHECK(IsFinite(motion.start) && IsFinite(motion.end),
+             "camera pose is not finite: p_cam_ned " << motion.start.p_cam_ned.transpose() << " .. "
+                                                     << motion.end.p_cam_ned.transpose());
   HELI_CHECK(exposure_end_us >= exposure_start_us,
              "exposure ends (" << exposure_end_us << " us) before it starts (" << exposure_start_us << " us)");
+  const FieldIntrinsics& k = impl_->intrinsics[static_cast<size_t>(parity)];
+  const int count = std::clamp(static_cast<int>(std::ceil(BlurLengthPx(k, motion) / kMaxSubExposureStepPx)), 1,
+                               kMaxSubExposures);
+  impl_->last_sub_exposures = count;
+  Image image;
+  image.parity = parity;
+  image.exposure_start_us = exposure_start_us;
+  image.exposure_end_us = exposure_end_us;
+  if (count == 1) {
+    DrawField(Interpolate(motion, 0.5), parity, image);
+    return image;
+  }
+  // Sub-exposure i at the middle of its 1/count of the exposure; the sum rounded once.
+  std::vector<std::uint16_t>& sum = impl_->accumulator;
+  for (int i = 0; i < count; ++i) {
+    DrawField(Interpolate(motion, (i + 0.5) / count), parity, image);
+    if (i == 0) sum.assign(image.pixels.size(), 0);
+    for (size_t p = 0; p < sum.size(); ++p) sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]);
+  }
+  for (size_t p = 0; p < sum.size(); ++p) image.pixels[p] = static_cast<std::uint8_t>((sum[p] + count / 2) / count);
+  return image;
+}
+
+void Renderer::DrawField(const CameraPose& pose, FieldParity parity, Image& image) {
   impl_->context->MakeCurrent();
   impl_->target->Bind();
   const float sky = static_cast<float>(impl_->scene.sky_radiance);
@@ -90,13 +164,10 @@ Image Renderer::RenderField(const CameraPose& pose, FieldParity parity, TimeUs e
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   impl_->ground->Draw(pose, parity);
   ThrowIfGlError("drawing the field");
-  Image image;
-  image.parity = parity;
-  image.exposure_start_us = exposure_start_us;
-  image.exposure_end_us = exposure_end_us;
   impl_->target->ReadInto(image);
-  return image;
 }
+
+int Renderer::last_sub_exposures() const { return impl_->last_sub_exposures; }
 
 const std::string& Renderer::gl_renderer() const { return impl_->context->gl_renderer(); }
 

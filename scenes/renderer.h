@@ -38,6 +38,13 @@ class RenderError : public std::runtime_error {
   bool unavailable_;
 };
 
+/// The camera's motion over one exposure: its poses at the start and at the end (in between:
+/// position linear, attitude spherical, fine over a few milliseconds).
+struct ExposureMotion {
+  CameraPose start;
+  CameraPose end;
+};
+
 /// Renders fields of the downward camera. Each instance owns its own EGL context and makes it
 /// current on the calling thread before every call, so several may live in one process; one
 /// instance must not be used from two threads at once.
@@ -51,10 +58,21 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// The field of `parity` seen from `pose`: 8-bit gray radiance, top row first, stamped with
-  /// the exposure interval. The whole exposure is drawn at `pose` (no motion blur yet).
+  /// The field of `parity` exposed while the camera moves as `motion` says: 8-bit gray
+  /// radiance, top row first, stamped with the exposure interval. Motion blur by accumulating
+  /// sub-exposures at evenly spaced times, as many as the image moves in half pixels during
+  /// the exposure (at most kMaxSubExposures): a still camera costs one pass.
+  Image RenderField(const ExposureMotion& motion, FieldParity parity, TimeUs exposure_start_us,
+                    TimeUs exposure_end_us);
+
+  /// The same for a camera that does not move during the exposure.
   Image RenderField(const CameraPose& pose, FieldParity parity, TimeUs exposure_start_us,
                     TimeUs exposure_end_us);
+
+  /// Sub-exposures drawn for the last field.
+  int last_sub_exposures() const;
+
+  static constexpr int kMaxSubExposures = 32;
 
   /// GL_RENDERER of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"), for run records.
   const std::string& gl_renderer() const;
@@ -62,6 +80,7 @@ class Renderer {
  private:
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
+  void DrawField(const CameraPose& pose, FieldParity parity, Image& image);
   std::unique_ptr<Impl> impl_;
 };
 

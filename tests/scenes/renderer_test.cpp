@@ -101,6 +101,52 @@ TEST_F(RendererTest, DrawsTheLensDistortionOutToTheCorners) {
   }
 }
 
+// A horizontal box blur of `length_px` (fractional ends), the continuous motion blur of a
+// camera panning along the image's x axis at constant speed.
+cv::Mat1f BoxBlurX(const cv::Mat1f& image, double length_px) {
+  const int half = static_cast<int>(std::ceil(0.5 * length_px + 0.5));
+  cv::Mat1f kernel(1, 2 * half + 1, 0.0f);
+  for (int j = -half; j <= half; ++j) {
+    const double overlap = std::min(j + 0.5, 0.5 * length_px) - std::max(j - 0.5, -0.5 * length_px);
+    kernel(0, j + half) = static_cast<float>(std::max(0.0, overlap) / length_px);
+  }
+  cv::Mat1f out;
+  cv::filter2D(image, out, CV_32F, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  return out;
+}
+
+double CentreNcc(const cv::Mat1f& a, const cv::Mat1f& b) {
+  const cv::Rect centre(a.cols / 4, a.rows / 4, a.cols / 2, a.rows / 2);
+  cv::Mat1f result;
+  cv::matchTemplate(a(centre), b(centre), result, cv::TM_CCOEFF_NORMED);
+  return result(0, 0);
+}
+
+TEST_F(RendererTest, StillCameraIsOnePassAndAMovingOneIsBlurredBySpeedTimesExposure) {
+  // GIVEN a still exposure, and one during which the camera moves 0.15 m east at 20 m (the
+  // image's x axis): fx * 0.15 / 20 ~ 5 px of blur at the image centre
+  const Image still = renderer_->RenderField(ExposureMotion{kDown20m, kDown20m}, FieldParity::kEven, 0, 2000);
+  EXPECT_EQ(renderer_->last_sub_exposures(), 1);
+  EXPECT_TRUE(still.pixels == Render(kDown20m).pixels);
+  constexpr double kMoveM = 0.15;
+  CameraPose start = kDown20m, end = kDown20m;
+  start.p_cam_ned.y() -= 0.5 * kMoveM;
+  end.p_cam_ned.y() += 0.5 * kMoveM;
+  const Image blurred = renderer_->RenderField(ExposureMotion{start, end}, FieldParity::kEven, 0, 2000);
+  const FieldIntrinsics k = MakeFieldIntrinsics(geometry_, FieldParity::kEven);
+  const double length_px = k.fx_px * kMoveM / kHeight20m;
+  // THEN it took one sub-exposure per half pixel of motion
+  EXPECT_EQ(renderer_->last_sub_exposures(), static_cast<int>(std::ceil(length_px / 0.5)));
+  // AND it is the still image filtered by a box of that length along x (speed x exposure),
+  // better than by half or twice that length
+  const cv::Mat1f sharp = ToFloat(still), image = ToFloat(blurred);
+  const double at_length = CentreNcc(BoxBlurX(sharp, length_px), image);
+  constexpr double kBlurMatchNcc = 0.995;  // 8-bit rounding of 11 sub-exposures and of the reference
+  EXPECT_GT(at_length, kBlurMatchNcc);
+  EXPECT_GT(at_length, CentreNcc(BoxBlurX(sharp, 0.5 * length_px), image));
+  EXPECT_GT(at_length, CentreNcc(BoxBlurX(sharp, 2.0 * length_px), image));
+}
+
 TEST_F(RendererTest, FiltersTheGroundAsTheCcdPixelAveragesIt) {
   // GIVEN a field 20 m up (fine texels 2 cm, field pixels ~3 cm x 6 cm on the ground)
   const CameraPose pose = Pose({3.0, 4.0, -kHeight20m}, DownwardCamera(0.4));
