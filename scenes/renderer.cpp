@@ -16,6 +16,7 @@
 #include "scenes/gl_util.h"
 #include "scenes/ground_pass.h"
 #include "scenes/ground_texture.h"
+#include "scenes/occluder.h"
 
 namespace heli::scenes {
 
@@ -135,8 +136,10 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   image.parity = parity;
   image.exposure_start_us = exposure_start_us;
   image.exposure_end_us = exposure_end_us;
+  const double mid_s = 0.5 * SecondsFromUs(exposure_start_us + exposure_end_us);
   if (count == 1) {
     DrawField(Interpolate(motion, 0.5), parity, image);
+    ApplyImageOccluders(impl_->scene.image_occluders, mid_s, image);
     return image;
   }
   // Sub-exposure i at the middle of its 1/count of the exposure; the sum rounded once.
@@ -147,6 +150,7 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
     for (size_t p = 0; p < sum.size(); ++p) sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]);
   }
   for (size_t p = 0; p < sum.size(); ++p) image.pixels[p] = static_cast<std::uint8_t>((sum[p] + count / 2) / count);
+  ApplyImageOccluders(impl_->scene.image_occluders, mid_s, image);
   return image;
 }
 

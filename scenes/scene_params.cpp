@@ -63,6 +63,9 @@ std::vector<std::string> SceneParams::Validate() const {
   // The ratio only where near_m is valid: a bad near_m is reported once, above.
   p.Require(Finite(far_m) && far_m > near_m && (near_m <= 0 || far_m / near_m <= 1e7), "far_m",
             "must be > near_m and at most 1e7 * near_m (depth precision)");
+  for (size_t i = 0; i < image_occluders.size(); ++i) {
+    p.Nest("image_occluders." + std::to_string(i), image_occluders[i].Validate());
+  }
   return p.Take();
 }
 

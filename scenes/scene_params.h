@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "scenes/occluder.h"
+
 namespace heli::scenes {
 
 /// One scale of the procedural ground texture: a seeded, seamlessly tiling square of texels.
@@ -81,6 +83,7 @@ struct SceneParams {
   double sky_radiance{0.9};  ///< radiance where no ground is seen (above the horizon)
   double near_m{0.05};       ///< near clip plane [m]: closest a surface may come to the lens
   double far_m{5000.0};      ///< far clip plane [m]
+  std::vector<ImageOccluderParams> image_occluders;  ///< scripted shades in front of the lens
 
   template <class V>
   void Visit(V& v) {
@@ -90,6 +93,7 @@ struct SceneParams {
     v("sky_radiance", sky_radiance);
     v("near_m", near_m);
     v("far_m", far_m);
+    v("image_occluders", image_occluders);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
 };
