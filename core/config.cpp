@@ -295,17 +295,23 @@ void Reader::operator()(const char* key, std::optional<double>& value) {
   if (impl_->Scalar(key, x, "a number")) value = x;
 }
 
-void Reader::operator()(const char* key, Eigen::Vector3d& value) {
+// A fixed-size vector from a YAML list of exactly its size.
+template <int N>
+void Reader::ReadFixedVector(const char* key, Eigen::Matrix<double, N, 1>& value) {
   std::vector<double> list;
   const size_t before = impl_->problems.size();
   (*this)(key, list);
   if (impl_->problems.size() != before || list.empty()) return;
-  if (list.size() != 3) {
-    impl_->Problem(JoinPath(impl_->stack.back().path, key), "expected a list of 3 numbers");
+  if (list.size() != static_cast<size_t>(N)) {
+    impl_->Problem(JoinPath(impl_->stack.back().path, key), "expected a list of " + std::to_string(N) + " numbers");
     return;
   }
-  value = Eigen::Vector3d(list[0], list[1], list[2]);
+  for (int i = 0; i < N; ++i) value[i] = list[static_cast<size_t>(i)];
 }
+
+void Reader::operator()(const char* key, Eigen::Vector3d& value) { ReadFixedVector<3>(key, value); }
+
+void Reader::operator()(const char* key, Eigen::Vector2d& value) { ReadFixedVector<2>(key, value); }
 
 // ------------------------------------------------------------------------------- Writer
 
@@ -357,6 +363,10 @@ void Writer::operator()(const char* key, const std::optional<double>& value) {
 
 void Writer::operator()(const char* key, const Eigen::Vector3d& value) {
   (*this)(key, std::vector<double>{value.x(), value.y(), value.z()});
+}
+
+void Writer::operator()(const char* key, const Eigen::Vector2d& value) {
+  (*this)(key, std::vector<double>{value.x(), value.y()});
 }
 
 void Writer::BeginMap(const char* key) {

@@ -71,6 +71,7 @@ class Reader {
   void operator()(const char* key, bool& value);
   void operator()(const char* key, std::string& value);
   void operator()(const char* key, Eigen::Vector3d& value);
+  void operator()(const char* key, Eigen::Vector2d& value);
   void operator()(const char* key, std::vector<double>& value);
   void operator()(const char* key, std::optional<double>& value);  ///< absent stays unset
 
@@ -114,6 +115,8 @@ class Reader {
   bool EnterItem(int index);
   void LeaveList();
   void Finish();
+  template <int N>
+  void ReadFixedVector(const char* key, Eigen::Matrix<double, N, 1>& value);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -134,6 +137,7 @@ class Writer {
   void operator()(const char* key, const bool& value);
   void operator()(const char* key, const std::string& value);
   void operator()(const char* key, const Eigen::Vector3d& value);
+  void operator()(const char* key, const Eigen::Vector2d& value);
   void operator()(const char* key, const std::vector<double>& value);
   void operator()(const char* key, const std::optional<double>& value);  ///< unset: omitted
 

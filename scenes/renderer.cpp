@@ -16,6 +16,8 @@
 #include "scenes/gl_util.h"
 #include "scenes/ground_pass.h"
 #include "scenes/ground_texture.h"
+#include "scenes/object_pass.h"
+#include "scenes/objects.h"
 #include "scenes/occluder.h"
 
 namespace heli::scenes {
@@ -27,6 +29,7 @@ struct Renderer::Impl {
   std::unique_ptr<EglContext> context;
   std::unique_ptr<FieldTarget> target;
   std::unique_ptr<GroundPass> ground;
+  std::unique_ptr<ObjectPass> objects;
   int last_sub_exposures{0};
   std::vector<std::uint16_t> accumulator;  // sums of the sub-exposures, reused
 
@@ -36,6 +39,7 @@ struct Renderer::Impl {
       if (context) context->MakeCurrent();
     } catch (const RenderError&) {
     }
+    objects.reset();
     ground.reset();
     target.reset();
   }
@@ -85,6 +89,22 @@ double BlurLengthPx(const FieldIntrinsics& k, const ExposureMotion& m) {
   return longest;
 }
 
+// How far the objects' images move over the exposure (their own motion and the camera's) [px].
+double ObjectBlurLengthPx(const std::vector<FlatObjectParams>& objects, const FieldIntrinsics& k,
+                          const ExposureMotion& m, double start_s, double end_s) {
+  double longest = 0;
+  const std::vector<VisibleObject> first = VisibleObjects(objects, k, m.start, start_s);
+  const std::vector<VisibleObject> last = VisibleObjects(objects, k, m.end, end_s);
+  for (size_t n = 0; n < first.size(); ++n) {
+    if (!first[n].partly_in_view && !last[n].partly_in_view) continue;
+    if (first[n].corners_px.size() != last[n].corners_px.size()) continue;
+    for (size_t c = 0; c < first[n].corners_px.size(); ++c) {
+      longest = std::max(longest, (last[n].corners_px[c] - first[n].corners_px[c]).norm());
+    }
+  }
+  return longest;
+}
+
 CameraPose Interpolate(const ExposureMotion& m, double fraction) {
   CameraPose p;
   p.t_us = m.start.t_us + static_cast<TimeUs>(std::llround(fraction * static_cast<double>(m.end.t_us - m.start.t_us)));
@@ -109,6 +129,7 @@ std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const Camer
   const FieldIntrinsics& k = impl->intrinsics[0];
   impl->target = std::make_unique<FieldTarget>(k.width_px, k.height_px);
   impl->ground = std::make_unique<GroundPass>(scene, textures, impl->intrinsics);
+  impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.brightness);
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -129,8 +150,9 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   HELI_CHECK(exposure_end_us >= exposure_start_us,
              "exposure ends (" << exposure_end_us << " us) before it starts (" << exposure_start_us << " us)");
   const FieldIntrinsics& k = impl_->intrinsics[static_cast<size_t>(parity)];
-  const int count = std::clamp(static_cast<int>(std::ceil(BlurLengthPx(k, motion) / kMaxSubExposureStepPx)), 1,
-                               kMaxSubExposures);
+  const double start_s = SecondsFromUs(exposure_start_us), end_s = SecondsFromUs(exposure_end_us);
+  const double blur_px = std::max(BlurLengthPx(k, motion), ObjectBlurLengthPx(impl_->scene.objects, k, motion, start_s, end_s));
+  const int count = std::clamp(static_cast<int>(std::ceil(blur_px / kMaxSubExposureStepPx)), 1, kMaxSubExposures);
   impl_->last_sub_exposures = count;
   Image image;
   image.parity = parity;
@@ -138,14 +160,15 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   image.exposure_end_us = exposure_end_us;
   const double mid_s = 0.5 * SecondsFromUs(exposure_start_us + exposure_end_us);
   if (count == 1) {
-    DrawField(Interpolate(motion, 0.5), parity, image);
+    DrawField(Interpolate(motion, 0.5), parity, 0.5 * (start_s + end_s), image);
     ApplyImageOccluders(impl_->scene.image_occluders, mid_s, image);
     return image;
   }
   // Sub-exposure i at the middle of its 1/count of the exposure; the sum rounded once.
   std::vector<std::uint16_t>& sum = impl_->accumulator;
   for (int i = 0; i < count; ++i) {
-    DrawField(Interpolate(motion, (i + 0.5) / count), parity, image);
+    const double fraction = (i + 0.5) / count;
+    DrawField(Interpolate(motion, fraction), parity, start_s + fraction * (end_s - start_s), image);
     if (i == 0) sum.assign(image.pixels.size(), 0);
     for (size_t p = 0; p < sum.size(); ++p) sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]);
   }
@@ -154,7 +177,7 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   return image;
 }
 
-void Renderer::DrawField(const CameraPose& pose, FieldParity parity, Image& image) {
+void Renderer::DrawField(const CameraPose& pose, FieldParity parity, double t_s, Image& image) {
   impl_->context->MakeCurrent();
   impl_->target->Bind();
   const float sky = static_cast<float>(impl_->scene.sky_radiance);
@@ -167,6 +190,7 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, Image& imag
   glDisable(GL_DITHER);     // dithering may perturb the quantization to 8 bits
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   impl_->ground->Draw(pose, parity);
+  impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
   ThrowIfGlError("drawing the field");
   impl_->target->ReadInto(image);
 }

@@ -80,7 +80,7 @@ class Renderer {
  private:
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
-  void DrawField(const CameraPose& pose, FieldParity parity, Image& image);
+  void DrawField(const CameraPose& pose, FieldParity parity, double t_s, Image& image);
   std::unique_ptr<Impl> impl_;
 };
 

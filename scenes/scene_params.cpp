@@ -66,6 +66,7 @@ std::vector<std::string> SceneParams::Validate() const {
   for (size_t i = 0; i < image_occluders.size(); ++i) {
     p.Nest("image_occluders." + std::to_string(i), image_occluders[i].Validate());
   }
+  for (size_t i = 0; i < objects.size(); ++i) p.Nest("objects." + std::to_string(i), objects[i].Validate());
   return p.Take();
 }
 

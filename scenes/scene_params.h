@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/objects.h"
 #include "scenes/occluder.h"
 
 namespace heli::scenes {
@@ -84,6 +85,7 @@ struct SceneParams {
   double near_m{0.05};       ///< near clip plane [m]: closest a surface may come to the lens
   double far_m{5000.0};      ///< far clip plane [m]
   std::vector<ImageOccluderParams> image_occluders;  ///< scripted shades in front of the lens
+  std::vector<FlatObjectParams> objects;             ///< targets, roofs, markings, fixed or moving
 
   template <class V>
   void Visit(V& v) {
@@ -94,6 +96,7 @@ struct SceneParams {
     v("near_m", near_m);
     v("far_m", far_m);
     v("image_occluders", image_occluders);
+    v("objects", objects);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
 };

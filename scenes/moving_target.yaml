@@ -1,0 +1,72 @@
+# The paper's moving-target experiment: the grass field with a car driving a 40 m circle at
+# 15 km/h, a black square on its roof. The car passes under the start point (0, 0) at t = 0,
+# heading north. Only the objects differ from scenes/grass.yaml.
+# Radiance is a fraction of the camera's full scale (1 = 255 DN at unit gain).
+ground:
+  style: grass           # the texture generator
+  extent_m: 600.0        # ground square around the camera's nadir [m]: covers the view up to ~150 m high and +-60 deg tilt at 20 m
+  mean_albedo: 0.5       # albedo where every layer is mid-gray: mid-scale radiance
+  # Three layers; their tiles (20, 111.7, 733.3 m) share no simple ratio, so no repeat shows.
+  fine:                  # ~2 cm texels: stones, clods and tufts, the corners a 30x28 template locks onto at 20 m
+    tile_m: 20.0
+    texture_px: 1024
+    contrast: 0.6        # weight of the layer's deviation from mid-gray in the albedo
+    noise_cell_m: 0.5    # coarsest value-noise cell [m]; octaves halve it down to 2 texels
+    noise_persistence: 0.6  # amplitude ratio from one octave to the next
+    patch_weight: 0.5    # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_levels: 4      # gray bands of the posterized noise
+    shapes_per_m2: 8.0   # sharp-edged polygons/ellipses: ~12 in every 0.9 m x 1.7 m template at 20 m
+    shape_min_m: 0.06    # two pixels across at 20 m
+    shape_max_m: 0.4
+    field_integration: true  # sample both frame rows the CCD sums into a field line: the field pixel's 1:2 footprint, exactly; llvmpipe pays ~1.6x
+    max_anisotropy: 1.0  # anisotropic filtering limit (1 = off): raise for tilted views; llvmpipe pays ~2x
+  mid:                   # ~0.2 m texels: worn patches, clover, molehills
+    tile_m: 111.7
+    texture_px: 512
+    contrast: 0.25
+    noise_cell_m: 8.0
+    noise_persistence: 0.55
+    patch_weight: 0.5
+    patch_levels: 4
+    shapes_per_m2: 0.02
+    shape_min_m: 0.5
+    shape_max_m: 2.5
+    field_integration: false  # magnified below ~70 m: would buy nothing
+    max_anisotropy: 1.0
+  large:                 # ~1.4 m texels: fields, tracks and shading over hundreds of metres
+    tile_m: 733.3
+    texture_px: 512
+    contrast: 0.2
+    noise_cell_m: 120.0
+    noise_persistence: 0.5
+    patch_weight: 0.4
+    patch_levels: 3
+    shapes_per_m2: 0.0002
+    shape_min_m: 10.0
+    shape_max_m: 60.0
+    field_integration: false
+    max_anisotropy: 1.0
+brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
+contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)
+sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)
+near_m: 0.05             # near clip plane [m]: closest a surface may come to the lens
+far_m: 5000.0            # far clip plane [m]
+objects:
+  - name: car_roof                 # a light car roof; length along the direction of travel
+    length_m: 4.3
+    width_m: 1.8
+    height_m: 1.45                 # roof above the ground [m]
+    albedo: 0.55                   # light gray paint
+    trajectory: &circle
+      kind: circle
+      centre_ne_m: [0.0, 40.0]     # the circle's centre, 40 m east of the start point
+      radius_m: 40.0
+      speed_mps: 4.1667            # 15 km/h
+      phase_deg: 270.0             # bearing from the centre at t = 0: due west, at the start point
+      clockwise: true              # seen from above: heading north at t = 0
+  - name: target                   # the black square the helicopter follows
+    length_m: 1.0
+    width_m: 1.0
+    height_m: 1.46                 # lying on the roof
+    albedo: 0.04                   # matt black
+    trajectory: *circle

@@ -1,0 +1,40 @@
+#pragma once
+// Draws the flat objects (scenes/objects.h) over the ground: per object a screen-space quad
+// around its image, whose fragments take the share of their field pixel that the object's
+// outline covers (distances to its four edges, through the lens at the corners), blended
+// over what is there: sub-pixel edges, as the CCD's pixel area sums them.
+#include <GLES3/gl3.h>
+
+#include <vector>
+
+#include "core/camera_model.h"
+#include "core/signals.h"
+#include "scenes/objects.h"
+
+namespace heli::scenes {
+
+class ObjectPass {
+ public:
+  /// Compiles the program (RenderError on failure). `brightness`: radiance of albedo 1.
+  ObjectPass(std::vector<FlatObjectParams> objects, double brightness);
+  ~ObjectPass();
+  ObjectPass(const ObjectPass&) = delete;
+  ObjectPass& operator=(const ObjectPass&) = delete;
+
+  /// Draws every object at t_s seen from `pose` through `k` into the bound framebuffer,
+  /// lowest first.
+  void Draw(const CameraPose& pose, const FieldIntrinsics& k, double t_s);
+  bool empty() const { return objects_.empty(); }
+
+ private:
+  std::vector<FlatObjectParams> objects_;  ///< sorted by height, lowest first
+  double brightness_;
+  GLuint program_{0};
+  GLuint vertex_array_{0};
+  GLuint vertex_buffer_{0};
+  GLint corners_loc_{-1};
+  GLint orientation_loc_{-1};
+  GLint radiance_loc_{-1};
+};
+
+}  // namespace heli::scenes

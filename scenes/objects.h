@@ -1,0 +1,82 @@
+#pragma once
+// Objects in the scene: flat rectangles at a height above the ground (a black square target on
+// a car's roof, the roof itself, markings, a lifeboat's deck), fixed or moving on a trajectory.
+// Drawn by their own pass, tessellated and projected through the camera model on the CPU; what
+// each one looks like in the image is truth for the simulation's metrics, never for vision.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/camera_model.h"
+#include "core/signals.h"
+
+namespace heli::scenes {
+
+/// Where an object is over time.
+struct TrajectoryParams {
+  std::string kind{"fixed"};             ///< fixed, circle (constant speed) or drift (constant velocity, bobbing)
+  Eigen::Vector2d centre_ne_m{0, 0};     ///< fixed: the position; circle: the centre; drift: the start [m]
+  double heading_deg{0};                 ///< fixed and drift: the object's heading (its length along it)
+  double radius_m{40};                   ///< circle
+  double speed_mps{15.0 / 3.6};          ///< circle: along the path (15 km/h)
+  double phase_deg{0};                   ///< circle: bearing from the centre at t = 0 (0: north)
+  bool clockwise{true};                  ///< circle: seen from above
+  Eigen::Vector2d velocity_ne_mps{0, 0}; ///< drift
+  double bob_amplitude_m{0};             ///< drift: heave on the waves
+  double bob_period_s{4};
+  double roll_amplitude_deg{0};          ///< drift: rocking about its length (tilts the deck)
+
+  template <class V>
+  void Visit(V& v) {
+    v("kind", kind); v("centre_ne_m", centre_ne_m); v("heading_deg", heading_deg); v("radius_m", radius_m);
+    v("speed_mps", speed_mps); v("phase_deg", phase_deg); v("clockwise", clockwise);
+    v("velocity_ne_mps", velocity_ne_mps); v("bob_amplitude_m", bob_amplitude_m); v("bob_period_s", bob_period_s);
+    v("roll_amplitude_deg", roll_amplitude_deg);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// A flat rectangle, its length along its heading, at a height above the ground.
+struct FlatObjectParams {
+  std::string name{"target"};
+  double length_m{1.0};
+  double width_m{1.0};
+  double height_m{0.0};   ///< of its surface above the ground (a car's roof: ~1.5 m)
+  double albedo{0.04};    ///< a matt black square
+  TrajectoryParams trajectory;
+
+  template <class V>
+  void Visit(V& v) {
+    v("name", name); v("length_m", length_m); v("width_m", width_m); v("height_m", height_m);
+    v("albedo", albedo); v("trajectory", trajectory);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// An object's pose: centre (down negative above the ground), heading and roll.
+struct ObjectPose {
+  Eigen::Vector3d p_ned{Eigen::Vector3d::Zero()};
+  double heading_rad{0};
+  double roll_rad{0};
+};
+
+/// The pose at time t_s.
+ObjectPose PoseAt(const FlatObjectParams& object, double t_s);
+
+/// The rectangle's corners in NED at t_s (front left, front right, rear right, rear left).
+std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& object, double t_s);
+
+/// What the camera sees of an object: its corners' pixels and whether all are in the field.
+struct VisibleObject {
+  std::string name;
+  std::vector<Eigen::Vector2d> corners_px;  ///< as CornersAt, through the lens; empty when behind the camera
+  Eigen::Vector2d centre_px{0, 0};
+  bool fully_in_view{false};
+  bool partly_in_view{false};
+};
+
+/// The truth of every object's image at t_s seen from `pose` through `k`.
+std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& objects, const FieldIntrinsics& k,
+                                          const CameraPose& pose, double t_s);
+
+}  // namespace heli::scenes

@@ -1,0 +1,129 @@
+// Scene objects: trajectories against closed forms, and the rendered outline against the
+// camera model's (the truth the metrics get), to a fraction of a pixel.
+#include "scenes/objects.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rotation.h"
+#include "renderer_fixture.h"
+#include "scenes/renderer.h"
+
+namespace heli::scenes {
+namespace {
+
+FlatObjectParams CircleTarget() {
+  FlatObjectParams o;
+  o.name = "target";
+  o.length_m = 1.0;
+  o.width_m = 1.0;
+  o.height_m = 1.5;
+  o.trajectory.kind = "circle";
+  o.trajectory.centre_ne_m = Eigen::Vector2d(0.0, 40.0);
+  o.trajectory.radius_m = 40.0;
+  o.trajectory.speed_mps = 15.0 / 3.6;
+  o.trajectory.phase_deg = 270.0;  // due west of the centre: at the origin at t = 0
+  return o;
+}
+
+TEST(TrajectoryTest, CircleKeepsItsRadiusSpeedAndTangentHeading) {
+  // GIVEN the car's 40 m circle at 15 km/h, clockwise, through the origin at t = 0
+  const FlatObjectParams o = CircleTarget();
+  const ObjectPose p0 = PoseAt(o, 0.0);
+  EXPECT_LT((p0.p_ned - Eigen::Vector3d(0, 0, -1.5)).norm(), 1e-9);
+  EXPECT_NEAR(std::remainder(p0.heading_rad, 2 * kPi), 0.0, 1e-12);  // heading north there
+  // THEN after t it is on the circle, the arc speed t along, heading along the tangent
+  constexpr double kT = 7.3;
+  const ObjectPose p = PoseAt(o, kT);
+  const Eigen::Vector2d r = p.p_ned.head<2>() - o.trajectory.centre_ne_m;
+  EXPECT_NEAR(r.norm(), 40.0, 1e-9);
+  const double swept = std::acos(std::clamp(r.normalized().dot(Eigen::Vector2d(0, -1)), -1.0, 1.0));
+  EXPECT_NEAR(swept * 40.0, o.trajectory.speed_mps * kT, 1e-9);
+  const Eigen::Vector2d tangent(std::cos(p.heading_rad), std::sin(p.heading_rad));
+  EXPECT_NEAR(tangent.dot(r.normalized()), 0.0, 1e-12);
+  // AND clockwise seen from above: from west of the centre it moves north first
+  EXPECT_GT(PoseAt(o, 0.1).p_ned.x(), 0.0);
+}
+
+TEST(TrajectoryTest, DriftMovesAtItsVelocityAndBobs) {
+  // GIVEN a lifeboat drifting at (0.3, -0.2) m/s, bobbing 0.4 m with a 5 s period
+  FlatObjectParams o;
+  o.trajectory.kind = "drift";
+  o.trajectory.velocity_ne_mps = Eigen::Vector2d(0.3, -0.2);
+  o.trajectory.bob_amplitude_m = 0.4;
+  o.trajectory.bob_period_s = 5.0;
+  // THEN position is start + v t and the deck heaves sinusoidally (up a quarter period in)
+  const ObjectPose p = PoseAt(o, 1.25);
+  EXPECT_NEAR(p.p_ned.x(), 0.375, 1e-12);
+  EXPECT_NEAR(p.p_ned.y(), -0.25, 1e-12);
+  EXPECT_NEAR(p.p_ned.z(), -0.4, 1e-12);
+}
+
+TEST(TrajectoryTest, ValidateNamesTheKeys) {
+  FlatObjectParams o;
+  o.trajectory.kind = "orbit";
+  o.width_m = -1;
+  const auto problems = o.Validate();
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("width_m"), std::string::npos);
+  EXPECT_NE(problems[1].find("trajectory.kind"), std::string::npos);
+}
+
+// Area and centroid of a polygon (shoelace).
+std::pair<double, Eigen::Vector2d> AreaCentroid(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector2d& u = p[i];
+    const Eigen::Vector2d& v = p[(i + 1) % p.size()];
+    const double cross = u.x() * v.y() - v.x() * u.y();
+    a += cross;
+    c += (u + v) * cross;
+  }
+  return {0.5 * std::abs(a), c / (3.0 * a)};
+}
+
+class ObjectRenderTest : public test_util::RendererFixture {};
+
+TEST_F(ObjectRenderTest, RenderedTargetHasTheTrueOutlineToAFractionOfAPixel) {
+  // GIVEN the black square 1.5 m up under a camera 20 m up, yawed and a little tilted, at an
+  // instant when the car is a few metres along its circle
+  SceneParams with;
+  with.objects = {CircleTarget()};
+  const auto renderer = Renderer::Create(with, CameraGeometry{}, test_util::kSeed, RenderBackend::kSoftware);
+  constexpr double kT = 1.0;
+  const Eigen::Vector3d target = PoseAt(with.objects[0], kT).p_ned;
+  const CameraPose pose = test_util::Pose({target.x() + 1.3, target.y() - 0.7, -20.0},
+                                          test_util::DownwardCamera(0.5) * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()));
+  const auto t_us = static_cast<TimeUs>(kT * 1e6);
+  // WHEN the field is rendered with it and without it (the ground alone, same pose)
+  const Image on = renderer->RenderField(pose, FieldParity::kOdd, t_us - 1000, t_us + 1000);
+  const Image off = renderer_->RenderField(pose, FieldParity::kOdd, t_us - 1000, t_us + 1000);
+  // THEN the share of each pixel it darkens to its radiance, summed, is the true outline's area,
+  // and the share-weighted centroid is the outline's centroid
+  const double target_dn = 255.0 * 0.04;
+  double area = 0;
+  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  for (int v = 0; v < on.height; ++v) {
+    for (int u = 0; u < on.width; ++u) {
+      const double ground = off.at(v, u), here = on.at(v, u);
+      if (ground - target_dn < 20.0) continue;  // too dark a ground pixel to tell the share
+      const double share = std::clamp((ground - here) / (ground - target_dn), 0.0, 1.0);
+      area += share;
+      moment += share * Eigen::Vector2d(u, v);
+    }
+  }
+  const FieldIntrinsics k = MakeFieldIntrinsics(CameraGeometry{}, FieldParity::kOdd);
+  const VisibleObject truth = VisibleObjects(with.objects, k, pose, kT)[0];
+  ASSERT_TRUE(truth.fully_in_view);
+  const auto [true_area, true_centroid] = AreaCentroid(truth.corners_px);
+  ASSERT_GT(true_area, 500.0);  // ~36 x 18 field pixels
+  constexpr double kAreaTol = 0.01;        // 8-bit rounding of the edge pixels' shares
+  constexpr double kCentroidTolPx = 0.05;  // and the coverage approximation at the corners
+  EXPECT_NEAR(area / true_area, 1.0, kAreaTol);
+  EXPECT_LT((moment / area - true_centroid).norm(), kCentroidTolPx);
+}
+
+}  // namespace
+}  // namespace heli::scenes
