@@ -89,6 +89,7 @@ class ClosedLoop {
         metrics_(c),
         telemetry_(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m),
         feature_log_(run_dir + "/features.csv"),
+        object_log_(run_dir + "/objects.csv"),
         events_(c.events),
         command_(plant_.InitialCommand()) {
     outcome.gl_renderer = renderer_->gl_renderer();
@@ -118,6 +119,7 @@ class ClosedLoop {
   void Flush() {
     telemetry_.Flush();
     feature_log_.Flush();
+    object_log_.Flush();
   }
   Metrics Finish(bool diverged, TimeUs end_us) const { return metrics_.Finish(diverged, end_us); }
 
@@ -154,6 +156,13 @@ class ClosedLoop {
     {
       StageTimer timer(times_.render);
       radiance = renderer_->RenderField(motion, parity, start_us, t_us);
+    }
+    if (!c_.scene_params.objects.empty()) {
+      const TimeUs mid_us = t_us - exposure_us_ / 2;
+      object_log_.Write(mid_us, parity,
+                        scenes::VisibleObjects(c_.scene_params.objects, MakeFieldIntrinsics(c_.camera.geometry, parity),
+                                               CameraPoseOf(history_.At(mid_us), c_.camera.geometry),
+                                               SecondsFromUs(mid_us)));
     }
     StageTimer timer(times_.camera);
     field_ = camera_.Expose(std::move(radiance));
@@ -206,6 +215,7 @@ class ClosedLoop {
   MetricsAccumulator metrics_;
   TelemetryWriter telemetry_;
   FeatureLogWriter feature_log_;
+  ObjectLogWriter object_log_;
   TruthHistory history_;
   std::vector<Event> events_;
   size_t next_event_{0};

@@ -58,4 +58,19 @@ void FeatureLogWriter::Write(TimeUs image_t_us, const std::vector<vision::Featur
   }
 }
 
+ObjectLogWriter::ObjectLogWriter(const std::string& path) : out_(path) {
+  if (!out_) throw std::runtime_error(path + ": cannot open for writing");
+  out_ << "image_t_s,parity,name,centre_u_px,centre_v_px,fully_in_view,partly_in_view\n";
+}
+
+void ObjectLogWriter::Write(TimeUs image_t_us, FieldParity parity, const std::vector<scenes::VisibleObject>& objects) {
+  char line[256];
+  for (const scenes::VisibleObject& o : objects) {
+    const int n = std::snprintf(line, sizeof line, "%.4f,%d,%s,%.3f,%.3f,%d,%d\n", SecondsFromUs(image_t_us),
+                                static_cast<int>(parity), o.name.c_str(), o.centre_px.x(), o.centre_px.y(),
+                                o.fully_in_view ? 1 : 0, o.partly_in_view ? 1 : 0);
+    out_.write(line, n);
+  }
+}
+
 }  // namespace heli::hil

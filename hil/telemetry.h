@@ -6,6 +6,7 @@
 
 #include "core/signals.h"
 #include "core/truth.h"
+#include "scenes/objects.h"
 #include "vision/vision_sensor.h"
 
 namespace heli::hil {
@@ -38,6 +39,18 @@ class FeatureLogWriter {
  public:
   explicit FeatureLogWriter(const std::string& path);
   void Write(TimeUs image_t_us, const std::vector<vision::FeatureReport>& reports);
+  void Flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
+};
+
+/// objects.csv: per field and scene object, where the object truly is in the image (the
+/// camera model at mid-exposure): the truth for judging what vision reports about it.
+class ObjectLogWriter {
+ public:
+  explicit ObjectLogWriter(const std::string& path);
+  void Write(TimeUs image_t_us, FieldParity parity, const std::vector<scenes::VisibleObject>& objects);
   void Flush() { out_.flush(); }
 
  private:
