@@ -51,6 +51,17 @@ contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haz
 sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)
 near_m: 0.05             # near clip plane [m]: closest a surface may come to the lens
 far_m: 5000.0            # far clip plane [m]
+lighting:
+  sun_elevation_deg: 55.0   # above the horizon: sets the length of the objects' shadows
+  sun_azimuth_deg: 135.0    # from north through east: the sun in the south-east, shadows to the north-west
+  ambient_fraction: 0.3     # the sky's share of the light: what a shadow keeps (clear day)
+  clouds:
+    cover: 0.0              # share of the ground in cloud shadow (0: clear sky)
+    scale_m: 300.0          # typical cloud size [m]
+    velocity_ne_mps: [4.0, 2.0]  # drift with the wind aloft [m/s]
+    edge_width: 0.3         # penumbra width, as a share of the pattern's contrast
+  brightness_changes: []    # [{at_s, factor <= 1}, ...]: linear between, held outside
+image_occluders: []         # shades in front of the lens: [{side, start_s, end_s, ramp_s, fraction, edge_softness_px, radiance}]
 objects:
   - name: car_roof                 # a light car roof; length along the direction of travel
     length_m: 4.3

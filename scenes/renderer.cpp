@@ -16,6 +16,7 @@
 #include "scenes/gl_util.h"
 #include "scenes/ground_pass.h"
 #include "scenes/ground_texture.h"
+#include "scenes/light_pass.h"
 #include "scenes/object_pass.h"
 #include "scenes/objects.h"
 #include "scenes/occluder.h"
@@ -30,6 +31,7 @@ struct Renderer::Impl {
   std::unique_ptr<FieldTarget> target;
   std::unique_ptr<GroundPass> ground;
   std::unique_ptr<ObjectPass> objects;
+  std::unique_ptr<LightPass> light;
   int last_sub_exposures{0};
   std::vector<std::uint16_t> accumulator;  // sums of the sub-exposures, reused
 
@@ -39,6 +41,7 @@ struct Renderer::Impl {
       if (context) context->MakeCurrent();
     } catch (const RenderError&) {
     }
+    light.reset();
     objects.reset();
     ground.reset();
     target.reset();
@@ -129,7 +132,8 @@ std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const Camer
   const FieldIntrinsics& k = impl->intrinsics[0];
   impl->target = std::make_unique<FieldTarget>(k.width_px, k.height_px);
   impl->ground = std::make_unique<GroundPass>(scene, textures, impl->intrinsics);
-  impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.brightness);
+  impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.brightness, scene.lighting);
+  impl->light = std::make_unique<LightPass>(scene.lighting, seed, impl->intrinsics, scene.near_m, scene.far_m);
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -191,6 +195,7 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, double t_s,
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   impl_->ground->Draw(pose, parity);
   impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
+  impl_->light->Draw(pose, parity, t_s);
   ThrowIfGlError("drawing the field");
   impl_->target->ReadInto(image);
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/lighting.h"
 #include "scenes/objects.h"
 #include "scenes/occluder.h"
 
@@ -79,13 +80,14 @@ struct GroundParams {
 /// the camera's full scale (1 = 255 DN at unit gain, before sensor effects).
 struct SceneParams {
   GroundParams ground;
-  double brightness{1.0};    ///< radiance of an albedo-1 surface (the sun's strength)
+  double brightness{1.0};    ///< radiance of an albedo-1 surface in sun and sky (shadows keep lighting.ambient_fraction)
   double contrast{1.0};      ///< scales the albedo's deviation from its mean (haze < 1 < sharp sun)
   double sky_radiance{0.9};  ///< radiance where no ground is seen (above the horizon)
   double near_m{0.05};       ///< near clip plane [m]: closest a surface may come to the lens
   double far_m{5000.0};      ///< far clip plane [m]
   std::vector<ImageOccluderParams> image_occluders;  ///< scripted shades in front of the lens
   std::vector<FlatObjectParams> objects;             ///< targets, roofs, markings, fixed or moving
+  LightingParams lighting;                           ///< sun, sky, cloud shadows, brightness over time
 
   template <class V>
   void Visit(V& v) {
@@ -97,6 +99,7 @@ struct SceneParams {
     v("far_m", far_m);
     v("image_occluders", image_occluders);
     v("objects", objects);
+    v("lighting", lighting);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
 };

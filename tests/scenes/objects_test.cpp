@@ -91,6 +91,7 @@ TEST_F(ObjectRenderTest, RenderedTargetHasTheTrueOutlineToAFractionOfAPixel) {
   // instant when the car is a few metres along its circle
   SceneParams with;
   with.objects = {CircleTarget()};
+  with.lighting.ambient_fraction = 1.0;  // no shadow: the darkening is the target's alone
   const auto renderer = Renderer::Create(with, CameraGeometry{}, test_util::kSeed, RenderBackend::kSoftware);
   constexpr double kT = 1.0;
   const Eigen::Vector3d target = PoseAt(with.objects[0], kT).p_ned;
@@ -121,6 +122,48 @@ TEST_F(ObjectRenderTest, RenderedTargetHasTheTrueOutlineToAFractionOfAPixel) {
   ASSERT_GT(true_area, 500.0);  // ~36 x 18 field pixels
   constexpr double kAreaTol = 0.01;        // 8-bit rounding of the edge pixels' shares
   constexpr double kCentroidTolPx = 0.05;  // and the coverage approximation at the corners
+  EXPECT_NEAR(area / true_area, 1.0, kAreaTol);
+  EXPECT_LT((moment / area - true_centroid).norm(), kCentroidTolPx);
+}
+
+TEST_F(ObjectRenderTest, ShadowFallsWhereTheSunCastsTheOutlineAndKeepsTheAmbientLight) {
+  // GIVEN a 1 m square 3 m up, the sun in the east 45 deg high: its shadow 3 m west on the ground
+  SceneParams with;
+  FlatObjectParams o;
+  o.name = "board";
+  o.height_m = 3.0;
+  with.objects = {o};
+  with.lighting.sun_azimuth_deg = 90.0;
+  with.lighting.sun_elevation_deg = 45.0;
+  const auto renderer = Renderer::Create(with, CameraGeometry{}, test_util::kSeed, RenderBackend::kSoftware);
+  const CameraPose pose = test_util::Pose({0.4, -1.2, -20.0}, test_util::DownwardCamera(0.3));
+  const Image on = renderer->RenderField(pose, FieldParity::kEven, 0, 2000);
+  const Image off = renderer_->RenderField(pose, FieldParity::kEven, 0, 2000);
+  // WHEN the darkening away from the board is measured as the share of each pixel in shadow
+  const FieldIntrinsics k = MakeFieldIntrinsics(CameraGeometry{}, FieldParity::kEven);
+  const VisibleObject board = VisibleObjects(with.objects, k, pose, 0.0)[0];
+  std::vector<Eigen::Vector2d> shadow;
+  for (const Eigen::Vector3d& c : CornersAt(o, 0.0)) {
+    const Eigen::Vector3d p(c.x(), c.y() - 3.0, 0.0);  // 3 m west
+    shadow.push_back(*k.Project(pose.q_cam_to_ned.conjugate() * (p - pose.p_cam_ned)));
+  }
+  const double keep = with.lighting.ambient_fraction;
+  double area = 0;
+  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  for (int v = 0; v < on.height; ++v) {
+    for (int u = 0; u < on.width; ++u) {
+      if ((Eigen::Vector2d(u, v) - board.centre_px).norm() < 60.0) continue;  // the board itself
+      const double ground = off.at(v, u);
+      if (ground < 40.0) continue;  // too dark to tell the share
+      const double share = std::clamp((ground - on.at(v, u)) / (ground * (1.0 - keep)), 0.0, 1.0);
+      area += share;
+      moment += share * Eigen::Vector2d(u, v);
+    }
+  }
+  // THEN it is the cast outline: its area and centroid through the lens
+  const auto [true_area, true_centroid] = AreaCentroid(shadow);
+  constexpr double kAreaTol = 0.03;       // 8-bit rounding of a darkening by 0.7 of ~100 DN
+  constexpr double kCentroidTolPx = 0.1;
   EXPECT_NEAR(area / true_area, 1.0, kAreaTol);
   EXPECT_LT((moment / area - true_centroid).norm(), kCentroidTolPx);
 }
