@@ -157,12 +157,15 @@ class ClosedLoop {
       StageTimer timer(times_.render);
       radiance = renderer_->RenderField(motion, parity, start_us, t_us);
     }
-    if (!c_.scene_params.objects.empty()) {
+    if (!c_.scene_params.objects.empty() || !c_.scene_params.boxes.empty()) {
       const TimeUs mid_us = t_us - exposure_us_ / 2;
-      object_log_.Write(mid_us, parity,
-                        scenes::VisibleObjects(c_.scene_params.objects, MakeFieldIntrinsics(c_.camera.geometry, parity),
-                                               CameraPoseOf(history_.At(mid_us), c_.camera.geometry),
-                                               SecondsFromUs(mid_us)));
+      const FieldIntrinsics k = MakeFieldIntrinsics(c_.camera.geometry, parity);
+      const CameraPose pose = CameraPoseOf(history_.At(mid_us), c_.camera.geometry);
+      std::vector<scenes::VisibleObject> seen = scenes::VisibleBoxes(c_.scene_params.boxes, k, pose, SecondsFromUs(mid_us));
+      for (scenes::VisibleObject& v : scenes::VisibleObjects(c_.scene_params.objects, k, pose, SecondsFromUs(mid_us))) {
+        seen.push_back(std::move(v));
+      }
+      object_log_.Write(mid_us, parity, seen);
     }
     StageTimer timer(times_.camera);
     field_ = camera_.Expose(std::move(radiance));

@@ -61,4 +61,5 @@ lighting:
     edge_width: 0.3         # penumbra width, as a share of the pattern's contrast
   brightness_changes: []    # [{at_s, factor <= 1}, ...]: linear between, held outside
 image_occluders: []         # shades in front of the lens: [{side, start_s, end_s, ramp_s, fraction, edge_softness_px, radiance}]
-objects: []                 # flat objects: see scenes/moving_target.yaml
+objects: []                 # flat objects (targets, markings): see scenes/moving_target.yaml
+boxes: []                   # 3-D boxes standing on the ground (cars, buildings): see scenes/moving_target.yaml

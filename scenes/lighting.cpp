@@ -67,6 +67,11 @@ double LightingParams::BrightnessFactorAt(double t_s) const {
   return brightness_changes.back().factor;
 }
 
+Eigen::Vector3d LightingParams::ToSunNed() const {
+  const double az = Rad(sun_azimuth_deg), el = Rad(sun_elevation_deg);
+  return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el)};
+}
+
 Eigen::Vector2d LightingParams::ShadowOffsetPerMetre() const {
   const double away = Rad(sun_azimuth_deg) + kPi;
   return Eigen::Vector2d(std::cos(away), std::sin(away)) / std::tan(Rad(sun_elevation_deg));

@@ -50,6 +50,8 @@ struct LightingParams {
 
   /// The overall factor at t_s (1 without changes).
   double BrightnessFactorAt(double t_s) const;
+  /// Unit vector toward the sun, NED.
+  Eigen::Vector3d ToSunNed() const;
   /// Horizontal displacement of a shadow per metre of height, NED (away from the sun).
   Eigen::Vector2d ShadowOffsetPerMetre() const;
 };

@@ -62,8 +62,8 @@ lighting:
     edge_width: 0.3         # penumbra width, as a share of the pattern's contrast
   brightness_changes: []    # [{at_s, factor <= 1}, ...]: linear between, held outside
 image_occluders: []         # shades in front of the lens: [{side, start_s, end_s, ramp_s, fraction, edge_softness_px, radiance}]
-objects:
-  - name: car_roof                 # a light car roof; length along the direction of travel
+boxes:
+  - name: car                      # the car's body; length along the direction of travel
     length_m: 4.3
     width_m: 1.8
     height_m: 1.45                 # roof above the ground [m]
@@ -75,9 +75,10 @@ objects:
       speed_mps: 4.1667            # 15 km/h
       phase_deg: 270.0             # bearing from the centre at t = 0: due west, at the start point
       clockwise: true              # seen from above: heading north at t = 0
-  - name: target                   # the black square the helicopter follows
+objects:
+  - name: target                   # the black square the helicopter follows, lying on the roof
     length_m: 1.0
     width_m: 1.0
-    height_m: 1.46                 # lying on the roof
+    height_m: 1.46
     albedo: 0.04                   # matt black
     trajectory: *circle

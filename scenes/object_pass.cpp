@@ -1,8 +1,9 @@
 #include "scenes/object_pass.h"
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
+#include <opencv2/imgproc.hpp>
 
 #include "scenes/gl_util.h"
 
@@ -15,9 +16,21 @@ constexpr double kMarginPx = 2.0;
 // roof): its shadow falls inside the lower one's and is not drawn twice.
 constexpr double kLyingOnM = 0.1;
 
-bool LiesOnAnother(const std::vector<FlatObjectParams>& objects, size_t n, double t_s) {
+// Flat objects below this height are markings on the ground: drawn before the boxes, no shadow.
+constexpr double kGroundLevelM = 0.05;
+
+bool LiesOnAnother(const std::vector<FlatObjectParams>& objects, const std::vector<BoxObjectParams>& boxes, size_t n,
+                   double t_s) {
   const FlatObjectParams& top = objects[n];
   const Eigen::Vector3d centre = PoseAt(top, t_s).p_ned;
+  for (const BoxObjectParams& b : boxes) {
+    if (std::abs(top.height_m - b.height_m) > kLyingOnM) continue;
+    const std::vector<Eigen::Vector3d> c = BoxCornersAt(b, t_s);
+    const Eigen::Vector2d mid = 0.5 * (c[0] + c[2]).head<2>();
+    const Eigen::Vector2d along = (c[0] - c[3]).head<2>().normalized(), across = (c[1] - c[0]).head<2>().normalized();
+    const Eigen::Vector2d d = centre.head<2>() - mid;
+    if (std::abs(d.dot(along)) <= 0.5 * b.length_m && std::abs(d.dot(across)) <= 0.5 * b.width_m) return true;
+  }
   for (size_t m = 0; m < objects.size(); ++m) {
     const FlatObjectParams& below = objects[m];
     if (m == n || below.height_m > top.height_m || top.height_m - below.height_m > kLyingOnM) continue;
@@ -38,7 +51,9 @@ void main() { gl_Position = vec4(a_ndc, 0.0, 1.0); }
 // square inside each (exact for one axis-aligned edge, close for any edge and at corners).
 constexpr const char* kFragmentShader = R"(#version 300 es
 precision highp float;
-uniform vec2 u_corners[4];
+uniform vec2 u_corners[8];
+uniform float u_soft[8];  // 1: an outline edge, ramped over the pixel; 0: shared with a drawn face, a hard step
+uniform int u_count;
 uniform float u_orientation;
 uniform float u_radiance;
 uniform float u_shadow_keep;  // < 0: paint the object; else a shadow keeping this share of the light
@@ -46,13 +61,15 @@ layout(location = 0) out vec4 o_radiance;
 void main() {
   vec2 p = gl_FragCoord.xy - 0.5;
   float coverage = 1.0;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 8; ++i) {
+    if (i >= u_count) break;
     vec2 a = u_corners[i];
-    vec2 e = u_corners[(i + 1) % 4] - a;
+    vec2 e = u_corners[(i + 1) % u_count] - a;
     vec2 n = u_orientation * vec2(-e.y, e.x) / length(e);
     float d = dot(p - a, n);
     float half_extent = 0.5 * (abs(n.x) + abs(n.y));
-    coverage *= clamp((d + half_extent) / (2.0 * half_extent), 0.0, 1.0);
+    float ramp = clamp((d + half_extent) / (2.0 * half_extent), 0.0, 1.0);
+    coverage *= u_soft[i] > 0.5 ? ramp : step(0.0, d);
   }
   if (coverage <= 0.0) discard;
   o_radiance = u_shadow_keep < 0.0 ? vec4(u_radiance, 0.0, 0.0, coverage)
@@ -62,15 +79,18 @@ void main() {
 
 }  // namespace
 
-ObjectPass::ObjectPass(std::vector<FlatObjectParams> objects, double brightness, const LightingParams& lighting)
-    : objects_(std::move(objects)), brightness_(brightness), lighting_(lighting) {
+ObjectPass::ObjectPass(std::vector<FlatObjectParams> objects, std::vector<BoxObjectParams> boxes, double brightness,
+                       const LightingParams& lighting)
+    : objects_(std::move(objects)), boxes_(std::move(boxes)), brightness_(brightness), lighting_(lighting) {
   std::stable_sort(objects_.begin(), objects_.end(),
                    [](const FlatObjectParams& a, const FlatObjectParams& b) { return a.height_m < b.height_m; });
-  if (objects_.empty()) return;
+  if (empty()) return;
   program_ = BuildProgram(kVertexShader, kFragmentShader);
   corners_loc_ = glGetUniformLocation(program_, "u_corners");
   orientation_loc_ = glGetUniformLocation(program_, "u_orientation");
   radiance_loc_ = glGetUniformLocation(program_, "u_radiance");
+  count_loc_ = glGetUniformLocation(program_, "u_count");
+  soft_loc_ = glGetUniformLocation(program_, "u_soft");
   shadow_keep_loc_ = glGetUniformLocation(program_, "u_shadow_keep");
   glGenVertexArrays(1, &vertex_array_);
   glBindVertexArray(vertex_array_);
@@ -89,16 +109,19 @@ ObjectPass::~ObjectPass() {
   if (program_) glDeleteProgram(program_);
 }
 
-void ObjectPass::DrawOutline(const std::vector<Eigen::Vector2d>& c, const FieldIntrinsics& k) {
+void ObjectPass::DrawOutline(const std::vector<Eigen::Vector2d>& c, const FieldIntrinsics& k,
+                             const std::array<GLfloat, kMaxOutlineCorners>& soft) {
+  const int n = static_cast<int>(c.size());
+  if (n < 3 || n > kMaxOutlineCorners) return;
   Eigen::Vector2d lo = c[0], hi = c[0];
-  std::array<GLfloat, 8> corners{};
+  std::array<GLfloat, 2 * kMaxOutlineCorners> corners{};
   double area = 0;  // signed: which side of each edge is inside
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < n; ++i) {
     lo = lo.cwiseMin(c[i]);
     hi = hi.cwiseMax(c[i]);
     corners[2 * i] = static_cast<GLfloat>(c[i].x());
     corners[2 * i + 1] = static_cast<GLfloat>(c[i].y());
-    area += c[i].x() * c[(i + 1) % 4].y() - c[(i + 1) % 4].x() * c[i].y();
+    area += c[i].x() * c[(i + 1) % n].y() - c[(i + 1) % n].x() * c[i].y();
   }
   const auto ndc = [](double pixel, int size) { return static_cast<GLfloat>(2.0 * (pixel + 0.5) / size - 1.0); };
   lo -= Eigen::Vector2d::Constant(kMarginPx);
@@ -108,48 +131,126 @@ void ObjectPass::DrawOutline(const std::vector<Eigen::Vector2d>& c, const FieldI
                                        ndc(lo.x(), k.width_px), ndc(hi.y(), k.height_px),
                                        ndc(hi.x(), k.width_px), ndc(hi.y(), k.height_px)};
   glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof(quad), quad.data());
-  glUniform2fv(corners_loc_, 4, corners.data());
+  glUniform2fv(corners_loc_, kMaxOutlineCorners, corners.data());
+  glUniform1fv(soft_loc_, kMaxOutlineCorners, soft.data());
+  glUniform1i(count_loc_, n);
   glUniform1f(orientation_loc_, area > 0 ? 1.0f : -1.0f);
   glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
 }
 
 void ObjectPass::Draw(const CameraPose& pose, const FieldIntrinsics& k, double t_s) {
-  if (objects_.empty()) return;
+  if (empty()) return;
   glUseProgram(program_);
   glBindVertexArray(vertex_array_);
   glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
-  glDisable(GL_DEPTH_TEST);  // flat objects over the ground, drawn lowest first
+  glDisable(GL_DEPTH_TEST);  // painter's order: shadows, ground-level flats, boxes far to near, raised flats
   glEnable(GL_BLEND);
-  // Shadows first, multiplying the ground: each raised outline cast along the sun onto z = 0.
-  const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
-  const Eigen::Vector2d offset = lighting_.ShadowOffsetPerMetre();
-  glBlendFunc(GL_ZERO, GL_SRC_COLOR);
-  glUniform1f(shadow_keep_loc_, static_cast<GLfloat>(lighting_.ambient_fraction));
-  for (size_t n = 0; n < objects_.size(); ++n) {
-    const FlatObjectParams& o = objects_[n];
-    if (o.height_m <= 0.0 || LiesOnAnother(objects_, n, t_s)) continue;
-    std::vector<Eigen::Vector2d> shadow;
-    for (const Eigen::Vector3d& c : CornersAt(o, t_s)) {
-      const Eigen::Vector2d ne = c.head<2>() + (-c.z()) * offset;
-      if (const auto uv = k.Project(q_ned_to_cam * (Eigen::Vector3d(ne.x(), ne.y(), 0.0) - pose.p_cam_ned))) {
-        shadow.push_back(*uv);
-      }
-    }
-    if (shadow.size() == 4) DrawOutline(shadow, k);
-  }
-  // Then the objects, blended over by their coverage.
+  DrawShadows(pose, k, t_s);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glUniform1f(shadow_keep_loc_, -1.0f);
   const std::vector<VisibleObject> visible = VisibleObjects(objects_, k, pose, t_s);  // in objects_' order
-  for (size_t n = 0; n < visible.size(); ++n) {
-    const VisibleObject& v = visible[n];
-    if (!v.partly_in_view || v.corners_px.size() != 4) continue;  // wholly outside, or behind the camera
-    glUniform1f(radiance_loc_, static_cast<GLfloat>(std::clamp(brightness_ * objects_[n].albedo, 0.0, 1.0)));
-    DrawOutline(v.corners_px, k);
-  }
+  const auto draw_flats = [&](bool raised) {
+    for (size_t n = 0; n < visible.size(); ++n) {
+      const VisibleObject& v = visible[n];
+      if ((objects_[n].height_m > kGroundLevelM) != raised) continue;
+      if (!v.partly_in_view || v.corners_px.size() != 4) continue;  // wholly outside, or behind the camera
+      glUniform1f(radiance_loc_, static_cast<GLfloat>(std::clamp(brightness_ * objects_[n].albedo, 0.0, 1.0)));
+      DrawOutline(v.corners_px, k);
+    }
+  };
+  draw_flats(false);
+  DrawBoxes(pose, k, t_s);
+  draw_flats(true);
   glDisable(GL_BLEND);
   glBindVertexArray(0);
   ThrowIfGlError("drawing the objects");
+}
+
+void ObjectPass::DrawShadows(const CameraPose& pose, const FieldIntrinsics& k, double t_s) {
+  // Each raised outline (and each box's eight corners, hulled) cast along the sun onto z = 0,
+  // multiplying the ground by the ambient share.
+  const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
+  const Eigen::Vector2d offset = lighting_.ShadowOffsetPerMetre();
+  const auto cast = [&](const std::vector<Eigen::Vector3d>& corners) {
+    std::vector<cv::Point2f> pixels;
+    for (const Eigen::Vector3d& c : corners) {
+      const Eigen::Vector2d ne = c.head<2>() + (-c.z()) * offset;
+      const auto uv = k.Project(q_ned_to_cam * (Eigen::Vector3d(ne.x(), ne.y(), 0.0) - pose.p_cam_ned));
+      if (!uv) return std::vector<Eigen::Vector2d>{};
+      pixels.emplace_back(static_cast<float>(uv->x()), static_cast<float>(uv->y()));
+    }
+    std::vector<cv::Point2f> hull;
+    cv::convexHull(pixels, hull);
+    std::vector<Eigen::Vector2d> out;
+    for (const cv::Point2f& p : hull) out.emplace_back(p.x, p.y);
+    return out;
+  };
+  glBlendFunc(GL_ZERO, GL_SRC_COLOR);
+  glUniform1f(shadow_keep_loc_, static_cast<GLfloat>(lighting_.ambient_fraction));
+  for (size_t n = 0; n < objects_.size(); ++n) {
+    if (objects_[n].height_m <= kGroundLevelM || LiesOnAnother(objects_, boxes_, n, t_s)) continue;
+    DrawOutline(cast(CornersAt(objects_[n], t_s)), k);
+  }
+  for (const BoxObjectParams& b : boxes_) DrawOutline(cast(BoxCornersAt(b, t_s)), k);
+}
+
+void ObjectPass::DrawBoxes(const CameraPose& pose, const FieldIntrinsics& k, double t_s) {
+  // Far boxes first; within a convex box the faces that face the camera do not overlap.
+  std::vector<std::pair<double, const BoxObjectParams*>> order;
+  for (const BoxObjectParams& b : boxes_) {
+    const std::vector<Eigen::Vector3d> c = BoxCornersAt(b, t_s);
+    order.emplace_back(-(0.5 * (c[0] + c[6]) - pose.p_cam_ned).norm(), &b);
+  }
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
+  const Eigen::Vector3d to_sun = lighting_.ToSunNed();
+  // Faces by corner index (base 0..3, top 4..7), each wound the same way seen from outside.
+  static constexpr std::array<std::array<int, 4>, 5> kFaces = {
+      {{4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
+  for (const auto& [distance, box] : order) {
+    const std::vector<Eigen::Vector3d> c = BoxCornersAt(*box, t_s);
+    const Eigen::Vector3d centre = 0.5 * (c[0] + c[6]);
+    std::array<bool, kFaces.size()> shown{};
+    std::array<Eigen::Vector3d, kFaces.size()> normals;
+    for (size_t f = 0; f < kFaces.size(); ++f) {
+      const auto& face = kFaces[f];
+      const Eigen::Vector3d face_centre = 0.25 * (c[face[0]] + c[face[1]] + c[face[2]] + c[face[3]]);
+      normals[f] = (face_centre - centre).normalized();  // outward for a box's faces
+      shown[f] = normals[f].dot(pose.p_cam_ned - face_centre) > 0.0;
+    }
+    for (size_t f = 0; f < kFaces.size(); ++f) {
+      if (!shown[f]) continue;  // facing away
+      const auto& face = kFaces[f];
+      const Eigen::Vector3d& normal = normals[f];
+      // An edge shared with another face that is drawn is inside the silhouette: a hard step,
+      // so the two faces split its pixels instead of both blending part of them.
+      std::array<GLfloat, kMaxOutlineCorners> soft{};
+      for (int e = 0; e < 4; ++e) {
+        const int a = face[static_cast<size_t>(e)], b = face[static_cast<size_t>((e + 1) % 4)];
+        bool shared_with_shown = false;
+        for (size_t g = 0; g < kFaces.size(); ++g) {
+          if (g == f || !shown[g]) continue;
+          const auto& other = kFaces[g];
+          const bool has_a = std::find(other.begin(), other.end(), a) != other.end();
+          const bool has_b = std::find(other.begin(), other.end(), b) != other.end();
+          shared_with_shown = shared_with_shown || (has_a && has_b);
+        }
+        soft[static_cast<size_t>(e)] = shared_with_shown ? 0.0f : 1.0f;
+      }
+      std::vector<Eigen::Vector2d> outline;
+      for (const int i : face) {
+        const auto uv = k.Project(q_ned_to_cam * (c[static_cast<size_t>(i)] - pose.p_cam_ned));
+        if (!uv) break;
+        outline.push_back(*uv);
+      }
+      if (outline.size() != 4) continue;
+      // Lambert: the sky's share plus the sun's on this face, relative to a level surface's.
+      const double direct = std::max(0.0, normal.dot(to_sun)) / std::max(to_sun.dot(-Eigen::Vector3d::UnitZ()), 1e-3);
+      const double light = lighting_.ambient_fraction + (1.0 - lighting_.ambient_fraction) * direct;
+      glUniform1f(radiance_loc_, static_cast<GLfloat>(std::clamp(brightness_ * box->albedo * light, 0.0, 1.0)));
+      DrawOutline(outline, k, soft);
+    }
+  }
 }
 
 }  // namespace heli::scenes

@@ -6,6 +6,8 @@
 #include "core/config.h"
 #include "core/rotation.h"
 
+#include <opencv2/imgproc.hpp>
+
 namespace heli::scenes {
 
 std::vector<std::string> TrajectoryParams::Validate() const {
@@ -35,11 +37,13 @@ std::vector<std::string> FlatObjectParams::Validate() const {
   return p.Take();
 }
 
-ObjectPose PoseAt(const FlatObjectParams& o, double t_s) {
-  const TrajectoryParams& tr = o.trajectory;
+namespace {
+
+// A trajectory's pose at t_s for a surface `height_m` above the ground.
+ObjectPose TrajectoryPose(const TrajectoryParams& tr, double height_m, double t_s) {
   ObjectPose pose;
   Eigen::Vector2d ne = tr.centre_ne_m;
-  double down = -o.height_m;
+  double down = -height_m;
   if (tr.kind == "circle") {
     // Bearing from the centre advances by speed / radius; the heading is along the path.
     const double sign = tr.clockwise ? 1.0 : -1.0;
@@ -57,6 +61,34 @@ ObjectPose PoseAt(const FlatObjectParams& o, double t_s) {
   }
   pose.p_ned = Eigen::Vector3d(ne.x(), ne.y(), down);
   return pose;
+}
+
+}  // namespace
+
+ObjectPose PoseAt(const FlatObjectParams& o, double t_s) { return TrajectoryPose(o.trajectory, o.height_m, t_s); }
+
+std::vector<std::string> BoxObjectParams::Validate() const {
+  config::Problems p;
+  p.Require(!name.empty(), "name", "must not be empty");
+  p.Require(std::isfinite(length_m) && length_m > 0 && length_m < 1000, "length_m", "must be in (0, 1000) m");
+  p.Require(std::isfinite(width_m) && width_m > 0 && width_m < 1000, "width_m", "must be in (0, 1000) m");
+  p.Require(std::isfinite(height_m) && height_m > 0 && height_m < 500, "height_m", "must be in (0, 500) m");
+  p.Require(std::isfinite(albedo) && albedo >= 0 && albedo <= 1, "albedo", "must be in 0..1");
+  p.Nest("trajectory", trajectory.Validate());
+  return p.Take();
+}
+
+std::vector<Eigen::Vector3d> BoxCornersAt(const BoxObjectParams& box, double t_s) {
+  const ObjectPose base = TrajectoryPose(box.trajectory, 0.0, t_s);
+  const Eigen::Matrix3d r = QuatFromEuler321({base.heading_rad, 0.0, base.roll_rad}).toRotationMatrix();
+  const double l = 0.5 * box.length_m, w = 0.5 * box.width_m;
+  std::vector<Eigen::Vector3d> corners;
+  for (const double up : {0.0, box.height_m}) {
+    for (const Eigen::Vector2d c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
+      corners.push_back(base.p_ned + r * Eigen::Vector3d(c.x(), c.y(), -up));
+    }
+  }
+  return corners;
 }
 
 std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& o, double t_s) {
@@ -91,6 +123,41 @@ std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& o
     }
     if (!all_in_front) v.corners_px.clear();
     if (const auto c = k.Project(q_ned_to_cam * (PoseAt(o, t_s).p_ned - pose.p_cam_ned))) v.centre_px = *c;
+    v.fully_in_view = all_in_front && all_in;
+    v.partly_in_view = all_in_front && any_in;
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<VisibleObject> VisibleBoxes(const std::vector<BoxObjectParams>& boxes, const FieldIntrinsics& k,
+                                        const CameraPose& pose, double t_s) {
+  std::vector<VisibleObject> out;
+  const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
+  for (const BoxObjectParams& b : boxes) {
+    VisibleObject v;
+    v.name = b.name;
+    std::vector<cv::Point2f> pixels;
+    bool all_in_front = true, all_in = true, any_in = false;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& c : BoxCornersAt(b, t_s)) {
+      centre += c / 8.0;
+      const auto uv = k.Project(q_ned_to_cam * (c - pose.p_cam_ned));
+      if (!uv) {
+        all_in_front = false;
+        continue;
+      }
+      pixels.emplace_back(static_cast<float>(uv->x()), static_cast<float>(uv->y()));
+      const bool in = k.Contains(*uv, 0.0);
+      all_in = all_in && in;
+      any_in = any_in || in;
+    }
+    if (all_in_front) {
+      std::vector<cv::Point2f> hull;
+      cv::convexHull(pixels, hull);
+      for (const cv::Point2f& p : hull) v.corners_px.emplace_back(p.x, p.y);
+    }
+    if (const auto c = k.Project(q_ned_to_cam * (centre - pose.p_cam_ned))) v.centre_px = *c;
     v.fully_in_view = all_in_front && all_in;
     v.partly_in_view = all_in_front && any_in;
     out.push_back(v);

@@ -53,6 +53,28 @@ struct FlatObjectParams {
   std::vector<std::string> Validate() const;
 };
 
+/// A box standing on the ground (a car's body, a building, a mast's base): its length along its
+/// heading; faces lit by the sun, drawn where they face the camera.
+struct BoxObjectParams {
+  std::string name{"box"};
+  double length_m{4.3};
+  double width_m{1.8};
+  double height_m{1.4};
+  double albedo{0.5};
+  TrajectoryParams trajectory;
+
+  template <class V>
+  void Visit(V& v) {
+    v("name", name); v("length_m", length_m); v("width_m", width_m); v("height_m", height_m);
+    v("albedo", albedo); v("trajectory", trajectory);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// A box's eight corners at t_s: the four of its base (front left, front right, rear right, rear
+/// left) and then the four of its top in the same order.
+std::vector<Eigen::Vector3d> BoxCornersAt(const BoxObjectParams& box, double t_s);
+
 /// An object's pose: centre (down negative above the ground), heading and roll.
 struct ObjectPose {
   Eigen::Vector3d p_ned{Eigen::Vector3d::Zero()};
@@ -78,5 +100,9 @@ struct VisibleObject {
 /// The truth of every object's image at t_s seen from `pose` through `k`.
 std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& objects, const FieldIntrinsics& k,
                                           const CameraPose& pose, double t_s);
+
+/// The same for boxes: corners_px is the convex hull of the eight corners' pixels.
+std::vector<VisibleObject> VisibleBoxes(const std::vector<BoxObjectParams>& boxes, const FieldIntrinsics& k,
+                                        const CameraPose& pose, double t_s);
 
 }  // namespace heli::scenes

@@ -132,7 +132,7 @@ std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const Camer
   const FieldIntrinsics& k = impl->intrinsics[0];
   impl->target = std::make_unique<FieldTarget>(k.width_px, k.height_px);
   impl->ground = std::make_unique<GroundPass>(scene, textures, impl->intrinsics);
-  impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.brightness, scene.lighting);
+  impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.boxes, scene.brightness, scene.lighting);
   impl->light = std::make_unique<LightPass>(scene.lighting, seed, impl->intrinsics, scene.near_m, scene.far_m);
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }

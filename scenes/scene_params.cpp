@@ -67,6 +67,7 @@ std::vector<std::string> SceneParams::Validate() const {
     p.Nest("image_occluders." + std::to_string(i), image_occluders[i].Validate());
   }
   for (size_t i = 0; i < objects.size(); ++i) p.Nest("objects." + std::to_string(i), objects[i].Validate());
+  for (size_t i = 0; i < boxes.size(); ++i) p.Nest("boxes." + std::to_string(i), boxes[i].Validate());
   p.Nest("lighting", lighting.Validate());
   return p.Take();
 }

@@ -87,6 +87,7 @@ struct SceneParams {
   double far_m{5000.0};      ///< far clip plane [m]
   std::vector<ImageOccluderParams> image_occluders;  ///< scripted shades in front of the lens
   std::vector<FlatObjectParams> objects;             ///< targets, roofs, markings, fixed or moving
+  std::vector<BoxObjectParams> boxes;                ///< car bodies, buildings: 3-D, fixed or moving
   LightingParams lighting;                           ///< sun, sky, cloud shadows, brightness over time
 
   template <class V>
@@ -99,6 +100,7 @@ struct SceneParams {
     v("far_m", far_m);
     v("image_occluders", image_occluders);
     v("objects", objects);
+    v("boxes", boxes);
     v("lighting", lighting);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid

@@ -168,5 +168,47 @@ TEST_F(ObjectRenderTest, ShadowFallsWhereTheSunCastsTheOutlineAndKeepsTheAmbient
   EXPECT_LT((moment / area - true_centroid).norm(), kCentroidTolPx);
 }
 
+TEST_F(ObjectRenderTest, BoxCoversTheHullOfItsCornersWithTheFacesItShows) {
+  // GIVEN a near-black 4 x 2 x 3 m box seen from beside and above (top and two sides in view),
+  // no shadows
+  SceneParams with;
+  BoxObjectParams b;
+  b.length_m = 4.0;
+  b.width_m = 2.0;
+  b.height_m = 3.0;
+  b.albedo = 0.0;
+  b.trajectory.heading_deg = 30.0;
+  with.boxes = {b};
+  with.lighting.ambient_fraction = 1.0;
+  const auto renderer = Renderer::Create(with, CameraGeometry{}, test_util::kSeed, RenderBackend::kSoftware);
+  const CameraPose pose = test_util::Pose({-4.0, -5.0, -20.0}, test_util::DownwardCamera(0.0));
+  const Image on = renderer->RenderField(pose, FieldParity::kEven, 0, 2000);
+  const Image off = renderer_->RenderField(pose, FieldParity::kEven, 0, 2000);
+  // WHEN the share of each pixel it darkens to black is summed
+  double area = 0;
+  Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+  for (int v = 0; v < on.height; ++v) {
+    for (int u = 0; u < on.width; ++u) {
+      const double ground = off.at(v, u);
+      if (ground < 30.0) continue;
+      const double share = std::clamp((ground - on.at(v, u)) / ground, 0.0, 1.0);
+      area += share;
+      moment += share * Eigen::Vector2d(u, v);
+    }
+  }
+  // THEN it is the convex hull of its eight corners through the lens (the visible faces tile it)
+  const FieldIntrinsics k = MakeFieldIntrinsics(CameraGeometry{}, FieldParity::kEven);
+  const VisibleObject truth = VisibleBoxes(with.boxes, k, pose, 0.0)[0];
+  ASSERT_TRUE(truth.fully_in_view);
+  ASSERT_EQ(truth.corners_px.size(), 6u);  // top and two sides: a hexagon
+  const auto [true_area, true_centroid] = AreaCentroid(truth.corners_px);
+  // Shared edges between drawn faces are hard steps (the faces split their pixels); only the
+  // silhouette is ramped: area and centroid as the flat target's.
+  constexpr double kAreaTol = 0.01;
+  constexpr double kCentroidTolPx = 0.05;
+  EXPECT_NEAR(area / true_area, 1.0, kAreaTol);
+  EXPECT_LT((moment / area - true_centroid).norm(), kCentroidTolPx);
+}
+
 }  // namespace
 }  // namespace heli::scenes
