@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -29,8 +31,10 @@ inline CliResult RunCli(const std::string& args) {
 }
 
 /// A fresh temporary folder for one test.
+// Per process: two test runs on one machine (two checkouts, ctest -j) must not share folders.
 inline std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("heli_hil_test_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("heli_hil_test_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
