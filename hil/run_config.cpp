@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/config.h"
+#include "scenes/ground_texture.h"
 
 namespace heli::hil {
 namespace {
@@ -83,6 +84,24 @@ std::vector<std::string> RunConfig::Validate() const {
   return p.Take();
 }
 
+namespace {
+
+// The image style's file is named relative to the scene file; the resolved configuration
+// holds it absolute. Read here, so that a missing or unreadable image stops the run before
+// anything is written, with the scene file and key in the message.
+void ResolveGroundImage(const fs::path& scene_path, scenes::SceneParams& scene) {
+  if (scene.ground.style != "image" || scene.ground.image.image_path.empty()) return;
+  const fs::path image(scene.ground.image.image_path);
+  scene.ground.image.image_path = (image.is_absolute() ? image : scene_path.parent_path() / image).lexically_normal().string();
+  try {
+    scenes::ReadGroundImage(scene.ground.image);
+  } catch (const config::ConfigError& e) {
+    config::ThrowIfAny(scene_path.string(), e.problems());
+  }
+}
+
+}  // namespace
+
 std::string DataDir() {
   if (const char* env = std::getenv("HELI_DATA_DIR")) return env;
   return HELI_DATA_DIR;
@@ -114,6 +133,7 @@ RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_d
     config::Load(config::Document::Load(scene_path.lexically_normal().string()), scene);
     config::Reader inline_scene(scenario, "scene_params");
     inline_scene.ReadRoot(scene);
+    ResolveGroundImage(scene_path.lexically_normal(), scene);
     rc.scene_params = scene;
   }
   config::ThrowIfAny(scenario.name(), rc.Validate());

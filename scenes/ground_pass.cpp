@@ -37,16 +37,25 @@ double Fraction(double x) { return x - std::floor(x); }
 }  // namespace
 
 GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
-    : scene_(scene), layers_(LayersOf(scene.ground)) {
+    : scene_(scene), layers_(LayersOf(scene.ground)), style_uniforms_(scene.ground, textures) {
   max_supported_anisotropy_ = MaxSupportedAnisotropy();
   std::array<bool, kGroundLayerCount> field_integrated{};
   for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = layers_[i].field_integration;
-  program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(field_integrated).c_str());
+  const GroundStyle style = StyleOf(scene.ground);
+  const bool airfield = style == GroundStyle::kAirfield;
+  program_ = BuildProgram(kGroundVertexShader,
+                          GroundFragmentShader(style, field_integrated, airfield && scene.ground.airfield.asphalt.field_integration).c_str());
   clip_from_local_loc_ = glGetUniformLocation(program_, "u_clip_from_local");
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
   SetConstantUniforms();
+  style_uniforms_.SetConstant(program_);
   for (int i = 0; i < kGroundLayerCount; ++i) {
-    textures_[i] = UploadLayer(textures.layers[i], layers_[i].max_anisotropy);
+    if (!textures.layers[i].empty()) textures_[i] = UploadLayer(textures.layers[i], layers_[i].max_anisotropy);
+  }
+  if (!textures.extra.empty()) {
+    // The asphalt tiles as the layers do; the image ends (the shader fills outside it).
+    extra_texture_ = airfield ? UploadLayer(textures.extra, scene.ground.airfield.asphalt.max_anisotropy)
+                              : UploadLayer(textures.extra, 1.0, GL_CLAMP_TO_EDGE);
   }
   BuildMesh();
   ThrowIfGlError("setting up the ground");
@@ -54,6 +63,7 @@ GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
 
 GroundPass::~GroundPass() {
   glDeleteTextures(kGroundLayerCount, textures_.data());
+  glDeleteTextures(1, &extra_texture_);
   glDeleteBuffers(1, &index_buffer_);
   glDeleteBuffers(1, &vertex_buffer_);
   glDeleteVertexArrays(1, &vertex_array_);
@@ -75,11 +85,11 @@ void GroundPass::SetConstantUniforms() {
   glUniform1f(glGetUniformLocation(program_, "u_scene_contrast"), static_cast<GLfloat>(scene_.contrast));
 }
 
-GLuint GroundPass::UploadLayer(const cv::Mat1b& texels, double max_anisotropy) const {
+GLuint GroundPass::UploadLayer(const cv::Mat1b& texels, double max_anisotropy, GLint wrap) const {
   GLuint texture = 0;
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_2D, texture);
-  glTexStorage2D(GL_TEXTURE_2D, MipLevels(texels.cols), GL_R8, texels.cols, texels.rows);
+  glTexStorage2D(GL_TEXTURE_2D, MipLevels(std::max(texels.cols, texels.rows)), GL_R8, texels.cols, texels.rows);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(texels.step[0]));
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, texels.cols, texels.rows, GL_RED, GL_UNSIGNED_BYTE, texels.data);
@@ -87,8 +97,8 @@ GLuint GroundPass::UploadLayer(const cv::Mat1b& texels, double max_anisotropy) c
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
   const float anisotropy = std::min(static_cast<float>(max_anisotropy), max_supported_anisotropy_);
   if (anisotropy > 1.0f) glTexParameterf(GL_TEXTURE_2D, kTextureMaxAnisotropy, anisotropy);
   return texture;
@@ -127,24 +137,28 @@ void GroundPass::BuildMesh() {
   glBindVertexArray(0);
 }
 
-void GroundPass::Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera) {
+void GroundPass::Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera, TimeUs mid_exposure_us) {
   // The quad follows the camera's nadir so it always covers the view; the texture stays put
   // in the world because the layers' coordinates are offset by the origin's.
   const Eigen::Vector3d origin_ned(pose.p_cam_ned.x(), pose.p_cam_ned.y(), 0.0);
   const Eigen::Matrix4f clip_from_local = (clip_from_camera * CameraFromLocal(pose, origin_ned)).cast<float>();
   std::array<GLfloat, 2 * kGroundLayerCount> uv_origin{};
   for (int i = 0; i < kGroundLayerCount; ++i) {
-    const Eigen::Vector2d uv = LayerUv(origin_ned.head<2>(), layers_[i].tile_m);
+    const Eigen::Vector2d drift_ne = LayerDriftNe(scene_.ground, i, SecondsFromUs(mid_exposure_us));
+    const Eigen::Vector2d uv = LayerUv(origin_ned.head<2>() - drift_ne, layers_[i].tile_m);
     uv_origin[2 * i] = static_cast<GLfloat>(Fraction(uv.x()));
     uv_origin[2 * i + 1] = static_cast<GLfloat>(Fraction(uv.y()));
   }
   glUseProgram(program_);
   glUniformMatrix4fv(clip_from_local_loc_, 1, GL_FALSE, clip_from_local.data());
   glUniform2fv(uv_origin_loc_, kGroundLayerCount, uv_origin.data());
+  style_uniforms_.SetDraw(origin_ned);
   for (int i = 0; i < kGroundLayerCount; ++i) {
     glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
     glBindTexture(GL_TEXTURE_2D, textures_[i]);
   }
+  glActiveTexture(GL_TEXTURE0 + StyleUniforms::kExtraUnit);
+  glBindTexture(GL_TEXTURE_2D, extra_texture_);
   glBindVertexArray(vertex_array_);
   glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_SHORT, nullptr);
   glBindVertexArray(0);

@@ -7,6 +7,8 @@
 #include <array>
 
 #include "core/signals.h"
+#include "core/time.h"
+#include "scenes/ground_style.h"
 #include "scenes/ground_texture.h"
 #include "scenes/scene_params.h"
 
@@ -21,13 +23,14 @@ class GroundPass {
   GroundPass(const GroundPass&) = delete;
   GroundPass& operator=(const GroundPass&) = delete;
 
-  /// Draws the ground seen from `pose` into the bound framebuffer.
-  void Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera);
+  /// Draws the ground seen from `pose` into the bound framebuffer, as it is at
+  /// `mid_exposure_us` (the sea moves; the other styles do not).
+  void Draw(const CameraPose& pose, const Eigen::Matrix4d& clip_from_camera, TimeUs mid_exposure_us);
 
  private:
   void SetConstantUniforms();
   void BuildMesh();
-  GLuint UploadLayer(const cv::Mat1b& texels, double max_anisotropy) const;
+  GLuint UploadLayer(const cv::Mat1b& texels, double max_anisotropy, GLint wrap = GL_REPEAT) const;
 
   SceneParams scene_;
   std::array<GroundLayerParams, kGroundLayerCount> layers_;
@@ -38,6 +41,8 @@ class GroundPass {
   GLuint index_buffer_{0};
   GLsizei index_count_{0};
   std::array<GLuint, kGroundLayerCount> textures_{};
+  GLuint extra_texture_{0};  // the style's own texture (StyleUniforms::kExtraUnit), if any
+  StyleUniforms style_uniforms_;
   GLint clip_from_local_loc_{-1};
   GLint uv_origin_loc_{-1};
 };

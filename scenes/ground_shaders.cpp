@@ -1,5 +1,7 @@
 #include "scenes/ground_shaders.h"
 
+#include "scenes/ground_style.h"
+
 namespace heli::scenes {
 
 const char* const kGroundVertexShader = R"(#version 300 es
@@ -56,6 +58,28 @@ std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& fiel
               " - 0.5);\n";
   }
   source += R"(  float radiance = u_brightness * (u_mean_albedo + u_scene_contrast * deviation);
+  o_radiance = vec4(clamp(radiance, 0.0, 1.0), 0.0, 0.0, 1.0);
+}
+)";
+  return source;
+}
+
+std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated,
+                                 bool extra_field_integrated) {
+  // grass: today's program, character for character (its pixels must not change).
+  if (style == GroundStyle::kGrass) return GroundFragmentShader(field_integrated);
+  std::string source = kFragmentHead + StyleFragmentDeclarations(style);
+  source += "void main() {\n  float albedo = 0.0;\n  float glow = 0.0;\n";
+  if (UsesLayers(style)) {
+    source += "  float deviation = 0.0;\n";
+    for (int i = 0; i < kGroundLayerCount; ++i) {
+      const std::string n = std::to_string(i);
+      source += "  float layer" + n + " = " + LayerSample(i, field_integrated[i]) + ";\n";
+      source += "  deviation += u_contrast[" + n + "] * (layer" + n + " - 0.5);\n";
+    }
+  }
+  source += StyleFragmentBody(style, extra_field_integrated);
+  source += R"(  float radiance = u_brightness * (u_mean_albedo + u_scene_contrast * (albedo - u_mean_albedo) + glow);
   o_radiance = vec4(clamp(radiance, 0.0, 1.0), 0.0, 0.0, 1.0);
 }
 )";

@@ -4,6 +4,7 @@
 // [0, 1), computed in double on the CPU) plus the local offset over the tile size, exactly
 // LayerUv in ground_texture.h: s along east, t along north.
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "scenes/ground_texture.h"
@@ -17,5 +18,13 @@ extern const char* const kGroundVertexShader;
 /// marked in `field_integrated` is sampled at the centres of both frame rows that the CCD
 /// sums into one field line, each filtered for its half-height footprint.
 std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& field_integrated);
+
+enum class GroundStyle : std::uint8_t;
+
+/// The fragment stage of a ground style (ground_style.h): grass is exactly the program above;
+/// the others add their declarations and albedo. `extra_field_integrated`: the same for the
+/// style's extra texture (the airfield's asphalt).
+std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated,
+                                 bool extra_field_integrated);
 
 }  // namespace heli::scenes

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "core/config.h"
 #include "core/rng.h"
+#include "scenes/ground_style.h"
 #include "scenes/procedural.h"
 
 namespace heli::scenes {
@@ -68,11 +72,44 @@ std::array<GroundLayerParams, kGroundLayerCount> LayersOf(const GroundParams& gr
 
 GroundTextures MakeGroundTextures(const GroundParams& ground, std::uint64_t seed) {
   GroundTextures out;
-  const auto layers = LayersOf(ground);
-  for (int i = 0; i < kGroundLayerCount; ++i) {
-    out.layers[i] = MakeLayer(layers[i], Rng::ForStream(seed, kLayerStreams[i]));
+  const GroundStyle style = StyleOf(ground);
+  if (UsesLayers(style)) {
+    const auto layers = LayersOf(ground);
+    for (int i = 0; i < kGroundLayerCount; ++i) {
+      out.layers[i] = MakeLayer(layers[i], Rng::ForStream(seed, kLayerStreams[i]));
+    }
+  }
+  if (style == GroundStyle::kAirfield) {
+    out.extra = MakeLayer(ground.airfield.asphalt, Rng::ForStream(seed, "scenes.ground.asphalt"));
+  }
+  if (style == GroundStyle::kImage) out.extra = ReadGroundImage(ground.image);
+  if (style == GroundStyle::kUrban) {
+    out.style_seed = static_cast<std::uint32_t>(Rng::ForStream(seed, "scenes.ground.urban").Bits() >> 32);
   }
   return out;
+}
+
+cv::Mat1b ReadGroundImage(const GroundImageParams& image) {
+  const std::string what = "ground.image.image_path: '" + image.image_path + "'";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(image.image_path, ec)) {
+    throw config::ConfigError({what + ": no such file"});
+  }
+  cv::Mat gray;
+  try {
+    gray = cv::imread(image.image_path, cv::IMREAD_GRAYSCALE);
+  } catch (const cv::Exception&) {
+    gray.release();
+  }
+  if (gray.empty() || gray.type() != CV_8UC1) {
+    throw config::ConfigError({what + ": cannot be read as an image (PNG, JPEG, TIFF, ... as 8-bit gray)"});
+  }
+  constexpr int kMaxSidePx = 8192;  // a texture every GLES 3 implementation here takes
+  if (gray.cols > kMaxSidePx || gray.rows > kMaxSidePx) {
+    throw config::ConfigError({what + ": " + std::to_string(gray.cols) + " x " + std::to_string(gray.rows) +
+                               " px; at most " + std::to_string(kMaxSidePx) + " px a side"});
+  }
+  return gray;
 }
 
 Eigen::Vector2d LayerUv(const Eigen::Vector2d& p_ne, double tile_m) {

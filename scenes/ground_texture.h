@@ -17,13 +17,22 @@ constexpr int kGroundLayerCount = 3;
 /// The layers' parameters of a ground, in texture-unit order.
 std::array<GroundLayerParams, kGroundLayerCount> LayersOf(const GroundParams& ground);
 
-/// One 8-bit square texture per layer (texture row r = north, column c = east; row 0 first).
+/// One 8-bit square texture per layer (texture row r = north, column c = east; row 0 first),
+/// and what the style adds (ground_style.h).
 struct GroundTextures {
-  std::array<cv::Mat1b, kGroundLayerCount> layers;
+  std::array<cv::Mat1b, kGroundLayerCount> layers;  ///< empty for the image style
+  cv::Mat1b extra;            ///< airfield: the asphalt layer (as the layers); image: the image
+  std::uint32_t style_seed{0};  ///< urban: the street grid's seed (stream "scenes.ground.urban")
 };
 
-/// Generates the ground's layers for `seed` (streams "scenes.ground.fine", ".mid", ".large").
+/// Generates the ground's textures for `seed` (streams "scenes.ground.fine", ".mid", ".large",
+/// ".asphalt"); reads the image style's file (ReadGroundImage).
 GroundTextures MakeGroundTextures(const GroundParams& ground, std::uint64_t seed);
+
+/// The image style's image as 8-bit gray; config::ConfigError naming `image_path` when the file
+/// is missing or not a readable image (`image.image_path` is taken as it is: relative to the
+/// working directory unless the scene's loader made it absolute).
+cv::Mat1b ReadGroundImage(const GroundImageParams& image);
 
 /// Texture coordinates (s along east, t along north, 1 = one tile) of a ground point, for a
 /// layer tiling every tile_m metres. The shader computes the same from a local origin.

@@ -91,7 +91,8 @@ Image Renderer::RenderField(const CameraPose& pose, FieldParity parity, TimeUs e
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);     // dithering may perturb the quantization to 8 bits
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  impl_->ground->Draw(pose, impl_->clip_from_camera[static_cast<size_t>(parity)]);
+  impl_->ground->Draw(pose, impl_->clip_from_camera[static_cast<size_t>(parity)],
+                      exposure_start_us + (exposure_end_us - exposure_start_us) / 2);
   ThrowIfGlError("drawing the field");
   Image image;
   image.parity = parity;

@@ -52,7 +52,8 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   /// The field of `parity` seen from `pose`: 8-bit gray radiance, top row first, stamped with
-  /// the exposure interval. The whole exposure is drawn at `pose` (no motion blur yet).
+  /// the exposure interval. The whole exposure is drawn at `pose` (no motion blur yet), and
+  /// moving ground (the sea's waves) as it is at the interval's mid-point.
   Image RenderField(const CameraPose& pose, FieldParity parity, TimeUs exposure_start_us,
                     TimeUs exposure_end_us);
 

@@ -1,0 +1,72 @@
+#pragma once
+// The ground's styles, one mechanism: each style is a piece of the fragment shader (its
+// albedo from the tiling layers plus what it draws analytically in world coordinates) and
+// the uniforms that piece reads. GroundPass compiles the piece of the scene's style once and
+// calls SetDrawUniforms every field; nothing else knows which style it draws.
+#include <GLES3/gl3.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "scenes/ground_texture.h"
+#include "scenes/scene_params.h"
+
+namespace heli::scenes {
+
+/// The ground styles of GroundParams::style.
+enum class GroundStyle : std::uint8_t {
+  kGrass,     ///< three tiling procedural layers (the default scene)
+  kAirfield,  ///< grass with a runway, its markings and a parallel taxiway
+  kSea,       ///< dark water: wave layers moving with their own velocities, whitecaps, glints
+  kUrban,     ///< a jittered grid of streets (lanes, kerbs, sidewalks) and roofs
+  kImage,     ///< an image file with a metric scale; a flat fill outside it
+};
+
+/// The style named `name`; none when there is no such style.
+std::optional<GroundStyle> ParseGroundStyle(const std::string& name);
+/// The style names, comma separated, for messages.
+const char* GroundStyleNames();
+/// The style of a valid `ground` (InvariantError for an unknown name).
+GroundStyle StyleOf(const GroundParams& ground);
+
+/// Whether the style draws the three procedural layers (all but kImage).
+bool UsesLayers(GroundStyle style);
+
+/// How far the texture of layer `layer` (0 fine, 1 mid, 2 large) has moved over the ground
+/// at time `t_s` [m, north and east]: the sea's waves; zero for every other style.
+Eigen::Vector2d LayerDriftNe(const GroundParams& ground, int layer, double t_s);
+
+/// GLSL of the style: declarations and the body of main() that sets `float albedo` (after the
+/// three layers' samples `layer0..2` and their weighted sum `deviation` are computed when the
+/// style uses layers). `extra_field_integrated`: sample the extra texture (the airfield's
+/// asphalt) at both frame rows of a field line, as the layers do.
+std::string StyleFragmentDeclarations(GroundStyle style);
+std::string StyleFragmentBody(GroundStyle style, bool extra_field_integrated);
+
+/// Sets the style's uniforms on a linked ground program: SetConstant once (current program
+/// `program`), SetDraw before every draw, for the local origin under the camera and the
+/// exposure's mid-point (the sea's motion enters through the layers' origins, LayerDriftNe).
+class StyleUniforms {
+ public:
+  /// `textures`: the style's seed and extra texture (its size places the image style's image).
+  StyleUniforms(const GroundParams& ground, const GroundTextures& textures);
+  /// Texture unit of the extra texture (the layers take units 0..2).
+  static constexpr int kExtraUnit = 3;
+  void SetConstant(GLuint program);
+  void SetDraw(const Eigen::Vector3d& origin_ned) const;
+
+ private:
+  GroundParams ground_;
+  GroundStyle style_;
+  std::uint32_t seed_;
+  int extra_width_px_;
+  int extra_height_px_;
+  GLint origin_loc_{-1};      // the local origin in the style's own frame
+  GLint grid_base_loc_{-1};   // urban: street indices at the grid base
+  GLint dash_phase_loc_{-1};  // urban: lane-dash phase of the grid base
+  GLint extra_uv_loc_{-1};    // airfield: asphalt uv of the local origin
+};
+
+}  // namespace heli::scenes

@@ -1,0 +1,73 @@
+# The open sea: dark water whose three layers are wave textures, each moving with its own
+# velocity (deep-water phase speed c = sqrt(g L / 2 pi) of its feature size L), foam where
+# the two long-wave layers crest together and sun glints on the ripples. Everything a
+# tracker could lock onto moves with the water: a hard scene by design. Each field is drawn
+# as the sea is at its exposure's mid-point (deterministic). The sea section is the code's
+# default (SeaParams, scenes/scene_params.h); tests/scenes/scene_files_test.cpp keeps them in step.
+# Radiance is a fraction of the camera's full scale (1 = 255 DN at unit gain).
+ground:
+  style: sea             # grass, airfield, sea, urban or image
+  extent_m: 600.0        # ground square around the camera's nadir [m]
+  mean_albedo: 0.15      # deep water reflects little: ~38 DN at full brightness
+  # Smooth noise only (no sharp patches, no shapes): water has no edges. The tiles share no
+  # simple ratio, as grass's (keys explained in scenes/grass.yaml).
+  fine:                  # ripples ~1 m: they carry the glints
+    tile_m: 23.3
+    texture_px: 1024
+    contrast: 0.25
+    noise_cell_m: 1.0
+    noise_persistence: 0.55
+    patch_weight: 0.0
+    patch_levels: 2
+    shapes_per_m2: 0.0
+    shape_min_m: 0.1
+    shape_max_m: 0.2
+    field_integration: true
+    max_anisotropy: 1.0
+  mid:                   # wind sea ~10 m
+    tile_m: 111.7
+    texture_px: 512
+    contrast: 0.2
+    noise_cell_m: 10.0
+    noise_persistence: 0.5
+    patch_weight: 0.0
+    patch_levels: 2
+    shapes_per_m2: 0.0
+    shape_min_m: 1.0
+    shape_max_m: 2.0
+    field_integration: false
+    max_anisotropy: 1.0
+  large:                 # swell ~60 m
+    tile_m: 733.3
+    texture_px: 512
+    contrast: 0.15
+    noise_cell_m: 60.0
+    noise_persistence: 0.5
+    patch_weight: 0.0
+    patch_levels: 2
+    shapes_per_m2: 0.0
+    shape_min_m: 10.0
+    shape_max_m: 20.0
+    field_integration: false
+    max_anisotropy: 1.0
+  sea:
+    fine:                  # each layer's texture moves over the ground with this velocity
+      speed_mps: 1.25      # c for L = 1 m [m/s]
+      direction_deg: 70.0  # direction it travels towards [deg from north]: short waves spread around the wind
+    mid:
+      speed_mps: 3.9       # c for L = 10 m [m/s]
+      direction_deg: 45.0  # the wind's direction
+    large:
+      speed_mps: 9.7       # c for L = 60 m [m/s]
+      direction_deg: 30.0  # swell from a distant storm, off the wind
+    whitecap_threshold: 0.8  # mean of the mid and large samples (0..1; mean 0.5, sd ~0.14) where foam starts: ~2 % of the surface
+    whitecap_band: 0.03      # ...over which it fades in: soft foam edges
+    whitecap_albedo: 0.85    # foam
+    glint_threshold: 1.02    # fine sample plus the mid sample's deviation (0..2; mean 0.5, sd ~0.28) where a ripple mirrors the sun: ~3 % of the surface
+    glint_band: 0.04         # ...over which a glint fades in
+    glint_radiance: 0.6      # added radiance of a full glint (fraction of full scale, times brightness)
+brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
+contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)
+sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)
+near_m: 0.05             # near clip plane [m]: closest a surface may come to the lens
+far_m: 5000.0            # far clip plane [m]
