@@ -35,6 +35,7 @@ Eigen::Matrix2d FrameFromLocal(double heading_deg) {
 // large coordinates). Dashes: the share covered by dashes [0, l) repeating every p, the exact
 // box-filter integral, so far-away dashes average instead of aliasing.
 constexpr const char* kAnalyticHelpers = R"(
+precision highp int;  // the fragment stage's default is mediump: 16 bits would break the hash
 float Cover(float x, float w, float a, float b) {
   return clamp(min(0.5, (b - x) / w) + min(0.5, (x - a) / w), 0.0, 1.0);
 }

@@ -3,10 +3,14 @@
 // ray-caster of the ground that the GL renderer is checked against.
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/camera_model.h"
+#include "core/config.h"
 #include "core/signals.h"
 #include "scenes/ground_texture.h"
 #include "scenes/scene_params.h"
@@ -30,6 +34,21 @@ inline CameraPose Pose(const Eigen::Vector3d& p_cam_ned, const Eigen::Quaternion
   pose.q_cam_to_ned = q_cam_to_ned;
   return pose;
 }
+
+/// scenes/<name>.yaml loaded strictly and validated, its image (if any) named as heli-hil
+/// names it: relative to the scene file.
+inline SceneParams LoadSceneFile(const std::string& name) {
+  const std::filesystem::path path = std::filesystem::path(HELI_SOURCE_DIR) / "scenes" / (name + ".yaml");
+  SceneParams scene;
+  config::Load(config::Document::Load(path.string()), scene);
+  if (scene.ground.style == "image") {
+    scene.ground.image.image_path = (path.parent_path() / scene.ground.image.image_path).string();
+  }
+  return scene;
+}
+
+/// Writes `text` to `path` (test fixtures).
+inline void WriteTextFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 /// The image's pixels as floats (row-major, stride honoured).
 inline cv::Mat1f ToFloat(const Image& image) {
