@@ -54,6 +54,33 @@ TEST(OutFolderTest, NeverReplacesAFolderThatIsNotARunFolder) {
   EXPECT_EQ(ReadText(dir / "precious.txt"), "keep me");
 }
 
+TEST(BadSceneImageTest, MissingOrUnreadableImageNamesSceneFileAndKeyAndExitsTwo) {
+  for (const bool exists : {false, true}) {
+    // GIVEN a scene of the image style whose image is missing, or is no image
+    const auto dir = TempDir(exists ? "bad_image_unreadable" : "bad_image_missing");
+    if (exists) WriteText(dir / "ground.png", "not a PNG\n");
+    const auto scene = dir / "scene.yaml";
+    WriteText(scene, "ground:\n  style: image\n  image: {image_path: ground.png, metres_per_pixel: 0.1}\n");
+    const auto scenario = dir / "scenario.yaml";
+    WriteText(scenario, "seed: 1\nduration_s: 1\nscene: scene.yaml\n");
+    // WHEN it is run, or rendered
+    const auto out = dir / "run";
+    const CliResult run = RunCli("run " + scenario.string() + " --out " + out.string());
+    const CliResult render = RunCli("render --scene " + scene.string() + " --pose 0,0,20,0,0,0 --out " +
+                                    (dir / "field.png").string());
+    // THEN both name the scene file, the key and the image, exit 2, and write nothing
+    const std::string expected = scene.string() + ": ground.image.image_path: '" + (dir / "ground.png").string() + "'";
+    for (const CliResult* r : {&run, &render}) {
+      EXPECT_EQ(r->exit_code, kExitBadInput) << r->output;
+      EXPECT_THAT(r->output, HasSubstr(expected));
+      EXPECT_THAT(r->output, HasSubstr(exists ? "cannot be read as an image" : "no such file"));
+    }
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_FALSE(std::filesystem::exists(out.string() + ".partial"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "field.png"));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadInputTest,
     ::testing::Values(

@@ -83,14 +83,15 @@ std::vector<Eigen::Vector2d> RunwayRect(const AirfieldParams& a, double s0, doub
 
 TEST_F(StyleTest, AirfieldCentrelineStripeLiesWhereTheSceneFilePutsIt) {
   // GIVEN airfield.yaml with the runway turned to 30 deg and moved, and a camera 20 m above
-  // the first centreline stripe (off its middle, yawed against the runway)
+  // the far end of the first centreline stripe (beside it, yawed against the runway: its end
+  // and the gap after it in view)
   SceneParams scene = test_util::LoadSceneFile("airfield");
   AirfieldParams& a = scene.ground.airfield;
   a.heading_deg = 30.0;
   a.threshold_ned_m = Eigen::Vector3d(310.0, -420.0, 0.0);
   Use(scene);
-  const double s_mid = a.centreline_start_m + 0.5 * a.centreline_stripe_m;
-  const Eigen::Vector2d above = RunwayRect(a, s_mid + 4.0, s_mid + 4.0, 2.0, 2.0)[0];
+  const double s_end = a.centreline_start_m + a.centreline_stripe_m;
+  const Eigen::Vector2d above = RunwayRect(a, s_end - 2.0, s_end - 2.0, 2.0, 2.0)[0];
   const CameraPose pose = Pose({above.x(), above.y(), -kHeight20m}, DownwardCamera(0.5));
   // WHEN the field is rendered
   const cv::Mat1f image = ToFloat(Render(pose));
@@ -110,6 +111,34 @@ TEST_F(StyleTest, AirfieldCentrelineStripeLiesWhereTheSceneFilePutsIt) {
   cv::minMaxLoc(image, nullptr, &ring_max, nullptr, nullptr, ring);
   EXPECT_GT(inside_min, kPaintMinDn);
   EXPECT_LT(ring_max, kAsphaltMaxDn);
+}
+
+TEST_F(StyleTest, AirfieldTaxiwayCentrelineLiesToTheRightOfTheRunway) {
+  // GIVEN airfield.yaml with the runway turned to 30 deg, and a camera 20 m above a point
+  // 1.5 m left of the taxiway's centreline (taxiway_offset_m to the runway's right: the
+  // runway's markings are symmetric, so this is what tells right from left)
+  SceneParams scene = test_util::LoadSceneFile("airfield");
+  AirfieldParams& a = scene.ground.airfield;
+  a.heading_deg = 30.0;
+  Use(scene);
+  const double c = a.taxiway_offset_m, s = 600.0;
+  const Eigen::Vector2d above = RunwayRect(a, s, s, c - 1.5, c - 1.5)[0];
+  const CameraPose pose = Pose({above.x(), above.y(), -kHeight20m}, DownwardCamera(1.0));
+  // WHEN rendered
+  const cv::Mat1f image = ToFloat(Render(pose));
+  // THEN the 0.15 m yellow line (~5 px) is paint along its whole length in view, and 3..6 px
+  // to either side is asphalt
+  const double w = 0.5 * a.taxiway_line_width_m;
+  const auto line = RunwayRect(a, s - 30.0, s + 30.0, c - w, c + w);
+  const cv::Mat1b inside = Mask(pose, line, 1);
+  const cv::Mat1b ring = Mask(pose, line, -6) & ~Mask(pose, line, -3);
+  ASSERT_GT(cv::countNonZero(inside), 300);
+  double inside_min = 0, ring_max = 0;
+  cv::minMaxLoc(image, &inside_min, nullptr, nullptr, nullptr, inside);
+  cv::minMaxLoc(image, nullptr, &ring_max, nullptr, nullptr, ring);
+  // Yellow 0.7 +- half the asphalt's texture: > 0.62 where fully covered; asphalt < 0.43.
+  EXPECT_GT(inside_min, 0.55 * 255);
+  EXPECT_LT(ring_max, 0.5 * 255);
 }
 
 TEST_F(StyleTest, AirfieldThresholdStripesAndRunwayEdgeLieWhereTheSceneFilePutsThem) {
