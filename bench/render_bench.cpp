@@ -2,11 +2,15 @@
 // exposing it through the camera sensor. Software EGL (llvmpipe) unless HELI_BENCH_DEVICE=1.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <string>
 
 #include "core/camera_model.h"
+#include "core/config.h"
 #include "scenes/camera_sensor.h"
 #include "scenes/renderer.h"
 
@@ -54,6 +58,37 @@ void BM_RenderField(benchmark::State& state) {
 }
 // Real time: llvmpipe rasterizes on its own threads, which the CPU timer does not see.
 BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+// Each scene file's style, as BM_RenderField (scenes/<style>.yaml; the image style's file
+// named relative to it, as heli-hil does).
+constexpr std::array<const char*, 5> kStyles = {"grass", "airfield", "sea", "urban", "image"};
+
+void BM_RenderFieldStyle(benchmark::State& state) {
+  const std::string style = kStyles.at(static_cast<size_t>(state.range(0)));
+  const std::filesystem::path path = std::filesystem::path(HELI_DATA_DIR) / "scenes" / (style + ".yaml");
+  SceneParams scene;
+  config::Load(config::Document::Load(path.string()), scene);
+  if (scene.ground.style == "image") {
+    scene.ground.image.image_path = (path.parent_path() / scene.ground.image.image_path).string();
+  }
+  std::unique_ptr<Renderer> renderer;
+  try {
+    renderer = Renderer::Create(scene, CameraGeometry{}, kSeed, BenchBackend());
+  } catch (const RenderError& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  long field = 0;
+  for (auto _ : state) {
+    const FieldParity parity = field % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
+    Image image = renderer->RenderField(MovingPose(field), parity, field * 20000, field * 20000 + 2000);
+    benchmark::DoNotOptimize(image.pixels.data());
+    ++field;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(style);
+}
+BENCHMARK(BM_RenderFieldStyle)->DenseRange(0, static_cast<int>(kStyles.size()) - 1)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 void BM_CameraSensorExpose(benchmark::State& state) {
   const CameraGeometry geometry;
