@@ -135,6 +135,9 @@ RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_d
     inline_scene.ReadRoot(scene);
     ResolveGroundImage(scene_path.lexically_normal(), scene);
     rc.scene_params = scene;
+  } else {
+    // A scene inlined in the scenario (a run's resolved config.yaml): relative to the scenario.
+    ResolveGroundImage(fs::path(scenario_dir) / fs::path(scenario.name()).filename(), rc.scene_params);
   }
   config::ThrowIfAny(scenario.name(), rc.Validate());
   return rc;
