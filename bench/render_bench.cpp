@@ -88,7 +88,11 @@ void BM_RenderFieldStyle(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(style);
 }
-BENCHMARK(BM_RenderFieldStyle)->DenseRange(0, static_cast<int>(kStyles.size()) - 1)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_RenderFieldStyle)
+    ->DenseRange(0, static_cast<int>(kStyles.size()) - 1)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0)
+    ->UseRealTime();
 
 void BM_CameraSensorExpose(benchmark::State& state) {
   const CameraGeometry geometry;

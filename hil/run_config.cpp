@@ -92,7 +92,8 @@ namespace {
 void ResolveGroundImage(const fs::path& scene_path, scenes::SceneParams& scene) {
   if (scene.ground.style != "image" || scene.ground.image.image_path.empty()) return;
   const fs::path image(scene.ground.image.image_path);
-  scene.ground.image.image_path = (image.is_absolute() ? image : scene_path.parent_path() / image).lexically_normal().string();
+  const fs::path resolved = image.is_absolute() ? image : scene_path.parent_path() / image;
+  scene.ground.image.image_path = resolved.lexically_normal().string();
   try {
     scenes::ReadGroundImage(scene.ground.image);
   } catch (const config::ConfigError& e) {

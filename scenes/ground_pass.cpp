@@ -43,8 +43,8 @@ GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
   for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = layers_[i].field_integration;
   const GroundStyle style = StyleOf(scene.ground);
   const bool airfield = style == GroundStyle::kAirfield;
-  program_ = BuildProgram(kGroundVertexShader,
-                          GroundFragmentShader(style, field_integrated, airfield && scene.ground.airfield.asphalt.field_integration).c_str());
+  const bool extra_field_integrated = airfield && scene.ground.airfield.asphalt.field_integration;
+  program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(style, field_integrated, extra_field_integrated).c_str());
   clip_from_local_loc_ = glGetUniformLocation(program_, "u_clip_from_local");
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
   SetConstantUniforms();

@@ -1,8 +1,12 @@
 #pragma once
 // The ground's styles, one mechanism: each style is a piece of the fragment shader (its
 // albedo from the tiling layers plus what it draws analytically in world coordinates) and
-// the uniforms that piece reads. GroundPass compiles the piece of the scene's style once and
-// calls SetDrawUniforms every field; nothing else knows which style it draws.
+// the uniforms that piece reads. GroundPass compiles the piece of the scene's style once
+// (GroundFragmentShader) and calls StyleUniforms::SetDraw every field; nothing else knows
+// which style it draws. Analytic features (markings, streets, the image's edge) are
+// box-filtered over the pixel's footprint from the derivatives of world coordinates, and
+// placed from an origin computed in double on the CPU, so they are exact far from the
+// scenario's origin and never tile.
 #include <GLES3/gl3.h>
 
 #include <Eigen/Core>
@@ -45,16 +49,19 @@ Eigen::Vector2d LayerDriftNe(const GroundParams& ground, int layer, double t_s);
 std::string StyleFragmentDeclarations(GroundStyle style);
 std::string StyleFragmentBody(GroundStyle style, bool extra_field_integrated);
 
-/// Sets the style's uniforms on a linked ground program: SetConstant once (current program
-/// `program`), SetDraw before every draw, for the local origin under the camera and the
-/// exposure's mid-point (the sea's motion enters through the layers' origins, LayerDriftNe).
+/// Sets the style's uniforms on a linked ground program: SetConstant once (with `program`
+/// current), SetDraw before every draw for the local origin under the camera. (Time enters
+/// only the sea, through the layers' uv origins: GroundPass::Draw offsets them by
+/// LayerDriftNe at the exposure's mid-point, in double, so long runs lose no precision.)
 class StyleUniforms {
  public:
   /// `textures`: the style's seed and extra texture (its size places the image style's image).
   StyleUniforms(const GroundParams& ground, const GroundTextures& textures);
   /// Texture unit of the extra texture (the layers take units 0..2).
   static constexpr int kExtraUnit = 3;
+  /// Style uniforms that never change, and the extra texture's unit.
   void SetConstant(GLuint program);
+  /// Style uniforms of the local origin `origin_ned` (on the ground, under the camera).
   void SetDraw(const Eigen::Vector3d& origin_ned) const;
 
  private:

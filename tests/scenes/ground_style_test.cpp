@@ -45,7 +45,8 @@ class StyleTest : public ::testing::Test {
   }
   std::optional<Eigen::Vector2d> ProjectGround(const CameraPose& pose, const Eigen::Vector2d& p_ne) const {
     const Eigen::Vector3d p_ned(p_ne.x(), p_ne.y(), 0.0);
-    return MakeFieldIntrinsics(geometry_, FieldParity::kEven).Project(pose.q_cam_to_ned.conjugate() * (p_ned - pose.p_cam_ned));
+    const FieldIntrinsics k = MakeFieldIntrinsics(geometry_, FieldParity::kEven);
+    return k.Project(pose.q_cam_to_ned.conjugate() * (p_ned - pose.p_cam_ned));
   }
   // Pixels of the field inside the ground polygon `corners_ne` (projected), shrunk (inset_px
   // > 0) or grown (< 0) by |inset_px| pixels.
@@ -58,7 +59,8 @@ class StyleTest : public ::testing::Test {
     const FieldIntrinsics k = MakeFieldIntrinsics(geometry_, FieldParity::kEven);
     cv::Mat1b mask(k.height_px, k.width_px, uchar{0});
     cv::fillConvexPoly(mask, pts, cv::Scalar(255));
-    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * std::abs(inset_px) + 1, 2 * std::abs(inset_px) + 1));
+    const int side = 2 * std::abs(inset_px) + 1;
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side));
     if (inset_px > 0) cv::erode(mask, mask, kernel);
     if (inset_px < 0) cv::dilate(mask, mask, kernel);
     return mask;

@@ -86,7 +86,8 @@ TEST(SceneParamsTest, SectionOfAnotherStyleIsAnUnknownKey) {
     EXPECT_NE(std::string(e.what()).find("ground.airfield"), std::string::npos) << e.what();
   }
   // AND the same section is read where the style is airfield
-  config::Load(config::Document::Parse("ground:\n  style: airfield\n  airfield: {width_m: 30, threshold_stripes: 8}\n", "ok.yaml"), scene);
+  const char* airfield = "ground:\n  style: airfield\n  airfield: {width_m: 30, threshold_stripes: 8}\n";
+  config::Load(config::Document::Parse(airfield, "ok.yaml"), scene);
   EXPECT_EQ(scene.ground.airfield.width_m, 30.0);
 }
 
