@@ -12,44 +12,44 @@ ground:
   # Smooth noise only (no sharp patches, no shapes): water has no edges. The tiles share no
   # simple ratio, as grass's (keys explained in scenes/grass.yaml).
   fine:                  # ripples ~1 m: they carry the glints
-    tile_m: 23.3
-    texture_px: 1024
-    contrast: 0.25
-    noise_cell_m: 1.0
-    noise_persistence: 0.55
-    patch_weight: 0.0
-    patch_levels: 2
-    shapes_per_m2: 0.0
-    shape_min_m: 0.1
-    shape_max_m: 0.2
-    field_integration: true
-    max_anisotropy: 1.0
+    tile_m: 23.3            # shares no simple ratio with the other tiles
+    texture_px: 1024        # ~2.3 cm texels
+    contrast: 0.25          # ripples: faint shading
+    noise_cell_m: 1.0       # ripples about 1 m long
+    noise_persistence: 0.55 # amplitude ratio from one octave to the next
+    patch_weight: 0.0       # water has no sharp edges
+    patch_levels: 2         # unused (patch_weight 0); the smallest valid value
+    shapes_per_m2: 0.0      # no stones on water
+    shape_min_m: 0.1        # unused (no shapes); valid values
+    shape_max_m: 0.2        # unused (no shapes)
+    field_integration: true # minified at working heights, as grass
+    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
   mid:                   # wind sea ~10 m
-    tile_m: 111.7
-    texture_px: 512
-    contrast: 0.2
-    noise_cell_m: 10.0
-    noise_persistence: 0.5
-    patch_weight: 0.0
-    patch_levels: 2
-    shapes_per_m2: 0.0
-    shape_min_m: 1.0
-    shape_max_m: 2.0
-    field_integration: false
-    max_anisotropy: 1.0
+    tile_m: 111.7           # side of the square the texture repeats over [m]
+    texture_px: 512         # texels along a side (power of two)
+    contrast: 0.2           # wind-sea shading
+    noise_cell_m: 10.0      # wind waves about 10 m long
+    noise_persistence: 0.5  # amplitude ratio from one octave to the next
+    patch_weight: 0.0       # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_levels: 2         # gray bands of the posterized noise
+    shapes_per_m2: 0.0      # sharp-edged polygons/ellipses per square metre
+    shape_min_m: 1.0        # smallest shape's diameter [m]
+    shape_max_m: 2.0        # largest shape's diameter [m]
+    field_integration: false # magnified at working heights: would buy nothing
+    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
   large:                 # swell ~60 m
-    tile_m: 733.3
-    texture_px: 512
-    contrast: 0.15
-    noise_cell_m: 60.0
-    noise_persistence: 0.5
-    patch_weight: 0.0
-    patch_levels: 2
-    shapes_per_m2: 0.0
-    shape_min_m: 10.0
-    shape_max_m: 20.0
-    field_integration: false
-    max_anisotropy: 1.0
+    tile_m: 733.3           # side of the square the texture repeats over [m]
+    texture_px: 512         # texels along a side (power of two)
+    contrast: 0.15          # swell shading
+    noise_cell_m: 60.0      # swell about 60 m long
+    noise_persistence: 0.5  # amplitude ratio from one octave to the next
+    patch_weight: 0.0       # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_levels: 2         # gray bands of the posterized noise
+    shapes_per_m2: 0.0      # sharp-edged polygons/ellipses per square metre
+    shape_min_m: 10.0       # smallest shape's diameter [m]
+    shape_max_m: 20.0       # largest shape's diameter [m]
+    field_integration: false # sample both frame rows the CCD sums into a field line
+    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
   sea:
     fine:                  # each layer's texture moves over the ground with this velocity
       speed_mps: 1.25      # c for L = 1 m [m/s]

@@ -11,44 +11,44 @@ ground:
   mean_albedo: 0.4       # the pivot of contrast below: about the city's mean albedo
   # Texture on roofs and streets (keys explained in scenes/grass.yaml).
   fine:                  # ~2 cm texels: gravel, vents, tar seams
-    tile_m: 20.0
-    texture_px: 1024
-    contrast: 0.2
-    noise_cell_m: 0.5
-    noise_persistence: 0.6
-    patch_weight: 0.4
-    patch_levels: 4
-    shapes_per_m2: 3.0
-    shape_min_m: 0.05
-    shape_max_m: 0.6
-    field_integration: true
-    max_anisotropy: 1.0
+    tile_m: 20.0            # side of the square the texture repeats over [m]
+    texture_px: 1024        # texels along a side (power of two)
+    contrast: 0.2           # roof gravel and road grain: texture for templates on every surface
+    noise_cell_m: 0.5       # coarsest value-noise cell [m]; octaves halve it down to 2 texels
+    noise_persistence: 0.6  # amplitude ratio from one octave to the next
+    patch_weight: 0.4       # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_levels: 4         # gray bands of the posterized noise
+    shapes_per_m2: 3.0      # vents, patches, tar seams: corners on every roof
+    shape_min_m: 0.05       # smallest shape's diameter [m]
+    shape_max_m: 0.6        # largest shape's diameter [m]
+    field_integration: true # sample both frame rows the CCD sums into a field line
+    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
   mid:                   # ~0.2 m texels: stains, patches, roof fittings
-    tile_m: 111.7
-    texture_px: 512
-    contrast: 0.12
-    noise_cell_m: 8.0
-    noise_persistence: 0.55
-    patch_weight: 0.5
-    patch_levels: 4
-    shapes_per_m2: 0.02
-    shape_min_m: 0.5
-    shape_max_m: 2.5
-    field_integration: false
-    max_anisotropy: 1.0
+    tile_m: 111.7           # side of the square the texture repeats over [m]
+    texture_px: 512         # texels along a side (power of two)
+    contrast: 0.12          # stains and repairs
+    noise_cell_m: 8.0       # coarsest value-noise cell [m]; octaves halve it down to 2 texels
+    noise_persistence: 0.55 # amplitude ratio from one octave to the next
+    patch_weight: 0.5       # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_levels: 4         # gray bands of the posterized noise
+    shapes_per_m2: 0.02     # sharp-edged polygons/ellipses per square metre
+    shape_min_m: 0.5        # smallest shape's diameter [m]
+    shape_max_m: 2.5        # largest shape's diameter [m]
+    field_integration: false # sample both frame rows the CCD sums into a field line
+    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
   large:                 # ~1.4 m texels: weathering over whole blocks
-    tile_m: 733.3
-    texture_px: 512
-    contrast: 0.08
-    noise_cell_m: 120.0
-    noise_persistence: 0.5
-    patch_weight: 0.4
-    patch_levels: 3
-    shapes_per_m2: 0.0002
-    shape_min_m: 10.0
-    shape_max_m: 60.0
-    field_integration: false
-    max_anisotropy: 1.0
+    tile_m: 733.3           # side of the square the texture repeats over [m]
+    texture_px: 512         # texels along a side (power of two)
+    contrast: 0.08          # weathering from block to block
+    noise_cell_m: 120.0     # coarsest value-noise cell [m]; octaves halve it down to 2 texels
+    noise_persistence: 0.5  # amplitude ratio from one octave to the next
+    patch_weight: 0.4       # share of sharp-edged patches (posterized noise) vs smooth noise
+    patch_levels: 3         # gray bands of the posterized noise
+    shapes_per_m2: 0.0002   # sharp-edged polygons/ellipses per square metre
+    shape_min_m: 10.0       # smallest shape's diameter [m]
+    shape_max_m: 60.0       # largest shape's diameter [m]
+    field_integration: false # sample both frame rows the CCD sums into a field line
+    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
   urban:
     grid_heading_deg: 15.0     # direction of the streets along block_length_m [deg]: not parallel to a north-up image
     block_length_m: 90.0       # street spacing along the grid heading, centre to centre [m]: a European city block
