@@ -54,19 +54,15 @@ ground:
     length_m: 2000.0       # threshold to threshold [m]: a regional code 4 runway
     width_m: 45.0          # [m]: ICAO's width for code letters D-F
     paved_albedo: 0.28     # weathered asphalt, darker than the grass
-    asphalt:               # the pavement's texture (same generator and keys as the layers above)
-      tile_m: 17.3         # shares no simple ratio with the grass tiles
-      texture_px: 1024     # ~1.7 cm texels: aggregate, cracks, patches
-      contrast: 0.3        # asphalt is smoother than grass: a harder scene for templates
-      noise_cell_m: 0.4
+    asphalt:               # the pavement's texture: the generator's pattern keys, on the fine layer's tile and texels (one two-channel texture: one sample for grass and asphalt)
+      contrast: 0.3        # weight of its deviation from mid-gray: asphalt is smoother than grass, a harder scene for templates
+      noise_cell_m: 0.4    # coarsest value-noise cell [m]: aggregate and worn patches
       noise_persistence: 0.7  # grainy: much energy in the fine octaves
-      patch_weight: 0.3
-      patch_levels: 3
-      shapes_per_m2: 12.0  # stones and repairs
-      shape_min_m: 0.04
-      shape_max_m: 0.2
-      field_integration: true  # minified at working heights, as the fine grass layer
-      max_anisotropy: 1.0
+      patch_weight: 0.3    # share of sharp-edged patches (repairs, stains) vs smooth noise
+      patch_levels: 3      # gray bands of the posterized noise
+      shapes_per_m2: 12.0  # stones and repairs per square metre
+      shape_min_m: 0.04    # two texels [m]
+      shape_max_m: 0.2     # [m]
     marking_albedo: 0.85   # white paint
     threshold_setback_m: 6.0         # threshold line to the threshold stripes [m] (ICAO: 6 m)
     threshold_stripe_length_m: 30.0  # [m] (ICAO: at least 30 m)

@@ -42,21 +42,24 @@ GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures)
   std::array<bool, kGroundLayerCount> field_integrated{};
   for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = layers_[i].field_integration;
   const GroundStyle style = StyleOf(scene.ground);
-  const bool airfield = style == GroundStyle::kAirfield;
-  const bool extra_field_integrated = airfield && scene.ground.airfield.asphalt.field_integration;
-  program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(style, field_integrated, extra_field_integrated).c_str());
+  program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(style, field_integrated).c_str());
   clip_from_local_loc_ = glGetUniformLocation(program_, "u_clip_from_local");
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
   SetConstantUniforms();
   style_uniforms_.SetConstant(program_);
   for (int i = 0; i < kGroundLayerCount; ++i) {
-    if (!textures.layers[i].empty()) textures_[i] = UploadLayer(textures.layers[i], layers_[i].max_anisotropy);
+    if (textures.layers[i].empty()) continue;
+    if (i == 0 && style == GroundStyle::kAirfield) {
+      // Grass in red, asphalt in green: one sample of the fine layer gives both.
+      cv::Mat2b fine_and_asphalt;
+      cv::merge(std::vector<cv::Mat>{textures.layers[0], textures.extra}, fine_and_asphalt);
+      textures_[0] = UploadLayer(fine_and_asphalt, layers_[0].max_anisotropy);
+      continue;
+    }
+    textures_[i] = UploadLayer(textures.layers[i], layers_[i].max_anisotropy);
   }
-  if (!textures.extra.empty()) {
-    // The asphalt tiles as the layers do; the image ends (the shader fills outside it).
-    extra_texture_ = airfield ? UploadLayer(textures.extra, scene.ground.airfield.asphalt.max_anisotropy)
-                              : UploadLayer(textures.extra, 1.0, GL_CLAMP_TO_EDGE);
-  }
+  // The image ends where it ends (the shader fills outside it).
+  if (style == GroundStyle::kImage) extra_texture_ = UploadLayer(textures.extra, 1.0, GL_CLAMP_TO_EDGE);
   BuildMesh();
   ThrowIfGlError("setting up the ground");
 }
@@ -85,14 +88,17 @@ void GroundPass::SetConstantUniforms() {
   glUniform1f(glGetUniformLocation(program_, "u_scene_contrast"), static_cast<GLfloat>(scene_.contrast));
 }
 
-GLuint GroundPass::UploadLayer(const cv::Mat1b& texels, double max_anisotropy, GLint wrap) const {
+GLuint GroundPass::UploadLayer(const cv::Mat& texels, double max_anisotropy, GLint wrap) const {
+  const bool two_channels = texels.channels() == 2;
   GLuint texture = 0;
   glGenTextures(1, &texture);
   glBindTexture(GL_TEXTURE_2D, texture);
-  glTexStorage2D(GL_TEXTURE_2D, MipLevels(std::max(texels.cols, texels.rows)), GL_R8, texels.cols, texels.rows);
+  glTexStorage2D(GL_TEXTURE_2D, MipLevels(std::max(texels.cols, texels.rows)), two_channels ? GL_RG8 : GL_R8,
+                 texels.cols, texels.rows);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(texels.step[0]));
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, texels.cols, texels.rows, GL_RED, GL_UNSIGNED_BYTE, texels.data);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, static_cast<GLint>(texels.step[0] / texels.elemSize()));
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, texels.cols, texels.rows, two_channels ? GL_RG : GL_RED, GL_UNSIGNED_BYTE,
+                  texels.data);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);

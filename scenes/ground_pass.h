@@ -30,7 +30,8 @@ class GroundPass {
  private:
   void SetConstantUniforms();
   void BuildMesh();
-  GLuint UploadLayer(const cv::Mat1b& texels, double max_anisotropy, GLint wrap = GL_REPEAT) const;
+  /// One or two 8-bit channels (R8 or RG8), mipmapped.
+  GLuint UploadLayer(const cv::Mat& texels, double max_anisotropy, GLint wrap = GL_REPEAT) const;
 
   SceneParams scene_;
   std::array<GroundLayerParams, kGroundLayerCount> layers_;
@@ -41,7 +42,7 @@ class GroundPass {
   GLuint index_buffer_{0};
   GLsizei index_count_{0};
   std::array<GLuint, kGroundLayerCount> textures_{};
-  GLuint extra_texture_{0};  // the style's own texture (StyleUniforms::kExtraUnit), if any
+  GLuint extra_texture_{0};  // the image style's image (StyleUniforms::kExtraUnit)
   StyleUniforms style_uniforms_;
   GLint clip_from_local_loc_{-1};
   GLint uv_origin_loc_{-1};

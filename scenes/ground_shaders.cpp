@@ -48,6 +48,23 @@ std::string LayerSample(int i, bool field_integrated) {
   return field_integrated ? "FieldIntegrated(" + sampler + ", " + uv + ")" : "texture(" + sampler + ", " + uv + ").r";
 }
 
+// Both channels of a two-channel layer (the airfield's fine grass and asphalt), as LayerSample.
+constexpr const char* kFieldIntegrated2 = R"(
+vec2 FieldIntegrated2(sampler2D layer, vec2 uv) {
+  vec2 du = dFdx(uv);
+  vec2 dv = dFdy(uv);
+  float full = max(dot(du, du), dot(dv, dv));
+  float half_row = max(dot(du, du), 0.25 * dot(dv, dv));
+  float bias = 0.5 * log2(half_row / full);
+  return 0.5 * (texture(layer, uv - 0.25 * dv, bias).rg + texture(layer, uv + 0.25 * dv, bias).rg);
+}
+)";
+
+std::string LayerSample2(int i, bool field_integrated) {
+  const std::string sampler = "u_layer" + std::to_string(i), uv = "LayerUv(" + std::to_string(i) + ")";
+  return field_integrated ? "FieldIntegrated2(" + sampler + ", " + uv + ")" : "texture(" + sampler + ", " + uv + ").rg";
+}
+
 }  // namespace
 
 std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& field_integrated) {
@@ -64,21 +81,23 @@ std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& fiel
   return source;
 }
 
-std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated,
-                                 bool extra_field_integrated) {
+std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated) {
   // grass: today's program, character for character (its pixels must not change).
   if (style == GroundStyle::kGrass) return GroundFragmentShader(field_integrated);
-  std::string source = kFragmentHead + StyleFragmentDeclarations(style);
+  const bool two_channel_fine = FineLayerCarriesExtra(style);
+  std::string source = kFragmentHead + StyleFragmentDeclarations(style) + (two_channel_fine ? kFieldIntegrated2 : "");
   source += "void main() {\n  float albedo = 0.0;\n  float glow = 0.0;\n";
+  if (two_channel_fine) source += "  vec2 fine_and_extra = " + LayerSample2(0, field_integrated[0]) + ";\n";
   if (UsesLayers(style)) {
     source += "  float deviation = 0.0;\n";
     for (int i = 0; i < kGroundLayerCount; ++i) {
       const std::string n = std::to_string(i);
-      source += "  float layer" + n + " = " + LayerSample(i, field_integrated[i]) + ";\n";
+      const std::string sample = i == 0 && two_channel_fine ? "fine_and_extra.r" : LayerSample(i, field_integrated[i]);
+      source += "  float layer" + n + " = " + sample + ";\n";
       source += "  deviation += u_contrast[" + n + "] * (layer" + n + " - 0.5);\n";
     }
   }
-  source += StyleFragmentBody(style, extra_field_integrated);
+  source += StyleFragmentBody(style);
   source += R"(  float radiance = u_brightness * (u_mean_albedo + u_scene_contrast * (albedo - u_mean_albedo) + glow);
   o_radiance = vec4(clamp(radiance, 0.0, 1.0), 0.0, 0.0, 1.0);
 }

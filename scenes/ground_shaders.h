@@ -22,9 +22,7 @@ std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& fiel
 enum class GroundStyle : std::uint8_t;
 
 /// The fragment stage of a ground style (ground_style.h): grass is exactly the program above;
-/// the others add their declarations and albedo. `extra_field_integrated`: the same for the
-/// style's extra texture (the airfield's asphalt).
-std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated,
-                                 bool extra_field_integrated);
+/// the others add their declarations and albedo.
+std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated);
 
 }  // namespace heli::scenes

@@ -52,9 +52,6 @@ vec2 FootprintInStyle() {
 )";
 
 constexpr const char* kAirfieldDeclarations = R"(
-uniform sampler2D u_extra;
-uniform vec2 u_extra_uv_origin;
-uniform float u_extra_inv_tile_m;
 uniform float u_extra_contrast;
 uniform vec3 u_runway;       // length, half width, side stripe width [m]
 uniform vec2 u_paint;        // paved albedo, marking albedo
@@ -88,7 +85,7 @@ constexpr const char* kAirfieldBody = R"(
   float yellow = taxiway * min(1.0, Cover(ct, w.y, -0.5 * line, 0.5 * line) +
                                     Cover(act, w.y, u_taxiway.y - line, u_taxiway.y) +
                                     Cover(act, w.y, u_taxiway.y - 3.0 * line, u_taxiway.y - 2.0 * line));
-  float asphalt = u_extra_contrast * (EXTRA_SAMPLE - 0.5);
+  float asphalt = u_extra_contrast * (fine_and_extra.g - 0.5);
   albedo = mix(u_mean_albedo + deviation, u_paint.x + asphalt, max(runway, taxiway));
   albedo = mix(albedo, u_paint.y + 0.5 * asphalt, white);  // worn paint: some texture shows
   albedo = mix(albedo, u_taxiway.w + 0.5 * asphalt, yellow);
@@ -221,17 +218,12 @@ std::string StyleFragmentDeclarations(GroundStyle style) {
   return "";
 }
 
-std::string StyleFragmentBody(GroundStyle style, bool extra_field_integrated) {
+bool FineLayerCarriesExtra(GroundStyle style) { return style == GroundStyle::kAirfield; }
+
+std::string StyleFragmentBody(GroundStyle style) {
   switch (style) {
     case GroundStyle::kGrass: return "  albedo = u_mean_albedo + deviation;\n";
-    case GroundStyle::kAirfield: {
-      std::string body = kAirfieldBody;
-      const std::string uv = "u_extra_uv_origin + v_local_ne.yx * u_extra_inv_tile_m";
-      const std::string sample =
-          extra_field_integrated ? "FieldIntegrated(u_extra, " + uv + ")" : "texture(u_extra, " + uv + ").r";
-      body.replace(body.find("EXTRA_SAMPLE"), std::string("EXTRA_SAMPLE").size(), sample);
-      return body;
-    }
+    case GroundStyle::kAirfield: return kAirfieldBody;
     case GroundStyle::kSea: return kSeaBody;
     case GroundStyle::kUrban: return kUrbanBody;
     case GroundStyle::kImage: return kImageBody;
@@ -255,9 +247,7 @@ void StyleUniforms::SetConstant(GLuint program) {
     case GroundStyle::kGrass: break;
     case GroundStyle::kAirfield: {
       const AirfieldParams& a = ground_.airfield;
-      extra_uv_loc_ = loc("u_extra_uv_origin");
       SetMat2(loc("u_style_from_local"), FrameFromLocal(a.heading_deg));
-      glUniform1f(loc("u_extra_inv_tile_m"), f(1.0 / a.asphalt.tile_m));
       glUniform1f(loc("u_extra_contrast"), f(a.asphalt.contrast));
       glUniform3f(loc("u_runway"), f(a.length_m), f(0.5 * a.width_m), f(a.side_stripe_width_m));
       glUniform2f(loc("u_paint"), f(a.paved_albedo), f(a.marking_albedo));
@@ -318,8 +308,6 @@ void StyleUniforms::SetDraw(const Eigen::Vector3d& origin_ned) const {
       const AirfieldParams& a = ground_.airfield;
       const Eigen::Vector2d r = FrameFromLocal(a.heading_deg) * (origin_ne - a.threshold_ned_m.head<2>());
       glUniform2f(origin_loc_, static_cast<GLfloat>(r.x()), static_cast<GLfloat>(r.y()));
-      const Eigen::Vector2d uv = LayerUv(origin_ne, a.asphalt.tile_m);
-      glUniform2f(extra_uv_loc_, static_cast<GLfloat>(Fraction(uv.x())), static_cast<GLfloat>(Fraction(uv.y())));
       return;
     }
     case GroundStyle::kUrban: {

@@ -42,12 +42,15 @@ bool UsesLayers(GroundStyle style);
 /// at time `t_s` [m, north and east]: the sea's waves; zero for every other style.
 Eigen::Vector2d LayerDriftNe(const GroundParams& ground, int layer, double t_s);
 
-/// GLSL of the style: declarations and the body of main() that sets `float albedo` (after the
-/// three layers' samples `layer0..2` and their weighted sum `deviation` are computed when the
-/// style uses layers). `extra_field_integrated`: sample the extra texture (the airfield's
-/// asphalt) at both frame rows of a field line, as the layers do.
+/// Whether the fine layer's texture has a second channel for the style (the airfield's
+/// asphalt, on the same texels): the shader reads both with one sample, `fine_and_extra`.
+bool FineLayerCarriesExtra(GroundStyle style);
+
+/// GLSL of the style: declarations and the body of main() that sets `float albedo` and may
+/// add `float glow` (radiance), after the three layers' samples `layer0..2` and their
+/// weighted sum `deviation` are computed (when the style uses layers).
 std::string StyleFragmentDeclarations(GroundStyle style);
-std::string StyleFragmentBody(GroundStyle style, bool extra_field_integrated);
+std::string StyleFragmentBody(GroundStyle style);
 
 /// Sets the style's uniforms on a linked ground program: SetConstant once (with `program`
 /// current), SetDraw before every draw for the local origin under the camera. (Time enters
@@ -73,7 +76,6 @@ class StyleUniforms {
   GLint origin_loc_{-1};      // the local origin in the style's own frame
   GLint grid_base_loc_{-1};   // urban: street indices at the grid base
   GLint dash_phase_loc_{-1};  // urban: lane-dash phase of the grid base
-  GLint extra_uv_loc_{-1};    // airfield: asphalt uv of the local origin
 };
 
 }  // namespace heli::scenes

@@ -80,7 +80,7 @@ GroundTextures MakeGroundTextures(const GroundParams& ground, std::uint64_t seed
     }
   }
   if (style == GroundStyle::kAirfield) {
-    out.extra = MakeLayer(ground.airfield.asphalt, Rng::ForStream(seed, "scenes.ground.asphalt"));
+    out.extra = MakeLayer(ground.airfield.asphalt.OnTileOf(ground.fine), Rng::ForStream(seed, "scenes.ground.asphalt"));
   }
   if (style == GroundStyle::kImage) out.extra = ReadGroundImage(ground.image);
   if (style == GroundStyle::kUrban) {

@@ -21,7 +21,7 @@ std::array<GroundLayerParams, kGroundLayerCount> LayersOf(const GroundParams& gr
 /// and what the style adds (ground_style.h).
 struct GroundTextures {
   std::array<cv::Mat1b, kGroundLayerCount> layers;  ///< empty for the image style
-  cv::Mat1b extra;            ///< airfield: the asphalt layer (as the layers); image: the image
+  cv::Mat1b extra;            ///< airfield: the asphalt (fine layer's size); image: the image
   std::uint32_t style_seed{0};  ///< urban: the street grid's seed (stream "scenes.ground.urban")
 };
 

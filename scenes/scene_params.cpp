@@ -54,7 +54,6 @@ std::vector<std::string> AirfieldParams::Validate() const {
   p.Require(InRange(length_m, 100, kMaxGroundM), "length_m", "must be in 100..1e5 m");
   p.Require(InRange(width_m, 10, 200), "width_m", "must be in 10..200 m");
   p.Require(Albedo(paved_albedo), "paved_albedo", "must be in 0..1");
-  p.Nest("asphalt", asphalt.Validate());
   p.Require(Albedo(marking_albedo), "marking_albedo", "must be in 0..1");
   p.Require(InRange(threshold_setback_m, 0, 0.25 * length_m), "threshold_setback_m", "must be in 0..length_m/4");
   p.Require(InRange(threshold_stripe_length_m, 0, 0.25 * length_m), "threshold_stripe_length_m",
@@ -83,6 +82,19 @@ std::vector<std::string> AirfieldParams::Validate() const {
             "must be in 0..taxiway_width_m/8");
   p.Require(Albedo(taxiway_marking_albedo), "taxiway_marking_albedo", "must be in 0..1");
   return p.Take();
+}
+
+GroundLayerParams PavementParams::OnTileOf(const GroundLayerParams& fine) const {
+  GroundLayerParams layer = fine;
+  layer.contrast = contrast;
+  layer.noise_cell_m = noise_cell_m;
+  layer.noise_persistence = noise_persistence;
+  layer.patch_weight = patch_weight;
+  layer.patch_levels = patch_levels;
+  layer.shapes_per_m2 = shapes_per_m2;
+  layer.shape_min_m = shape_min_m;
+  layer.shape_max_m = shape_max_m;
+  return layer;
 }
 
 std::vector<std::string> WaveMotion::Validate() const {
@@ -164,7 +176,11 @@ std::vector<std::string> GroundParams::Validate() const {
   }
   switch (checked) {
     case GroundStyle::kGrass: break;
-    case GroundStyle::kAirfield: p.Nest("airfield", airfield.Validate()); break;
+    case GroundStyle::kAirfield:
+      p.Nest("airfield", airfield.Validate());
+      // The pavement's keys as a layer on the fine layer's tile (its own problems are fine's).
+      if (fine.Validate().empty()) p.Nest("airfield.asphalt", airfield.asphalt.OnTileOf(fine).Validate());
+      break;
     case GroundStyle::kSea: p.Nest("sea", sea.Validate()); break;
     case GroundStyle::kUrban: p.Nest("urban", urban.Validate()); break;
     case GroundStyle::kImage: p.Nest("image", image.Validate()); break;

@@ -41,6 +41,34 @@ struct GroundLayerParams {
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
 };
 
+/// The pavement's texture: the procedural generator's pattern keys (as GroundLayerParams),
+/// on the fine layer's tile and texels: the two share one two-channel texture, so one
+/// (field-integrated) sample gives both.
+struct PavementParams {
+  double contrast{0.3};           ///< weight of the pavement's deviation from mid-gray
+  double noise_cell_m{0.4};       ///< coarsest value-noise cell [m]
+  double noise_persistence{0.7};  ///< amplitude ratio from one noise octave to the next
+  double patch_weight{0.3};       ///< share of sharp-edged patches vs smooth noise
+  int patch_levels{3};            ///< gray bands of the posterized noise
+  double shapes_per_m2{12.0};     ///< stones and repairs per square metre
+  double shape_min_m{0.04};       ///< smallest shape's diameter [m]
+  double shape_max_m{0.2};        ///< largest shape's diameter [m]
+
+  template <class V>
+  void Visit(V& v) {
+    v("contrast", contrast);
+    v("noise_cell_m", noise_cell_m);
+    v("noise_persistence", noise_persistence);
+    v("patch_weight", patch_weight);
+    v("patch_levels", patch_levels);
+    v("shapes_per_m2", shapes_per_m2);
+    v("shape_min_m", shape_min_m);
+    v("shape_max_m", shape_max_m);
+  }
+  /// The layer it makes on `fine`'s tile and texels.
+  GroundLayerParams OnTileOf(const GroundLayerParams& fine) const;
+};
+
 /// style "airfield": a runway with ICAO Annex 14 markings (precision approach, code 4), a
 /// parallel taxiway, and the ground's layers (grass) around them. The markings are drawn in
 /// world coordinates by the shader, so they never repeat; the pavement is a tiling texture.
@@ -50,11 +78,7 @@ struct AirfieldParams {
   double length_m{2000.0};         ///< threshold to threshold [m]
   double width_m{45.0};            ///< paved width [m]
   double paved_albedo{0.28};       ///< albedo of the asphalt where its texture is mid-gray
-  /// Asphalt: ~1.7 cm texels of aggregate, cracks and patches; 17.3 m shares no simple ratio
-  /// with the grass tiles.
-  GroundLayerParams asphalt{.tile_m = 17.3, .texture_px = 1024, .contrast = 0.3, .noise_cell_m = 0.4,
-                            .noise_persistence = 0.7, .patch_weight = 0.3, .patch_levels = 3,
-                            .shapes_per_m2 = 12.0, .shape_min_m = 0.04, .shape_max_m = 0.2};
+  PavementParams asphalt;          ///< aggregate, cracks and repairs (on the fine layer's texels)
   double marking_albedo{0.85};              ///< white paint
   double threshold_setback_m{6.0};          ///< threshold line to the threshold stripes [m]
   double threshold_stripe_length_m{30.0};   ///< [m]

@@ -101,7 +101,7 @@ TEST(SceneParamsTest, StyleSectionsReportBadValuesByTheirPaths) {
   const Case cases[] = {
       {"airfield", [](GroundParams& g) { g.airfield.threshold_stripes = 7; }, "ground.airfield.threshold_stripes"},
       {"airfield", [](GroundParams& g) { g.airfield.threshold_ned_m.z() = -3; }, "ground.airfield.threshold_ned_m"},
-      {"airfield", [](GroundParams& g) { g.airfield.asphalt.texture_px = 100; }, "ground.airfield.asphalt.texture_px"},
+      {"airfield", [](GroundParams& g) { g.airfield.asphalt.noise_cell_m = 1e-3; }, "ground.airfield.asphalt.noise_cell_m"},
       {"airfield", [](GroundParams& g) { g.airfield.taxiway_offset_m = 20; }, "ground.airfield.taxiway_offset_m"},
       {"sea", [](GroundParams& g) { g.sea.mid.speed_mps = -1; }, "ground.sea.mid.speed_mps"},
       {"sea", [](GroundParams& g) { g.sea.glint_band = 0; }, "ground.sea.glint_band"},
