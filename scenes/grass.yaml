@@ -2,7 +2,7 @@
 # (scenes/scene_params.h); tests/scenes/scene_files_test.cpp keeps the two in step.
 # Radiance is a fraction of the camera's full scale (1 = 255 DN at unit gain).
 ground:
-  style: grass           # the texture generator
+  style: grass           # grass, airfield, sea, urban or image (scenes/<style>.yaml)
   extent_m: 600.0        # ground square around the camera's nadir [m]: covers the view up to ~150 m high and +-60 deg tilt at 20 m
   mean_albedo: 0.5       # albedo where every layer is mid-gray: mid-scale radiance
   # Three layers; their tiles (20, 111.7, 733.3 m) share no simple ratio, so no repeat shows.
