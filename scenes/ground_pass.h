@@ -9,6 +9,8 @@
 
 #include "core/camera_model.h"
 #include "core/signals.h"
+#include "core/time.h"
+#include "scenes/ground_style.h"
 #include "scenes/ground_texture.h"
 #include "scenes/scene_params.h"
 #include "scenes/view_grid.h"
@@ -26,13 +28,15 @@ class GroundPass {
   GroundPass(const GroundPass&) = delete;
   GroundPass& operator=(const GroundPass&) = delete;
 
-  /// Draws the ground seen from `pose` in the field of `parity` into the bound framebuffer.
-  void Draw(const CameraPose& pose, FieldParity parity);
+  /// Draws the ground seen from `pose` in the field of `parity` into the bound framebuffer, as
+  /// it is at `t_us` (the sea moves; the other styles do not).
+  void Draw(const CameraPose& pose, FieldParity parity, TimeUs t_us);
 
  private:
   void SetConstantUniforms();
   void BuildMesh();
-  GLuint UploadLayer(const cv::Mat1b& texels, double max_anisotropy) const;
+  /// One or two 8-bit channels (R8 or RG8), mipmapped.
+  GLuint UploadLayer(const cv::Mat& texels, double max_anisotropy, GLint wrap = GL_REPEAT) const;
 
   SceneParams scene_;
   ViewGrid grid_;
@@ -45,6 +49,8 @@ class GroundPass {
   GLuint index_buffer_{0};
   GLsizei index_count_{0};
   std::array<GLuint, kGroundLayerCount> textures_{};
+  GLuint extra_texture_{0};  // the image style's image (StyleUniforms::kExtraUnit)
+  StyleUniforms style_uniforms_;
   GLint uv_origin_loc_{-1};
 };
 

@@ -93,11 +93,13 @@ double BlurLengthPx(const FieldIntrinsics& k, const ExposureMotion& m) {
 }
 
 // How far the objects' images move over the exposure (their own motion and the camera's) [px].
-double ObjectBlurLengthPx(const std::vector<FlatObjectParams>& objects, const FieldIntrinsics& k,
-                          const ExposureMotion& m, double start_s, double end_s) {
+double ObjectBlurLengthPx(const SceneParams& scene, const FieldIntrinsics& k, const ExposureMotion& m, double start_s,
+                          double end_s) {
   double longest = 0;
-  const std::vector<VisibleObject> first = VisibleObjects(objects, k, m.start, start_s);
-  const std::vector<VisibleObject> last = VisibleObjects(objects, k, m.end, end_s);
+  std::vector<VisibleObject> first = VisibleObjects(scene.objects, k, m.start, start_s);
+  std::vector<VisibleObject> last = VisibleObjects(scene.objects, k, m.end, end_s);
+  for (VisibleObject& v : VisibleBoxes(scene.boxes, k, m.start, start_s)) first.push_back(std::move(v));
+  for (VisibleObject& v : VisibleBoxes(scene.boxes, k, m.end, end_s)) last.push_back(std::move(v));
   for (size_t n = 0; n < first.size(); ++n) {
     if (!first[n].partly_in_view && !last[n].partly_in_view) continue;
     if (first[n].corners_px.size() != last[n].corners_px.size()) continue;
@@ -155,7 +157,7 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
              "exposure ends (" << exposure_end_us << " us) before it starts (" << exposure_start_us << " us)");
   const FieldIntrinsics& k = impl_->intrinsics[static_cast<size_t>(parity)];
   const double start_s = SecondsFromUs(exposure_start_us), end_s = SecondsFromUs(exposure_end_us);
-  const double blur_px = std::max(BlurLengthPx(k, motion), ObjectBlurLengthPx(impl_->scene.objects, k, motion, start_s, end_s));
+  const double blur_px = std::max(BlurLengthPx(k, motion), ObjectBlurLengthPx(impl_->scene, k, motion, start_s, end_s));
   const int count = std::clamp(static_cast<int>(std::ceil(blur_px / kMaxSubExposureStepPx)), 1, kMaxSubExposures);
   impl_->last_sub_exposures = count;
   Image image;
@@ -164,7 +166,7 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   image.exposure_end_us = exposure_end_us;
   const double mid_s = 0.5 * SecondsFromUs(exposure_start_us + exposure_end_us);
   if (count == 1) {
-    DrawField(Interpolate(motion, 0.5), parity, 0.5 * (start_s + end_s), image);
+    DrawField(Interpolate(motion, 0.5), parity, exposure_start_us + (exposure_end_us - exposure_start_us) / 2, image);
     ApplyImageOccluders(impl_->scene.image_occluders, mid_s, image);
     return image;
   }
@@ -172,7 +174,9 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   std::vector<std::uint16_t>& sum = impl_->accumulator;
   for (int i = 0; i < count; ++i) {
     const double fraction = (i + 0.5) / count;
-    DrawField(Interpolate(motion, fraction), parity, start_s + fraction * (end_s - start_s), image);
+    const TimeUs t_us = exposure_start_us + static_cast<TimeUs>(std::llround(
+                                                fraction * static_cast<double>(exposure_end_us - exposure_start_us)));
+    DrawField(Interpolate(motion, fraction), parity, t_us, image);
     if (i == 0) sum.assign(image.pixels.size(), 0);
     for (size_t p = 0; p < sum.size(); ++p) sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]);
   }
@@ -181,7 +185,8 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   return image;
 }
 
-void Renderer::DrawField(const CameraPose& pose, FieldParity parity, double t_s, Image& image) {
+void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, Image& image) {
+  const double t_s = SecondsFromUs(t_us);
   impl_->context->MakeCurrent();
   impl_->target->Bind();
   const float sky = static_cast<float>(impl_->scene.sky_radiance);
@@ -193,7 +198,7 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, double t_s,
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);     // dithering may perturb the quantization to 8 bits
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  impl_->ground->Draw(pose, parity);
+  impl_->ground->Draw(pose, parity, t_us);
   impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
   impl_->light->Draw(pose, parity, t_s);
   ThrowIfGlError("drawing the field");

@@ -61,7 +61,8 @@ class Renderer {
   /// The field of `parity` exposed while the camera moves as `motion` says: 8-bit gray
   /// radiance, top row first, stamped with the exposure interval. Motion blur by accumulating
   /// sub-exposures at evenly spaced times, as many as the image moves in half pixels during
-  /// the exposure (at most kMaxSubExposures): a still camera costs one pass.
+  /// the exposure (at most kMaxSubExposures): a still camera costs one pass. Moving things
+  /// (objects, the sea's waves, clouds) are drawn as they are at each sub-exposure's time.
   Image RenderField(const ExposureMotion& motion, FieldParity parity, TimeUs exposure_start_us,
                     TimeUs exposure_end_us);
 
@@ -80,7 +81,7 @@ class Renderer {
  private:
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
-  void DrawField(const CameraPose& pose, FieldParity parity, double t_s, Image& image);
+  void DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, Image& image);
   std::unique_ptr<Impl> impl_;
 };
 
