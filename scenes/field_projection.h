@@ -10,7 +10,7 @@ namespace heli::scenes {
 
 /// GL clip coordinates of points in camera axes (x right, y down, z along the optical axis),
 /// through the pinhole part of the intrinsics (the lens's distortion is not a matrix: the
-/// ground pass draws it through its view grid, and its depth is this matrix's).
+/// ground pass traces each pixel's ray, the light pass uses a view grid).
 /// Pixel (u, v) of Project lands at window (u + 0.5, v + 0.5), the centre of window pixel
 /// (u, v), and window row v is glReadPixels row v, so the read-back image is top row first
 /// with no flip. That makes GL's y point down the image: front faces wind clockwise.

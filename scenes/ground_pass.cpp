@@ -15,11 +15,31 @@ namespace {
 // GL_EXT_texture_filter_anisotropic's tokens (not in GLES3/gl3.h).
 constexpr GLenum kTextureMaxAnisotropy = 0x84FE;
 constexpr GLenum kMaxTextureMaxAnisotropy = 0x84FF;
-// View-grid spacing across and down [field px]: the lens's distortion is exact at the vertices
-// and interpolated between them to ~0.03 px for the default lens (tests/scenes/view_grid_test.cpp).
-// Cells this large keep llvmpipe's per-triangle cost and the overshading along edges small.
-constexpr int kGridStepXPx = 24;
-constexpr int kGridStepYPx = 12;
+// Texture unit of the per-pixel rays (after the layers and the style's extra texture).
+constexpr GLenum kRaysUnit = StyleUniforms::kExtraUnit + 1;
+
+// The undistorted normalized coordinates (X / Z, Y / Z) of every pixel centre of a field,
+// Newton-inverted in double once: the lens's distortion for the fragment stage.
+GLuint UploadRays(const FieldIntrinsics& k) {
+  std::vector<GLfloat> xy;
+  xy.reserve(static_cast<size_t>(2 * k.width_px * k.height_px));
+  for (int v = 0; v < k.height_px; ++v) {
+    for (int u = 0; u < k.width_px; ++u) {
+      const Eigen::Vector3d ray = k.Ray(Eigen::Vector2d(u, v));
+      xy.push_back(static_cast<GLfloat>(ray.x()));
+      xy.push_back(static_cast<GLfloat>(ray.y()));
+    }
+  }
+  GLuint texture = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RG32F, k.width_px, k.height_px);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, k.width_px, k.height_px, GL_RG, GL_FLOAT, xy.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return texture;
+}
 
 int MipLevels(int size_px) {
   int levels = 1;
@@ -40,15 +60,19 @@ double Fraction(double x) { return x - std::floor(x); }
 
 GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures,
                        const std::array<FieldIntrinsics, 2>& intrinsics_by_parity)
-    : scene_(scene), grid_(intrinsics_by_parity, kGridStepXPx, kGridStepYPx, scene.near_m, scene.far_m),
-      layers_(LayersOf(scene.ground)), style_uniforms_(scene.ground, textures) {
+    : scene_(scene), layers_(LayersOf(scene.ground)), style_uniforms_(scene.ground, textures) {
   max_supported_anisotropy_ = MaxSupportedAnisotropy();
   std::array<bool, kGroundLayerCount> field_integrated{};
   for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = layers_[i].field_integration;
   const GroundStyle style = StyleOf(scene.ground);
   program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(style, field_integrated).c_str());
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
+  r_cam_to_ned_loc_ = glGetUniformLocation(program_, "u_r_cam_to_ned");
+  height_loc_ = glGetUniformLocation(program_, "u_height_m");
   SetConstantUniforms();
+  glUniform1i(glGetUniformLocation(program_, "u_rays"), static_cast<GLint>(kRaysUnit));
+  glUniform1f(glGetUniformLocation(program_, "u_far_m"), static_cast<GLfloat>(scene.far_m));
+  for (size_t parity = 0; parity < 2; ++parity) rays_[parity] = UploadRays(intrinsics_by_parity[parity]);
   style_uniforms_.SetConstant(program_);
   for (int i = 0; i < kGroundLayerCount; ++i) {
     if (textures.layers[i].empty()) continue;
@@ -70,7 +94,7 @@ GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures,
 GroundPass::~GroundPass() {
   glDeleteTextures(kGroundLayerCount, textures_.data());
   glDeleteTextures(1, &extra_texture_);
-  glDeleteBuffers(1, &index_buffer_);
+  glDeleteTextures(2, rays_.data());
   glDeleteBuffers(1, &vertex_buffer_);
   glDeleteVertexArrays(1, &vertex_array_);
   glDeleteProgram(program_);
@@ -114,26 +138,15 @@ GLuint GroundPass::UploadLayer(const cv::Mat& texels, double max_anisotropy, GLi
 }
 
 void GroundPass::BuildMesh() {
-  const std::vector<unsigned short>& indices = grid_.indices();
-  index_count_ = static_cast<GLsizei>(indices.size());
+  // Two triangles over the whole viewport.
+  constexpr std::array<GLfloat, 8> kQuad = {-1, -1, 1, -1, -1, 1, 1, 1};
   glGenVertexArrays(1, &vertex_array_);
   glBindVertexArray(vertex_array_);
   glGenBuffers(1, &vertex_buffer_);
   glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(grid_.vertex_count() * sizeof(ViewGridVertex)), nullptr,
-               GL_STREAM_DRAW);
-  constexpr GLsizei kStride = sizeof(ViewGridVertex);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(kQuad), kQuad.data(), GL_STATIC_DRAW);
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<const void*>(offsetof(ViewGridVertex, clip)));
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, kStride,
-                        reinterpret_cast<const void*>(offsetof(ViewGridVertex, local_ne)));
-  glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<const void*>(offsetof(ViewGridVertex, ground)));
-  glGenBuffers(1, &index_buffer_);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer_);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned short)), indices.data(),
-               GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
   glBindVertexArray(0);
 }
 
@@ -142,7 +155,6 @@ void GroundPass::Draw(const CameraPose& pose, FieldParity parity, TimeUs t_us) {
   // the camera is from the scenario's reference point; the texture stays put in the world
   // because the layers' coordinates are offset by the origin's.
   const Eigen::Vector3d origin_ned(pose.p_cam_ned.x(), pose.p_cam_ned.y(), 0.0);
-  grid_.Compute(pose, parity, origin_ned, vertices_);
   std::array<GLfloat, 2 * kGroundLayerCount> uv_origin{};
   for (int i = 0; i < kGroundLayerCount; ++i) {
     const Eigen::Vector2d drift_ne = LayerDriftNe(scene_.ground, i, SecondsFromUs(t_us));
@@ -159,10 +171,13 @@ void GroundPass::Draw(const CameraPose& pose, FieldParity parity, TimeUs t_us) {
   }
   glActiveTexture(GL_TEXTURE0 + StyleUniforms::kExtraUnit);
   glBindTexture(GL_TEXTURE_2D, extra_texture_);
+  glActiveTexture(GL_TEXTURE0 + kRaysUnit);
+  glBindTexture(GL_TEXTURE_2D, rays_[static_cast<size_t>(parity)]);
+  const Eigen::Matrix3f r_cam_to_ned = pose.q_cam_to_ned.normalized().toRotationMatrix().cast<float>();
+  glUniformMatrix3fv(r_cam_to_ned_loc_, 1, GL_FALSE, r_cam_to_ned.data());
+  glUniform1f(height_loc_, static_cast<GLfloat>(-pose.p_cam_ned.z()));
   glBindVertexArray(vertex_array_);
-  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
-  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(vertices_.size() * sizeof(ViewGridVertex)), vertices_.data());
-  glDrawElements(GL_TRIANGLES, index_count_, GL_UNSIGNED_SHORT, nullptr);
+  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   glBindVertexArray(0);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// Draws the ground: the image-space view grid (scenes/view_grid.h) recomputed for every field,
-// textured with the three procedural layers. A context must be current for every call.
+// Draws the ground: one quad over the field whose fragments each meet the ground along their
+// pixel's ray through the lens (exact distortion), textured with the procedural layers of the
+// scene's style. A context must be current for every call.
 #include <GLES3/gl3.h>
 
 #include <Eigen/Core>
@@ -13,15 +14,14 @@
 #include "scenes/ground_style.h"
 #include "scenes/ground_texture.h"
 #include "scenes/scene_params.h"
-#include "scenes/view_grid.h"
 
 namespace heli::scenes {
 
 /// The ground's GL program, mesh and mipmapped layer textures.
 class GroundPass {
  public:
-  /// Uploads `textures` and compiles the program (RenderError on failure); the view grid for
-  /// the fields' intrinsics (by parity).
+  /// Uploads `textures` and compiles the program (RenderError on failure); each field pixel's
+  /// ray for the fields' intrinsics (by parity).
   GroundPass(const SceneParams& scene, const GroundTextures& textures,
              const std::array<FieldIntrinsics, 2>& intrinsics_by_parity);
   ~GroundPass();
@@ -39,19 +39,18 @@ class GroundPass {
   GLuint UploadLayer(const cv::Mat& texels, double max_anisotropy, GLint wrap = GL_REPEAT) const;
 
   SceneParams scene_;
-  ViewGrid grid_;
-  std::vector<ViewGridVertex> vertices_;  ///< this field's, reused
+  std::array<GLuint, 2> rays_{};  ///< per parity: each pixel's undistorted normalized coordinates (RG32F)
   std::array<GroundLayerParams, kGroundLayerCount> layers_;
   float max_supported_anisotropy_{1.0f};  // 1 without GL_EXT_texture_filter_anisotropic
   GLuint program_{0};
   GLuint vertex_array_{0};
   GLuint vertex_buffer_{0};
-  GLuint index_buffer_{0};
-  GLsizei index_count_{0};
   std::array<GLuint, kGroundLayerCount> textures_{};
   GLuint extra_texture_{0};  // the image style's image (StyleUniforms::kExtraUnit)
   StyleUniforms style_uniforms_;
   GLint uv_origin_loc_{-1};
+  GLint r_cam_to_ned_loc_{-1};
+  GLint height_loc_{-1};
 };
 
 }  // namespace heli::scenes

@@ -4,19 +4,10 @@
 
 namespace heli::scenes {
 
-// The view grid's vertices arrive in clip space (scenes/view_grid.h): the lens's distortion
-// and the projection are done on the CPU, in double.
+// One quad over the whole field: every fragment finds its own ground point (GroundPoint).
 const char* const kGroundVertexShader = R"(#version 300 es
-layout(location = 0) in vec4 a_clip;
-layout(location = 1) in vec2 a_local_ne;
-layout(location = 2) in float a_ground;
-out vec2 v_local_ne;
-out float v_ground;
-void main() {
-  v_local_ne = a_local_ne;
-  v_ground = a_ground;
-  gl_Position = a_clip;
-}
+layout(location = 0) in vec2 a_ndc;
+void main() { gl_Position = vec4(a_ndc, 0.0, 1.0); }
 )";
 
 namespace {
@@ -24,10 +15,23 @@ namespace {
 // Everything up to main(). FieldIntegrated: the two frame rows of a field line lie a quarter
 // field line above and below its centre (window y runs down the image); the LOD bias takes
 // the footprint from a full field pixel to a half-height one (at most one level sharper).
+// GroundPoint: the pixel's ray through the lens (its undistorted normalized coordinates,
+// precomputed per pixel in double: u_rays) turned to NED and met with the ground, in metres
+// from the camera's nadir. Exact at every pixel, whatever the lens; false for the sky.
 constexpr const char* kFragmentHead = R"(#version 300 es
 precision highp float;
-in vec2 v_local_ne;
-in float v_ground;
+uniform highp sampler2D u_rays;
+uniform mat3 u_r_cam_to_ned;
+uniform float u_height_m;
+uniform float u_far_m;
+vec2 v_local_ne;  // this pixel's ground point, north/east from the nadir [m]: set by GroundPoint first
+bool GroundPoint() {
+  vec2 xy = texelFetch(u_rays, ivec2(gl_FragCoord.xy), 0).rg;
+  vec3 d = u_r_cam_to_ned * vec3(xy, 1.0);
+  if (d.z <= 0.0 || u_height_m <= 0.0 || u_height_m > u_far_m * d.z) return false;
+  v_local_ne = (u_height_m / d.z) * d.xy;
+  return true;
+}
 uniform sampler2D u_layer0;
 uniform sampler2D u_layer1;
 uniform sampler2D u_layer2;
@@ -75,8 +79,8 @@ std::string LayerSample2(int i, bool field_integrated) {
 
 std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& field_integrated) {
   std::string source = kFragmentHead;
-  // Sky where the view grid's cell reaches above the horizon: the clear colour shows.
-  source += "void main() {\n  if (v_ground < 0.5) discard;\n  float deviation = 0.0;\n";
+  // Sky where the pixel's ray misses the ground: the clear colour shows.
+  source += "void main() {\n  if (!GroundPoint()) discard;\n  float deviation = 0.0;\n";
   for (int i = 0; i < kGroundLayerCount; ++i) {
     source += "  deviation += u_contrast[" + std::to_string(i) + "] * (" + LayerSample(i, field_integrated[i]) +
               " - 0.5);\n";
@@ -93,7 +97,7 @@ std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGrou
   if (style == GroundStyle::kGrass) return GroundFragmentShader(field_integrated);
   const bool two_channel_fine = FineLayerCarriesExtra(style);
   std::string source = kFragmentHead + StyleFragmentDeclarations(style) + (two_channel_fine ? kFieldIntegrated2 : "");
-  source += "void main() {\n  float albedo = 0.0;\n  float glow = 0.0;\n";
+  source += "void main() {\n  if (!GroundPoint()) discard;\n  float albedo = 0.0;\n  float glow = 0.0;\n";
   if (two_channel_fine) source += "  vec2 fine_and_extra = " + LayerSample2(0, field_integrated[0]) + ";\n";
   if (UsesLayers(style)) {
     source += "  float deviation = 0.0;\n";

@@ -9,8 +9,9 @@
 namespace heli::scenes {
 namespace {
 
-// The light needs no more grid than the ground's: clouds are smooth at the pixel scale.
-constexpr int kGridStepXPx = 24, kGridStepYPx = 12;
+// Clouds are smooth over tens of metres: a coarse grid's interpolation (~0.5 px of the lens's
+// distortion) does not show, and few cells keep llvmpipe's per-triangle cost low.
+constexpr int kGridStepXPx = 96, kGridStepYPx = 48;
 
 constexpr const char* kVertexShader = R"(#version 300 es
 layout(location = 0) in vec4 a_clip;

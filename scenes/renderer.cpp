@@ -192,12 +192,11 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us
   const float sky = static_cast<float>(impl_->scene.sky_radiance);
   glClearColor(sky, sky, sky, 1.0f);
   glClearDepthf(1.0f);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  glDisable(GL_DEPTH_TEST);  // painter's order: ground, objects (sorted), light
   glDisable(GL_CULL_FACE);  // the y-down projection flips winding; the ground is two-sided
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);     // dithering may perturb the quantization to 8 bits
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glClear(GL_COLOR_BUFFER_BIT);
   impl_->ground->Draw(pose, parity, t_us);
   impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
   impl_->light->Draw(pose, parity, t_s);
