@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <string>
 
 #include "core/camera_model.h"
@@ -62,6 +63,24 @@ TEST(SceneFilesTest, EveryStyleFileIsValidAndSetsEveryKey) {
     start.Visit(perturb);
     EXPECT_EQ(config::Writer::ToYaml(ReadOver(name, start)), config::Writer::ToYaml(loaded)) << name;
   }
+}
+
+TEST(SceneFilesTest, EverySceneFileLoadsAndValidates) {
+  // GIVEN every scene file in scenes/ (the camera's aside)  WHEN loaded strictly and validated
+  // THEN none has a problem, and the moving-target scenes have their target
+  int scenes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSourceDir + "/scenes")) {
+    if (entry.path().extension() != ".yaml" || entry.path().stem() == "camera") continue;
+    SceneParams loaded;
+    EXPECT_NO_THROW(config::Load(config::Document::Load(entry.path().string()), loaded)) << entry.path();
+    ++scenes;
+    if (entry.path().stem() == "moving_target" || entry.path().stem() == "lifeboat") {
+      ASSERT_FALSE(loaded.objects.empty()) << entry.path();
+      EXPECT_EQ(loaded.objects.back().name, "target");
+      EXPECT_EQ(loaded.boxes.size(), 1u);
+    }
+  }
+  EXPECT_GE(scenes, 7);
 }
 
 TEST(SceneFilesTest, StyleSectionsHoldTheCodesDefaults) {
