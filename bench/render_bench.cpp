@@ -38,26 +38,43 @@ CameraPose MovingPose(long field) {
   return pose;
 }
 
-void BM_RenderField(benchmark::State& state) {
+// Fields of `scene` in hover, through the CCD model when `with_effects` (what the vision
+// sensor gets) or as bare radiance.
+void RenderFields(benchmark::State& state, const SceneParams& scene, bool with_effects) {
   std::unique_ptr<Renderer> renderer;
   try {
-    renderer = Renderer::Create(SceneParams{}, CameraGeometry{}, kSeed, BenchBackend());
+    renderer = Renderer::Create(scene, CameraGeometry{}, kSeed, BenchBackend());
   } catch (const RenderError& e) {
     state.SkipWithError(e.what());
     return;
   }
+  CameraSensor sensor(CameraEffects{}, CameraGeometry{}, kSeed);
   long field = 0;
   for (auto _ : state) {
     const FieldParity parity = field % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
     Image image = renderer->RenderField(MovingPose(field), parity, field * 20000, field * 20000 + 2000);
+    if (with_effects) image = sensor.Expose(std::move(image));
     benchmark::DoNotOptimize(image.pixels.data());
     ++field;
   }
   state.SetItemsProcessed(state.iterations());  // fields
   state.SetLabel(renderer->gl_renderer());
 }
+
+// The default scene with every default effect: the camera as the vision sensor gets it.
+void BM_RenderField(benchmark::State& state) { RenderFields(state, SceneParams{}, true); }
 // Real time: llvmpipe rasterizes on its own threads, which the CPU timer does not see.
 BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+// The floor: one plainly filtered texture on the ground plane, no CCD effects.
+void BM_RenderBarePlane(benchmark::State& state) {
+  SceneParams bare;
+  bare.ground.fine.field_integration = false;
+  bare.ground.mid.contrast = 0.0;
+  bare.ground.large.contrast = 0.0;
+  RenderFields(state, bare, false);
+}
+BENCHMARK(BM_RenderBarePlane)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 // Each scene file's style, as BM_RenderField (scenes/<style>.yaml; the image style's file
 // named relative to it, as heli-hil does).

@@ -62,10 +62,16 @@ GroundPass::GroundPass(const SceneParams& scene, const GroundTextures& textures,
                        const std::array<FieldIntrinsics, 2>& intrinsics_by_parity)
     : scene_(scene), layers_(LayersOf(scene.ground)), style_uniforms_(scene.ground, textures) {
   max_supported_anisotropy_ = MaxSupportedAnisotropy();
-  std::array<bool, kGroundLayerCount> field_integrated{};
-  for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = layers_[i].field_integration;
   const GroundStyle style = StyleOf(scene.ground);
-  program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(style, field_integrated).c_str());
+  // A grass layer without contrast adds nothing: not sampled (the other styles' bodies use
+  // every layer's value).
+  std::array<LayerSampling, kGroundLayerCount> sampling{};
+  for (int i = 0; i < kGroundLayerCount; ++i) {
+    const bool skipped = style == GroundStyle::kGrass && layers_[i].contrast == 0.0;
+    sampling[i] = skipped ? LayerSampling::kSkipped
+                          : (layers_[i].field_integration ? LayerSampling::kFieldIntegrated : LayerSampling::kPlain);
+  }
+  program_ = BuildProgram(kGroundVertexShader, GroundFragmentShader(style, sampling).c_str());
   uv_origin_loc_ = glGetUniformLocation(program_, "u_uv_origin");
   r_cam_to_ned_loc_ = glGetUniformLocation(program_, "u_r_cam_to_ned");
   height_loc_ = glGetUniformLocation(program_, "u_height_m");

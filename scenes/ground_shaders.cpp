@@ -77,12 +77,14 @@ std::string LayerSample2(int i, bool field_integrated) {
 
 }  // namespace
 
-std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& field_integrated) {
+std::string GroundFragmentShader(const std::array<LayerSampling, kGroundLayerCount>& sampling) {
   std::string source = kFragmentHead;
   // Sky where the pixel's ray misses the ground: the clear colour shows.
   source += "void main() {\n  if (!GroundPoint()) discard;\n  float deviation = 0.0;\n";
   for (int i = 0; i < kGroundLayerCount; ++i) {
-    source += "  deviation += u_contrast[" + std::to_string(i) + "] * (" + LayerSample(i, field_integrated[i]) +
+    if (sampling[i] == LayerSampling::kSkipped) continue;
+    const bool field_integrated = sampling[i] == LayerSampling::kFieldIntegrated;
+    source += "  deviation += u_contrast[" + std::to_string(i) + "] * (" + LayerSample(i, field_integrated) +
               " - 0.5);\n";
   }
   source += R"(  float radiance = u_brightness * (u_mean_albedo + u_scene_contrast * deviation);
@@ -92,9 +94,11 @@ std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& fiel
   return source;
 }
 
-std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated) {
+std::string GroundFragmentShader(GroundStyle style, const std::array<LayerSampling, kGroundLayerCount>& sampling) {
   // grass: today's program, character for character (its pixels must not change).
-  if (style == GroundStyle::kGrass) return GroundFragmentShader(field_integrated);
+  if (style == GroundStyle::kGrass) return GroundFragmentShader(sampling);
+  std::array<bool, kGroundLayerCount> field_integrated{};
+  for (int i = 0; i < kGroundLayerCount; ++i) field_integrated[i] = sampling[i] == LayerSampling::kFieldIntegrated;
   const bool two_channel_fine = FineLayerCarriesExtra(style);
   std::string source = kFragmentHead + StyleFragmentDeclarations(style) + (two_channel_fine ? kFieldIntegrated2 : "");
   source += "void main() {\n  if (!GroundPoint()) discard;\n  float albedo = 0.0;\n  float glow = 0.0;\n";

@@ -11,18 +11,21 @@
 
 namespace heli::scenes {
 
-/// Vertex stage: local ground point to clip space.
+/// Vertex stage: one quad over the field.
 extern const char* const kGroundVertexShader;
 
-/// Fragment stage: albedo from the three layers (GroundAlbedo), lit as LitRadiance. A layer
-/// marked in `field_integrated` is sampled at the centres of both frame rows that the CCD
-/// sums into one field line, each filtered for its half-height footprint.
-std::string GroundFragmentShader(const std::array<bool, kGroundLayerCount>& field_integrated);
+/// How the fragment stage samples a layer: not at all (grass with the layer's contrast 0),
+/// once, or at the centres of both frame rows that the CCD sums into one field line, each
+/// filtered for its half-height footprint.
+enum class LayerSampling : std::uint8_t { kSkipped, kPlain, kFieldIntegrated };
+
+/// Fragment stage: albedo from the three layers (GroundAlbedo), lit as LitRadiance.
+std::string GroundFragmentShader(const std::array<LayerSampling, kGroundLayerCount>& sampling);
 
 enum class GroundStyle : std::uint8_t;
 
 /// The fragment stage of a ground style (ground_style.h): grass is exactly the program above;
 /// the others add their declarations and albedo.
-std::string GroundFragmentShader(GroundStyle style, const std::array<bool, kGroundLayerCount>& field_integrated);
+std::string GroundFragmentShader(GroundStyle style, const std::array<LayerSampling, kGroundLayerCount>& sampling);
 
 }  // namespace heli::scenes
