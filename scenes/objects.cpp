@@ -2,11 +2,10 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "core/config.h"
 #include "core/rotation.h"
-
-#include <opencv2/imgproc.hpp>
 
 namespace heli::scenes {
 
@@ -102,66 +101,57 @@ std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& o, double t_s) {
   return corners;
 }
 
+namespace {
+
+// What the camera sees of an object with these corners (centre: their mean's pixel); with
+// `hull`, the outline is the convex hull of the corners' pixels, else the corners in order.
+VisibleObject SeeCorners(const std::string& name, const std::vector<Eigen::Vector3d>& corners, const FieldIntrinsics& k,
+                         const CameraPose& pose, bool hull) {
+  const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
+  VisibleObject v;
+  v.name = name;
+  bool all_in_front = true, all_in = true, any_in = false;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& c : corners) {
+    centre += c / static_cast<double>(corners.size());
+    const auto uv = k.Project(q_ned_to_cam * (c - pose.p_cam_ned));
+    if (!uv) {
+      all_in_front = false;
+      continue;
+    }
+    v.corners_px.push_back(*uv);
+    const bool in = k.Contains(*uv, 0.0);
+    all_in = all_in && in;
+    any_in = any_in || in;
+  }
+  if (!all_in_front) {
+    v.corners_px.clear();
+  } else if (hull) {
+    std::vector<cv::Point2f> pixels, outline;
+    for (const Eigen::Vector2d& p : v.corners_px) pixels.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    cv::convexHull(pixels, outline);
+    v.corners_px.clear();
+    for (const cv::Point2f& p : outline) v.corners_px.emplace_back(p.x, p.y);
+  }
+  if (const auto c = k.Project(q_ned_to_cam * (centre - pose.p_cam_ned))) v.centre_px = *c;
+  v.fully_in_view = all_in_front && all_in;
+  v.partly_in_view = all_in_front && any_in;
+  return v;
+}
+
+}  // namespace
+
 std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& objects, const FieldIntrinsics& k,
                                           const CameraPose& pose, double t_s) {
   std::vector<VisibleObject> out;
-  const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
-  for (const FlatObjectParams& o : objects) {
-    VisibleObject v;
-    v.name = o.name;
-    bool all_in_front = true, all_in = true, any_in = false;
-    for (const Eigen::Vector3d& c : CornersAt(o, t_s)) {
-      const auto uv = k.Project(q_ned_to_cam * (c - pose.p_cam_ned));
-      if (!uv) {
-        all_in_front = false;
-        continue;
-      }
-      v.corners_px.push_back(*uv);
-      const bool in = k.Contains(*uv, 0.0);
-      all_in = all_in && in;
-      any_in = any_in || in;
-    }
-    if (!all_in_front) v.corners_px.clear();
-    if (const auto c = k.Project(q_ned_to_cam * (PoseAt(o, t_s).p_ned - pose.p_cam_ned))) v.centre_px = *c;
-    v.fully_in_view = all_in_front && all_in;
-    v.partly_in_view = all_in_front && any_in;
-    out.push_back(v);
-  }
+  for (const FlatObjectParams& o : objects) out.push_back(SeeCorners(o.name, CornersAt(o, t_s), k, pose, false));
   return out;
 }
 
 std::vector<VisibleObject> VisibleBoxes(const std::vector<BoxObjectParams>& boxes, const FieldIntrinsics& k,
                                         const CameraPose& pose, double t_s) {
   std::vector<VisibleObject> out;
-  const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
-  for (const BoxObjectParams& b : boxes) {
-    VisibleObject v;
-    v.name = b.name;
-    std::vector<cv::Point2f> pixels;
-    bool all_in_front = true, all_in = true, any_in = false;
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& c : BoxCornersAt(b, t_s)) {
-      centre += c / 8.0;
-      const auto uv = k.Project(q_ned_to_cam * (c - pose.p_cam_ned));
-      if (!uv) {
-        all_in_front = false;
-        continue;
-      }
-      pixels.emplace_back(static_cast<float>(uv->x()), static_cast<float>(uv->y()));
-      const bool in = k.Contains(*uv, 0.0);
-      all_in = all_in && in;
-      any_in = any_in || in;
-    }
-    if (all_in_front) {
-      std::vector<cv::Point2f> hull;
-      cv::convexHull(pixels, hull);
-      for (const cv::Point2f& p : hull) v.corners_px.emplace_back(p.x, p.y);
-    }
-    if (const auto c = k.Project(q_ned_to_cam * (centre - pose.p_cam_ned))) v.centre_px = *c;
-    v.fully_in_view = all_in_front && all_in;
-    v.partly_in_view = all_in_front && any_in;
-    out.push_back(v);
-  }
+  for (const BoxObjectParams& b : boxes) out.push_back(SeeCorners(b.name, BoxCornersAt(b, t_s), k, pose, true));
   return out;
 }
 
