@@ -40,7 +40,8 @@ CameraPose MovingPose(long field) {
 
 // Fields of `scene` in hover, through the CCD model when `with_effects` (what the vision
 // sensor gets) or as bare radiance.
-void RenderFields(benchmark::State& state, const SceneParams& scene, bool with_effects) {
+// Labelled with `label`, or with the GL renderer's name when empty.
+void RenderFields(benchmark::State& state, const SceneParams& scene, bool with_effects, const std::string& label = "") {
   std::unique_ptr<Renderer> renderer;
   try {
     renderer = Renderer::Create(scene, CameraGeometry{}, kSeed, BenchBackend());
@@ -58,7 +59,7 @@ void RenderFields(benchmark::State& state, const SceneParams& scene, bool with_e
     ++field;
   }
   state.SetItemsProcessed(state.iterations());  // fields
-  state.SetLabel(renderer->gl_renderer());
+  state.SetLabel(label.empty() ? renderer->gl_renderer() : label);
 }
 
 // The default scene with every default effect: the camera as the vision sensor gets it.
@@ -88,22 +89,7 @@ void BM_RenderFieldStyle(benchmark::State& state) {
   if (scene.ground.style == "image") {
     scene.ground.image.image_path = (path.parent_path() / scene.ground.image.image_path).string();
   }
-  std::unique_ptr<Renderer> renderer;
-  try {
-    renderer = Renderer::Create(scene, CameraGeometry{}, kSeed, BenchBackend());
-  } catch (const RenderError& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  long field = 0;
-  for (auto _ : state) {
-    const FieldParity parity = field % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
-    Image image = renderer->RenderField(MovingPose(field), parity, field * 20000, field * 20000 + 2000);
-    benchmark::DoNotOptimize(image.pixels.data());
-    ++field;
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(style);
+  RenderFields(state, scene, false, style);
 }
 BENCHMARK(BM_RenderFieldStyle)
     ->DenseRange(0, static_cast<int>(kStyles.size()) - 1)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "scenes/field_projection.h"
 
 namespace heli::scenes {
 namespace {
@@ -21,7 +22,10 @@ std::vector<double> Positions(int extent_px, int step_px) {
 }  // namespace
 
 ViewGrid::ViewGrid(const std::array<FieldIntrinsics, 2>& k, int step_x_px, int step_y_px, double near_m, double far_m)
-    : width_px_(k[0].width_px), height_px_(k[0].height_px), near_m_(near_m), far_m_(far_m) {
+    : width_px_(k[0].width_px), height_px_(k[0].height_px), far_m_(far_m) {
+  const Eigen::Matrix4d clip = ClipFromCamera(k[0], near_m, far_m);
+  depth_scale_ = clip(2, 2);
+  depth_offset_ = clip(2, 3);
   HELI_CHECK(step_x_px >= 1 && step_y_px >= 1, "view grid step " << step_x_px << " x " << step_y_px << " px");
   const std::vector<double> us = Positions(width_px_, step_x_px), vs = Positions(height_px_, step_y_px);
   columns_ = static_cast<int>(us.size());
@@ -49,8 +53,8 @@ void ViewGrid::Compute(const CameraPose& pose, FieldParity parity, const Eigen::
                        std::vector<ViewGridVertex>& out) const {
   const Eigen::Matrix3d r_cam_to_ned = pose.q_cam_to_ned.normalized().toRotationMatrix();
   const auto& rays = rays_cam_[static_cast<size_t>(parity)];
-  // Depth as ClipFromCamera: z_clip = a z + b, w = z.
-  const double a = (far_m_ + near_m_) / (far_m_ - near_m_), b = -2.0 * far_m_ * near_m_ / (far_m_ - near_m_);
+  // Depth as ClipFromCamera's: z_clip = a z + b, w = z.
+  const double a = depth_scale_, b = depth_offset_;
   const double height_m = -pose.p_cam_ned.z();
   out.resize(rays.size());
   for (size_t i = 0; i < rays.size(); ++i) {

@@ -44,7 +44,8 @@ class ViewGrid {
   std::vector<Eigen::Vector2d> pixels_;
   std::array<std::vector<Eigen::Vector3d>, 2> rays_cam_;  ///< by parity, z = 1
   std::vector<unsigned short> indices_;
-  double near_m_, far_m_;
+  double far_m_;
+  double depth_scale_{1}, depth_offset_{0};  ///< ClipFromCamera's depth row
 };
 
 }  // namespace heli::scenes
