@@ -1,5 +1,6 @@
-// The view simulation's cost per field: rendering one 756x288 field (with readback) and
-// exposing it through the camera sensor. Software EGL (llvmpipe) unless HELI_BENCH_DEVICE=1.
+// The view simulation's cost per field: rendering one 756x288 field with every stage of the
+// field program (the camera's effects included) and its readback. Software EGL (llvmpipe)
+// unless HELI_BENCH_DEVICE=1.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -7,11 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/camera_model.h"
 #include "core/config.h"
-#include "scenes/camera_sensor.h"
 #include "scenes/renderer.h"
 
 namespace heli::scenes {
@@ -44,17 +45,16 @@ CameraPose MovingPose(long field) {
 void RenderFields(benchmark::State& state, const SceneParams& scene, bool with_effects, const std::string& label = "") {
   std::unique_ptr<Renderer> renderer;
   try {
-    renderer = Renderer::Create(scene, CameraGeometry{}, kSeed, BenchBackend());
+    const std::optional<CameraEffects> effects = with_effects ? std::optional(CameraEffects{}) : std::nullopt;
+    renderer = Renderer::Create(scene, CameraGeometry{}, kSeed, BenchBackend(), effects);
   } catch (const RenderError& e) {
     state.SkipWithError(e.what());
     return;
   }
-  CameraSensor sensor(CameraEffects{}, CameraGeometry{}, kSeed);
   long field = 0;
   for (auto _ : state) {
     const FieldParity parity = field % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
     Image image = renderer->RenderField(MovingPose(field), parity, field * 20000, field * 20000 + 2000);
-    if (with_effects) image = sensor.Expose(std::move(image));
     benchmark::DoNotOptimize(image.pixels.data());
     ++field;
   }
@@ -67,10 +67,9 @@ void BM_RenderField(benchmark::State& state) { RenderFields(state, SceneParams{}
 // Real time: llvmpipe rasterizes on its own threads, which the CPU timer does not see.
 BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
-// The floor: one plainly filtered texture on the ground plane, no CCD effects.
+// The floor: one filtered texture on the ground plane (the fine layer, one tap), no CCD effects.
 void BM_RenderBarePlane(benchmark::State& state) {
   SceneParams bare;
-  bare.ground.fine.field_integration = false;
   bare.ground.mid.contrast = 0.0;
   bare.ground.large.contrast = 0.0;
   RenderFields(state, bare, false);
@@ -96,22 +95,6 @@ BENCHMARK(BM_RenderFieldStyle)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0)
     ->UseRealTime();
-
-void BM_CameraSensorExpose(benchmark::State& state) {
-  const CameraGeometry geometry;
-  CameraSensor sensor(CameraEffects{}, geometry, kSeed);
-  Image radiance;
-  radiance.width = geometry.frame_width_px;
-  radiance.height = geometry.frame_height_px / 2;
-  radiance.stride = radiance.width;
-  radiance.pixels.assign(static_cast<size_t>(radiance.width) * radiance.height, 128);
-  for (auto _ : state) {
-    Image field = sensor.Expose(radiance);
-    benchmark::DoNotOptimize(field.pixels.data());
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(BM_CameraSensorExpose)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace heli::scenes

@@ -66,7 +66,7 @@ void WriteFile(const fs::path& path, const std::string& text) {
 void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
   const heli::hil::StageTimes& t = outcome.times;
   const std::pair<const char*, double> stages[] = {
-      {"sensors", t.sensors}, {"render", t.render}, {"camera", t.camera}, {"vision", t.vision},
+      {"sensors", t.sensors}, {"render", t.render}, {"vision", t.vision},
       {"control", t.control}, {"dynamics", t.dynamics}, {"telemetry", t.telemetry}};
   double accounted = 0;
   std::printf("timing (%s):\n", outcome.gl_renderer.c_str());

@@ -44,13 +44,12 @@ TruthState ParsePose(const std::string& text) {
   return t;
 }
 
-Image RenderOne(scenes::Renderer& renderer, scenes::CameraSensor* sensor, const RunConfig& c, const TruthState& truth,
-                FieldParity parity, TimeUs start_us) {
+Image RenderOne(scenes::Renderer& renderer, const RunConfig& c, const TruthState& truth, FieldParity parity,
+                TimeUs start_us) {
   const TimeUs exposure_us = static_cast<TimeUs>(c.rates.exposure_ms * 1000.0);
   TruthState at = truth;
   at.t_us = start_us + exposure_us / 2;
-  Image radiance = renderer.RenderField(CameraPoseOf(at, c.camera.geometry), parity, start_us, start_us + exposure_us);
-  return sensor ? sensor->Expose(std::move(radiance)) : radiance;
+  return renderer.RenderField(CameraPoseOf(at, c.camera.geometry), parity, start_us, start_us + exposure_us);
 }
 
 }  // namespace
@@ -64,15 +63,14 @@ int RenderCommand(const RenderToolOptions& o) {
     throw config::ConfigError({"--out " + o.out + ": expected a .png file name"});
   }
   const auto backend = c.render_backend == "device" ? scenes::RenderBackend::kDevice : scenes::RenderBackend::kSoftware;
-  auto renderer = scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, backend);
-  std::optional<scenes::CameraSensor> sensor;
-  if (!o.radiance) sensor.emplace(c.camera.effects, c.camera.geometry, c.seed);
-  scenes::CameraSensor* s = sensor ? &*sensor : nullptr;
+  const std::optional<scenes::CameraEffects> effects =
+      o.radiance ? std::nullopt : std::optional<scenes::CameraEffects>(c.camera.effects);
+  auto renderer = scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, backend, effects);
 
-  const Image even = RenderOne(*renderer, s, c, truth, FieldParity::kEven, 0);
+  const Image even = RenderOne(*renderer, c, truth, FieldParity::kEven, 0);
   cv::Mat out;
   if (o.frame) {
-    const Image odd = RenderOne(*renderer, s, c, truth, FieldParity::kOdd, kFieldPeriodUs);
+    const Image odd = RenderOne(*renderer, c, truth, FieldParity::kOdd, kFieldPeriodUs);
     out = cv::Mat(2 * even.height, even.width, CV_8UC1);
     for (int row = 0; row < even.height; ++row) {
       std::copy_n(&even.pixels[static_cast<size_t>(row) * even.stride], even.width, out.ptr<std::uint8_t>(2 * row));

@@ -80,8 +80,8 @@ class ClosedLoop {
         imu_(c.plant.imu, c.seed, rates_.imu_hz),
         ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
-        renderer_(scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend))),
-        camera_(c.camera.effects, c.camera.geometry, c.seed),
+        renderer_(scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend),
+                                           c.camera.effects)),
         // The on-board half is designed around the model's hover trim.
         onboard_(c.vision, c.camera.geometry, c.control,
                  control::DesignPoint{plant_.TrimCommand(), plant_.trim().theta, plant_.trim().phi},
@@ -152,10 +152,9 @@ class ClosedLoop {
     const TimeUs start_us = t_us - exposure_us_;
     const scenes::ExposureMotion motion{CameraPoseOf(history_.At(start_us), c_.camera.geometry),
                                         CameraPoseOf(history_.At(t_us), c_.camera.geometry)};
-    Image radiance;
     {
-      StageTimer timer(times_.render);
-      radiance = renderer_->RenderField(motion, parity, start_us, t_us);
+      StageTimer timer(times_.render);  // the camera's effects included: the field program applies them
+      field_ = renderer_->RenderField(motion, parity, start_us, t_us);
     }
     if (!c_.scene_params.objects.empty() || !c_.scene_params.boxes.empty()) {
       const TimeUs mid_us = t_us - exposure_us_ / 2;
@@ -167,8 +166,6 @@ class ClosedLoop {
       }
       object_log_.Write(mid_us, parity, seen);
     }
-    StageTimer timer(times_.camera);
-    field_ = camera_.Expose(std::move(radiance));
   }
 
   // A vision cycle on the latest field; its estimate leaves for the controller with the
@@ -210,7 +207,6 @@ class ClosedLoop {
   sim::AhrsModel ahrs_;
   sim::AltimeterModel altimeter_;
   std::unique_ptr<scenes::Renderer> renderer_;
-  scenes::CameraSensor camera_;
   // The on-board half and the links to it.
   Onboard onboard_;
   std::deque<NavEstimate> in_flight_;  ///< estimates on their way to the controller

@@ -13,7 +13,7 @@ namespace heli::hil {
 
 /// Wall-clock time spent per stage [s] (for --timing; never part of results).
 struct StageTimes {
-  double sensors{0}, render{0}, camera{0}, vision{0}, control{0}, dynamics{0}, telemetry{0};
+  double sensors{0}, render{0}, vision{0}, control{0}, dynamics{0}, telemetry{0};
   double total{0};
 };
 

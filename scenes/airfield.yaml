@@ -20,8 +20,7 @@ ground:
     shapes_per_m2: 8.0   # sharp-edged polygons/ellipses: ~12 in every 0.9 m x 1.7 m template at 20 m
     shape_min_m: 0.06    # two pixels across at 20 m
     shape_max_m: 0.4
-    field_integration: true  # sample both frame rows the CCD sums into a field line: the field pixel's 1:2 footprint, exactly; llvmpipe pays ~1.6x
-    max_anisotropy: 1.0  # anisotropic filtering limit (1 = off): raise for tilted views; llvmpipe pays ~2x
+    anisotropic_taps: 2  # filter taps along the pixel footprint's long axis (1..4): 2 is a field pixel's 1:2 footprint exactly at nadir; llvmpipe pays ~1 ms a tap
   mid:                   # ~0.2 m texels: worn patches, clover, molehills
     tile_m: 111.7
     texture_px: 512
@@ -33,10 +32,9 @@ ground:
     shapes_per_m2: 0.02
     shape_min_m: 0.5
     shape_max_m: 2.5
-    field_integration: false  # magnified below ~70 m: would buy nothing
-    max_anisotropy: 1.0
-  large:                 # ~1.4 m texels: fields, tracks and shading over hundreds of metres
-    tile_m: 733.3
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
+  large:                 # ~1.5 m texels: fields, tracks and shading over hundreds of metres; a whole number of mid tiles
+    tile_m: 781.9
     texture_px: 512
     contrast: 0.2
     noise_cell_m: 120.0
@@ -46,8 +44,7 @@ ground:
     shapes_per_m2: 0.0002
     shape_min_m: 10.0
     shape_max_m: 60.0
-    field_integration: false
-    max_anisotropy: 1.0
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
   airfield:
     threshold_ned_m: [-200.0, -15.0, 0.0]  # centre of the threshold line [m], down 0: the scenario's origin lies 200 m down the runway, 7.5 m inside its right edge
     heading_deg: 0.0       # direction from the threshold along the runway [deg from north]

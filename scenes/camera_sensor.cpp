@@ -11,21 +11,6 @@ namespace {
 
 constexpr double kFullScaleDn = 255.0;
 
-// Relative illumination (1 - s) + s cos^4(theta) of every pixel of a field, theta the angle
-// between the pixel's ray and the optical axis.
-std::vector<float> VignettingMap(const FieldIntrinsics& k, double strength) {
-  std::vector<float> map(static_cast<size_t>(k.width_px) * k.height_px);
-  for (int v = 0; v < k.height_px; ++v) {
-    for (int u = 0; u < k.width_px; ++u) {
-      const Eigen::Vector3d ray = k.Ray(Eigen::Vector2d(u, v));
-      const double cos2 = 1.0 / ray.squaredNorm();  // ray.z() == 1
-      map[static_cast<size_t>(v) * k.width_px + u] =
-          static_cast<float>((1.0 - strength) + strength * cos2 * cos2);
-    }
-  }
-  return map;
-}
-
 }  // namespace
 
 std::vector<std::string> CameraEffects::Validate() const {
@@ -50,42 +35,6 @@ std::array<std::uint8_t, 256> GrayLevelLut(int levels) {
     lut[static_cast<size_t>(dn)] = static_cast<std::uint8_t>(std::lround(level * kFullScaleDn / (levels - 1)));
   }
   return lut;
-}
-
-CameraSensor::CameraSensor(const CameraEffects& effects, const CameraGeometry& geometry,
-                           std::uint64_t seed)
-    : effects_(effects), noise_(Rng::ForStream(seed, "scenes.camera.noise")) {
-  config::ThrowIfAny("camera.effects", effects.Validate());
-  for (const FieldParity parity : {FieldParity::kEven, FieldParity::kOdd}) {
-    const FieldIntrinsics k = MakeFieldIntrinsics(geometry, parity);
-    vignetting_[static_cast<size_t>(parity)] = VignettingMap(k, effects.vignetting);
-    width_px_ = k.width_px;
-    height_px_ = k.height_px;
-  }
-  lut_ = GrayLevelLut(effects.gray_levels);
-}
-
-Image CameraSensor::Expose(Image radiance) {
-  HELI_CHECK(radiance.width == width_px_ && radiance.height == height_px_,
-             "field is " << radiance.width << "x" << radiance.height << ", the camera's "
-                         << width_px_ << "x" << height_px_);
-  const std::vector<float>& relative = vignetting_[static_cast<size_t>(radiance.parity)];
-  const double electrons_per_dn = effects_.full_well_electrons / kFullScaleDn;
-  const double gain = effects_.gain;
-  const double read_var = effects_.read_noise_dn * effects_.read_noise_dn;
-  for (int v = 0; v < radiance.height; ++v) {
-    std::uint8_t* row = radiance.pixels.data() + static_cast<size_t>(v) * radiance.stride;
-    const float* illumination = relative.data() + static_cast<size_t>(v) * width_px_;
-    for (int u = 0; u < radiance.width; ++u) {
-      // Signal in DN at unit gain; shot noise is Poisson in electrons (Gaussian here, fine
-      // above a few electrons), read noise adds at the ADC.
-      const double signal_dn = row[u] * static_cast<double>(illumination[u]);
-      const double sigma_dn = std::sqrt(gain * gain * signal_dn / electrons_per_dn + read_var);
-      const double dn = gain * signal_dn + sigma_dn * noise_.Gaussian();
-      row[u] = lut_[static_cast<size_t>(std::clamp<long>(std::lround(dn), 0, 255))];
-    }
-  }
-  return radiance;
 }
 
 }  // namespace heli::scenes

@@ -1,15 +1,13 @@
 #pragma once
 // What the CCD and frame grabber do to the scene radiance: lens vignetting, gain, photon shot
 // noise and read noise, 8-bit quantization, and the frame grabber's lookup table to the
-// paper's 45 gray levels. Seeded (stream "scenes.camera.noise") and deterministic.
+// paper's 45 gray levels. The field program applies them in its last stage (field_shader.h),
+// seeded (stream "scenes.camera.noise") and deterministic; this is their parameters and table.
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "core/camera_model.h"
-#include "core/rng.h"
-#include "core/signals.h"
 
 namespace heli::scenes {
 
@@ -30,27 +28,6 @@ struct CameraEffects {
     v("gray_levels", gray_levels);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
-};
-
-/// Turns rendered radiance fields into the frame grabber's fields.
-class CameraSensor {
- public:
-  /// `geometry` gives each pixel's angle off the optical axis (for vignetting) and the field
-  /// size; config::ConfigError when `effects` is invalid.
-  CameraSensor(const CameraEffects& effects, const CameraGeometry& geometry, std::uint64_t seed);
-
-  /// The field as digitized: radiance (0..255 DN at unit gain) times vignetting and gain, plus
-  /// shot and read noise, rounded and clamped to 8 bits, through the gray-level table. Draws
-  /// one Gaussian per pixel, row by row, from the noise stream.
-  Image Expose(Image radiance);
-
- private:
-  CameraEffects effects_;
-  int width_px_;
-  int height_px_;
-  std::array<std::vector<float>, 2> vignetting_;  // relative illumination per pixel, by parity
-  std::array<std::uint8_t, 256> lut_{};
-  Rng noise_;
 };
 
 /// The frame grabber's table: 256 equal input bins to `levels` outputs spread over 0..255

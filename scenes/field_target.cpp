@@ -7,22 +7,19 @@
 
 namespace heli::scenes {
 
-FieldTarget::FieldTarget(int width_px, int height_px) : width_px_(width_px), height_px_(height_px) {
+FieldTarget::FieldTarget(int width_px, int height_px, GLenum internal_format)
+    : width_px_(width_px), height_px_(height_px) {
   glGenTextures(1, &color_);
   glBindTexture(GL_TEXTURE_2D, color_);
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, width_px, height_px);
+  glTexStorage2D(GL_TEXTURE_2D, 1, internal_format, width_px, height_px);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glGenRenderbuffers(1, &depth_);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth_);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width_px, height_px);
   glGenFramebuffers(1, &framebuffer_);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_, 0);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
-    throw RenderError("GL: the R8 + depth framebuffer is incomplete (status " +
+    throw RenderError("GL: the field framebuffer is incomplete (status " +
                           std::to_string(status) + ")", false);
   }
   GLint format = 0, type = 0;
@@ -34,7 +31,6 @@ FieldTarget::FieldTarget(int width_px, int height_px) : width_px_(width_px), hei
 
 FieldTarget::~FieldTarget() {
   glDeleteFramebuffers(1, &framebuffer_);
-  glDeleteRenderbuffers(1, &depth_);
   glDeleteTextures(1, &color_);
 }
 

@@ -85,7 +85,7 @@ constexpr const char* kAirfieldBody = R"(
   float yellow = taxiway * min(1.0, Cover(ct, w.y, -0.5 * line, 0.5 * line) +
                                     Cover(act, w.y, u_taxiway.y - line, u_taxiway.y) +
                                     Cover(act, w.y, u_taxiway.y - 3.0 * line, u_taxiway.y - 2.0 * line));
-  float asphalt = u_extra_contrast * (fine_and_extra.g - 0.5);
+  float asphalt = u_extra_contrast * (extra - 0.5);
   albedo = mix(u_mean_albedo + deviation, u_paint.x + asphalt, max(runway, taxiway));
   albedo = mix(albedo, u_paint.y + 0.5 * asphalt, white);  // worn paint: some texture shows
   albedo = mix(albedo, u_taxiway.w + 0.5 * asphalt, yellow);
@@ -170,7 +170,6 @@ constexpr const char* kUrbanBody = R"(
 
 // Image uv: s along the columns, t down the rows, 0..1 over the image's outer pixel edges.
 constexpr const char* kImageDeclarations = R"(
-uniform sampler2D u_extra;
 uniform float u_fill_albedo;
 )";
 
@@ -178,7 +177,7 @@ constexpr const char* kImageBody = R"(
   vec2 uv = u_style_origin + u_style_from_local * v_local_ne;
   vec2 w = FootprintInStyle();
   float inside = Cover(uv.x, w.x, 0.0, 1.0) * Cover(uv.y, w.y, 0.0, 1.0);
-  albedo = mix(u_fill_albedo, texture(u_extra, uv).r, inside);
+  albedo = mix(u_fill_albedo, Sample3(uv), inside);
 )";
 
 }  // namespace
@@ -220,6 +219,8 @@ std::string StyleFragmentDeclarations(GroundStyle style) {
 
 bool FineLayerCarriesExtra(GroundStyle style) { return style == GroundStyle::kAirfield; }
 
+bool BakesCoarseLayers(GroundStyle style) { return UsesLayers(style) && style != GroundStyle::kSea; }
+
 std::string StyleFragmentBody(GroundStyle style) {
   switch (style) {
     case GroundStyle::kGrass: return "  albedo = u_mean_albedo + deviation;\n";
@@ -238,11 +239,9 @@ StyleUniforms::StyleUniforms(const GroundParams& ground, const GroundTextures& t
       extra_width_px_(textures.extra.cols),
       extra_height_px_(textures.extra.rows) {}
 
-void StyleUniforms::SetConstant(GLuint program) {
+void StyleUniforms::SetConstant(GLuint program) const {
   const auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
   const auto f = [](double x) { return static_cast<GLfloat>(x); };
-  origin_loc_ = loc("u_style_origin");
-  glUniform1i(loc("u_extra"), kExtraUnit);
   switch (style_) {
     case GroundStyle::kGrass: break;
     case GroundStyle::kAirfield: {
@@ -270,8 +269,6 @@ void StyleUniforms::SetConstant(GLuint program) {
     }
     case GroundStyle::kUrban: {
       const UrbanParams& u = ground_.urban;
-      grid_base_loc_ = loc("u_grid_base");
-      dash_phase_loc_ = loc("u_dash_phase");
       SetMat2(loc("u_style_from_local"), FrameFromLocal(u.grid_heading_deg));
       glUniform2f(loc("u_pitch"), f(u.block_length_m), f(u.block_width_m));
       glUniform1ui(loc("u_seed"), seed_);
@@ -299,7 +296,8 @@ void StyleUniforms::SetConstant(GLuint program) {
   }
 }
 
-void StyleUniforms::SetDraw(const Eigen::Vector3d& origin_ned) const {
+void StyleUniforms::SetDraw(GLuint program, const Eigen::Vector3d& origin_ned) const {
+  const GLint origin_loc = glGetUniformLocation(program, "u_style_origin");
   const Eigen::Vector2d origin_ne = origin_ned.head<2>();
   switch (style_) {
     case GroundStyle::kGrass:
@@ -307,7 +305,7 @@ void StyleUniforms::SetDraw(const Eigen::Vector3d& origin_ned) const {
     case GroundStyle::kAirfield: {
       const AirfieldParams& a = ground_.airfield;
       const Eigen::Vector2d r = FrameFromLocal(a.heading_deg) * (origin_ne - a.threshold_ned_m.head<2>());
-      glUniform2f(origin_loc_, static_cast<GLfloat>(r.x()), static_cast<GLfloat>(r.y()));
+      glUniform2f(origin_loc, static_cast<GLfloat>(r.x()), static_cast<GLfloat>(r.y()));
       return;
     }
     case GroundStyle::kUrban: {
@@ -323,9 +321,9 @@ void StyleUniforms::SetDraw(const Eigen::Vector3d& origin_ned) const {
         offset[static_cast<size_t>(i)] = static_cast<GLfloat>(p[i] - b * pitch[i]);
         phase[static_cast<size_t>(i)] = static_cast<GLfloat>(period * Fraction(b * pitch[i] / period));
       }
-      glUniform2i(grid_base_loc_, base[0], base[1]);
-      glUniform2f(origin_loc_, offset[0], offset[1]);
-      glUniform2f(dash_phase_loc_, phase[0], phase[1]);
+      glUniform2i(glGetUniformLocation(program, "u_grid_base"), base[0], base[1]);
+      glUniform2f(origin_loc, offset[0], offset[1]);
+      glUniform2f(glGetUniformLocation(program, "u_dash_phase"), phase[0], phase[1]);
       return;
     }
     case GroundStyle::kImage: {
@@ -333,7 +331,7 @@ void StyleUniforms::SetDraw(const Eigen::Vector3d& origin_ned) const {
       const Eigen::Vector2d d = origin_ne - im.origin_ned_m.head<2>();
       const double col = RightOf(im.heading_deg).dot(d) / im.metres_per_pixel;
       const double row = -Along(im.heading_deg).dot(d) / im.metres_per_pixel;
-      glUniform2f(origin_loc_, static_cast<GLfloat>((col + 0.5) / extra_width_px_),
+      glUniform2f(origin_loc, static_cast<GLfloat>((col + 0.5) / extra_width_px_),
                   static_cast<GLfloat>((row + 0.5) / extra_height_px_));
       return;
     }

@@ -1,8 +1,8 @@
 #pragma once
 // The ground's styles, one mechanism: each style is a piece of the fragment shader (its
 // albedo from the tiling layers plus what it draws analytically in world coordinates) and
-// the uniforms that piece reads. GroundPass compiles the piece of the scene's style once
-// (GroundFragmentShader) and calls StyleUniforms::SetDraw every field; nothing else knows
+// the uniforms that piece reads. FieldPass compiles the piece of the scene's style once
+// (FieldFragmentShader) and calls StyleUniforms::SetDraw every field; nothing else knows
 // which style it draws. Analytic features (markings, streets, the image's edge) are
 // box-filtered over the pixel's footprint from the derivatives of world coordinates, and
 // placed from an origin computed in double on the CPU, so they are exact far from the
@@ -42,30 +42,33 @@ bool UsesLayers(GroundStyle style);
 /// at time `t_s` [m, north and east]: the sea's waves; zero for every other style.
 Eigen::Vector2d LayerDriftNe(const GroundParams& ground, int layer, double t_s);
 
-/// Whether the fine layer's texture has a second channel for the style (the airfield's
-/// asphalt, on the same texels): the shader reads both with one sample, `fine_and_extra`.
+/// Whether the style has a second texture on the fine layer's tile and texels (the airfield's
+/// asphalt): its body reads it as `float extra`.
 bool FineLayerCarriesExtra(GroundStyle style);
 
-/// GLSL of the style: declarations and the body of main() that sets `float albedo` and may
-/// add `float glow` (radiance), after the three layers' samples `layer0..2` and their
-/// weighted sum `deviation` are computed (when the style uses layers).
+/// Whether the style's mid and large layers are baked into one texture (BakeCoarseLayers):
+/// every layered style whose layers do not move against each other (all but the sea).
+bool BakesCoarseLayers(GroundStyle style);
+
+/// GLSL of the style: declarations and the body of the ground's radiance that sets `float
+/// albedo` and may add `float glow` (radiance), after the three layers' samples `layer0..2`
+/// and their weighted sum `deviation` are computed (when the style uses layers). The image
+/// style samples its image with `Sample3(uv)`.
 std::string StyleFragmentDeclarations(GroundStyle style);
 std::string StyleFragmentBody(GroundStyle style);
 
-/// Sets the style's uniforms on a linked ground program: SetConstant once (with `program`
+/// Sets the style's uniforms on a linked field program: SetConstant once (with `program`
 /// current), SetDraw before every draw for the local origin under the camera. (Time enters
-/// only the sea, through the layers' uv origins: GroundPass::Draw offsets them by
+/// only the sea, through the layers' uv origins: FieldPass offsets them by
 /// LayerDriftNe at the exposure's mid-point, in double, so long runs lose no precision.)
 class StyleUniforms {
  public:
   /// `textures`: the style's seed and extra texture (its size places the image style's image).
   StyleUniforms(const GroundParams& ground, const GroundTextures& textures);
-  /// Texture unit of the extra texture (the layers take units 0..2).
-  static constexpr int kExtraUnit = 3;
-  /// Style uniforms that never change, and the extra texture's unit.
-  void SetConstant(GLuint program);
+  /// Style uniforms that never change, on `program` (current).
+  void SetConstant(GLuint program) const;
   /// Style uniforms of the local origin `origin_ned` (on the ground, under the camera).
-  void SetDraw(const Eigen::Vector3d& origin_ned) const;
+  void SetDraw(GLuint program, const Eigen::Vector3d& origin_ned) const;
 
  private:
   GroundParams ground_;
@@ -73,9 +76,6 @@ class StyleUniforms {
   std::uint32_t seed_;
   int extra_width_px_;
   int extra_height_px_;
-  GLint origin_loc_{-1};      // the local origin in the style's own frame
-  GLint grid_base_loc_{-1};   // urban: street indices at the grid base
-  GLint dash_phase_loc_{-1};  // urban: lane-dash phase of the grid base
 };
 
 }  // namespace heli::scenes

@@ -112,6 +112,23 @@ cv::Mat1b ReadGroundImage(const GroundImageParams& image) {
   return gray;
 }
 
+cv::Mat1b BakeCoarseLayers(const GroundParams& ground, const GroundTextures& textures) {
+  const double c_mid = ground.mid.contrast, c_large = ground.large.contrast, span = c_mid + c_large;
+  if (span == 0.0) return {};
+  const cv::Mat1b& mid = textures.layers[1];
+  const int repeats = static_cast<int>(std::lround(ground.large.tile_m / ground.mid.tile_m));
+  const int n = mid.cols * repeats;
+  cv::Mat1b baked(n, n);
+  for (int y = 0; y < n; ++y) {
+    for (int x = 0; x < n; ++x) {
+      const double large = SampleRepeat(textures.layers[2], Eigen::Vector2d((x + 0.5) / n, (y + 0.5) / n));
+      const double deviation = c_mid * (mid(y % mid.rows, x % mid.cols) / 255.0 - 0.5) + c_large * (large - 0.5);
+      baked(y, x) = static_cast<uchar>(std::lround(255.0 * std::clamp(0.5 + deviation / span, 0.0, 1.0)));
+    }
+  }
+  return baked;
+}
+
 Eigen::Vector2d LayerUv(const Eigen::Vector2d& p_ne, double tile_m) {
   return Eigen::Vector2d(p_ne.y() / tile_m, p_ne.x() / tile_m);
 }

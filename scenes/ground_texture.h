@@ -34,6 +34,15 @@ GroundTextures MakeGroundTextures(const GroundParams& ground, std::uint64_t seed
 /// working directory unless the scene's loader made it absolute).
 cv::Mat1b ReadGroundImage(const GroundImageParams& image);
 
+/// The mid and large layers baked into one texture on the large layer's tile at the mid
+/// layer's texels (BakesCoarseLayers styles; GroundParams::Validate makes the large tile a
+/// whole number of mid tiles): texel value 0.5 + (c_mid (mid - 0.5) + c_large (large - 0.5)) /
+/// (c_mid + c_large), so deviation = (c_mid + c_large) (value - 0.5), as the two layers'
+/// sum. One texture fetch instead of two; the mid texels exact, the large ones bilinearly
+/// resampled (as the shader would), the sum rounded to 8 bits (< 0.25 DN at full contrast).
+/// Empty when neither layer has contrast.
+cv::Mat1b BakeCoarseLayers(const GroundParams& ground, const GroundTextures& textures);
+
 /// Texture coordinates (s along east, t along north, 1 = one tile) of a ground point, for a
 /// layer tiling every tile_m metres. The shader computes the same from a local origin.
 Eigen::Vector2d LayerUv(const Eigen::Vector2d& p_ne, double tile_m);

@@ -6,7 +6,8 @@ ground:
   style: grass           # the texture generator
   extent_m: 600.0        # ground square around the camera's nadir [m]: covers the view up to ~150 m high and +-60 deg tilt at 20 m
   mean_albedo: 0.5       # albedo where every layer is mid-gray: mid-scale radiance
-  # Three layers; their tiles (20, 111.7, 733.3 m) share no simple ratio, so no repeat shows.
+  # Three layers: fine (20 m tile) shares no simple ratio with mid (111.7 m); large (781.9 m = 7 mid
+  # tiles) is baked with mid into one texture (one fetch), so the two repeat together every 782 m.
   fine:                  # ~2 cm texels: stones, clods and tufts, the corners a 30x28 template locks onto at 20 m
     tile_m: 20.0
     texture_px: 1024
@@ -18,8 +19,7 @@ ground:
     shapes_per_m2: 8.0   # sharp-edged polygons/ellipses: ~12 in every 0.9 m x 1.7 m template at 20 m
     shape_min_m: 0.06    # two pixels across at 20 m
     shape_max_m: 0.4
-    field_integration: true  # sample both frame rows the CCD sums into a field line: the field pixel's 1:2 footprint, exactly; llvmpipe pays ~1.6x
-    max_anisotropy: 1.0  # anisotropic filtering limit (1 = off): raise for tilted views; llvmpipe pays ~2x
+    anisotropic_taps: 2  # filter taps along the pixel footprint's long axis (1..4): 2 is a field pixel's 1:2 footprint exactly at nadir; llvmpipe pays ~1 ms a tap
   mid:                   # ~0.2 m texels: worn patches, clover, molehills
     tile_m: 111.7
     texture_px: 512
@@ -31,10 +31,9 @@ ground:
     shapes_per_m2: 0.02
     shape_min_m: 0.5
     shape_max_m: 2.5
-    field_integration: false  # magnified below ~70 m: would buy nothing
-    max_anisotropy: 1.0
-  large:                 # ~1.4 m texels: fields, tracks and shading over hundreds of metres
-    tile_m: 733.3
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
+  large:                 # ~1.5 m texels: fields, tracks and shading over hundreds of metres; a whole number of mid tiles
+    tile_m: 781.9
     texture_px: 512
     contrast: 0.2
     noise_cell_m: 120.0
@@ -44,8 +43,7 @@ ground:
     shapes_per_m2: 0.0002
     shape_min_m: 10.0
     shape_max_m: 60.0
-    field_integration: false
-    max_anisotropy: 1.0
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
 brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
 contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)
 sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)

@@ -46,7 +46,7 @@ layout(location = 0) in vec2 a_ndc;
 void main() { gl_Position = vec4(a_ndc, 0.0, 1.0); }
 )";
 
-// Window (u + 0.5, v + 0.5) is field pixel (u, v) (scenes/field_projection.h). Coverage of the
+// Window (u + 0.5, v + 0.5) is field pixel (u, v) (field_shader.h). Coverage of the
 // pixel's unit square by the convex outline: the product over its edges of the share of the
 // square inside each (exact for one axis-aligned edge, close for any edge and at corners).
 constexpr const char* kFragmentShader = R"(#version 300 es

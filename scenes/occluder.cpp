@@ -51,19 +51,4 @@ double ImageOccluderParams::Coverage(double t_s, double u_px, double v_px, int w
   return 1.0 - Smoothstep((depth - edge) / edge_softness_px + 0.5);
 }
 
-void ApplyImageOccluders(const std::vector<ImageOccluderParams>& occluders, double t_s, Image& radiance) {
-  for (const ImageOccluderParams& o : occluders) {
-    if (o.FractionAt(t_s) == 0.0) continue;
-    const double shade = 255.0 * o.radiance;
-    for (int v = 0; v < radiance.height; ++v) {
-      std::uint8_t* row = radiance.pixels.data() + static_cast<size_t>(v) * radiance.stride;
-      for (int u = 0; u < radiance.width; ++u) {
-        const double c = o.Coverage(t_s, u, v, radiance.width, radiance.height);
-        if (c == 0.0) continue;
-        row[u] = static_cast<std::uint8_t>(std::lround((1.0 - c) * row[u] + c * shade));
-      }
-    }
-  }
-}
-
 }  // namespace heli::scenes

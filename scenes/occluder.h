@@ -1,7 +1,8 @@
 #pragma once
 // Image-space occluders: a shade in front of the lens (the paper's piece of paper held over
 // part of the lens), out of focus, sliding in from one side of the image over a time window.
-// It replaces the scene's radiance where it covers the image, before the CCD's effects.
+// It replaces the scene's radiance where it covers the image, before the CCD's effects: the
+// field program does (field_shader.h), with the coverage computed here.
 #include <string>
 #include <vector>
 
@@ -32,7 +33,7 @@ struct ImageOccluderParams {
   double Coverage(double t_s, double u_px, double v_px, int width_px, int height_px) const;
 };
 
-/// Blends every active occluder over an 8-bit radiance field exposed at t_s.
-void ApplyImageOccluders(const std::vector<ImageOccluderParams>& occluders, double t_s, Image& radiance);
+/// A scene holds at most this many.
+constexpr int kMaxImageOccluders = 8;
 
 }  // namespace heli::scenes

@@ -12,26 +12,26 @@
 #include "core/check.h"
 #include "core/config.h"
 #include "scenes/egl_context.h"
+#include "scenes/field_pass.h"
 #include "scenes/field_target.h"
 #include "scenes/gl_util.h"
-#include "scenes/ground_pass.h"
 #include "scenes/ground_texture.h"
-#include "scenes/light_pass.h"
 #include "scenes/object_pass.h"
 #include "scenes/objects.h"
-#include "scenes/occluder.h"
 
 namespace heli::scenes {
 
 struct Renderer::Impl {
   SceneParams scene;
   std::array<FieldIntrinsics, 2> intrinsics;  // by parity
+  bool exposes{false};                         // camera effects on
   // Declaration order is construction order: the context before anything GL.
   std::unique_ptr<EglContext> context;
-  std::unique_ptr<FieldTarget> target;
-  std::unique_ptr<GroundPass> ground;
+  std::unique_ptr<FieldTarget> target;         // the field (R8)
+  std::unique_ptr<FieldTarget> object_layer;   // the objects (RGBA8), when the scene has any
   std::unique_ptr<ObjectPass> objects;
-  std::unique_ptr<LightPass> light;
+  std::unique_ptr<FieldPass> field;
+  GLuint blurred{0};                           // motion blur's mean radiance (R8), for the sensor
   int last_sub_exposures{0};
   std::vector<std::uint16_t> accumulator;  // sums of the sub-exposures, reused
 
@@ -41,19 +41,22 @@ struct Renderer::Impl {
       if (context) context->MakeCurrent();
     } catch (const RenderError&) {
     }
-    light.reset();
+    if (blurred != 0) glDeleteTextures(1, &blurred);
+    field.reset();
     objects.reset();
-    ground.reset();
+    object_layer.reset();
     target.reset();
   }
 };
 
 namespace {
 
-void ThrowIfInvalid(const SceneParams& scene, const CameraGeometry& geometry) {
+void ThrowIfInvalid(const SceneParams& scene, const CameraGeometry& geometry,
+                    const std::optional<CameraEffects>& effects) {
   config::Problems problems;
   problems.Nest("scene", scene.Validate());
   problems.Nest("camera.geometry", geometry.Validate());
+  if (effects) problems.Nest("camera.effects", effects->Validate());
   std::vector<std::string> list = problems.Take();
   if (!list.empty()) throw config::ConfigError(list);
 }
@@ -121,10 +124,12 @@ CameraPose Interpolate(const ExposureMotion& m, double fraction) {
 }  // namespace
 
 std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const CameraGeometry& geometry,
-                                           std::uint64_t seed, RenderBackend backend) {
-  ThrowIfInvalid(scene, geometry);
+                                           std::uint64_t seed, RenderBackend backend,
+                                           const std::optional<CameraEffects>& effects) {
+  ThrowIfInvalid(scene, geometry, effects);
   auto impl = std::make_unique<Impl>();
   impl->scene = scene;
+  impl->exposes = effects.has_value();
   for (const FieldParity parity : {FieldParity::kEven, FieldParity::kOdd}) {
     const auto i = static_cast<size_t>(parity);
     impl->intrinsics[i] = MakeFieldIntrinsics(geometry, parity);
@@ -132,10 +137,11 @@ std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const Camer
   const GroundTextures textures = MakeGroundTextures(scene.ground, seed);
   impl->context = std::make_unique<EglContext>(backend);
   const FieldIntrinsics& k = impl->intrinsics[0];
-  impl->target = std::make_unique<FieldTarget>(k.width_px, k.height_px);
-  impl->ground = std::make_unique<GroundPass>(scene, textures, impl->intrinsics);
+  impl->target = std::make_unique<FieldTarget>(k.width_px, k.height_px, GL_R8);
   impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.boxes, scene.brightness, scene.lighting);
-  impl->light = std::make_unique<LightPass>(scene.lighting, seed, impl->intrinsics, scene.near_m, scene.far_m);
+  if (!impl->objects->empty()) impl->object_layer = std::make_unique<FieldTarget>(k.width_px, k.height_px, GL_RGBA8);
+  impl->field =
+      std::make_unique<FieldPass>(scene, textures, seed, impl->intrinsics, effects, !impl->objects->empty());
   return std::unique_ptr<Renderer>(new Renderer(std::move(impl)));
 }
 
@@ -164,43 +170,75 @@ Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, Ti
   image.parity = parity;
   image.exposure_start_us = exposure_start_us;
   image.exposure_end_us = exposure_end_us;
-  const double mid_s = 0.5 * SecondsFromUs(exposure_start_us + exposure_end_us);
   if (count == 1) {
-    DrawField(Interpolate(motion, 0.5), parity, exposure_start_us + (exposure_end_us - exposure_start_us) / 2, image);
-    ApplyImageOccluders(impl_->scene.image_occluders, mid_s, image);
+    DrawField(Interpolate(motion, 0.5), parity, exposure_start_us + (exposure_end_us - exposure_start_us) / 2,
+              impl_->exposes, exposure_start_us, image);
     return image;
   }
-  // Sub-exposure i at the middle of its 1/count of the exposure; the sum rounded once.
+  // Sub-exposure i at the middle of its 1/count of the exposure; the sum rounded once, then
+  // the sensor sees the mean.
   std::vector<std::uint16_t>& sum = impl_->accumulator;
   for (int i = 0; i < count; ++i) {
     const double fraction = (i + 0.5) / count;
     const TimeUs t_us = exposure_start_us + static_cast<TimeUs>(std::llround(
                                                 fraction * static_cast<double>(exposure_end_us - exposure_start_us)));
-    DrawField(Interpolate(motion, fraction), parity, t_us, image);
+    DrawField(Interpolate(motion, fraction), parity, t_us, false, exposure_start_us, image);
     if (i == 0) sum.assign(image.pixels.size(), 0);
     for (size_t p = 0; p < sum.size(); ++p) sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]);
   }
   for (size_t p = 0; p < sum.size(); ++p) image.pixels[p] = static_cast<std::uint8_t>((sum[p] + count / 2) / count);
-  ApplyImageOccluders(impl_->scene.image_occluders, mid_s, image);
+  if (impl_->exposes) ExposeRadiance(parity, exposure_start_us, image);
   return image;
 }
 
-void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, Image& image) {
+void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, bool expose,
+                         TimeUs exposure_start_us, Image& image) {
   const double t_s = SecondsFromUs(t_us);
   impl_->context->MakeCurrent();
-  impl_->target->Bind();
-  const float sky = static_cast<float>(impl_->scene.sky_radiance);
-  glClearColor(sky, sky, sky, 1.0f);
-  glClearDepthf(1.0f);
-  glDisable(GL_DEPTH_TEST);  // painter's order: ground, objects (sorted), light
-  glDisable(GL_CULL_FACE);  // the y-down projection flips winding; the ground is two-sided
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);  // the y-down projection flips winding
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);     // dithering may perturb the quantization to 8 bits
-  glClear(GL_COLOR_BUFFER_BIT);
-  impl_->ground->Draw(pose, parity, t_us);
-  impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
-  impl_->light->Draw(pose, parity, t_s);
+  FieldDraw draw;
+  if (impl_->object_layer) {
+    // Nothing drawn: no object radiance, all the ground seen.
+    impl_->object_layer->Bind();
+    glClearColor(0.0f, 1.0f, 0.0f, 0.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
+    draw.objects = impl_->object_layer->color_texture();
+  }
+  impl_->target->Bind();
+  draw.pose = pose;
+  draw.parity = parity;
+  draw.t_us = t_us;
+  draw.output = expose ? FieldOutput::kExposed : FieldOutput::kRadiance;
+  draw.exposure_start_us = exposure_start_us;
+  impl_->field->Draw(draw);
   ThrowIfGlError("drawing the field");
+  impl_->target->ReadInto(image);
+}
+
+void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, Image& image) {
+  impl_->context->MakeCurrent();
+  if (impl_->blurred == 0) {
+    glGenTextures(1, &impl_->blurred);
+    glBindTexture(GL_TEXTURE_2D, impl_->blurred);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8, image.width, image.height);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
+  glBindTexture(GL_TEXTURE_2D, impl_->blurred);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image.width, image.height, GL_RED, GL_UNSIGNED_BYTE, image.pixels.data());
+  impl_->target->Bind();
+  FieldDraw draw;
+  draw.parity = parity;
+  draw.output = FieldOutput::kExposeTexture;
+  draw.exposure_start_us = exposure_start_us;
+  draw.radiance = impl_->blurred;
+  impl_->field->Draw(draw);
+  ThrowIfGlError("exposing the blurred field");
   impl_->target->ReadInto(image);
 }
 

@@ -1,19 +1,23 @@
 #pragma once
 // The view simulation's renderer: OpenGL ES 3 through EGL, off-screen, one interlaced field
-// at a time. It draws the scene radiance (before any sensor effect) exactly through
-// MakeFieldIntrinsics(geometry, parity) from the pose it is given.
+// at a time, exactly through MakeFieldIntrinsics(geometry, parity) from the pose it is given:
+// the field as the frame grabber delivers it (with camera effects) or the radiance reaching
+// the CCD (without). One full-screen pass computes every pixel's ray, ground, objects, light,
+// occluders and sensor (field_shader.h); objects are drawn into a layer before it.
 //
 // Determinism: with the software backend (Mesa llvmpipe) the same pose gives bit-identical
 // images, across Renderer instances and processes, on the same build and platform. A GPU
 // (kDevice) gives the same geometry but not the same bits.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "core/camera_model.h"
 #include "core/signals.h"
 #include "core/time.h"
+#include "scenes/camera_sensor.h"
 #include "scenes/scene_params.h"
 
 namespace heli::scenes {
@@ -51,18 +55,22 @@ struct ExposureMotion {
 class Renderer {
  public:
   /// Validates the parameters (config::ConfigError naming every problem), generates the
-  /// scene's textures from `seed`, and sets up EGL and GL (RenderError on failure).
+  /// scene's textures from `seed`, and sets up EGL and GL (RenderError on failure). With
+  /// `effects`, fields come out digitized (noise seeded by `seed` and the exposure's start);
+  /// without, as radiance (8-bit, 255 = full scale at unit gain).
   static std::unique_ptr<Renderer> Create(const SceneParams& scene, const CameraGeometry& geometry,
-                                          std::uint64_t seed, RenderBackend backend);
+                                          std::uint64_t seed, RenderBackend backend,
+                                          const std::optional<CameraEffects>& effects = std::nullopt);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// The field of `parity` exposed while the camera moves as `motion` says: 8-bit gray
-  /// radiance, top row first, stamped with the exposure interval. Motion blur by accumulating
-  /// sub-exposures at evenly spaced times, as many as the image moves in half pixels during
-  /// the exposure (at most kMaxSubExposures): a still camera costs one pass. Moving things
-  /// (objects, the sea's waves, clouds) are drawn as they are at each sub-exposure's time.
+  /// The field of `parity` exposed while the camera moves as `motion` says: 8-bit gray, top
+  /// row first, stamped with the exposure interval. Motion blur by accumulating sub-exposures
+  /// at evenly spaced times, as many as the image moves in half pixels during the exposure
+  /// (at most kMaxSubExposures): a still camera costs one pass. Moving things (objects, the
+  /// sea's waves, clouds, occluders) are drawn as they are at each sub-exposure's time; the
+  /// sensor sees their mean.
   Image RenderField(const ExposureMotion& motion, FieldParity parity, TimeUs exposure_start_us,
                     TimeUs exposure_end_us);
 
@@ -81,7 +89,9 @@ class Renderer {
  private:
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
-  void DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, Image& image);
+  void DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, bool expose, TimeUs exposure_start_us,
+                 Image& image);
+  void ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, Image& image);
   std::unique_ptr<Impl> impl_;
 };
 

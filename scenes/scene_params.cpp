@@ -42,8 +42,7 @@ std::vector<std::string> GroundLayerParams::Validate() const {
   p.Require(Finite(shape_min_m) && shape_min_m > 0, "shape_min_m", "must be > 0");
   p.Require(Finite(shape_max_m) && shape_max_m >= shape_min_m && shape_max_m <= tile_m / 2,
             "shape_max_m", "must be in shape_min_m..tile_m/2");
-  p.Require(Finite(max_anisotropy) && max_anisotropy >= 1 && max_anisotropy <= 16,
-            "max_anisotropy", "must be in 1..16");
+  p.Require(anisotropic_taps >= 1 && anisotropic_taps <= 4, "anisotropic_taps", "must be in 1..4");
   return p.Take();
 }
 
@@ -174,6 +173,18 @@ std::vector<std::string> GroundParams::Validate() const {
     p.Nest("mid", mid.Validate());
     p.Nest("large", large.Validate());
   }
+  if (BakesCoarseLayers(checked) && mid.Validate().empty() && large.Validate().empty()) {
+    // One texture of the large tile at the mid layer's texels (BakeCoarseLayers).
+    const double repeats = large.tile_m / mid.tile_m;
+    p.Require(std::abs(repeats - std::round(repeats)) <= 1e-6 * repeats, "large.tile_m",
+              "must be a whole number of mid.tile_m (the two layers are baked into one texture; " +
+                  std::to_string(large.tile_m) + " / " + std::to_string(mid.tile_m) + " = " +
+                  std::to_string(repeats) + ")");
+    p.Require(std::round(repeats) * mid.texture_px <= 8192, "large.tile_m",
+              "at most 8192 / mid.texture_px mid tiles (the baked texture's side)");
+    p.Require(large.tile_m / large.texture_px >= mid.tile_m / mid.texture_px, "large.texture_px",
+              "its texels must not be finer than mid's (the baked texture has mid's)");
+  }
   switch (checked) {
     case GroundStyle::kGrass: break;
     case GroundStyle::kAirfield:
@@ -200,6 +211,8 @@ std::vector<std::string> SceneParams::Validate() const {
   // The ratio only where near_m is valid: a bad near_m is reported once, above.
   p.Require(Finite(far_m) && far_m > near_m && (near_m <= 0 || far_m / near_m <= 1e7), "far_m",
             "must be > near_m and at most 1e7 * near_m (depth precision)");
+  p.Require(image_occluders.size() <= static_cast<size_t>(kMaxImageOccluders), "image_occluders",
+            "at most " + std::to_string(kMaxImageOccluders) + " (the field program's uniforms)");
   for (size_t i = 0; i < image_occluders.size(); ++i) {
     p.Nest("image_occluders." + std::to_string(i), image_occluders[i].Validate());
   }

@@ -24,8 +24,11 @@ struct GroundLayerParams {
   double shapes_per_m2{8.0};        ///< sharp-edged stones/polygons/ellipses per square metre
   double shape_min_m{0.06};         ///< smallest shape's diameter [m]
   double shape_max_m{0.4};          ///< largest shape's diameter [m]
-  bool field_integration{true};     ///< sample both frame rows of a field line (the CCD sums them)
-  double max_anisotropy{1.0};       ///< anisotropic filtering limit (1 = off): for tilted views
+  /// Filter taps along the pixel footprint's long axis (1..4), each filtered for its share:
+  /// 2 gives a field pixel's 1:2 footprint (two frame rows) exactly at nadir; 1 takes the
+  /// footprint's area (sharper across, a little aliasing along). Each tap costs ~0.85 ms
+  /// of llvmpipe per 756x288 field.
+  int anisotropic_taps{1};
 
   template <class V>
   void Visit(V& v) {
@@ -39,8 +42,7 @@ struct GroundLayerParams {
     v("shapes_per_m2", shapes_per_m2);
     v("shape_min_m", shape_min_m);
     v("shape_max_m", shape_max_m);
-    v("field_integration", field_integration);
-    v("max_anisotropy", max_anisotropy);
+    v("anisotropic_taps", anisotropic_taps);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
 };
@@ -253,19 +255,21 @@ struct GroundParams {
   double extent_m{600.0};      ///< side of the ground quad around the camera's nadir [m]
   double mean_albedo{0.5};     ///< albedo of the ground where every layer is mid-gray
   /// ~2 cm texels: stones, clods and grass tufts, the corners a 30x28 template locks onto.
-  /// The one layer minified at working heights, so the one whose filtering shows: field
-  /// integration gives the field pixel's 1:2 footprint exactly (llvmpipe pays ~1.6x for it).
-  GroundLayerParams fine{};
+  /// The one layer minified at working heights, so the one whose filtering shows: two taps
+  /// give the field pixel's 1:2 footprint exactly at nadir (~1 DN rms from a supersampled
+  /// pixel; one tap ~2.5 DN, for ~1 ms less of llvmpipe per field).
+  GroundLayerParams fine{.anisotropic_taps = 2};
   /// ~0.2 m texels: worn patches, clover, molehills. Magnified below ~70 m: filtered plainly.
   GroundLayerParams mid{.tile_m = 111.7, .texture_px = 512, .contrast = 0.25, .noise_cell_m = 8.0,
                         .noise_persistence = 0.55, .patch_weight = 0.5, .patch_levels = 4,
-                        .shapes_per_m2 = 0.02, .shape_min_m = 0.5, .shape_max_m = 2.5,
-                        .field_integration = false};
+                        .shapes_per_m2 = 0.02, .shape_min_m = 0.5, .shape_max_m = 2.5};
   /// ~1.4 m texels: fields, tracks and large-scale shading over hundreds of metres.
-  GroundLayerParams large{.tile_m = 733.3, .texture_px = 512, .contrast = 0.2,
+  /// Baked with mid into one texture (BakeCoarseLayers; filtered with mid's taps) but the
+  /// sea's: its tile a whole number of mid tiles (7: the two repeat together only every 782 m).
+  GroundLayerParams large{.tile_m = 781.9, .texture_px = 512, .contrast = 0.2,
                           .noise_cell_m = 120.0, .noise_persistence = 0.5, .patch_weight = 0.4,
                           .patch_levels = 3, .shapes_per_m2 = 2e-4, .shape_min_m = 10.0,
-                          .shape_max_m = 60.0, .field_integration = false};
+                          .shape_max_m = 60.0};
   AirfieldParams airfield;    ///< style "airfield" only
   SeaParams sea;              ///< style "sea" only
   UrbanParams urban;          ///< style "urban" only

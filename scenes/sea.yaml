@@ -22,8 +22,7 @@ ground:
     shapes_per_m2: 0.0      # no stones on water
     shape_min_m: 0.1        # unused (no shapes); valid values
     shape_max_m: 0.2        # unused (no shapes)
-    field_integration: true # minified at working heights, as grass
-    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
+    anisotropic_taps: 2  # filter taps along the pixel footprint's long axis (1..4): 2 is a field pixel's 1:2 footprint exactly at nadir; llvmpipe pays ~1 ms a tap
   mid:                   # wind sea ~10 m
     tile_m: 111.7           # side of the square the texture repeats over [m]
     texture_px: 512         # texels along a side (power of two)
@@ -35,8 +34,7 @@ ground:
     shapes_per_m2: 0.0      # sharp-edged polygons/ellipses per square metre
     shape_min_m: 1.0        # smallest shape's diameter [m]
     shape_max_m: 2.0        # largest shape's diameter [m]
-    field_integration: false # magnified at working heights: would buy nothing
-    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
   large:                 # swell ~60 m
     tile_m: 733.3           # side of the square the texture repeats over [m]
     texture_px: 512         # texels along a side (power of two)
@@ -48,8 +46,7 @@ ground:
     shapes_per_m2: 0.0      # sharp-edged polygons/ellipses per square metre
     shape_min_m: 10.0       # smallest shape's diameter [m]
     shape_max_m: 20.0       # largest shape's diameter [m]
-    field_integration: false # sample both frame rows the CCD sums into a field line
-    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
   sea:
     fine:                  # each layer's texture moves over the ground with this velocity
       speed_mps: 1.25      # c for L = 1 m [m/s]

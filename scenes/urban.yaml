@@ -21,8 +21,7 @@ ground:
     shapes_per_m2: 3.0      # vents, patches, tar seams: corners on every roof
     shape_min_m: 0.05       # smallest shape's diameter [m]
     shape_max_m: 0.6        # largest shape's diameter [m]
-    field_integration: true # sample both frame rows the CCD sums into a field line
-    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
+    anisotropic_taps: 2  # filter taps along the pixel footprint's long axis (1..4): 2 is a field pixel's 1:2 footprint exactly at nadir; llvmpipe pays ~1 ms a tap
   mid:                   # ~0.2 m texels: stains, patches, roof fittings
     tile_m: 111.7           # side of the square the texture repeats over [m]
     texture_px: 512         # texels along a side (power of two)
@@ -34,10 +33,9 @@ ground:
     shapes_per_m2: 0.02     # sharp-edged polygons/ellipses per square metre
     shape_min_m: 0.5        # smallest shape's diameter [m]
     shape_max_m: 2.5        # largest shape's diameter [m]
-    field_integration: false # sample both frame rows the CCD sums into a field line
-    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
   large:                 # ~1.4 m texels: weathering over whole blocks
-    tile_m: 733.3           # side of the square the texture repeats over [m]
+    tile_m: 781.9           # side of the square the texture repeats over [m]
     texture_px: 512         # texels along a side (power of two)
     contrast: 0.08          # weathering from block to block
     noise_cell_m: 120.0     # coarsest value-noise cell [m]; octaves halve it down to 2 texels
@@ -47,8 +45,7 @@ ground:
     shapes_per_m2: 0.0002   # sharp-edged polygons/ellipses per square metre
     shape_min_m: 10.0       # smallest shape's diameter [m]
     shape_max_m: 60.0       # largest shape's diameter [m]
-    field_integration: false # sample both frame rows the CCD sums into a field line
-    max_anisotropy: 1.0     # anisotropic filtering limit (1 = off)
+    anisotropic_taps: 1  # filter taps along the footprint's long axis (1..4): magnified, one is exact
   urban:
     grid_heading_deg: 15.0     # direction of the streets along block_length_m [deg]: not parallel to a north-up image
     block_length_m: 90.0       # street spacing along the grid heading, centre to centre [m]: a European city block

@@ -21,7 +21,19 @@ using test_util::kSeed;
 using test_util::Pose;
 using test_util::ToFloat;
 
-class GrassTest : public test_util::RendererFixture {};
+class GrassTest : public test_util::RendererFixture {
+ protected:
+  // The field as the vision sensor gets it: the default scene through the default camera effects.
+  static Image Exposed(const CameraPose& pose, TimeUs start_us) {
+    if (!exposing_) exposing_ = Renderer::Create(scene_, geometry_, kSeed, RenderBackend::kSoftware, CameraEffects{});
+    return exposing_->RenderField(pose, FieldParity::kEven, start_us, start_us + 2000);
+  }
+  static void TearDownTestSuite() {
+    exposing_.reset();  // before EGL's own exit handlers
+    RendererFixture::TearDownTestSuite();
+  }
+  static inline std::unique_ptr<Renderer> exposing_;
+};
 
 // One template of the paper's tracker: where its NCC peak lies in the next field's search
 // window, and how far above every other peak outside the best one's neighbourhood.
@@ -59,10 +71,9 @@ TEST_F(GrassTest, OffersTrackableTemplatesAt20m) {
   // GIVEN two fields 20 m above the grass as the vision sensor gets them (default sensor
   // effects, 45 gray levels), the second after a 0.13 m / 0.21 m move, 0.2 m lower, 0.5 deg
   // turned
-  CameraSensor sensor(CameraEffects{}, geometry_, kSeed);
   const CameraPose a = Pose({5.0, -3.0, -kHeight20m}, DownwardCamera(0.2));
   const CameraPose b = Pose(a.p_cam_ned + Eigen::Vector3d(0.13, 0.21, 0.2), DownwardCamera(0.2 + 0.5 * kPi / 180));
-  const cv::Mat1f image_a = ToFloat(sensor.Expose(Render(a))), image_b = ToFloat(sensor.Expose(Render(b)));
+  const cv::Mat1f image_a = ToFloat(Exposed(a, 1000)), image_b = ToFloat(Exposed(b, 21000));
   const FieldIntrinsics k = MakeFieldIntrinsics(geometry_, FieldParity::kEven);
   // WHEN 30x28 templates on a grid over the first are searched for in 80x52 windows of the second
   const cv::Size tmpl_size(30, 28), search(80, 52);
@@ -90,8 +101,7 @@ TEST_F(GrassTest, OffersTrackableTemplatesAt20m) {
 
 TEST_F(GrassTest, HasStrongCornersInNearlyEveryTemplateAt20m) {
   // GIVEN a field 20 m above the grass as the vision sensor gets it
-  CameraSensor sensor(CameraEffects{}, geometry_, kSeed);
-  const cv::Mat1f image = ToFloat(sensor.Expose(Render(Pose({5.0, -3.0, -kHeight20m}, DownwardCamera(0.2)))));
+  const cv::Mat1f image = ToFloat(Exposed(Pose({5.0, -3.0, -kHeight20m}, DownwardCamera(0.2)), 1000));
   // WHEN each 30x28 template's strongest corner is measured (smallest eigenvalue of the 5x5
   // structure tensor of 3x3 Sobel gradients, as OpenCV scales it for float images)
   cv::Mat1f strength;

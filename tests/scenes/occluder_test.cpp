@@ -65,22 +65,6 @@ TEST(ImageOccluderTest, EdgeIsSoftOverItsWidth) {
   }
 }
 
-TEST(ImageOccluderTest, BlendsItsRadianceOverTheField) {
-  // GIVEN a mid-gray field and the shade fully in
-  Image field;
-  field.width = kWidth;
-  field.height = kHeight;
-  field.stride = kWidth;
-  field.pixels.assign(static_cast<size_t>(kWidth) * kHeight, 200);
-  ApplyImageOccluders({Paper()}, 20.0, field);
-  // THEN covered pixels show the shade, uncovered ones are untouched, the edge in between
-  EXPECT_EQ(field.at(50, kWidth - 1), static_cast<std::uint8_t>(std::lround(0.1 * 255)));
-  EXPECT_EQ(field.at(50, 0), 200);
-  const int edge_u = static_cast<int>(std::lround(kWidth - 0.5 - 0.4 * kWidth));
-  EXPECT_GT(field.at(50, edge_u), 26);
-  EXPECT_LT(field.at(50, edge_u), 200);
-}
-
 TEST(ImageOccluderTest, ValidateNamesTheKey) {
   ImageOccluderParams o = Paper();
   o.side = "middle";
@@ -101,11 +85,32 @@ TEST_F(OccludedRendererTest, RendererDrawsTheShadeAtTheExposureTime) {
   // WHEN a field is exposed while it is in, and one before it comes
   const Image in = renderer->RenderField(test_util::kDown20m, FieldParity::kEven, 20'000'000, 20'002'000);
   const Image before = renderer->RenderField(test_util::kDown20m, FieldParity::kEven, 5'000'000, 5'002'000);
-  // THEN the right 40 % is the shade's radiance in the first, the ground in the second
-  const auto shade = static_cast<std::uint8_t>(std::lround(0.1 * 255));
-  EXPECT_EQ(in.at(100, kWidth - 5), shade);
-  EXPECT_NE(before.at(100, kWidth - 5), shade);
+  // THEN the right 40 % is the shade's radiance in the first (25.5 DN: either neighbour, as GL
+  // rounds the tie), the ground in the second
+  EXPECT_NEAR(in.at(100, kWidth - 5), 25.5, 0.51);
+  EXPECT_GT(std::abs(before.at(100, kWidth - 5) - 25.5), 1.0);
   EXPECT_EQ(in.at(100, 5), before.at(100, 5));
+}
+
+TEST_F(OccludedRendererTest, BlendsItsRadianceOverTheFieldAsItsCoverageSays) {
+  // GIVEN a flat ground of 200 DN and the shade fully in, no camera effects
+  SceneParams scene;
+  scene.ground.fine.contrast = scene.ground.mid.contrast = scene.ground.large.contrast = 0.0;
+  scene.ground.mean_albedo = 200.0 / 255.0;
+  scene.image_occluders = {Paper()};
+  const auto renderer = Renderer::Create(scene, CameraGeometry{}, test_util::kSeed, RenderBackend::kSoftware);
+  const Image field = renderer->RenderField(test_util::kDown20m, FieldParity::kEven, 20'000'000, 20'002'000);
+  // THEN every pixel of a row is (1 - c) 200 + c 25.5 for the coverage c of the closed form,
+  // rounded: the shade where covered, the ground where not, the soft edge between
+  const ImageOccluderParams o = Paper();
+  const double mid_s = 20.001;
+  int edge_pixels = 0;
+  for (int u = 0; u < kWidth; ++u) {
+    const double c = o.Coverage(mid_s, u, 50, kWidth, kHeight);
+    EXPECT_NEAR(field.at(50, u), (1 - c) * 200.0 + c * 0.1 * 255.0, 0.51) << u;
+    edge_pixels += c > 0.01 && c < 0.99 ? 1 : 0;
+  }
+  EXPECT_GE(edge_pixels, 15) << "a 20 px soft edge";
 }
 
 }  // namespace

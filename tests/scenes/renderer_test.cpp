@@ -154,8 +154,8 @@ TEST_F(RendererTest, FiltersTheGroundAsTheCcdPixelAveragesIt) {
   const cv::Mat1f rendered = ToFloat(Render(pose));
   const cv::Mat1f reference = Reference(pose, FieldParity::kEven);
   // THEN they differ by little more than 8-bit rounding: neither blurred (plain trilinear
-  // filtering of the 1:2 pixel: ~4.4 DN rms) nor aliased
-  constexpr double kMaxRmsDn = 2.0;  // field integration: ~1.1 DN; hardware anisotropy: ~2.0
+  // filtering of the 1:2 pixel, GL's level: ~4.4 DN rms) nor aliased
+  constexpr double kMaxRmsDn = 2.0;  // the default two taps: ~1.1 DN; one tap of the footprint's area: ~2.5
   const cv::Mat1f diff = rendered - reference;
   EXPECT_LT(cv::norm(diff) / std::sqrt(static_cast<double>(diff.total())), kMaxRmsDn);
 }

@@ -1,0 +1,77 @@
+#pragma once
+// The field program's pass: owns the packed textures of the ground, its style, the clouds,
+// and the programs (field_shader.h), and draws one field with every stage into the bound
+// framebuffer. A context must be current for every call.
+#include <GLES3/gl3.h>
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "core/camera_model.h"
+#include "core/signals.h"
+#include "core/time.h"
+#include "scenes/camera_sensor.h"
+#include "scenes/field_shader.h"
+#include "scenes/ground_style.h"
+#include "scenes/ground_texture.h"
+#include "scenes/packed_layer.h"
+#include "scenes/scene_params.h"
+
+namespace heli::scenes {
+
+/// What one draw needs beyond the pose.
+struct FieldDraw {
+  CameraPose pose;
+  FieldParity parity{FieldParity::kEven};
+  TimeUs t_us{0};              ///< the scene's time (waves, clouds, light, occluders)
+  FieldOutput output{FieldOutput::kExposed};
+  TimeUs exposure_start_us{0}; ///< keys the field's noise
+  GLuint objects{0};           ///< the object layer (RGBA8), when the scene has objects
+  GLuint radiance{0};          ///< kExposeTexture's input (R8)
+};
+
+class FieldPass {
+ public:
+  /// Uploads the textures (RenderError on failure); `effects` for the sensor stage (none:
+  /// only kRadiance draws); `objects`: whether draws composite an object layer.
+  FieldPass(const SceneParams& scene, const GroundTextures& textures, std::uint64_t seed,
+            const std::array<FieldIntrinsics, 2>& intrinsics_by_parity, const std::optional<CameraEffects>& effects,
+            bool objects);
+  ~FieldPass();
+  FieldPass(const FieldPass&) = delete;
+  FieldPass& operator=(const FieldPass&) = delete;
+
+  void Draw(const FieldDraw& draw);
+
+  /// Iterations the lens's inversion takes in the program (the fewest that reach 1e-3 px).
+  int ray_iterations() const { return spec_.ray_iterations; }
+
+ private:
+  struct Slot {
+    std::unique_ptr<PackedLayer> layer;
+    double texel_m{0};  ///< level 0's texel on the ground [m] (0: no magnification test)
+  };
+  GLuint Program(const FieldShaderSpec& spec);
+  /// Whether every pixel of the field seen from `pose` magnifies `slot`'s level 0.
+  bool Magnified(int slot, const CameraPose& pose, FieldParity parity) const;
+  void SetUniforms(GLuint program, const FieldDraw& draw) const;
+  void SetOccluders(GLuint program, double t_s, const FieldIntrinsics& k) const;
+
+  SceneParams scene_;
+  std::array<FieldIntrinsics, 2> intrinsics_;
+  std::optional<CameraEffects> effects_;
+  std::uint64_t noise_base_;
+  FieldShaderSpec spec_;  ///< every slot's kFiltered sampling; draws pick magnified ones
+  std::array<Slot, kSlotCount> slots_;
+  std::array<float, 3> contrast_{};  ///< the layers' weights as the program applies them
+  double cloud_tile_m_{1};
+  StyleUniforms style_uniforms_;
+  std::map<std::uint32_t, GLuint> programs_;  ///< by output and magnified slots
+  GLuint vertex_array_{0};
+  GLuint vertex_buffer_{0};
+};
+
+}  // namespace heli::scenes
