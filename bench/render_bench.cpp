@@ -70,6 +70,7 @@ BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealT
 // The floor: one filtered texture on the ground plane (the fine layer, one tap), no CCD effects.
 void BM_RenderBarePlane(benchmark::State& state) {
   SceneParams bare;
+  bare.ground.fine.anisotropic_taps = 1;
   bare.ground.mid.contrast = 0.0;
   bare.ground.large.contrast = 0.0;
   RenderFields(state, bare, false);

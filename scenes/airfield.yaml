@@ -81,8 +81,7 @@ ground:
 brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
 contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)
 sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)
-near_m: 0.05             # near clip plane [m]: closest a surface may come to the lens
-far_m: 5000.0            # far clip plane [m]
+far_m: 5000.0            # ground further along a pixel's ray is sky [m]
 lighting:
   sun_elevation_deg: 55.0   # above the horizon: sets the length of the objects' shadows
   sun_azimuth_deg: 135.0    # from north through east: the sun in the south-east, shadows to the north-west

@@ -83,10 +83,11 @@ std::uint32_t ProgramKey(FieldOutput output, std::uint32_t magnified) {
 
 FieldPass::FieldPass(const SceneParams& scene, const GroundTextures& textures, std::uint64_t seed,
                      const std::array<FieldIntrinsics, 2>& intrinsics_by_parity,
-                     const std::optional<CameraEffects>& effects, bool objects)
+                     const std::optional<CameraEffects>& effects, bool objects, bool magnified_variants)
     : scene_(scene),
       intrinsics_(intrinsics_by_parity),
       effects_(effects),
+      magnified_variants_(magnified_variants),
       noise_base_(Rng::ForStream(seed, "scenes.camera.noise").Bits()),
       style_uniforms_(scene.ground, textures) {
   const GroundParams& g = scene.ground;
@@ -136,7 +137,7 @@ FieldPass::FieldPass(const SceneParams& scene, const GroundTextures& textures, s
   }
   // Clouds are magnified at every working height (a texel is tens of metres): no mip chain.
   const cv::Mat1b clouds = CloudTexture(scene.lighting, seed, &cloud_tile_m_);
-  if (!clouds.empty()) use(kSlotClouds, clouds, 0.0, 1, LayerWrap::kRepeat, false);
+  if (!clouds.empty()) use(kSlotClouds, clouds, cloud_tile_m_ / clouds.cols, 1, LayerWrap::kRepeat, false);
   constexpr std::array<GLfloat, 8> kQuad = {-1, -1, 1, -1, -1, 1, 1, 1};
   glGenVertexArrays(1, &vertex_array_);
   glBindVertexArray(vertex_array_);
@@ -176,7 +177,6 @@ GLuint FieldPass::Program(const FieldShaderSpec& spec) {
 
 bool FieldPass::Magnified(int slot, const CameraPose& pose, FieldParity parity) const {
   const double texel_m = slots_[static_cast<size_t>(slot)].texel_m;
-  if (texel_m <= 0.0) return false;
   const FieldIntrinsics& k = intrinsics_[static_cast<size_t>(parity)];
   const Eigen::Matrix3d r = pose.q_cam_to_ned.normalized().toRotationMatrix();
   const double height = -pose.p_cam_ned.z();
@@ -201,10 +201,12 @@ bool FieldPass::Magnified(int slot, const CameraPose& pose, FieldParity parity) 
 void FieldPass::Draw(const FieldDraw& draw) {
   FieldShaderSpec spec = spec_;
   spec.output = draw.output;
-  for (int i = 0; i < kSlotCount; ++i) {
+  last_magnified_ = 0;
+  for (int i = 0; magnified_variants_ && draw.output != FieldOutput::kExposeTexture && i < kSlotCount; ++i) {
     const auto slot = static_cast<size_t>(i);
     if (spec.sampling[slot] == SlotSampling::kFiltered && Magnified(i, draw.pose, draw.parity)) {
       spec.sampling[slot] = SlotSampling::kMagnified;
+      last_magnified_ |= 1u << i;
     }
   }
   const GLuint program = Program(spec);

@@ -37,9 +37,12 @@ class FieldPass {
  public:
   /// Uploads the textures (RenderError on failure); `effects` for the sensor stage (none:
   /// only kRadiance draws); `objects`: whether draws composite an object layer.
+  /// `magnified_variants`: a layer magnified at every pixel of a field is sampled at level 0
+  /// only, which gives the same bits as the full filter there, cheaper (off: always the full
+  /// filter, to check exactly that).
   FieldPass(const SceneParams& scene, const GroundTextures& textures, std::uint64_t seed,
             const std::array<FieldIntrinsics, 2>& intrinsics_by_parity, const std::optional<CameraEffects>& effects,
-            bool objects);
+            bool objects, bool magnified_variants = true);
   ~FieldPass();
   FieldPass(const FieldPass&) = delete;
   FieldPass& operator=(const FieldPass&) = delete;
@@ -48,11 +51,13 @@ class FieldPass {
 
   /// Iterations the lens's inversion takes in the program (the fewest that reach 1e-3 px).
   int ray_iterations() const { return spec_.ray_iterations; }
+  /// Slots the last draw sampled at level 0 only (bit i: LayerSlot i).
+  std::uint32_t last_magnified() const { return last_magnified_; }
 
  private:
   struct Slot {
     std::unique_ptr<PackedLayer> layer;
-    double texel_m{0};  ///< level 0's texel on the ground [m] (0: no magnification test)
+    double texel_m{0};  ///< level 0's texel on the ground [m]
   };
   GLuint Program(const FieldShaderSpec& spec);
   /// Whether every pixel of the field seen from `pose` magnifies `slot`'s level 0.
@@ -63,6 +68,8 @@ class FieldPass {
   SceneParams scene_;
   std::array<FieldIntrinsics, 2> intrinsics_;
   std::optional<CameraEffects> effects_;
+  bool magnified_variants_;
+  std::uint32_t last_magnified_{0};
   std::uint64_t noise_base_;
   FieldShaderSpec spec_;  ///< every slot's kFiltered sampling; draws pick magnified ones
   std::array<Slot, kSlotCount> slots_;

@@ -146,7 +146,8 @@ std::string SlotFunction(int slot, SlotSampling sampling, int taps, bool clamp) 
                   n + ";\nfloat Sample" + n + "(vec2 uv) {\n";
   const std::string repeat = clamp ? "false" : "true";
   if (sampling == SlotSampling::kMagnified) {
-    s += "  return PackedBilinear(u_tex" + n + ", uv, u_size" + n + ", 0.0, " + repeat + ");\n";
+    s += "  return PackedMagnified(u_tex" + n + ", uv, u_size" + n + ", " + repeat + ", dFdx(uv), dFdy(uv), " +
+         std::to_string(taps) + ");\n";
   } else {
     s += "  return PackedTrilinear(u_tex" + n + ", uv, u_size" + n + ", u_max_level" + n + ", " + repeat +
          ", dFdx(uv), dFdy(uv), " + std::to_string(taps) + ");\n";

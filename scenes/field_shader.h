@@ -47,7 +47,7 @@ enum LayerSlot : int {
 enum class SlotSampling : std::uint8_t {
   kUnused,     ///< not at all (a layer without contrast: its value is mid-gray)
   kFiltered,   ///< trilinear over its mip chain, with the slot's taps
-  kMagnified,  ///< level 0 bilinear only: what kFiltered gives where every pixel is magnified
+  kMagnified,  ///< level 0 only (the same taps): what kFiltered gives where every pixel is magnified
 };
 
 struct FieldShaderSpec {

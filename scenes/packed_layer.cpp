@@ -112,6 +112,17 @@ float PackedTrilinear(highp sampler2D t, vec2 uv, vec2 size0, float max_level, b
   }
   return sum * (1.0 / float(taps));
 }
+// PackedTrilinear where its level is 0 at every pixel: the same taps, one fetch each.
+float PackedMagnified(highp sampler2D t, vec2 uv, vec2 size0, bool repeat, vec2 du, vec2 dv, int taps) {
+  if (taps == 1) return PackedBilinear(t, uv, size0, 0.0, repeat);
+  vec2 du_t = du * size0, dv_t = dv * size0;
+  vec2 step_uv = (dot(du_t, du_t) > dot(dv_t, dv_t) ? du : dv) * (1.0 / float(taps));
+  float sum = 0.0;
+  for (int i = 0; i < taps; ++i) {
+    sum += PackedBilinear(t, uv + (float(i) + 0.5 - 0.5 * float(taps)) * step_uv, size0, 0.0, repeat);
+  }
+  return sum * (1.0 / float(taps));
+}
 )";
 
 }  // namespace heli::scenes

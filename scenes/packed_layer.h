@@ -51,6 +51,8 @@ class PackedLayer {
 ///   float PackedBilinear(highp sampler2D t, vec2 uv, vec2 size0, float level, bool repeat)
 ///   float PackedTrilinear(highp sampler2D t, vec2 uv, vec2 size0, float max_level, bool repeat,
 ///                         vec2 du, vec2 dv, int taps)
+///   float PackedMagnified(highp sampler2D t, vec2 uv, vec2 size0, bool repeat, vec2 du, vec2 dv,
+///                         int taps): the same where the level is 0 at every pixel, cheaper
 /// uv: 0..1 over the texture (a tile, or an image); size0: level 0's size in texels;
 /// du, dv: the pixel's footprint (dFdx, dFdy of uv); taps: along its long axis.
 extern const char* const kLayerSamplingGlsl;

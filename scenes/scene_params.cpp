@@ -207,10 +207,7 @@ std::vector<std::string> SceneParams::Validate() const {
   p.Require(Finite(contrast) && contrast >= 0 && contrast <= 10, "contrast", "must be in 0..10");
   p.Require(Finite(sky_radiance) && sky_radiance >= 0 && sky_radiance <= 1, "sky_radiance",
             "must be in 0..1");
-  p.Require(Finite(near_m) && near_m > 0, "near_m", "must be > 0");
-  // The ratio only where near_m is valid: a bad near_m is reported once, above.
-  p.Require(Finite(far_m) && far_m > near_m && (near_m <= 0 || far_m / near_m <= 1e7), "far_m",
-            "must be > near_m and at most 1e7 * near_m (depth precision)");
+  p.Require(InRange(far_m, 1, 1e6), "far_m", "must be in 1..1e6 m");
   p.Require(image_occluders.size() <= static_cast<size_t>(kMaxImageOccluders), "image_occluders",
             "at most " + std::to_string(kMaxImageOccluders) + " (the field program's uniforms)");
   for (size_t i = 0; i < image_occluders.size(); ++i) {

@@ -301,8 +301,7 @@ struct SceneParams {
   double brightness{1.0};    ///< radiance of an albedo-1 surface in sun and sky (shadows keep lighting.ambient_fraction)
   double contrast{1.0};      ///< scales the albedo's deviation from its mean (haze < 1 < sharp sun)
   double sky_radiance{0.9};  ///< radiance where no ground is seen (above the horizon)
-  double near_m{0.05};       ///< near clip plane [m]: closest a surface may come to the lens
-  double far_m{5000.0};      ///< far clip plane [m]
+  double far_m{5000.0};      ///< ground further along a pixel's ray than this is sky [m]
   std::vector<ImageOccluderParams> image_occluders;  ///< scripted shades in front of the lens
   std::vector<FlatObjectParams> objects;             ///< targets, roofs, markings, fixed or moving
   std::vector<BoxObjectParams> boxes;                ///< car bodies, buildings: 3-D, fixed or moving
@@ -314,7 +313,6 @@ struct SceneParams {
     v("brightness", brightness);
     v("contrast", contrast);
     v("sky_radiance", sky_radiance);
-    v("near_m", near_m);
     v("far_m", far_m);
     v("image_occluders", image_occluders);
     v("objects", objects);

@@ -165,11 +165,11 @@ TEST(SceneParamsTest, ValidateReportsEveryBadValueByItsPath) {
   scene.ground.fine.texture_px = 1000;
   scene.ground.mid.shape_max_m = 0.1;  // below shape_min_m
   scene.ground.large.contrast = 2;
-  scene.near_m = 0;
+  scene.far_m = 0;
   // WHEN validated  THEN every problem is reported at once, each by its full key path
   const std::vector<std::string> problems = scene.Validate();
   const char* keys[] = {"ground.style", "ground.fine.texture_px", "ground.mid.shape_max_m",
-                        "ground.large.contrast", "near_m"};
+                        "ground.large.contrast", "far_m"};
   ASSERT_EQ(problems.size(), 5u);
   for (size_t i = 0; i < 5; ++i) EXPECT_EQ(problems[i].rfind(keys[i], 0), 0u) << problems[i];
   EXPECT_NE(problems[0].find("grass"), std::string::npos) << "names what is expected";
