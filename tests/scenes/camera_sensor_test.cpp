@@ -213,6 +213,32 @@ TEST_F(CameraSensorTest, SameSeedSameFieldsOtherSeedOrFieldOtherNoise) {
   EXPECT_FALSE(a.pixels == next_field.pixels);
 }
 
+TEST_F(CameraSensorTest, BlurredFieldIsExposedAsTheMeanOfItsSubExposures) {
+  // GIVEN the grass seen by a camera moving 0.15 m east during the exposure (~5 px of blur),
+  // through a renderer with quiet effects and an identity table, and one without effects
+  CameraEffects e = Quiet();
+  e.gray_levels = 256;
+  const SceneParams scene;
+  const auto exposing = Renderer::Create(scene, kGeometry, kSeed, RenderBackend::kSoftware, e);
+  const auto radiance = Renderer::Create(scene, kGeometry, kSeed, RenderBackend::kSoftware);
+  CameraPose start = test_util::kDown20m, end = test_util::kDown20m;
+  start.p_cam_ned.y() -= 0.075;
+  end.p_cam_ned.y() += 0.075;
+  // WHEN both render the field
+  const Image exposed = exposing->RenderField(ExposureMotion{start, end}, FieldParity::kOdd, 0, 2000);
+  const Image mean = radiance->RenderField(ExposureMotion{start, end}, FieldParity::kOdd, 0, 2000);
+  // THEN the sensor saw the blurred radiance: the same to the quiet noise's rounding
+  ASSERT_GT(exposing->last_sub_exposures(), 1);
+  int off_by_more = 0;
+  for (size_t i = 0; i < exposed.pixels.size(); ++i) off_by_more += std::abs(exposed.pixels[i] - mean.pixels[i]) > 1;
+  EXPECT_EQ(off_by_more, 0);
+  EXPECT_EQ(exposed.parity, FieldParity::kOdd);
+  // AND with the default effects its noise is there too (not the radiance passed through)
+  const auto noisy = Renderer::Create(scene, kGeometry, kSeed, RenderBackend::kSoftware, CameraEffects{});
+  const Image digitized = noisy->RenderField(ExposureMotion{start, end}, FieldParity::kOdd, 0, 2000);
+  EXPECT_LE(std::set<std::uint8_t>(digitized.pixels.begin(), digitized.pixels.end()).size(), 45u);
+}
+
 TEST(CameraEffectsTest, ValidateReportsEveryBadFieldAndTheRendererRefusesThem) {
   // GIVEN effects with every field out of range
   CameraEffects e;
