@@ -43,3 +43,6 @@ tracking:
   new_feature_spacing_px: 60 # new features keep this far from tracked ones
   lost_after_s: 1.0          # status "lost" after this long without a used feature
   placement_height_sigma_m: 0.08  # features are placed only while the height is known this well (1-sigma)
+  patch_refresh_rotation_deg: 15.0  # a feature's 48x48 patch is captured anew (at its predicted pixel) once the view turned this much ...
+  patch_refresh_scale: 0.1          # ... or its scale changed this share (templates are warped from the patch in between)
+  patch_refresh_min_peak: 0.9       # ... on a match at least this good

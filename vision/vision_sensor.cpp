@@ -36,6 +36,11 @@ std::vector<std::string> TrackingParams::Validate() const {
   p.Require(new_feature_spacing_px >= 0, "new_feature_spacing_px", "must be >= 0");
   p.Require(lost_after_s > 0, "lost_after_s", "must be > 0");
   p.Require(placement_height_sigma_m > 0, "placement_height_sigma_m", "must be > 0");
+  p.Require(patch_refresh_rotation_deg > 0 && patch_refresh_rotation_deg <= 90, "patch_refresh_rotation_deg",
+            "must be in (0, 90] deg");
+  p.Require(patch_refresh_scale > 0 && patch_refresh_scale <= 0.5, "patch_refresh_scale", "must be in (0, 0.5]");
+  p.Require(patch_refresh_min_peak > 0 && patch_refresh_min_peak < 1, "patch_refresh_min_peak",
+            "must be in (0, 1)");
   return p.Take();
 }
 
@@ -110,7 +115,17 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
       continue;
     }
     report.predicted_uv_px = predicted->uv_px;
-    const NccMatch m = MatchInWindow(track.templ, image(window), ncc.peak_exclusion_px);
+    const auto warp = PatchFromTemplate(track.patch, observer_->x(), tilt, camera_, k, track.p_ned);
+    if (!warp || !TemplateFitsPatch(track.patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
+      track.misses = params_.tracking.max_misses + 1;  // seen too differently from its patch: drop now
+      report.status = FeatureStatus::kDropped;
+      reports_.push_back(report);
+      continue;
+    }
+    const NccTemplate templ =
+        MakeTemplate(WarpTemplate(track.patch, *warp, ncc.template_width_px, ncc.template_height_px), ncc.Mode());
+    const NccMatch m = MatchInWindow(templ, image(window), ncc.peak_exclusion_px);
+    track.peak = m.peak;
     report.peak = m.peak;
     const Eigen::Vector2d uv = Eigen::Vector2d(window.x, window.y) + m.offset_px +
                                Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
@@ -122,7 +137,7 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
   return matches;
 }
 
-int VisionSensor::UpdateWithMatches(const std::vector<Match>& matches) {
+std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matches) {
   // Gate each match against the prediction, then update with the accepted ones together.
   std::vector<FeatureMeasurement> accepted;
   std::vector<bool> used(tracks_.size(), false);
@@ -139,7 +154,24 @@ int VisionSensor::UpdateWithMatches(const std::vector<Match>& matches) {
   }
   observer_->UpdateFeatures(accepted);
   for (size_t i = 0; i < tracks_.size(); ++i) tracks_[i].misses = used[i] ? 0 : tracks_[i].misses + 1;
-  return static_cast<int>(accepted.size());
+  return used;
+}
+
+void VisionSensor::RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
+                                  const std::vector<bool>& used) {
+  const TrackingParams& p = params_.tracking;
+  const StateVector& x = observer_->x();
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track& track = tracks_[i];
+    if (!used[i] || track.peak < p.patch_refresh_min_peak) continue;
+    const double turned = std::abs(WrapPi(x[kHeading] - track.patch.x[kHeading]));
+    const double scale = x[kHeight] / track.patch.x[kHeight];
+    if (turned < Rad(p.patch_refresh_rotation_deg) && std::abs(scale - 1.0) < p.patch_refresh_scale) continue;
+    const auto predicted = ProjectFeature(x, tilt, camera_, k, track.p_ned);
+    if (!predicted) continue;
+    auto patch = CapturePatch(image, predicted->uv_px, params_.extraction.patch_size_px, x, tilt);
+    if (patch) track.patch = std::move(*patch);
+  }
 }
 
 FeatureReport& VisionSensor::ReportOf(int id) {
@@ -177,8 +209,9 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
     if (!Inside(box, image)) continue;
     const Eigen::Vector2d centre = CentreOf(box.tl(), tw, th);
     const auto p_ned = GroundPointOfPixel(observer_->x(), tilt, camera_, k, centre);
-    if (!p_ned) continue;
-    Track track{next_id_++, *p_ned, MakeTemplate(image(box).clone(), params_.ncc.Mode()), 0};
+    auto patch = CapturePatch(image, centre, params_.extraction.patch_size_px, observer_->x(), tilt);
+    if (!p_ned || !patch) continue;
+    Track track{next_id_++, *p_ned, std::move(*patch), 0};
     FeatureReport report;
     report.id = track.id;
     report.status = FeatureStatus::kNew;
@@ -220,8 +253,10 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.parity);
   const cv::Mat image = AsMat(field);
   const std::vector<Match> matches = MatchTracks(image, k, tilt);
-  const int used = UpdateWithMatches(matches);
+  const std::vector<bool> used_tracks = UpdateWithMatches(matches);
+  const int used = static_cast<int>(std::count(used_tracks.begin(), used_tracks.end(), true));
   if (used > 0) last_used_us_ = t_us;
+  RefreshPatches(image, k, tilt, used_tracks);
   DropMissedTracks();
   AddFeatures(image, k, tilt);
   return MakeEstimate(t_us, used);

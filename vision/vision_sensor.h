@@ -9,6 +9,7 @@
 #include "core/camera_model.h"
 #include "core/signals.h"
 #include "vision/extraction.h"
+#include "vision/feature_patch.h"
 #include "vision/ncc.h"
 #include "vision/observer.h"
 
@@ -24,12 +25,19 @@ struct TrackingParams {
   /// New features are placed only while the height is known this well: a feature's world
   /// position inherits the height error at its placement (the map's scale).
   double placement_height_sigma_m{0.08};
+  /// A used feature's patch is captured anew (at its predicted pixel) once the view has turned
+  /// this much since, or its scale changed by this share, on a match at least this good.
+  double patch_refresh_rotation_deg{15.0};
+  double patch_refresh_scale{0.1};
+  double patch_refresh_min_peak{0.9};
 
   template <class V>
   void Visit(V& v) {
     v("target_features", target_features); v("min_peak", min_peak); v("max_misses", max_misses);
     v("new_feature_spacing_px", new_feature_spacing_px); v("lost_after_s", lost_after_s);
     v("placement_height_sigma_m", placement_height_sigma_m);
+    v("patch_refresh_rotation_deg", patch_refresh_rotation_deg); v("patch_refresh_scale", patch_refresh_scale);
+    v("patch_refresh_min_peak", patch_refresh_min_peak);
   }
   std::vector<std::string> Validate() const;
 };
@@ -79,8 +87,9 @@ class VisionSensor {
   struct Track {
     int id;
     Eigen::Vector3d p_ned;
-    NccTemplate templ;
+    FeaturePatch patch;  ///< its appearance; each cycle's template is warped from it
     int misses{0};
+    double peak{0};      ///< of the last match
   };
   struct Match {
     size_t track;
@@ -90,8 +99,10 @@ class VisionSensor {
   bool Initialize(TimeUs t_us);
   void ApplyAidingMeasurements();
   std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
-  int UpdateWithMatches(const std::vector<Match>& matches);
+  std::vector<bool> UpdateWithMatches(const std::vector<Match>& matches);
   void DropMissedTracks();
+  void RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
+                      const std::vector<bool>& used);
   FeatureReport& ReportOf(int id);
   void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
   NavEstimate MakeEstimate(TimeUs t_us, int used) const;
