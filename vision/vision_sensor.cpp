@@ -30,7 +30,7 @@ bool Inside(const cv::Rect& box, const cv::Mat& image) {
 
 std::vector<std::string> TrackingParams::Validate() const {
   config::Problems p;
-  p.Require(target_features >= 1 && target_features <= 64, "target_features", "must be in 1..64");
+  p.Require(target_features >= 1 && target_features <= 256, "target_features", "must be in 1..256");
   p.Require(min_peak > 0 && min_peak < 1, "min_peak", "must be in (0, 1)");
   p.Require(max_misses >= 0, "max_misses", "must be >= 0");
   p.Require(new_feature_spacing_px >= 0, "new_feature_spacing_px", "must be >= 0");
