@@ -1,0 +1,173 @@
+// The vision sensor open loop: fields rendered along prescribed trajectories (the truth known
+// exactly), the attitude reference and radar altimeter sampled from the same truth through
+// their models (noise and turn-on biases), the estimate compared with the truth at each
+// field's exposure. No controller: what is measured is vision's own error through hover, a
+// 90 deg yaw turn, a climb, a translation and occluders.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "core/rotation.h"
+#include "hil/simulation.h"
+#include "scenes/renderer.h"
+#include "sim/sensors.h"
+#include "vision/vision_sensor.h"
+
+namespace heli::hil {
+namespace {
+
+constexpr double kVisionPeriodS = 0.04;  // the paper's 40 ms cycle
+constexpr double kExposureS = 0.002;
+constexpr std::uint64_t kSeed = 3;
+
+// The prescribed motion: the CG's position and the attitude at time t.
+struct Motion {
+  std::function<Eigen::Vector3d(double)> p_ned;
+  std::function<double(double)> psi{[](double) { return 0.0; }};
+  Eigen::Vector2d tilt_rad{Eigen::Vector2d::Zero()};  ///< roll, pitch (held)
+};
+
+TruthState TruthAt(const Motion& m, double t_s) {
+  TruthState truth;
+  truth.t_us = UsFromSeconds(t_s);
+  truth.p_ned = m.p_ned(t_s);
+  truth.q_body_to_ned = QuatFromEuler321({m.psi(t_s), m.tilt_rad.y(), m.tilt_rad.x()});
+  return truth;
+}
+
+struct OpenLoopRun {
+  std::vector<double> t_s, error_m;  // horizontal estimate error per cycle
+  std::vector<int> used;             // features used per cycle
+  double ErrorMax(double from_s = 0, double to_s = 1e9) const {
+    double m = 0;
+    for (size_t i = 0; i < t_s.size(); ++i) {
+      if (t_s[i] >= from_s && t_s[i] <= to_s) m = std::max(m, error_m[i]);
+    }
+    return m;
+  }
+  double ErrorRms() const {
+    double sum = 0;
+    for (const double e : error_m) sum += e * e;
+    return std::sqrt(sum / static_cast<double>(error_m.size()));
+  }
+  // First time at or after from_s with features in use.
+  double FirstUsedAfter(double from_s) const {
+    for (size_t i = 0; i < t_s.size(); ++i) {
+      if (t_s[i] >= from_s && used[i] > 0) return t_s[i];
+    }
+    return 1e9;
+  }
+  int MinUsed(double from_s, double to_s) const {
+    int m = 1 << 30;
+    for (size_t i = 0; i < t_s.size(); ++i) {
+      if (t_s[i] >= from_s && t_s[i] <= to_s) m = std::min(m, used[i]);
+    }
+    return m;
+  }
+};
+
+// Vision cycles every 40 ms over `duration_s`, each on an even field exposed over the last
+// 2 ms before it (as the loop: 50 fields/s, vision on every other one), the default camera.
+OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::SceneParams& scene = {}) {
+  const CameraGeometry camera;
+  const auto renderer = scenes::Renderer::Create(scene, camera, kSeed, scenes::RenderBackend::kSoftware,
+                                                 scenes::CameraEffects{});
+  vision::VisionSensor sensor(vision::VisionParams{}, camera, motion.p_ned(0).head<2>());
+  sim::AhrsModel ahrs(sim::AhrsParams{}, kSeed, 1.0 / kVisionPeriodS);
+  sim::AltimeterModel altimeter(sim::AltimeterParams{}, kSeed);
+  OpenLoopRun run;
+  for (double t = kVisionPeriodS; t <= duration_s + 1e-9; t += kVisionPeriodS) {
+    const TimeUs end_us = UsFromSeconds(t), start_us = end_us - UsFromSeconds(kExposureS);
+    const TruthState start = TruthAt(motion, SecondsFromUs(start_us)), end = TruthAt(motion, t);
+    const TruthState mid = TruthAt(motion, SecondsFromUs((start_us + end_us) / 2));
+    sensor.OnAhrs(ahrs.Sample(mid));
+    sensor.OnAltimeter(altimeter.Sample(mid));
+    const Image field = renderer->RenderField(
+        scenes::ExposureMotion{CameraPoseOf(start, camera), CameraPoseOf(end, camera)}, FieldParity::kEven, start_us,
+        end_us);
+    const NavEstimate nav = sensor.ProcessField(field);
+    run.t_s.push_back(t);
+    run.error_m.push_back((nav.p_ne - mid.p_ned.head<2>()).norm());
+    run.used.push_back(nav.features_used);
+  }
+  return run;
+}
+
+Eigen::Vector3d At20m(double) { return {2.0, -1.0, -20.0}; }
+
+// A shade from `side` covering `fraction` from start_s to end_s (0.25 s ramps).
+scenes::SceneParams Occluded(const std::string& side, double fraction, double start_s, double end_s, double soft_px) {
+  scenes::SceneParams scene;
+  scenes::ImageOccluderParams o;
+  o.side = side;
+  o.fraction = fraction;
+  o.start_s = start_s;
+  o.end_s = end_s;
+  o.ramp_s = 0.25;
+  o.edge_softness_px = soft_px;
+  o.radiance = 0.08;
+  scene.image_occluders = {o};
+  return scene;
+}
+
+TEST(VisionOpenLoopTest, HoverHoldsTheEstimateOnTheTruth) {
+  const OpenLoopRun run = RunOpenLoop({At20m}, 8.0);
+  // measured 0.021 m rms, 0.045 max: the AHRS tilt noise (0.05 deg at 20 m: 1.7 cm) dominates
+  EXPECT_LT(run.ErrorRms(), 0.05);
+  EXPECT_LT(run.ErrorMax(), 0.1);
+  EXPECT_GE(run.MinUsed(1.0, 8.0), 6);
+}
+
+TEST(VisionOpenLoopTest, YawTurnOf90DegAt15DegPerSecond) {
+  Motion m{At20m, [](double t) { return Rad(15.0) * std::clamp(t - 1.0, 0.0, 6.0); }};
+  const OpenLoopRun run = RunOpenLoop(m, 9.0);
+  EXPECT_LT(run.ErrorMax(), 0.15);  // measured 0.063 m
+  EXPECT_GE(run.MinUsed(1.0, 9.0), 6) << "templates turn with the view: features survive the turn";
+}
+
+TEST(VisionOpenLoopTest, ClimbOf10mAt1mPerSecond) {
+  Motion m{[](double t) { return Eigen::Vector3d(2.0, -1.0, -20.0 - std::clamp(t - 1.0, 0.0, 10.0)); }};
+  const OpenLoopRun run = RunOpenLoop(m, 12.0);
+  EXPECT_LT(run.ErrorMax(), 0.15);  // measured 0.059 m
+  EXPECT_GE(run.MinUsed(1.0, 12.0), 4);
+}
+
+// North at 2 m/s from 3 s, reached at 1 m/s^2 from 1 s: 20 m of ground pass under the camera.
+double NorthOfTranslation(double t) {
+  const double accelerating = std::clamp(t - 1.0, 0.0, 2.0), cruising = std::clamp(t - 3.0, 0.0, 8.0);
+  return 0.5 * accelerating * accelerating + 2.0 * cruising;
+}
+
+TEST(VisionOpenLoopTest, TranslationAt2mPerSecond) {
+  Motion m{[](double t) { return Eigen::Vector3d(2.0 + NorthOfTranslation(t), -1.0, -20.0); }};
+  const OpenLoopRun run = RunOpenLoop(m, 11.0);
+  // features pass through the view in ~8 s: the map is renewed all the time, and each new
+  // feature inherits the estimate's error then (visual odometry: the error grows with distance)
+  EXPECT_LT(run.ErrorMax(), 0.15);  // measured 0.051 m after 20 m
+  EXPECT_GE(run.MinUsed(1.0, 11.0), 4);
+}
+
+TEST(VisionOpenLoopTest, HalfTheImageCoveredFromEitherSide) {
+  for (const std::string side : {"left", "right"}) {
+    const OpenLoopRun run = RunOpenLoop({At20m}, 9.0, Occluded(side, 0.5, 2.0, 7.0, 30.0));
+    EXPECT_LT(run.ErrorMax(), 0.1) << side;  // measured 0.045 m
+    EXPECT_GE(run.MinUsed(1.0, 9.0), 2) << side << ": the other half keeps features";
+  }
+}
+
+TEST(VisionOpenLoopTest, TotalCoverFor2sCoastsAndReacquiresWithin1s) {
+  // fully covered from 2.25 s to 4.25 s (hard edge), gone at 4.5 s
+  const OpenLoopRun run = RunOpenLoop({At20m}, 8.0, Occluded("left", 1.0, 2.0, 4.5, 0.0));
+  EXPECT_EQ(run.MinUsed(2.3, 4.2), 0) << "nothing to see";
+  const double back_s = run.FirstUsedAfter(4.25);
+  EXPECT_LT(back_s - 4.5, 1.0) << "re-acquired within 1 s of the shade leaving";
+  // coasting on the last velocity estimate for 2 s (it drifts ~0.4 m: the constant-velocity
+  // model has nothing else to go on), then re-anchored on new features without a jump
+  EXPECT_LT(run.ErrorMax(), 1.0);  // measured 0.38 m
+  const auto at = [&](double t) { return run.ErrorMax(t - 0.02, t + 0.02); };
+  EXPECT_LT(std::abs(at(back_s) - at(back_s - 0.04)), 0.05) << "no jump at re-acquisition";
+}
+
+}  // namespace
+}  // namespace heli::hil
