@@ -106,6 +106,19 @@ void Suppress(cv::Mat& score, const std::vector<Eigen::Vector2d>& points_px, dou
   }
 }
 
+// Share of the candidate window centred at `centre` whose pixels are clipped (0 or 255).
+double ClippedShare(const cv::Mat& field, const Eigen::Vector2d& centre, const ExtractionParams& p) {
+  const cv::Rect box(static_cast<int>(std::lround(centre.x() - 0.5 * (p.candidate_width_px - 1))),
+                     static_cast<int>(std::lround(centre.y() - 0.5 * (p.candidate_height_px - 1))),
+                     p.candidate_width_px, p.candidate_height_px);
+  int clipped = 0;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const std::uint8_t* row = field.ptr<std::uint8_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) clipped += (row[x] == 0 || row[x] == 255) ? 1 : 0;
+  }
+  return static_cast<double>(clipped) / box.area();
+}
+
 // Offset of window i of n spread evenly over `slack` pixels (centred when alone).
 int Spread(int i, int n, int slack) {
   return n > 1 ? static_cast<int>(std::lround(static_cast<double>(i) * slack / (n - 1)))
@@ -170,6 +183,7 @@ std::vector<std::string> ExtractionParams::Validate() const {
   p.Require(search_height_px >= candidate_height_px, "search_height_px",
             "must be >= candidate_height_px");
   p.Require(min_separation_px >= 0, "min_separation_px", "must be >= 0");
+  p.Require(max_clipped_share >= 0 && max_clipped_share <= 1, "max_clipped_share", "must be in 0..1");
   return p.Take();
 }
 
@@ -195,11 +209,20 @@ std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const Extracti
   cv::Mat& score = workspace.score;
   Suppress(score, avoid_uv_px, avoid_radius_px, params);
   std::vector<Candidate> found;
+  constexpr int kTriesPerWindow = 3;  // past clipped spots to the window's next best
   for (const cv::Rect& window : AnchorWindows(range, params)) {
-    double best = 0;
-    cv::Point at;
-    cv::minMaxLoc(score(window), nullptr, &best, nullptr, &at);
-    if (best >= params.min_score) found.push_back({CentreOfAnchor(window.tl() + at, params), best});
+    for (int attempt = 0; attempt < kTriesPerWindow; ++attempt) {
+      double best = 0;
+      cv::Point at;
+      cv::minMaxLoc(score(window), nullptr, &best, nullptr, &at);
+      if (best < params.min_score) break;
+      const Eigen::Vector2d centre = CentreOfAnchor(window.tl() + at, params);
+      if (ClippedShare(field_u8, centre, params) <= params.max_clipped_share) {
+        found.push_back({centre, best});
+        break;
+      }
+      Suppress(score, {centre}, params.min_separation_px, params);
+    }
   }
   return RankAndSeparate(std::move(found), params.min_separation_px);
 }

@@ -39,6 +39,9 @@ struct ExtractionParams {
   int search_width_px{80};  ///< ... and so must the tracker's search window
   int search_height_px{52};
   double min_separation_px{20};  ///< between candidates (overlapping windows see the same point)
+  /// Candidates whose window holds more than this share of clipped pixels (0 or 255: glints,
+  /// a saturated sky) are passed over: their texture is cut off, not seen.
+  double max_clipped_share{0.2};
 
   template <class V>
   void Visit(V& v) {
@@ -61,6 +64,7 @@ struct ExtractionParams {
     v("search_width_px", search_width_px);
     v("search_height_px", search_height_px);
     v("min_separation_px", min_separation_px);
+    v("max_clipped_share", max_clipped_share);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
 };
@@ -81,7 +85,8 @@ struct ExtractionWorkspace {
 
 /// Candidates of one 8-bit field (CV_8UC1), best first: at most one per extraction window,
 /// none within avoid_radius_px of `avoid_uv_px` (features already tracked), none closer than
-/// min_separation_px to a better one, all with room for the patch and search window.
+/// min_separation_px to a better one, none on clipped areas (max_clipped_share), all with
+/// room for the patch and search window.
 std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const ExtractionParams& params,
                                          double edge_threshold,
                                          const std::vector<Eigen::Vector2d>& avoid_uv_px,

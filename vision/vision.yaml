@@ -26,6 +26,7 @@ extraction:
   search_width_px: 80        # ... and so must the search window
   search_height_px: 52
   min_separation_px: 20
+  max_clipped_share: 0.2     # candidates with more clipped pixels (0 or 255: glints, saturation) are passed over
 observer:
   horizontal_accel_noise: 0.6   # white-acceleration process noise [m/s^2/sqrt(Hz)]: hover manoeuvring
   vertical_accel_noise: 0.4

@@ -101,6 +101,31 @@ TEST(ExtractionTest, CandidatesLandOnRectangleCorners) {
   }
 }
 
+TEST(ExtractionTest, PassesOverCornersOfClippedAreas) {
+  // GIVEN the rectangles' field with the middle one clipped white (a glint: 255, no texture)
+  RectangleField f;
+  const cv::Rect glint = f.rects[1];
+  f.image(glint).setTo(255);
+  // WHEN candidates are extracted with and without the clipped-share rule
+  ExtractionParams off;
+  off.max_clipped_share = 1.0;
+  const std::vector<Candidate> with_rule = Extract(f.image);
+  const std::vector<Candidate> without_rule =
+      ExtractCandidates(f.image, off, off.edge_threshold, {}, 0);
+  // THEN without it the glint's corners are candidates, with it none is (a corner window
+  // holds a quarter of clipped pixels), and the other rectangles' corners still are
+  const auto on_glint = [&](const std::vector<Candidate>& found) {
+    return std::count_if(found.begin(), found.end(), [&](const Candidate& c) {
+      return std::abs(c.uv_px.x() - glint.x) < 20 || std::abs(c.uv_px.x() - (glint.x + glint.width)) < 20
+                 ? std::abs(c.uv_px.y() - glint.y) < 20 || std::abs(c.uv_px.y() - (glint.y + glint.height)) < 20
+                 : false;
+    });
+  };
+  EXPECT_GE(on_glint(without_rule), 2);
+  EXPECT_EQ(on_glint(with_rule), 0);
+  EXPECT_GE(static_cast<int>(with_rule.size()), 6);
+}
+
 TEST(ExtractionTest, NothingOnStraightEdgesOrFlatField) {
   for (double angle_deg : {0.0, 90.0, 30.0, 67.0}) {
     // GIVEN a field crossed by one long straight edge
