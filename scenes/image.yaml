@@ -26,7 +26,7 @@ lighting:
     scale_m: 300.0          # typical cloud size [m]
     velocity_ne_mps: [4.0, 2.0]  # drift with the wind aloft [m/s]
     edge_width: 0.3         # penumbra width, as a share of the pattern's contrast
-  brightness_changes: []    # [{at_s, factor <= 1}, ...]: linear between, held outside
+  brightness_changes: []    # [{at_s, factor 0..4}, ...]: linear between, held outside; above full scale the CCD clips
 image_occluders: []         # shades in front of the lens: [{side, start_s, end_s, ramp_s, fraction, edge_softness_px, radiance}]
 objects: []                 # flat objects (targets, markings): see scenes/moving_target.yaml
 boxes: []                   # 3-D boxes standing on the ground (cars, buildings): see scenes/moving_target.yaml

@@ -33,8 +33,8 @@ std::vector<std::string> CloudParams::Validate() const {
 std::vector<std::string> BrightnessChange::Validate() const {
   config::Problems p;
   p.Require(std::isfinite(at_s) && at_s >= 0, "at_s", "must be >= 0");
-  // The light pass multiplies into an 8-bit target: it can dim, not brighten (raise `brightness`).
-  p.Require(std::isfinite(factor) && factor >= 0 && factor <= 1, "factor", "must be in 0..1");
+  // Above 1 the sun comes out brighter than `brightness`: what exceeds full scale clips in the CCD.
+  p.Require(std::isfinite(factor) && factor >= 0 && factor <= 4, "factor", "must be in 0..4");
   return p.Take();
 }
 

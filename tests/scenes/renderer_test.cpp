@@ -94,7 +94,7 @@ TEST_F(RendererTest, DrawsTheLensDistortionOutToTheCorners) {
                               {0, h / 2 - kPatchH / 2, kPatchW, kPatchH}, {w / 2 - kPatchW / 2, 0, kPatchW, kPatchH}};
   for (const cv::Rect& r : patches) {
     const test_util::ShiftFit fit = MeasureShift(reference(r).clone(), image(r).clone());
-    // THEN they coincide there too: the view grid draws the distortion, not just the pinhole
+    // THEN they coincide there too: every pixel's ray goes through the lens, not just the pinhole
     EXPECT_NEAR(fit.shift_px.x, 0.0, kGeometryTolerancePx) << r;
     EXPECT_NEAR(fit.shift_px.y, 0.0, kGeometryTolerancePx) << r;
     EXPECT_GT(fit.ncc, kMinMatchNcc) << r;
