@@ -62,7 +62,15 @@ void OrientationPlanes(const cv::Mat& gx, const cv::Mat& gy, double threshold, c
   }
 }
 
-// The meeting score (smaller eigenvalue of the weighted orientation tensor) at every pixel.
+// The meeting score from the Gaussian-weighted sums of the planes: weight n, vector (c, s).
+float Score(float n, float c, float s) { return std::max(0.0f, 0.5f * (n - std::sqrt(c * c + s * s))); }
+
+int KernelSize(double sigma_px) { return 2 * static_cast<int>(std::ceil(3 * sigma_px)) + 1; }
+
+// The meeting score (smaller eigenvalue of the weighted orientation tensor) on a grid of every
+// other pixel: the planes averaged over 2 x 2 pixels, then blurred by sigma / 2 (the blur of
+// a quarter of the pixels, a quarter of the cost; RefinedScore gives full-resolution values).
+// Score pixel (i, j) is the mean of field pixels (2i..2i+1, 2j..2j+1).
 void MeetingScore(const cv::Mat& field, const ExtractionParams& p, double threshold,
                   ExtractionWorkspace& ws) {
   const cv::Mat* smooth = &field;
@@ -73,27 +81,83 @@ void MeetingScore(const cv::Mat& field, const ExtractionParams& p, double thresh
   cv::Sobel(*smooth, ws.gx, CV_16S, 1, 0, 3);
   cv::Sobel(*smooth, ws.gy, CV_16S, 0, 1, 3);
   OrientationPlanes(ws.gx, ws.gy, threshold, ws.planes);
-  const int ksize = 2 * static_cast<int>(std::ceil(3 * p.meet_sigma_px)) + 1;
-  for (cv::Mat& plane : ws.planes) {
-    cv::GaussianBlur(plane, plane, cv::Size(ksize, ksize), p.meet_sigma_px, p.meet_sigma_px,
-                     cv::BORDER_REPLICATE);
+  const double half_sigma = 0.5 * p.meet_sigma_px;
+  const cv::Size half_size(field.cols / 2, field.rows / 2);
+  for (int i = 0; i < 3; ++i) {
+    cv::resize(ws.planes[i], ws.half[i], half_size, 0, 0, cv::INTER_AREA);
+    const int k = KernelSize(half_sigma);
+    cv::GaussianBlur(ws.half[i], ws.half[i], cv::Size(k, k), half_sigma, half_sigma, cv::BORDER_REPLICATE);
   }
-  cv::magnitude(ws.planes[1], ws.planes[2], ws.score);  // |(sum w cos 2t, sum w sin 2t)|
+  ws.score.create(half_size, CV_32F);
   for (int y = 0; y < ws.score.rows; ++y) {
-    const float* n = ws.planes[0].ptr<float>(y);
+    const float* n = ws.half[0].ptr<float>(y);
+    const float* c = ws.half[1].ptr<float>(y);
+    const float* s = ws.half[2].ptr<float>(y);
     float* out = ws.score.ptr<float>(y);
-    for (int x = 0; x < ws.score.cols; ++x) out[x] = std::max(0.0f, 0.5f * (n[x] - out[x]));
+    for (int x = 0; x < ws.score.cols; ++x) out[x] = Score(n[x], c[x], s[x]);
   }
+  ws.kernel = cv::getGaussianKernel(KernelSize(p.meet_sigma_px), p.meet_sigma_px, CV_32F);
 }
 
-// Zeroes the score of every candidate whose centre is within radius_px of a point.
+// The full-resolution score at field pixel `at`: the planes' sums under the separable
+// Gaussian (GaussianBlur's kernel, the border replicated), at that one pixel.
+float RefinedScore(const ExtractionWorkspace& ws, cv::Point at) {
+  const int r = ws.kernel.rows / 2;
+  const float* k = ws.kernel.ptr<float>(0);
+  float sums[3] = {0, 0, 0};
+  for (int dy = -r; dy <= r; ++dy) {
+    const int y = std::clamp(at.y + dy, 0, ws.planes[0].rows - 1);
+    float row[3] = {0, 0, 0};
+    for (int dx = -r; dx <= r; ++dx) {
+      const int x = std::clamp(at.x + dx, 0, ws.planes[0].cols - 1);
+      for (int i = 0; i < 3; ++i) row[i] += k[dx + r] * ws.planes[i].at<float>(y, x);
+    }
+    for (int i = 0; i < 3; ++i) sums[i] += k[dy + r] * row[i];
+  }
+  return Score(sums[0], sums[1], sums[2]);
+}
+
+// The full-resolution maximum of `window` (in anchor pixels) nearest the coarse maximum at
+// half-resolution pixel `coarse`: the best of the 4 pixels it averages and their neighbours,
+// then uphill to a local maximum inside the window.
+std::pair<cv::Point, float> Refine(const ExtractionWorkspace& ws, const cv::Rect& window, cv::Point coarse) {
+  std::pair<cv::Point, float> best{cv::Point(-1, -1), -1.0f};
+  const auto consider = [&](cv::Point at) {
+    if (!window.contains(at)) return;
+    const float score = RefinedScore(ws, at);
+    if (score > best.second) best = {at, score};
+  };
+  for (int y = 2 * coarse.y - 1; y <= 2 * coarse.y + 2; ++y) {
+    for (int x = 2 * coarse.x - 1; x <= 2 * coarse.x + 2; ++x) consider({x, y});
+  }
+  constexpr int kMaxSteps = 8;  // a maximum lies within a pixel or two of the coarse one
+  for (int step = 0; step < kMaxSteps && best.second >= 0; ++step) {
+    const cv::Point from = best.first;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) consider(from + cv::Point(dx, dy));
+    }
+    if (best.first == from) break;
+  }
+  return best;
+}
+
+// The half-resolution pixels whose field pixels all lie in `window` (at least one).
+cv::Rect HalfOf(const cv::Rect& window, cv::Size half_size) {
+  const int x0 = (window.x + 1) / 2, y0 = (window.y + 1) / 2;
+  const int x1 = std::max(x0, (window.x + window.width) / 2 - 1), y1 = std::max(y0, (window.y + window.height) / 2 - 1);
+  return cv::Rect(cv::Point(x0, y0), cv::Point(std::min(x1, half_size.width - 1) + 1, std::min(y1, half_size.height - 1) + 1));
+}
+
+// Zeroes the (half-resolution) score of every candidate whose centre is within radius_px of a
+// point: half-resolution pixel (i, j) stands for the anchors around (2i + 0.5, 2j + 0.5).
 void Suppress(cv::Mat& score, const std::vector<Eigen::Vector2d>& points_px, double radius_px,
               const ExtractionParams& p) {
   const Eigen::Vector2d anchor_minus_centre =
       Eigen::Vector2d(AnchorOffset(p).x, AnchorOffset(p).y) - CentreOfAnchor(AnchorOffset(p), p);
+  radius_px *= 0.5;
   for (const Eigen::Vector2d& point : points_px) {
     const Eigen::Vector2d a =
-        point + anchor_minus_centre;  // the anchor of a candidate centred there
+        0.5 * (point + anchor_minus_centre) - Eigen::Vector2d(0.25, 0.25);  // the anchor there, half resolution
     const int x0 = std::max(0, static_cast<int>(std::floor(a.x() - radius_px)));
     const int x1 = std::min(score.cols - 1, static_cast<int>(std::ceil(a.x() + radius_px)));
     const int y0 = std::max(0, static_cast<int>(std::floor(a.y() - radius_px)));
@@ -211,12 +275,15 @@ std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const Extracti
   std::vector<Candidate> found;
   constexpr int kTriesPerWindow = 3;  // past clipped spots to the window's next best
   for (const cv::Rect& window : AnchorWindows(range, params)) {
+    const cv::Rect half = HalfOf(window, score.size());
     for (int attempt = 0; attempt < kTriesPerWindow; ++attempt) {
-      double best = 0;
+      double coarse = 0;
       cv::Point at;
-      cv::minMaxLoc(score(window), nullptr, &best, nullptr, &at);
+      cv::minMaxLoc(score(half), nullptr, &coarse, nullptr, &at);
+      if (coarse <= 0) break;
+      const auto [anchor, best] = Refine(workspace, window, half.tl() + at);
       if (best < params.min_score) break;
-      const Eigen::Vector2d centre = CentreOfAnchor(window.tl() + at, params);
+      const Eigen::Vector2d centre = CentreOfAnchor(anchor, params);
       if (ClippedShare(field_u8, centre, params) <= params.max_clipped_share) {
         found.push_back({centre, best});
         break;
@@ -225,6 +292,11 @@ std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const Extracti
     }
   }
   return RankAndSeparate(std::move(found), params.min_separation_px);
+}
+
+std::vector<cv::Rect> ExtractionWindows(cv::Size size, const ExtractionParams& params) {
+  const TopLeftRange range = Admissible(size, params);
+  return range.empty() ? std::vector<cv::Rect>{} : AnchorWindows(range, params);
 }
 
 double AdaptThreshold(double threshold, int features_tracked, const ExtractionParams& params) {

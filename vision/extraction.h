@@ -79,8 +79,11 @@ struct Candidate {
 /// Field-sized buffers ExtractCandidates reuses when given the same workspace again (fresh
 /// ones each call cost page faults: about a millisecond per field). Contents are scratch.
 struct ExtractionWorkspace {
-  cv::Mat smooth, gx, gy, score;
-  cv::Mat planes[3];
+  cv::Mat smooth, gx, gy;
+  cv::Mat planes[3];  ///< weight and doubled-angle vector per field pixel
+  cv::Mat half[3];    ///< the planes at half resolution, blurred
+  cv::Mat score;      ///< the meeting score at half resolution
+  cv::Mat kernel;     ///< the full-resolution Gaussian, for the refinement
 };
 
 /// Candidates of one 8-bit field (CV_8UC1), best first: at most one per extraction window,
@@ -97,6 +100,11 @@ std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const Extracti
                                          double edge_threshold,
                                          const std::vector<Eigen::Vector2d>& avoid_uv_px,
                                          double avoid_radius_px, ExtractionWorkspace& workspace);
+
+/// The extraction windows of a field of `size`, as rectangles of anchor pixels (a candidate's
+/// anchor is the pixel right of and below its centre, for even sizes: centre + half a pixel);
+/// each proposes the best candidate anchored inside it.
+std::vector<cv::Rect> ExtractionWindows(cv::Size size, const ExtractionParams& params);
 
 /// The next edge threshold: lower (by edge_threshold_step) when fewer than features_few are
 /// tracked, higher when more than features_many, within [edge_threshold_min, edge_threshold_max].

@@ -191,6 +191,49 @@ TEST(ExtractionTest, CandidatesAreRankedSeparatedAndFitTheirWindows) {
   }
 }
 
+TEST(ExtractionTest, CoarseToFineSearchFindsFullResolutionScoreMaxima) {
+  // GIVEN a textured field, extracted through a workspace (which keeps the orientation planes)
+  std::mt19937 gen(23);
+  cv::Mat coarse(kFieldH / 6, kFieldW / 6, CV_8UC1);
+  for (int i = 0; i < static_cast<int>(coarse.total()); ++i) coarse.data[i] = static_cast<std::uint8_t>(gen() >> 24);
+  cv::Mat field;
+  cv::resize(coarse, field, cv::Size(kFieldW, kFieldH), 0, 0, cv::INTER_CUBIC);
+  AddNoise(field, 3);
+  const ExtractionParams params;
+  ExtractionWorkspace ws;
+  const std::vector<Candidate> found = ExtractCandidates(field, params, params.edge_threshold, {}, 0, ws);
+  ASSERT_GE(found.size(), 10u);
+  // WHEN the score is computed the plain way: every plane blurred at full resolution
+  cv::Mat1f blurred[3];
+  const int k = 2 * static_cast<int>(std::ceil(3 * params.meet_sigma_px)) + 1;
+  for (int i = 0; i < 3; ++i) {
+    cv::GaussianBlur(ws.planes[i], blurred[i], cv::Size(k, k), params.meet_sigma_px, params.meet_sigma_px,
+                     cv::BORDER_REPLICATE);
+  }
+  const auto score = [&](int x, int y) {
+    const double c = blurred[1](y, x), s = blurred[2](y, x);
+    return std::max(0.0, 0.5 * (blurred[0](y, x) - std::sqrt(c * c + s * s)));
+  };
+  // THEN each candidate's score is that score at its anchor pixel (the centre plus half a
+  // pixel, for even sizes), and a local maximum of it in an extraction window that holds it
+  const std::vector<cv::Rect> windows = ExtractionWindows(field.size(), params);
+  for (const Candidate& c : found) {
+    const cv::Point a(static_cast<int>(std::lround(c.uv_px.x() + 0.5)), static_cast<int>(std::lround(c.uv_px.y() + 0.5)));
+    EXPECT_NEAR(c.score, score(a.x, a.y), 1e-5) << c.uv_px.transpose();
+    const bool local_maximum = std::any_of(windows.begin(), windows.end(), [&](const cv::Rect& w) {
+      if (!w.contains(a)) return false;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const cv::Point n = a + cv::Point(dx, dy);
+          if (w.contains(n) && score(n.x, n.y) > c.score + 1e-5) return false;
+        }
+      }
+      return true;
+    });
+    EXPECT_TRUE(local_maximum) << c.uv_px.transpose();
+  }
+}
+
 TEST(ExtractionTest, RepeatableAndWorkspaceChangesNothing) {
   // GIVEN the rectangles and a workspace used for an unrelated field first
   const RectangleField f;
