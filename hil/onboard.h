@@ -15,7 +15,10 @@ class Onboard {
           const control::PositionHoldParams& control, const control::DesignPoint& design,
           const control::Reference& reference);
 
-  void OnImu(const ImuSample& s) { imu_ = s; }
+  void OnImu(const ImuSample& s) {
+    imu_ = s;
+    vision_.OnImu(s);
+  }
   void OnAhrs(const AhrsSample& s);
   void OnAltimeter(const AltimeterSample& s) { vision_.OnAltimeter(s); }
   /// One vision cycle on the latest field; the estimate leaves with its image time.

@@ -32,7 +32,57 @@ std::vector<std::string> ObserverParams::Validate() const {
   p.Require(gate_chi2 > 0, "gate_chi2", "must be > 0");
   p.Require(initial_position_sigma_m > 0, "initial_position_sigma_m", "must be > 0");
   p.Require(initial_velocity_sigma_mps > 0, "initial_velocity_sigma_mps", "must be > 0");
+  p.Require(mode == "seed" || mode == "extended", "mode", "must be seed or extended (got \"" + mode + "\")");
+  p.Require(imu_accel_noise > 0, "imu_accel_noise", "must be > 0");
+  p.Require(imu_bias_walk >= 0, "imu_bias_walk", "must be >= 0");
+  p.Require(initial_bias_sigma > 0, "initial_bias_sigma", "must be > 0");
+  p.Require(imu_yaw_rate_noise_dps > 0, "imu_yaw_rate_noise_dps", "must be > 0");
   return p.Take();
+}
+
+namespace {
+
+constexpr double kGravity = 9.80665;  // [m/s^2], NED down
+
+// The NED acceleration the IMU's specific force implies, less the bias.
+Eigen::Vector3d AccelerationNed(const FilterVector& x, const Eigen::Vector3d& f_body, const TiltAngles& tilt) {
+  return BodyToNed(x[kHeading], tilt) * (f_body - x.tail<3>()) + Eigen::Vector3d(0, 0, kGravity);
+}
+
+}  // namespace
+
+FilterVector PropagateImu(const FilterVector& x, const Eigen::Vector3d& f_body, const TiltAngles& tilt, double dt) {
+  const Eigen::Vector3d a_ned = AccelerationNed(x, f_body, tilt);
+  const Eigen::Vector3d a(a_ned.x(), a_ned.y(), -a_ned.z());  // north, east, up
+  FilterVector next = x;
+  for (int i = 0; i < 3; ++i) {
+    next[kNorth + i] += x[kNorthRate + i] * dt + 0.5 * a[i] * dt * dt;
+    next[kNorthRate + i] += a[i] * dt;
+  }
+  next[kHeading] += x[kHeadingRate] * dt;
+  return next;
+}
+
+FilterMatrix PropagateImuJacobian(const FilterVector& x, const Eigen::Vector3d& f_body, const TiltAngles& tilt,
+                                  double dt) {
+  const Eigen::Matrix3d r = BodyToNed(x[kHeading], tilt);
+  // d(a_ned)/d(psi) = e_z x (R (f - b)); d(a_ned)/d(b) = -R. Up flips the third row.
+  Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
+  flip(2, 2) = -1.0;
+  const Eigen::Vector3d da_dpsi = flip * Skew(Eigen::Vector3d::UnitZ()) * (r * (f_body - x.tail<3>()));
+  const Eigen::Matrix3d da_db = -flip * r;
+  FilterMatrix f = FilterMatrix::Identity();
+  for (int i = 0; i < 3; ++i) f(kNorth + i, kNorthRate + i) = dt;
+  f(kHeading, kHeadingRate) = dt;
+  f.block<3, 1>(kNorth, kHeading) = 0.5 * dt * dt * da_dpsi;
+  f.block<3, 1>(kNorthRate, kHeading) = dt * da_dpsi;
+  f.block<3, 3>(kNorth, kBiasX) = 0.5 * dt * dt * da_db;
+  f.block<3, 3>(kNorthRate, kBiasX) = dt * da_db;
+  return f;
+}
+
+double HeadingRateOfBodyRates(const Eigen::Vector3d& omega_body, const TiltAngles& tilt) {
+  return (omega_body.y() * std::sin(tilt.phi) + omega_body.z() * std::cos(tilt.phi)) / std::cos(tilt.theta);
 }
 
 CameraPoseEstimate CameraPoseFromState(const StateVector& x, const TiltAngles& tilt,
@@ -96,19 +146,68 @@ std::optional<Eigen::Vector3d> GroundPointOfPixel(const StateVector& x, const Ti
 }
 
 Observer::Observer(const ObserverParams& params, const StateVector& x0, TimeUs t0_us)
-    : params_(params), x_(x0), t_us_(t0_us) {
+    : params_(params), mode_(params.Mode()), t_us_(t0_us) {
+  x_.setZero();
+  x_.head<8>() = x0;
   // North and east start at the known start point; height and heading come from one
-  // radio-height and one AHRS sample, so they start with those sensors' uncertainty.
+  // radio-height and one AHRS sample, so they start with those sensors' uncertainty. The
+  // seed mode's bias is no state: zero, without variance, coupled to nothing.
   p_.setZero();
   const double sp = params_.initial_position_sigma_m;
   const double sv = params_.initial_velocity_sigma_mps;
+  const double sb = mode_ == ObserverMode::kExtended ? params_.initial_bias_sigma : 0.0;
   p_.diagonal() << sp * sp, sp * sp, std::pow(params_.height_noise_m, 2), std::pow(Rad(params_.heading_noise_deg), 2),
-      sv * sv, sv * sv, sv * sv, std::pow(Rad(1.0), 2);
+      sv * sv, sv * sv, sv * sv, std::pow(Rad(1.0), 2), sb * sb, sb * sb, sb * sb;
 }
 
 void Observer::Predict(TimeUs t_us) {
   if (t_us <= t_us_) return;
   const double dt = SecondsFromUs(t_us - t_us_);
+  if (mode_ == ObserverMode::kExtended) {
+    PredictExtended(dt);
+  } else {
+    PredictSeed(dt);
+  }
+  x_[kHeading] = WrapPi(x_[kHeading]);
+  t_us_ = t_us;
+}
+
+void Observer::PredictWithImu(const ImuSample& imu, const TiltAngles& tilt) {
+  if (mode_ != ObserverMode::kExtended || !imu.valid) return;
+  Predict(imu.t_us);  // with the force held since the last sample
+  f_body_ = imu.f_body;
+  tilt_ = tilt;
+}
+
+void Observer::PredictExtended(double dt) {
+  const FilterMatrix f = PropagateImuJacobian(x_, f_body_, tilt_, dt);
+  x_ = PropagateImu(x_, f_body_, tilt_, dt);
+  // White acceleration noise on each velocity (the accelerometer's), white heading
+  // acceleration on the heading rate, a random walk of the bias.
+  FilterMatrix q = FilterMatrix::Zero();
+  const double qa = std::pow(params_.imu_accel_noise, 2), qy = std::pow(params_.yaw_accel_noise, 2);
+  const int axes[4] = {kNorth, kEast, kHeight, kHeading};
+  for (int n = 0; n < 4; ++n) {
+    const int i = axes[n];
+    const double qi = n < 3 ? qa : qy;
+    q(i, i) = qi * dt * dt * dt / 3.0;
+    q(i, i + 4) = q(i + 4, i) = qi * dt * dt / 2.0;
+    q(i + 4, i + 4) = qi * dt;
+  }
+  for (int i = kBiasX; i <= kBiasZ; ++i) q(i, i) = std::pow(params_.imu_bias_walk, 2) * dt;
+  p_ = f * p_ * f.transpose() + q;
+}
+
+void Observer::UpdateHeadingRate(double psi_rate) {
+  if (mode_ != ObserverMode::kExtended) return;
+  Eigen::Matrix<double, 1, 8> h = Eigen::Matrix<double, 1, 8>::Zero();
+  h(0, kHeadingRate) = 1.0;
+  const Eigen::Matrix<double, 1, 1> innovation(psi_rate - x_[kHeadingRate]);
+  const Eigen::Matrix<double, 1, 1> r(std::pow(Rad(params_.imu_yaw_rate_noise_dps), 2));
+  Update(h, innovation, r);
+}
+
+void Observer::PredictSeed(double dt) {
   StateMatrix f = StateMatrix::Identity();
   for (int i = 0; i < 4; ++i) f(i, i + 4) = dt;
   // Discrete white-noise acceleration model per axis: Q = q [dt^3/3 dt^2/2; dt^2/2 dt].
@@ -122,21 +221,21 @@ void Observer::Predict(TimeUs t_us) {
     q(i, i + 4) = q(i + 4, i) = q_axis[i] * dt * dt / 2.0;
     q(i + 4, i + 4) = q_axis[i] * dt;
   }
-  x_ = f * x_;
-  x_[kHeading] = WrapPi(x_[kHeading]);
-  p_ = f * p_ * f.transpose() + q;
-  t_us_ = t_us;
+  x_.head<8>() = f * x_.head<8>();
+  p_.topLeftCorner<8, 8>() = f * p_.topLeftCorner<8, 8>() * f.transpose() + q;
 }
 
-void Observer::Update(const Eigen::Ref<const Eigen::MatrixXd>& h,
+void Observer::Update(const Eigen::Ref<const Eigen::MatrixXd>& h8,
                       const Eigen::Ref<const Eigen::VectorXd>& innovation,
                       const Eigen::Ref<const Eigen::MatrixXd>& r) {
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(h8.rows(), kFilterStates);
+  h.leftCols(h8.cols()) = h8;
   const Eigen::MatrixXd s = h * p_ * h.transpose() + r;
   const Eigen::MatrixXd k = p_ * h.transpose() * s.inverse();
   x_ += k * innovation;
   x_[kHeading] = WrapPi(x_[kHeading]);
   // Joseph form: stays symmetric positive definite under round-off.
-  const StateMatrix i_kh = StateMatrix::Identity() - k * h;
+  const FilterMatrix i_kh = FilterMatrix::Identity() - k * h;
   p_ = i_kh * p_ * i_kh.transpose() + k * r * k.transpose();
   p_ = 0.5 * (p_ + p_.transpose()).eval();
 }
@@ -160,7 +259,8 @@ void Observer::UpdateHeading(double psi) {
 double Observer::FeatureNis(const FeatureMeasurement& m) const {
   const Eigen::Vector2d nu = m.uv_px - m.predicted.uv_px;
   const double tilt_var = std::pow(Rad(params_.tilt_noise_deg), 2);
-  const Eigen::Matrix2d s = m.predicted.h * p_ * m.predicted.h.transpose() +
+  const StateMatrix p = p_.topLeftCorner<8, 8>();
+  const Eigen::Matrix2d s = m.predicted.h * p * m.predicted.h.transpose() +
                             tilt_var * m.predicted.h_tilt * m.predicted.h_tilt.transpose() +
                             Eigen::Matrix2d::Identity() * std::pow(params_.pixel_noise_px, 2);
   return nu.dot(s.ldlt().solve(nu));

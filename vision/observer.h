@@ -4,11 +4,13 @@
 // world coordinates, aided by radio height, pitch, roll and heading.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/camera_model.h"
+#include "core/signals.h"
 #include "core/time.h"
 
 namespace heli::vision {
@@ -18,6 +20,20 @@ using StateVector = Eigen::Matrix<double, 8, 1>;
 using StateMatrix = Eigen::Matrix<double, 8, 8>;
 
 enum StateIndex { kNorth = 0, kEast, kHeight, kHeading, kNorthRate, kEastRate, kHeightRate, kHeadingRate };
+
+/// The filter's own state: the 8 above and the accelerometer's bias in body axes (x, y, z),
+/// which only the extended mode estimates (the seed mode holds it at zero, uncoupled).
+constexpr int kFilterStates = 11;
+enum BiasIndex { kBiasX = 8, kBiasY, kBiasZ };
+using FilterVector = Eigen::Matrix<double, kFilterStates, 1>;
+using FilterMatrix = Eigen::Matrix<double, kFilterStates, kFilterStates>;
+
+/// How the observer predicts between images.
+enum class ObserverMode : std::uint8_t {
+  kSeed,      ///< the paper's: constant velocity and heading rate, driven by white noise
+  kExtended,  ///< the IMU's specific force (less the estimated bias) drives the velocities;
+              ///< its rates measure the heading rate
+};
 
 /// Noise and gating of the observer (vision/vision.yaml, `observer`).
 struct ObserverParams {
@@ -31,6 +47,13 @@ struct ObserverParams {
   double gate_chi2{13.8};              ///< per-feature innovation gate, 2 dof (99.9 %)
   double initial_position_sigma_m{0.05};  ///< of north and east at the start point
   double initial_velocity_sigma_mps{0.3};
+  std::string mode{"seed"};                ///< seed or extended (ObserverMode)
+  double imu_accel_noise{0.05};            ///< extended: accelerometer white noise [m/s^2/sqrt(Hz)], tilt error included
+  double imu_bias_walk{0.002};             ///< extended: bias random walk [m/s^2/sqrt(s)]
+  double initial_bias_sigma{0.1};          ///< extended: of each bias component at the start [m/s^2]
+  double imu_yaw_rate_noise_dps{0.2};      ///< extended: 1-sigma of the gyros' heading rate per cycle [deg/s]
+
+  ObserverMode Mode() const { return mode == "extended" ? ObserverMode::kExtended : ObserverMode::kSeed; }
 
   template <class V>
   void Visit(V& v) {
@@ -41,6 +64,8 @@ struct ObserverParams {
     v("gate_chi2", gate_chi2);
     v("initial_position_sigma_m", initial_position_sigma_m);
     v("initial_velocity_sigma_mps", initial_velocity_sigma_mps);
+    v("mode", mode); v("imu_accel_noise", imu_accel_noise); v("imu_bias_walk", imu_bias_walk);
+    v("initial_bias_sigma", initial_bias_sigma); v("imu_yaw_rate_noise_dps", imu_yaw_rate_noise_dps);
   }
   std::vector<std::string> Validate() const;
 };
@@ -85,13 +110,29 @@ std::optional<Eigen::Vector3d> GroundPointOfPixel(const StateVector& x, const Ti
                                                   const FieldIntrinsics& intrinsics,
                                                   const Eigen::Vector2d& uv_px);
 
-/// Extended Kalman filter over the 8 states.
+/// The extended mode's propagation over dt with the IMU's specific force `f_body` at the
+/// attitude reference's tilt: position and velocity by the NED acceleration R (f - b) + g
+/// (height and its rate up), heading by its rate, bias held. Also its Jacobian, for tests.
+FilterVector PropagateImu(const FilterVector& x, const Eigen::Vector3d& f_body, const TiltAngles& tilt, double dt);
+FilterMatrix PropagateImuJacobian(const FilterVector& x, const Eigen::Vector3d& f_body, const TiltAngles& tilt,
+                                  double dt);
+
+/// The heading rate the body rates give at a tilt: (q sin phi + r cos phi) / cos theta.
+double HeadingRateOfBodyRates(const Eigen::Vector3d& omega_body, const TiltAngles& tilt);
+
+/// Extended Kalman filter over the 8 states (and, extended, the accelerometer bias).
 class Observer {
  public:
   Observer(const ObserverParams& params, const StateVector& x0, TimeUs t0_us);
 
-  /// Constant-velocity prediction to t_us (no-op for t_us <= time()).
+  /// Prediction to t_us (no-op for t_us <= time()): the seed mode's constant velocity, or in
+  /// the extended mode the last specific force given to PredictWithImu held.
   void Predict(TimeUs t_us);
+  /// Extended mode: propagates to the IMU sample's time with the force it carries (the
+  /// attitude reference's tilt for its direction), then holds that force until the next.
+  void PredictWithImu(const ImuSample& imu, const TiltAngles& tilt);
+  /// Extended mode: the gyros' heading rate as a measurement of the heading rate.
+  void UpdateHeadingRate(double psi_rate);
   /// Radio height (already corrected for attitude) as a direct measurement of the height.
   void UpdateHeight(double height_m);
   /// AHRS heading as a direct measurement of the heading.
@@ -103,18 +144,26 @@ class Observer {
   /// them, so their innovations are correlated: one batch update with the full covariance.
   void UpdateFeatures(const std::vector<FeatureMeasurement>& measurements);
 
-  const StateVector& x() const { return x_; }
-  const StateMatrix& p() const { return p_; }
+  StateVector x() const { return x_.head<8>(); }
+  StateMatrix p() const { return p_.topLeftCorner<8, 8>(); }
+  Eigen::Vector3d bias() const { return x_.tail<3>(); }  ///< accelerometer bias, body axes [m/s^2]
   TimeUs time() const { return t_us_; }
+  ObserverMode mode() const { return mode_; }
 
  private:
+  void PredictSeed(double dt);
+  void PredictExtended(double dt);
+  /// h: rows over the 8 states (padded with zeros for the bias), or over all of them.
   void Update(const Eigen::Ref<const Eigen::MatrixXd>& h, const Eigen::Ref<const Eigen::VectorXd>& innovation,
               const Eigen::Ref<const Eigen::MatrixXd>& r);
 
   ObserverParams params_;
-  StateVector x_;
-  StateMatrix p_;
+  ObserverMode mode_;
+  FilterVector x_;
+  FilterMatrix p_;
   TimeUs t_us_;
+  Eigen::Vector3d f_body_{0.0, 0.0, -9.80665};  ///< the last specific force (hover's until the first sample)
+  TiltAngles tilt_;                             ///< the tilt that came with it
 };
 
 }  // namespace heli::vision

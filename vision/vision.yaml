@@ -37,6 +37,11 @@ observer:
   gate_chi2: 13.8               # per-feature innovation gate, chi-square 2 dof at 99.9 %
   initial_position_sigma_m: 0.05
   initial_velocity_sigma_mps: 0.3
+  mode: seed                    # seed: the paper's constant-velocity prediction; extended: the IMU drives it, its bias estimated
+  imu_accel_noise: 0.05         # extended: accelerometer white noise [m/s^2/sqrt(Hz)], the AHRS tilt error's share included
+  imu_bias_walk: 0.002          # extended: accelerometer bias random walk [m/s^2/sqrt(s)]
+  initial_bias_sigma: 0.1       # extended: 1-sigma of each bias component at the start [m/s^2]
+  imu_yaw_rate_noise_dps: 0.2   # extended: 1-sigma of the gyros' heading rate averaged over a cycle [deg/s]
 tracking:
   target_features: 8         # features placed while fewer are tracked
   min_peak: 0.8              # a match below this correlation is a miss

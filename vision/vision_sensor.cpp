@@ -64,6 +64,29 @@ void VisionSensor::OnAhrs(const AhrsSample& sample) {
   ahrs_fresh_ = true;
 }
 
+void VisionSensor::OnImu(const ImuSample& sample) {
+  if (sample.valid && params_.observer.Mode() == ObserverMode::kExtended) imu_.push_back(sample);
+}
+
+void VisionSensor::PredictTo(TimeUs t_us, const TiltAngles& tilt) {
+  if (observer_->mode() == ObserverMode::kExtended) {
+    double rate_sum = 0;
+    int used = 0;
+    for (const ImuSample& s : imu_) {
+      if (s.t_us > t_us) break;
+      if (s.t_us <= observer_->time()) continue;
+      observer_->PredictWithImu(s, tilt);
+      rate_sum += HeadingRateOfBodyRates(s.omega_body, tilt);
+      ++used;
+    }
+    std::erase_if(imu_, [t_us](const ImuSample& s) { return s.t_us <= t_us; });
+    observer_->Predict(t_us);
+    if (used > 0) observer_->UpdateHeadingRate(rate_sum / used);
+    return;
+  }
+  observer_->Predict(t_us);
+}
+
 void VisionSensor::OnAltimeter(const AltimeterSample& sample) {
   if (!sample.valid) return;
   altimeter_ = sample;
@@ -247,9 +270,9 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   const TimeUs t_us = field.t_us();
   reports_.clear();
   if (!Initialize(t_us)) return MakeEstimate(t_us, 0);
-  observer_->Predict(t_us);
-  ApplyAidingMeasurements();
   const TiltAngles tilt{ahrs_.phi, ahrs_.theta};
+  PredictTo(t_us, tilt);
+  ApplyAidingMeasurements();
   const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.parity);
   const cv::Mat image = AsMat(field);
   const std::vector<Match> matches = MatchTracks(image, k, tilt);

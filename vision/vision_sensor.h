@@ -77,6 +77,8 @@ class VisionSensor {
 
   void OnAhrs(const AhrsSample& sample);
   void OnAltimeter(const AltimeterSample& sample);
+  /// The IMU's samples (the extended mode's prediction; the seed mode ignores them).
+  void OnImu(const ImuSample& sample);
   /// One vision cycle on a field; the estimate belongs to the field's exposure time.
   NavEstimate ProcessField(const Image& field);
 
@@ -97,6 +99,8 @@ class VisionSensor {
   };
 
   bool Initialize(TimeUs t_us);
+  /// To the field's time: through the IMU samples up to it (extended) or at constant velocity.
+  void PredictTo(TimeUs t_us, const TiltAngles& tilt);
   void ApplyAidingMeasurements();
   std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
   std::vector<bool> UpdateWithMatches(const std::vector<Match>& matches);
@@ -115,6 +119,7 @@ class VisionSensor {
   std::vector<FeatureReport> reports_;
   AhrsSample ahrs_;
   AltimeterSample altimeter_;
+  std::vector<ImuSample> imu_;  ///< received, not yet used by the prediction
   bool ahrs_fresh_{false}, altimeter_fresh_{false};
   double edge_threshold_;
   ExtractionWorkspace extraction_workspace_;  ///< field-sized buffers kept between cycles

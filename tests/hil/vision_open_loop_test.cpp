@@ -28,11 +28,18 @@ struct Motion {
   Eigen::Vector2d tilt_rad{Eigen::Vector2d::Zero()};  ///< roll, pitch (held)
 };
 
+// The truth at t, its velocity, acceleration, specific force and body rates by central
+// differences of the motion (what the IMU model samples).
 TruthState TruthAt(const Motion& m, double t_s) {
+  constexpr double kStepS = 1e-3;
   TruthState truth;
   truth.t_us = UsFromSeconds(t_s);
   truth.p_ned = m.p_ned(t_s);
   truth.q_body_to_ned = QuatFromEuler321({m.psi(t_s), m.tilt_rad.y(), m.tilt_rad.x()});
+  truth.v_ned = (m.p_ned(t_s + kStepS) - m.p_ned(t_s - kStepS)) / (2 * kStepS);
+  truth.a_ned = (m.p_ned(t_s + kStepS) - 2.0 * truth.p_ned + m.p_ned(t_s - kStepS)) / (kStepS * kStepS);
+  truth.f_specific_body = truth.q_body_to_ned.conjugate() * (truth.a_ned - Eigen::Vector3d(0, 0, 9.80665));
+  truth.omega_body = Eigen::Vector3d(0, 0, (m.psi(t_s + kStepS) - m.psi(t_s - kStepS)) / (2 * kStepS));
   return truth;
 }
 
@@ -69,15 +76,22 @@ struct OpenLoopRun {
 
 // Vision cycles every 40 ms over `duration_s`, each on an even field exposed over the last
 // 2 ms before it (as the loop: 50 fields/s, vision on every other one), the default camera.
-OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::SceneParams& scene = {}) {
+OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::SceneParams& scene = {},
+                        const std::string& mode = "seed") {
   const CameraGeometry camera;
   const auto renderer = scenes::Renderer::Create(scene, camera, kSeed, scenes::RenderBackend::kSoftware,
                                                  scenes::CameraEffects{});
-  vision::VisionSensor sensor(vision::VisionParams{}, camera, motion.p_ned(0).head<2>());
+  vision::VisionParams params;
+  params.observer.mode = mode;
+  vision::VisionSensor sensor(params, camera, motion.p_ned(0).head<2>());
   sim::AhrsModel ahrs(sim::AhrsParams{}, kSeed, 1.0 / kVisionPeriodS);
   sim::AltimeterModel altimeter(sim::AltimeterParams{}, kSeed);
+  constexpr double kImuPeriodS = 0.005;  // 200 Hz
+  sim::ImuModel imu(sim::ImuParams{}, kSeed, 1.0 / kImuPeriodS);
+  double next_imu_s = kImuPeriodS;
   OpenLoopRun run;
   for (double t = kVisionPeriodS; t <= duration_s + 1e-9; t += kVisionPeriodS) {
+    for (; next_imu_s <= t + 1e-9; next_imu_s += kImuPeriodS) sensor.OnImu(imu.Sample(TruthAt(motion, next_imu_s)));
     const TimeUs end_us = UsFromSeconds(t), start_us = end_us - UsFromSeconds(kExposureS);
     const TruthState start = TruthAt(motion, SecondsFromUs(start_us)), end = TruthAt(motion, t);
     const TruthState mid = TruthAt(motion, SecondsFromUs((start_us + end_us) / 2));
@@ -167,6 +181,22 @@ TEST(VisionOpenLoopTest, TotalCoverFor2sCoastsAndReacquiresWithin1s) {
   EXPECT_LT(run.ErrorMax(), 1.0);  // measured 0.38 m
   const auto at = [&](double t) { return run.ErrorMax(t - 0.02, t + 0.02); };
   EXPECT_LT(std::abs(at(back_s) - at(back_s - 0.04)), 0.05) << "no jump at re-acquisition";
+}
+
+TEST(VisionOpenLoopTest, ExtendedModeCoastsThroughATotalCoverOnTheImu) {
+  // GIVEN the 2 s total cover above, with the helicopter drifting east at 0.5 m/s
+  Motion m{[](double t) { return Eigen::Vector3d(2.0, -1.0 + 0.5 * t, -20.0); }};
+  const scenes::SceneParams scene = Occluded("left", 1.0, 2.0, 4.5, 0.0);
+  // WHEN seen in the seed mode and in the extended one
+  const OpenLoopRun seed = RunOpenLoop(m, 8.0, scene, "seed");
+  const OpenLoopRun extended = RunOpenLoop(m, 8.0, scene, "extended");
+  // THEN the IMU-driven prediction coasts closer to the truth (it knows the velocity from the
+  // accelerometers integrated since, not from the last images alone)
+  std::printf("coast error max: seed %.3f m, extended %.3f m; hover rms seed %.4f extended %.4f\n", seed.ErrorMax(),
+              extended.ErrorMax(), seed.ErrorRms(), extended.ErrorRms());
+  EXPECT_LT(extended.ErrorMax(), seed.ErrorMax());  // measured 0.094 m against 0.174 m
+  EXPECT_LT(extended.ErrorMax(2.0, 4.6), 0.15);
+  EXPECT_LT(extended.FirstUsedAfter(4.25) - 4.5, 1.0);
 }
 
 }  // namespace

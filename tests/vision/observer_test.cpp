@@ -128,3 +128,87 @@ TEST(ObserverTest, HeightAndHeadingMeasurementsPullTheState) {
 
 }  // namespace
 }  // namespace heli::vision
+
+namespace heli::vision {
+namespace {
+
+TEST(ExtendedObserverTest, ImuPropagationJacobianMatchesFiniteDifferences) {
+  // GIVEN a moving state with a bias, a tilted attitude and a specific force
+  FilterVector x = FilterVector::Zero();
+  x.head<8>() = HoverState();
+  x[kNorthRate] = 1.5;
+  x[kEastRate] = -0.7;
+  x[kHeightRate] = 0.3;
+  x[kHeadingRate] = 0.2;
+  x.tail<3>() = Eigen::Vector3d(0.05, -0.03, 0.02);
+  const Eigen::Vector3d f_body(0.8, -0.4, -9.9);
+  constexpr double kDt = 0.005;
+  const FilterMatrix f = PropagateImuJacobian(x, f_body, kTilt, kDt);
+  // THEN each column equals the central difference of the propagation
+  constexpr double kStep = 1e-6;
+  for (int i = 0; i < kFilterStates; ++i) {
+    FilterVector d = FilterVector::Zero();
+    d[i] = kStep;
+    const FilterVector fd =
+        (PropagateImu(x + d, f_body, kTilt, kDt) - PropagateImu(x - d, f_body, kTilt, kDt)) / (2 * kStep);
+    EXPECT_LT((fd - f.col(i)).cwiseAbs().maxCoeff(), 1e-8) << "column " << i;
+  }
+  // AND a level, still hover with the force of gravity stays put
+  FilterVector still = FilterVector::Zero();
+  still[kHeight] = 20.0;
+  EXPECT_LT((PropagateImu(still, Eigen::Vector3d(0, 0, -9.80665), TiltAngles{}, 1.0) - still).norm(), 1e-12);
+}
+
+TEST(ExtendedObserverTest, HeadingRateOfBodyRatesIsTheEulerKinematics) {
+  // level: the yaw rate itself; rolled: the pitch rate's share; pitched: over cos theta
+  EXPECT_NEAR(HeadingRateOfBodyRates({0.1, 0.2, 0.3}, TiltAngles{}), 0.3, 1e-15);
+  const TiltAngles tilt{Rad(10), Rad(5)};
+  EXPECT_NEAR(HeadingRateOfBodyRates({0.1, 0.2, 0.3}, tilt),
+              (0.2 * std::sin(Rad(10)) + 0.3 * std::cos(Rad(10))) / std::cos(Rad(5)), 1e-15);
+}
+
+TEST(ExtendedObserverTest, EstimatesTheAccelerometerBiasFromTheFeatures) {
+  // GIVEN a still hover, an accelerometer reading gravity plus a bias, and features at known
+  // points measured with 0.3 px noise every 40 ms
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
+  const StateVector truth = HoverState();
+  const Eigen::Vector3d bias(0.04, -0.03, 0.02);
+  ObserverParams params;
+  params.mode = "extended";
+  Observer observer(params, truth, 0);
+  const Eigen::Matrix3d r_body_to_ned = QuatFromEuler321({truth[kHeading], kTilt.theta, kTilt.phi}).toRotationMatrix();
+  const Eigen::Vector3d f_true = r_body_to_ned.transpose() * Eigen::Vector3d(0, 0, -9.80665);
+  std::mt19937 gen(9);
+  std::normal_distribution<double> noise(0.0, 0.3);  // test data only
+  const std::vector<Eigen::Vector3d> features = {{3, 2, 0}, {-4, 3, 0}, {5, -5, 0}, {-3, -4, 0}, {0, 6, 0}};
+  // WHEN 60 s are filtered, the IMU at 200 Hz, images at 25 Hz, the radar height each image
+  for (int cycle = 1; cycle <= 1500; ++cycle) {
+    for (int i = 1; i <= 8; ++i) {
+      ImuSample s;
+      s.t_us = (cycle - 1) * 40000 + i * 5000;
+      s.f_body = f_true + bias;
+      s.valid = true;
+      observer.PredictWithImu(s, kTilt);
+    }
+    observer.Predict(cycle * 40000);
+    observer.UpdateHeight(truth[kHeight]);
+    std::vector<FeatureMeasurement> batch;
+    for (const Eigen::Vector3d& f : features) {
+      const Eigen::Vector2d z = ProjectFeature(truth, kTilt, camera, k, f)->uv_px + Eigen::Vector2d(noise(gen), noise(gen));
+      batch.push_back({*ProjectFeature(observer.x(), kTilt, camera, k, f), z});
+    }
+    observer.UpdateFeatures(batch);
+  }
+  // THEN the bias is found (its effect in NED: what holds the estimate still) and the state
+  // stays on the truth
+  const Eigen::Vector3d bias_ned = r_body_to_ned * (observer.bias() - bias);
+  EXPECT_LT(bias_ned.head<2>().norm(), 0.003) << observer.bias().transpose();
+  EXPECT_LT(std::abs(bias_ned.z()), 0.003) << observer.bias().transpose();
+  EXPECT_NEAR(observer.x()[kNorth], truth[kNorth], 0.02);
+  EXPECT_NEAR(observer.x()[kEast], truth[kEast], 0.02);
+  EXPECT_LT(observer.x().segment<3>(kNorthRate).norm(), 0.02);
+}
+
+}  // namespace
+}  // namespace heli::vision
