@@ -7,6 +7,7 @@
 #include "core/rng.h"
 #include "scenes/gl_util.h"
 #include "scenes/lighting.h"
+#include "scenes/renderer.h"
 
 namespace heli::scenes {
 namespace {
@@ -48,16 +49,14 @@ Eigen::Vector2d IteratedUndistort(const LensDistortion& d, const Eigen::Vector2d
   return x;
 }
 
-// The fewest iterations that bring every pixel's ray (the border, where distortion is
-// largest, and a grid inside) to within kRayTolerancePx of the exact inverse.
+// The fewest iterations that bring every pixel's ray (on a 17 x 17 grid over the field, its
+// border included, where the distortion is largest) to within kRayTolerancePx of the exact
+// inverse; RenderError when the lens cannot be inverted so.
 int RayIterations(const FieldIntrinsics& k) {
   if (k.distortion.IsZero()) return 0;
   std::vector<Eigen::Vector2d> pixels;
   for (int i = 0; i <= 16; ++i) {
-    const double fu = i / 16.0 * (k.width_px - 1), fv = i / 16.0 * (k.height_px - 1);
-    for (const double edge_v : {0.0, k.height_px - 1.0}) pixels.emplace_back(fu, edge_v);
-    for (const double edge_u : {0.0, k.width_px - 1.0}) pixels.emplace_back(edge_u, fv);
-    pixels.emplace_back(fu, fv);
+    for (int j = 0; j <= 16; ++j) pixels.emplace_back(i / 16.0 * (k.width_px - 1), j / 16.0 * (k.height_px - 1));
   }
   for (int n = 0; n <= kMaxRayIterations; ++n) {
     double worst = 0;
@@ -68,7 +67,10 @@ int RayIterations(const FieldIntrinsics& k) {
     }
     if (worst < kRayTolerancePx) return n;
   }
-  return kMaxRayIterations;
+  throw RenderError("camera.geometry: the lens distortion (k1, k2, k3, p1, p2) cannot be inverted to " +
+                        std::to_string(kRayTolerancePx) + " px in " + std::to_string(kMaxRayIterations) +
+                        " fixed-point iterations over the field: too strong for this camera",
+                    false);
 }
 
 cv::Mat1b CloudTexture(const LightingParams& lighting, std::uint64_t seed, double* tile_m) {
@@ -95,7 +97,7 @@ FieldPass::FieldPass(const SceneParams& scene, const GroundTextures& textures, s
   spec_.style = style;
   spec_.objects = objects;
   spec_.ray_iterations = std::max(RayIterations(intrinsics_[0]), RayIterations(intrinsics_[1]));
-  spec_.tangential = intrinsics_[0].distortion.p1 != 0 || intrinsics_[0].distortion.p2 != 0;
+  for (const FieldIntrinsics& k : intrinsics_) spec_.tangential |= k.distortion.p1 != 0 || k.distortion.p2 != 0;
   spec_.occluders = static_cast<int>(scene.image_occluders.size());
   const auto use = [&](int slot, const cv::Mat1b& texels, double texel_m, int taps, LayerWrap wrap, bool mipmapped) {
     const auto i = static_cast<size_t>(slot);
@@ -111,8 +113,10 @@ FieldPass::FieldPass(const SceneParams& scene, const GroundTextures& textures, s
     for (int i = 0; i < kGroundLayerCount; ++i) {
       const GroundLayerParams& layer = layers[static_cast<size_t>(i)];
       contrast_[static_cast<size_t>(i)] = static_cast<float>(layer.contrast);
-      // A layer without contrast adds nothing where only the sum counts (the sea's body reads each).
-      if (baked && (i == 2 || layer.contrast == 0.0)) continue;
+      // Baked: mid and large go in together below. Unbaked (the sea) every layer is sampled:
+      // its body reads each.
+      if (baked && i > 0) continue;
+      if (baked && layer.contrast == 0.0) continue;  // the fine layer adds nothing
       use(i, textures.layers[static_cast<size_t>(i)], layer.tile_m / layer.texture_px, layer.anisotropic_taps,
           LayerWrap::kRepeat, true);
     }

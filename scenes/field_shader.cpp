@@ -49,11 +49,14 @@ uniform mat3 u_r_cam_to_ned;
 uniform float u_height_m;
 uniform float u_far_m;
 vec2 v_local_ne;  // this pixel's ground point, north/east from the nadir [m]: set by GroundPoint first
+// Whether the ray meets the ground nearer than u_far_m (along the optical axis). v_local_ne is
+// set either way (at that distance when it does not), so that the ground's derivatives stay
+// defined in a 2x2 quad across the horizon: the ground is shaded at every pixel, then chosen.
 bool GroundPoint(vec2 ray) {
   vec3 d = u_r_cam_to_ned * vec3(ray, 1.0);
-  if (d.z <= 0.0 || u_height_m <= 0.0 || u_height_m > u_far_m * d.z) return false;
-  v_local_ne = (u_height_m / d.z) * d.xy;
-  return true;
+  bool ground = d.z > 0.0 && u_height_m > 0.0 && u_height_m <= u_far_m * d.z;
+  v_local_ne = (ground ? u_height_m / d.z : u_far_m) * d.xy;
+  return ground;
 }
 uniform vec2 u_uv_origin[3];
 uniform float u_inv_tile_m[3];
@@ -185,7 +188,8 @@ constexpr const char* kSceneMain = R"(
 uniform highp sampler2D u_objects;
 float SceneRadiance(vec2 ray) {
   bool ground = GroundPoint(ray);
-  float radiance = ground ? GroundRadiance() : u_sky_radiance;
+  float ground_radiance = GroundRadiance();  // outside any branch: its derivatives need the whole quad
+  float radiance = ground ? ground_radiance : u_sky_radiance;
 #ifdef OBJECTS
   vec2 objects = texelFetch(u_objects, ivec2(gl_FragCoord.xy), 0).rg;
   radiance = objects.r + objects.g * radiance;

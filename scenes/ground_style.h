@@ -60,7 +60,7 @@ std::string StyleFragmentBody(GroundStyle style);
 /// Sets the style's uniforms on a linked field program: SetConstant once (with `program`
 /// current), SetDraw before every draw for the local origin under the camera. (Time enters
 /// only the sea, through the layers' uv origins: FieldPass offsets them by
-/// LayerDriftNe at the exposure's mid-point, in double, so long runs lose no precision.)
+/// LayerDriftNe at each draw's time (a sub-exposure's), in double, so long runs lose no precision.)
 class StyleUniforms {
  public:
   /// `textures`: the style's seed and extra texture (its size places the image style's image).

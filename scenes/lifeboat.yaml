@@ -62,7 +62,7 @@ ground:
 brightness: 1.0          # radiance of an albedo-1 surface (the sun's strength)
 contrast: 1.0            # scales the albedo's deviation from its mean (< 1: haze, overcast)
 sky_radiance: 0.9        # radiance where no ground is seen (above the horizon)
-far_m: 5000.0            # ground further along a pixel's ray is sky [m]
+far_m: 5000.0            # ground deeper than this along the optical axis is sky [m]
 lighting:
   sun_elevation_deg: 55.0   # above the horizon: sets the length of the objects' shadows
   sun_azimuth_deg: 135.0    # from north through east: the sun in the south-east, shadows to the north-west
@@ -72,7 +72,7 @@ lighting:
     scale_m: 300.0          # typical cloud size [m]
     velocity_ne_mps: [4.0, 2.0]  # drift with the wind aloft [m/s]
     edge_width: 0.3         # penumbra width, as a share of the pattern's contrast
-  brightness_changes: []    # [{at_s, factor 0..4}, ...]: linear between, held outside; above full scale the CCD clips
+  brightness_changes: []    # [{at_s, factor <= 1}, ...]: linear between, held outside
 image_occluders: []         # shades in front of the lens: [{side, start_s, end_s, ramp_s, fraction, edge_softness_px, radiance}]
 objects:
   - name: target                   # a dark canopy hatch the helicopter can follow

@@ -33,8 +33,9 @@ std::vector<std::string> CloudParams::Validate() const {
 std::vector<std::string> BrightnessChange::Validate() const {
   config::Problems p;
   p.Require(std::isfinite(at_s) && at_s >= 0, "at_s", "must be >= 0");
-  // Above 1 the sun comes out brighter than `brightness`: what exceeds full scale clips in the CCD.
-  p.Require(std::isfinite(factor) && factor >= 0 && factor <= 4, "factor", "must be in 0..4");
+  // At most 1 (raise `brightness` to brighten): radiance stays within full scale, so motion
+  // blur's 8-bit sub-exposures hold what a single exposure would.
+  p.Require(std::isfinite(factor) && factor >= 0 && factor <= 1, "factor", "must be in 0..1");
   return p.Take();
 }
 

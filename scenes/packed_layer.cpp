@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
 #include "scenes/gl_util.h"
+#include "scenes/renderer.h"
 
 namespace heli::scenes {
 
@@ -39,6 +41,14 @@ cv::Mat4b PackNeighbourhoods(const cv::Mat1b& level, LayerWrap wrap) {
 
 PackedLayer::PackedLayer(const cv::Mat1b& texels, LayerWrap wrap, bool mipmapped)
     : width_px_(texels.cols), height_px_(texels.rows), wrap_(wrap) {
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (std::max(width_px_, height_px_) > max_size) {
+    throw RenderError("GL: a ground texture of " + std::to_string(width_px_) + " x " + std::to_string(height_px_) +
+                          " texels exceeds this renderer's limit of " + std::to_string(max_size) +
+                          " (GL_MAX_TEXTURE_SIZE): use fewer or coarser texels",
+                      false);
+  }
   const std::vector<cv::Mat1b> chain = MipChain(texels, mipmapped);
   levels_ = static_cast<int>(chain.size());
   glGenTextures(1, &texture_);

@@ -301,7 +301,7 @@ struct SceneParams {
   double brightness{1.0};    ///< radiance of an albedo-1 surface in sun and sky (shadows keep lighting.ambient_fraction)
   double contrast{1.0};      ///< scales the albedo's deviation from its mean (haze < 1 < sharp sun)
   double sky_radiance{0.9};  ///< radiance where no ground is seen (above the horizon)
-  double far_m{5000.0};      ///< ground further along a pixel's ray than this is sky [m]
+  double far_m{5000.0};      ///< ground deeper than this along the optical axis is sky [m]
   std::vector<ImageOccluderParams> image_occluders;  ///< scripted shades in front of the lens
   std::vector<FlatObjectParams> objects;             ///< targets, roofs, markings, fixed or moving
   std::vector<BoxObjectParams> boxes;                ///< car bodies, buildings: 3-D, fixed or moving

@@ -122,8 +122,11 @@ float RefinedScore(const ExtractionWorkspace& ws, cv::Point at) {
 // then uphill to a local maximum inside the window.
 std::pair<cv::Point, float> Refine(const ExtractionWorkspace& ws, const cv::Rect& window, cv::Point coarse) {
   std::pair<cv::Point, float> best{cv::Point(-1, -1), -1.0f};
+  const cv::Rect half_field(cv::Point(0, 0), ws.score.size());
   const auto consider = [&](cv::Point at) {
-    if (!window.contains(at)) return;
+    // Within the window, and off what Suppress zeroed (near tracked features, clipped spots).
+    const cv::Point cell(at.x / 2, at.y / 2);
+    if (!window.contains(at) || !half_field.contains(cell) || ws.score.at<float>(cell) <= 0.0f) return;
     const float score = RefinedScore(ws, at);
     if (score > best.second) best = {at, score};
   };
@@ -288,7 +291,7 @@ std::vector<Candidate> ExtractCandidates(const cv::Mat& field_u8, const Extracti
         found.push_back({centre, best});
         break;
       }
-      Suppress(score, {centre}, params.min_separation_px, params);
+      Suppress(score, {centre}, std::max(params.min_separation_px, 2.0), params);  // at least its own cells
     }
   }
   return RankAndSeparate(std::move(found), params.min_separation_px);

@@ -65,7 +65,11 @@ void VisionSensor::OnAhrs(const AhrsSample& sample) {
 }
 
 void VisionSensor::OnImu(const ImuSample& sample) {
-  if (sample.valid && params_.observer.Mode() == ObserverMode::kExtended) imu_.push_back(sample);
+  if (!sample.valid || params_.observer.Mode() != ObserverMode::kExtended) return;
+  imu_.push_back(sample);
+  // Before the observer starts only the latest matters (its force is held from it).
+  constexpr size_t kMaxWaiting = 400;  // 2 s at 200 Hz
+  if (!observer_ && imu_.size() > kMaxWaiting) imu_.erase(imu_.begin());
 }
 
 void VisionSensor::PredictTo(TimeUs t_us, const TiltAngles& tilt) {
@@ -73,9 +77,11 @@ void VisionSensor::PredictTo(TimeUs t_us, const TiltAngles& tilt) {
     double rate_sum = 0;
     int used = 0;
     for (const ImuSample& s : imu_) {
-      if (s.t_us > t_us) break;
-      if (s.t_us <= observer_->time()) continue;
+      if (s.t_us > t_us) continue;
+      // One already behind the filter only sets the force held from now on.
+      const bool ahead = s.t_us > observer_->time();
       observer_->PredictWithImu(s, tilt);
+      if (!ahead) continue;
       rate_sum += HeadingRateOfBodyRates(s.omega_body, tilt);
       ++used;
     }

@@ -74,24 +74,6 @@ TEST_F(LightRenderTest, BrightnessChangeScalesTheField) {
   EXPECT_LE(worst, 1.0);
 }
 
-TEST_F(LightRenderTest, BrighteningAboveTheSceneBrightnessClipsAtFullScale) {
-  // GIVEN the sun coming out: the light at 1.5 times the scene's brightness from 10 s
-  SceneParams scene;
-  scene.lighting.brightness_changes = {{10.0, 1.5}};
-  const auto bright = Renderer::Create(scene, CameraGeometry{}, test_util::kSeed, RenderBackend::kSoftware);
-  const Image lit = bright->RenderField(test_util::kDown20m, FieldParity::kEven, 14'999'000, 15'001'000);
-  const Image plain = renderer_->RenderField(test_util::kDown20m, FieldParity::kEven, 14'999'000, 15'001'000);
-  // THEN every pixel is 1.5 times the steady light's, or full scale where that is more
-  double worst = 0;
-  int clipped = 0;
-  for (size_t i = 0; i < lit.pixels.size(); ++i) {
-    worst = std::max(worst, std::abs(lit.pixels[i] - std::min(255.0, 1.5 * plain.pixels[i])));
-    clipped += lit.pixels[i] == 255 ? 1 : 0;
-  }
-  EXPECT_LE(worst, 1.0);
-  EXPECT_GT(clipped, 0) << "the brightest grass goes past full scale";
-}
-
 TEST_F(LightRenderTest, CloudShadowsDriftWithTheWindAndKeepTheAmbientLight) {
   // GIVEN clouds over half the ground drifting 5 m/s north, seen from 150 m through a pinhole
   // lens (a distorting one shrinks the pattern's shift by ~1.5 % toward the edges)
