@@ -15,14 +15,14 @@ std::uint64_t Fnv1a(std::string_view s) {
   return h;
 }
 
+}  // namespace
+
 std::uint64_t SplitMix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
   return x ^ (x >> 31);
 }
-
-}  // namespace
 
 Rng Rng::ForStream(std::uint64_t seed, std::string_view name) {
   return Rng(SplitMix64(seed ^ SplitMix64(Fnv1a(name))));

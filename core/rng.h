@@ -8,6 +8,9 @@
 
 namespace heli {
 
+/// SplitMix64's finalizer: a fixed 64-bit mix (how streams and other seeded keys are derived).
+std::uint64_t SplitMix64(std::uint64_t x);
+
 /// A named, reproducible random stream.
 class Rng {
  public:

@@ -22,13 +22,6 @@ constexpr int kMaxRayIterations = 30;
 
 double Fraction(double x) { return x - std::floor(x); }
 
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // The radial part's series inverse r_u = r_d (1 + b1 r_d^2 + b2 r_d^4 + b3 r_d^6).
 Eigen::Vector3d SeriesInverse(const LensDistortion& d) {
   return {-d.k1, 3 * d.k1 * d.k1 - d.k2, -12 * d.k1 * d.k1 * d.k1 + 8 * d.k1 * d.k2 - d.k3};
@@ -71,10 +64,6 @@ int RayIterations(const FieldIntrinsics& k) {
                         std::to_string(kRayTolerancePx) + " px in " + std::to_string(kMaxRayIterations) +
                         " fixed-point iterations over the field: too strong for this camera",
                     false);
-}
-
-cv::Mat1b CloudTexture(const LightingParams& lighting, std::uint64_t seed, double* tile_m) {
-  return MakeCloudShadowTexture(lighting.clouds, seed, tile_m);
 }
 
 std::uint32_t ProgramKey(FieldOutput output, std::uint32_t magnified) {
@@ -140,7 +129,7 @@ FieldPass::FieldPass(const SceneParams& scene, const GroundTextures& textures, s
     use(kSlotExtra, textures.extra, g.image.metres_per_pixel, 1, LayerWrap::kClamp, true);
   }
   // Clouds are magnified at every working height (a texel is tens of metres): no mip chain.
-  const cv::Mat1b clouds = CloudTexture(scene.lighting, seed, &cloud_tile_m_);
+  const cv::Mat1b clouds = MakeCloudShadowTexture(scene.lighting.clouds, seed, &cloud_tile_m_);
   if (!clouds.empty()) use(kSlotClouds, clouds, cloud_tile_m_ / clouds.cols, 1, LayerWrap::kRepeat, false);
   constexpr std::array<GLfloat, 8> kQuad = {-1, -1, 1, -1, -1, 1, 1, 1};
   glGenVertexArrays(1, &vertex_array_);
