@@ -168,8 +168,8 @@ GLuint FieldPass::Program(const FieldShaderSpec& spec) {
   return program;
 }
 
-bool FieldPass::Magnified(int slot, const CameraPose& pose, FieldParity parity) const {
-  const double texel_m = slots_[static_cast<size_t>(slot)].texel_m;
+std::optional<std::vector<FieldPass::Footprint>> FieldPass::Footprints(const CameraPose& pose,
+                                                                       FieldParity parity) const {
   const FieldIntrinsics& k = intrinsics_[static_cast<size_t>(parity)];
   const Eigen::Matrix3d r = pose.q_cam_to_ned.normalized().toRotationMatrix();
   const double height = -pose.p_cam_ned.z();
@@ -178,26 +178,37 @@ bool FieldPass::Magnified(int slot, const CameraPose& pose, FieldParity parity) 
     if (d.z() <= 0 || height <= 0 || height > scene_.far_m * d.z()) return std::nullopt;
     return Eigen::Vector2d((height / d.z()) * d.head<2>());
   };
-  const int taps = spec_.taps[static_cast<size_t>(slot)];
+  std::vector<Footprint> footprints;
   for (int i = 0; i <= 4; ++i) {
     for (int j = 0; j <= 4; ++j) {
       const double u = i / 4.0 * (k.width_px - 2), v = j / 4.0 * (k.height_px - 2);
       const auto p = ground(u, v), pu = ground(u + 1, v), pv = ground(u, v + 1);
-      if (!p || !pu || !pv) return false;
-      const Eigen::Vector2d du = (*pu - *p) / texel_m, dv = (*pv - *p) / texel_m;
-      if (PackedLevelOfDetail(du.x(), du.y(), dv.x(), dv.y(), taps) >= kMagnifiedLod) return false;
+      if (!p || !pu || !pv) return std::nullopt;
+      footprints.push_back({*pu - *p, *pv - *p});
     }
   }
-  return true;
+  return footprints;
+}
+
+bool FieldPass::Magnified(int slot, const std::vector<Footprint>& footprints) const {
+  const double texel_m = slots_[static_cast<size_t>(slot)].texel_m;
+  const int taps = spec_.taps[static_cast<size_t>(slot)];
+  return std::all_of(footprints.begin(), footprints.end(), [&](const Footprint& f) {
+    const Eigen::Vector2d du = f.du_m / texel_m, dv = f.dv_m / texel_m;
+    return PackedLevelOfDetail(du.x(), du.y(), dv.x(), dv.y(), taps) < kMagnifiedLod;
+  });
 }
 
 void FieldPass::Draw(const FieldDraw& draw) {
   FieldShaderSpec spec = spec_;
   spec.output = draw.output;
   last_magnified_ = 0;
-  for (int i = 0; magnified_variants_ && draw.output != FieldOutput::kExposeTexture && i < kSlotCount; ++i) {
+  const auto footprints = magnified_variants_ && draw.output != FieldOutput::kExposeTexture
+                              ? Footprints(draw.pose, draw.parity)
+                              : std::nullopt;
+  for (int i = 0; footprints && i < kSlotCount; ++i) {
     const auto slot = static_cast<size_t>(i);
-    if (spec.sampling[slot] == SlotSampling::kFiltered && Magnified(i, draw.pose, draw.parity)) {
+    if (spec.sampling[slot] == SlotSampling::kFiltered && Magnified(i, *footprints)) {
       spec.sampling[slot] = SlotSampling::kMagnified;
       last_magnified_ |= 1u << i;
     }

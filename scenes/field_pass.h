@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "core/camera_model.h"
 #include "core/signals.h"
@@ -59,9 +60,15 @@ class FieldPass {
     std::unique_ptr<PackedLayer> layer;
     double texel_m{0};  ///< level 0's texel on the ground [m]
   };
+  /// A pixel's footprint on the ground: the ground point's step per pixel across and down [m].
+  struct Footprint {
+    Eigen::Vector2d du_m, dv_m;
+  };
   GLuint Program(const FieldShaderSpec& spec);
-  /// Whether every pixel of the field seen from `pose` magnifies `slot`'s level 0.
-  bool Magnified(int slot, const CameraPose& pose, FieldParity parity) const;
+  /// The footprints at 5 x 5 points over the field seen from `pose`; none when one sees no ground.
+  std::optional<std::vector<Footprint>> Footprints(const CameraPose& pose, FieldParity parity) const;
+  /// Whether every footprint magnifies `slot`'s level 0 (by a margin: the pixels in between).
+  bool Magnified(int slot, const std::vector<Footprint>& footprints) const;
   void SetUniforms(GLuint program, const FieldDraw& draw) const;
   void SetOccluders(GLuint program, double t_s, const FieldIntrinsics& k) const;
 
