@@ -42,11 +42,9 @@ std::vector<std::string> ObserverParams::Validate() const {
 
 namespace {
 
-constexpr double kGravity = 9.80665;  // [m/s^2], NED down
-
 // The NED acceleration the IMU's specific force implies, less the bias.
 Eigen::Vector3d AccelerationNed(const FilterVector& x, const Eigen::Vector3d& f_body, const TiltAngles& tilt) {
-  return BodyToNed(x[kHeading], tilt) * (f_body - x.tail<3>()) + Eigen::Vector3d(0, 0, kGravity);
+  return BodyToNed(x[kHeading], tilt) * (f_body - x.tail<3>()) + Eigen::Vector3d(0, 0, kStandardGravity);
 }
 
 }  // namespace

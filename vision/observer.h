@@ -110,6 +110,9 @@ std::optional<Eigen::Vector3d> GroundPointOfPixel(const StateVector& x, const Ti
                                                   const FieldIntrinsics& intrinsics,
                                                   const Eigen::Vector2d& uv_px);
 
+/// Standard gravity, the extended mode's model of it [m/s^2].
+constexpr double kStandardGravity = 9.80665;
+
 /// The extended mode's propagation over dt with the IMU's specific force `f_body` at the
 /// attitude reference's tilt: position and velocity by the NED acceleration R (f - b) + g
 /// (height and its rate up), heading by its rate, bias held. Also its Jacobian, for tests.
@@ -162,7 +165,7 @@ class Observer {
   FilterVector x_;
   FilterMatrix p_;
   TimeUs t_us_;
-  Eigen::Vector3d f_body_{0.0, 0.0, -9.80665};  ///< the last specific force (hover's until the first sample)
+  Eigen::Vector3d f_body_{0.0, 0.0, -kStandardGravity};  ///< the last specific force (hover's until the first sample)
   TiltAngles tilt_;                             ///< the tilt that came with it
 };
 
