@@ -8,12 +8,8 @@ namespace {
 
 // d(uv) / d(north, east) of a ground feature: minus the state's north and east columns
 // (moving the camera north moves the feature south in the view).
-std::optional<Eigen::Matrix2d> GroundJacobian(const StateVector& x, const TiltAngles& tilt,
-                                              const CameraGeometry& camera, const FieldIntrinsics& k,
-                                              const Eigen::Vector3d& p_ned) {
-  const std::optional<FeatureProjection> proj = ProjectFeature(x, tilt, camera, k, p_ned);
-  if (!proj) return std::nullopt;
-  const Eigen::Matrix2d j = -proj->h.block<2, 2>(0, kNorth);
+std::optional<Eigen::Matrix2d> GroundJacobian(const FeatureProjection& projection) {
+  const Eigen::Matrix2d j = -projection.h.block<2, 2>(0, kNorth);
   if (!(std::abs(j.determinant()) > 1e-12)) return std::nullopt;
   return j;
 }
@@ -43,13 +39,22 @@ std::optional<FeaturePatch> CapturePatch(const cv::Mat& image, const Eigen::Vect
   return patch;
 }
 
+std::optional<Eigen::Matrix2d> PatchFromTemplate(const FeaturePatch& patch, const FeatureProjection& predicted,
+                                                 const CameraGeometry& camera, const FieldIntrinsics& k,
+                                                 const Eigen::Vector3d& p_ned) {
+  const std::optional<FeatureProjection> captured = ProjectFeature(patch.x, patch.tilt, camera, k, p_ned);
+  if (!captured) return std::nullopt;
+  const auto then = GroundJacobian(*captured), now = GroundJacobian(predicted);
+  if (!then || !now) return std::nullopt;
+  return Eigen::Matrix2d(*then * now->inverse());
+}
+
 std::optional<Eigen::Matrix2d> PatchFromTemplate(const FeaturePatch& patch, const StateVector& x,
                                                  const TiltAngles& tilt, const CameraGeometry& camera,
                                                  const FieldIntrinsics& k, const Eigen::Vector3d& p_ned) {
-  const auto then = GroundJacobian(patch.x, patch.tilt, camera, k, p_ned);
-  const auto now = GroundJacobian(x, tilt, camera, k, p_ned);
-  if (!then || !now) return std::nullopt;
-  return Eigen::Matrix2d(*then * now->inverse());
+  const std::optional<FeatureProjection> predicted = ProjectFeature(x, tilt, camera, k, p_ned);
+  if (!predicted) return std::nullopt;
+  return PatchFromTemplate(patch, *predicted, camera, k, p_ned);
 }
 
 cv::Mat1b WarpTemplate(const FeaturePatch& patch, const Eigen::Matrix2d& patch_from_template, int width_px,

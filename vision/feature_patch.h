@@ -32,6 +32,10 @@ std::optional<FeaturePatch> CapturePatch(const cv::Mat& image, const Eigen::Vect
 std::optional<Eigen::Matrix2d> PatchFromTemplate(const FeaturePatch& patch, const StateVector& x,
                                                  const TiltAngles& tilt, const CameraGeometry& camera,
                                                  const FieldIntrinsics& intrinsics, const Eigen::Vector3d& p_ned);
+/// The same with the predicted view's projection of the feature already made (the tracker's).
+std::optional<Eigen::Matrix2d> PatchFromTemplate(const FeaturePatch& patch, const FeatureProjection& predicted,
+                                                 const CameraGeometry& camera, const FieldIntrinsics& intrinsics,
+                                                 const Eigen::Vector3d& p_ned);
 
 /// The width x height template the patch shows through `patch_from_template` (bilinear,
 /// centres on centres).

@@ -144,7 +144,7 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
       continue;
     }
     report.predicted_uv_px = predicted->uv_px;
-    const auto warp = PatchFromTemplate(track.patch, observer_->x(), tilt, camera_, k, track.p_ned);
+    const auto warp = PatchFromTemplate(track.patch, *predicted, camera_, k, track.p_ned);
     if (!warp || !TemplateFitsPatch(track.patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
       track.misses = params_.tracking.max_misses + 1;  // seen too differently from its patch: drop now
       report.status = FeatureStatus::kDropped;
