@@ -43,17 +43,17 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
 
 FeatureLogWriter::FeatureLogWriter(const std::string& path) : out_(path) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
-  out_ << "image_t_s,feature_id,status,predicted_u_px,predicted_v_px,measured_u_px,measured_v_px,peak,nis\n";
+  out_ << "image_t_s,feature_id,status,predicted_u_px,predicted_v_px,measured_u_px,measured_v_px,peak,second_peak,nis,mean_nis\n";
 }
 
 void FeatureLogWriter::Write(TimeUs image_t_us, const std::vector<vision::FeatureReport>& reports) {
   static constexpr const char* kStatus[] = {"new", "tracked", "missed", "dropped"};
   for (const vision::FeatureReport& r : reports) {
     char line[256];
-    const int n = std::snprintf(line, sizeof line, "%.3f,%d,%s,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f\n",
+    const int n = std::snprintf(line, sizeof line, "%.3f,%d,%s,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.3f,%.3f\n",
                                 SecondsFromUs(image_t_us), r.id, kStatus[static_cast<int>(r.status)],
                                 r.predicted_uv_px.x(), r.predicted_uv_px.y(), r.measured_uv_px.x(),
-                                r.measured_uv_px.y(), r.peak, r.nis);
+                                r.measured_uv_px.y(), r.peak, r.second_peak, r.nis, r.mean_nis);
     out_.write(line, n);
   }
 }

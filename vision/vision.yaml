@@ -45,6 +45,7 @@ observer:
 tracking:
   target_features: 8         # features placed while fewer are tracked
   min_peak: 0.8              # a match below this correlation is a miss
+  max_second_peak_ratio: 0.95  # ... and so is one whose second peak (beyond ncc.peak_exclusion_px) reaches this share of it: ambiguous
   max_misses: 2              # consecutive misses before a feature is dropped
   new_feature_spacing_px: 60 # new features keep this far from tracked ones
   lost_after_s: 1.0          # status "lost" after this long without a used feature
@@ -52,3 +53,6 @@ tracking:
   patch_refresh_rotation_deg: 15.0  # a feature's 48x48 patch is captured anew (at its predicted pixel) once the view turned this much ...
   patch_refresh_scale: 0.1          # ... or its scale changed this share (templates are warped from the patch in between)
   patch_refresh_min_peak: 0.9       # ... on a match at least this good
+  quality_memory_cycles: 10  # a feature's quality: mean NIS of its used matches, exponential over about this many cycles
+  quality_max_mean_nis: 6.0  # dropped above this (2 dof: 2 when consistent): it moves, or was placed wrong (on a raised object)
+  quality_min_matches: 5     # ... once it has been matched this often

@@ -32,6 +32,10 @@ std::vector<std::string> TrackingParams::Validate() const {
   config::Problems p;
   p.Require(target_features >= 1 && target_features <= 256, "target_features", "must be in 1..256");
   p.Require(min_peak > 0 && min_peak < 1, "min_peak", "must be in (0, 1)");
+  p.Require(max_second_peak_ratio > 0 && max_second_peak_ratio <= 1, "max_second_peak_ratio", "must be in (0, 1]");
+  p.Require(quality_memory_cycles >= 1, "quality_memory_cycles", "must be >= 1");
+  p.Require(quality_max_mean_nis > 0, "quality_max_mean_nis", "must be > 0");
+  p.Require(quality_min_matches >= 1, "quality_min_matches", "must be >= 1");
   p.Require(max_misses >= 0, "max_misses", "must be >= 0");
   p.Require(new_feature_spacing_px >= 0, "new_feature_spacing_px", "must be >= 0");
   p.Require(lost_after_s > 0, "lost_after_s", "must be > 0");
@@ -156,12 +160,14 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
     const NccMatch m = MatchInWindow(templ, image(window), ncc.peak_exclusion_px);
     track.peak = m.peak;
     report.peak = m.peak;
+    report.second_peak = m.second_peak;
     const Eigen::Vector2d uv = Eigen::Vector2d(window.x, window.y) + m.offset_px +
                                Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
     report.measured_uv_px = uv;
     report.status = FeatureStatus::kMissed;
     reports_.push_back(report);
-    if (m.valid && m.peak >= params_.tracking.min_peak) matches.push_back({i, {*predicted, uv}});
+    const bool ambiguous = m.second_peak >= params_.tracking.max_second_peak_ratio * m.peak;
+    if (m.valid && m.peak >= params_.tracking.min_peak && !ambiguous) matches.push_back({i, {*predicted, uv}});
   }
   return matches;
 }
@@ -183,7 +189,22 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
   }
   observer_->UpdateFeatures(accepted);
   for (size_t i = 0; i < tracks_.size(); ++i) tracks_[i].misses = used[i] ? 0 : tracks_[i].misses + 1;
+  UpdateQuality(used);
   return used;
+}
+
+void VisionSensor::UpdateQuality(const std::vector<bool>& used) {
+  // The plain mean over the first matches, then an exponential memory: a new feature is judged
+  // on what it has shown, an old one on its recent history.
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (!used[i]) continue;
+    Track& track = tracks_[i];
+    FeatureReport& report = ReportOf(track.id);
+    ++track.matches;
+    const double weight = std::max(1.0 / track.matches, 1.0 / params_.tracking.quality_memory_cycles);
+    track.mean_nis += weight * (report.nis - track.mean_nis);
+    report.mean_nis = track.mean_nis;
+  }
 }
 
 void VisionSensor::RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
@@ -209,12 +230,17 @@ FeatureReport& VisionSensor::ReportOf(int id) {
   return *it;
 }
 
-void VisionSensor::DropMissedTracks() {
-  const int max_misses = params_.tracking.max_misses;
+bool VisionSensor::Rejected(const Track& track) const {
+  const TrackingParams& p = params_.tracking;
+  const bool inconsistent = track.matches >= p.quality_min_matches && track.mean_nis > p.quality_max_mean_nis;
+  return track.misses > p.max_misses || inconsistent;
+}
+
+void VisionSensor::DropRejectedTracks() {
   for (const Track& t : tracks_) {
-    if (t.misses > max_misses) ReportOf(t.id).status = FeatureStatus::kDropped;
+    if (Rejected(t)) ReportOf(t.id).status = FeatureStatus::kDropped;
   }
-  std::erase_if(tracks_, [max_misses](const Track& t) { return t.misses > max_misses; });
+  std::erase_if(tracks_, [this](const Track& t) { return Rejected(t); });
 }
 
 void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt) {
@@ -286,7 +312,7 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   const int used = static_cast<int>(std::count(used_tracks.begin(), used_tracks.end(), true));
   if (used > 0) last_used_us_ = t_us;
   RefreshPatches(image, k, tilt, used_tracks);
-  DropMissedTracks();
+  DropRejectedTracks();
   AddFeatures(image, k, tilt);
   return MakeEstimate(t_us, used);
 }

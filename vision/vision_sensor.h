@@ -19,6 +19,9 @@ namespace heli::vision {
 struct TrackingParams {
   int target_features{8};        ///< new features are placed while fewer are tracked
   double min_peak{0.8};          ///< a match below this correlation peak is a miss
+  /// A match whose second peak (beyond ncc.peak_exclusion_px) reaches this share of its peak is
+  /// ambiguous (repeated texture, a stripe along its length): a miss.
+  double max_second_peak_ratio{0.95};
   int max_misses{2};             ///< consecutive misses (low peak or gated out) before dropping
   double new_feature_spacing_px{60};  ///< new features keep this far from tracked ones
   double lost_after_s{1.0};      ///< coasting longer than this without features is "lost"
@@ -30,6 +33,13 @@ struct TrackingParams {
   double patch_refresh_rotation_deg{15.0};
   double patch_refresh_scale{0.1};
   double patch_refresh_min_peak{0.9};
+  /// Feature quality from its innovation history: the mean NIS of its used matches, weighting
+  /// the last `quality_memory_cycles` most (exponential). A feature whose mean exceeds
+  /// `quality_max_mean_nis` (2 dof: 2 when consistent) after `quality_min_matches` matches
+  /// moves, or was placed wrong (on a raised object): it is dropped.
+  double quality_memory_cycles{10};
+  double quality_max_mean_nis{6.0};
+  int quality_min_matches{5};
 
   template <class V>
   void Visit(V& v) {
@@ -38,6 +48,9 @@ struct TrackingParams {
     v("placement_height_sigma_m", placement_height_sigma_m);
     v("patch_refresh_rotation_deg", patch_refresh_rotation_deg); v("patch_refresh_scale", patch_refresh_scale);
     v("patch_refresh_min_peak", patch_refresh_min_peak);
+    v("max_second_peak_ratio", max_second_peak_ratio);
+    v("quality_memory_cycles", quality_memory_cycles); v("quality_max_mean_nis", quality_max_mean_nis);
+    v("quality_min_matches", quality_min_matches);
   }
   std::vector<std::string> Validate() const;
 };
@@ -66,7 +79,9 @@ struct FeatureReport {
   Eigen::Vector2d predicted_uv_px{Eigen::Vector2d::Zero()};
   Eigen::Vector2d measured_uv_px{Eigen::Vector2d::Zero()};
   double peak{0};
-  double nis{0};  ///< normalized innovation squared (0 when not matched)
+  double second_peak{-1};  ///< best correlation away from the peak (-1: none)
+  double nis{0};           ///< normalized innovation squared (0 when not matched)
+  double mean_nis{0};      ///< the feature's quality: its innovation history (see TrackingParams)
 };
 
 /// The on-board vision sensor. Sees only sensor signals and camera fields.
@@ -92,6 +107,8 @@ class VisionSensor {
     FeaturePatch patch;  ///< its appearance; each cycle's template is warped from it
     int misses{0};
     double peak{0};      ///< of the last match
+    double mean_nis{0};  ///< exponentially weighted over its used matches
+    int matches{0};      ///< used matches so far
   };
   struct Match {
     size_t track;
@@ -104,7 +121,11 @@ class VisionSensor {
   void ApplyAidingMeasurements();
   std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
   std::vector<bool> UpdateWithMatches(const std::vector<Match>& matches);
-  void DropMissedTracks();
+  /// Each used track's mean NIS, from this cycle's (in its report).
+  void UpdateQuality(const std::vector<bool>& used);
+  /// Missed too often, or inconsistent with the estimate over its recent matches.
+  bool Rejected(const Track& track) const;
+  void DropRejectedTracks();
   void RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
                       const std::vector<bool>& used);
   FeatureReport& ReportOf(int id);

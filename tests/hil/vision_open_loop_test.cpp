@@ -46,6 +46,8 @@ TruthState TruthAt(const Motion& m, double t_s) {
 struct OpenLoopRun {
   std::vector<double> t_s, error_m;  // horizontal estimate error per cycle
   std::vector<int> used;             // features used per cycle
+  int placed{0};                     // features placed
+  double max_used_mean_nis{0};       // the largest quality (mean NIS) of a feature that updated the estimate
   double ErrorMax(double from_s = 0, double to_s = 1e9) const {
     double m = 0;
     for (size_t i = 0; i < t_s.size(); ++i) {
@@ -77,12 +79,10 @@ struct OpenLoopRun {
 // Vision cycles every 40 ms over `duration_s`, each on an even field exposed over the last
 // 2 ms before it (as the loop: 50 fields/s, vision on every other one), the default camera.
 OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::SceneParams& scene = {},
-                        const std::string& mode = "seed") {
+                        const vision::VisionParams& params = {}) {
   const CameraGeometry camera;
   const auto renderer = scenes::Renderer::Create(scene, camera, kSeed, scenes::RenderBackend::kSoftware,
                                                  scenes::CameraEffects{});
-  vision::VisionParams params;
-  params.observer.mode = mode;
   vision::VisionSensor sensor(params, camera, motion.p_ned(0).head<2>());
   sim::AhrsModel ahrs(sim::AhrsParams{}, kSeed, 1.0 / kVisionPeriodS);
   sim::AltimeterModel altimeter(sim::AltimeterParams{}, kSeed);
@@ -104,6 +104,10 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
     run.t_s.push_back(t);
     run.error_m.push_back((nav.p_ne - mid.p_ned.head<2>()).norm());
     run.used.push_back(nav.features_used);
+    for (const vision::FeatureReport& r : sensor.reports()) {
+      run.placed += r.status == vision::FeatureStatus::kNew;
+      if (r.status == vision::FeatureStatus::kTracked) run.max_used_mean_nis = std::max(run.max_used_mean_nis, r.mean_nis);
+    }
   }
   return run;
 }
@@ -188,8 +192,10 @@ TEST(VisionOpenLoopTest, ExtendedModeCoastsThroughATotalCoverOnTheImu) {
   Motion m{[](double t) { return Eigen::Vector3d(2.0, -1.0 + 0.5 * t, -20.0); }};
   const scenes::SceneParams scene = Occluded("left", 1.0, 2.0, 4.5, 0.0);
   // WHEN seen in the seed mode and in the extended one
-  const OpenLoopRun seed = RunOpenLoop(m, 8.0, scene, "seed");
-  const OpenLoopRun extended = RunOpenLoop(m, 8.0, scene, "extended");
+  vision::VisionParams extended_params;
+  extended_params.observer.mode = "extended";
+  const OpenLoopRun seed = RunOpenLoop(m, 8.0, scene);
+  const OpenLoopRun extended = RunOpenLoop(m, 8.0, scene, extended_params);
   // THEN the IMU-driven prediction coasts closer to the truth (it knows the velocity from the
   // accelerometers integrated since, not from the last images alone)
   std::printf("coast error max: seed %.3f m, extended %.3f m; hover rms seed %.4f extended %.4f\n", seed.ErrorMax(),
@@ -197,6 +203,23 @@ TEST(VisionOpenLoopTest, ExtendedModeCoastsThroughATotalCoverOnTheImu) {
   EXPECT_LT(extended.ErrorMax(), seed.ErrorMax());  // measured 0.094 m against 0.174 m
   EXPECT_LT(extended.ErrorMax(2.0, 4.6), 0.15);
   EXPECT_LT(extended.FirstUsedAfter(4.25) - 4.5, 1.0);
+}
+
+TEST(VisionOpenLoopTest, FeatureQualityAndAmbiguityRejectOnlyBadFeatures) {
+  // Hovering, every feature's innovations are consistent: none is dropped for its history ...
+  const OpenLoopRun consistent = RunOpenLoop({At20m}, 6.0);
+  EXPECT_EQ(consistent.placed, 8);
+  EXPECT_LT(consistent.max_used_mean_nis, 3.0);  // measured 1.8 (the filter's mean NIS is ~1.1)
+  // ... but a bound below what consistent features show drops the worse half and replaces them
+  vision::VisionParams strict;
+  strict.tracking.quality_max_mean_nis = 1.1;
+  const OpenLoopRun dropped = RunOpenLoop({At20m}, 6.0, {}, strict);
+  EXPECT_GT(dropped.placed, 8) << "dropped features are replaced";
+  // A match whose second peak comes close to its peak is ambiguous: on grass the second peak is
+  // ~0.62 of the peak (median; 0.82 at most), so a bound at 0.6 turns half the matches into misses
+  vision::VisionParams unambiguous;
+  unambiguous.tracking.max_second_peak_ratio = 0.6;
+  EXPECT_GT(RunOpenLoop({At20m}, 6.0, {}, unambiguous).placed, 8);
 }
 
 }  // namespace
