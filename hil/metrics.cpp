@@ -19,6 +19,8 @@ const std::vector<std::string>& KnownMetrics() {
       "capture_time_s",                  "min_features_tracked",
       "mean_features_tracked",
       "min_features_used",               "time_without_features_s",
+      "longest_outage_s",                "reacquisition_time_max_s",
+      "total_covers",
       "vision_cycles",                   "simulated_s",
       "diverged"};
   return names;
@@ -33,7 +35,31 @@ void MetricsAccumulator::Stat::Add(double x) {
 double MetricsAccumulator::Stat::Rms() const { return n ? std::sqrt(sum_sq / n) : 0.0; }
 
 MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
-    : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz) {}
+    : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz),
+      occluders_(config.scene_params.image_occluders), field_width_px_(config.camera.geometry.frame_width_px),
+      field_height_px_(config.camera.geometry.frame_height_px / 2) {}
+
+void MetricsAccumulator::TrackOutage(double t_s, int used) {
+  if (used > 0) {
+    if (in_outage_) {
+      reacquisition_max_s_ = std::max(reacquisition_max_s_, t_s - reacquire_from_s_);
+      outage_max_s_ = std::max(outage_max_s_, t_s - outage_start_s_);
+      total_covers_ += covered_in_outage_;
+    }
+    in_outage_ = false;
+    return;
+  }
+  if (!in_outage_) {
+    in_outage_ = true;
+    covered_in_outage_ = false;
+    outage_start_s_ = reacquire_from_s_ = t_s;
+  }
+  // Wholly covered at this image: the clock starts again once it is not.
+  if (scenes::OpenShare(occluders_, t_s, field_width_px_, field_height_px_) == 0.0) {
+    covered_in_outage_ = true;
+    reacquire_from_s_ = t_s + cycle_s_;
+  }
+}
 
 void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& truth) {
   ++cycles_;
@@ -41,6 +67,7 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   if (capture_s_ >= 0) {
     min_tracked_ = std::min(min_tracked_, nav.features_tracked);
     min_used_ = std::min(min_used_, nav.features_used);
+    TrackOutage(SecondsFromUs(nav.t_us), nav.features_used);
   }
   sum_tracked_ += nav.features_tracked;
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
@@ -75,6 +102,11 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["mean_features_tracked"] = cycles_ ? sum_tracked_ / cycles_ : 0;
   m["min_features_used"] = captured ? min_used_ : 0;
   m["time_without_features_s"] = no_feature_s_;
+  // An outage still open at the end counts as not re-acquired by then.
+  const double end_s = SecondsFromUs(end_us);
+  m["longest_outage_s"] = std::max(outage_max_s_, in_outage_ ? end_s - outage_start_s_ : 0.0);
+  m["reacquisition_time_max_s"] = std::max(reacquisition_max_s_, in_outage_ ? end_s - reacquire_from_s_ : 0.0);
+  m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);
   m["vision_cycles"] = static_cast<double>(cycles_);
   m["simulated_s"] = SecondsFromUs(end_us);
   m["diverged"] = diverged ? 1.0 : 0.0;

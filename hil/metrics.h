@@ -7,6 +7,7 @@
 #include "core/signals.h"
 #include "core/truth.h"
 #include "hil/run_config.h"
+#include "scenes/occluder.h"
 
 namespace heli::hil {
 
@@ -38,12 +39,23 @@ class MetricsAccumulator {
   double settle_s_;
   Stat est_horizontal_, est_height_, est_heading_deg_;
   Stat hold_horizontal_, hold_height_, hold_heading_deg_;
+  /// An outage: cycles after capture with no feature used; re-acquisition is timed from the
+  /// later of its start and the end of a total cover of the image within it.
+  void TrackOutage(double t_s, int used);
+
   int min_tracked_{1 << 30}, min_used_{1 << 30};  ///< after capture
   double capture_s_{-1};  ///< first estimate that used features
   double sum_tracked_{0};
   long cycles_{0};
   double no_feature_s_{0};
   double cycle_s_;
+  std::vector<scenes::ImageOccluderParams> occluders_;
+  int field_width_px_, field_height_px_;
+  bool in_outage_{false};
+  double reacquire_from_s_{0};  ///< of the outage in progress
+  double reacquisition_max_s_{0}, outage_max_s_{0}, outage_start_s_{0};
+  int total_covers_{0};         ///< outages in which the image was wholly covered
+  bool covered_in_outage_{false};
 };
 
 /// A criterion's verdict.

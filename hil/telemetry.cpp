@@ -47,7 +47,7 @@ FeatureLogWriter::FeatureLogWriter(const std::string& path) : out_(path) {
 }
 
 void FeatureLogWriter::Write(TimeUs image_t_us, const std::vector<vision::FeatureReport>& reports) {
-  static constexpr const char* kStatus[] = {"new", "tracked", "missed", "dropped"};
+  static constexpr const char* kStatus[] = {"new", "tracked", "missed", "dropped", "recalled"};
   for (const vision::FeatureReport& r : reports) {
     char line[256];
     const int n = std::snprintf(line, sizeof line, "%.3f,%d,%s,%.3f,%.3f,%.3f,%.3f,%.4f,%.4f,%.3f,%.3f\n",

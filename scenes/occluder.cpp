@@ -51,4 +51,19 @@ double ImageOccluderParams::Coverage(double t_s, double u_px, double v_px, int w
   return 1.0 - Smoothstep((depth - edge) / edge_softness_px + 0.5);
 }
 
+double OpenShare(const std::vector<ImageOccluderParams>& occluders, double t_s, int width_px, int height_px) {
+  if (occluders.empty()) return 1.0;
+  constexpr int kStepPx = 4;
+  long open = 0, sampled = 0;
+  for (int v = kStepPx / 2; v < height_px; v += kStepPx) {
+    for (int u = kStepPx / 2; u < width_px; u += kStepPx) {
+      ++sampled;
+      open += std::all_of(occluders.begin(), occluders.end(), [&](const ImageOccluderParams& o) {
+        return o.Coverage(t_s, u, v, width_px, height_px) < 0.5;
+      });
+    }
+  }
+  return sampled ? static_cast<double>(open) / static_cast<double>(sampled) : 1.0;
+}
+
 }  // namespace heli::scenes

@@ -36,4 +36,8 @@ struct ImageOccluderParams {
 /// A scene holds at most this many.
 constexpr int kMaxImageOccluders = 8;
 
+/// The share of a width x height field left open at t_s by all the shades together: pixels
+/// (sampled every 4th column and row) that each shade covers less than half. 0: a total cover.
+double OpenShare(const std::vector<ImageOccluderParams>& occluders, double t_s, int width_px, int height_px);
+
 }  // namespace heli::scenes

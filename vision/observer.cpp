@@ -254,14 +254,16 @@ void Observer::UpdateHeading(double psi) {
   Update(h, innovation, r);
 }
 
-double Observer::FeatureNis(const FeatureMeasurement& m) const {
-  const Eigen::Vector2d nu = m.uv_px - m.predicted.uv_px;
+Eigen::Matrix2d Observer::FeatureInnovationCovariance(const FeatureProjection& predicted) const {
   const double tilt_var = std::pow(Rad(params_.tilt_noise_deg), 2);
   const StateMatrix p = p_.topLeftCorner<8, 8>();
-  const Eigen::Matrix2d s = m.predicted.h * p * m.predicted.h.transpose() +
-                            tilt_var * m.predicted.h_tilt * m.predicted.h_tilt.transpose() +
-                            Eigen::Matrix2d::Identity() * std::pow(params_.pixel_noise_px, 2);
-  return nu.dot(s.ldlt().solve(nu));
+  return predicted.h * p * predicted.h.transpose() + tilt_var * predicted.h_tilt * predicted.h_tilt.transpose() +
+         Eigen::Matrix2d::Identity() * std::pow(params_.pixel_noise_px, 2);
+}
+
+double Observer::FeatureNis(const FeatureMeasurement& m) const {
+  const Eigen::Vector2d nu = m.uv_px - m.predicted.uv_px;
+  return nu.dot(FeatureInnovationCovariance(m.predicted).ldlt().solve(nu));
 }
 
 void Observer::UpdateFeatures(const std::vector<FeatureMeasurement>& measurements) {

@@ -143,6 +143,8 @@ class Observer {
   /// Normalized innovation squared of a feature measurement (for gating), with the pixel
   /// noise and the AHRS tilt error in its covariance.
   double FeatureNis(const FeatureMeasurement& m) const;
+  /// The covariance of a feature's innovation [px^2]: state, tilt and pixel noise.
+  Eigen::Matrix2d FeatureInnovationCovariance(const FeatureProjection& predicted) const;
   /// Applies the features of one image together. The AHRS tilt error is common to all of
   /// them, so their innovations are correlated: one batch update with the full covariance.
   void UpdateFeatures(const std::vector<FeatureMeasurement>& measurements);

@@ -56,3 +56,7 @@ tracking:
   quality_memory_cycles: 10  # a feature's quality: mean NIS of its used matches, exponential over about this many cycles
   quality_max_mean_nis: 6.0  # dropped above this (2 dof: 2 when consistent): it moves, or was placed wrong (on a raised object)
   quality_min_matches: 5     # ... once it has been matched this often
+  recall_s: 10.0             # a feature lost to misses stays in the map this long, sought again where predicted in view ...
+  recall_max_search_px: 60   # ... over its prediction's 3-sigma ellipse (at least the paper's window), at most this far each way
+  placement_position_sigma_m: 0.1  # while coasting worse than this (1-sigma) with lost features in the map, no new ones are placed ...
+  recall_wait_s: 0.5               # ... for up to this long once the image offers candidates again (they would inherit the coasted error)

@@ -36,6 +36,10 @@ std::vector<std::string> TrackingParams::Validate() const {
   p.Require(quality_memory_cycles >= 1, "quality_memory_cycles", "must be >= 1");
   p.Require(quality_max_mean_nis > 0, "quality_max_mean_nis", "must be > 0");
   p.Require(quality_min_matches >= 1, "quality_min_matches", "must be >= 1");
+  p.Require(recall_s >= 0, "recall_s", "must be >= 0 (0: lost features are forgotten)");
+  p.Require(recall_max_search_px >= 1 && recall_max_search_px <= 200, "recall_max_search_px", "must be in 1..200");
+  p.Require(placement_position_sigma_m > 0, "placement_position_sigma_m", "must be > 0");
+  p.Require(recall_wait_s >= 0, "recall_wait_s", "must be >= 0");
   p.Require(max_misses >= 0, "max_misses", "must be >= 0");
   p.Require(new_feature_spacing_px >= 0, "new_feature_spacing_px", "must be >= 0");
   p.Require(lost_after_s > 0, "lost_after_s", "must be > 0");
@@ -129,6 +133,32 @@ void VisionSensor::ApplyAidingMeasurements() {
   }
 }
 
+std::optional<cv::Rect> VisionSensor::SearchWindow(const Track& track, const FeatureProjection& predicted,
+                                                   const cv::Mat& image) const {
+  const NccParams& ncc = params_.ncc;
+  int w = ncc.window_width_px, h = ncc.window_height_px;
+  if (track.dormant) {
+    // The estimate has coasted since the feature was lost: search its 3-sigma ellipse.
+    const Eigen::Matrix2d s = observer_->FeatureInnovationCovariance(predicted);
+    const auto span = [&](int template_px, int window_px, double var) {
+      const int range = static_cast<int>(std::ceil(3.0 * std::sqrt(var)));
+      return template_px + 2 * std::max((window_px - template_px) / 2,
+                                        std::min(range, params_.tracking.recall_max_search_px));
+    };
+    w = span(ncc.template_width_px, w, s(0, 0));
+    h = span(ncc.template_height_px, h, s(1, 1));
+  }
+  const cv::Rect window(TopLeftOf(predicted.uv_px, w, h), cv::Size(w, h));
+  if (Inside(window, image)) return window;
+  if (!track.dormant) return std::nullopt;
+  // A wide window may reach past the border: what of it is in the image, if the prediction and
+  // the paper's search range around it are.
+  const cv::Rect paper(TopLeftOf(predicted.uv_px, ncc.window_width_px, ncc.window_height_px),
+                       cv::Size(ncc.window_width_px, ncc.window_height_px));
+  if (!Inside(paper, image)) return std::nullopt;
+  return window & cv::Rect(0, 0, image.cols, image.rows);
+}
+
 std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image, const FieldIntrinsics& k,
                                                            const TiltAngles& tilt) {
   const NccParams& ncc = params_.ncc;
@@ -138,30 +168,23 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
     FeatureReport report;
     report.id = track.id;
     const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
-    const cv::Rect window = predicted ? cv::Rect(TopLeftOf(predicted->uv_px, ncc.window_width_px, ncc.window_height_px),
-                                                 cv::Size(ncc.window_width_px, ncc.window_height_px))
-                                      : cv::Rect();
-    if (!predicted || !Inside(window, image)) {
-      track.misses = params_.tracking.max_misses + 1;  // left the view: drop now
+    const auto window = predicted ? SearchWindow(track, *predicted, image) : std::nullopt;
+    const auto warp = window ? PatchFromTemplate(track.patch, *predicted, camera_, k, track.p_ned) : std::nullopt;
+    if (!warp || !TemplateFitsPatch(track.patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
+      // Left the view, or seen too differently from its patch: drop now (a dormant one waits).
+      track.misses = params_.tracking.max_misses + 1;
       report.status = FeatureStatus::kDropped;
       reports_.push_back(report);
       continue;
     }
     report.predicted_uv_px = predicted->uv_px;
-    const auto warp = PatchFromTemplate(track.patch, *predicted, camera_, k, track.p_ned);
-    if (!warp || !TemplateFitsPatch(track.patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
-      track.misses = params_.tracking.max_misses + 1;  // seen too differently from its patch: drop now
-      report.status = FeatureStatus::kDropped;
-      reports_.push_back(report);
-      continue;
-    }
     const NccTemplate templ =
         MakeTemplate(WarpTemplate(track.patch, *warp, ncc.template_width_px, ncc.template_height_px), ncc.Mode());
-    const NccMatch m = MatchInWindow(templ, image(window), ncc.peak_exclusion_px);
+    const NccMatch m = MatchInWindow(templ, image(*window), ncc.peak_exclusion_px);
     track.peak = m.peak;
     report.peak = m.peak;
     report.second_peak = m.second_peak;
-    const Eigen::Vector2d uv = Eigen::Vector2d(window.x, window.y) + m.offset_px +
+    const Eigen::Vector2d uv = Eigen::Vector2d(window->x, window->y) + m.offset_px +
                                Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
     report.measured_uv_px = uv;
     report.status = FeatureStatus::kMissed;
@@ -183,12 +206,16 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
     FeatureReport& report = ReportOf(track.id);
     report.nis = nis;
     if (nis > params_.observer.gate_chi2) continue;
-    report.status = FeatureStatus::kTracked;
+    report.status = track.dormant ? FeatureStatus::kRecalled : FeatureStatus::kTracked;
     used[match.track] = true;
     accepted.push_back(m);
   }
   observer_->UpdateFeatures(accepted);
-  for (size_t i = 0; i < tracks_.size(); ++i) tracks_[i].misses = used[i] ? 0 : tracks_[i].misses + 1;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track& track = tracks_[i];
+    track.misses = used[i] ? 0 : track.misses + 1;
+    track.dormant = track.dormant && !used[i];
+  }
   UpdateQuality(used);
   return used;
 }
@@ -230,20 +257,56 @@ FeatureReport& VisionSensor::ReportOf(int id) {
   return *it;
 }
 
-bool VisionSensor::Rejected(const Track& track) const {
+bool VisionSensor::Inconsistent(const Track& track) const {
   const TrackingParams& p = params_.tracking;
-  const bool inconsistent = track.matches >= p.quality_min_matches && track.mean_nis > p.quality_max_mean_nis;
-  return track.misses > p.max_misses || inconsistent;
+  return track.matches >= p.quality_min_matches && track.mean_nis > p.quality_max_mean_nis;
 }
 
-void VisionSensor::DropRejectedTracks() {
-  for (const Track& t : tracks_) {
-    if (Rejected(t)) ReportOf(t.id).status = FeatureStatus::kDropped;
+bool VisionSensor::Rejected(const Track& track) const {
+  return track.misses > params_.tracking.max_misses || Inconsistent(track);
+}
+
+void VisionSensor::DropRejectedTracks(TimeUs t_us) {
+  const TrackingParams& p = params_.tracking;
+  std::vector<Track> kept;
+  for (Track& track : tracks_) {
+    if (track.dormant) {  // sought and not found again: back to the map, unreported
+      std::erase_if(reports_, [&track](const FeatureReport& r) { return r.id == track.id; });
+      dormant_.push_back(std::move(track));
+      continue;
+    }
+    if (!Rejected(track)) {
+      kept.push_back(std::move(track));
+      continue;
+    }
+    ReportOf(track.id).status = FeatureStatus::kDropped;
+    if (p.recall_s > 0 && track.matches > 0 && !Inconsistent(track)) {
+      track.dormant = true;
+      track.lost_us = t_us;
+      dormant_.push_back(std::move(track));
+    }
   }
-  std::erase_if(tracks_, [this](const Track& t) { return Rejected(t); });
+  tracks_ = std::move(kept);
+  // Oldest first: the map forgets what was lost longest ago, and holds a bounded number.
+  std::stable_sort(dormant_.begin(), dormant_.end(), [](const Track& a, const Track& b) { return a.lost_us < b.lost_us; });
+  std::erase_if(dormant_, [&](const Track& t) { return SecondsFromUs(t_us - t.lost_us) > p.recall_s; });
+  constexpr size_t kMaxDormant = 64;
+  if (dormant_.size() > kMaxDormant) dormant_.erase(dormant_.begin(), dormant_.end() - kMaxDormant);
 }
 
-void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt) {
+bool VisionSensor::WaitForRecall(TimeUs t_us) {
+  // The horizontal position's variance along its worst direction (the 2x2 block's larger eigenvalue).
+  const Eigen::Matrix2d p = observer_->p().topLeftCorner<2, 2>();
+  const double position_var = 0.5 * (p(0, 0) + p(1, 1)) + std::hypot(0.5 * (p(0, 0) - p(1, 1)), p(0, 1));
+  if (dormant_.empty() || position_var <= std::pow(params_.tracking.placement_position_sigma_m, 2)) {
+    recall_wait_since_us_.reset();
+    return false;
+  }
+  if (!recall_wait_since_us_) recall_wait_since_us_ = t_us;
+  return SecondsFromUs(t_us - *recall_wait_since_us_) < params_.tracking.recall_wait_s;
+}
+
+void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us) {
   const int wanted = params_.tracking.target_features - static_cast<int>(tracks_.size());
   edge_threshold_ = AdaptThreshold(edge_threshold_, static_cast<int>(tracks_.size()), params_.extraction);
   if (wanted <= 0) return;
@@ -255,6 +318,7 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
   const std::vector<Candidate> candidates =
       ExtractCandidates(image, params_.extraction, edge_threshold_, avoid, params_.tracking.new_feature_spacing_px,
                         extraction_workspace_);
+  if (candidates.empty() || WaitForRecall(t_us)) return;
   const int tw = params_.ncc.template_width_px;
   const int th = params_.ncc.template_height_px;
   int added = 0;
@@ -307,13 +371,16 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   ApplyAidingMeasurements();
   const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.parity);
   const cv::Mat image = AsMat(field);
+  // The map's lost features are sought with the tracked ones (and before new ones are placed).
+  for (Track& t : dormant_) tracks_.push_back(std::move(t));
+  dormant_.clear();
   const std::vector<Match> matches = MatchTracks(image, k, tilt);
   const std::vector<bool> used_tracks = UpdateWithMatches(matches);
   const int used = static_cast<int>(std::count(used_tracks.begin(), used_tracks.end(), true));
   if (used > 0) last_used_us_ = t_us;
   RefreshPatches(image, k, tilt, used_tracks);
-  DropRejectedTracks();
-  AddFeatures(image, k, tilt);
+  DropRejectedTracks(t_us);
+  AddFeatures(image, k, tilt, t_us);
   return MakeEstimate(t_us, used);
 }
 

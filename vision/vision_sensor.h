@@ -40,6 +40,18 @@ struct TrackingParams {
   double quality_memory_cycles{10};
   double quality_max_mean_nis{6.0};
   int quality_min_matches{5};
+  /// A feature lost to misses (covered, a total loss) is kept in the map this long and sought
+  /// again wherever it is predicted to be in view, over a window spanning its prediction's
+  /// 3-sigma ellipse (at least the paper's, at most this far each way): found again after a
+  /// total loss, it re-anchors the estimate on where it was, not where coasting took it.
+  double recall_s{10.0};
+  int recall_max_search_px{60};
+  /// While the horizontal position is known worse than this (1-sigma, coasting) and the map
+  /// holds lost features, new ones are not placed for up to `recall_wait_s` from when the
+  /// image offers candidates again: they would inherit the coasted error, and outvote the
+  /// lost features found again.
+  double placement_position_sigma_m{0.1};
+  double recall_wait_s{0.5};
 
   template <class V>
   void Visit(V& v) {
@@ -51,6 +63,8 @@ struct TrackingParams {
     v("max_second_peak_ratio", max_second_peak_ratio);
     v("quality_memory_cycles", quality_memory_cycles); v("quality_max_mean_nis", quality_max_mean_nis);
     v("quality_min_matches", quality_min_matches);
+    v("recall_s", recall_s); v("recall_max_search_px", recall_max_search_px);
+    v("placement_position_sigma_m", placement_position_sigma_m); v("recall_wait_s", recall_wait_s);
   }
   std::vector<std::string> Validate() const;
 };
@@ -70,7 +84,7 @@ struct VisionParams {
 };
 
 /// What became of a feature in a cycle.
-enum class FeatureStatus : std::uint8_t { kNew, kTracked, kMissed, kDropped };
+enum class FeatureStatus : std::uint8_t { kNew, kTracked, kMissed, kDropped, kRecalled };
 
 /// One feature in one cycle, for telemetry (features.csv).
 struct FeatureReport {
@@ -109,6 +123,8 @@ class VisionSensor {
     double peak{0};      ///< of the last match
     double mean_nis{0};  ///< exponentially weighted over its used matches
     int matches{0};      ///< used matches so far
+    bool dormant{false}; ///< lost, sought again this cycle (see TrackingParams::recall_s)
+    TimeUs lost_us{0};   ///< when it was lost (dormant)
   };
   struct Match {
     size_t track;
@@ -120,16 +136,25 @@ class VisionSensor {
   void PredictTo(TimeUs t_us, const TiltAngles& tilt);
   void ApplyAidingMeasurements();
   std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
+  /// Where a track is sought; none when that is not wholly in the image.
+  std::optional<cv::Rect> SearchWindow(const Track& track, const FeatureProjection& predicted,
+                                       const cv::Mat& image) const;
   std::vector<bool> UpdateWithMatches(const std::vector<Match>& matches);
   /// Each used track's mean NIS, from this cycle's (in its report).
   void UpdateQuality(const std::vector<bool>& used);
-  /// Missed too often, or inconsistent with the estimate over its recent matches.
+  /// Inconsistent with the estimate over its recent matches (its quality).
+  bool Inconsistent(const Track& track) const;
+  /// Missed too often, or inconsistent.
   bool Rejected(const Track& track) const;
-  void DropRejectedTracks();
+  /// Rejected tracks leave; those lost to misses, and dormant ones not found again, wait in
+  /// the map until recall_s has passed.
+  void DropRejectedTracks(TimeUs t_us);
   void RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
                       const std::vector<bool>& used);
   FeatureReport& ReportOf(int id);
-  void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
+  void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us);
+  /// Whether placing is held back this cycle for the map's lost features to be found again.
+  bool WaitForRecall(TimeUs t_us);
   NavEstimate MakeEstimate(TimeUs t_us, int used) const;
 
   VisionParams params_;
@@ -137,6 +162,7 @@ class VisionSensor {
   Eigen::Vector2d start_ne_;
   std::optional<Observer> observer_;
   std::vector<Track> tracks_;
+  std::vector<Track> dormant_;  ///< lost features kept for recall, oldest first
   std::vector<FeatureReport> reports_;
   AhrsSample ahrs_;
   AltimeterSample altimeter_;
@@ -146,6 +172,7 @@ class VisionSensor {
   ExtractionWorkspace extraction_workspace_;  ///< field-sized buffers kept between cycles
   int next_id_{0};
   TimeUs last_used_us_{0};
+  std::optional<TimeUs> recall_wait_since_us_;  ///< candidates offered while waiting for recall
 };
 
 }  // namespace heli::vision

@@ -46,6 +46,8 @@ TruthState TruthAt(const Motion& m, double t_s) {
 struct OpenLoopRun {
   std::vector<double> t_s, error_m;  // horizontal estimate error per cycle
   std::vector<int> used;             // features used per cycle
+  std::vector<Eigen::Vector2d> p_ne;         // the estimate ...
+  std::vector<Eigen::Matrix2d> p_ne_cov;     // ... and its covariance [m^2]
   int placed{0};                     // features placed
   double max_used_mean_nis{0};       // the largest quality (mean NIS) of a feature that updated the estimate
   double ErrorMax(double from_s = 0, double to_s = 1e9) const {
@@ -66,6 +68,15 @@ struct OpenLoopRun {
       if (t_s[i] >= from_s && used[i] > 0) return t_s[i];
     }
     return 1e9;
+  }
+  // The step of the estimate into cycle i, normalized by the covariance it stepped from: the
+  // chi-square (2 dof) of a correction the filter's own uncertainty accounts for.
+  double StepNis(size_t i) const {
+    const Eigen::Vector2d step = p_ne[i] - p_ne[i - 1];
+    return step.dot(p_ne_cov[i - 1].ldlt().solve(step));
+  }
+  size_t IndexAt(double t) const {
+    return static_cast<size_t>(std::lower_bound(t_s.begin(), t_s.end(), t - 1e-9) - t_s.begin());
   }
   int MinUsed(double from_s, double to_s) const {
     int m = 1 << 30;
@@ -104,6 +115,8 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
     run.t_s.push_back(t);
     run.error_m.push_back((nav.p_ne - mid.p_ned.head<2>()).norm());
     run.used.push_back(nav.features_used);
+    run.p_ne.push_back(nav.p_ne);
+    run.p_ne_cov.push_back(nav.covariance.topLeftCorner<2, 2>());
     for (const vision::FeatureReport& r : sensor.reports()) {
       run.placed += r.status == vision::FeatureStatus::kNew;
       if (r.status == vision::FeatureStatus::kTracked) run.max_used_mean_nis = std::max(run.max_used_mean_nis, r.mean_nis);
@@ -180,11 +193,26 @@ TEST(VisionOpenLoopTest, TotalCoverFor2sCoastsAndReacquiresWithin1s) {
   EXPECT_EQ(run.MinUsed(2.3, 4.2), 0) << "nothing to see";
   const double back_s = run.FirstUsedAfter(4.25);
   EXPECT_LT(back_s - 4.5, 1.0) << "re-acquired within 1 s of the shade leaving";
-  // coasting on the last velocity estimate for 2 s (it drifts ~0.4 m: the constant-velocity
-  // model has nothing else to go on), then re-anchored on new features without a jump
-  EXPECT_LT(run.ErrorMax(), 1.0);  // measured 0.38 m
-  const auto at = [&](double t) { return run.ErrorMax(t - 0.02, t + 0.02); };
-  EXPECT_LT(std::abs(at(back_s) - at(back_s - 0.04)), 0.05) << "no jump at re-acquisition";
+  // coasting on the last velocity estimate for 2 s (the constant-velocity model has nothing
+  // else to go on), ...
+  EXPECT_LT(run.ErrorMax(), 1.0);  // measured 0.16 m
+  // ... then the lost features are found again: the estimate steps back onto the truth by no
+  // more than its covariance allowed (chi-square 2 dof, 99.9 %) ...
+  const size_t back = run.IndexAt(back_s);
+  for (size_t i = back; i < back + 5; ++i) EXPECT_LT(run.StepNis(i), 13.8) << "at " << run.t_s[i] << " s";
+  // ... and holds it as before the cover, not where coasting had taken it
+  EXPECT_LT(run.ErrorMax(back_s + 0.2, 8.0), 0.06);  // measured 0.032 m (0.28 m before the cover left)
+}
+
+TEST(VisionOpenLoopTest, AMapThatCannotBeFoundAgainDoesNotDelayReacquisition) {
+  // GIVEN the 2 s total cover, during which the helicopter slides 2 m east unseen: the lost
+  // features are now 70 px from where coasting predicts them, beyond the recall search
+  const auto slide = [](double t) { return Eigen::Vector3d(2.0, -1.0 + std::clamp(t - 2.25, 0.0, 2.0), -20.0); };
+  const OpenLoopRun run = RunOpenLoop({slide}, 8.0, Occluded("left", 1.0, 2.0, 4.5, 0.0));
+  // THEN new features are placed once the wait for the map is over, well inside 1 s (measured
+  // 0.34 s after the shade left; the estimate stays 2.2 m off: nothing seen could tell it)
+  EXPECT_LT(run.FirstUsedAfter(4.25) - 4.5, 1.0);
+  EXPECT_GE(run.MinUsed(5.5, 8.0), 4);
 }
 
 TEST(VisionOpenLoopTest, ExtendedModeCoastsThroughATotalCoverOnTheImu) {
