@@ -76,6 +76,18 @@ struct Image {
 /// Status of the vision sensor's estimate.
 enum class NavStatus : std::uint8_t { kTracking = 0, kCoasting = 1, kLost = 2 };
 
+/// Moving-target mode: where the tracked target (the dark square) is.
+enum class TargetStatus : std::uint8_t { kNone = 0, kTracking = 1, kCoasting = 2 };
+
+struct TargetEstimate {
+  TargetStatus status{TargetStatus::kNone};
+  Eigen::Vector2d p_ne_from_target{Eigen::Vector2d::Zero()};  ///< the helicopter's position relative to it [m]
+  Eigen::Vector2d v_ne_from_target{Eigen::Vector2d::Zero()};  ///< its rate [m/s]
+  Eigen::Vector2d v_target_ne{Eigen::Vector2d::Zero()};       ///< the target's ground velocity [m/s]
+  Eigen::Matrix4d covariance{Eigen::Matrix4d::Identity()};    ///< of position and rate
+  double score{0};  ///< the ternary mask's response where it was found (0: not seen this field)
+};
+
 /// The vision sensor's output. State order of the covariance: north, east, height, heading,
 /// and their rates (the paper's 8-state observer).
 struct NavEstimate {
@@ -91,6 +103,7 @@ struct NavEstimate {
   int features_used{0};     ///< features whose measurement updated this estimate
   int features_tracked{0};  ///< features held after the cycle (tracked and newly placed)
   NavStatus status{NavStatus::kLost};
+  TargetEstimate target;  ///< moving-target mode only (status kNone otherwise)
 };
 
 }  // namespace heli

@@ -60,3 +60,17 @@ tracking:
   recall_max_search_px: 60   # ... over its prediction's 3-sigma ellipse (at least the paper's window), at most this far each way
   placement_position_sigma_m: 0.1  # while coasting worse than this (1-sigma) with lost features in the map, no new ones are placed ...
   recall_wait_s: 0.5               # ... for up to this long once the image offers candidates again (they would inherit the coasted error)
+target:                      # moving-target mode (the paper's feasibility study): a dark square found by ternary masks
+  enabled: false             # on: every field is searched for it, the helicopter's position relative to it estimated
+  side_m: 1.0                # the square's side, known a priori
+  height_m: 1.46             # its plane above the ground (on a car's roof)
+  guard_m: 0.06              # half-width of the masks' zero band along its edges (blur, perspective)
+  surround_m: 0.25           # width of the +1 ring outside it (stays on the roof)
+  orientations: 12           # mask orientations over 90 deg when acquiring (7.5 deg apart; refined between)
+  candidates: 4              # darkest spots examined when acquiring
+  min_score: 4.0             # accepted at (mean ring - mean square) / pooled std-dev at least this ...
+  min_contrast_dn: 20.0      # ... and a gray-value difference at least this
+  track_search_m: 0.4        # tracking: sought this far around its prediction (on its plane)
+  lost_after_s: 1.0          # not found this long: acquired afresh over the whole field
+  measurement_sigma_m: 0.04  # 1-sigma of one relative-position fix
+  accel_noise: 1.5           # relative white-acceleration noise of the filter [m/s^2/sqrt(Hz)]

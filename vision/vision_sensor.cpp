@@ -58,13 +58,20 @@ std::vector<std::string> VisionParams::Validate() const {
   p.Nest("extraction", extraction.Validate());
   p.Nest("observer", observer.Validate());
   p.Nest("tracking", tracking.Validate());
+  p.Nest("target", target.Validate());
   return p.Take();
 }
 
 VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& camera,
                            const Eigen::Vector2d& start_ne)
     : params_(params), camera_(camera), start_ne_(start_ne),
-      edge_threshold_(params.extraction.edge_threshold) {}
+      edge_threshold_(params.extraction.edge_threshold) {
+  if (params.target.enabled) target_.emplace(params.target, camera);
+}
+
+std::optional<SquareDetection> VisionSensor::target_detection() const {
+  return target_ ? target_->last_detection() : std::nullopt;
+}
 
 void VisionSensor::OnAhrs(const AhrsSample& sample) {
   if (!sample.valid) return;
@@ -381,7 +388,9 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   RefreshPatches(image, k, tilt, used_tracks);
   DropRejectedTracks(t_us);
   AddFeatures(image, k, tilt, t_us);
-  return MakeEstimate(t_us, used);
+  NavEstimate nav = MakeEstimate(t_us, used);
+  if (target_) nav.target = target_->Process(image, k, observer_->x(), tilt, t_us);
+  return nav;
 }
 
 }  // namespace heli::vision

@@ -12,6 +12,7 @@
 #include "vision/feature_patch.h"
 #include "vision/ncc.h"
 #include "vision/observer.h"
+#include "vision/target_tracker.h"
 
 namespace heli::vision {
 
@@ -75,10 +76,12 @@ struct VisionParams {
   ExtractionParams extraction;
   ObserverParams observer;
   TrackingParams tracking;
+  TargetParams target;
 
   template <class V>
   void Visit(V& v) {
     v("ncc", ncc); v("extraction", extraction); v("observer", observer); v("tracking", tracking);
+    v("target", target);
   }
   std::vector<std::string> Validate() const;
 };
@@ -113,6 +116,8 @@ class VisionSensor {
 
   /// The features of the last cycle.
   const std::vector<FeatureReport>& reports() const { return reports_; }
+  /// Moving-target mode: where the square was found in the last field (none: not found, or off).
+  std::optional<SquareDetection> target_detection() const;
 
  private:
   struct Track {
@@ -161,6 +166,7 @@ class VisionSensor {
   CameraGeometry camera_;
   Eigen::Vector2d start_ne_;
   std::optional<Observer> observer_;
+  std::optional<TargetTracker> target_;  ///< moving-target mode
   std::vector<Track> tracks_;
   std::vector<Track> dormant_;  ///< lost features kept for recall, oldest first
   std::vector<FeatureReport> reports_;

@@ -10,9 +10,11 @@
 
 #include "core/rotation.h"
 #include "hil/simulation.h"
+#include "scenes/objects.h"
 #include "scenes/renderer.h"
 #include "sim/sensors.h"
 #include "vision/vision_sensor.h"
+#include "../scenes/scene_test_util.h"
 
 namespace heli::hil {
 namespace {
@@ -48,6 +50,9 @@ struct OpenLoopRun {
   std::vector<int> used;             // features used per cycle
   std::vector<Eigen::Vector2d> p_ne;         // the estimate ...
   std::vector<Eigen::Matrix2d> p_ne_cov;     // ... and its covariance [m^2]
+  std::vector<double> target_error_m;  // moving-target mode: relative position error (-1: not seen)
+  std::vector<double> target_velocity_error_mps;
+  int target_fixes{0};               // moving-target mode: fields in which the square was found
   int placed{0};                     // features placed
   double max_used_mean_nis{0};       // the largest quality (mean NIS) of a feature that updated the estimate
   double ErrorMax(double from_s = 0, double to_s = 1e9) const {
@@ -115,6 +120,15 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
     run.t_s.push_back(t);
     run.error_m.push_back((nav.p_ne - mid.p_ned.head<2>()).norm());
     run.used.push_back(nav.features_used);
+    run.target_fixes += nav.target.status == TargetStatus::kTracking;
+    if (!scene.objects.empty()) {
+      const scenes::ObjectPose target = scenes::PoseAt(scene.objects.front(), SecondsFromUs(field.t_us()));
+      const scenes::ObjectPose later = scenes::PoseAt(scene.objects.front(), SecondsFromUs(field.t_us()) + 1e-3);
+      const Eigen::Vector2d v_true = (later.p_ned - target.p_ned).head<2>() / 1e-3;
+      const bool seen = nav.target.status == TargetStatus::kTracking;
+      run.target_error_m.push_back(seen ? (nav.target.p_ne_from_target - (mid.p_ned - target.p_ned).head<2>()).norm() : -1);
+      run.target_velocity_error_mps.push_back(seen ? (nav.target.v_target_ne - v_true).norm() : -1);
+    }
     run.p_ne.push_back(nav.p_ne);
     run.p_ne_cov.push_back(nav.covariance.topLeftCorner<2, 2>());
     for (const vision::FeatureReport& r : sensor.reports()) {
@@ -248,6 +262,54 @@ TEST(VisionOpenLoopTest, FeatureQualityAndAmbiguityRejectOnlyBadFeatures) {
   vision::VisionParams unambiguous;
   unambiguous.tracking.max_second_peak_ratio = 0.6;
   EXPECT_GT(RunOpenLoop({At20m}, 6.0, {}, unambiguous).placed, 8);
+}
+
+// The moving-target scene with the car and its square driving straight at `speed_mps` on
+// `heading_deg`, passing under the start point at t = 2 s.
+scenes::SceneParams DrivingCar(double heading_deg, double speed_mps) {
+  scenes::SceneParams scene = scenes::test_util::LoadSceneFile("moving_target");
+  const Eigen::Vector2d v = speed_mps * Eigen::Vector2d(std::cos(Rad(heading_deg)), std::sin(Rad(heading_deg)));
+  for (auto* trajectory : {&scene.objects.front().trajectory, &scene.boxes.front().trajectory}) {
+    trajectory->kind = "drift";
+    trajectory->heading_deg = heading_deg;
+    trajectory->velocity_ne_mps = v;
+    trajectory->centre_ne_m = Eigen::Vector2d(2.0, -1.0) - 2.0 * v;
+  }
+  return scene;
+}
+
+TEST(VisionOpenLoopTest, MovingTargetFoundAndTrackedAtAnyOrientation) {
+  for (const double heading_deg : {37.0, 80.0}) {
+    // GIVEN the car driving under the hovering helicopter at 1 m/s (in view for ~12 s)
+    const scenes::SceneParams scene = DrivingCar(heading_deg, 1.0);
+    vision::VisionParams params;
+    params.target.enabled = true;
+    const OpenLoopRun run = RunOpenLoop({At20m}, 6.0, scene, params);
+    // THEN the square is found in the first field and followed in every one (measured: rms
+    // 0.036 m, max 0.063 m; the car's velocity within 0.04 m/s after 2 s)
+    int seen = 0;
+    double sum_sq = 0, max = 0, v_max = 0;
+    for (size_t i = 0; i < run.t_s.size(); ++i) {
+      if (run.target_error_m[i] < 0) continue;
+      ++seen;
+      sum_sq += run.target_error_m[i] * run.target_error_m[i];
+      max = std::max(max, run.target_error_m[i]);
+      if (run.t_s[i] > 2.0) v_max = std::max(v_max, run.target_velocity_error_mps[i]);
+    }
+    EXPECT_EQ(seen, static_cast<int>(run.t_s.size())) << heading_deg;
+    std::printf("heading %.0f: target relative error rms %.3f max %.3f m, velocity error max %.3f m/s\n", heading_deg,
+                std::sqrt(sum_sq / seen), max, v_max);
+    EXPECT_LT(std::sqrt(sum_sq / seen), 0.05) << heading_deg;
+    EXPECT_LT(max, 0.15) << heading_deg;
+    EXPECT_LT(v_max, 0.1) << heading_deg;
+  }
+}
+
+TEST(VisionOpenLoopTest, MovingTargetModeFindsNoSquareInGrass) {
+  // the grass's darkest spots score 1.6 at most, the square 12 to 90 (the bound is 4)
+  vision::VisionParams params;
+  params.target.enabled = true;
+  EXPECT_EQ(RunOpenLoop({At20m}, 3.0, {}, params).target_fixes, 0);
 }
 
 }  // namespace

@@ -1,0 +1,279 @@
+#include "vision/target_tracker.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/config.h"
+
+namespace heli::vision {
+namespace {
+
+constexpr double kQuarterTurn = std::numbers::pi / 2;
+
+double WrapQuarter(double a) {
+  a = std::fmod(a, kQuarterTurn);
+  return a < 0 ? a + kQuarterTurn : a;
+}
+
+// The vertex of the parabola through (-1, a), (0, b), (1, c): offset in [-0.5, 0.5].
+double ParabolaPeak(double a, double b, double c) {
+  const double curvature = a - 2.0 * b + c;
+  if (curvature >= 0) return 0.0;
+  return std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
+}
+
+// The state as seen from the square's plane: the helicopter at the origin of north and east,
+// its height counted from the plane.
+StateVector OnTargetPlane(const StateVector& x, double height_m) {
+  StateVector y = x;
+  y[kNorth] = 0;
+  y[kEast] = 0;
+  y[kHeight] = x[kHeight] - height_m;
+  return y;
+}
+
+}  // namespace
+
+std::vector<std::string> TargetParams::Validate() const {
+  config::Problems p;
+  p.Require(side_m > 0, "side_m", "must be > 0");
+  p.Require(height_m >= 0, "height_m", "must be >= 0");
+  p.Require(guard_m >= 0 && guard_m < 0.25 * side_m, "guard_m", "must be in [0, side_m / 4)");
+  p.Require(surround_m > guard_m, "surround_m", "must be > guard_m");
+  p.Require(orientations >= 1 && orientations <= 90, "orientations", "must be in 1..90");
+  p.Require(candidates >= 1 && candidates <= 32, "candidates", "must be in 1..32");
+  p.Require(min_score > 0, "min_score", "must be > 0");
+  p.Require(min_contrast_dn > 0, "min_contrast_dn", "must be > 0");
+  p.Require(track_search_m > 0, "track_search_m", "must be > 0");
+  p.Require(lost_after_s > 0, "lost_after_s", "must be > 0");
+  p.Require(measurement_sigma_m > 0, "measurement_sigma_m", "must be > 0");
+  p.Require(accel_noise > 0, "accel_noise", "must be > 0");
+  return p.Take();
+}
+
+TernaryMask MakeTernaryMask(const TargetParams& p, double orientation_rad, double m_per_px_u, double m_per_px_v) {
+  const double half = 0.5 * p.side_m, outer = half + p.surround_m;
+  TernaryMask mask;
+  mask.half_width_px = static_cast<int>(std::ceil(outer * std::numbers::sqrt2 / m_per_px_u));
+  mask.half_height_px = static_cast<int>(std::ceil(outer * std::numbers::sqrt2 / m_per_px_v));
+  const double c = std::cos(orientation_rad), s = std::sin(orientation_rad);
+  for (int dv = -mask.half_height_px; dv <= mask.half_height_px; ++dv) {
+    for (int du = -mask.half_width_px; du <= mask.half_width_px; ++du) {
+      const double x = du * m_per_px_u, y = dv * m_per_px_v;
+      // Chebyshev distance from the centre in the square's own axes: its level sets are squares.
+      const double a = std::max(std::abs(c * x + s * y), std::abs(-s * x + c * y));
+      if (a <= half - p.guard_m) mask.minus.emplace_back(du, dv);
+      else if (a >= half + p.guard_m && a <= outer) mask.plus.emplace_back(du, dv);
+      else if (a < half + p.guard_m) mask.guard.emplace_back(du, dv);
+    }
+  }
+  return mask;
+}
+
+MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre) {
+  const auto moments = [&](const std::vector<cv::Point>& set, double& mean, double& var) {
+    long sum = 0, sum_sq = 0;
+    for (const cv::Point& d : set) {
+      const int g = image(centre.y + d.y, centre.x + d.x);
+      sum += g;
+      sum_sq += g * g;
+    }
+    const double n = static_cast<double>(set.size());
+    mean = static_cast<double>(sum) / n;
+    var = std::max(0.0, static_cast<double>(sum_sq) / n - mean * mean);
+  };
+  double mean_plus, var_plus, mean_minus, var_minus;
+  moments(mask.plus, mean_plus, var_plus);
+  moments(mask.minus, mean_minus, var_minus);
+  MaskResponse r;
+  r.contrast_dn = mean_plus - mean_minus;
+  r.score = r.contrast_dn / std::sqrt(0.5 * (var_plus + var_minus) + 1.0);
+  return r;
+}
+
+Eigen::Vector2d DarknessCentroid(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre) {
+  const MaskResponse r = Respond(image, mask, centre);
+  const double contrast = r.contrast_dn;  // the most darkness a pixel can show
+  double ring_mean = 0;
+  for (const cv::Point& d : mask.plus) ring_mean += image(centre.y + d.y, centre.x + d.x);
+  ring_mean /= static_cast<double>(mask.plus.size());
+  double sum_w = 0;
+  Eigen::Vector2d sum_wd = Eigen::Vector2d::Zero();
+  for (const auto* set : {&mask.minus, &mask.guard, &mask.plus}) {
+    for (const cv::Point& d : *set) {
+      const double w = std::clamp(ring_mean - image(centre.y + d.y, centre.x + d.x), 0.0, contrast);
+      sum_w += w;
+      sum_wd += w * Eigen::Vector2d(d.x, d.y);
+    }
+  }
+  const Eigen::Vector2d offset = sum_w > 0 ? Eigen::Vector2d(sum_wd / sum_w) : Eigen::Vector2d::Zero();
+  return Eigen::Vector2d(centre.x, centre.y) + offset;
+}
+
+TargetTracker::TargetTracker(const TargetParams& params, const CameraGeometry& camera)
+    : params_(params), camera_(camera) {}
+
+std::vector<cv::Point> TargetTracker::DarkSpots(const cv::Mat1b& image, double mu, double mv) const {
+  // The mean over the square inscribed in the target at any orientation: darkest where it is.
+  const double inner_m = (0.5 * params_.side_m - params_.guard_m) * std::numbers::sqrt2;
+  const cv::Size box(std::max(1, static_cast<int>(inner_m / mu)), std::max(1, static_cast<int>(inner_m / mv)));
+  cv::Mat1f mean;
+  cv::boxFilter(image, mean, CV_32F, box, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
+  const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, mu, mv);
+  const int mx = extent.half_width_px + 2, my = extent.half_height_px + 2;
+  std::vector<cv::Point> spots;
+  if (image.cols <= 2 * mx || image.rows <= 2 * my) return spots;
+  cv::Mat1f inner = mean(cv::Rect(mx, my, image.cols - 2 * mx, image.rows - 2 * my));
+  for (int i = 0; i < params_.candidates; ++i) {
+    double lowest;
+    cv::Point at;
+    cv::minMaxLoc(inner, &lowest, nullptr, &at, nullptr);
+    if (lowest >= 1e9) break;
+    spots.emplace_back(at.x + mx, at.y + my);
+    // Suppress the rest of this spot (one target's extent) before the next.
+    const cv::Rect around(at.x - extent.half_width_px, at.y - extent.half_height_px, 2 * extent.half_width_px + 1,
+                          2 * extent.half_height_px + 1);
+    inner(around & cv::Rect(0, 0, inner.cols, inner.rows)).setTo(1e9);
+  }
+  return spots;
+}
+
+std::optional<SquareDetection> TargetTracker::Seek(const cv::Mat1b& image, const std::vector<cv::Point>& starts,
+                                                   int range_u, int range_v, const std::vector<double>& orientations,
+                                                   double mu, double mv) const {
+  std::vector<TernaryMask> masks;
+  for (const double o : orientations) masks.push_back(MakeTernaryMask(params_, o, mu, mv));
+  const auto fits = [&](const TernaryMask& m, const cv::Point& c) {
+    return c.x - m.half_width_px >= 0 && c.y - m.half_height_px >= 0 && c.x + m.half_width_px < image.cols &&
+           c.y + m.half_height_px < image.rows;
+  };
+  // Coarse: every other pixel over the range, every orientation; then the 3x3 around the best.
+  double best = -1e9;
+  cv::Point best_at;
+  size_t best_mask = 0;
+  const auto consider = [&](const cv::Point& c, size_t m) {
+    if (!fits(masks[m], c)) return;
+    const double score = Respond(image, masks[m], c).score;
+    if (score > best) best = score, best_at = c, best_mask = m;
+  };
+  for (const cv::Point& start : starts) {
+    for (int dv = -range_v; dv <= range_v; dv += 2) {
+      for (int du = -range_u; du <= range_u; du += 2) {
+        for (size_t m = 0; m < masks.size(); ++m) consider(start + cv::Point(du, dv), m);
+      }
+    }
+  }
+  if (best <= -1e9) return std::nullopt;
+  const cv::Point coarse = best_at;
+  for (int dv = -1; dv <= 1; ++dv) {
+    for (int du = -1; du <= 1; ++du) consider(coarse + cv::Point(du, dv), best_mask);
+  }
+  const TernaryMask& mask = masks[best_mask];
+  SquareDetection d;
+  d.response = Respond(image, mask, best_at);
+  // The centroid, taken again about the pixel it points to (the mask then sits symmetric).
+  d.uv_px = DarknessCentroid(image, mask, best_at);
+  const cv::Point recentred(static_cast<int>(std::lround(d.uv_px.x())), static_cast<int>(std::lround(d.uv_px.y())));
+  if (fits(mask, recentred)) d.uv_px = DarknessCentroid(image, mask, recentred);
+  // The orientation between the mask's neighbours (a step of the acquisition's set apart).
+  const double step = kQuarterTurn / params_.orientations, o = orientations[best_mask];
+  const auto score_turned = [&](double turn) {
+    const TernaryMask m = MakeTernaryMask(params_, o + turn, mu, mv);
+    return fits(m, best_at) ? Respond(image, m, best_at).score : d.response.score;
+  };
+  d.orientation_rad = WrapQuarter(o + step * ParabolaPeak(score_turned(-step), d.response.score, score_turned(step)));
+  return d;
+}
+
+void TargetTracker::Predict(TimeUs t_us) {
+  const double dt = SecondsFromUs(t_us - t_us_);
+  t_us_ = t_us;
+  if (dt <= 0) return;
+  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
+  f.topRightCorner<2, 2>() = dt * Eigen::Matrix2d::Identity();
+  const double q = params_.accel_noise * params_.accel_noise;
+  Eigen::Matrix4d qm = Eigen::Matrix4d::Zero();
+  qm.topLeftCorner<2, 2>() = q * dt * dt * dt / 3 * Eigen::Matrix2d::Identity();
+  qm.topRightCorner<2, 2>() = qm.bottomLeftCorner<2, 2>() = q * dt * dt / 2 * Eigen::Matrix2d::Identity();
+  qm.bottomRightCorner<2, 2>() = q * dt * Eigen::Matrix2d::Identity();
+  r_ = f * r_;
+  p_ = f * p_ * f.transpose() + qm;
+}
+
+void TargetTracker::Update(const Eigen::Vector2d& p_ne_from_target) {
+  Eigen::Matrix<double, 2, 4> h = Eigen::Matrix<double, 2, 4>::Zero();
+  h.leftCols<2>().setIdentity();
+  const Eigen::Matrix2d r = std::pow(params_.measurement_sigma_m, 2) * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d s = h * p_ * h.transpose() + r;
+  const Eigen::Matrix<double, 4, 2> k = p_ * h.transpose() * s.inverse();
+  r_ += k * (p_ne_from_target - h * r_);
+  const Eigen::Matrix4d i_kh = Eigen::Matrix4d::Identity() - k * h;
+  p_ = i_kh * p_ * i_kh.transpose() + k * r * k.transpose();
+}
+
+TargetEstimate TargetTracker::Estimate(const StateVector& x, bool measured) const {
+  TargetEstimate e;
+  if (!started_) return e;
+  e.status = measured ? TargetStatus::kTracking : TargetStatus::kCoasting;
+  e.p_ne_from_target = r_.head<2>();
+  e.v_ne_from_target = r_.tail<2>();
+  // d(heli - target)/dt = v_heli - v_target
+  e.v_target_ne = Eigen::Vector2d(x[kNorthRate], x[kEastRate]) - r_.tail<2>();
+  e.covariance = p_;
+  e.score = measured && detection_ ? detection_->response.score : 0.0;
+  return e;
+}
+
+TargetEstimate TargetTracker::Process(const cv::Mat1b& image, const FieldIntrinsics& k, const StateVector& x,
+                                      const TiltAngles& tilt, TimeUs t_us) {
+  if (started_ && SecondsFromUs(t_us - last_fix_us_) > params_.lost_after_s) started_ = false;
+  if (started_) Predict(t_us);
+  const StateVector on_plane = OnTargetPlane(x, params_.height_m);
+  const double depth_m = std::max(on_plane[kHeight], 0.5);
+  const double mu = depth_m / k.fx_px, mv = depth_m / k.fy_px;
+  const double step = kQuarterTurn / params_.orientations;
+  std::vector<cv::Point> starts;
+  std::vector<double> orientations;
+  int range_u = 4, range_v = 2;
+  if (started_) {
+    // Around the prediction, at the orientations next to the last.
+    const auto predicted =
+        ProjectFeature(on_plane, tilt, camera_, k, Eigen::Vector3d(-r_[0], -r_[1], 0.0));
+    if (predicted) starts.emplace_back(static_cast<int>(std::lround(predicted->uv_px.x())),
+                                       static_cast<int>(std::lround(predicted->uv_px.y())));
+    range_u = static_cast<int>(std::ceil(params_.track_search_m / mu));
+    range_v = static_cast<int>(std::ceil(params_.track_search_m / mv));
+    for (int i = -2; i <= 2; ++i) orientations.push_back(orientation_rad_ + i * step);
+  } else {
+    starts = DarkSpots(image, mu, mv);
+    for (int i = 0; i < params_.orientations; ++i) orientations.push_back(i * step);
+  }
+  detection_ = starts.empty() ? std::nullopt : Seek(image, starts, range_u, range_v, orientations, mu, mv);
+  const bool found = detection_ && detection_->response.score >= params_.min_score &&
+                     detection_->response.contrast_dn >= params_.min_contrast_dn;
+  const auto point = found ? GroundPointOfPixel(on_plane, tilt, camera_, k, detection_->uv_px) : std::nullopt;
+  if (!point) {
+    detection_.reset();
+    return Estimate(x, false);
+  }
+  const Eigen::Vector2d fix = -point->head<2>();  // the helicopter from the target
+  if (!started_) {
+    started_ = true;
+    t_us_ = t_us;
+    r_ << fix, 0.0, 0.0;
+    p_.setZero();
+    p_.topLeftCorner<2, 2>() = std::pow(params_.measurement_sigma_m, 2) * Eigen::Matrix2d::Identity();
+    p_.bottomRightCorner<2, 2>() = 16.0 * Eigen::Matrix2d::Identity();  // a car's speed: unknown
+  } else {
+    Update(fix);
+  }
+  last_fix_us_ = t_us;
+  orientation_rad_ = detection_->orientation_rad;
+  return Estimate(x, true);
+}
+
+}  // namespace heli::vision

@@ -1,0 +1,108 @@
+#pragma once
+// Moving-target mode (the paper's feasibility study): a dark square of known side, lying at a
+// known height above the ground (a car's roof), found in any position and orientation by
+// correlation with ternary masks (-1 over the square, +1 over a ring around it, 0 on a guard
+// band along its edges and beyond), tracked from field to field, and turned into the
+// helicopter's position relative to it by intersecting its pixel's ray with the square's
+// plane. A constant-velocity filter smooths that relative position and gives its rate; the
+// target's own velocity is the helicopter's (from the 4D observer) plus it.
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera_model.h"
+#include "core/signals.h"
+#include "vision/observer.h"
+
+namespace heli::vision {
+
+/// The target and how it is sought (vision/vision.yaml, `target`).
+struct TargetParams {
+  bool enabled{false};          ///< the mode is on: every field is searched for the square
+  double side_m{1.0};           ///< the square's side (known a priori)
+  double height_m{1.46};        ///< its plane above the ground (a car's roof)
+  double guard_m{0.06};         ///< half-width of the zero band along its edges (blur, perspective)
+  double surround_m{0.25};      ///< width of the +1 ring outside it (stays on the roof)
+  int orientations{12};         ///< mask orientations over 90 deg (the square's symmetry)
+  int candidates{4};            ///< darkest spots examined when acquiring
+  double min_score{4.0};        ///< (mean ring - mean square) / pooled std-dev to accept
+  double min_contrast_dn{20.0}; ///< ... and at least this gray-value difference
+  double track_search_m{0.4};   ///< tracking: the square is sought this far around its prediction
+  double lost_after_s{1.0};     ///< coasting longer than this: acquired afresh over the whole field
+  double measurement_sigma_m{0.04};  ///< 1-sigma of one relative-position fix
+  double accel_noise{1.5};      ///< relative white-acceleration noise [m/s^2/sqrt(Hz)]
+
+  template <class V>
+  void Visit(V& v) {
+    v("enabled", enabled); v("side_m", side_m); v("height_m", height_m); v("guard_m", guard_m);
+    v("surround_m", surround_m); v("orientations", orientations); v("candidates", candidates);
+    v("min_score", min_score); v("min_contrast_dn", min_contrast_dn); v("track_search_m", track_search_m);
+    v("lost_after_s", lost_after_s); v("measurement_sigma_m", measurement_sigma_m); v("accel_noise", accel_noise);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// A ternary mask: pixel offsets from its centre over the square (-1) and the ring (+1), and
+/// those of the zero band between them.
+struct TernaryMask {
+  std::vector<cv::Point> minus, plus, guard;
+  int half_width_px{0}, half_height_px{0};  ///< extent of the ring around the centre
+};
+
+/// The mask of a square of `side_m` turned by `orientation_rad` (from the image's u axis toward
+/// v, in metres on the square's plane) seen at `m_per_px_u`, `m_per_px_v`.
+TernaryMask MakeTernaryMask(const TargetParams& p, double orientation_rad, double m_per_px_u, double m_per_px_v);
+
+/// The mask's response at a pixel: (mean over +1 - mean over -1) / pooled standard deviation
+/// (+1 DN^2 against flat images), and the plain difference of the means [DN].
+struct MaskResponse {
+  double score{0};
+  double contrast_dn{0};
+};
+MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre);
+
+/// The square's centre to a fraction of a pixel: the centroid of darkness (the ring's mean
+/// minus the gray value, clipped to 0..contrast) over the mask's square, band and ring. The
+/// mask's response is flat over the band's width, so its peak only says which pixel.
+Eigen::Vector2d DarknessCentroid(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre);
+
+/// Where the square was found in a field.
+struct SquareDetection {
+  Eigen::Vector2d uv_px{Eigen::Vector2d::Zero()};  ///< its centre, sub-pixel
+  double orientation_rad{0};                       ///< of its edges, in [0, pi/2)
+  MaskResponse response;
+};
+
+class TargetTracker {
+ public:
+  TargetTracker(const TargetParams& params, const CameraGeometry& camera);
+
+  /// One field: seek the square (around its prediction while tracked, else everywhere), update
+  /// the relative filter; `x` is the 4D observer's state at the field's time.
+  TargetEstimate Process(const cv::Mat1b& image, const FieldIntrinsics& k, const StateVector& x,
+                         const TiltAngles& tilt, TimeUs t_us);
+
+  const std::optional<SquareDetection>& last_detection() const { return detection_; }
+
+ private:
+  std::optional<SquareDetection> Seek(const cv::Mat1b& image, const std::vector<cv::Point>& starts, int range_u,
+                                      int range_v, const std::vector<double>& orientations, double mu,
+                                      double mv) const;
+  std::vector<cv::Point> DarkSpots(const cv::Mat1b& image, double mu, double mv) const;
+  void Predict(TimeUs t_us);
+  void Update(const Eigen::Vector2d& p_ne_from_target);
+  TargetEstimate Estimate(const StateVector& x, bool measured) const;
+
+  TargetParams params_;
+  CameraGeometry camera_;
+  bool started_{false};
+  Eigen::Vector4d r_{Eigen::Vector4d::Zero()};  ///< helicopter from target: north, east, their rates
+  Eigen::Matrix4d p_{Eigen::Matrix4d::Identity()};
+  TimeUs t_us_{0}, last_fix_us_{0};
+  double orientation_rad_{0};
+  std::optional<SquareDetection> detection_;
+};
+
+}  // namespace heli::vision
