@@ -21,6 +21,8 @@ const std::vector<std::string>& KnownMetrics() {
       "min_features_used",               "time_without_features_s",
       "longest_outage_s",                "reacquisition_time_max_s",
       "total_covers",
+      "target_relative_error_rms_m",     "target_relative_error_max_m",
+      "target_tracked_share",
       "vision_cycles",                   "simulated_s",
       "diverged"};
   return names;
@@ -37,7 +39,12 @@ double MetricsAccumulator::Stat::Rms() const { return n ? std::sqrt(sum_sq / n) 
 MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
     : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz),
       occluders_(config.scene_params.image_occluders), field_width_px_(config.camera.geometry.frame_width_px),
-      field_height_px_(config.camera.geometry.frame_height_px / 2) {}
+      field_height_px_(config.camera.geometry.frame_height_px / 2) {
+  if (!config.vision.target.enabled) return;
+  for (const scenes::FlatObjectParams& o : config.scene_params.objects) {
+    if (o.name == "target") target_ = o;
+  }
+}
 
 void MetricsAccumulator::TrackOutage(double t_s, int used) {
   if (used > 0) {
@@ -72,6 +79,12 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   sum_tracked_ += nav.features_tracked;
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   est_horizontal_.Add((nav.p_ne - truth.p_ned.head<2>()).norm());
+  if (target_ && nav.target.status == TargetStatus::kTracking) {
+    // The helicopter's position relative to the target, estimated and true, at the image time.
+    const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, SecondsFromUs(nav.t_us)).p_ned;
+    target_relative_.Add((nav.target.p_ne_from_target - (truth.p_ned - target_ned).head<2>()).norm());
+    ++target_fixes_;
+  }
   est_height_.Add(nav.height - (-truth.p_ned.z()));
   est_heading_deg_.Add(Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi)));
 }
@@ -107,6 +120,9 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["longest_outage_s"] = std::max(outage_max_s_, in_outage_ ? end_s - outage_start_s_ : 0.0);
   m["reacquisition_time_max_s"] = std::max(reacquisition_max_s_, in_outage_ ? end_s - reacquire_from_s_ : 0.0);
   m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);
+  m["target_relative_error_rms_m"] = target_relative_.Rms();
+  m["target_relative_error_max_m"] = target_relative_.max;
+  m["target_tracked_share"] = cycles_ ? static_cast<double>(target_fixes_) / static_cast<double>(cycles_) : 0.0;
   m["vision_cycles"] = static_cast<double>(cycles_);
   m["simulated_s"] = SecondsFromUs(end_us);
   m["diverged"] = diverged ? 1.0 : 0.0;

@@ -1,12 +1,14 @@
 #pragma once
 // Metrics of a run, computed against the simulation's truth, and the criteria judged on them.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/signals.h"
 #include "core/truth.h"
 #include "hil/run_config.h"
+#include "scenes/objects.h"
 #include "scenes/occluder.h"
 
 namespace heli::hil {
@@ -55,6 +57,9 @@ class MetricsAccumulator {
   double reacquire_from_s_{0};  ///< of the outage in progress
   double reacquisition_max_s_{0}, outage_max_s_{0}, outage_start_s_{0};
   int total_covers_{0};         ///< outages in which the image was wholly covered
+  std::optional<scenes::FlatObjectParams> target_;  ///< moving-target mode: the scene's "target"
+  Stat target_relative_;
+  long target_fixes_{0};
   bool covered_in_outage_{false};
 };
 

@@ -14,7 +14,8 @@ constexpr const char* kHeader =
     "x_est_m,y_est_m,h_est_m,psi_est_deg,vx_est_mps,vy_est_mps,est_image_t_s,"
     "features_tracked,features_used,nav_status,"
     "collective,lon_cyclic,lat_cyclic,pedal,radio_range_m,ahrs_phi_deg,ahrs_theta_deg,ahrs_psi_deg,"
-    "rotor_speed_true_rad_s,rotor_power_true_kw\n";
+    "rotor_speed_true_rad_s,rotor_power_true_kw,"
+    "target_status,x_from_target_est_m,y_from_target_est_m,vx_target_est_mps,vy_target_est_mps\n";
 
 }  // namespace
 
@@ -30,14 +31,16 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
   const int n = std::snprintf(
       line, sizeof line,
       "%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.6f,%.6f,%.3f,%d,%d,%d,"
-      "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f\n",
+      "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f\n",
       SecondsFromUs(r.t_us), r.truth.p_ned.x() - start_north_m_, r.truth.p_ned.y() - start_east_m_,
       -r.truth.p_ned.z(), Deg(e.psi), Deg(e.theta), Deg(e.phi), r.truth.v_ned.x(), r.truth.v_ned.y(),
       -r.truth.v_ned.z(), r.nav.p_ne.x() - start_north_m_, r.nav.p_ne.y() - start_east_m_, r.nav.height,
       Deg(r.nav.psi), r.nav.v_ne.x(), r.nav.v_ne.y(), SecondsFromUs(r.nav.t_us), r.nav.features_tracked,
       r.nav.features_used, static_cast<int>(r.nav.status), r.command.collective, r.command.lon_cyclic,
       r.command.lat_cyclic, r.command.pedal, r.altimeter.range, Deg(r.ahrs.phi), Deg(r.ahrs.theta),
-      Deg(r.ahrs.psi), r.truth.rotor_omega, r.truth.rotor_power_w / 1000.0);
+      Deg(r.ahrs.psi), r.truth.rotor_omega, r.truth.rotor_power_w / 1000.0, static_cast<int>(r.nav.target.status),
+      r.nav.target.p_ne_from_target.x(), r.nav.target.p_ne_from_target.y(), r.nav.target.v_target_ne.x(),
+      r.nav.target.v_target_ne.y());
   out_.write(line, n);
 }
 
