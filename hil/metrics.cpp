@@ -23,6 +23,8 @@ const std::vector<std::string>& KnownMetrics() {
       "total_covers",
       "target_relative_error_rms_m",     "target_relative_error_max_m",
       "target_tracked_share",
+      "horizontal_estimate_error_rms_first_60s_m", "horizontal_estimate_error_rms_last_60s_m",
+      "horizontal_estimate_drift_ratio",
       "vision_cycles",                   "simulated_s",
       "diverged"};
   return names;
@@ -79,6 +81,7 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   sum_tracked_ += nav.features_tracked;
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   est_horizontal_.Add((nav.p_ne - truth.p_ned.head<2>()).norm());
+  horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), (nav.p_ne - truth.p_ned.head<2>()).norm());
   if (target_ && nav.target.status == TargetStatus::kTracking) {
     // The helicopter's position relative to the target, estimated and true, at the image time.
     const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, SecondsFromUs(nav.t_us)).p_ned;
@@ -97,8 +100,31 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, double 
   hold_heading_deg_.Add(Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref_psi)));
 }
 
+namespace {
+
+// RMS of the errors with image times in [from_s, to_s).
+double RmsBetween(const std::vector<std::pair<double, double>>& errors, double from_s, double to_s) {
+  double sum_sq = 0;
+  long n = 0;
+  for (const auto& [t, e] : errors) {
+    if (t < from_s || t >= to_s) continue;
+    sum_sq += e * e;
+    ++n;
+  }
+  return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
+}
+
+}  // namespace
+
 Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   Metrics m;
+  // Drift: the first minute after capture against the last (they overlap in runs under 2 min).
+  const double from_s = std::max(capture_s_, 0.0), end_s = SecondsFromUs(end_us);
+  const double first = RmsBetween(horizontal_errors_, from_s, from_s + 60.0);
+  const double last = RmsBetween(horizontal_errors_, end_s - 60.0, end_s + 1.0);
+  m["horizontal_estimate_error_rms_first_60s_m"] = first;
+  m["horizontal_estimate_error_rms_last_60s_m"] = last;
+  m["horizontal_estimate_drift_ratio"] = first > 0 ? last / first : 0.0;
   m["horizontal_estimate_error_rms_m"] = est_horizontal_.Rms();
   m["horizontal_estimate_error_max_m"] = est_horizontal_.max;
   m["height_estimate_error_rms_m"] = est_height_.Rms();
@@ -116,7 +142,6 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["min_features_used"] = captured ? min_used_ : 0;
   m["time_without_features_s"] = no_feature_s_;
   // An outage still open at the end counts as not re-acquired by then.
-  const double end_s = SecondsFromUs(end_us);
   m["longest_outage_s"] = std::max(outage_max_s_, in_outage_ ? end_s - outage_start_s_ : 0.0);
   m["reacquisition_time_max_s"] = std::max(reacquisition_max_s_, in_outage_ ? end_s - reacquire_from_s_ : 0.0);
   m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);

@@ -59,6 +59,7 @@ class MetricsAccumulator {
   int total_covers_{0};         ///< outages in which the image was wholly covered
   std::optional<scenes::FlatObjectParams> target_;  ///< moving-target mode: the scene's "target"
   Stat target_relative_;
+  std::vector<std::pair<double, double>> horizontal_errors_;  ///< (image time [s], error [m]): the drift
   long target_fixes_{0};
   bool covered_in_outage_{false};
 };

@@ -59,11 +59,18 @@ add_test(NAME boundary.source_rules
 set_tests_properties(boundary.source_rules PROPERTIES LABELS unit)
 
 # Closed-loop scenario runs: heli-hil judges the scenario's criteria against the truth and
-# exits non-zero when one fails.
-file(GLOB scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenarios/*.yaml")
-foreach(scenario IN LISTS scenarios)
-  get_filename_component(name "${scenario}" NAME_WE)
-  add_test(NAME scenario.${name}
-           COMMAND heli-hil run "${scenario}" --quiet --out "${CMAKE_BINARY_DIR}/scenario_runs/${name}")
-  set_tests_properties(scenario.${name} PROPERTIES LABELS scenario TIMEOUT 1800)
+# exits non-zero when one fails. scenarios/*.yaml are the fast tier (label `scenario`),
+# scenarios/full/*.yaml the long runs (label `full`; `ctest -LE full` leaves them out).
+foreach(tier IN ITEMS scenario full)
+  set(dir "${CMAKE_SOURCE_DIR}/scenarios")
+  if(tier STREQUAL "full")
+    set(dir "${dir}/full")
+  endif()
+  file(GLOB scenarios CONFIGURE_DEPENDS "${dir}/*.yaml")
+  foreach(scenario IN LISTS scenarios)
+    get_filename_component(name "${scenario}" NAME_WE)
+    add_test(NAME ${tier}.${name}
+             COMMAND heli-hil run "${scenario}" --quiet --out "${CMAKE_BINARY_DIR}/scenario_runs/${name}")
+    set_tests_properties(${tier}.${name} PROPERTIES LABELS ${tier} TIMEOUT 1800)
+  endforeach()
 endforeach()
