@@ -124,7 +124,9 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   const double last = RmsBetween(horizontal_errors_, end_s - 60.0, end_s + 1.0);
   m["horizontal_estimate_error_rms_first_60s_m"] = first;
   m["horizontal_estimate_error_rms_last_60s_m"] = last;
-  m["horizontal_estimate_drift_ratio"] = first > 0 ? last / first : 0.0;
+  // Never captured, or nothing to compare with: a value no "max" criterion passes.
+  constexpr double kUnmeasured = 1e9;
+  m["horizontal_estimate_drift_ratio"] = first > 0 ? last / first : kUnmeasured;
   m["horizontal_estimate_error_rms_m"] = est_horizontal_.Rms();
   m["horizontal_estimate_error_max_m"] = est_horizontal_.max;
   m["height_estimate_error_rms_m"] = est_height_.Rms();
@@ -141,12 +143,15 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["mean_features_tracked"] = cycles_ ? sum_tracked_ / cycles_ : 0;
   m["min_features_used"] = captured ? min_used_ : 0;
   m["time_without_features_s"] = no_feature_s_;
-  // An outage still open at the end counts as not re-acquired by then.
-  m["longest_outage_s"] = std::max(outage_max_s_, in_outage_ ? end_s - outage_start_s_ : 0.0);
-  m["reacquisition_time_max_s"] = std::max(reacquisition_max_s_, in_outage_ ? end_s - reacquire_from_s_ : 0.0);
+  // An outage still open at the end counts up to the end (its re-acquisition clock from the end
+  // of a cover, so 0 while the image is still covered); a run never captured, as all outage.
+  m["longest_outage_s"] =
+      captured ? std::max(outage_max_s_, in_outage_ ? end_s - outage_start_s_ : 0.0) : end_s;
+  m["reacquisition_time_max_s"] =
+      captured ? std::max({reacquisition_max_s_, in_outage_ ? end_s - reacquire_from_s_ : 0.0, 0.0}) : end_s;
   m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);
-  m["target_relative_error_rms_m"] = target_relative_.Rms();
-  m["target_relative_error_max_m"] = target_relative_.max;
+  m["target_relative_error_rms_m"] = target_fixes_ ? target_relative_.Rms() : kUnmeasured;
+  m["target_relative_error_max_m"] = target_fixes_ ? target_relative_.max : kUnmeasured;
   m["target_tracked_share"] = cycles_ ? static_cast<double>(target_fixes_) / static_cast<double>(cycles_) : 0.0;
   m["vision_cycles"] = static_cast<double>(cycles_);
   m["simulated_s"] = SecondsFromUs(end_us);

@@ -86,6 +86,7 @@ MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::
     mean = static_cast<double>(sum) / n;
     var = std::max(0.0, static_cast<double>(sum_sq) / n - mean * mean);
   };
+  if (mask.plus.empty() || mask.minus.empty()) return {};  // the square below a pixel: no response
   double mean_plus, var_plus, mean_minus, var_minus;
   moments(mask.plus, mean_plus, var_plus);
   moments(mask.minus, mean_minus, var_minus);
@@ -98,6 +99,7 @@ MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::
 Eigen::Vector2d DarknessCentroid(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre) {
   const MaskResponse r = Respond(image, mask, centre);
   const double contrast = r.contrast_dn;  // the most darkness a pixel can show
+  if (!(contrast > 0)) return Eigen::Vector2d(centre.x, centre.y);  // nothing darker than the ring
   double ring_mean = 0;
   for (const cv::Point& d : mask.plus) ring_mean += image(centre.y + d.y, centre.x + d.x);
   ring_mean /= static_cast<double>(mask.plus.size());

@@ -5,7 +5,7 @@
 // band along its edges and beyond), tracked from field to field, and turned into the
 // helicopter's position relative to it by intersecting its pixel's ray with the square's
 // plane. A constant-velocity filter smooths that relative position and gives its rate; the
-// target's own velocity is the helicopter's (from the 4D observer) plus it.
+// target's own velocity is the helicopter's (from the 4D observer) minus that rate.
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 #include <optional>

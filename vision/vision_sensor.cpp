@@ -148,9 +148,8 @@ std::optional<cv::Rect> VisionSensor::SearchWindow(const Track& track, const Fea
     // The estimate has coasted since the feature was lost: search its 3-sigma ellipse.
     const Eigen::Matrix2d s = observer_->FeatureInnovationCovariance(predicted);
     const auto span = [&](int template_px, int window_px, double var) {
-      const int range = static_cast<int>(std::ceil(3.0 * std::sqrt(var)));
-      return template_px + 2 * std::max((window_px - template_px) / 2,
-                                        std::min(range, params_.tracking.recall_max_search_px));
+      const double range = std::min(std::ceil(3.0 * std::sqrt(var)), double(params_.tracking.recall_max_search_px));
+      return std::max(window_px, template_px + 2 * static_cast<int>(range));  // NaN: the paper's
     };
     w = span(ncc.template_width_px, w, s(0, 0));
     h = span(ncc.template_height_px, h, s(1, 1));
@@ -170,12 +169,16 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
                                                            const TiltAngles& tilt) {
   const NccParams& ncc = params_.ncc;
   std::vector<Match> matches;
+  int dormant_searched = 0;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& track = tracks_[i];
     FeatureReport report;
     report.id = track.id;
     const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
-    const auto window = predicted ? SearchWindow(track, *predicted, image) : std::nullopt;
+    // Lost features are sought as long as this cycle's budget for them lasts (most recently lost first).
+    const bool over_budget = track.dormant && dormant_searched >= params_.tracking.target_features;
+    const auto window = predicted && !over_budget ? SearchWindow(track, *predicted, image) : std::nullopt;
+    dormant_searched += track.dormant && window;
     const auto warp = window ? PatchFromTemplate(track.patch, *predicted, camera_, k, track.p_ned) : std::nullopt;
     if (!warp || !TemplateFitsPatch(track.patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
       // Left the view, or seen too differently from its patch: drop now (a dormant one waits).
@@ -207,12 +210,13 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
   std::vector<FeatureMeasurement> accepted;
   std::vector<bool> used(tracks_.size(), false);
   for (const Match& match : matches) {
-    const Track& track = tracks_[match.track];
+    Track& track = tracks_[match.track];
     const FeatureMeasurement& m = match.measurement;
     const double nis = observer_->FeatureNis(m);
     FeatureReport& report = ReportOf(track.id);
     report.nis = nis;
-    if (nis > params_.observer.gate_chi2) continue;
+    track.gated_out = nis > params_.observer.gate_chi2;
+    if (track.gated_out) continue;
     report.status = track.dormant ? FeatureStatus::kRecalled : FeatureStatus::kTracked;
     used[match.track] = true;
     accepted.push_back(m);
@@ -273,6 +277,16 @@ bool VisionSensor::Rejected(const Track& track) const {
   return track.misses > params_.tracking.max_misses || Inconsistent(track);
 }
 
+void VisionSensor::RetireBeyondTarget() {
+  // Recalled features can take the count past the target: the youngest placed go (they know
+  // least about where the map was), and are forgotten, not kept for recall.
+  const auto target = static_cast<size_t>(params_.tracking.target_features);
+  if (tracks_.size() <= target) return;
+  std::stable_sort(tracks_.begin(), tracks_.end(), [](const Track& a, const Track& b) { return a.id < b.id; });
+  for (size_t i = target; i < tracks_.size(); ++i) ReportOf(tracks_[i].id).status = FeatureStatus::kDropped;
+  tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(target), tracks_.end());
+}
+
 void VisionSensor::DropRejectedTracks(TimeUs t_us) {
   const TrackingParams& p = params_.tracking;
   std::vector<Track> kept;
@@ -287,13 +301,16 @@ void VisionSensor::DropRejectedTracks(TimeUs t_us) {
       continue;
     }
     ReportOf(track.id).status = FeatureStatus::kDropped;
-    if (p.recall_s > 0 && track.matches > 0 && !Inconsistent(track)) {
+    // Kept for recall: lost while consistent, to low correlation (covered) or leaving the view,
+    // not to the gate (it may move).
+    if (p.recall_s > 0 && track.matches > 0 && !Inconsistent(track) && !track.gated_out) {
       track.dormant = true;
       track.lost_us = t_us;
       dormant_.push_back(std::move(track));
     }
   }
   tracks_ = std::move(kept);
+  RetireBeyondTarget();
   // Oldest first: the map forgets what was lost longest ago, and holds a bounded number.
   std::stable_sort(dormant_.begin(), dormant_.end(), [](const Track& a, const Track& b) { return a.lost_us < b.lost_us; });
   std::erase_if(dormant_, [&](const Track& t) { return SecondsFromUs(t_us - t.lost_us) > p.recall_s; });
@@ -301,14 +318,14 @@ void VisionSensor::DropRejectedTracks(TimeUs t_us) {
   if (dormant_.size() > kMaxDormant) dormant_.erase(dormant_.begin(), dormant_.end() - kMaxDormant);
 }
 
-bool VisionSensor::WaitForRecall(TimeUs t_us) {
+bool VisionSensor::CoastingWithAMap(int used) const {
   // The horizontal position's variance along its worst direction (the 2x2 block's larger eigenvalue).
   const Eigen::Matrix2d p = observer_->p().topLeftCorner<2, 2>();
   const double position_var = 0.5 * (p(0, 0) + p(1, 1)) + std::hypot(0.5 * (p(0, 0) - p(1, 1)), p(0, 1));
-  if (dormant_.empty() || position_var <= std::pow(params_.tracking.placement_position_sigma_m, 2)) {
-    recall_wait_since_us_.reset();
-    return false;
-  }
+  return used == 0 && !dormant_.empty() && position_var > std::pow(params_.tracking.placement_position_sigma_m, 2);
+}
+
+bool VisionSensor::WaitForRecall(TimeUs t_us) {
   if (!recall_wait_since_us_) recall_wait_since_us_ = t_us;
   return SecondsFromUs(t_us - *recall_wait_since_us_) < params_.tracking.recall_wait_s;
 }
@@ -320,12 +337,14 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
   if (std::sqrt(observer_->p()(kHeight, kHeight)) > params_.tracking.placement_height_sigma_m) return;
   std::vector<Eigen::Vector2d> avoid;
   for (const FeatureReport& r : reports_) {
-    if (r.status == FeatureStatus::kTracked || r.status == FeatureStatus::kMissed) avoid.push_back(r.measured_uv_px);
+    const bool held = r.status == FeatureStatus::kTracked || r.status == FeatureStatus::kMissed ||
+                      r.status == FeatureStatus::kRecalled;
+    if (held) avoid.push_back(r.measured_uv_px);
   }
   const std::vector<Candidate> candidates =
       ExtractCandidates(image, params_.extraction, edge_threshold_, avoid, params_.tracking.new_feature_spacing_px,
                         extraction_workspace_);
-  if (candidates.empty() || WaitForRecall(t_us)) return;
+  if (candidates.empty() || (waiting_for_recall_ && WaitForRecall(t_us))) return;
   const int tw = params_.ncc.template_width_px;
   const int th = params_.ncc.template_height_px;
   int added = 0;
@@ -379,7 +398,7 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.parity);
   const cv::Mat image = AsMat(field);
   // The map's lost features are sought with the tracked ones (and before new ones are placed).
-  for (Track& t : dormant_) tracks_.push_back(std::move(t));
+  for (auto it = dormant_.rbegin(); it != dormant_.rend(); ++it) tracks_.push_back(std::move(*it));
   dormant_.clear();
   const std::vector<Match> matches = MatchTracks(image, k, tilt);
   const std::vector<bool> used_tracks = UpdateWithMatches(matches);
@@ -387,6 +406,9 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   if (used > 0) last_used_us_ = t_us;
   RefreshPatches(image, k, tilt, used_tracks);
   DropRejectedTracks(t_us);
+  // The wait for the map's features is timed from the first candidates of one coasting spell.
+  waiting_for_recall_ = CoastingWithAMap(used);
+  if (!waiting_for_recall_) recall_wait_since_us_.reset();
   AddFeatures(image, k, tilt, t_us);
   NavEstimate nav = MakeEstimate(t_us, used);
   if (target_) nav.target = target_->Process(image, k, observer_->x(), tilt, t_us);

@@ -129,6 +129,7 @@ class VisionSensor {
     double mean_nis{0};  ///< exponentially weighted over its used matches
     int matches{0};      ///< used matches so far
     bool dormant{false}; ///< lost, sought again this cycle (see TrackingParams::recall_s)
+    bool gated_out{false};  ///< its last match failed the innovation gate
     TimeUs lost_us{0};   ///< when it was lost (dormant)
   };
   struct Match {
@@ -158,8 +159,12 @@ class VisionSensor {
                       const std::vector<bool>& used);
   FeatureReport& ReportOf(int id);
   void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us);
-  /// Whether placing is held back this cycle for the map's lost features to be found again.
+  /// No feature used this cycle, the position uncertain, lost features in the map.
+  bool CoastingWithAMap(int used) const;
+  /// While coasting with a map: whether placing is still held back for its features.
   bool WaitForRecall(TimeUs t_us);
+  /// Drops the youngest tracks beyond target_features (recall can bring back more).
+  void RetireBeyondTarget();
   NavEstimate MakeEstimate(TimeUs t_us, int used) const;
 
   VisionParams params_;
@@ -179,6 +184,7 @@ class VisionSensor {
   int next_id_{0};
   TimeUs last_used_us_{0};
   std::optional<TimeUs> recall_wait_since_us_;  ///< candidates offered while waiting for recall
+  bool waiting_for_recall_{false};              ///< CoastingWithAMap this cycle
 };
 
 }  // namespace heli::vision

@@ -54,6 +54,9 @@ struct OpenLoopRun {
   std::vector<double> target_velocity_error_mps;
   int target_fixes{0};               // moving-target mode: fields in which the square was found
   int placed{0};                     // features placed
+  int recalled{0};                   // lost features found again (cycles x features)
+  int max_tracked{0};                // features held after a cycle, at most
+  double min_new_spacing_px{1e9};    // of a new feature from those held in its cycle
   double max_used_mean_nis{0};       // the largest quality (mean NIS) of a feature that updated the estimate
   double ErrorMax(double from_s = 0, double to_s = 1e9) const {
     double m = 0;
@@ -131,7 +134,17 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
     }
     run.p_ne.push_back(nav.p_ne);
     run.p_ne_cov.push_back(nav.covariance.topLeftCorner<2, 2>());
+    run.max_tracked = std::max(run.max_tracked, nav.features_tracked);
     for (const vision::FeatureReport& r : sensor.reports()) {
+      run.recalled += r.status == vision::FeatureStatus::kRecalled;
+      if (r.status == vision::FeatureStatus::kNew) {
+        for (const vision::FeatureReport& held : sensor.reports()) {
+          const bool was_held = held.status == vision::FeatureStatus::kTracked ||
+                                held.status == vision::FeatureStatus::kMissed ||
+                                held.status == vision::FeatureStatus::kRecalled;
+          if (was_held) run.min_new_spacing_px = std::min(run.min_new_spacing_px, (held.measured_uv_px - r.measured_uv_px).norm());
+        }
+      }
       run.placed += r.status == vision::FeatureStatus::kNew;
       if (r.status == vision::FeatureStatus::kTracked) run.max_used_mean_nis = std::max(run.max_used_mean_nis, r.mean_nis);
     }
@@ -216,6 +229,9 @@ TEST(VisionOpenLoopTest, TotalCoverFor2sCoastsAndReacquiresWithin1s) {
   for (size_t i = back; i < back + 5; ++i) EXPECT_LT(run.StepNis(i), 13.8) << "at " << run.t_s[i] << " s";
   // ... and holds it as before the cover, not where coasting had taken it
   EXPECT_LT(run.ErrorMax(back_s + 0.2, 8.0), 0.06);  // measured 0.032 m (0.28 m before the cover left)
+  EXPECT_GT(run.recalled, 0);
+  EXPECT_LE(run.max_tracked, 8) << "recalled features take the places of new ones, not more";
+  EXPECT_GE(run.min_new_spacing_px, 59.0) << "new features keep 60 px from every held one, recalled included";
 }
 
 TEST(VisionOpenLoopTest, AMapThatCannotBeFoundAgainDoesNotDelayReacquisition) {
@@ -227,6 +243,7 @@ TEST(VisionOpenLoopTest, AMapThatCannotBeFoundAgainDoesNotDelayReacquisition) {
   // 0.34 s after the shade left; the estimate stays 2.2 m off: nothing seen could tell it)
   EXPECT_LT(run.FirstUsedAfter(4.25) - 4.5, 1.0);
   EXPECT_GE(run.MinUsed(5.5, 8.0), 4);
+  EXPECT_EQ(run.recalled, 0) << "nothing of the old map matched where it is not";
 }
 
 TEST(VisionOpenLoopTest, ExtendedModeCoastsThroughATotalCoverOnTheImu) {

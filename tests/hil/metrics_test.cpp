@@ -1,0 +1,68 @@
+// The outage metrics on a scripted sequence of estimates: a total cover of the image between
+// known times, features lost before it and found again after it.
+#include "hil/metrics.h"
+
+#include <gtest/gtest.h>
+
+namespace heli::hil {
+namespace {
+
+constexpr TimeUs kCycleUs = 40000;  // the default 25 Hz vision
+
+// Estimates every cycle up to end_s, using 5 features except in [lost_s, back_s).
+Metrics RunEstimates(const RunConfig& config, double lost_s, double back_s, double end_s, bool ever_used = true) {
+  MetricsAccumulator metrics(config);
+  TruthState truth;
+  for (TimeUs t = kCycleUs; t <= UsFromSeconds(end_s); t += kCycleUs) {
+    NavEstimate nav;
+    nav.t_us = t;
+    const double t_s = SecondsFromUs(t);
+    nav.features_used = ever_used && (t_s < lost_s || t_s >= back_s) ? 5 : 0;
+    metrics.OnEstimate(nav, truth);
+  }
+  return metrics.Finish(false, UsFromSeconds(end_s));
+}
+
+RunConfig WithTotalCover(double from_s, double to_s) {
+  // a hard-edged shade: fully over the image from from_s to to_s, 50 ms ramps either side
+  scenes::ImageOccluderParams o;
+  o.side = "right";
+  o.fraction = 1.0;
+  o.edge_softness_px = 0.0;
+  o.ramp_s = 0.05;
+  o.start_s = from_s - o.ramp_s;
+  o.end_s = to_s + o.ramp_s;
+  RunConfig config;
+  config.scene_params.image_occluders = {o};
+  return config;
+}
+
+TEST(MetricsTest, ReacquisitionIsTimedFromTheEndOfATotalCover) {
+  // wholly covered over [0.95, 1.55] s: the last covered image at 1.52 s, features back at 2.0 s
+  const Metrics m = RunEstimates(WithTotalCover(0.95, 1.55), 1.0, 2.0, 3.0);
+  EXPECT_NEAR(m.at("longest_outage_s"), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("reacquisition_time_max_s"), 2.0 - 1.56, 1e-9);
+  EXPECT_EQ(m.at("total_covers"), 1.0);
+}
+
+TEST(MetricsTest, ALossWithNothingCoveringIsTimedFromTheLoss) {
+  const Metrics m = RunEstimates(RunConfig{}, 1.0, 1.4, 3.0);
+  EXPECT_NEAR(m.at("reacquisition_time_max_s"), 0.4, 1e-9);
+  EXPECT_EQ(m.at("total_covers"), 0.0);
+}
+
+TEST(MetricsTest, AnOutageOpenAtTheEndCountsToTheEnd) {
+  const Metrics m = RunEstimates(RunConfig{}, 2.0, 10.0, 3.0);
+  EXPECT_NEAR(m.at("longest_outage_s"), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("reacquisition_time_max_s"), 1.0, 1e-9);
+}
+
+TEST(MetricsTest, ARunNeverCapturedPassesNoOutageOrDriftBound) {
+  const Metrics m = RunEstimates(RunConfig{}, 0.0, 0.0, 3.0, /*ever_used=*/false);
+  EXPECT_EQ(m.at("longest_outage_s"), 3.0);
+  EXPECT_EQ(m.at("reacquisition_time_max_s"), 3.0);
+  EXPECT_GT(m.at("horizontal_estimate_drift_ratio"), 1e6);
+}
+
+}  // namespace
+}  // namespace heli::hil
