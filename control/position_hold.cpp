@@ -91,9 +91,14 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
 
   // Heading: AHRS heading -> yaw rate -> pedal (right pedal yaws nose right).
   const double e_psi = WrapPi(ref.psi - psi);
-  s.heading_integral = Clamp(s.heading_integral + e_psi * dt,
-                             k.integrator_limit / std::max(k.heading_integral_gain, 1e-9));
-  const double r_demand = Clamp(k.heading_gain * e_psi, Rad(k.max_yaw_rate_deg_s));
+  const double r_unlimited = k.heading_gain * e_psi;
+  const double r_demand = Clamp(r_unlimited, Rad(k.max_yaw_rate_deg_s));
+  // Anti-windup: while the turn runs at its rate limit the heading error is the turn's, not a
+  // trim error; integrating it would wind the pedal up and overshoot the new heading.
+  if (r_demand == r_unlimited) {
+    s.heading_integral = Clamp(s.heading_integral + e_psi * dt,
+                               k.integrator_limit / std::max(k.heading_integral_gain, 1e-9));
+  }
   cmd.pedal = design.trim.pedal + k.yaw_rate_gain * (r_demand - w.z()) +
               k.heading_integral_gain * s.heading_integral;
 

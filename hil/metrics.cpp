@@ -24,7 +24,7 @@ const std::vector<std::string>& KnownMetrics() {
       "target_relative_error_rms_m",     "target_relative_error_max_m",
       "target_tracked_share",
       "horizontal_estimate_error_rms_first_60s_m", "horizontal_estimate_error_rms_last_60s_m",
-      "horizontal_estimate_drift_ratio",
+      "horizontal_estimate_drift_ratio",  "heading_settling_time_s",
       "vision_cycles",                   "simulated_s",
       "diverged"};
   return names;
@@ -94,10 +94,18 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
 
 void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, double ref_north_m,
                                    double ref_east_m, double ref_height_m, double ref_psi) {
-  if (SecondsFromUs(t_us) < settle_s_) return;
+  const double t_s = SecondsFromUs(t_us);
+  if (ref_psi_ && *ref_psi_ != ref_psi) {
+    if (heading_change_s_) heading_settling_max_s_ = std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_);
+    heading_change_s_ = heading_last_off_s_ = t_s;
+  }
+  ref_psi_ = ref_psi;
+  const double heading_error_deg = Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref_psi));
+  if (heading_change_s_ && std::abs(heading_error_deg) > kHeadingToleranceDeg) heading_last_off_s_ = t_s;
+  if (t_s < settle_s_) return;
   hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref_north_m, truth.p_ned.y() - ref_east_m));
   hold_height_.Add(-truth.p_ned.z() - ref_height_m);
-  hold_heading_deg_.Add(Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref_psi)));
+  hold_heading_deg_.Add(heading_error_deg);
 }
 
 namespace {
@@ -149,6 +157,9 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
       captured ? std::max(outage_max_s_, in_outage_ ? end_s - outage_start_s_ : 0.0) : end_s;
   m["reacquisition_time_max_s"] =
       captured ? std::max({reacquisition_max_s_, in_outage_ ? end_s - reacquire_from_s_ : 0.0, 0.0}) : end_s;
+  // A turn not settled by the end counts to the end.
+  m["heading_settling_time_s"] =
+      heading_change_s_ ? std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_) : 0.0;
   m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);
   m["target_relative_error_rms_m"] = target_fixes_ ? target_relative_.Rms() : kUnmeasured;
   m["target_relative_error_max_m"] = target_fixes_ ? target_relative_.max : kUnmeasured;

@@ -59,6 +59,11 @@ class MetricsAccumulator {
   int total_covers_{0};         ///< outages in which the image was wholly covered
   std::optional<scenes::FlatObjectParams> target_;  ///< moving-target mode: the scene's "target"
   Stat target_relative_;
+  /// Heading settling: from each change of the heading reference to the last control cycle
+  /// after it (before the next) with the true heading more than kHeadingToleranceDeg off.
+  static constexpr double kHeadingToleranceDeg = 2.0;
+  std::optional<double> ref_psi_, heading_change_s_;
+  double heading_last_off_s_{0}, heading_settling_max_s_{0};
   std::vector<std::pair<double, double>> horizontal_errors_;  ///< (image time [s], error [m]): the drift
   long target_fixes_{0};
   bool covered_in_outage_{false};

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "core/rotation.h"
+
 namespace heli::hil {
 namespace {
 
@@ -62,6 +66,19 @@ TEST(MetricsTest, ARunNeverCapturedPassesNoOutageOrDriftBound) {
   EXPECT_EQ(m.at("longest_outage_s"), 3.0);
   EXPECT_EQ(m.at("reacquisition_time_max_s"), 3.0);
   EXPECT_GT(m.at("horizontal_estimate_drift_ratio"), 1e6);
+}
+
+TEST(MetricsTest, HeadingSettlingRunsFromTheCommandToTheLastCycleOutside2Deg) {
+  // the heading reference steps to 90 deg at 1 s; the helicopter turns at 15 deg/s and holds
+  MetricsAccumulator metrics{RunConfig{}};
+  for (TimeUs t = 0; t <= UsFromSeconds(10.0); t += 20000) {
+    const double t_s = SecondsFromUs(t);
+    TruthState truth;
+    truth.q_body_to_ned = QuatFromEuler321({Rad(std::clamp(15.0 * (t_s - 1.0), 0.0, 90.0)), 0.0, 0.0});
+    metrics.OnControl(t, truth, 0, 0, 20, t_s < 1.0 ? 0.0 : Rad(90.0));
+  }
+  // 88 deg is reached at 6.867 s: the last cycle outside is 6.86 s
+  EXPECT_NEAR(metrics.Finish(false, UsFromSeconds(10.0)).at("heading_settling_time_s"), 5.86, 1e-9);
 }
 
 }  // namespace
