@@ -12,6 +12,7 @@
 #include "hil/render_tool.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
+#include "hil/sweep.h"
 #include "scenes/renderer.h"
 #include "sim/trim.h"
 
@@ -122,6 +123,17 @@ int Run(const RunOptions& options) {
   return all_pass ? 0 : kExitCriteriaFailed;
 }
 
+// A sweep variant's configuration, loaded as `run` would (ConfigError when bad).
+void ValidateVariant(const std::string& scenario, const std::vector<std::string>& sets) {
+  CheckCriteriaNames(heli::hil::LoadRunConfig(scenario, sets), scenario);
+}
+
+std::string SelfExecutable(const char* argv0) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(argv0) : self.string();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -135,6 +147,17 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "override a parameter: path=value (e.g. vision.tracking.min_peak=0.7)");
   run_cmd->add_flag("--timing", run.timing, "print time per stage and the real-time factor");
   run_cmd->add_flag("--quiet", run.quiet, "print only failed criteria and the run folder");
+
+  heli::hil::SweepOptions sweep;
+  CLI::App* scenario_sweep_cmd =
+      app.add_subcommand("sweep", "run variants of a scenario in parallel processes; a CSV summary of their metrics");
+  scenario_sweep_cmd->add_option("scenario", sweep.scenario, "scenario file (YAML)")->required();
+  scenario_sweep_cmd->add_option("--set", sweep.sets,
+                                 "a swept parameter: path=v1,v2,... (several: every combination)")->required();
+  scenario_sweep_cmd->add_option("--jobs", sweep.jobs, "runs at once (default: one per core)")
+      ->check(CLI::Range(1, 256));
+  scenario_sweep_cmd->add_option("--out", sweep.out, "sweep folder (default: runs/<scenario>_sweep)");
+  scenario_sweep_cmd->add_option("--seed", sweep.seed, "scenario seed for every variant (overrides the file's)");
 
   heli::hil::PlantToolOptions plant_options;
   auto add_plant_options = [&plant_options](CLI::App* cmd) {
@@ -174,6 +197,7 @@ int main(int argc, char** argv) {
 
   try {
     if (run_cmd->parsed()) return Run(run);
+    if (scenario_sweep_cmd->parsed()) return heli::hil::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
     if (trim_cmd->parsed()) return heli::hil::TrimCommand(plant_options);
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::hil::TrimSweepCommand(plant_options);

@@ -1,0 +1,200 @@
+#include "hil/sweep.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <thread>
+
+#include "core/config.h"
+#include "hil/metrics.h"
+
+extern char** environ;
+
+namespace heli::hil {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> SplitCommas(const std::string& s) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = s.find(',', start);
+    parts.push_back(s.substr(start, comma - start));
+    if (comma == std::string::npos) return parts;
+    start = comma + 1;
+  }
+}
+
+struct Variant {
+  std::vector<std::string> sets;
+  fs::path dir;
+  pid_t pid{-1};
+  int exit_code{-1};
+};
+
+// Starts `self run SCENARIO --quiet --out DIR --set ...`, its output into DIR.log.
+pid_t Spawn(const std::string& self, const SweepOptions& o, const Variant& v) {
+  std::vector<std::string> args = {self, "run", o.scenario, "--quiet", "--out", v.dir.string()};
+  if (o.seed) args.insert(args.end(), {"--seed", std::to_string(*o.seed)});
+  for (const std::string& s : v.sets) args.insert(args.end(), {"--set", s});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string log = v.dir.string() + ".log";
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + self + ": " + std::strerror(rc));
+  return pid;
+}
+
+// Runs every variant, at most `jobs` at once.
+void RunAll(const std::string& self, const SweepOptions& o, std::vector<Variant>& variants, int jobs) {
+  std::map<pid_t, Variant*> running;
+  size_t next = 0;
+  while (next < variants.size() || !running.empty()) {
+    while (next < variants.size() && static_cast<int>(running.size()) < jobs) {
+      Variant& v = variants[next++];
+      v.pid = Spawn(self, o, v);
+      running[v.pid] = &v;
+    }
+    int status = 0;
+    const pid_t done = waitpid(-1, &status, 0);
+    if (done < 0) throw std::runtime_error("waitpid failed");
+    const auto it = running.find(done);
+    if (it == running.end()) continue;
+    it->second->exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::printf("variant %s: %s\n", it->second->dir.filename().c_str(),
+                it->second->exit_code == 0   ? "pass"
+                : it->second->exit_code == 1 ? "criteria failed"
+                : it->second->exit_code == 3 ? "diverged"
+                                             : "error (see its .log)");
+    running.erase(it);
+  }
+}
+
+std::string CsvField(std::string s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string quoted = "\"";
+  for (const char c : s) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+// summary.csv: one row per variant, its values, exit code, verdict and every metric.
+void WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, const std::vector<Variant>& variants,
+                  bool& all_measured) {
+  std::ofstream out(path);
+  out << "variant";
+  for (const SweepAxis& a : axes) out << "," << CsvField(a.path);
+  out << ",exit_code,pass";
+  for (const std::string& m : KnownMetrics()) out << "," << m;
+  out << "\n";
+  all_measured = true;
+  for (const Variant& v : variants) {
+    out << v.dir.filename().string();
+    for (const std::string& s : v.sets) out << "," << CsvField(s.substr(s.find('=') + 1));
+    out << "," << v.exit_code;
+    std::ifstream metrics_file(v.dir / "metrics.json");
+    if (!metrics_file) {
+      all_measured = false;
+      out << ",\n";
+      continue;
+    }
+    const nlohmann::json j = nlohmann::json::parse(metrics_file);
+    out << "," << (j.at("pass").get<bool>() ? 1 : 0);
+    for (const std::string& m : KnownMetrics()) {
+      out << ",";
+      if (j.at("metrics").contains(m)) out << j.at("metrics").at(m).get<double>();
+    }
+    out << "\n";
+  }
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+}  // namespace
+
+std::vector<SweepAxis> ParseSweepAxes(const std::vector<std::string>& sets) {
+  std::vector<SweepAxis> axes;
+  std::vector<std::string> problems;
+  for (const std::string& s : sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == s.size()) {
+      problems.push_back("--set " + s + ": expected path=v1,v2,...");
+      continue;
+    }
+    SweepAxis axis{s.substr(0, eq), SplitCommas(s.substr(eq + 1))};
+    for (const std::string& v : axis.values) {
+      if (v.empty()) problems.push_back("--set " + s + ": an empty value");
+    }
+    axes.push_back(std::move(axis));
+  }
+  if (axes.empty() && problems.empty()) problems.push_back("--set: a sweep needs at least one path=v1,v2,...");
+  config::ThrowIfAny("heli-hil sweep", problems);
+  return axes;
+}
+
+std::vector<std::vector<std::string>> SweepVariants(const std::vector<SweepAxis>& axes) {
+  std::vector<std::vector<std::string>> variants = {{}};
+  for (const SweepAxis& a : axes) {
+    std::vector<std::vector<std::string>> grown;
+    for (const auto& v : variants) {
+      for (const std::string& value : a.values) {
+        grown.push_back(v);
+        grown.back().push_back(a.path + "=" + value);
+      }
+    }
+    variants = std::move(grown);
+  }
+  return variants;
+}
+
+int SweepCommand(const SweepOptions& o, const std::string& self,
+                 void (*validate)(const std::string& scenario, const std::vector<std::string>& sets)) {
+  const std::vector<SweepAxis> axes = ParseSweepAxes(o.sets);
+  const auto sets = SweepVariants(axes);
+  for (const auto& s : sets) validate(o.scenario, s);  // bad input stops the sweep before it runs
+  const fs::path out = o.out.empty() ? fs::path("runs") / (fs::path(o.scenario).stem().string() + "_sweep") : fs::path(o.out);
+  if (fs::exists(out) && !fs::exists(out / "summary.csv")) {
+    throw config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil sweep folder (left untouched)"});
+  }
+  // Written beside the target and moved in place at the end: no half-written sweep folder.
+  const fs::path partial = out.string() + ".partial";
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  std::vector<Variant> variants;
+  for (size_t i = 0; i < sets.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "variant_%03zu", i);
+    variants.push_back({sets[i], partial / name});
+  }
+  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool all_measured = false;
+  try {
+    RunAll(self, o, variants, jobs);
+    WriteSummary(partial / "summary.csv", axes, variants, all_measured);
+  } catch (...) {
+    fs::remove_all(partial);
+    throw;
+  }
+  fs::remove_all(out);
+  fs::rename(partial, out);
+  std::printf("%zu variants, %d at a time: %s\n", variants.size(), jobs, (out / "summary.csv").c_str());
+  return all_measured ? 0 : 4;
+}
+
+}  // namespace heli::hil

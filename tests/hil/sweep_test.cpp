@@ -1,0 +1,79 @@
+// heli-hil sweep: variants of a scenario in parallel processes and their summary.
+#include "hil/sweep.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "cli_support.h"
+#include "core/config.h"
+
+namespace heli::hil {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using namespace heli::hil::testing;
+
+constexpr int kExitBadInput = 2;
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(SweepTest, EveryCombinationIsAVariantTheFirstAxisSlowest) {
+  const auto axes = ParseSweepAxes({"a.x=1,2", "b=p,q,r"});
+  EXPECT_THAT(SweepVariants(axes)[0], ElementsAre("a.x=1", "b=p"));
+  EXPECT_THAT(SweepVariants(axes)[1], ElementsAre("a.x=1", "b=q"));
+  EXPECT_THAT(SweepVariants(axes)[5], ElementsAre("a.x=2", "b=r"));
+  EXPECT_EQ(SweepVariants(axes).size(), 6u);
+}
+
+TEST(SweepTest, MalformedSetsAreRefusedByName) {
+  for (const std::string bad : {"control.position_gain", "=1,2", "control.position_gain=", "a=1,,2"}) {
+    EXPECT_THROW(ParseSweepAxes({bad}), config::ConfigError) << bad;
+  }
+}
+
+TEST(SweepTest, ThreeGainVariantsRunInParallelAndAreSummarized) {
+  // GIVEN a short scenario and three position gains, three processes at once
+  const auto dir = TempDir("sweep");
+  const auto scenario = dir / "scenario.yaml";
+  WriteText(scenario, ShortScenario(2, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 1.0}\n"));
+  const auto out = dir / "sweep";
+  const CliResult r =
+      RunCli("sweep " + scenario.string() + " --set control.position_gain=0.25,0.35,0.45 --jobs 3 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // THEN summary.csv has one row per variant with its value and its verdict ...
+  const auto lines = Lines(ReadText(out / "summary.csv"));
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_THAT(lines[0], HasSubstr("variant,control.position_gain,exit_code,pass,horizontal_estimate_error_rms_m"));
+  EXPECT_THAT(lines[1], HasSubstr("variant_000,0.25,0,1,"));
+  EXPECT_THAT(lines[3], HasSubstr("variant_002,0.45,0,1,"));
+  // ... and each variant is the run `heli-hil run --set` gives, bit for bit
+  const auto single = dir / "single";
+  ASSERT_EQ(RunCli("run " + scenario.string() + " --quiet --set control.position_gain=0.35 --out " + single.string())
+                .exit_code,
+            0);
+  EXPECT_EQ(ReadText(out / "variant_001" / "telemetry.csv"), ReadText(single / "telemetry.csv"));
+  EXPECT_THAT(ReadText(out / "variant_001" / "config.yaml"), HasSubstr("position_gain: 0.35"));
+}
+
+TEST(SweepTest, ABadVariantStopsTheSweepBeforeItRuns) {
+  const auto dir = TempDir("sweep_bad");
+  const auto scenario = dir / "scenario.yaml";
+  WriteText(scenario, ShortScenario(2));
+  const auto out = dir / "sweep";
+  const CliResult r = RunCli("sweep " + scenario.string() + " --set control.position_gian=0.2,0.3 --out " + out.string());
+  EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("scenario.yaml (with --set): control.position_gian: unknown key"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out.string() + ".partial"));
+}
+
+}  // namespace
+}  // namespace heli::hil
