@@ -17,6 +17,30 @@ Eigen::Vector2d CurrentPosition(const NavEstimate& nav, TimeUs t_us) {
   return nav.p_ne + nav.v_ne * SecondsFromUs(t_us - nav.t_us);
 }
 
+// The ground-speed demand: towards the hold point over the ground, or (following a target)
+// towards the offset from it plus the target's own velocity. The correction is limited, not
+// the feedforward: the helicopter keeps up with the target whatever its error.
+Eigen::Vector2d SpeedDemand(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav, TimeUs t_us,
+                            PositionHoldState& s) {
+  const Eigen::Vector2d p_ne = CurrentPosition(nav, t_us);
+  const bool following = ref.follow_target && nav.target.status == TargetStatus::kTracking;
+  Eigen::Vector2d error_ne, feedforward_ne = Eigen::Vector2d::Zero();
+  if (following) {
+    const Eigen::Vector2d from_target =
+        nav.target.p_ne_from_target + nav.target.v_ne_from_target * SecondsFromUs(t_us - nav.t_us);
+    error_ne = ref.offset_from_target_ne - from_target;
+    feedforward_ne = nav.target.v_target_ne;
+    s.followed_ne = p_ne;
+  } else if (ref.follow_target && s.followed_ne) {
+    error_ne = *s.followed_ne - p_ne;  // target not seen: hold where it was last followed
+  } else {
+    error_ne = Eigen::Vector2d(ref.north_m, ref.east_m) - p_ne;
+  }
+  Eigen::Vector2d correction = k.position_gain * error_ne;
+  if (correction.norm() > k.max_speed_mps) correction *= k.max_speed_mps / correction.norm();
+  return feedforward_ne + correction;
+}
+
 }  // namespace
 
 std::vector<std::string> PositionHoldParams::Validate() const {
@@ -48,11 +72,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   // Horizontal: position -> ground speed -> acceleration -> attitude, in the heading frame.
   double accel_fwd = 0, accel_right = 0;
   if (have_nav) {
-    const Eigen::Vector2d p_ne = CurrentPosition(in.nav, in.t_us);
-    const Eigen::Vector2d e_ne(ref.north_m - p_ne.x(), ref.east_m - p_ne.y());
-    Eigen::Vector2d v_demand_ne = k.position_gain * e_ne;
-    if (v_demand_ne.norm() > k.max_speed_mps) v_demand_ne *= k.max_speed_mps / v_demand_ne.norm();
-    const Eigen::Vector2d ev_ne = v_demand_ne - in.nav.v_ne;
+    const Eigen::Vector2d ev_ne = SpeedDemand(k, ref, in.nav, in.t_us, s) - in.nav.v_ne;
     const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
     const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
     const double i_limit = k.integrator_limit / std::max(k.velocity_integral_gain, 1e-9);
@@ -60,6 +80,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
     s.velocity_integral_right = Clamp(s.velocity_integral_right + ev_right * dt, i_limit);
     accel_fwd = k.velocity_gain * ev_fwd + k.velocity_integral_gain * s.velocity_integral_fwd;
     accel_right = k.velocity_gain * ev_right + k.velocity_integral_gain * s.velocity_integral_right;
+
   }
   // Without an estimate this is attitude hold at the trim attitude (plus the integrators'
   // last correction), which keeps the drift slow.

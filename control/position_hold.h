@@ -2,6 +2,8 @@
 // Hover position hold from the vision estimate and the inertial sensors: position ->
 // velocity -> attitude -> rate on the cyclic, height -> climb rate on the collective,
 // heading -> yaw rate on the pedal. Inputs are sensor signals and the NavEstimate only.
+#include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +59,11 @@ struct Reference {
   double east_m{0};
   double height_m{20};
   double psi{0};  ///< [rad]
+  /// Moving-target mode: hold this position relative to the tracked target (north, east of
+  /// it) instead of the point over the ground, its velocity fed forward; while it is not seen,
+  /// hold the point over the ground where it was last followed.
+  bool follow_target{false};
+  Eigen::Vector2d offset_from_target_ne{Eigen::Vector2d::Zero()};  ///< [m]
 };
 
 /// The latest sensor signals and estimate seen by the controller.
@@ -74,6 +81,7 @@ struct PositionHoldState {
   double height_integral{0};          ///< [m s]
   double heading_integral{0};         ///< [rad s]
   TimeUs last_t_us{-1};
+  std::optional<Eigen::Vector2d> followed_ne;  ///< following: the estimated position when last seen
 };
 
 /// One controller cycle: the command to apply from the next tick on.

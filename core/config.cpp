@@ -290,6 +290,11 @@ void Reader::operator()(const char* key, std::vector<double>& value) {
   value = std::move(out);
 }
 
+bool Reader::Present(const char* key) {
+  std::string path;
+  return static_cast<bool>(impl_->Child(key, &path));
+}
+
 void Reader::operator()(const char* key, std::optional<double>& value) {
   double x = 0;
   if (impl_->Scalar(key, x, "a number")) value = x;

@@ -74,6 +74,15 @@ class Reader {
   void operator()(const char* key, Eigen::Vector2d& value);
   void operator()(const char* key, std::vector<double>& value);
   void operator()(const char* key, std::optional<double>& value);  ///< absent stays unset
+  /// Any other optional scalar or vector (a flag, a position): absent stays unset.
+  template <class T>
+    requires(!Visitable<T>)
+  void operator()(const char* key, std::optional<T>& value) {
+    if (!Present(key)) return;
+    T x{};
+    (*this)(key, x);
+    value = x;
+  }
 
   template <Visitable T>
   void operator()(const char* key, T& sub) {
@@ -108,6 +117,7 @@ class Reader {
   }
 
  private:
+  bool Present(const char* key);
   bool BeginRoot();
   bool EnterMap(const char* key);
   void LeaveMap();
@@ -140,6 +150,10 @@ class Writer {
   void operator()(const char* key, const Eigen::Vector2d& value);
   void operator()(const char* key, const std::vector<double>& value);
   void operator()(const char* key, const std::optional<double>& value);  ///< unset: omitted
+  template <class T>
+  void operator()(const char* key, const std::optional<T>& value) {
+    if (value) (*this)(key, *value);
+  }
 
   template <class T>
     requires requires(T& t, Writer& w) { t.Visit(w); }

@@ -22,7 +22,8 @@ const std::vector<std::string>& KnownMetrics() {
       "longest_outage_s",                "reacquisition_time_max_s",
       "total_covers",
       "target_relative_error_rms_m",     "target_relative_error_max_m",
-      "target_tracked_share",
+      "target_tracked_share",            "target_hold_error_rms_m",
+      "target_hold_error_max_m",
       "horizontal_estimate_error_rms_first_60s_m", "horizontal_estimate_error_rms_last_60s_m",
       "horizontal_estimate_drift_ratio",  "heading_settling_time_s",
       "vision_cycles",                   "simulated_s",
@@ -92,9 +93,9 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   est_heading_deg_.Add(Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi)));
 }
 
-void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, double ref_north_m,
-                                   double ref_east_m, double ref_height_m, double ref_psi) {
+void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref) {
   const double t_s = SecondsFromUs(t_us);
+  const double ref_psi = ref.psi;
   if (ref_psi_ && *ref_psi_ != ref_psi) {
     if (heading_change_s_) heading_settling_max_s_ = std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_);
     heading_change_s_ = heading_last_off_s_ = t_s;
@@ -103,8 +104,13 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, double 
   const double heading_error_deg = Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref_psi));
   if (heading_change_s_ && std::abs(heading_error_deg) > kHeadingToleranceDeg) heading_last_off_s_ = t_s;
   if (t_s < settle_s_) return;
-  hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref_north_m, truth.p_ned.y() - ref_east_m));
-  hold_height_.Add(-truth.p_ned.z() - ref_height_m);
+  if (ref.follow_target && target_ && target_fixes_ > 0) {
+    const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, t_s).p_ned;
+    target_hold_.Add(((truth.p_ned - target_ned).head<2>() - ref.offset_from_target_ne).norm());
+    return;  // the point over the ground is not what is held
+  }
+  hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m));
+  hold_height_.Add(-truth.p_ned.z() - ref.height_m);
   hold_heading_deg_.Add(heading_error_deg);
 }
 
@@ -163,6 +169,8 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);
   m["target_relative_error_rms_m"] = target_fixes_ ? target_relative_.Rms() : kUnmeasured;
   m["target_relative_error_max_m"] = target_fixes_ ? target_relative_.max : kUnmeasured;
+  m["target_hold_error_rms_m"] = target_hold_.n ? target_hold_.Rms() : kUnmeasured;
+  m["target_hold_error_max_m"] = target_hold_.n ? target_hold_.max : kUnmeasured;
   m["target_tracked_share"] = cycles_ ? static_cast<double>(target_fixes_) / static_cast<double>(cycles_) : 0.0;
   m["vision_cycles"] = static_cast<double>(cycles_);
   m["simulated_s"] = SecondsFromUs(end_us);

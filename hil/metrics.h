@@ -7,6 +7,7 @@
 
 #include "core/signals.h"
 #include "core/truth.h"
+#include "control/position_hold.h"
 #include "hil/run_config.h"
 #include "scenes/objects.h"
 #include "scenes/occluder.h"
@@ -27,8 +28,7 @@ class MetricsAccumulator {
   /// A vision cycle's estimate beside the truth at the estimate's image time.
   void OnEstimate(const NavEstimate& nav, const TruthState& truth_at_image);
   /// A controller cycle: the truth beside the reference being held.
-  void OnControl(TimeUs t_us, const TruthState& truth, double ref_north_m, double ref_east_m,
-                 double ref_height_m, double ref_psi);
+  void OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref);
   Metrics Finish(bool diverged, TimeUs end_us) const;
 
  private:
@@ -59,6 +59,7 @@ class MetricsAccumulator {
   int total_covers_{0};         ///< outages in which the image was wholly covered
   std::optional<scenes::FlatObjectParams> target_;  ///< moving-target mode: the scene's "target"
   Stat target_relative_;
+  Stat target_hold_;  ///< following: true position relative to the target against the offset held
   /// Heading settling: from each change of the heading reference to the last control cycle
   /// after it (before the next) with the true heading more than kHeadingToleranceDeg off.
   static constexpr double kHeadingToleranceDeg = 2.0;

@@ -56,11 +56,14 @@ struct CameraParams {
 struct Event {
   double at_s{0};
   std::optional<double> north_m, east_m, altitude_m, heading_deg;
+  std::optional<bool> follow_target;  ///< moving-target mode: follow the tracked target, or stop
+  std::optional<Eigen::Vector2d> offset_from_target_ne_m;  ///< where to hold relative to it
 
   template <class V>
   void Visit(V& v) {
     v("at_s", at_s); v("north_m", north_m); v("east_m", east_m);
     v("altitude_m", altitude_m); v("heading_deg", heading_deg);
+    v("follow_target", follow_target); v("offset_from_target_ne_m", offset_from_target_ne_m);
   }
   std::vector<std::string> Validate() const;
 };

@@ -62,6 +62,8 @@ void ApplyEvent(const Event& e, control::Reference& ref) {
   if (e.east_m) ref.east_m = *e.east_m;
   if (e.altitude_m) ref.height_m = *e.altitude_m;
   if (e.heading_deg) ref.psi = WrapPi(Rad(*e.heading_deg));
+  if (e.follow_target) ref.follow_target = *e.follow_target;
+  if (e.offset_from_target_ne_m) ref.offset_from_target_ne = *e.offset_from_target_ne_m;
 }
 
 scenes::RenderBackend Backend(const std::string& name) {
@@ -191,7 +193,7 @@ class ClosedLoop {
     }
     const TruthState& truth = plant_.truth();
     const control::Reference& ref = onboard_.reference();
-    metrics_.OnControl(t_us, truth, ref.north_m, ref.east_m, ref.height_m, ref.psi);
+    metrics_.OnControl(t_us, truth, ref);
     StageTimer timer(times_.telemetry);
     telemetry_.Write({t_us, truth, onboard_.estimate(), next, last_altimeter_, last_ahrs_});
     return next;

@@ -83,7 +83,7 @@ std::vector<Eigen::Vector3d> BoxCornersAt(const BoxObjectParams& box, double t_s
   const double l = 0.5 * box.length_m, w = 0.5 * box.width_m;
   std::vector<Eigen::Vector3d> corners;
   for (const double up : {0.0, box.height_m}) {
-    for (const Eigen::Vector2d c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
+    for (const Eigen::Vector2d& c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
       corners.push_back(base.p_ned + r * Eigen::Vector3d(c.x(), c.y(), -up));
     }
   }
@@ -95,7 +95,7 @@ std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& o, double t_s) {
   const Eigen::Matrix3d r = QuatFromEuler321({pose.heading_rad, 0.0, pose.roll_rad}).toRotationMatrix();
   const double l = 0.5 * o.length_m, w = 0.5 * o.width_m;
   std::vector<Eigen::Vector3d> corners;
-  for (const Eigen::Vector2d c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
     corners.push_back(pose.p_ned + r * Eigen::Vector3d(c.x(), c.y(), 0.0));
   }
   return corners;

@@ -86,5 +86,50 @@ TEST(PositionHoldTest, ARateLimitedTurnDoesNotWindUpTheHeadingIntegrator) {
   EXPECT_EQ(state.heading_integral, 0.0);
 }
 
+ControlInputs AboveATargetMovingEast(double east_of_target_m) {
+  ControlInputs in = Hovering(0, 0, 20, 0);  // heading north: east is to the right
+  in.ahrs.theta = kDesign.trim_theta;
+  in.ahrs.phi = kDesign.trim_phi;
+  in.nav.target.status = TargetStatus::kTracking;
+  in.nav.target.p_ne_from_target = Eigen::Vector2d(0, east_of_target_m);
+  in.nav.target.v_target_ne = Eigen::Vector2d(0, 4.0);
+  in.nav.target.v_ne_from_target = Eigen::Vector2d(0, -4.0);  // the helicopter still at rest
+  return in;
+}
+
+TEST(PositionHoldTest, FollowingATargetFeedsItsVelocityForward) {
+  const PositionHoldParams params;
+  Reference follow{0, 0, 20, 0};
+  follow.follow_target = true;
+  // GIVEN the helicopter right over a target driving east at 4 m/s, itself at rest
+  PositionHoldState state;
+  const Command c = StepPositionHold(params, kDesign, follow, AboveATargetMovingEast(0.0), state);
+  // THEN it rolls right to keep up, though it is exactly where it should be
+  EXPECT_GT(c.lat_cyclic, kDesign.trim.lat_cyclic);
+  EXPECT_NEAR(c.lon_cyclic, kDesign.trim.lon_cyclic, 1e-9);
+  // AND without following, at its hold point, it would not move
+  PositionHoldState hold_state;
+  const Command h = StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, AboveATargetMovingEast(0.0), hold_state);
+  EXPECT_NEAR(h.lat_cyclic, kDesign.trim.lat_cyclic, 1e-9);
+}
+
+TEST(PositionHoldTest, ATargetOutOfSightLeavesTheHelicopterWhereItLastFollowedIt) {
+  const PositionHoldParams params;
+  Reference follow{0, 0, 20, 0};
+  follow.follow_target = true;
+  PositionHoldState state;
+  // GIVEN it followed the target while at (0, 0) ...
+  StepPositionHold(params, kDesign, follow, AboveATargetMovingEast(0.0), state);
+  ASSERT_TRUE(state.followed_ne);
+  // ... WHEN the target is lost with the helicopter 3 m north of there, at rest
+  ControlInputs lost = Hovering(3, 0, 20, 0);
+  lost.t_us += 20'000;
+  lost.ahrs.theta = kDesign.trim_theta;
+  lost.ahrs.phi = kDesign.trim_phi;
+  const Command c = StepPositionHold(params, kDesign, follow, lost, state);
+  // THEN it flies back to that point (south: stick aft), not to the scenario's hold point
+  EXPECT_LT(c.lon_cyclic, kDesign.trim.lon_cyclic);
+}
+
 }  // namespace
 }  // namespace heli::control

@@ -75,7 +75,7 @@ TEST(MetricsTest, HeadingSettlingRunsFromTheCommandToTheLastCycleOutside2Deg) {
     const double t_s = SecondsFromUs(t);
     TruthState truth;
     truth.q_body_to_ned = QuatFromEuler321({Rad(std::clamp(15.0 * (t_s - 1.0), 0.0, 90.0)), 0.0, 0.0});
-    metrics.OnControl(t, truth, 0, 0, 20, t_s < 1.0 ? 0.0 : Rad(90.0));
+    metrics.OnControl(t, truth, control::Reference{0, 0, 20, t_s < 1.0 ? 0.0 : Rad(90.0)});
   }
   // 88 deg is reached at 6.867 s: the last cycle outside is 6.86 s
   EXPECT_NEAR(metrics.Finish(false, UsFromSeconds(10.0)).at("heading_settling_time_s"), 5.86, 1e-9);

@@ -1,0 +1,24 @@
+# The paper's moving-target experiment: a car drives a 40 m circle at 15 km/h with a black
+# square on its roof; the helicopter, 20 m up in a 15 kt westerly, finds the square (ternary
+# masks), then holds itself over it, the car's velocity fed forward. It starts 6 m ahead of the
+# car, which passes under its start point at t = 0 heading north.
+seed: 5
+duration_s: 60
+scene: ../scenes/moving_target.yaml
+vision:
+  target: {enabled: true}
+plant:
+  environment:
+    wind_ned: [0.0, 7.717, 0.0]   # 15 kt from the west
+control:                         # a stiffer velocity loop than the hover defaults (found with heli-hil sweep:
+  velocity_gain: 2.2             # the defaults lag the circling car by ~1 s across the wind, 2.7 m rms)
+  roll_rate_gain: 0.4
+initial: {altitude_m: 20, heading_deg: 0, north_m: 6, east_m: 0}
+events:
+  - {at_s: 0, follow_target: true, offset_from_target_ne_m: [0.0, 0.0]}  # straight above the square
+metrics: {settle_s: 5}
+criteria:
+  - {metric: target_hold_error_rms_m, max: 1.0}      # true position relative to the square, after capture
+  - {metric: target_tracked_share, min: 0.95}
+  - {metric: target_relative_error_rms_m, max: 0.2}  # the estimate of it, vs. the truth
+  - {metric: diverged, max: 0}
