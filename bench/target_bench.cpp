@@ -54,18 +54,29 @@ std::optional<TargetField> RenderTargetField(const CameraGeometry& camera, std::
   return f;
 }
 
-void BM_TargetAcquire(benchmark::State& state) {
-  cv::setNumThreads(1);
-  const CameraGeometry camera;
-  std::string error;
-  const auto f = RenderTargetField(camera, error);
-  if (!f) return state.SkipWithError(error.c_str());
+// One core, the rendered field, the mode's default parameters.
+struct TargetBench {
+  CameraGeometry camera;
   TargetParams params;
-  params.enabled = true;
-  const cv::Mat1b image = AsMat(f->field);
+  std::optional<TargetField> f;
+  cv::Mat1b image;
+
+  explicit TargetBench(benchmark::State& state) {
+    cv::setNumThreads(1);
+    params.enabled = true;
+    std::string error;
+    f = RenderTargetField(camera, error);
+    if (f) image = AsMat(f->field);
+    else state.SkipWithError(error.c_str());
+  }
+};
+
+void BM_TargetAcquire(benchmark::State& state) {
+  TargetBench b(state);
+  if (!b.f) return;
   for (auto _ : state) {
-    TargetTracker tracker(params, camera);  // nothing known: the whole field is searched
-    const TargetEstimate e = tracker.Process(image, f->k, f->x, {}, 40000);
+    TargetTracker tracker(b.params, b.camera);  // nothing known: the whole field is searched
+    const TargetEstimate e = tracker.Process(b.image, b.f->k, b.f->x, {}, 40000);
     if (e.status != TargetStatus::kTracking) return state.SkipWithError("the square was not found");
     benchmark::DoNotOptimize(e);
   }
@@ -73,20 +84,14 @@ void BM_TargetAcquire(benchmark::State& state) {
 BENCHMARK(BM_TargetAcquire)->Unit(benchmark::kMillisecond);
 
 void BM_TargetTrack(benchmark::State& state) {
-  cv::setNumThreads(1);
-  const CameraGeometry camera;
-  std::string error;
-  const auto f = RenderTargetField(camera, error);
-  if (!f) return state.SkipWithError(error.c_str());
-  TargetParams params;
-  params.enabled = true;
-  const cv::Mat1b image = AsMat(f->field);
-  TargetTracker tracker(params, camera);
+  TargetBench b(state);
+  if (!b.f) return;
+  TargetTracker tracker(b.params, b.camera);
   TimeUs t_us = 40000;
-  tracker.Process(image, f->k, f->x, {}, t_us);
+  tracker.Process(b.image, b.f->k, b.f->x, {}, t_us);
   for (auto _ : state) {
     t_us += 40000;
-    const TargetEstimate e = tracker.Process(image, f->k, f->x, {}, t_us);
+    const TargetEstimate e = tracker.Process(b.image, b.f->k, b.f->x, {}, t_us);
     if (e.status != TargetStatus::kTracking) return state.SkipWithError("the square was lost");
     benchmark::DoNotOptimize(e);
   }
