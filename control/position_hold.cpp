@@ -80,7 +80,6 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
     s.velocity_integral_right = Clamp(s.velocity_integral_right + ev_right * dt, i_limit);
     accel_fwd = k.velocity_gain * ev_fwd + k.velocity_integral_gain * s.velocity_integral_fwd;
     accel_right = k.velocity_gain * ev_right + k.velocity_integral_gain * s.velocity_integral_right;
-
   }
   // Without an estimate this is attitude hold at the trim attitude (plus the integrators'
   // last correction), which keeps the drift slow.

@@ -1,7 +1,9 @@
 #pragma once
 // Hover position hold from the vision estimate and the inertial sensors: position ->
 // velocity -> attitude -> rate on the cyclic, height -> climb rate on the collective,
-// heading -> yaw rate on the pedal. Inputs are sensor signals and the NavEstimate only.
+// heading -> yaw rate on the pedal. Inputs are sensor signals and the NavEstimate only. In
+// moving-target mode the position held is an offset from the tracked target, its velocity
+// fed forward into the ground-speed demand.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
