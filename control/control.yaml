@@ -5,9 +5,9 @@ max_speed_mps: 3.0
 velocity_gain: 0.9            # acceleration demand per m/s [1/s]
 velocity_integral_gain: 0.12  # [1/s^2]
 max_tilt_deg: 12.0            # attitude demand about the trim attitude
-attitude_gain: 3.0            # rate demand per rad of attitude error [1/s]
+attitude_gain: 4.0            # rate demand per rad of attitude error [1/s]
 pitch_rate_gain: 0.45         # longitudinal stick per rad/s of pitch-rate error
-roll_rate_gain: 0.25          # lateral stick per rad/s of roll-rate error
+roll_rate_gain: 0.4           # lateral stick per rad/s of roll-rate error (0.25 left the lateral loop 15 deg of phase margin)
 height_gain: 0.6              # climb-rate demand per metre [1/s]
 max_climb_rate_mps: 2.0
 climb_rate_gain: 0.12         # collective per m/s of climb-rate error

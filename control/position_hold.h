@@ -20,9 +20,9 @@ struct PositionHoldParams {
   double velocity_gain{0.9};        ///< acceleration demand per m/s of velocity error [1/s]
   double velocity_integral_gain{0.12};  ///< [1/s^2]
   double max_tilt_deg{12.0};        ///< attitude demand limit about the trim attitude
-  double attitude_gain{3.0};        ///< rate demand per rad of attitude error [1/s]
+  double attitude_gain{4.0};        ///< rate demand per rad of attitude error [1/s]
   double pitch_rate_gain{0.45};     ///< longitudinal stick per rad/s of pitch-rate error
-  double roll_rate_gain{0.25};      ///< lateral stick per rad/s of roll-rate error
+  double roll_rate_gain{0.4};       ///< lateral stick per rad/s of roll-rate error
   double height_gain{0.6};          ///< climb-rate demand per metre [1/s]
   double max_climb_rate_mps{2.0};
   double climb_rate_gain{0.12};     ///< collective per m/s of climb-rate error

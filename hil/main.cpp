@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "core/config.h"
+#include "hil/margins.h"
 #include "hil/metrics.h"
 #include "hil/plant_tools.h"
 #include "hil/render_tool.h"
@@ -159,6 +160,15 @@ int main(int argc, char** argv) {
   scenario_sweep_cmd->add_option("--out", sweep.out, "sweep folder (default: runs/<scenario>_sweep)");
   scenario_sweep_cmd->add_option("--seed", sweep.seed, "scenario seed for every variant (overrides the file's)");
 
+  heli::hil::MarginsOptions margins;
+  CLI::App* tune_cmd = app.add_subcommand("tune", "tools to tune the control laws");
+  tune_cmd->require_subcommand(1);
+  CLI::App* margins_cmd = tune_cmd->add_subcommand(
+      "margins", "gain and phase margins of the linearized loop, broken at each actuator in turn");
+  margins_cmd->add_option("--speed-kt", margins.speed_kt, "hover in a wind of this speed, 0..40 [kt]");
+  margins_cmd->add_option("--format", margins.format, "text or json");
+  margins_cmd->add_option("--set", margins.sets, "override: plant path=value, or control.path=value");
+
   heli::hil::PlantToolOptions plant_options;
   auto add_plant_options = [&plant_options](CLI::App* cmd) {
     cmd->add_option("--speed-kt", plant_options.speed_kt, "horizontal true airspeed, 0..120 [kt]");
@@ -197,6 +207,7 @@ int main(int argc, char** argv) {
 
   try {
     if (run_cmd->parsed()) return Run(run);
+    if (margins_cmd->parsed()) return heli::hil::MarginsCommand(margins);
     if (scenario_sweep_cmd->parsed()) return heli::hil::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
     if (trim_cmd->parsed()) return heli::hil::TrimCommand(plant_options);
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);

@@ -10,9 +10,6 @@ vision:
 plant:
   environment:
     wind_ned: [0.0, 7.717, 0.0]   # 15 kt from the west
-control:                         # a stiffer velocity loop than the hover defaults (found with heli-hil sweep:
-  velocity_gain: 2.2             # the defaults lag the circling car by ~1 s across the wind, 2.7 m rms)
-  roll_rate_gain: 0.4
 initial: {altitude_m: 20, heading_deg: 0, north_m: 6, east_m: 0}
 events:
   - {at_s: 0, follow_target: true, offset_from_target_ne_m: [0.0, 0.0]}  # straight above the square

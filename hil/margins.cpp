@@ -1,0 +1,287 @@
+#include "hil/margins.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+
+#include "control/position_hold.h"
+#include "core/config.h"
+#include "core/rotation.h"
+#include "hil/run_config.h"
+#include "sim/atmosphere.h"
+#include "sim/linearize.h"
+#include "sim/loads.h"
+#include "sim/trim.h"
+
+namespace heli::hil {
+namespace {
+
+using Complex = std::complex<double>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr const char* kLoops[] = {"collective", "lon_cyclic", "lat_cyclic", "pedal"};
+
+// The measurements the controller uses, as rows of y: position, ground velocity, height and
+// its rate (the vision estimate's: delayed), attitude (AHRS) and body rates (IMU).
+enum Measurement { kN, kE, kVn, kVe, kH, kHdot, kPhi, kTheta, kPsi, kP, kQ, kR, kMeasurements };
+constexpr int kNavRows = kHdot + 1;  // kN..kHdot come through the vision estimate
+
+// Phase in (-360, 0] for the margin conventions.
+double PhaseDeg(Complex l) {
+  const double a = Deg(std::arg(l));
+  return a > 0 ? a - 360.0 : a;
+}
+
+// The root of f on [lo, hi] (log-frequency bisection), f(lo) and f(hi) of opposite signs.
+double Bisect(const std::function<double(double)>& f, double lo, double hi) {
+  double f_lo = f(lo);
+  for (int i = 0; i < 60; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    const double f_mid = f(mid);
+    if ((f_mid < 0) == (f_lo < 0)) lo = mid, f_lo = f_mid;
+    else hi = mid;
+  }
+  return std::sqrt(lo * hi);
+}
+
+// The plant about the trim: the full model with the kinematics of north, east, height and
+// heading appended, its inputs the normalized servo positions (the mixing's Jacobian), and
+// the measurement rows.
+struct PlantModel {
+  Eigen::MatrixXd a, b, c;
+};
+
+PlantModel MakePlant(const sim::PlantParams& params, const sim::TrimResult& trim, double rho) {
+  const sim::FullLinearModel full = sim::LinearizeTrimFull(params, trim, rho);
+  const int n = static_cast<int>(full.a.rows()), m = n + 4;  // + north, east, height, heading
+  PlantModel p;
+  p.a = Eigen::MatrixXd::Zero(m, m);
+  p.a.topLeftCorner(n, n) = full.a;
+  // Padfield order [u w q theta v p phi r]: ground velocity = R(phi, theta, 0) [u v w] (calm air
+  // or a steady wind: perturbations of air and ground velocity are the same).
+  const Eigen::Matrix3d r = QuatFromEuler321({0.0, trim.theta, trim.phi}).toRotationMatrix();
+  const int body[3] = {0, 4, 1};  // u, v, w
+  Eigen::MatrixXd velocity = Eigen::MatrixXd::Zero(3, m);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) velocity(i, body[j]) = r(i, j);
+  }
+  p.a.row(n + 0) = velocity.row(0);   // north
+  p.a.row(n + 1) = velocity.row(1);   // east
+  p.a.row(n + 2) = -velocity.row(2);  // height (up)
+  p.a(n + 3, 2) = std::sin(trim.phi) / std::cos(trim.theta);  // heading rate from q and r
+  p.a(n + 3, 7) = std::cos(trim.phi) / std::cos(trim.theta);
+  // Servo positions to commanded blade pitch: the mixing's Jacobian.
+  Eigen::Matrix4d mix;
+  const auto pitch = [&](const Eigen::Vector4d& servo) {
+    const sim::BladePitch b = sim::MixControls(params.mixing, servo);
+    return Eigen::Vector4d(b.theta0, b.theta1s, b.theta1c, b.theta0_tail);
+  };
+  for (int j = 0; j < 4; ++j) {
+    const Eigen::Vector4d step = 1e-4 * Eigen::Vector4d::Unit(j);
+    mix.col(j) = (pitch(trim.servo + step) - pitch(trim.servo - step)) / 2e-4;
+  }
+  p.b = Eigen::MatrixXd::Zero(m, 4);
+  p.b.topRows(n) = full.b * mix;
+  p.c = Eigen::MatrixXd::Zero(kMeasurements, m);
+  p.c(kN, n) = p.c(kE, n + 1) = p.c(kH, n + 2) = p.c(kPsi, n + 3) = 1.0;
+  p.c.row(kVn) = velocity.row(0);
+  p.c.row(kVe) = velocity.row(1);
+  p.c.row(kHdot) = -velocity.row(2);
+  p.c(kPhi, 6) = p.c(kTheta, 3) = 1.0;
+  p.c(kP, 5) = p.c(kQ, 2) = p.c(kR, 7) = 1.0;
+  return p;
+}
+
+// The controller about the trim, by finite differences of its own step: commands
+// u = D y + E xi and integrator rates xi' = F y.
+struct ControllerModel {
+  Eigen::MatrixXd d, e, f;
+};
+
+ControllerModel MakeController(const control::PositionHoldParams& k, const control::DesignPoint& design,
+                               const Rates& rates) {
+  constexpr TimeUs kNowUs = 10'000'000, kStepUs = 1000;
+  const control::Reference ref{0, 0, 20, 0};
+  const auto inputs = [&](const Eigen::VectorXd& y) {
+    control::ControlInputs in;
+    in.t_us = kNowUs;
+    in.nav.t_us = kNowUs - UsFromSeconds(rates.vision_latency_ms * 1e-3);  // carried forward by the controller
+    in.nav.status = NavStatus::kTracking;
+    in.nav.p_ne = Eigen::Vector2d(y[kN], y[kE]);
+    in.nav.v_ne = Eigen::Vector2d(y[kVn], y[kVe]);
+    in.nav.height = ref.height_m + y[kH];
+    in.nav.height_rate = y[kHdot];
+    in.nav.psi = y[kPsi];
+    in.ahrs = {kNowUs, design.trim_phi + y[kPhi], design.trim_theta + y[kTheta], y[kPsi], true};
+    in.imu.omega_body = Eigen::Vector3d(y[kP], y[kQ], y[kR]);
+    in.imu.valid = true;
+    return in;
+  };
+  const auto integrators = [](const control::PositionHoldState& s) {
+    return Eigen::Vector4d(s.velocity_integral_fwd, s.velocity_integral_right, s.height_integral, s.heading_integral);
+  };
+  // Commands and integrator rates at y and xi.
+  const auto step = [&](const Eigen::VectorXd& y, const Eigen::Vector4d& xi, Eigen::Vector4d& rate) {
+    control::PositionHoldState s;
+    s.velocity_integral_fwd = xi[0], s.velocity_integral_right = xi[1], s.height_integral = xi[2],
+    s.heading_integral = xi[3];
+    s.last_t_us = kNowUs - kStepUs;
+    control::PositionHoldState at_rest = s;
+    at_rest.last_t_us = -1;  // dt = 0: the commands without the integrators' step
+    const Command c = control::StepPositionHold(k, design, ref, inputs(y), at_rest);
+    control::StepPositionHold(k, design, ref, inputs(y), s);
+    rate = (integrators(s) - xi) / SecondsFromUs(kStepUs);
+    return Eigen::Vector4d(c.collective, c.lon_cyclic, c.lat_cyclic, c.pedal);
+  };
+  ControllerModel model;
+  model.d.resize(4, kMeasurements);
+  model.f.resize(4, kMeasurements);
+  model.e.resize(4, 4);
+  constexpr double h = 1e-6;
+  Eigen::Vector4d rate_plus, rate_minus;
+  for (int j = 0; j < kMeasurements; ++j) {
+    const Eigen::VectorXd dy = h * Eigen::VectorXd::Unit(kMeasurements, j);
+    model.d.col(j) = (step(dy, Eigen::Vector4d::Zero(), rate_plus) - step(-dy, Eigen::Vector4d::Zero(), rate_minus)) / (2 * h);
+    model.f.col(j) = (rate_plus - rate_minus) / (2 * h);
+  }
+  for (int j = 0; j < 4; ++j) {
+    const Eigen::Vector4d dxi = h * Eigen::Vector4d::Unit(j);
+    const Eigen::VectorXd y0 = Eigen::VectorXd::Zero(kMeasurements);
+    model.e.col(j) = (step(y0, dxi, rate_plus) - step(y0, -dxi, rate_minus)) / (2 * h);
+  }
+  return model;
+}
+
+// H(jw): the commands the controller answers plant-input perturbations with, through the
+// plant, the measurements' delays and its own.
+Eigen::MatrixXcd LoopResponse(const PlantModel& plant, const ControllerModel& ctrl, double w, double nav_delay_s,
+                              double control_delay_s) {
+  const Complex jw(0.0, w);
+  const int n = static_cast<int>(plant.a.rows());
+  const Eigen::MatrixXcd resolvent = (jw * Eigen::MatrixXcd::Identity(n, n) - plant.a.cast<Complex>())
+                                         .partialPivLu()
+                                         .solve(plant.b.cast<Complex>());
+  Eigen::MatrixXcd y = plant.c.cast<Complex>() * resolvent;  // measurements per plant input
+  y.topRows(kNavRows) *= std::exp(-jw * nav_delay_s);
+  const Eigen::MatrixXcd k = ctrl.d.cast<Complex>() + ctrl.e.cast<Complex>() * ctrl.f.cast<Complex>() / jw;
+  return std::exp(-jw * control_delay_s) * k * y;
+}
+
+}  // namespace
+
+LoopMargins MarginsOf(const std::function<Complex(double)>& l, double w_min, double w_max, int points) {
+  LoopMargins m;
+  m.gain_margin_db = m.gain_reduction_margin_db = m.phase_margin_deg = kInf;
+  const double ratio = std::pow(w_max / w_min, 1.0 / (points - 1));
+  double w_prev = w_min;
+  Complex l_prev = l(w_prev);
+  for (int i = 1; i < points; ++i) {
+    const double w = w_min * std::pow(ratio, i);
+    const Complex l_now = l(w);
+    // Gain crossover: |L| through 1.
+    if ((std::abs(l_prev) - 1.0) * (std::abs(l_now) - 1.0) < 0) {
+      const double wc = Bisect([&](double x) { return std::abs(l(x)) - 1.0; }, w_prev, w);
+      const double pm = 180.0 + PhaseDeg(l(wc));
+      if (pm < m.phase_margin_deg) m.phase_margin_deg = pm, m.crossover_rad_s = wc;
+    }
+    // Phase crossover: L through the negative real axis.
+    if (l_prev.imag() * l_now.imag() < 0 && l_prev.real() + l_now.real() < 0) {
+      const double wp = Bisect([&](double x) { return l(x).imag(); }, w_prev, w);
+      const double gm = -20.0 * std::log10(std::abs(l(wp)));
+      if (l(wp).real() < 0 && gm >= 0 && gm < m.gain_margin_db) m.gain_margin_db = gm, m.phase_crossover_rad_s = wp;
+      if (l(wp).real() < 0 && gm < 0) m.gain_reduction_margin_db = std::min(m.gain_reduction_margin_db, -gm);
+    }
+    w_prev = w;
+    l_prev = l_now;
+  }
+  return m;
+}
+
+std::complex<double> BrokenLoopReturnRatio(const Eigen::MatrixXcd& h, int i) {
+  const int n = static_cast<int>(h.rows());
+  std::vector<int> others;
+  for (int j = 0; j < n; ++j) {
+    if (j != i) others.push_back(j);
+  }
+  const int m = static_cast<int>(others.size());
+  Eigen::MatrixXcd h_oo(m, m), h_oi(m, 1), h_io(1, m);
+  for (int a = 0; a < m; ++a) {
+    h_oi(a, 0) = h(others[a], i);
+    h_io(0, a) = h(i, others[a]);
+    for (int b = 0; b < m; ++b) h_oo(a, b) = h(others[a], others[b]);
+  }
+  const Complex through_others =
+      m ? (h_io * (Eigen::MatrixXcd::Identity(m, m) - h_oo).partialPivLu().solve(h_oi))(0, 0) : Complex(0.0);
+  return -(h(i, i) + through_others);
+}
+
+int MarginsCommand(const MarginsOptions& o) {
+  // Plant and controller parameters as a run has them, with the command line's overrides.
+  std::vector<std::string> plant_sets, control_sets;
+  for (const std::string& s : o.sets) {
+    if (s.rfind("control.", 0) == 0) control_sets.push_back(s.substr(8));
+    else plant_sets.push_back(s);
+  }
+  config::Document plant_doc = config::Document::Load((std::filesystem::path(DataDir()) / "sim/bo105.yaml").string());
+  plant_doc.SetAll(plant_sets);
+  sim::PlantParams params;
+  config::Load(plant_doc, params);
+  config::Document control_doc =
+      config::Document::Load((std::filesystem::path(DataDir()) / "control/control.yaml").string());
+  control_doc.SetAll(control_sets);
+  control::PositionHoldParams gains;
+  config::Load(control_doc, gains);
+  if (!(o.speed_kt >= 0 && o.speed_kt <= 40)) {
+    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": expected 0..40 kt (hover in a wind)"});
+  }
+  if (o.format != "text" && o.format != "json") throw config::ConfigError({"--format " + o.format + ": expected text or json"});
+  const double rho = sim::IsaDensity(params.environment.ground_elevation_m);
+  sim::FlightCondition condition;
+  condition.speed_mps = o.speed_kt * 1852.0 / 3600.0;
+  const sim::TrimResult trim = sim::TrimFlight(params, rho, condition);
+  const PlantModel plant = MakePlant(params, trim, rho);
+  const Rates rates;
+  const Command trim_command{0, trim.servo[0], trim.servo[1], trim.servo[2], trim.servo[3]};
+  const ControllerModel ctrl = MakeController(gains, {trim_command, trim.theta, trim.phi}, rates);
+  // The estimate: processing latency, half a vision cycle (held), half the exposure; the
+  // command: half a control cycle (held) and the tick before it acts.
+  const double nav_delay_s = 1e-3 * rates.vision_latency_ms + 0.5 / rates.vision_hz + 0.5e-3 * rates.exposure_ms;
+  const double control_delay_s = 0.5 / rates.control_hz + 1.0 / rates.dynamics_hz;
+
+  std::vector<LoopMargins> loops;
+  for (int i = 0; i < 4; ++i) {
+    LoopMargins m = MarginsOf(
+        [&](double w) { return BrokenLoopReturnRatio(LoopResponse(plant, ctrl, w, nav_delay_s, control_delay_s), i); },
+        0.01, 100.0);
+    m.loop = kLoops[i];
+    loops.push_back(m);
+  }
+  if (o.format == "json") {
+    nlohmann::ordered_json j = nlohmann::ordered_json::array();
+    for (const LoopMargins& m : loops) {
+      const auto finite = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
+      j.push_back({{"loop", m.loop}, {"gain_margin_db", finite(m.gain_margin_db)},
+                   {"gain_reduction_margin_db", finite(m.gain_reduction_margin_db)},
+                   {"phase_margin_deg", finite(m.phase_margin_deg)}, {"crossover_rad_s", m.crossover_rad_s},
+                   {"phase_crossover_rad_s", m.phase_crossover_rad_s}});
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("loop margins at hover in %.0f kt (broken at each actuator, the others closed; delays: estimate %.0f ms, command %.0f ms)\n",
+              o.speed_kt, 1e3 * nav_delay_s, 1e3 * control_delay_s);
+  std::printf("  %-11s %8s %12s %9s %12s %14s\n", "loop", "GM [dB]", "GM down [dB]", "PM [deg]", "w_c [rad/s]",
+              "w_180 [rad/s]");
+  for (const LoopMargins& m : loops) {
+    std::printf("  %-11s %8.1f %12.1f %9.1f %12.3f %14.3f\n", m.loop.c_str(), m.gain_margin_db,
+                m.gain_reduction_margin_db, m.phase_margin_deg, m.crossover_rad_s, m.phase_crossover_rad_s);
+  }
+  std::printf("(GM: gain increase to instability; GM down: gain reduction to instability, where integral action\n"
+              " makes the loop conditionally stable; inf: never reached)\n");
+  return 0;
+}
+
+}  // namespace heli::hil
