@@ -13,6 +13,7 @@
 #include "hil/render_tool.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
+#include "hil/step_tool.h"
 #include "hil/sweep.h"
 #include "scenes/renderer.h"
 #include "sim/trim.h"
@@ -169,6 +170,14 @@ int main(int argc, char** argv) {
   margins_cmd->add_option("--format", margins.format, "text or json");
   margins_cmd->add_option("--set", margins.sets, "override: plant path=value, or control.path=value");
 
+  heli::hil::StepOptions step;
+  CLI::App* step_cmd = tune_cmd->add_subcommand("step", "the closed loop's response to a step of one command, with a plot");
+  step_cmd->add_option("--axis", step.axis, "north, east, height or heading")->required();
+  step_cmd->add_option("--size", step.size, "the step [m or deg] (default 1 m, 10 deg)");
+  step_cmd->add_option("--scenario", step.scenario, "the hover to start from (default scenarios/hover.yaml)");
+  step_cmd->add_option("--out", step.out, "folder (default runs/step_<axis>)");
+  step_cmd->add_option("--set", step.sets, "override a parameter as for run");
+
   heli::hil::PlantToolOptions plant_options;
   auto add_plant_options = [&plant_options](CLI::App* cmd) {
     cmd->add_option("--speed-kt", plant_options.speed_kt, "horizontal true airspeed, 0..120 [kt]");
@@ -208,6 +217,7 @@ int main(int argc, char** argv) {
   try {
     if (run_cmd->parsed()) return Run(run);
     if (margins_cmd->parsed()) return heli::hil::MarginsCommand(margins);
+    if (step_cmd->parsed()) return heli::hil::StepCommand(step);
     if (scenario_sweep_cmd->parsed()) return heli::hil::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
     if (trim_cmd->parsed()) return heli::hil::TrimCommand(plant_options);
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);

@@ -1,0 +1,137 @@
+#include "hil/step_tool.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/config.h"
+#include "hil/plot.h"
+#include "hil/run_config.h"
+#include "hil/simulation.h"
+
+namespace heli::hil {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kStepAtS = 5.0;     // settled hover before it
+constexpr double kDurationS = 30.0;  // long enough to settle
+constexpr double kBand = 0.05;       // settling band, of the step
+
+// The telemetry's columns by name.
+std::map<std::string, std::vector<double>> ReadTelemetry(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (size_t i = 0; i < names.size() && std::getline(ss, cell, ','); ++i) columns[names[i]].push_back(std::stod(cell));
+  }
+  return columns;
+}
+
+struct Axis {
+  const char* true_column;
+  const char* estimate_column;
+  const char* unit;
+  double default_size;
+};
+
+const std::map<std::string, Axis>& Axes() {
+  static const std::map<std::string, Axis> axes = {{"north", {"x_true_m", "x_est_m", "m", 1.0}},
+                                                   {"east", {"y_true_m", "y_est_m", "m", 1.0}},
+                                                   {"height", {"h_true_m", "h_est_m", "m", 1.0}},
+                                                   {"heading", {"psi_true_deg", "psi_est_deg", "deg", 10.0}}};
+  return axes;
+}
+
+}  // namespace
+
+StepFigures StepFiguresOf(const std::vector<double>& t, const std::vector<double>& r) {
+  StepFigures f;
+  double t10 = -1, t90 = -1, peak = 0, last_outside = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t10 < 0 && r[i] >= 0.1) t10 = t[i];
+    if (t90 < 0 && r[i] >= 0.9) t90 = t[i];
+    peak = std::max(peak, r[i]);
+    if (std::abs(r[i] - 1.0) > kBand) last_outside = t[i];
+  }
+  f.rise_time_s = t10 >= 0 && t90 >= 0 ? t90 - t10 : t.empty() ? 0 : t.back();
+  f.overshoot_pct = std::max(0.0, 100.0 * (peak - 1.0));
+  f.settling_time_s = last_outside;
+  return f;
+}
+
+int StepCommand(const StepOptions& o) {
+  const auto axis_it = Axes().find(o.axis);
+  if (axis_it == Axes().end()) throw config::ConfigError({"--axis " + o.axis + ": expected north, east, height or heading"});
+  const Axis& axis = axis_it->second;
+  const double size = o.size != 0 ? o.size : axis.default_size;
+  const std::string scenario = o.scenario.empty() ? (fs::path(DataDir()) / "scenarios/hover.yaml").string() : o.scenario;
+  std::vector<std::string> sets = o.sets;
+  sets.push_back("duration_s=" + std::to_string(kDurationS));
+  RunConfig config = LoadRunConfig(scenario, sets);
+  config.criteria.clear();
+  Event step;
+  step.at_s = kStepAtS;
+  if (o.axis == "north") step.north_m = config.initial.north_m + size;
+  if (o.axis == "east") step.east_m = config.initial.east_m + size;
+  if (o.axis == "height") step.altitude_m = config.initial.altitude_m + size;
+  if (o.axis == "heading") step.heading_deg = config.initial.heading_deg + size;
+  config::ThrowIfAny("--size", step.Validate());
+  config.events.push_back(step);
+
+  const fs::path out = o.out.empty() ? fs::path("runs") / ("step_" + o.axis) : fs::path(o.out);
+  if (fs::exists(out) && !fs::exists(out / "step.json")) {
+    throw config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil step folder (left untouched)"});
+  }
+  const fs::path partial = out.string() + ".partial";
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  try {
+    const RunOutcome outcome = RunClosedLoop(config, partial.string());
+    if (outcome.diverged) throw std::runtime_error("the loop diverged: " + outcome.divergence);
+    auto columns = ReadTelemetry(partial / "telemetry.csv");
+    const std::vector<double>& t = columns["t_s"];
+    const std::vector<double>& y = columns[axis.true_column];
+    const std::vector<double>& y_est = columns[axis.estimate_column];
+    // Normalized from the value at the step.
+    double y0 = y.front();
+    for (size_t i = 0; i < t.size() && t[i] <= kStepAtS; ++i) y0 = y[i];
+    std::vector<double> after_t, after_r;
+    Series truth{"true", {}, {}}, estimate{"estimated", {}, {}}, command{"commanded", {}, {}};
+    for (size_t i = 0; i < t.size(); ++i) {
+      truth.x.push_back(t[i]), truth.y.push_back(y[i]);
+      estimate.x.push_back(t[i]), estimate.y.push_back(y_est[i]);
+      command.x.push_back(t[i]), command.y.push_back(t[i] < kStepAtS ? y0 : y0 + size);
+      if (t[i] >= kStepAtS) after_t.push_back(t[i] - kStepAtS), after_r.push_back((y[i] - y0) / size);
+    }
+    const StepFigures f = StepFiguresOf(after_t, after_r);
+    WritePng({{"step of the " + o.axis + " command", "t [s]", o.axis + " [" + axis.unit + "]", {command, truth, estimate}}},
+             (partial / "step.png").string(), 1, 900, 420);
+    nlohmann::ordered_json j = {{"axis", o.axis}, {"size", size}, {"unit", axis.unit},
+                                {"rise_time_s", f.rise_time_s}, {"overshoot_pct", f.overshoot_pct},
+                                {"settling_time_s", f.settling_time_s}};
+    std::ofstream(partial / "step.json") << j.dump(2) << "\n";
+    fs::remove_all(out);
+    fs::rename(partial, out);
+    std::printf("%s step of %g %s: rise time (10-90 %%) %.2f s, overshoot %.1f %%, settling (5 %%) %.2f s\n",
+                o.axis.c_str(), size, axis.unit, f.rise_time_s, f.overshoot_pct, f.settling_time_s);
+    std::printf("plot and telemetry: %s\n", out.string().c_str());
+  } catch (...) {
+    fs::remove_all(partial);
+    throw;
+  }
+  return 0;
+}
+
+}  // namespace heli::hil
