@@ -104,6 +104,9 @@ int StepCommand(const StepOptions& o) {
     const std::vector<double>& t = columns["t_s"];
     const std::vector<double>& y = columns[axis.true_column];
     const std::vector<double>& y_est = columns[axis.estimate_column];
+    const std::vector<double>& est_image_t = columns["est_image_t_s"];
+    // The reference before the step (telemetry's north and east count from the start point).
+    const double ref0 = o.axis == "height" ? config.initial.altitude_m : o.axis == "heading" ? config.initial.heading_deg : 0.0;
     // Normalized from the value at the step.
     double y0 = y.front();
     for (size_t i = 0; i < t.size() && t[i] <= kStepAtS; ++i) y0 = y[i];
@@ -111,8 +114,8 @@ int StepCommand(const StepOptions& o) {
     Series truth{"true", {}, {}}, estimate{"estimated", {}, {}}, command{"commanded", {}, {}};
     for (size_t i = 0; i < t.size(); ++i) {
       truth.x.push_back(t[i]), truth.y.push_back(y[i]);
-      estimate.x.push_back(t[i]), estimate.y.push_back(y_est[i]);
-      command.x.push_back(t[i]), command.y.push_back(t[i] < kStepAtS ? y0 : y0 + size);
+      if (est_image_t[i] > 0) estimate.x.push_back(t[i]), estimate.y.push_back(y_est[i]);  // once one has arrived
+      command.x.push_back(t[i]), command.y.push_back(t[i] < kStepAtS ? ref0 : ref0 + size);
       if (t[i] >= kStepAtS) after_t.push_back(t[i] - kStepAtS), after_r.push_back((y[i] - y0) / size);
     }
     const StepFigures f = StepFiguresOf(after_t, after_r);

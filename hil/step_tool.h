@@ -15,7 +15,9 @@ struct StepOptions {
   std::vector<std::string> sets;    ///< overrides, as for run
 };
 
-/// Step response figures of a response r(t) normalized to the step (0 before, 1 commanded).
+/// Step response figures of a response r(t) normalized to the step (0 before, 1 commanded):
+/// the tool normalizes the true response from its value at the step (a biased estimate holds
+/// the helicopter a little off the reference; the loop's response is what is measured).
 struct StepFigures {
   double rise_time_s{0};      ///< 10 % to 90 %
   double overshoot_pct{0};    ///< above 100 %
