@@ -23,7 +23,9 @@ Eigen::Vector2d CurrentPosition(const NavEstimate& nav, TimeUs t_us) {
 Eigen::Vector2d SpeedDemand(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav, TimeUs t_us,
                             PositionHoldState& s) {
   const Eigen::Vector2d p_ne = CurrentPosition(nav, t_us);
-  const bool following = ref.follow_target && nav.target.status == TargetStatus::kTracking;
+  // A field without the target leaves its estimate coasting: still followed, until it is lost.
+  const bool following = ref.follow_target && nav.target.status != TargetStatus::kNone;
+  if (!ref.follow_target) s.followed_ne.reset();
   Eigen::Vector2d error_ne, feedforward_ne = Eigen::Vector2d::Zero();
   if (following) {
     const Eigen::Vector2d from_target =

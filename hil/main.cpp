@@ -88,10 +88,11 @@ int Run(const RunOptions& options) {
   const RunConfig config = heli::hil::LoadRunConfig(options.scenario, sets);
   CheckCriteriaNames(config, options.scenario);
 
-  const fs::path out = options.out.empty() ? fs::path("runs") / fs::path(options.scenario).stem() : fs::path(options.out);
+  const fs::path out =
+      options.out.empty() ? fs::path("runs") / fs::path(options.scenario).stem() : heli::hil::OutputFolder(options.out);
   // Written beside the target and moved in place at the end: no half-written run folder.
   CheckReplaceable(out);
-  const fs::path partial = out.string() + ".partial";
+  const fs::path partial = heli::hil::PartialFolder(out);
   fs::remove_all(partial);
   fs::create_directories(partial);
   heli::hil::RunOutcome outcome;

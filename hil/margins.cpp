@@ -30,10 +30,8 @@ enum Measurement { kN, kE, kVn, kVe, kH, kHdot, kPhi, kTheta, kPsi, kP, kQ, kR, 
 constexpr int kNavRows = kHdot + 1;  // kN..kHdot come through the vision estimate
 
 // Phase in (-360, 0] for the margin conventions.
-double PhaseDeg(Complex l) {
-  const double a = Deg(std::arg(l));
-  return a > 0 ? a - 360.0 : a;
-}
+// The phase margin at a gain crossover: the angle from L to -1, whichever way round.
+double PhaseMarginDeg(Complex l) { return 180.0 - std::abs(Deg(std::arg(l))); }
 
 // The root of f on [lo, hi] (log-frequency bisection), f(lo) and f(hi) of opposite signs.
 double Bisect(const std::function<double(double)>& f, double lo, double hi) {
@@ -60,14 +58,24 @@ PlantModel MakePlant(const sim::PlantParams& params, const sim::TrimResult& trim
   PlantModel p;
   p.a = Eigen::MatrixXd::Zero(m, m);
   p.a.topLeftCorner(n, n) = full.a;
-  // Padfield order [u w q theta v p phi r]: ground velocity = R(phi, theta, 0) [u v w] (calm air
-  // or a steady wind: perturbations of air and ground velocity are the same).
-  const Eigen::Matrix3d r = QuatFromEuler321({0.0, trim.theta, trim.phi}).toRotationMatrix();
+  // Padfield order [u w q theta v p phi r]: ground velocity = R(psi, theta, phi) v_air + wind.
+  // Its perturbation: R at the trim times the air-velocity states, plus the trim air velocity
+  // turned by the attitude perturbations (in a wind the helicopter faces an airspeed while
+  // holding still: tilting or turning it makes it move).
+  const auto rotation = [&](double psi, double theta, double phi) {
+    return QuatFromEuler321({psi, theta, phi}).toRotationMatrix();
+  };
+  const Eigen::Matrix3d r = rotation(0.0, trim.theta, trim.phi);
   const int body[3] = {0, 4, 1};  // u, v, w
   Eigen::MatrixXd velocity = Eigen::MatrixXd::Zero(3, m);
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) velocity(i, body[j]) = r(i, j);
   }
+  constexpr double kTurn = 1e-6;
+  const Eigen::Vector3d& v0 = trim.v_body;
+  velocity.col(3) = (rotation(0, trim.theta + kTurn, trim.phi) - rotation(0, trim.theta - kTurn, trim.phi)) * v0 / (2 * kTurn);
+  velocity.col(6) = (rotation(0, trim.theta, trim.phi + kTurn) - rotation(0, trim.theta, trim.phi - kTurn)) * v0 / (2 * kTurn);
+  velocity.col(n + 3) = (rotation(kTurn, trim.theta, trim.phi) - rotation(-kTurn, trim.theta, trim.phi)) * v0 / (2 * kTurn);
   p.a.row(n + 0) = velocity.row(0);   // north
   p.a.row(n + 1) = velocity.row(1);   // east
   p.a.row(n + 2) = -velocity.row(2);  // height (up)
@@ -184,7 +192,7 @@ LoopMargins MarginsOf(const std::function<Complex(double)>& l, double w_min, dou
     // Gain crossover: |L| through 1.
     if ((std::abs(l_prev) - 1.0) * (std::abs(l_now) - 1.0) < 0) {
       const double wc = Bisect([&](double x) { return std::abs(l(x)) - 1.0; }, w_prev, w);
-      const double pm = 180.0 + PhaseDeg(l(wc));
+      const double pm = PhaseMarginDeg(l(wc));
       if (pm < m.phase_margin_deg) m.phase_margin_deg = pm, m.crossover_rad_s = wc;
     }
     // Phase crossover: L through the negative real axis.

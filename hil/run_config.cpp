@@ -153,4 +153,14 @@ std::string ResolvedYaml(const RunConfig& config) {
          config::Writer::ToYaml(resolved);
 }
 
+std::filesystem::path OutputFolder(const std::string& out) {
+  std::filesystem::path p = std::filesystem::path(out).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();  // "runs/x/" names runs/x
+  return p;
+}
+
+std::filesystem::path PartialFolder(const std::filesystem::path& out) {
+  return out.parent_path() / (out.filename().string() + ".partial");
+}
+
 }  // namespace heli::hil

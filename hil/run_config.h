@@ -3,6 +3,7 @@
 // with --set overrides. Written back, fully resolved, into every run folder.
 #include <cstdint>
 #include <optional>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -125,6 +126,11 @@ RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_d
 
 /// The fully resolved configuration as YAML (scene inlined), loadable as a scenario.
 std::string ResolvedYaml(const RunConfig& config);
+
+/// A run (or sweep, or step) folder named on the command line, without a trailing slash, and
+/// the folder beside it that is written first and renamed into place at the end.
+std::filesystem::path OutputFolder(const std::string& out);
+std::filesystem::path PartialFolder(const std::filesystem::path& out);
 
 /// Root of the data files (module parameter files): $HELI_DATA_DIR, else the source tree.
 std::string DataDir();

@@ -90,17 +90,20 @@ int StepCommand(const StepOptions& o) {
   config::ThrowIfAny("--size", step.Validate());
   config.events.push_back(step);
 
-  const fs::path out = o.out.empty() ? fs::path("runs") / ("step_" + o.axis) : fs::path(o.out);
+  const fs::path out = o.out.empty() ? fs::path("runs") / ("step_" + o.axis) : OutputFolder(o.out);
   if (fs::exists(out) && !fs::exists(out / "step.json")) {
     throw config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil step folder (left untouched)"});
   }
-  const fs::path partial = out.string() + ".partial";
+  const fs::path partial = PartialFolder(out);
   fs::remove_all(partial);
   fs::create_directories(partial);
   try {
     const RunOutcome outcome = RunClosedLoop(config, partial.string());
     if (outcome.diverged) throw std::runtime_error("the loop diverged: " + outcome.divergence);
     auto columns = ReadTelemetry(partial / "telemetry.csv");
+    for (const char* c : {"t_s", "est_image_t_s", axis.true_column, axis.estimate_column}) {
+      if (columns[c].empty()) throw std::runtime_error(std::string("telemetry.csv: no column ") + c);
+    }
     const std::vector<double>& t = columns["t_s"];
     const std::vector<double>& y = columns[axis.true_column];
     const std::vector<double>& y_est = columns[axis.estimate_column];
@@ -112,11 +115,13 @@ int StepCommand(const StepOptions& o) {
     for (size_t i = 0; i < t.size() && t[i] <= kStepAtS; ++i) y0 = y[i];
     std::vector<double> after_t, after_r;
     Series truth{"true", {}, {}}, estimate{"estimated", {}, {}}, command{"commanded", {}, {}};
+    // Heading: the response as the turn from y0, wrapped to +-180 deg (the truth wraps at 180).
+    const auto from_y0 = [&](double v) { return o.axis == "heading" ? std::remainder(v - y0, 360.0) : v - y0; };
     for (size_t i = 0; i < t.size(); ++i) {
-      truth.x.push_back(t[i]), truth.y.push_back(y[i]);
-      if (est_image_t[i] > 0) estimate.x.push_back(t[i]), estimate.y.push_back(y_est[i]);  // once one has arrived
+      truth.x.push_back(t[i]), truth.y.push_back(y0 + from_y0(y[i]));
+      if (est_image_t[i] > 0) estimate.x.push_back(t[i]), estimate.y.push_back(y0 + from_y0(y_est[i]));  // once arrived
       command.x.push_back(t[i]), command.y.push_back(t[i] < kStepAtS ? ref0 : ref0 + size);
-      if (t[i] >= kStepAtS) after_t.push_back(t[i] - kStepAtS), after_r.push_back((y[i] - y0) / size);
+      if (t[i] >= kStepAtS) after_t.push_back(t[i] - kStepAtS), after_r.push_back(from_y0(y[i]) / size);
     }
     const StepFigures f = StepFiguresOf(after_t, after_r);
     WritePng({{"step of the " + o.axis + " command", "t [s]", o.axis + " [" + axis.unit + "]", {command, truth, estimate}}},

@@ -1,6 +1,7 @@
 #include "hil/sweep.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,6 +18,7 @@
 
 #include "core/config.h"
 #include "hil/metrics.h"
+#include "hil/run_config.h"
 
 extern char** environ;
 
@@ -66,6 +68,14 @@ pid_t Spawn(const std::string& self, const SweepOptions& o, const Variant& v) {
 // Runs every variant, at most `jobs` at once.
 void RunAll(const std::string& self, const SweepOptions& o, std::vector<Variant>& variants, int jobs) {
   std::map<pid_t, Variant*> running;
+  // On any failure the runs still going are stopped and reaped before the folder is removed.
+  struct Reaper {
+    std::map<pid_t, Variant*>& running;
+    ~Reaper() {
+      for (const auto& [pid, v] : running) kill(pid, SIGTERM);
+      for (const auto& [pid, v] : running) waitpid(pid, nullptr, 0);
+    }
+  } reaper{running};
   size_t next = 0;
   while (next < variants.size() || !running.empty()) {
     while (next < variants.size() && static_cast<int>(running.size()) < jobs) {
@@ -112,14 +122,17 @@ void WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, cons
     std::ifstream metrics_file(v.dir / "metrics.json");
     if (!metrics_file) {
       all_measured = false;
-      out << ",\n";
+      out << "," << std::string(KnownMetrics().size(), ',') << "\n";  // pass and every metric empty
       continue;
     }
-    const nlohmann::json j = nlohmann::json::parse(metrics_file);
-    out << "," << (j.at("pass").get<bool>() ? 1 : 0);
+    // A variant's unreadable metrics leave its cells empty, not the sweep lost.
+    const nlohmann::json j = nlohmann::json::parse(metrics_file, nullptr, /*allow_exceptions=*/false);
+    const bool readable = j.is_object() && j.contains("pass") && j["pass"].is_boolean() && j.contains("metrics");
+    all_measured = all_measured && readable;
+    out << "," << (readable ? (j["pass"].get<bool>() ? "1" : "0") : "");
     for (const std::string& m : KnownMetrics()) {
       out << ",";
-      if (j.at("metrics").contains(m)) out << j.at("metrics").at(m).get<double>();
+      if (readable && j["metrics"].contains(m) && j["metrics"][m].is_number()) out << j["metrics"][m].get<double>();
     }
     out << "\n";
   }
@@ -168,12 +181,13 @@ int SweepCommand(const SweepOptions& o, const std::string& self,
   const std::vector<SweepAxis> axes = ParseSweepAxes(o.sets);
   const auto sets = SweepVariants(axes);
   for (const auto& s : sets) validate(o.scenario, s);  // bad input stops the sweep before it runs
-  const fs::path out = o.out.empty() ? fs::path("runs") / (fs::path(o.scenario).stem().string() + "_sweep") : fs::path(o.out);
+  const fs::path out =
+      o.out.empty() ? fs::path("runs") / (fs::path(o.scenario).stem().string() + "_sweep") : OutputFolder(o.out);
   if (fs::exists(out) && !fs::exists(out / "summary.csv")) {
     throw config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil sweep folder (left untouched)"});
   }
   // Written beside the target and moved in place at the end: no half-written sweep folder.
-  const fs::path partial = out.string() + ".partial";
+  const fs::path partial = PartialFolder(out);
   fs::remove_all(partial);
   fs::create_directories(partial);
   std::vector<Variant> variants;

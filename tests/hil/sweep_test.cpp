@@ -40,13 +40,14 @@ TEST(SweepTest, MalformedSetsAreRefusedByName) {
 }
 
 TEST(SweepTest, ThreeGainVariantsRunInParallelAndAreSummarized) {
-  // GIVEN a short scenario and three position gains, three processes at once
+  // GIVEN a short scenario and three position gains, three processes at once (the folder named
+  // with a trailing slash, as shells complete it)
   const auto dir = TempDir("sweep");
   const auto scenario = dir / "scenario.yaml";
   WriteText(scenario, ShortScenario(2, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 1.0}\n"));
   const auto out = dir / "sweep";
   const CliResult r =
-      RunCli("sweep " + scenario.string() + " --set control.position_gain=0.25,0.35,0.45 --jobs 3 --out " + out.string());
+      RunCli("sweep " + scenario.string() + " --set control.position_gain=0.25,0.35,0.45 --jobs 3 --out " + out.string() + "/");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // THEN summary.csv has one row per variant with its value and its verdict ...
   const auto lines = Lines(ReadText(out / "summary.csv"));
