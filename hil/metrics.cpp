@@ -81,8 +81,9 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   }
   sum_tracked_ += nav.features_tracked;
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
-  est_horizontal_.Add((nav.p_ne - truth.p_ned.head<2>()).norm());
-  horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), (nav.p_ne - truth.p_ned.head<2>()).norm());
+  const double horizontal_error_m = (nav.p_ne - truth.p_ned.head<2>()).norm();
+  est_horizontal_.Add(horizontal_error_m);
+  horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
   if (target_ && nav.target.status == TargetStatus::kTracking) {
     // The helicopter's position relative to the target, estimated and true, at the image time.
     const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, SecondsFromUs(nav.t_us)).p_ned;
@@ -95,13 +96,12 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
 
 void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref) {
   const double t_s = SecondsFromUs(t_us);
-  const double ref_psi = ref.psi;
-  if (ref_psi_ && *ref_psi_ != ref_psi) {
+  if (ref_psi_ && *ref_psi_ != ref.psi) {
     if (heading_change_s_) heading_settling_max_s_ = std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_);
     heading_change_s_ = heading_last_off_s_ = t_s;
   }
-  ref_psi_ = ref_psi;
-  const double heading_error_deg = Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref_psi));
+  ref_psi_ = ref.psi;
+  const double heading_error_deg = Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref.psi));
   if (heading_change_s_ && std::abs(heading_error_deg) > kHeadingToleranceDeg) heading_last_off_s_ = t_s;
   if (t_s < settle_s_) return;
   if (ref.follow_target && target_ && target_fixes_ > 0) {

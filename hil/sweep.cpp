@@ -106,15 +106,15 @@ std::string CsvField(std::string s) {
 }
 
 // summary.csv: one row per variant, its values, exit code, verdict and every metric.
-void WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, const std::vector<Variant>& variants,
-                  bool& all_measured) {
+// Returns whether every variant had its metrics.
+bool WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, const std::vector<Variant>& variants) {
   std::ofstream out(path);
   out << "variant";
   for (const SweepAxis& a : axes) out << "," << CsvField(a.path);
   out << ",exit_code,pass";
   for (const std::string& m : KnownMetrics()) out << "," << m;
   out << "\n";
-  all_measured = true;
+  bool all_measured = true;
   for (const Variant& v : variants) {
     out << v.dir.filename().string();
     for (const std::string& s : v.sets) out << "," << CsvField(s.substr(s.find('=') + 1));
@@ -137,6 +137,7 @@ void WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, cons
     out << "\n";
   }
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  return all_measured;
 }
 
 }  // namespace
@@ -200,7 +201,7 @@ int SweepCommand(const SweepOptions& o, const std::string& self,
   bool all_measured = false;
   try {
     RunAll(self, o, variants, jobs);
-    WriteSummary(partial / "summary.csv", axes, variants, all_measured);
+    all_measured = WriteSummary(partial / "summary.csv", axes, variants);
   } catch (...) {
     fs::remove_all(partial);
     throw;

@@ -92,6 +92,7 @@ MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::
   moments(mask.minus, mean_minus, var_minus);
   MaskResponse r;
   r.contrast_dn = mean_plus - mean_minus;
+  r.ring_mean_dn = mean_plus;
   r.score = r.contrast_dn / std::sqrt(0.5 * (var_plus + var_minus) + 1.0);
   return r;
 }
@@ -100,9 +101,7 @@ Eigen::Vector2d DarknessCentroid(const cv::Mat1b& image, const TernaryMask& mask
   const MaskResponse r = Respond(image, mask, centre);
   const double contrast = r.contrast_dn;  // the most darkness a pixel can show
   if (!(contrast > 0)) return Eigen::Vector2d(centre.x, centre.y);  // nothing darker than the ring
-  double ring_mean = 0;
-  for (const cv::Point& d : mask.plus) ring_mean += image(centre.y + d.y, centre.x + d.x);
-  ring_mean /= static_cast<double>(mask.plus.size());
+  const double ring_mean = r.ring_mean_dn;
   double sum_w = 0;
   Eigen::Vector2d sum_wd = Eigen::Vector2d::Zero();
   for (const auto* set : {&mask.minus, &mask.guard, &mask.plus}) {

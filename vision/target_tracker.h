@@ -60,6 +60,7 @@ TernaryMask MakeTernaryMask(const TargetParams& p, double orientation_rad, doubl
 struct MaskResponse {
   double score{0};
   double contrast_dn{0};
+  double ring_mean_dn{0};  ///< mean over +1
 };
 MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre);
 

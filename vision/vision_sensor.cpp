@@ -69,9 +69,6 @@ VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& cam
   if (params.target.enabled) target_.emplace(params.target, camera);
 }
 
-std::optional<SquareDetection> VisionSensor::target_detection() const {
-  return target_ ? target_->last_detection() : std::nullopt;
-}
 
 void VisionSensor::OnAhrs(const AhrsSample& sample) {
   if (!sample.valid) return;
@@ -330,7 +327,8 @@ bool VisionSensor::WaitForRecall(TimeUs t_us) {
   return SecondsFromUs(t_us - *recall_wait_since_us_) < params_.tracking.recall_wait_s;
 }
 
-void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us) {
+void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us,
+                               bool coasting_with_map) {
   const int wanted = params_.tracking.target_features - static_cast<int>(tracks_.size());
   edge_threshold_ = AdaptThreshold(edge_threshold_, static_cast<int>(tracks_.size()), params_.extraction);
   if (wanted <= 0) return;
@@ -344,7 +342,7 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
   const std::vector<Candidate> candidates =
       ExtractCandidates(image, params_.extraction, edge_threshold_, avoid, params_.tracking.new_feature_spacing_px,
                         extraction_workspace_);
-  if (candidates.empty() || (waiting_for_recall_ && WaitForRecall(t_us))) return;
+  if (candidates.empty() || (coasting_with_map && WaitForRecall(t_us))) return;
   const int tw = params_.ncc.template_width_px;
   const int th = params_.ncc.template_height_px;
   int added = 0;
@@ -407,9 +405,9 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   RefreshPatches(image, k, tilt, used_tracks);
   DropRejectedTracks(t_us);
   // The wait for the map's features is timed from the first candidates of one coasting spell.
-  waiting_for_recall_ = CoastingWithAMap(used);
-  if (!waiting_for_recall_) recall_wait_since_us_.reset();
-  AddFeatures(image, k, tilt, t_us);
+  const bool coasting_with_map = CoastingWithAMap(used);
+  if (!coasting_with_map) recall_wait_since_us_.reset();
+  AddFeatures(image, k, tilt, t_us, coasting_with_map);
   NavEstimate nav = MakeEstimate(t_us, used);
   if (target_) nav.target = target_->Process(image, k, observer_->x(), tilt, t_us);
   return nav;

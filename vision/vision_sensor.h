@@ -116,8 +116,6 @@ class VisionSensor {
 
   /// The features of the last cycle.
   const std::vector<FeatureReport>& reports() const { return reports_; }
-  /// Moving-target mode: where the square was found in the last field (none: not found, or off).
-  std::optional<SquareDetection> target_detection() const;
 
  private:
   struct Track {
@@ -158,7 +156,9 @@ class VisionSensor {
   void RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
                       const std::vector<bool>& used);
   FeatureReport& ReportOf(int id);
-  void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us);
+  /// `coasting_with_map`: CoastingWithAMap this cycle (placing may wait for recall).
+  void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us,
+                   bool coasting_with_map);
   /// No feature used this cycle, the position uncertain, lost features in the map.
   bool CoastingWithAMap(int used) const;
   /// While coasting with a map: whether placing is still held back for its features.
@@ -184,7 +184,6 @@ class VisionSensor {
   int next_id_{0};
   TimeUs last_used_us_{0};
   std::optional<TimeUs> recall_wait_since_us_;  ///< candidates offered while waiting for recall
-  bool waiting_for_recall_{false};              ///< CoastingWithAMap this cycle
 };
 
 }  // namespace heli::vision
