@@ -105,11 +105,12 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   if (heading_change_s_ && std::abs(heading_error_deg) > kHeadingToleranceDeg) heading_last_off_s_ = t_s;
   if (t_s < settle_s_) return;
   if (ref.follow_target && target_ && target_fixes_ > 0) {
+    // Horizontally the offset from the target is held, not the point over the ground.
     const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, t_s).p_ned;
     target_hold_.Add(((truth.p_ned - target_ned).head<2>() - ref.offset_from_target_ne).norm());
-    return;  // the point over the ground is not what is held
+  } else {
+    hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m));
   }
-  hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m));
   hold_height_.Add(-truth.p_ned.z() - ref.height_m);
   hold_heading_deg_.Add(heading_error_deg);
 }

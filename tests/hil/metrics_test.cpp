@@ -81,5 +81,29 @@ TEST(MetricsTest, HeadingSettlingRunsFromTheCommandToTheLastCycleOutside2Deg) {
   EXPECT_NEAR(metrics.Finish(false, UsFromSeconds(10.0)).at("heading_settling_time_s"), 5.86, 1e-9);
 }
 
+TEST(MetricsTest, FollowingATargetStillJudgesHeightAndHeading) {
+  // GIVEN a run following a fixed target at the origin, seen once
+  RunConfig config;
+  config.vision.target.enabled = true;
+  config.scene_params.objects = {scenes::FlatObjectParams{}};  // named "target", fixed at (0, 0)
+  config.metrics.settle_s = 0;
+  MetricsAccumulator metrics(config);
+  NavEstimate nav;
+  nav.target.status = TargetStatus::kTracking;
+  metrics.OnEstimate(nav, TruthState{});
+  // WHEN the helicopter holds 1 m east of it, 0.5 m below the reference height, 3 deg off heading
+  control::Reference follow{0, 0, 20, 0};
+  follow.follow_target = true;
+  TruthState truth;
+  truth.p_ned = Eigen::Vector3d(0, 1, -19.5);
+  truth.q_body_to_ned = QuatFromEuler321({Rad(3.0), 0.0, 0.0});
+  metrics.OnControl(20000, truth, follow);
+  // THEN the offset from the target is judged horizontally, height and heading as ever
+  const Metrics m = metrics.Finish(false, 20000);
+  EXPECT_NEAR(m.at("target_hold_error_max_m"), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("hold_height_error_max_m"), 0.5, 1e-9);
+  EXPECT_NEAR(m.at("hold_heading_error_max_deg"), 3.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace heli::hil
