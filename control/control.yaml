@@ -1,19 +1,22 @@
-# Hover position-hold gains (control/position_hold.h). Controls are normalized sticks (-1..1);
-# gains are per unit of the error named.
+# Hover position-hold gains (control/position_hold.h, control/model_following.h). Sticks are
+# normalized (-1..1). The outer loops' gains are per unit of the error named; the inner loops'
+# (model following) are accelerations per unit of error: they act through the inverse of the
+# plant's control response, so they mean the same on every axis.
 position_gain: 0.35           # ground-speed demand per metre [1/s]
 max_speed_mps: 3.0
 velocity_gain: 0.9            # acceleration demand per m/s [1/s]
 velocity_integral_gain: 0.12  # [1/s^2]
-max_tilt_deg: 12.0            # attitude demand about the trim attitude
-attitude_gain: 4.0            # rate demand per rad of attitude error [1/s]
-pitch_rate_gain: 0.45         # longitudinal stick per rad/s of pitch-rate error
-roll_rate_gain: 0.4           # lateral stick per rad/s of roll-rate error (0.25 left the lateral loop 15 deg of phase margin)
-height_gain: 0.6              # climb-rate demand per metre [1/s]
-max_climb_rate_mps: 2.0
-climb_rate_gain: 0.12         # collective per m/s of climb-rate error
-height_integral_gain: 0.04    # collective per metre-second
-heading_gain: 1.5             # yaw-rate demand per rad [1/s]
-max_yaw_rate_deg_s: 15.0
-yaw_rate_gain: 0.6            # pedal per rad/s of yaw-rate error
-heading_integral_gain: 0.1    # pedal per rad-second
-integrator_limit: 0.3         # each integrator's authority [stick units]
+max_tilt_deg: 12.0            # attitude command about the trim attitude
+max_integral_tilt_deg: 8.0    # the velocity integrals' authority, as a tilt
+inner:
+  # Each axis: a command model x'' = (min(max rate, model_gain (x_c - x)) - x') / model_time_constant_s
+  # and feedback on the model-following errors: rate_gain [1/s], gain [1/s^2], integral_gain [1/s^3].
+  # roll has four times pitch's natural rate damping: it needs less from the feedback
+  roll: {model_gain: 2.5, model_time_constant_s: 0.16, rate_gain: 2.0, gain: 40.0, integral_gain: 20.0}
+  pitch: {model_gain: 2.5, model_time_constant_s: 0.16, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
+  heading: {model_gain: 1.5, model_time_constant_s: 0.3, rate_gain: 4.0, gain: 10.0, integral_gain: 4.0}
+  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 2.5, gain: 2.0, integral_gain: 0.5}
+  max_tilt_rate_deg_s: 30.0
+  max_yaw_rate_deg_s: 15.0    # the pedal turn's rate
+  max_climb_rate_mps: 2.0
+  integrator_limit: 0.3       # each integral's authority on its own stick [stick units]

@@ -49,85 +49,82 @@ std::vector<std::string> PositionHoldParams::Validate() const {
   config::Problems p;
   const std::pair<const char*, double> positive[] = {
       {"position_gain", position_gain}, {"max_speed_mps", max_speed_mps},
-      {"velocity_gain", velocity_gain}, {"max_tilt_deg", max_tilt_deg},
-      {"attitude_gain", attitude_gain}, {"pitch_rate_gain", pitch_rate_gain},
-      {"roll_rate_gain", roll_rate_gain}, {"height_gain", height_gain},
-      {"max_climb_rate_mps", max_climb_rate_mps}, {"climb_rate_gain", climb_rate_gain},
-      {"heading_gain", heading_gain}, {"max_yaw_rate_deg_s", max_yaw_rate_deg_s},
-      {"yaw_rate_gain", yaw_rate_gain}, {"integrator_limit", integrator_limit}};
+      {"velocity_gain", velocity_gain}, {"max_tilt_deg", max_tilt_deg}};
   for (const auto& [key, value] : positive) p.Require(value > 0, key, "must be > 0");
   p.Require(velocity_integral_gain >= 0, "velocity_integral_gain", "must be >= 0");
-  p.Require(height_integral_gain >= 0, "height_integral_gain", "must be >= 0");
-  p.Require(heading_integral_gain >= 0, "heading_integral_gain", "must be >= 0");
   p.Require(max_tilt_deg < 30, "max_tilt_deg", "must be < 30 deg");
+  p.Require(max_integral_tilt_deg >= 0 && max_integral_tilt_deg <= max_tilt_deg, "max_integral_tilt_deg",
+            "must be in 0..max_tilt_deg");
+  p.Nest("inner", inner.Validate());
   return p.Take();
+}
+
+Eigen::VectorXd StateVector(const PositionHoldState& s) {
+  Eigen::VectorXd x(2 + 3 * kAxes);
+  x[0] = s.velocity_integral_fwd;
+  x[1] = s.velocity_integral_right;
+  for (int i = 0; i < kAxes; ++i) {
+    x[2 + 3 * i] = s.inner.model[i], x[3 + 3 * i] = s.inner.model_rate[i], x[4 + 3 * i] = s.inner.integral[i];
+  }
+  return x;
+}
+
+void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& s) {
+  s.velocity_integral_fwd = x[0];
+  s.velocity_integral_right = x[1];
+  for (int i = 0; i < kAxes; ++i) {
+    s.inner.model[i] = x[2 + 3 * i], s.inner.model_rate[i] = x[3 + 3 * i], s.inner.integral[i] = x[4 + 3 * i];
+  }
+  s.inner.started = true;
 }
 
 Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
                          const Reference& ref, const ControlInputs& in, PositionHoldState& s) {
   const double dt = s.last_t_us < 0 ? 0.0 : SecondsFromUs(in.t_us - s.last_t_us);
   s.last_t_us = in.t_us;
-  const bool have_nav = in.nav.status != NavStatus::kLost;
+  const bool have_position = in.nav.status != NavStatus::kLost;
+  s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
   const double psi = in.ahrs.psi;
   const double c = std::cos(psi), sn = std::sin(psi);
 
   // Horizontal: position -> ground speed -> acceleration -> attitude, in the heading frame.
-  double accel_fwd = 0, accel_right = 0;
-  if (have_nav) {
+  // Without an estimate this is attitude hold at the trim attitude plus the integrals' last
+  // correction, which keeps the drift slow.
+  constexpr double kG = 9.80665;
+  const double max_tilt = Rad(k.max_tilt_deg);
+  const double i_limit = Rad(k.max_integral_tilt_deg) * kG / std::max(k.velocity_integral_gain, 1e-9);
+  double accel_fwd = k.velocity_integral_gain * s.velocity_integral_fwd;
+  double accel_right = k.velocity_integral_gain * s.velocity_integral_right;
+  if (have_position) {
     const Eigen::Vector2d ev_ne = SpeedDemand(k, ref, in.nav, in.t_us, s) - in.nav.v_ne;
     const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
     const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
-    const double i_limit = k.integrator_limit / std::max(k.velocity_integral_gain, 1e-9);
-    s.velocity_integral_fwd = Clamp(s.velocity_integral_fwd + ev_fwd * dt, i_limit);
-    s.velocity_integral_right = Clamp(s.velocity_integral_right + ev_right * dt, i_limit);
-    accel_fwd = k.velocity_gain * ev_fwd + k.velocity_integral_gain * s.velocity_integral_fwd;
-    accel_right = k.velocity_gain * ev_right + k.velocity_integral_gain * s.velocity_integral_right;
+    const double fwd = accel_fwd + k.velocity_gain * ev_fwd, right = accel_right + k.velocity_gain * ev_right;
+    // Anti-windup: an integral holds still while the tilt it adds to is limited.
+    if (std::abs(fwd) < kG * max_tilt || fwd * ev_fwd < 0) {
+      s.velocity_integral_fwd = Clamp(s.velocity_integral_fwd + ev_fwd * dt, i_limit);
+    }
+    if (std::abs(right) < kG * max_tilt || right * ev_right < 0) {
+      s.velocity_integral_right = Clamp(s.velocity_integral_right + ev_right * dt, i_limit);
+    }
+    accel_fwd = fwd, accel_right = right;
   }
-  // Without an estimate this is attitude hold at the trim attitude (plus the integrators'
-  // last correction), which keeps the drift slow.
-  constexpr double kG = 9.80665;
-  const double max_tilt = Rad(k.max_tilt_deg);
-  const double theta_demand = design.trim_theta + Clamp(-accel_fwd / kG, max_tilt);
-  const double phi_demand = design.trim_phi + Clamp(accel_right / kG, max_tilt);
-  const double q_demand = k.attitude_gain * (theta_demand - in.ahrs.theta);
-  const double p_demand = k.attitude_gain * (phi_demand - in.ahrs.phi);
-  const Eigen::Vector3d& w = in.imu.omega_body;
+  InnerCommand command;
+  command.theta = design.trim_theta + Clamp(-accel_fwd / kG, max_tilt);
+  command.phi = design.trim_phi + Clamp(accel_right / kG, max_tilt);
+  command.psi = ref.psi;
+  command.height = ref.height_m;
 
-  Command cmd;
+  // Height from the estimate (radio height fused; it stays aided when the features are lost),
+  // carried forward to now.
+  InnerMeasurement measured;
+  measured.phi = in.ahrs.phi, measured.theta = in.ahrs.theta, measured.psi = psi;
+  measured.omega_body = in.imu.omega_body;
+  measured.height_known = in.nav.aided;
+  measured.height = in.nav.height + in.nav.height_rate * SecondsFromUs(in.t_us - in.nav.t_us);
+  measured.height_rate = in.nav.height_rate;
+  Command cmd = StepModelFollowing(k.inner, design.response, design.trim, command, measured, dt, s.inner);
   cmd.t_us = in.t_us;
-  // Forward stick pitches nose down: a pitch-rate deficit needs aft (negative) stick.
-  cmd.lon_cyclic = design.trim.lon_cyclic - k.pitch_rate_gain * (q_demand - w.y());
-  cmd.lat_cyclic = design.trim.lat_cyclic + k.roll_rate_gain * (p_demand - w.x());
-
-  // Height: the estimate's height (radio height fused) -> climb rate -> collective.
-  const double height = have_nav ? in.nav.height + in.nav.height_rate * SecondsFromUs(in.t_us - in.nav.t_us)
-                                 : ref.height_m;
-  const double climb_demand = Clamp(k.height_gain * (ref.height_m - height), k.max_climb_rate_mps);
-  const double climb = have_nav ? in.nav.height_rate : 0.0;
-  if (have_nav) {
-    s.height_integral = Clamp(s.height_integral + (ref.height_m - height) * dt,
-                              k.integrator_limit / std::max(k.height_integral_gain, 1e-9));
-  }
-  cmd.collective = design.trim.collective + k.climb_rate_gain * (climb_demand - climb) +
-                   k.height_integral_gain * s.height_integral;
-
-  // Heading: AHRS heading -> yaw rate -> pedal (right pedal yaws nose right).
-  const double e_psi = WrapPi(ref.psi - psi);
-  const double r_unlimited = k.heading_gain * e_psi;
-  const double r_demand = Clamp(r_unlimited, Rad(k.max_yaw_rate_deg_s));
-  // Anti-windup: while the turn runs at its rate limit the heading error is the turn's, not a
-  // trim error; integrating it would wind the pedal up and overshoot the new heading.
-  if (r_demand == r_unlimited) {
-    s.heading_integral = Clamp(s.heading_integral + e_psi * dt,
-                               k.integrator_limit / std::max(k.heading_integral_gain, 1e-9));
-  }
-  cmd.pedal = design.trim.pedal + k.yaw_rate_gain * (r_demand - w.z()) +
-              k.heading_integral_gain * s.heading_integral;
-
-  cmd.collective = std::clamp(cmd.collective, -1.0, 1.0);
-  cmd.lon_cyclic = std::clamp(cmd.lon_cyclic, -1.0, 1.0);
-  cmd.lat_cyclic = std::clamp(cmd.lat_cyclic, -1.0, 1.0);
-  cmd.pedal = std::clamp(cmd.pedal, -1.0, 1.0);
   return cmd;
 }
 

@@ -103,6 +103,9 @@ struct NavEstimate {
   int features_used{0};     ///< features whose measurement updated this estimate
   int features_tracked{0};  ///< features held after the cycle (tracked and newly placed)
   NavStatus status{NavStatus::kLost};
+  /// The observer runs: height and heading, aided by the radio altimeter and the AHRS, hold
+  /// even while the position is lost (false before the aiding sensors first report).
+  bool aided{false};
   TargetEstimate target;  ///< moving-target mode only (status kNone otherwise)
 };
 

@@ -11,6 +11,7 @@
 #include "control/position_hold.h"
 #include "core/config.h"
 #include "core/rotation.h"
+#include "hil/design_point.h"
 #include "hil/run_config.h"
 #include "sim/atmosphere.h"
 #include "sim/linearize.h"
@@ -82,15 +83,7 @@ PlantModel MakePlant(const sim::PlantParams& params, const sim::TrimResult& trim
   p.a(n + 3, 2) = std::sin(trim.phi) / std::cos(trim.theta);  // heading rate from q and r
   p.a(n + 3, 7) = std::cos(trim.phi) / std::cos(trim.theta);
   // Servo positions to commanded blade pitch: the mixing's Jacobian.
-  Eigen::Matrix4d mix;
-  const auto pitch = [&](const Eigen::Vector4d& servo) {
-    const sim::BladePitch b = sim::MixControls(params.mixing, servo);
-    return Eigen::Vector4d(b.theta0, b.theta1s, b.theta1c, b.theta0_tail);
-  };
-  for (int j = 0; j < 4; ++j) {
-    const Eigen::Vector4d step = 1e-4 * Eigen::Vector4d::Unit(j);
-    mix.col(j) = (pitch(trim.servo + step) - pitch(trim.servo - step)) / 2e-4;
-  }
+  const Eigen::Matrix4d mix = MixingJacobian(params, trim.servo);
   p.b = Eigen::MatrixXd::Zero(m, 4);
   p.b.topRows(n) = full.b * mix;
   p.c = Eigen::MatrixXd::Zero(kMeasurements, m);
@@ -104,9 +97,9 @@ PlantModel MakePlant(const sim::PlantParams& params, const sim::TrimResult& trim
 }
 
 // The controller about the trim, by finite differences of its own step: commands
-// u = D y + E xi and integrator rates xi' = F y.
+// u = D y + E xi and state rates xi' = F y + G xi (integrals and command models).
 struct ControllerModel {
-  Eigen::MatrixXd d, e, f;
+  Eigen::MatrixXd d, e, f, g;
 };
 
 ControllerModel MakeController(const control::PositionHoldParams& k, const control::DesignPoint& design,
@@ -118,6 +111,7 @@ ControllerModel MakeController(const control::PositionHoldParams& k, const contr
     in.t_us = kNowUs;
     in.nav.t_us = kNowUs - UsFromSeconds(rates.vision_latency_ms * 1e-3);  // carried forward by the controller
     in.nav.status = NavStatus::kTracking;
+    in.nav.aided = true;
     in.nav.p_ne = Eigen::Vector2d(y[kN], y[kE]);
     in.nav.v_ne = Eigen::Vector2d(y[kVn], y[kVe]);
     in.nav.height = ref.height_m + y[kH];
@@ -128,37 +122,41 @@ ControllerModel MakeController(const control::PositionHoldParams& k, const contr
     in.imu.valid = true;
     return in;
   };
-  const auto integrators = [](const control::PositionHoldState& s) {
-    return Eigen::Vector4d(s.velocity_integral_fwd, s.velocity_integral_right, s.height_integral, s.heading_integral);
-  };
-  // Commands and integrator rates at y and xi.
-  const auto step = [&](const Eigen::VectorXd& y, const Eigen::Vector4d& xi, Eigen::Vector4d& rate) {
+  // The equilibrium: the models at the trim attitude, the held heading and height, at rest.
+  control::PositionHoldState rest;
+  Eigen::VectorXd x0 = control::StateVector(rest);
+  x0[2 + 3 * control::kRoll] = design.trim_phi;
+  x0[2 + 3 * control::kPitch] = design.trim_theta;
+  x0[2 + 3 * control::kYaw] = ref.psi;
+  x0[2 + 3 * control::kHeave] = ref.height_m;
+  const int nx = static_cast<int>(x0.size());
+  // Commands and state rates at y and x0 + dx.
+  const auto step = [&](const Eigen::VectorXd& y, const Eigen::VectorXd& dx, Eigen::VectorXd& rate) {
     control::PositionHoldState s;
-    s.velocity_integral_fwd = xi[0], s.velocity_integral_right = xi[1], s.height_integral = xi[2],
-    s.heading_integral = xi[3];
+    control::SetStateVector(x0 + dx, s);
     s.last_t_us = kNowUs - kStepUs;
-    control::PositionHoldState at_rest = s;
-    at_rest.last_t_us = -1;  // dt = 0: the commands without the integrators' step
-    const Command c = control::StepPositionHold(k, design, ref, inputs(y), at_rest);
-    control::StepPositionHold(k, design, ref, inputs(y), s);
-    rate = (integrators(s) - xi) / SecondsFromUs(kStepUs);
+    const Command c = control::StepPositionHold(k, design, ref, inputs(y), s);
+    rate = (control::StateVector(s) - (x0 + dx)) / SecondsFromUs(kStepUs);
     return Eigen::Vector4d(c.collective, c.lon_cyclic, c.lat_cyclic, c.pedal);
   };
   ControllerModel model;
   model.d.resize(4, kMeasurements);
-  model.f.resize(4, kMeasurements);
-  model.e.resize(4, 4);
+  model.f.resize(nx, kMeasurements);
+  model.e.resize(4, nx);
+  model.g.resize(nx, nx);
   constexpr double h = 1e-6;
-  Eigen::Vector4d rate_plus, rate_minus;
+  Eigen::VectorXd rate_plus, rate_minus;
+  const Eigen::VectorXd no_dx = Eigen::VectorXd::Zero(nx);
   for (int j = 0; j < kMeasurements; ++j) {
     const Eigen::VectorXd dy = h * Eigen::VectorXd::Unit(kMeasurements, j);
-    model.d.col(j) = (step(dy, Eigen::Vector4d::Zero(), rate_plus) - step(-dy, Eigen::Vector4d::Zero(), rate_minus)) / (2 * h);
+    model.d.col(j) = (step(dy, no_dx, rate_plus) - step(-dy, no_dx, rate_minus)) / (2 * h);
     model.f.col(j) = (rate_plus - rate_minus) / (2 * h);
   }
-  for (int j = 0; j < 4; ++j) {
-    const Eigen::Vector4d dxi = h * Eigen::Vector4d::Unit(j);
-    const Eigen::VectorXd y0 = Eigen::VectorXd::Zero(kMeasurements);
-    model.e.col(j) = (step(y0, dxi, rate_plus) - step(y0, -dxi, rate_minus)) / (2 * h);
+  const Eigen::VectorXd y0 = Eigen::VectorXd::Zero(kMeasurements);
+  for (int j = 0; j < nx; ++j) {
+    const Eigen::VectorXd dx = h * Eigen::VectorXd::Unit(nx, j);
+    model.e.col(j) = (step(y0, dx, rate_plus) - step(y0, -dx, rate_minus)) / (2 * h);
+    model.g.col(j) = (rate_plus - rate_minus) / (2 * h);
   }
   return model;
 }
@@ -174,7 +172,11 @@ Eigen::MatrixXcd LoopResponse(const PlantModel& plant, const ControllerModel& ct
                                          .solve(plant.b.cast<Complex>());
   Eigen::MatrixXcd y = plant.c.cast<Complex>() * resolvent;  // measurements per plant input
   y.topRows(kNavRows) *= std::exp(-jw * nav_delay_s);
-  const Eigen::MatrixXcd k = ctrl.d.cast<Complex>() + ctrl.e.cast<Complex>() * ctrl.f.cast<Complex>() / jw;
+  const int nx = static_cast<int>(ctrl.g.rows());
+  const Eigen::MatrixXcd k =
+      ctrl.d.cast<Complex>() +
+      ctrl.e.cast<Complex>() *
+          (jw * Eigen::MatrixXcd::Identity(nx, nx) - ctrl.g.cast<Complex>()).partialPivLu().solve(ctrl.f.cast<Complex>());
   return std::exp(-jw * control_delay_s) * k * y;
 }
 
@@ -252,8 +254,7 @@ int MarginsCommand(const MarginsOptions& o) {
   const sim::TrimResult trim = sim::TrimFlight(params, rho, condition);
   const PlantModel plant = MakePlant(params, trim, rho);
   const Rates rates;
-  const Command trim_command{0, trim.servo[0], trim.servo[1], trim.servo[2], trim.servo[3]};
-  const ControllerModel ctrl = MakeController(gains, {trim_command, trim.theta, trim.phi}, rates);
+  const ControllerModel ctrl = MakeController(gains, DesignPointAt(params, trim, rho), rates);
   // The estimate: processing latency, half a vision cycle (held), half the exposure; the
   // command: half a control cycle (held) and the tick before it acts.
   const double nav_delay_s = 1e-3 * rates.vision_latency_ms + 0.5 / rates.vision_hz + 0.5e-3 * rates.exposure_ms;

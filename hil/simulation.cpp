@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/rotation.h"
+#include "hil/design_point.h"
 #include "hil/onboard.h"
 #include "hil/telemetry.h"
 #include "scenes/camera_sensor.h"
@@ -84,9 +85,11 @@ class ClosedLoop {
         altimeter_(c.plant.altimeter, c.seed),
         renderer_(scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend),
                                            c.camera.effects)),
-        // The on-board half is designed around the model's hover trim.
+        // The on-board half is designed around the model's trim at the start and its
+        // linearized control response there.
         onboard_(c.vision, c.camera.geometry, c.control,
-                 control::DesignPoint{plant_.TrimCommand(), plant_.trim().theta, plant_.trim().phi},
+                 DesignPointAt(c.plant, plant_.trim(),
+                               sim::IsaDensity(c.plant.environment.ground_elevation_m + c.initial.altitude_m)),
                  InitialReference(c)),
         metrics_(c),
         telemetry_(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m),

@@ -371,6 +371,7 @@ NavEstimate VisionSensor::MakeEstimate(TimeUs t_us, int used) const {
   nav.t_us = t_us;
   nav.available_us = t_us;
   if (!observer_) return nav;  // kLost until the aiding sensors have reported
+  nav.aided = true;
   const StateVector& x = observer_->x();
   nav.p_ne = Eigen::Vector2d(x[kNorth], x[kEast]);
   nav.v_ne = Eigen::Vector2d(x[kNorthRate], x[kEastRate]);

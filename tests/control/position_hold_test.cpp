@@ -69,23 +69,6 @@ TEST(PositionHoldTest, LostEstimateHoldsTrimAttitude) {
   EXPECT_NEAR(c.lat_cyclic, kDesign.trim.lat_cyclic, kTol);
 }
 
-TEST(PositionHoldTest, ARateLimitedTurnDoesNotWindUpTheHeadingIntegrator) {
-  // GIVEN a 90 deg heading step, turning at the rate limit for 3 s of 20 ms cycles
-  const PositionHoldParams params;
-  PositionHoldState state;
-  ControlInputs in = Hovering(0, 0, 20, 0);
-  for (int i = 0; i < 150; ++i) {
-    in.t_us = 1'000'000 + i * 20'000;
-    in.ahrs.psi = in.nav.psi = Rad(params.max_yaw_rate_deg_s) * i * 0.02;
-    in.imu.omega_body.z() = Rad(params.max_yaw_rate_deg_s);
-    StepPositionHold(params, kDesign, Reference{0, 0, 20, Rad(90)}, in, state);
-  }
-  // THEN the integrator kept still while the rate demand was limited (the heading error is the
-  // turn's, not a trim error): nothing to unwind into an overshoot
-  ASSERT_GT(Rad(90) - in.ahrs.psi, Rad(params.max_yaw_rate_deg_s) / params.heading_gain);
-  EXPECT_EQ(state.heading_integral, 0.0);
-}
-
 ControlInputs AboveATargetMovingEast(double east_of_target_m) {
   ControlInputs in = Hovering(0, 0, 20, 0);  // heading north: east is to the right
   in.ahrs.theta = kDesign.trim_theta;
