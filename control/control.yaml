@@ -2,20 +2,22 @@
 # normalized (-1..1). The outer loops' gains are per unit of the error named; the inner loops'
 # (model following) are accelerations per unit of error: they act through the inverse of the
 # plant's control response, so they mean the same on every axis.
-position_gain: 0.35           # ground-speed demand per metre [1/s]
+position_gain: 0.6            # ground-speed demand per metre [1/s]
 max_speed_mps: 3.0
-velocity_gain: 0.9            # acceleration demand per m/s [1/s]
-velocity_integral_gain: 0.12  # [1/s^2]
+velocity_gain: 1.5            # acceleration demand per m/s [1/s]
+velocity_integral_gain: 0.6   # [1/s^2]
 max_tilt_deg: 12.0            # attitude command about the trim attitude
 max_integral_tilt_deg: 8.0    # the velocity integrals' authority, as a tilt
+max_velocity_sigma_mps: 0.3   # position hold needs the estimate's velocity this good (1-sigma); else attitude hold
 inner:
   # Each axis: a command model x'' = (min(max rate, model_gain (x_c - x)) - x') / model_time_constant_s
   # and feedback on the model-following errors: rate_gain [1/s], gain [1/s^2], integral_gain [1/s^3].
-  # roll has four times pitch's natural rate damping: it needs less from the feedback
-  roll: {model_gain: 2.5, model_time_constant_s: 0.16, rate_gain: 2.0, gain: 40.0, integral_gain: 20.0}
-  pitch: {model_gain: 2.5, model_time_constant_s: 0.16, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
+  # Roll and pitch apart: the roll axis has four times the pitch axis's natural rate damping.
+  # Chosen with heli-hil tune margins (every loop >= 6.6 dB both ways, >= 45 deg, up to 30 kt).
+  roll: {model_gain: 4.0, model_time_constant_s: 0.08, rate_gain: 6.0, gain: 60.0, integral_gain: 30.0}
+  pitch: {model_gain: 4.0, model_time_constant_s: 0.08, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
   heading: {model_gain: 1.5, model_time_constant_s: 0.3, rate_gain: 4.0, gain: 10.0, integral_gain: 4.0}
-  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 2.5, gain: 2.0, integral_gain: 0.5}
+  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 4.0, gain: 5.0, integral_gain: 1.5}
   max_tilt_rate_deg_s: 30.0
   max_yaw_rate_deg_s: 15.0    # the pedal turn's rate
   max_climb_rate_mps: 2.0

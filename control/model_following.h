@@ -47,12 +47,12 @@ struct FollowingLoop {
 
 /// The inner loops' gains and limits (control/control.yaml).
 struct ModelFollowingParams {
-  // The roll axis has four times the pitch axis's natural rate damping (the hingeless rotor
-  // against the smaller inertia), so it needs less of it from the feedback.
-  FollowingLoop roll{2.5, 0.16, 0.0, 60.0, 40.0};
-  FollowingLoop pitch{2.5, 0.16, 6.0, 40.0, 30.0};
+  // Roll and pitch apart: the roll axis has four times the pitch axis's natural rate damping
+  // (the hingeless rotor against the smaller inertia) and takes a stiffer attitude loop.
+  FollowingLoop roll{4.0, 0.08, 6.0, 60.0, 30.0};
+  FollowingLoop pitch{4.0, 0.08, 5.0, 20.0, 10.0};
   FollowingLoop heading{1.5, 0.3, 4.0, 10.0, 4.0};
-  FollowingLoop height{0.6, 0.5, 2.5, 2.0, 0.5};
+  FollowingLoop height{0.6, 0.5, 4.0, 5.0, 1.5};
   double max_tilt_rate_deg_s{30};     ///< the attitude models' rate limit
   double max_yaw_rate_deg_s{15};      ///< the heading model's: the turn rate
   double max_climb_rate_mps{2.0};     ///< the height model's

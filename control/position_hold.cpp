@@ -43,13 +43,22 @@ Eigen::Vector2d SpeedDemand(const PositionHoldParams& k, const Reference& ref, c
   return feedforward_ne + correction;
 }
 
+// The estimate's horizontal velocity is good enough to hold position on (covariance order:
+// north, east, height, heading, then their rates).
+bool UsableForPositionHold(const PositionHoldParams& k, const NavEstimate& nav) {
+  constexpr int kNorthRate = 4, kEastRate = 5;
+  const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
+  return nav.status != NavStatus::kLost && variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
+}
+
 }  // namespace
 
 std::vector<std::string> PositionHoldParams::Validate() const {
   config::Problems p;
   const std::pair<const char*, double> positive[] = {
       {"position_gain", position_gain}, {"max_speed_mps", max_speed_mps},
-      {"velocity_gain", velocity_gain}, {"max_tilt_deg", max_tilt_deg}};
+      {"velocity_gain", velocity_gain}, {"max_tilt_deg", max_tilt_deg},
+      {"max_velocity_sigma_mps", max_velocity_sigma_mps}};
   for (const auto& [key, value] : positive) p.Require(value > 0, key, "must be > 0");
   p.Require(velocity_integral_gain >= 0, "velocity_integral_gain", "must be >= 0");
   p.Require(max_tilt_deg < 30, "max_tilt_deg", "must be < 30 deg");
@@ -82,7 +91,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
                          const Reference& ref, const ControlInputs& in, PositionHoldState& s) {
   const double dt = s.last_t_us < 0 ? 0.0 : SecondsFromUs(in.t_us - s.last_t_us);
   s.last_t_us = in.t_us;
-  const bool have_position = in.nav.status != NavStatus::kLost;
+  const bool have_position = UsableForPositionHold(k, in.nav);
   s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
   const double psi = in.ahrs.psi;
   const double c = std::cos(psi), sn = std::sin(psi);

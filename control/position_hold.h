@@ -17,12 +17,17 @@ namespace heli::control {
 
 /// Gains and limits (control/control.yaml). Control units: normalized stick (-1..1).
 struct PositionHoldParams {
-  double position_gain{0.35};           ///< ground-speed demand per metre of position error [1/s]
+  double position_gain{0.6};            ///< ground-speed demand per metre of position error [1/s]
   double max_speed_mps{3.0};            ///< ground-speed demand limit (the correction's)
-  double velocity_gain{0.9};            ///< acceleration demand per m/s of velocity error [1/s]
-  double velocity_integral_gain{0.12};  ///< [1/s^2]
+  double velocity_gain{1.5};            ///< acceleration demand per m/s of velocity error [1/s]
+  double velocity_integral_gain{0.6};   ///< [1/s^2]
   double max_tilt_deg{12.0};            ///< attitude command limit about the trim attitude
   double max_integral_tilt_deg{8.0};    ///< the velocity integrals' share of it
+  /// Position hold needs a velocity known better than this (1-sigma, per axis): a coast that
+  /// only extrapolates (no features, no inertial aiding) soon is not, and chasing it would
+  /// accelerate the helicopter away from where it thinks it is. (The seed observer tracks at
+  /// 0.19 m/s and passes 0.3 m/s two cycles into a coast; the extended one coasts below it.)
+  double max_velocity_sigma_mps{0.3};
   ModelFollowingParams inner;           ///< attitude, heading and height loops
 
   template <class V>
@@ -30,6 +35,7 @@ struct PositionHoldParams {
     v("position_gain", position_gain); v("max_speed_mps", max_speed_mps);
     v("velocity_gain", velocity_gain); v("velocity_integral_gain", velocity_integral_gain);
     v("max_tilt_deg", max_tilt_deg); v("max_integral_tilt_deg", max_integral_tilt_deg);
+    v("max_velocity_sigma_mps", max_velocity_sigma_mps);
     v("inner", inner);
   }
   std::vector<std::string> Validate() const;
@@ -65,7 +71,7 @@ struct ControlInputs {
   AhrsSample ahrs;
 };
 
-/// What the controller does: holds position, or (no horizontal estimate) attitude and height.
+/// What the controller does: holds position, or (no usable horizontal estimate) attitude and height.
 enum class ControlMode { kPositionHold, kAttitudeHold };
 
 /// The controller's states.

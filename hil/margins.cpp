@@ -112,6 +112,7 @@ ControllerModel MakeController(const control::PositionHoldParams& k, const contr
     in.nav.t_us = kNowUs - UsFromSeconds(rates.vision_latency_ms * 1e-3);  // carried forward by the controller
     in.nav.status = NavStatus::kTracking;
     in.nav.aided = true;
+    in.nav.covariance *= 1e-4;  // a tracking estimate's (1 cm, 1 cm/s)
     in.nav.p_ne = Eigen::Vector2d(y[kN], y[kE]);
     in.nav.v_ne = Eigen::Vector2d(y[kVn], y[kVe]);
     in.nav.height = ref.height_m + y[kH];

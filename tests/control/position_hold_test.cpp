@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "bo105_like.h"
 #include "core/rotation.h"
 
 namespace heli::control {
@@ -14,6 +15,8 @@ ControlInputs Hovering(double north_m, double east_m, double height_m, double ps
   in.t_us = 1'000'000;
   in.nav.t_us = in.t_us;
   in.nav.status = NavStatus::kTracking;
+  in.nav.aided = true;
+  in.nav.covariance *= 1e-4;
   in.nav.p_ne = Eigen::Vector2d(north_m, east_m);
   in.nav.height = height_m;
   in.nav.psi = psi;
@@ -23,7 +26,12 @@ ControlInputs Hovering(double north_m, double east_m, double height_m, double ps
   return in;
 }
 
-const DesignPoint kDesign{Command{0, 0.8, -0.5, -0.16, -0.08}, Rad(2.2), Rad(-2.9)};
+const DesignPoint kDesign{Command{0, 0.8, -0.5, -0.16, -0.08}, Rad(2.2), Rad(-2.9), Bo105Like()};
+
+// The models' accelerations after a first cycle (dt = 0: the models' rates are still zero, so
+// their accelerations are what the cycle asked of them): what the outer loops command.
+double ModelAccel(const PositionHoldState& s, Axis axis, double dt) { return s.inner.model_rate[axis] / dt; }
+
 
 TEST(PositionHoldTest, AtTheReferenceInTrimItCommandsTrim) {
   // GIVEN the helicopter exactly at the hold point in its trim attitude
@@ -43,17 +51,46 @@ TEST(PositionHoldTest, AtTheReferenceInTrimItCommandsTrim) {
 TEST(PositionHoldTest, CorrectionsPointTowardsTheReference) {
   const PositionHoldParams params;
   // GIVEN a helicopter heading east, 2 m south of the hold point (the point is to its left),
-  // 1 m low, and 10 deg right of the reference heading
+  // 1 m low, and 10 deg right of the reference heading, two 20 ms cycles
   PositionHoldState state;
   ControlInputs in = Hovering(-2, 0, 19, Rad(90));
   in.ahrs.theta = kDesign.trim_theta;
   in.ahrs.phi = kDesign.trim_phi;
-  const Command c = StepPositionHold(params, kDesign, Reference{0, 0, 20, Rad(80)}, in, state);
-  // THEN it rolls left (stick left), adds collective, and yaws left (left pedal)
+  const Reference ref{0, 0, 20, Rad(80)};
+  StepPositionHold(params, kDesign, ref, in, state);
+  in.t_us += 20'000;
+  const Command c = StepPositionHold(params, kDesign, ref, in, state);
+  // THEN the models roll left, climb and yaw left, nothing ahead or behind ...
+  EXPECT_LT(ModelAccel(state, kRoll, 0.02), 0);
+  EXPECT_NEAR(ModelAccel(state, kPitch, 0.02), 0, 1e-9);
+  EXPECT_GT(ModelAccel(state, kHeave, 0.02), 0);
+  EXPECT_LT(ModelAccel(state, kYaw, 0.02), 0);
+  // ... and the sticks go that way: left, more collective, left pedal
   EXPECT_LT(c.lat_cyclic, kDesign.trim.lat_cyclic);
-  EXPECT_NEAR(c.lon_cyclic, kDesign.trim.lon_cyclic, 1e-9);  // nothing ahead or behind
   EXPECT_GT(c.collective, kDesign.trim.collective);
   EXPECT_LT(c.pedal, kDesign.trim.pedal);
+  EXPECT_EQ(state.mode, ControlMode::kPositionHold);
+}
+
+TEST(PositionHoldTest, ACoastThatOnlyExtrapolatesHoldsAttitude) {
+  // GIVEN an estimate far from the hold point whose velocity is no longer known (coasting)
+  const PositionHoldParams params;
+  PositionHoldState state;
+  ControlInputs in = Hovering(-5, 3, 20, 0);
+  in.nav.status = NavStatus::kCoasting;
+  in.nav.covariance(4, 4) = in.nav.covariance(5, 5) = 0.5 * 0.5;
+  in.ahrs.theta = kDesign.trim_theta;
+  in.ahrs.phi = kDesign.trim_phi;
+  StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  in.t_us += 20'000;
+  StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  // THEN it holds the trim attitude and says so; with a known velocity it would correct
+  EXPECT_EQ(state.mode, ControlMode::kAttitudeHold);
+  EXPECT_NEAR(ModelAccel(state, kRoll, 0.02), 0, 1e-9);
+  EXPECT_NEAR(ModelAccel(state, kPitch, 0.02), 0, 1e-9);
+  in.nav.covariance(4, 4) = in.nav.covariance(5, 5) = 0.2 * 0.2;
+  StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  EXPECT_EQ(state.mode, ControlMode::kPositionHold);
 }
 
 TEST(PositionHoldTest, LostEstimateHoldsTrimAttitude) {
@@ -67,6 +104,7 @@ TEST(PositionHoldTest, LostEstimateHoldsTrimAttitude) {
   constexpr double kTol = 1e-12;  // no position loop without an estimate
   EXPECT_NEAR(c.lon_cyclic, kDesign.trim.lon_cyclic, kTol);
   EXPECT_NEAR(c.lat_cyclic, kDesign.trim.lat_cyclic, kTol);
+  EXPECT_EQ(state.mode, ControlMode::kAttitudeHold);
 }
 
 ControlInputs AboveATargetMovingEast(double east_of_target_m) {
@@ -85,14 +123,22 @@ TEST(PositionHoldTest, FollowingATargetFeedsItsVelocityForward) {
   Reference follow{0, 0, 20, 0};
   follow.follow_target = true;
   // GIVEN the helicopter right over a target driving east at 4 m/s, itself at rest
+  const auto two_cycles = [&](const Reference& ref, PositionHoldState& state) {
+    ControlInputs in = AboveATargetMovingEast(0.0);
+    StepPositionHold(params, kDesign, ref, in, state);
+    in.t_us += 20'000;
+    return StepPositionHold(params, kDesign, ref, in, state);
+  };
   PositionHoldState state;
-  const Command c = StepPositionHold(params, kDesign, follow, AboveATargetMovingEast(0.0), state);
+  const Command c = two_cycles(follow, state);
   // THEN it rolls right to keep up, though it is exactly where it should be
+  EXPECT_GT(ModelAccel(state, kRoll, 0.02), 0);
+  EXPECT_NEAR(ModelAccel(state, kPitch, 0.02), 0, 1e-9);
   EXPECT_GT(c.lat_cyclic, kDesign.trim.lat_cyclic);
-  EXPECT_NEAR(c.lon_cyclic, kDesign.trim.lon_cyclic, 1e-9);
   // AND without following, at its hold point, it would not move
   PositionHoldState hold_state;
-  const Command h = StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, AboveATargetMovingEast(0.0), hold_state);
+  const Command h = two_cycles(Reference{0, 0, 20, 0}, hold_state);
+  EXPECT_NEAR(ModelAccel(hold_state, kRoll, 0.02), 0, 1e-9);
   EXPECT_NEAR(h.lat_cyclic, kDesign.trim.lat_cyclic, 1e-9);
 }
 
