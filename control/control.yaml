@@ -2,8 +2,10 @@
 # normalized (-1..1). The outer loops' gains are per unit of the error named; the inner loops'
 # (model following) are accelerations per unit of error: they act through the inverse of the
 # plant's control response, so they mean the same on every axis.
+position_model_gain: 0.8      # a new hold point is flown to by a command model: speed per metre [1/s]
+position_model_time_constant_s: 0.6   # and its speed response [s]
 position_gain: 0.6            # ground-speed demand per metre [1/s]
-max_speed_mps: 3.0
+max_speed_mps: 3.0            # the model's speed limit, and the feedback correction's
 velocity_gain: 1.5            # acceleration demand per m/s [1/s]
 velocity_integral_gain: 0.6   # [1/s^2]
 max_tilt_deg: 12.0            # attitude command about the trim attitude
@@ -15,7 +17,7 @@ inner:
   # Roll and pitch apart: the roll axis has four times the pitch axis's natural rate damping.
   # Chosen with heli-hil tune margins (every loop >= 6.6 dB both ways, >= 45 deg, up to 30 kt).
   roll: {model_gain: 4.0, model_time_constant_s: 0.08, rate_gain: 6.0, gain: 60.0, integral_gain: 30.0}
-  pitch: {model_gain: 4.0, model_time_constant_s: 0.08, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
+  pitch: {model_gain: 3.0, model_time_constant_s: 0.12, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
   heading: {model_gain: 1.5, model_time_constant_s: 0.3, rate_gain: 4.0, gain: 10.0, integral_gain: 4.0}
   height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 4.0, gain: 5.0, integral_gain: 1.5}
   max_tilt_rate_deg_s: 30.0

@@ -50,7 +50,7 @@ struct ModelFollowingParams {
   // Roll and pitch apart: the roll axis has four times the pitch axis's natural rate damping
   // (the hingeless rotor against the smaller inertia) and takes a stiffer attitude loop.
   FollowingLoop roll{4.0, 0.08, 6.0, 60.0, 30.0};
-  FollowingLoop pitch{4.0, 0.08, 5.0, 20.0, 10.0};
+  FollowingLoop pitch{3.0, 0.12, 5.0, 20.0, 10.0};
   FollowingLoop heading{1.5, 0.3, 4.0, 10.0, 4.0};
   FollowingLoop height{0.6, 0.5, 4.0, 5.0, 1.5};
   double max_tilt_rate_deg_s{30};     ///< the attitude models' rate limit

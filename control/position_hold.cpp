@@ -17,30 +17,55 @@ Eigen::Vector2d CurrentPosition(const NavEstimate& nav, TimeUs t_us) {
   return nav.p_ne + nav.v_ne * SecondsFromUs(t_us - nav.t_us);
 }
 
-// The ground-speed demand: towards the hold point over the ground, or (following a target)
-// towards the offset from it plus the target's own velocity. The correction is limited, not
-// the feedforward: the helicopter keeps up with the target whatever its error.
-Eigen::Vector2d SpeedDemand(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav, TimeUs t_us,
-                            PositionHoldState& s) {
+Eigen::Vector2d LimitNorm(const Eigen::Vector2d& x, double limit) {
+  return x.norm() > limit ? Eigen::Vector2d(x * (limit / x.norm())) : x;
+}
+
+// What the horizontal loops ask for: a ground speed and an acceleration fed forward.
+struct HorizontalDemand {
+  Eigen::Vector2d v_ne{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d a_ne{Eigen::Vector2d::Zero()};
+};
+
+// Holding a point over the ground, the point is flown to through a command model,
+// x'' = (limit(K (x_c - x)) - x') / tau, whose velocity and acceleration are fed forward and
+// whose position the feedback holds the helicopter to: a new hold point is a smooth transition
+// at the model's pace, not a step into the velocity loop (which winds its integral up and
+// overshoots). Following a target (its velocity fed forward, the correction towards the offset
+// limited, not the feedforward: the helicopter keeps up whatever its error), the model waits
+// where the helicopter is, so that holding resumes from there.
+HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav, TimeUs t_us,
+                        double dt, PositionHoldState& s) {
   const Eigen::Vector2d p_ne = CurrentPosition(nav, t_us);
   // A field without the target leaves its estimate coasting: still followed, until it is lost.
   const bool following = ref.follow_target && nav.target.status != TargetStatus::kNone;
   if (!ref.follow_target) s.followed_ne.reset();
-  Eigen::Vector2d error_ne, feedforward_ne = Eigen::Vector2d::Zero();
   if (following) {
     const Eigen::Vector2d from_target =
         nav.target.p_ne_from_target + nav.target.v_ne_from_target * SecondsFromUs(t_us - nav.t_us);
-    error_ne = ref.offset_from_target_ne - from_target;
-    feedforward_ne = nav.target.v_target_ne;
     s.followed_ne = p_ne;
-  } else if (ref.follow_target && s.followed_ne) {
-    error_ne = *s.followed_ne - p_ne;  // target not seen: hold where it was last followed
-  } else {
-    error_ne = Eigen::Vector2d(ref.north_m, ref.east_m) - p_ne;
+    s.position_model_running = false;
+    return {nav.target.v_target_ne +
+                LimitNorm(k.position_gain * (ref.offset_from_target_ne - from_target), k.max_speed_mps),
+            Eigen::Vector2d::Zero()};
   }
-  Eigen::Vector2d correction = k.position_gain * error_ne;
-  if (correction.norm() > k.max_speed_mps) correction *= k.max_speed_mps / correction.norm();
-  return feedforward_ne + correction;
+  // Target not seen: hold where it was last followed.
+  const Eigen::Vector2d hold_ne =
+      ref.follow_target && s.followed_ne ? *s.followed_ne : Eigen::Vector2d(ref.north_m, ref.east_m);
+  if (!s.position_model_running) {
+    s.model_p_ne = p_ne;
+    s.model_v_ne = nav.v_ne;
+    s.position_model_running = true;
+  }
+  // The model asks for at most half the tilt authority, leaving the rest to the feedback.
+  constexpr double kG = 9.80665;
+  const Eigen::Vector2d rate_demand = LimitNorm(k.position_model_gain * (hold_ne - s.model_p_ne), k.max_speed_mps);
+  const Eigen::Vector2d a_model = LimitNorm((rate_demand - s.model_v_ne) / k.position_model_time_constant_s,
+                                            0.5 * kG * std::tan(Rad(k.max_tilt_deg)));
+  const HorizontalDemand d{s.model_v_ne + LimitNorm(k.position_gain * (s.model_p_ne - p_ne), k.max_speed_mps), a_model};
+  s.model_p_ne += s.model_v_ne * dt;
+  s.model_v_ne += a_model * dt;
+  return d;
 }
 
 // The estimate's horizontal velocity is good enough to hold position on (covariance order:
@@ -58,7 +83,8 @@ std::vector<std::string> PositionHoldParams::Validate() const {
   const std::pair<const char*, double> positive[] = {
       {"position_gain", position_gain}, {"max_speed_mps", max_speed_mps},
       {"velocity_gain", velocity_gain}, {"max_tilt_deg", max_tilt_deg},
-      {"max_velocity_sigma_mps", max_velocity_sigma_mps}};
+      {"max_velocity_sigma_mps", max_velocity_sigma_mps}, {"position_model_gain", position_model_gain},
+      {"position_model_time_constant_s", position_model_time_constant_s}};
   for (const auto& [key, value] : positive) p.Require(value > 0, key, "must be > 0");
   p.Require(velocity_integral_gain >= 0, "velocity_integral_gain", "must be >= 0");
   p.Require(max_tilt_deg < 30, "max_tilt_deg", "must be < 30 deg");
@@ -69,12 +95,13 @@ std::vector<std::string> PositionHoldParams::Validate() const {
 }
 
 Eigen::VectorXd StateVector(const PositionHoldState& s) {
-  Eigen::VectorXd x(2 + 3 * kAxes);
+  Eigen::VectorXd x(kStateSize);
   x[0] = s.velocity_integral_fwd;
   x[1] = s.velocity_integral_right;
   for (int i = 0; i < kAxes; ++i) {
     x[2 + 3 * i] = s.inner.model[i], x[3 + 3 * i] = s.inner.model_rate[i], x[4 + 3 * i] = s.inner.integral[i];
   }
+  x.tail<4>() << s.model_p_ne, s.model_v_ne;
   return x;
 }
 
@@ -84,7 +111,9 @@ void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& s) {
   for (int i = 0; i < kAxes; ++i) {
     s.inner.model[i] = x[2 + 3 * i], s.inner.model_rate[i] = x[3 + 3 * i], s.inner.integral[i] = x[4 + 3 * i];
   }
-  s.inner.started = true;
+  s.model_p_ne = x.segment<2>(kStateSize - 4);
+  s.model_v_ne = x.tail<2>();
+  s.inner.started = s.position_model_running = true;
 }
 
 Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
@@ -105,10 +134,12 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   double accel_fwd = k.velocity_integral_gain * s.velocity_integral_fwd;
   double accel_right = k.velocity_integral_gain * s.velocity_integral_right;
   if (have_position) {
-    const Eigen::Vector2d ev_ne = SpeedDemand(k, ref, in.nav, in.t_us, s) - in.nav.v_ne;
+    const HorizontalDemand demand = Demand(k, ref, in.nav, in.t_us, dt, s);
+    const Eigen::Vector2d ev_ne = demand.v_ne - in.nav.v_ne;
     const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
     const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
-    const double fwd = accel_fwd + k.velocity_gain * ev_fwd, right = accel_right + k.velocity_gain * ev_right;
+    const double fwd = accel_fwd + k.velocity_gain * ev_fwd + c * demand.a_ne.x() + sn * demand.a_ne.y();
+    const double right = accel_right + k.velocity_gain * ev_right - sn * demand.a_ne.x() + c * demand.a_ne.y();
     // Anti-windup: an integral holds still while the tilt it adds to is limited.
     if (std::abs(fwd) < kG * max_tilt || fwd * ev_fwd < 0) {
       s.velocity_integral_fwd = Clamp(s.velocity_integral_fwd + ev_fwd * dt, i_limit);
@@ -117,6 +148,8 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
       s.velocity_integral_right = Clamp(s.velocity_integral_right + ev_right * dt, i_limit);
     }
     accel_fwd = fwd, accel_right = right;
+  } else {
+    s.position_model_running = false;  // resumes from wherever the helicopter is then
   }
   InnerCommand command;
   command.theta = design.trim_theta + Clamp(-accel_fwd / kG, max_tilt);

@@ -17,8 +17,10 @@ namespace heli::control {
 
 /// Gains and limits (control/control.yaml). Control units: normalized stick (-1..1).
 struct PositionHoldParams {
+  double position_model_gain{0.8};      ///< the hold point's command model: speed per metre [1/s]
+  double position_model_time_constant_s{0.6};  ///< and its speed response
   double position_gain{0.6};            ///< ground-speed demand per metre of position error [1/s]
-  double max_speed_mps{3.0};            ///< ground-speed demand limit (the correction's)
+  double max_speed_mps{3.0};            ///< the model's speed limit, and the correction's
   double velocity_gain{1.5};            ///< acceleration demand per m/s of velocity error [1/s]
   double velocity_integral_gain{0.6};   ///< [1/s^2]
   double max_tilt_deg{12.0};            ///< attitude command limit about the trim attitude
@@ -32,6 +34,8 @@ struct PositionHoldParams {
 
   template <class V>
   void Visit(V& v) {
+    v("position_model_gain", position_model_gain);
+    v("position_model_time_constant_s", position_model_time_constant_s);
     v("position_gain", position_gain); v("max_speed_mps", max_speed_mps);
     v("velocity_gain", velocity_gain); v("velocity_integral_gain", velocity_integral_gain);
     v("max_tilt_deg", max_tilt_deg); v("max_integral_tilt_deg", max_integral_tilt_deg);
@@ -79,13 +83,18 @@ struct PositionHoldState {
   double velocity_integral_fwd{0};    ///< [m/s s] in the heading frame
   double velocity_integral_right{0};
   ModelFollowingState inner;
+  Eigen::Vector2d model_p_ne{Eigen::Vector2d::Zero()};  ///< the hold point's command model [m]
+  Eigen::Vector2d model_v_ne{Eigen::Vector2d::Zero()};  ///< [m/s]
+  bool position_model_running{false};  ///< false: it starts where the helicopter is
   ControlMode mode{ControlMode::kAttitudeHold};
   TimeUs last_t_us{-1};
   std::optional<Eigen::Vector2d> followed_ne;  ///< following: the estimated position when last seen
 };
 
 /// The continuous states as one vector (for the tuning tools' linearization): the velocity
-/// integrals, then per inner axis the model, its rate and the error integral.
+/// integrals, per inner axis the model, its rate and the error integral, then the hold
+/// point's model (north, east, their rates).
+constexpr int kStateSize = 2 + 3 * kAxes + 4;
 Eigen::VectorXd StateVector(const PositionHoldState& state);
 void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& state);
 

@@ -26,6 +26,7 @@ const std::vector<std::string>& KnownMetrics() {
       "target_hold_error_max_m",
       "horizontal_estimate_error_rms_first_60s_m", "horizontal_estimate_error_rms_last_60s_m",
       "horizontal_estimate_drift_ratio",  "heading_settling_time_s",
+      "stick_rate_rms_per_s",            "attitude_hold_s",
       "vision_cycles",                   "simulated_s",
       "diverged"};
   return names;
@@ -41,6 +42,7 @@ double MetricsAccumulator::Stat::Rms() const { return n ? std::sqrt(sum_sq / n) 
 
 MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
     : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz),
+      control_cycle_s_(1.0 / config.rates.control_hz),
       occluders_(config.scene_params.image_occluders), field_width_px_(config.camera.geometry.frame_width_px),
       field_height_px_(config.camera.geometry.frame_height_px / 2) {
   if (!config.vision.target.enabled) return;
@@ -94,8 +96,19 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   est_heading_deg_.Add(Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi)));
 }
 
-void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref) {
+void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref,
+                                   const Command& command, control::ControlMode mode) {
   const double t_s = SecondsFromUs(t_us);
+  // How hard the sticks work (the servos' rate limit is 2/s): what noise in the loop costs.
+  if (last_command_ && t_s >= settle_s_) {
+    const double dt = SecondsFromUs(command.t_us - last_command_->t_us);
+    const double now[4] = {command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal};
+    const double before[4] = {last_command_->collective, last_command_->lon_cyclic, last_command_->lat_cyclic,
+                              last_command_->pedal};
+    for (int i = 0; i < 4 && dt > 0; ++i) stick_rate_[i].Add((now[i] - before[i]) / dt);
+  }
+  last_command_ = command;
+  if (mode == control::ControlMode::kAttitudeHold && t_s >= settle_s_) attitude_hold_s_ += control_cycle_s_;
   if (ref_psi_ && *ref_psi_ != ref.psi) {
     if (heading_change_s_) heading_settling_max_s_ = std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_);
     heading_change_s_ = heading_last_off_s_ = t_s;
@@ -152,6 +165,10 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["hold_horizontal_error_max_m"] = hold_horizontal_.max;
   m["hold_height_error_max_m"] = hold_height_.max;
   m["hold_heading_error_max_deg"] = hold_heading_deg_.max;
+  double stick_rate = 0;
+  for (const Stat& st : stick_rate_) stick_rate = std::max(stick_rate, st.Rms());
+  m["stick_rate_rms_per_s"] = stick_rate;
+  m["attitude_hold_s"] = attitude_hold_s_;
   const bool captured = capture_s_ >= 0;
   m["capture_time_s"] = captured ? capture_s_ : SecondsFromUs(end_us);
   m["min_features_tracked"] = captured ? min_tracked_ : 0;

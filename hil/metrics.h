@@ -27,8 +27,10 @@ class MetricsAccumulator {
 
   /// A vision cycle's estimate beside the truth at the estimate's image time.
   void OnEstimate(const NavEstimate& nav, const TruthState& truth_at_image);
-  /// A controller cycle: the truth beside the reference being held.
-  void OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref);
+  /// A controller cycle: the truth beside the reference being held, the command it gave and
+  /// the mode it was in.
+  void OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref, const Command& command = {},
+                 control::ControlMode mode = control::ControlMode::kPositionHold);
   Metrics Finish(bool diverged, TimeUs end_us) const;
 
  private:
@@ -41,6 +43,9 @@ class MetricsAccumulator {
   double settle_s_;
   Stat est_horizontal_, est_height_, est_heading_deg_;
   Stat hold_horizontal_, hold_height_, hold_heading_deg_;
+  Stat stick_rate_[4];               ///< collective, lon, lat, pedal [1/s], after settling
+  std::optional<Command> last_command_;
+  double attitude_hold_s_{0};
   /// An outage: cycles after capture with no feature used; re-acquisition is timed from the
   /// later of its start and the end of a total cover of the image within it.
   void TrackOutage(double t_s, int used);
@@ -50,7 +55,7 @@ class MetricsAccumulator {
   double sum_tracked_{0};
   long cycles_{0};
   double no_feature_s_{0};
-  double cycle_s_;
+  double cycle_s_, control_cycle_s_;
   std::vector<scenes::ImageOccluderParams> occluders_;
   int field_width_px_, field_height_px_;
   bool in_outage_{false};

@@ -31,6 +31,7 @@ class Onboard {
   void SetReference(const control::Reference& reference) { reference_ = reference; }
   const control::Reference& reference() const { return reference_; }
   const NavEstimate& estimate() const { return nav_; }
+  const control::PositionHoldState& control_state() const { return control_state_; }
   const vision::VisionSensor& vision() const { return vision_; }
 
  private:

@@ -196,9 +196,9 @@ class ClosedLoop {
     }
     const TruthState& truth = plant_.truth();
     const control::Reference& ref = onboard_.reference();
-    metrics_.OnControl(t_us, truth, ref);
+    metrics_.OnControl(t_us, truth, ref, next, onboard_.control_state().mode);
     StageTimer timer(times_.telemetry);
-    telemetry_.Write({t_us, truth, onboard_.estimate(), next, last_altimeter_, last_ahrs_});
+    telemetry_.Write({t_us, truth, onboard_.estimate(), next, last_altimeter_, last_ahrs_, &onboard_.control_state()});
     return next;
   }
 

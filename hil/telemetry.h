@@ -4,6 +4,7 @@
 #include <fstream>
 #include <string>
 
+#include "control/position_hold.h"
 #include "core/signals.h"
 #include "core/truth.h"
 #include "scenes/objects.h"
@@ -19,6 +20,7 @@ struct TelemetryRow {
   Command command;
   AltimeterSample altimeter;
   AhrsSample ahrs;
+  const control::PositionHoldState* control{nullptr};  ///< the controller's mode and command models
 };
 
 /// Streams rows to a CSV file; flushed on every row's batch so a diverged run keeps its record.

@@ -56,19 +56,26 @@ TEST(PositionHoldTest, CorrectionsPointTowardsTheReference) {
   ControlInputs in = Hovering(-2, 0, 19, Rad(90));
   in.ahrs.theta = kDesign.trim_theta;
   in.ahrs.phi = kDesign.trim_phi;
-  const Reference ref{0, 0, 20, Rad(80)};
-  StepPositionHold(params, kDesign, ref, in, state);
-  in.t_us += 20'000;
-  const Command c = StepPositionHold(params, kDesign, ref, in, state);
+  const auto two_cycles = [&](const Reference& ref, PositionHoldState& s) {
+    ControlInputs now = in;
+    StepPositionHold(params, kDesign, ref, now, s);
+    now.t_us += 20'000;
+    return StepPositionHold(params, kDesign, ref, now, s);
+  };
+  const Command c = two_cycles(Reference{0, 0, 20, Rad(80)}, state);
+  PositionHoldState on_heading_state;
+  const Command on_heading = two_cycles(Reference{0, 0, 20, Rad(90)}, on_heading_state);
   // THEN the models roll left, climb and yaw left, nothing ahead or behind ...
   EXPECT_LT(ModelAccel(state, kRoll, 0.02), 0);
   EXPECT_NEAR(ModelAccel(state, kPitch, 0.02), 0, 1e-9);
   EXPECT_GT(ModelAccel(state, kHeave, 0.02), 0);
   EXPECT_LT(ModelAccel(state, kYaw, 0.02), 0);
-  // ... and the sticks go that way: left, more collective, left pedal
+  // ... and the sticks go that way: left, more collective, and left pedal (against what the
+  // decoupling adds for the collective's torque, which alone moves it right)
   EXPECT_LT(c.lat_cyclic, kDesign.trim.lat_cyclic);
   EXPECT_GT(c.collective, kDesign.trim.collective);
-  EXPECT_LT(c.pedal, kDesign.trim.pedal);
+  EXPECT_LT(c.pedal, on_heading.pedal);
+  EXPECT_GT(on_heading.pedal, kDesign.trim.pedal);
   EXPECT_EQ(state.mode, ControlMode::kPositionHold);
 }
 

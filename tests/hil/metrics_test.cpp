@@ -105,5 +105,26 @@ TEST(MetricsTest, FollowingATargetStillJudgesHeightAndHeading) {
   EXPECT_NEAR(m.at("hold_heading_error_max_deg"), 3.0, 1e-9);
 }
 
+TEST(MetricsTest, StickRateAndAttitudeHoldTimeAfterSettling) {
+  // GIVEN 10 s of 50 Hz cycles: the lateral stick alternates +-0.01 (a 1/s rate each cycle),
+  // the others ramp slowly, and the controller holds attitude for the last 2 s
+  RunConfig config;
+  config.metrics.settle_s = 5;
+  MetricsAccumulator metrics(config);
+  for (int k = 0; k <= 500; ++k) {
+    const TimeUs t = k * 20000;
+    Command c;
+    c.t_us = t;
+    c.lat_cyclic = (k % 2 ? 0.01 : -0.01);
+    c.lon_cyclic = c.collective = c.pedal = 0.1 * SecondsFromUs(t);
+    metrics.OnControl(t, TruthState{}, control::Reference{0, 0, 0, 0}, c,
+                      k > 400 ? control::ControlMode::kAttitudeHold : control::ControlMode::kPositionHold);
+  }
+  const Metrics m = metrics.Finish(false, UsFromSeconds(10.0));
+  // THEN the largest stick's RMS rate is the lateral one's 1/s; 100 cycles in attitude hold
+  EXPECT_NEAR(m.at("stick_rate_rms_per_s"), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("attitude_hold_s"), 2.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace heli::hil
