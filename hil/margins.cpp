@@ -1,7 +1,9 @@
 #include "hil/margins.h"
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -181,6 +183,47 @@ Eigen::MatrixXcd LoopResponse(const PlantModel& plant, const ControllerModel& ct
   return std::exp(-jw * control_delay_s) * k * y;
 }
 
+// The closed loop's state matrix, each delay as a first-order Pade section
+// (e^-s tau ~ (1 - s tau/2) / (1 + s tau/2): z' = (2/tau)(in - z), out = 2 z - in). States:
+// plant, the delayed estimate rows, controller, the delayed commands.
+Eigen::MatrixXd ClosedLoopMatrix(const PlantModel& plant, const ControllerModel& ctrl, double nav_delay_s,
+                                 double control_delay_s) {
+  const int nx = static_cast<int>(plant.a.rows()), nk = static_cast<int>(ctrl.g.rows());
+  const int nz = kNavRows, nw = 4, n = nx + nz + nk + nw;
+  // y_c = m1 y + m2 z: the estimate rows through their delay, the others as measured.
+  Eigen::MatrixXd m1 = Eigen::MatrixXd::Identity(kMeasurements, kMeasurements);
+  Eigen::MatrixXd m2 = Eigen::MatrixXd::Zero(kMeasurements, nz);
+  for (int i = 0; i < nz; ++i) m1(i, i) = -1, m2(i, i) = 2;
+  // u_c = D y_c + E xi as a row block over the whole state [x z xi w].
+  Eigen::MatrixXd yc = Eigen::MatrixXd::Zero(kMeasurements, n);
+  yc.leftCols(nx) = m1 * plant.c;
+  yc.middleCols(nx, nz) = m2;
+  Eigen::MatrixXd uc = ctrl.d * yc;
+  uc.middleCols(nx + nz, nk) += ctrl.e;
+  Eigen::MatrixXd up = -uc;  // u_p = 2 w - u_c
+  up.rightCols(nw) += 2 * Eigen::MatrixXd::Identity(nw, nw);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  a.topLeftCorner(nx, nx) = plant.a;
+  a.topRows(nx) += plant.b * up;
+  a.block(nx, 0, nz, nx) = (2 / nav_delay_s) * plant.c.topRows(nz);
+  a.block(nx, nx, nz, nz) = -(2 / nav_delay_s) * Eigen::MatrixXd::Identity(nz, nz);
+  a.middleRows(nx + nz, nk) = ctrl.f * yc;
+  a.block(nx + nz, nx + nz, nk, nk) += ctrl.g;
+  a.bottomRows(nw) = (2 / control_delay_s) * uc;
+  a.bottomRightCorner(nw, nw) -= (2 / control_delay_s) * Eigen::MatrixXd::Identity(nw, nw);
+  return a;
+}
+
+// Its eigenvalues, least damped first; the modes the controller cannot move (the command
+// models at rest, their reference fixed) are among them, stable by construction.
+std::vector<Complex> ClosedLoopEigenvalues(const Eigen::MatrixXd& a) {
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  std::vector<Complex> v(ev.data(), ev.data() + ev.size());
+  const auto damping = [](Complex l) { return std::abs(l) > 0 ? -l.real() / std::abs(l) : 1.0; };
+  std::stable_sort(v.begin(), v.end(), [&](Complex x, Complex y) { return damping(x) < damping(y); });
+  return v;
+}
+
 }  // namespace
 
 LoopMargins MarginsOf(const std::function<Complex(double)>& l, double w_min, double w_max, int points) {
@@ -261,6 +304,9 @@ int MarginsCommand(const MarginsOptions& o) {
   const double nav_delay_s = 1e-3 * rates.vision_latency_ms + 0.5 / rates.vision_hz + 0.5e-3 * rates.exposure_ms;
   const double control_delay_s = 0.5 / rates.control_hz + 1.0 / rates.dynamics_hz;
 
+  const std::vector<Complex> eigenvalues =
+      ClosedLoopEigenvalues(ClosedLoopMatrix(plant, ctrl, nav_delay_s, control_delay_s));
+  const bool stable = std::all_of(eigenvalues.begin(), eigenvalues.end(), [](Complex l) { return l.real() < 0; });
   std::vector<LoopMargins> loops;
   for (int i = 0; i < 4; ++i) {
     LoopMargins m = MarginsOf(
@@ -279,7 +325,7 @@ int MarginsCommand(const MarginsOptions& o) {
                    {"phase_crossover_rad_s", m.phase_crossover_rad_s}});
     }
     std::printf("%s\n", j.dump(2).c_str());
-    return 0;
+    return stable ? 0 : 1;
   }
   std::printf("loop margins at hover in %.0f kt (broken at each actuator, the others closed; delays: estimate %.0f ms, command %.0f ms)\n",
               o.speed_kt, 1e3 * nav_delay_s, 1e3 * control_delay_s);
@@ -291,7 +337,14 @@ int MarginsCommand(const MarginsOptions& o) {
   }
   std::printf("(GM: gain increase to instability; GM down: gain reduction to instability, where integral action\n"
               " makes the loop conditionally stable; inf: never reached)\n");
-  return 0;
+  std::printf("closed loop (delays as first-order Pade): %s; least damped of %zu eigenvalues:\n",
+              stable ? "stable" : "UNSTABLE", eigenvalues.size());
+  std::printf("  %12s %12s %10s %14s\n", "real [1/s]", "imag [rad/s]", "damping", "freq [rad/s]");
+  for (size_t i = 0; i < std::min<size_t>(8, eigenvalues.size()); ++i) {
+    const Complex l = eigenvalues[i];
+    std::printf("  %12.4f %12.4f %10.3f %14.3f\n", l.real(), l.imag(), -l.real() / std::abs(l), std::abs(l));
+  }
+  return stable ? 0 : 1;
 }
 
 }  // namespace heli::hil

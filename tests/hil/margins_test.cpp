@@ -80,5 +80,16 @@ TEST(MarginsTest, DefaultGainsHave6dBAnd45DegOnEveryLoopAtHover) {
   }
 }
 
+TEST(MarginsTest, ClosedLoopEigenvaluesJudgeStability) {
+  // Default gains: every closed-loop eigenvalue in the left half-plane, exit 0 ...
+  const CliResult nominal = RunCli("tune margins");
+  EXPECT_EQ(nominal.exit_code, 0) << nominal.output;
+  EXPECT_NE(nominal.output.find("closed loop (delays as first-order Pade): stable"), std::string::npos) << nominal.output;
+  // ... a roll attitude gain of 150 (2.5 times the default) is not: exit 1
+  const CliResult unstable = RunCli("tune margins --set control.inner.roll.gain=150");
+  EXPECT_EQ(unstable.exit_code, 1) << unstable.output;
+  EXPECT_NE(unstable.output.find("UNSTABLE"), std::string::npos) << unstable.output;
+}
+
 }  // namespace
 }  // namespace heli::hil
