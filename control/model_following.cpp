@@ -67,8 +67,10 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
   // The models' accelerations toward their commands.
   Eigen::Vector4d model_accel;
   for (int i = 0; i < kAxes; ++i) {
-    const double rate_demand = std::clamp(loop[i]->model_gain * AngleDifference(i, target[i], s.model[i]),
-                                          -max_rate[i], max_rate[i]);
+    const double rate_demand =
+        i == kHeave && command.climb_rate_mps
+            ? std::clamp(*command.climb_rate_mps, -max_rate[i], max_rate[i])
+            : std::clamp(loop[i]->model_gain * AngleDifference(i, target[i], s.model[i]), -max_rate[i], max_rate[i]);
     model_accel[i] = (rate_demand - s.model_rate[i]) / loop[i]->model_time_constant_s;
   }
   // Feedforward: the accelerations the models ask of the plant, less what its own damping and
@@ -98,7 +100,8 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
   const Eigen::Matrix4d stick_per_accel = response.per_stick.inverse();
   const Eigen::Vector4d demand = feedforward + feedback;
   const Eigen::Vector4d unlimited = Sticks(trim) + stick_per_accel * demand;
-  const Eigen::Vector4d sticks = unlimited.cwiseMax(-1.0).cwiseMin(1.0);
+  const Eigen::Vector4d upper(std::clamp(command.max_collective, -1.0, 1.0), 1.0, 1.0, 1.0);
+  const Eigen::Vector4d sticks = unlimited.cwiseMax(-1.0).cwiseMin(upper);
 
   // Graceful saturation: what a limited stick cannot give, the models do not ask for (they
   // slow down with the helicopter instead of running away from it), and an integral that
@@ -109,10 +112,10 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
   for (int i = 0; i < kAxes; ++i) {
     const Eigen::Vector4d push = stick_per_accel.col(i) * loop[i]->integral_gain * e_value[i];
     bool pushes_limit = false;
-    for (int j = 0; j < 4; ++j) pushes_limit |= (unlimited[j] > 1.0 && push[j] > 0) || (unlimited[j] < -1.0 && push[j] < 0);
+    for (int j = 0; j < 4; ++j) pushes_limit |= (unlimited[j] > upper[j] && push[j] > 0) || (unlimited[j] < -1.0 && push[j] < 0);
     const double authority = std::abs(stick_per_accel(kStickOf[i], i)) * loop[i]->integral_gain;
     const double limit = authority > 0 ? k.integrator_limit / authority : 0.0;
-    if (!pushes_limit) s.integral[i] = std::clamp(s.integral[i] + e_value[i] * dt_s, -limit, limit);
+    if (!pushes_limit && !command.hold_integrals) s.integral[i] = std::clamp(s.integral[i] + e_value[i] * dt_s, -limit, limit);
     s.model[i] += s.model_rate[i] * dt_s;
     s.model_rate[i] += (model_accel[i] - lost_euler[i]) * dt_s;
   }

@@ -9,6 +9,7 @@
 // torque, roll-pitch cross-coupling) as far as the linear model knows them.
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,7 @@ struct ModelFollowingParams {
   FollowingLoop roll{4.0, 0.08, 6.0, 60.0, 30.0};
   FollowingLoop pitch{3.0, 0.12, 5.0, 20.0, 10.0};
   FollowingLoop heading{1.5, 0.3, 4.0, 10.0, 4.0};
-  FollowingLoop height{0.6, 0.5, 4.0, 5.0, 1.5};
+  FollowingLoop height{0.6, 0.5, 3.0, 3.0, 1.0};
   double max_tilt_rate_deg_s{30};     ///< the attitude models' rate limit
   double max_yaw_rate_deg_s{15};      ///< the heading model's: the turn rate
   double max_climb_rate_mps{2.0};     ///< the height model's
@@ -70,6 +71,9 @@ struct ModelFollowingParams {
 /// What the inner loops are asked to hold: attitude [rad], heading [rad], height [m].
 struct InnerCommand {
   double phi{0}, theta{0}, psi{0}, height{0};
+  std::optional<double> climb_rate_mps;  ///< instead of the height: a climb rate (landing)
+  double max_collective{1.0};  ///< the collective's upper limit (ramped at takeoff and touchdown)
+  bool hold_integrals{false};  ///< on the ground: the skids hold the attitude, nothing to integrate
 };
 
 /// What they measure: AHRS attitude and heading, IMU body rates, height and climb rate.

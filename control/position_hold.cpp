@@ -76,6 +76,50 @@ bool UsableForPositionHold(const PositionHoldParams& k, const NavEstimate& nav) 
   return nav.status != NavStatus::kLost && variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
 }
 
+// Takeoff and landing: on the ground the collective sits at flat pitch; asked to fly, it is
+// ramped up (the heave model waits on it) until the helicopter is clear of where it stood;
+// asked to land, it descends at the landing rate until the descent stops near the ground for a
+// while (the skids carry it), and the collective is ramped back down.
+void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const InnerMeasurement& m, double dt,
+                  double last_collective, PositionHoldState& s) {
+  if (!s.phase) {
+    s.phase = ref.fly ? FlightPhase::kFlying : FlightPhase::kOnGround;
+    s.max_collective = ref.fly ? 1.0 : -1.0;
+  }
+  switch (*s.phase) {
+    case FlightPhase::kOnGround:
+      if (ref.fly && m.height_known) s.phase = FlightPhase::kTakeoff, s.ground_height_m = m.height;
+      break;
+    case FlightPhase::kTakeoff:
+      if (!ref.fly) s.phase = FlightPhase::kOnGround;
+      else if (m.height > s.ground_height_m + k.liftoff_height_m) s.phase = FlightPhase::kFlying;
+      break;
+    case FlightPhase::kFlying:
+      if (!ref.fly) s.phase = FlightPhase::kLanding, s.touchdown_s = 0;
+      break;
+    case FlightPhase::kLanding: {
+      if (ref.fly) {
+        s.phase = FlightPhase::kFlying;  // go around
+        break;
+      }
+      const bool stopped = m.height_known && m.height < k.touchdown_height_m && m.height_rate > -k.touchdown_rate_mps;
+      s.touchdown_s = stopped ? s.touchdown_s + dt : 0.0;
+      if (s.touchdown_s >= k.touchdown_confirm_s) {
+        s.phase = FlightPhase::kOnGround;
+        s.max_collective = last_collective;  // lowered from where it is
+      }
+      break;
+    }
+  }
+  const double target = *s.phase == FlightPhase::kOnGround ? -1.0 : 1.0;
+  const double step = k.collective_rate_per_s * dt;
+  s.max_collective = std::clamp(target, s.max_collective - step, s.max_collective + step);
+}
+
+bool Airborne(const PositionHoldState& s) {
+  return s.phase == FlightPhase::kFlying || s.phase == FlightPhase::kLanding;
+}
+
 }  // namespace
 
 std::vector<std::string> PositionHoldParams::Validate() const {
@@ -84,12 +128,17 @@ std::vector<std::string> PositionHoldParams::Validate() const {
       {"position_gain", position_gain}, {"max_speed_mps", max_speed_mps},
       {"velocity_gain", velocity_gain}, {"max_tilt_deg", max_tilt_deg},
       {"max_velocity_sigma_mps", max_velocity_sigma_mps}, {"position_model_gain", position_model_gain},
-      {"position_model_time_constant_s", position_model_time_constant_s}};
+      {"position_model_time_constant_s", position_model_time_constant_s},
+      {"collective_rate_per_s", collective_rate_per_s}, {"liftoff_height_m", liftoff_height_m},
+      {"landing_rate_mps", landing_rate_mps}, {"touchdown_height_m", touchdown_height_m},
+      {"touchdown_rate_mps", touchdown_rate_mps}};
   for (const auto& [key, value] : positive) p.Require(value > 0, key, "must be > 0");
   p.Require(velocity_integral_gain >= 0, "velocity_integral_gain", "must be >= 0");
   p.Require(max_tilt_deg < 30, "max_tilt_deg", "must be < 30 deg");
   p.Require(max_integral_tilt_deg >= 0 && max_integral_tilt_deg <= max_tilt_deg, "max_integral_tilt_deg",
             "must be in 0..max_tilt_deg");
+  p.Require(touchdown_confirm_s >= 0, "touchdown_confirm_s", "must be >= 0");
+  p.Require(touchdown_rate_mps < landing_rate_mps, "touchdown_rate_mps", "must be below landing_rate_mps");
   p.Nest("inner", inner.Validate());
   return p.Take();
 }
@@ -120,10 +169,21 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
                          const Reference& ref, const ControlInputs& in, PositionHoldState& s) {
   const double dt = s.last_t_us < 0 ? 0.0 : SecondsFromUs(in.t_us - s.last_t_us);
   s.last_t_us = in.t_us;
-  const bool have_position = UsableForPositionHold(k, in.nav);
-  s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
   const double psi = in.ahrs.psi;
   const double c = std::cos(psi), sn = std::sin(psi);
+
+  // Height from the estimate (radio height fused; it stays aided when the features are lost),
+  // carried forward to now.
+  InnerMeasurement measured;
+  measured.phi = in.ahrs.phi, measured.theta = in.ahrs.theta, measured.psi = psi;
+  measured.omega_body = in.imu.omega_body;
+  measured.height_known = in.nav.aided;
+  measured.height = in.nav.height + in.nav.height_rate * SecondsFromUs(in.t_us - in.nav.t_us);
+  measured.height_rate = in.nav.height_rate;
+  AdvancePhase(k, ref, measured, dt, s.last_collective, s);
+  const bool airborne = Airborne(s);
+  const bool have_position = airborne && UsableForPositionHold(k, in.nav);
+  s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
 
   // Horizontal: position -> ground speed -> acceleration -> attitude, in the heading frame.
   // Without an estimate this is attitude hold at the trim attitude plus the integrals' last
@@ -156,17 +216,14 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   command.phi = design.trim_phi + Clamp(accel_right / kG, max_tilt);
   command.psi = ref.psi;
   command.height = ref.height_m;
-
-  // Height from the estimate (radio height fused; it stays aided when the features are lost),
-  // carried forward to now.
-  InnerMeasurement measured;
-  measured.phi = in.ahrs.phi, measured.theta = in.ahrs.theta, measured.psi = psi;
-  measured.omega_body = in.imu.omega_body;
-  measured.height_known = in.nav.aided;
-  measured.height = in.nav.height + in.nav.height_rate * SecondsFromUs(in.t_us - in.nav.t_us);
-  measured.height_rate = in.nav.height_rate;
+  if (s.phase == FlightPhase::kLanding) command.climb_rate_mps = -k.landing_rate_mps;
+  command.max_collective = s.max_collective;
+  // On the skids nothing is integrated, and the models wait where the helicopter is.
+  command.hold_integrals = !airborne;
+  if (!airborne) s.inner.started = false;
   Command cmd = StepModelFollowing(k.inner, design.response, design.trim, command, measured, dt, s.inner);
   cmd.t_us = in.t_us;
+  s.last_collective = cmd.collective;
   return cmd;
 }
 

@@ -31,6 +31,13 @@ struct PositionHoldParams {
   /// 0.19 m/s and passes 0.3 m/s two cycles into a coast; the extended one coasts below it.)
   double max_velocity_sigma_mps{0.3};
   ModelFollowingParams inner;           ///< attitude, heading and height loops
+  // Takeoff and landing.
+  double collective_rate_per_s{0.8};    ///< the collective's ramp from flat pitch and back [1/s]
+  double liftoff_height_m{0.5};         ///< airborne once this far above where it stood
+  double landing_rate_mps{0.5};         ///< the descent's climb rate (negative) magnitude
+  double touchdown_height_m{3.0};       ///< touchdown is looked for below this height
+  double touchdown_rate_mps{0.1};       ///< descending slower than this (while asked for more) ...
+  double touchdown_confirm_s{0.3};      ///< ... for this long: on the skids
 
   template <class V>
   void Visit(V& v) {
@@ -41,6 +48,9 @@ struct PositionHoldParams {
     v("max_tilt_deg", max_tilt_deg); v("max_integral_tilt_deg", max_integral_tilt_deg);
     v("max_velocity_sigma_mps", max_velocity_sigma_mps);
     v("inner", inner);
+    v("collective_rate_per_s", collective_rate_per_s); v("liftoff_height_m", liftoff_height_m);
+    v("landing_rate_mps", landing_rate_mps); v("touchdown_height_m", touchdown_height_m);
+    v("touchdown_rate_mps", touchdown_rate_mps); v("touchdown_confirm_s", touchdown_confirm_s);
   }
   std::vector<std::string> Validate() const;
 };
@@ -64,6 +74,8 @@ struct Reference {
   /// it) instead of the point over the ground, its velocity fed forward; while it is not seen,
   /// hold the point over the ground where it was last followed.
   bool follow_target{false};
+  /// false: stay on (or land back on) the ground; true: take off to, or hold, the height.
+  bool fly{true};
   Eigen::Vector2d offset_from_target_ne{Eigen::Vector2d::Zero()};  ///< [m]
 };
 
@@ -78,6 +90,9 @@ struct ControlInputs {
 /// What the controller does: holds position, or (no usable horizontal estimate) attitude and height.
 enum class ControlMode { kPositionHold, kAttitudeHold };
 
+/// Where the helicopter is in its flight: on the skids, lifting off, flying, landing.
+enum class FlightPhase { kOnGround, kTakeoff, kFlying, kLanding };
+
 /// The controller's states.
 struct PositionHoldState {
   double velocity_integral_fwd{0};    ///< [m/s s] in the heading frame
@@ -87,6 +102,12 @@ struct PositionHoldState {
   Eigen::Vector2d model_v_ne{Eigen::Vector2d::Zero()};  ///< [m/s]
   bool position_model_running{false};  ///< false: it starts where the helicopter is
   ControlMode mode{ControlMode::kAttitudeHold};
+  std::optional<FlightPhase> phase;  ///< set at the first cycle: flying, or on the ground if not asked to fly
+  double max_collective{1.0};        ///< the collective's ramped upper limit
+  double ground_height_m{0};         ///< the height it stood at before takeoff
+  double touchdown_s{0};             ///< how long the descent has looked stopped
+  double last_collective{0};         ///< the last command's
+
   TimeUs last_t_us{-1};
   std::optional<Eigen::Vector2d> followed_ne;  ///< following: the estimated position when last seen
 };

@@ -30,6 +30,7 @@ struct TruthState {
   double inflow{0};            ///< main-rotor uniform inflow ratio lambda_0 [-]
   Eigen::Vector3d beta_mbc{Eigen::Vector3d::Zero()};  ///< coning, beta_1c, beta_1s [rad]
   Eigen::Vector4d servo{Eigen::Vector4d::Zero()};     ///< actuator positions, Command order [-]
+  int skid_contacts{0};        ///< skid points touching the ground (0: airborne)
 };
 
 }  // namespace heli

@@ -12,6 +12,7 @@ namespace heli::hil {
 const std::vector<std::string>& KnownMetrics() {
   static const std::vector<std::string> names = {
       "horizontal_estimate_error_rms_m", "horizontal_estimate_error_max_m",
+      "horizontal_estimate_error_max_in_use_m",
       "height_estimate_error_rms_m",     "height_estimate_error_max_m",
       "heading_estimate_error_rms_deg",  "heading_estimate_error_max_deg",
       "hold_horizontal_error_rms_m",     "hold_horizontal_error_max_m",
@@ -27,6 +28,8 @@ const std::vector<std::string>& KnownMetrics() {
       "horizontal_estimate_error_rms_first_60s_m", "horizontal_estimate_error_rms_last_60s_m",
       "horizontal_estimate_drift_ratio",  "heading_settling_time_s",
       "stick_rate_rms_per_s",            "attitude_hold_s",
+      "touchdown_speed_mps",             "touchdown_hold_error_m",
+      "landed",
       "vision_cycles",                   "simulated_s",
       "diverged"};
   return names;
@@ -85,6 +88,7 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   const double horizontal_error_m = (nav.p_ne - truth.p_ned.head<2>()).norm();
   est_horizontal_.Add(horizontal_error_m);
+  if (nav.status != NavStatus::kLost) est_horizontal_in_use_.Add(horizontal_error_m);
   horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
   if (target_ && nav.target.status == TargetStatus::kTracking) {
     // The helicopter's position relative to the target, estimated and true, at the image time.
@@ -97,8 +101,17 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
 }
 
 void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref,
-                                   const Command& command, control::ControlMode mode) {
+                                   const Command& command, control::ControlMode mode, control::FlightPhase phase) {
   const double t_s = SecondsFromUs(t_us);
+  // Touchdown: the first skid contact after being airborne, clear of the ground for a second
+  // (not a skid's bounce at liftoff); seen a cycle's 20 ms after it at most.
+  clear_s_ = truth.skid_contacts == 0 ? clear_s_ + control_cycle_s_ : 0.0;
+  if (clear_s_ >= 1.0) airborne_seen_ = true;
+  if (airborne_seen_ && truth.skid_contacts > 0 && !touchdown_speed_mps_) {
+    touchdown_speed_mps_ = truth.v_ned.z();
+    touchdown_hold_error_m_ = std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m);
+  }
+  landed_ = truth.skid_contacts > 0 && phase == control::FlightPhase::kOnGround;
   // How hard the sticks work (the servos' rate limit is 2/s): what noise in the loop costs.
   if (last_command_ && t_s >= settle_s_) {
     const double dt = SecondsFromUs(command.t_us - last_command_->t_us);
@@ -124,7 +137,7 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   } else {
     hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m));
   }
-  hold_height_.Add(-truth.p_ned.z() - ref.height_m);
+  if (ref.fly) hold_height_.Add(-truth.p_ned.z() - ref.height_m);  // landing, the height is not held
   hold_heading_deg_.Add(heading_error_deg);
 }
 
@@ -157,6 +170,7 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["horizontal_estimate_drift_ratio"] = first > 0 ? last / first : kUnmeasured;
   m["horizontal_estimate_error_rms_m"] = est_horizontal_.Rms();
   m["horizontal_estimate_error_max_m"] = est_horizontal_.max;
+  m["horizontal_estimate_error_max_in_use_m"] = est_horizontal_in_use_.max;
   m["height_estimate_error_rms_m"] = est_height_.Rms();
   m["height_estimate_error_max_m"] = est_height_.max;
   m["heading_estimate_error_rms_deg"] = est_heading_deg_.Rms();
@@ -169,6 +183,9 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   for (const Stat& st : stick_rate_) stick_rate = std::max(stick_rate, st.Rms());
   m["stick_rate_rms_per_s"] = stick_rate;
   m["attitude_hold_s"] = attitude_hold_s_;
+  m["touchdown_speed_mps"] = touchdown_speed_mps_.value_or(kUnmeasured);
+  m["touchdown_hold_error_m"] = touchdown_hold_error_m_.value_or(kUnmeasured);
+  m["landed"] = landed_ ? 1 : 0;
   const bool captured = capture_s_ >= 0;
   m["capture_time_s"] = captured ? capture_s_ : SecondsFromUs(end_us);
   m["min_features_tracked"] = captured ? min_tracked_ : 0;

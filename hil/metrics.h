@@ -30,7 +30,8 @@ class MetricsAccumulator {
   /// A controller cycle: the truth beside the reference being held, the command it gave and
   /// the mode it was in.
   void OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref, const Command& command = {},
-                 control::ControlMode mode = control::ControlMode::kPositionHold);
+                 control::ControlMode mode = control::ControlMode::kPositionHold,
+                 control::FlightPhase phase = control::FlightPhase::kFlying);
   Metrics Finish(bool diverged, TimeUs end_us) const;
 
  private:
@@ -42,10 +43,15 @@ class MetricsAccumulator {
   };
   double settle_s_;
   Stat est_horizontal_, est_height_, est_heading_deg_;
+  Stat est_horizontal_in_use_;  ///< while the sensor offers the estimate (tracking or coasting, not lost)
   Stat hold_horizontal_, hold_height_, hold_heading_deg_;
   Stat stick_rate_[4];               ///< collective, lon, lat, pedal [1/s], after settling
   std::optional<Command> last_command_;
   double attitude_hold_s_{0};
+  double clear_s_{0};                       ///< how long the skids have been clear of the ground
+  bool airborne_seen_{false};               ///< for a second at least
+  std::optional<double> touchdown_speed_mps_, touchdown_hold_error_m_;  ///< at the first contact after
+  bool landed_{false};                      ///< the last cycle: on the skids, the controller says landed
   /// An outage: cycles after capture with no feature used; re-acquisition is timed from the
   /// later of its start and the end of a total cover of the image within it.
   void TrackOutage(double t_s, int used);

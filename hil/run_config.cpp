@@ -44,8 +44,13 @@ std::vector<std::string> CameraParams::Validate() const {
 std::vector<std::string> Event::Validate() const {
   config::Problems p;
   p.Require(at_s >= 0, "at_s", "must be >= 0");
-  p.Require(north_m || east_m || altitude_m || heading_deg || follow_target || offset_from_target_ne_m, "(event)",
-            "must set at least one of north_m, east_m, altitude_m, heading_deg, follow_target, offset_from_target_ne_m");
+  p.Require(north_m || east_m || altitude_m || heading_deg || follow_target || offset_from_target_ne_m || takeoff || land,
+            "(event)",
+            "must set at least one of north_m, east_m, altitude_m, heading_deg, follow_target, offset_from_target_ne_m, "
+            "takeoff, land");
+  p.Require(!takeoff || *takeoff, "takeoff", "must be true (an event to take off; land to come down)");
+  p.Require(!land || *land, "land", "must be true (an event to land; takeoff to fly again)");
+  p.Require(!(takeoff && land), "land", "cannot be in the same event as takeoff");
   p.Require(!offset_from_target_ne_m || offset_from_target_ne_m->norm() < 50, "offset_from_target_ne_m",
             "must be within 50 m of the target");
   p.Require(!altitude_m || (*altitude_m > 2 && *altitude_m < 500), "altitude_m", "must be in 2..500 m");

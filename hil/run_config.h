@@ -59,12 +59,15 @@ struct Event {
   std::optional<double> north_m, east_m, altitude_m, heading_deg;
   std::optional<bool> follow_target;  ///< moving-target mode: follow the tracked target, or stop
   std::optional<Eigen::Vector2d> offset_from_target_ne_m;  ///< where to hold relative to it
+  std::optional<bool> takeoff;  ///< from the ground to the held height (true only)
+  std::optional<bool> land;     ///< descend at the landing rate, touch down, lower the collective (true only)
 
   template <class V>
   void Visit(V& v) {
     v("at_s", at_s); v("north_m", north_m); v("east_m", east_m);
     v("altitude_m", altitude_m); v("heading_deg", heading_deg);
     v("follow_target", follow_target); v("offset_from_target_ne_m", offset_from_target_ne_m);
+    v("takeoff", takeoff); v("land", land);
   }
   std::vector<std::string> Validate() const;
 };

@@ -55,7 +55,9 @@ class TruthHistory {
 };
 
 control::Reference InitialReference(const RunConfig& c) {
-  return {c.initial.north_m, c.initial.east_m, c.initial.altitude_m, Rad(c.initial.heading_deg)};
+  control::Reference ref{c.initial.north_m, c.initial.east_m, c.initial.altitude_m, Rad(c.initial.heading_deg)};
+  ref.fly = !c.initial.on_ground;  // standing on the skids until a takeoff event
+  return ref;
 }
 
 void ApplyEvent(const Event& e, control::Reference& ref) {
@@ -65,6 +67,8 @@ void ApplyEvent(const Event& e, control::Reference& ref) {
   if (e.heading_deg) ref.psi = WrapPi(Rad(*e.heading_deg));
   if (e.follow_target) ref.follow_target = *e.follow_target;
   if (e.offset_from_target_ne_m) ref.offset_from_target_ne = *e.offset_from_target_ne_m;
+  if (e.takeoff) ref.fly = true;
+  if (e.land) ref.fly = false;
 }
 
 scenes::RenderBackend Backend(const std::string& name) {
@@ -196,7 +200,9 @@ class ClosedLoop {
     }
     const TruthState& truth = plant_.truth();
     const control::Reference& ref = onboard_.reference();
-    metrics_.OnControl(t_us, truth, ref, next, onboard_.control_state().mode);
+    const control::PositionHoldState& control_state = onboard_.control_state();
+    metrics_.OnControl(t_us, truth, ref, next, control_state.mode,
+                       control_state.phase.value_or(control::FlightPhase::kFlying));
     StageTimer timer(times_.telemetry);
     telemetry_.Write({t_us, truth, onboard_.estimate(), next, last_altimeter_, last_ahrs_, &onboard_.control_state()});
     return next;

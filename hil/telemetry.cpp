@@ -16,7 +16,7 @@ constexpr const char* kHeader =
     "collective,lon_cyclic,lat_cyclic,pedal,radio_range_m,ahrs_phi_deg,ahrs_theta_deg,ahrs_psi_deg,"
     "rotor_speed_true_rad_s,rotor_power_true_kw,"
     "target_status,x_from_target_est_m,y_from_target_est_m,vx_target_est_mps,vy_target_est_mps,"
-    "control_mode,x_model_m,y_model_m,h_model_m,psi_model_deg,phi_model_deg,theta_model_deg\n";
+    "control_mode,flight_phase,x_model_m,y_model_m,h_model_m,psi_model_deg,phi_model_deg,theta_model_deg\n";
 
 }  // namespace
 
@@ -34,7 +34,7 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
   const int n = std::snprintf(
       line, sizeof line,
       "%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.6f,%.6f,%.3f,%d,%d,%d,"
-      "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f\n",
+      "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f\n",
       SecondsFromUs(r.t_us), r.truth.p_ned.x() - start_north_m_, r.truth.p_ned.y() - start_east_m_,
       -r.truth.p_ned.z(), Deg(e.psi), Deg(e.theta), Deg(e.phi), r.truth.v_ned.x(), r.truth.v_ned.y(),
       -r.truth.v_ned.z(), r.nav.p_ne.x() - start_north_m_, r.nav.p_ne.y() - start_east_m_, r.nav.height,
@@ -43,7 +43,8 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       r.command.lat_cyclic, r.command.pedal, r.altimeter.range, Deg(r.ahrs.phi), Deg(r.ahrs.theta),
       Deg(r.ahrs.psi), r.truth.rotor_omega, r.truth.rotor_power_w / 1000.0, static_cast<int>(r.nav.target.status),
       r.nav.target.p_ne_from_target.x(), r.nav.target.p_ne_from_target.y(), r.nav.target.v_target_ne.x(),
-      r.nav.target.v_target_ne.y(), static_cast<int>(c.mode), c.model_p_ne.x() - start_north_m_,
+      r.nav.target.v_target_ne.y(), static_cast<int>(c.mode),
+      static_cast<int>(c.phase.value_or(control::FlightPhase::kFlying)), c.model_p_ne.x() - start_north_m_,
       c.model_p_ne.y() - start_east_m_, c.inner.model[control::kHeave], Deg(c.inner.model[control::kYaw]),
       Deg(c.inner.model[control::kRoll]), Deg(c.inner.model[control::kPitch]));
   out_.write(line, n);

@@ -119,6 +119,7 @@ void Plant::UpdateLoads(const AirRelativeMotion& air) {
   truth_.inflow = loads_.main_rotor.inflow;
   truth_.beta_mbc = x.rotor.beta;
   truth_.servo = x.ServoPosition();
+  truth_.skid_contacts = contacts_;
 }
 
 void Plant::CheckEnvelope() const {
