@@ -136,9 +136,18 @@ TEST(ModelFollowingTest, ALimitedStickHoldsTheIntegralsAndSlowsTheModel) {
   ASSERT_DOUBLE_EQ(run.sticks[50].collective, 1.0);
   // THEN the height integral never grew toward more collective (its error pushes up) ...
   EXPECT_LE(run.state.integral[kHeave], 0.0);
-  // ... and the model climbs with the helicopter, not at its own 2 m/s
-  EXPECT_LT(run.model.back() - plant.angles[3], 1.0);
-  EXPECT_LT(run.model.back() - 20, 0.9 * k.max_climb_rate_mps * 200 * kDt);
+  // ... and the model climbs with the helicopter, not on its own: an unhedged model (the same
+  // equations, nothing lost to the limit) would lead it by far more
+  double free_height = 20, free_rate = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double rate_demand = std::clamp(k.height.model_gain * (30 - free_height), -k.max_climb_rate_mps, k.max_climb_rate_mps);
+    const double accel = (rate_demand - free_rate) / k.height.model_time_constant_s;
+    free_height += free_rate * kDt;
+    free_rate += accel * kDt;
+  }
+  const double hedged_lead = run.model.back() - plant.angles[3], free_lead = free_height - plant.angles[3];
+  ASSERT_GT(free_lead, 3.0);
+  EXPECT_LT(hedged_lead, 0.3 * free_lead);
 }
 
 TEST(ModelFollowingTest, WithoutHeightTheHeaveLoopHoldsTrim) {

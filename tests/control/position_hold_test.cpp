@@ -167,5 +167,74 @@ TEST(PositionHoldTest, ATargetOutOfSightLeavesTheHelicopterWhereItLastFollowedIt
   EXPECT_LT(c.lon_cyclic, kDesign.trim.lon_cyclic);
 }
 
+// Cycles of 20 ms at a given height and climb rate (the helicopter's, as measured).
+struct Cycles {
+  const PositionHoldParams& params;
+  PositionHoldState& state;
+  ControlInputs in = Hovering(0, 0, 1.5, 0);
+  Command Run(const Reference& ref, double seconds, double height_m, double climb_mps) {
+    Command c;
+    for (int i = 0; i < static_cast<int>(std::lround(seconds / 0.02)); ++i) {
+      in.t_us += 20'000;
+      in.nav.t_us = in.t_us;
+      in.nav.height = height_m, in.nav.height_rate = climb_mps;
+      c = StepPositionHold(params, kDesign, ref, in, state);
+    }
+    return c;
+  }
+};
+
+TEST(PositionHoldTest, TakeoffRampsTheCollectiveFromFlatPitchUntilLiftoff) {
+  const PositionHoldParams params;
+  PositionHoldState state;
+  Cycles cycles{params, state};
+  Reference ground{0, 0, 20, 0};
+  ground.fly = false;
+  // GIVEN the helicopter on its skids, not asked to fly: flat pitch, nothing integrated
+  Command c = cycles.Run(ground, 1.0, 1.5, 0.0);
+  EXPECT_EQ(c.collective, -1.0);
+  EXPECT_EQ(state.phase, FlightPhase::kOnGround);
+  EXPECT_EQ(state.mode, ControlMode::kAttitudeHold);
+  // WHEN asked to fly, still standing: the collective rises at its ramp rate, not at once
+  Reference fly = ground;
+  fly.fly = true;
+  c = cycles.Run(fly, 1.0, 1.5, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kTakeoff);
+  EXPECT_NEAR(c.collective, -1.0 + params.collective_rate_per_s * 1.0, 0.02);
+  EXPECT_EQ(state.inner.integral[kHeave], 0.0);
+  // THEN clear of where it stood by the liftoff height it is flying, holding position
+  cycles.Run(fly, 0.1, 1.5 + params.liftoff_height_m + 0.01, 1.0);
+  EXPECT_EQ(state.phase, FlightPhase::kFlying);
+  EXPECT_EQ(state.mode, ControlMode::kPositionHold);
+}
+
+TEST(PositionHoldTest, LandingDescendsUntilTheDescentStopsThenLowersTheCollective) {
+  const PositionHoldParams params;
+  PositionHoldState state;
+  Cycles cycles{params, state};
+  Reference land{0, 0, 20, 0};
+  cycles.Run(land, 0.5, 20.0, 0.0);
+  land.fly = false;
+  // GIVEN a landing asked for at 20 m: the height model descends at the landing rate
+  cycles.Run(land, 2.0, 20.0, -0.5);
+  EXPECT_EQ(state.phase, FlightPhase::kLanding);
+  // (its rate response: first order, 2 s = 4 time constants, Euler-integrated at 50 Hz)
+  EXPECT_NEAR(state.inner.model_rate[kHeave],
+              -params.landing_rate_mps * (1 - std::exp(-2.0 / params.inner.height.model_time_constant_s)), 2e-3);
+  // WHEN the descent stops high up (a hover taken for the ground), it keeps on landing
+  cycles.Run(land, 1.0, 10.0, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kLanding);
+  // ... but stopped near the ground for the confirmation time, it is on the skids
+  const Command before = cycles.Run(land, params.touchdown_confirm_s - 0.04, 1.5, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kLanding);
+  cycles.Run(land, 0.06, 1.5, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kOnGround);
+  // THEN the collective comes down at the ramp rate to flat pitch
+  const Command after = cycles.Run(land, 0.5, 1.5, 0.0);
+  EXPECT_LT(after.collective, before.collective);
+  EXPECT_GE(after.collective, before.collective - params.collective_rate_per_s * 0.6);
+  EXPECT_EQ(cycles.Run(land, 5.0, 1.5, 0.0).collective, -1.0);
+}
+
 }  // namespace
 }  // namespace heli::control
