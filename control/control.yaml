@@ -11,6 +11,7 @@ velocity_integral_gain: 0.6   # [1/s^2]
 max_tilt_deg: 12.0            # attitude command about the trim attitude
 max_integral_tilt_deg: 8.0    # the velocity integrals' authority, as a tilt
 max_velocity_sigma_mps: 0.3   # position hold needs the estimate's velocity this good (1-sigma); else attitude hold
+velocity_smoothing_s: 0.5     # the estimate's velocity below 1/tau, the accelerometers' above (0: the estimate's alone)
 inner:
   # Each axis: a command model x'' = (min(max rate, model_gain (x_c - x)) - x') / model_time_constant_s
   # and feedback on the model-following errors: rate_gain [1/s], gain [1/s^2], integral_gain [1/s^3].

@@ -116,6 +116,26 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
   s.max_collective = std::clamp(target, s.max_collective - step, s.max_collective + step);
 }
 
+// The ground velocity held: the estimate's, complemented by the accelerometers (the IMU's
+// specific force turned to NED by the AHRS attitude, gravity added). Below 1/tau it is the
+// estimate's, above it the integrated accelerations': the vision estimate's noise (the seed
+// observer's velocity is a constant-velocity filter's, steps at 25 Hz) stays out of the sticks
+// and its latency out of the loop's fast part. tau = 0: the estimate's own.
+Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInputs& in, double dt,
+                                 PositionHoldState& s) {
+  if (k.velocity_smoothing_s <= 0 || !in.imu.valid) return in.nav.v_ne;
+  if (!s.smoothing_running) {
+    s.v_smoothed_ne = in.nav.v_ne;
+    s.smoothing_running = true;
+  }
+  constexpr double kG = 9.80665;
+  const Eigen::Vector3d a_ned =
+      QuatFromEuler321({in.ahrs.psi, in.ahrs.theta, in.ahrs.phi}) * in.imu.f_body + Eigen::Vector3d(0, 0, kG);
+  const Eigen::Vector2d v = s.v_smoothed_ne;
+  s.v_smoothed_ne += (a_ned.head<2>() + (in.nav.v_ne - v) / k.velocity_smoothing_s) * dt;
+  return v;
+}
+
 bool Airborne(const PositionHoldState& s) {
   return s.phase == FlightPhase::kFlying || s.phase == FlightPhase::kLanding;
 }
@@ -138,6 +158,7 @@ std::vector<std::string> PositionHoldParams::Validate() const {
   p.Require(max_integral_tilt_deg >= 0 && max_integral_tilt_deg <= max_tilt_deg, "max_integral_tilt_deg",
             "must be in 0..max_tilt_deg");
   p.Require(touchdown_confirm_s >= 0, "touchdown_confirm_s", "must be >= 0");
+  p.Require(velocity_smoothing_s >= 0, "velocity_smoothing_s", "must be >= 0 (0: the estimate's velocity)");
   p.Require(touchdown_rate_mps < landing_rate_mps, "touchdown_rate_mps", "must be below landing_rate_mps");
   p.Nest("inner", inner.Validate());
   return p.Take();
@@ -150,7 +171,7 @@ Eigen::VectorXd StateVector(const PositionHoldState& s) {
   for (int i = 0; i < kAxes; ++i) {
     x[2 + 3 * i] = s.inner.model[i], x[3 + 3 * i] = s.inner.model_rate[i], x[4 + 3 * i] = s.inner.integral[i];
   }
-  x.tail<4>() << s.model_p_ne, s.model_v_ne;
+  x.tail<6>() << s.model_p_ne, s.model_v_ne, s.v_smoothed_ne;
   return x;
 }
 
@@ -160,9 +181,10 @@ void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& s) {
   for (int i = 0; i < kAxes; ++i) {
     s.inner.model[i] = x[2 + 3 * i], s.inner.model_rate[i] = x[3 + 3 * i], s.inner.integral[i] = x[4 + 3 * i];
   }
-  s.model_p_ne = x.segment<2>(kStateSize - 4);
-  s.model_v_ne = x.tail<2>();
-  s.inner.started = s.position_model_running = true;
+  s.model_p_ne = x.segment<2>(kStateSize - 6);
+  s.model_v_ne = x.segment<2>(kStateSize - 4);
+  s.v_smoothed_ne = x.tail<2>();
+  s.inner.started = s.position_model_running = s.smoothing_running = true;
 }
 
 Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
@@ -195,7 +217,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   double accel_right = k.velocity_integral_gain * s.velocity_integral_right;
   if (have_position) {
     const HorizontalDemand demand = Demand(k, ref, in.nav, in.t_us, dt, s);
-    const Eigen::Vector2d ev_ne = demand.v_ne - in.nav.v_ne;
+    const Eigen::Vector2d ev_ne = demand.v_ne - SmoothedVelocity(k, in, dt, s);
     const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
     const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
     const double fwd = accel_fwd + k.velocity_gain * ev_fwd + c * demand.a_ne.x() + sn * demand.a_ne.y();
@@ -210,6 +232,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
     accel_fwd = fwd, accel_right = right;
   } else {
     s.position_model_running = false;  // resumes from wherever the helicopter is then
+    s.smoothing_running = false;
   }
   InnerCommand command;
   command.theta = design.trim_theta + Clamp(-accel_fwd / kG, max_tilt);

@@ -30,6 +30,10 @@ struct PositionHoldParams {
   /// accelerate the helicopter away from where it thinks it is. (The seed observer tracks at
   /// 0.19 m/s and passes 0.3 m/s two cycles into a coast; the extended one coasts below it.)
   double max_velocity_sigma_mps{0.3};
+  /// The estimate's velocity complemented by the accelerometers above 1/this [s] (0: not). A
+  /// bias b in the sensed acceleration (accelerometer, attitude) holds the position off by
+  /// b tau / position_gain: 1 mg gives 0.8 cm.
+  double velocity_smoothing_s{0.5};
   ModelFollowingParams inner;           ///< attitude, heading and height loops
   // Takeoff and landing.
   double collective_rate_per_s{0.8};    ///< the collective's ramp from flat pitch and back [1/s]
@@ -46,7 +50,7 @@ struct PositionHoldParams {
     v("position_gain", position_gain); v("max_speed_mps", max_speed_mps);
     v("velocity_gain", velocity_gain); v("velocity_integral_gain", velocity_integral_gain);
     v("max_tilt_deg", max_tilt_deg); v("max_integral_tilt_deg", max_integral_tilt_deg);
-    v("max_velocity_sigma_mps", max_velocity_sigma_mps);
+    v("max_velocity_sigma_mps", max_velocity_sigma_mps); v("velocity_smoothing_s", velocity_smoothing_s);
     v("inner", inner);
     v("collective_rate_per_s", collective_rate_per_s); v("liftoff_height_m", liftoff_height_m);
     v("landing_rate_mps", landing_rate_mps); v("touchdown_height_m", touchdown_height_m);
@@ -101,6 +105,8 @@ struct PositionHoldState {
   Eigen::Vector2d model_p_ne{Eigen::Vector2d::Zero()};  ///< the hold point's command model [m]
   Eigen::Vector2d model_v_ne{Eigen::Vector2d::Zero()};  ///< [m/s]
   bool position_model_running{false};  ///< false: it starts where the helicopter is
+  Eigen::Vector2d v_smoothed_ne{Eigen::Vector2d::Zero()};  ///< the estimate's velocity and the IMU's [m/s]
+  bool smoothing_running{false};
   ControlMode mode{ControlMode::kAttitudeHold};
   std::optional<FlightPhase> phase;  ///< set at the first cycle: flying, or on the ground if not asked to fly
   double max_collective{1.0};        ///< the collective's ramped upper limit
@@ -113,9 +119,9 @@ struct PositionHoldState {
 };
 
 /// The continuous states as one vector (for the tuning tools' linearization): the velocity
-/// integrals, per inner axis the model, its rate and the error integral, then the hold
-/// point's model (north, east, their rates).
-constexpr int kStateSize = 2 + 3 * kAxes + 4;
+/// integrals, per inner axis the model, its rate and the error integral, the hold point's
+/// model (north, east, their rates), then the smoothed velocity (north, east).
+constexpr int kStateSize = 2 + 3 * kAxes + 4 + 2;
 Eigen::VectorXd StateVector(const PositionHoldState& state);
 void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& state);
 

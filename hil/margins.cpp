@@ -29,7 +29,9 @@ constexpr const char* kLoops[] = {"collective", "lon_cyclic", "lat_cyclic", "ped
 
 // The measurements the controller uses, as rows of y: position, ground velocity, height and
 // its rate (the vision estimate's: delayed), attitude (AHRS) and body rates (IMU).
-enum Measurement { kN, kE, kVn, kVe, kH, kHdot, kPhi, kTheta, kPsi, kP, kQ, kR, kMeasurements };
+// The accelerometers' rows: the ground acceleration north and east (the controller turns the
+// specific force to NED with the AHRS attitude and adds gravity).
+enum Measurement { kN, kE, kVn, kVe, kH, kHdot, kPhi, kTheta, kPsi, kP, kQ, kR, kAn, kAe, kMeasurements };
 constexpr int kNavRows = kHdot + 1;  // kN..kHdot come through the vision estimate
 
 // Phase in (-360, 0] for the margin conventions.
@@ -50,9 +52,9 @@ double Bisect(const std::function<double(double)>& f, double lo, double hi) {
 
 // The plant about the trim: the full model with the kinematics of north, east, height and
 // heading appended, its inputs the normalized servo positions (the mixing's Jacobian), and
-// the measurement rows.
+// the measurement rows y = C x + D u (D: the accelerometers feel the controls at once).
 struct PlantModel {
-  Eigen::MatrixXd a, b, c;
+  Eigen::MatrixXd a, b, c, d;
 };
 
 PlantModel MakePlant(const sim::PlantParams& params, const sim::TrimResult& trim, double rho) {
@@ -95,6 +97,11 @@ PlantModel MakePlant(const sim::PlantParams& params, const sim::TrimResult& trim
   p.c.row(kHdot) = -velocity.row(2);
   p.c(kPhi, 6) = p.c(kTheta, 3) = 1.0;
   p.c(kP, 5) = p.c(kQ, 2) = p.c(kR, 7) = 1.0;
+  p.d = Eigen::MatrixXd::Zero(kMeasurements, 4);
+  p.c.row(kAn) = velocity.row(0) * p.a;
+  p.c.row(kAe) = velocity.row(1) * p.a;
+  p.d.row(kAn) = velocity.row(0) * p.b;
+  p.d.row(kAe) = velocity.row(1) * p.b;
   return p;
 }
 
@@ -122,6 +129,9 @@ ControllerModel MakeController(const control::PositionHoldParams& k, const contr
     in.nav.psi = y[kPsi];
     in.ahrs = {kNowUs, design.trim_phi + y[kPhi], design.trim_theta + y[kTheta], y[kPsi], true};
     in.imu.omega_body = Eigen::Vector3d(y[kP], y[kQ], y[kR]);
+    // The specific force that, turned by the attitude the AHRS gives, is this acceleration.
+    const Eigen::Quaterniond q_body_to_ned = QuatFromEuler321({in.ahrs.psi, in.ahrs.theta, in.ahrs.phi});
+    in.imu.f_body = q_body_to_ned.conjugate() * (Eigen::Vector3d(y[kAn], y[kAe], 0) - Eigen::Vector3d(0, 0, 9.80665));
     in.imu.valid = true;
     return in;
   };
@@ -173,7 +183,7 @@ Eigen::MatrixXcd LoopResponse(const PlantModel& plant, const ControllerModel& ct
   const Eigen::MatrixXcd resolvent = (jw * Eigen::MatrixXcd::Identity(n, n) - plant.a.cast<Complex>())
                                          .partialPivLu()
                                          .solve(plant.b.cast<Complex>());
-  Eigen::MatrixXcd y = plant.c.cast<Complex>() * resolvent;  // measurements per plant input
+  Eigen::MatrixXcd y = plant.c.cast<Complex>() * resolvent + plant.d.cast<Complex>();  // per plant input
   y.topRows(kNavRows) *= std::exp(-jw * nav_delay_s);
   const int nx = static_cast<int>(ctrl.g.rows());
   const Eigen::MatrixXcd k =
@@ -194,19 +204,26 @@ Eigen::MatrixXd ClosedLoopMatrix(const PlantModel& plant, const ControllerModel&
   Eigen::MatrixXd m1 = Eigen::MatrixXd::Identity(kMeasurements, kMeasurements);
   Eigen::MatrixXd m2 = Eigen::MatrixXd::Zero(kMeasurements, nz);
   for (int i = 0; i < nz; ++i) m1(i, i) = -1, m2(i, i) = 2;
-  // u_c = D y_c + E xi as a row block over the whole state [x z xi w].
-  Eigen::MatrixXd yc = Eigen::MatrixXd::Zero(kMeasurements, n);
-  yc.leftCols(nx) = m1 * plant.c;
-  yc.middleCols(nx, nz) = m2;
+  // The plant's inputs u_p = 2 w - u_c, u_c = D y_c + E xi, y = C x + D_p u_p: solved for u_p
+  // (the accelerometers close an algebraic loop through the controller's direct feedthrough).
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nw, n);
+  rhs.leftCols(nx) = -ctrl.d * m1 * plant.c;
+  rhs.middleCols(nx, nz) = -ctrl.d * m2;
+  rhs.middleCols(nx + nz, nk) = -ctrl.e;
+  rhs.rightCols(nw) = 2 * Eigen::MatrixXd::Identity(nw, nw);
+  const Eigen::MatrixXd up =
+      (Eigen::MatrixXd::Identity(nw, nw) + ctrl.d * m1 * plant.d).partialPivLu().solve(rhs);
+  Eigen::MatrixXd y = plant.d * up;  // rows over the whole state [x z xi w]
+  y.leftCols(nx) += plant.c;
+  Eigen::MatrixXd yc = m1 * y;
+  yc.middleCols(nx, nz) += m2;
   Eigen::MatrixXd uc = ctrl.d * yc;
   uc.middleCols(nx + nz, nk) += ctrl.e;
-  Eigen::MatrixXd up = -uc;  // u_p = 2 w - u_c
-  up.rightCols(nw) += 2 * Eigen::MatrixXd::Identity(nw, nw);
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
-  a.topLeftCorner(nx, nx) = plant.a;
-  a.topRows(nx) += plant.b * up;
-  a.block(nx, 0, nz, nx) = (2 / nav_delay_s) * plant.c.topRows(nz);
-  a.block(nx, nx, nz, nz) = -(2 / nav_delay_s) * Eigen::MatrixXd::Identity(nz, nz);
+  a.topRows(nx) = plant.b * up;
+  a.topLeftCorner(nx, nx) += plant.a;
+  a.middleRows(nx, nz) = (2 / nav_delay_s) * y.topRows(nz);
+  a.block(nx, nx, nz, nz) -= (2 / nav_delay_s) * Eigen::MatrixXd::Identity(nz, nz);
   a.middleRows(nx + nz, nk) = ctrl.f * yc;
   a.block(nx + nz, nx + nz, nk, nk) += ctrl.g;
   a.bottomRows(nw) = (2 / control_delay_s) * uc;

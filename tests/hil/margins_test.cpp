@@ -85,8 +85,8 @@ TEST(MarginsTest, ClosedLoopEigenvaluesJudgeStability) {
   const CliResult nominal = RunCli("tune margins");
   EXPECT_EQ(nominal.exit_code, 0) << nominal.output;
   EXPECT_NE(nominal.output.find("closed loop (delays as first-order Pade): stable"), std::string::npos) << nominal.output;
-  // ... a roll attitude gain of 150 (2.5 times the default) is not: exit 1
-  const CliResult unstable = RunCli("tune margins --set control.inner.roll.gain=150");
+  // ... a roll attitude gain of 250 (four times the default) is not: exit 1
+  const CliResult unstable = RunCli("tune margins --set control.inner.roll.gain=250");
   EXPECT_EQ(unstable.exit_code, 1) << unstable.output;
   EXPECT_NE(unstable.output.find("UNSTABLE"), std::string::npos) << unstable.output;
 }
