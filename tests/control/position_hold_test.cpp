@@ -236,5 +236,46 @@ TEST(PositionHoldTest, LandingDescendsUntilTheDescentStopsThenLowersTheCollectiv
   EXPECT_EQ(cycles.Run(land, 5.0, 1.5, 0.0).collective, -1.0);
 }
 
+// Specific force of a level helicopter accelerating north at a_north [m/s^2].
+Eigen::Vector3d AcceleratingNorth(double a_north) { return Eigen::Vector3d(a_north, 0, -9.80665); }
+
+TEST(PositionHoldTest, TheAccelerometersCarryTheVelocityBetweenEstimates) {
+  // GIVEN a hover, then 1 m/s^2 north for 0.5 s that the (slow, delayed) estimate has not seen
+  const PositionHoldParams params;
+  PositionHoldState state;
+  ControlInputs in = Hovering(0, 0, 20, 0);
+  for (int i = 0; i < 50; ++i) {
+    in.t_us += 20'000;
+    in.imu.f_body = AcceleratingNorth(i < 25 ? 0.0 : 1.0);
+    StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  }
+  // THEN the velocity held is the integrated acceleration less the estimate's pull toward its
+  // 0 m/s: v' = a - v / tau, 0.32 m/s after 0.5 s (the estimate alone would say 0)
+  const double tau = params.velocity_smoothing_s, t = 0.5;
+  const double closed_form = 1.0 * tau * (1 - std::exp(-t / tau));  // v' = a - v / tau from 0
+  EXPECT_NEAR(state.v_smoothed_ne.x(), closed_form, 0.02);
+  EXPECT_NEAR(state.v_smoothed_ne.y(), 0.0, 1e-9);
+}
+
+TEST(PositionHoldTest, TheEstimatesVelocityNoiseIsFilteredOut) {
+  // GIVEN a still helicopter whose estimate's velocity alternates +-0.1 m/s each cycle
+  const PositionHoldParams params;
+  PositionHoldState state;
+  ControlInputs in = Hovering(0, 0, 20, 0);
+  in.imu.f_body = AcceleratingNorth(0.0);
+  double sum_sq = 0;
+  for (int i = 0; i < 500; ++i) {
+    in.t_us += 20'000;
+    in.nav.v_ne = Eigen::Vector2d(i % 2 ? 0.1 : -0.1, 0);
+    StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+    if (i >= 250) sum_sq += state.v_smoothed_ne.x() * state.v_smoothed_ne.x();
+  }
+  // THEN what is held varies by a small fraction of it: at the Nyquist rate the first-order
+  // filter passes dt / (2 tau) = 2 % of the amplitude
+  const double rms = std::sqrt(sum_sq / 250);
+  EXPECT_LT(rms, 0.1 * 0.03);
+  EXPECT_GT(rms, 0.1 * 0.01);
+}
+
 }  // namespace
 }  // namespace heli::control
