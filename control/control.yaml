@@ -25,3 +25,11 @@ inner:
   max_yaw_rate_deg_s: 15.0    # the pedal turn's rate
   max_climb_rate_mps: 2.0
   integrator_limit: 0.3       # each integral's authority on its own stick [stick units]
+# Takeoff and landing (events takeoff / land).
+collective_rate_per_s: 0.8    # the collective's ramp from flat pitch for the pick-up, and back after touchdown
+liftoff_height_m: 0.5         # airborne once this far above where it stood
+landing_rate_mps: 0.5         # the descent
+touchdown_height_m: 3.0       # below it the final descent, and touchdown looked for
+final_descent_rate_mps: 0.25
+touchdown_rate_mps: 0.1       # a descent under way that slows below this ...
+touchdown_confirm_s: 0.3      # ... for this long: on the skids, the collective lowered

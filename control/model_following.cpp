@@ -61,7 +61,13 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
   const double value[kAxes] = {measured.phi, measured.theta, measured.psi,
                                measured.height_known ? measured.height : command.height};
   if (!s.started) {
-    for (int i = 0; i < kAxes; ++i) s.model[i] = value[i], s.model_rate[i] = s.integral[i] = 0;
+    // The models start where the helicopter is, moving as it moves (Euler rates from the body
+    // rates), so that taking over from the ground or a coast is not a step.
+    const Eigen::Vector3d euler_rates = EulerRatesToBody(measured.phi, measured.theta).inverse() * measured.omega_body;
+    for (int i = 0; i < kAxes; ++i) {
+      s.model[i] = value[i], s.integral[i] = 0;
+      s.model_rate[i] = i == kHeave ? (measured.height_known ? measured.height_rate : 0.0) : euler_rates[i];
+    }
     s.started = true;
   }
   // The models' accelerations toward their commands.
@@ -110,9 +116,15 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
   Eigen::Vector4d lost_euler;
   lost_euler << t_model.inverse() * lost.head<3>(), lost[kHeave];
   for (int i = 0; i < kAxes; ++i) {
+    // (Only sticks the integral really moves count: a decoupling term a thousandth of its own
+    // stick's would otherwise freeze it whenever that other stick is limited.)
     const Eigen::Vector4d push = stick_per_accel.col(i) * loop[i]->integral_gain * e_value[i];
+    const double significant = 0.1 * push.cwiseAbs().maxCoeff();
     bool pushes_limit = false;
-    for (int j = 0; j < 4; ++j) pushes_limit |= (unlimited[j] > upper[j] && push[j] > 0) || (unlimited[j] < -1.0 && push[j] < 0);
+    for (int j = 0; j < 4; ++j) {
+      if (std::abs(push[j]) < significant) continue;
+      pushes_limit |= (unlimited[j] > upper[j] && push[j] > 0) || (unlimited[j] < -1.0 && push[j] < 0);
+    }
     const double authority = std::abs(stick_per_accel(kStickOf[i], i)) * loop[i]->integral_gain;
     const double limit = authority > 0 ? k.integrator_limit / authority : 0.0;
     if (!pushes_limit && !command.hold_integrals) s.integral[i] = std::clamp(s.integral[i] + e_value[i] * dt_s, -limit, limit);

@@ -86,28 +86,42 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
     s.phase = ref.fly ? FlightPhase::kFlying : FlightPhase::kOnGround;
     s.max_collective = ref.fly ? 1.0 : -1.0;
   }
+  // On the skids the collective comes down from where it is, not from its limit.
+  const auto set_down = [&] {
+    s.phase = FlightPhase::kOnGround;
+    s.max_collective = std::min(s.max_collective, last_collective);
+  };
   switch (*s.phase) {
     case FlightPhase::kOnGround:
       if (ref.fly && m.height_known) s.phase = FlightPhase::kTakeoff, s.ground_height_m = m.height;
       break;
     case FlightPhase::kTakeoff:
-      if (!ref.fly) s.phase = FlightPhase::kOnGround;
-      else if (m.height > s.ground_height_m + k.liftoff_height_m) s.phase = FlightPhase::kFlying;
+      if (!ref.fly) {
+        // Aborted: still standing, it is down; already light on the skids or off them, it lands.
+        if (m.height > s.ground_height_m + k.touchdown_rate_mps * k.touchdown_confirm_s) {
+          s.phase = FlightPhase::kLanding, s.touchdown_s = 0, s.descent_seen = false;
+        } else {
+          set_down();
+        }
+      } else if (m.height > s.ground_height_m + k.liftoff_height_m) {
+        s.phase = FlightPhase::kFlying;
+      }
       break;
     case FlightPhase::kFlying:
-      if (!ref.fly) s.phase = FlightPhase::kLanding, s.touchdown_s = 0;
+      if (!ref.fly) s.phase = FlightPhase::kLanding, s.touchdown_s = 0, s.descent_seen = false;
       break;
     case FlightPhase::kLanding: {
       if (ref.fly) {
         s.phase = FlightPhase::kFlying;  // go around
         break;
       }
-      const bool stopped = m.height_known && m.height < k.touchdown_height_m && m.height_rate > -k.touchdown_rate_mps;
+      // A touchdown ends a descent: only after one is under way (half the final rate) does a
+      // stop near the ground count, not a climb or a hover low down.
+      s.descent_seen |= m.height_known && m.height_rate < -0.5 * k.final_descent_rate_mps;
+      const bool stopped = s.descent_seen && m.height_known && m.height < k.touchdown_height_m &&
+                           m.height_rate > -k.touchdown_rate_mps;
       s.touchdown_s = stopped ? s.touchdown_s + dt : 0.0;
-      if (s.touchdown_s >= k.touchdown_confirm_s) {
-        s.phase = FlightPhase::kOnGround;
-        s.max_collective = last_collective;  // lowered from where it is
-      }
+      if (s.touchdown_s >= k.touchdown_confirm_s) set_down();
       break;
     }
   }
@@ -123,7 +137,10 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
 // and its latency out of the loop's fast part. tau = 0: the estimate's own.
 Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInputs& in, double dt,
                                  PositionHoldState& s) {
-  if (k.velocity_smoothing_s <= 0 || !in.imu.valid) return in.nav.v_ne;
+  if (k.velocity_smoothing_s <= 0 || !in.imu.valid || !in.ahrs.valid) {
+    s.smoothing_running = false;  // resumes from the estimate
+    return in.nav.v_ne;
+  }
   if (!s.smoothing_running) {
     s.v_smoothed_ne = in.nav.v_ne;
     s.smoothing_running = true;
@@ -159,7 +176,10 @@ std::vector<std::string> PositionHoldParams::Validate() const {
             "must be in 0..max_tilt_deg");
   p.Require(touchdown_confirm_s >= 0, "touchdown_confirm_s", "must be >= 0");
   p.Require(velocity_smoothing_s >= 0, "velocity_smoothing_s", "must be >= 0 (0: the estimate's velocity)");
-  p.Require(touchdown_rate_mps < landing_rate_mps, "touchdown_rate_mps", "must be below landing_rate_mps");
+  p.Require(final_descent_rate_mps > 0 && final_descent_rate_mps <= landing_rate_mps, "final_descent_rate_mps",
+            "must be in (0, landing_rate_mps]");
+  p.Require(touchdown_rate_mps < 0.5 * final_descent_rate_mps, "touchdown_rate_mps",
+            "must be below half the final_descent_rate_mps (a descent under way is told from a stop)");
   p.Nest("inner", inner.Validate());
   return p.Take();
 }
@@ -237,11 +257,25 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   InnerCommand command;
   command.theta = design.trim_theta + Clamp(-accel_fwd / kG, max_tilt);
   command.phi = design.trim_phi + Clamp(accel_right / kG, max_tilt);
+  if (!airborne) s.velocity_integral_fwd = s.velocity_integral_right = 0;
+  if (s.phase == FlightPhase::kOnGround) {
+    // Standing, the attitude is the ground's: asked for what it is, the cyclic rests at its trim
+    // position. Lifting off, the trim attitude is asked for, so that it hangs in its hover
+    // attitude as it gets light instead of sliding off sideways under the tail rotor's thrust
+    // (measured: 0.5 m of drift, which the vision's first features then inherit).
+    command.theta = in.ahrs.theta, command.phi = in.ahrs.phi;
+  }
   command.psi = ref.psi;
   command.height = ref.height_m;
-  if (s.phase == FlightPhase::kLanding) command.climb_rate_mps = -k.landing_rate_mps;
+  if (s.phase == FlightPhase::kLanding) {
+    // The last metres slower: the skids meet the ground at the final rate, not the descent's.
+    command.climb_rate_mps = measured.height_known && measured.height < k.touchdown_height_m ? -k.final_descent_rate_mps
+                                                                                              : -k.landing_rate_mps;
+  }
   command.max_collective = s.max_collective;
-  // On the skids nothing is integrated, and the models wait where the helicopter is.
+  // On the skids (and lifting off them, the collective's ramp the limit) nothing is integrated
+  // and the models wait where the helicopter is, moving with it: airborne, they take over from
+  // its height and climb rate.
   command.hold_integrals = !airborne;
   if (!airborne) s.inner.started = false;
   Command cmd = StepModelFollowing(k.inner, design.response, design.trim, command, measured, dt, s.inner);

@@ -39,8 +39,9 @@ struct PositionHoldParams {
   double collective_rate_per_s{0.8};    ///< the collective's ramp from flat pitch and back [1/s]
   double liftoff_height_m{0.5};         ///< airborne once this far above where it stood
   double landing_rate_mps{0.5};         ///< the descent's climb rate (negative) magnitude
-  double touchdown_height_m{3.0};       ///< touchdown is looked for below this height
-  double touchdown_rate_mps{0.1};       ///< descending slower than this (while asked for more) ...
+  double touchdown_height_m{3.0};       ///< below this height: the final descent, and touchdown looked for
+  double final_descent_rate_mps{0.25};  ///< the final descent's rate
+  double touchdown_rate_mps{0.1};       ///< descending slower than this, once a descent was under way, ...
   double touchdown_confirm_s{0.3};      ///< ... for this long: on the skids
 
   template <class V>
@@ -54,6 +55,7 @@ struct PositionHoldParams {
     v("inner", inner);
     v("collective_rate_per_s", collective_rate_per_s); v("liftoff_height_m", liftoff_height_m);
     v("landing_rate_mps", landing_rate_mps); v("touchdown_height_m", touchdown_height_m);
+    v("final_descent_rate_mps", final_descent_rate_mps);
     v("touchdown_rate_mps", touchdown_rate_mps); v("touchdown_confirm_s", touchdown_confirm_s);
   }
   std::vector<std::string> Validate() const;
@@ -112,6 +114,7 @@ struct PositionHoldState {
   double max_collective{1.0};        ///< the collective's ramped upper limit
   double ground_height_m{0};         ///< the height it stood at before takeoff
   double touchdown_s{0};             ///< how long the descent has looked stopped
+  bool descent_seen{false};          ///< landing: the descent got under way
   double last_collective{0};         ///< the last command's
 
   TimeUs last_t_us{-1};

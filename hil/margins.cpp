@@ -323,7 +323,8 @@ int MarginsCommand(const MarginsOptions& o) {
 
   const std::vector<Complex> eigenvalues =
       ClosedLoopEigenvalues(ClosedLoopMatrix(plant, ctrl, nav_delay_s, control_delay_s));
-  const bool stable = std::all_of(eigenvalues.begin(), eigenvalues.end(), [](Complex l) { return l.real() < 0; });
+  // A numerical zero is a state the loop never reads (an integral with zero gain): neutral.
+  const bool stable = std::all_of(eigenvalues.begin(), eigenvalues.end(), [](Complex l) { return l.real() < 1e-9; });
   std::vector<LoopMargins> loops;
   for (int i = 0; i < 4; ++i) {
     LoopMargins m = MarginsOf(

@@ -12,7 +12,7 @@ namespace heli::hil {
 const std::vector<std::string>& KnownMetrics() {
   static const std::vector<std::string> names = {
       "horizontal_estimate_error_rms_m", "horizontal_estimate_error_max_m",
-      "horizontal_estimate_error_max_in_use_m",
+      "horizontal_estimate_error_max_not_lost_m",
       "height_estimate_error_rms_m",     "height_estimate_error_max_m",
       "heading_estimate_error_rms_deg",  "heading_estimate_error_max_deg",
       "hold_horizontal_error_rms_m",     "hold_horizontal_error_max_m",
@@ -88,7 +88,7 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   const double horizontal_error_m = (nav.p_ne - truth.p_ned.head<2>()).norm();
   est_horizontal_.Add(horizontal_error_m);
-  if (nav.status != NavStatus::kLost) est_horizontal_in_use_.Add(horizontal_error_m);
+  if (nav.status != NavStatus::kLost) est_horizontal_not_lost_.Add(horizontal_error_m);
   horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
   if (target_ && nav.target.status == TargetStatus::kTracking) {
     // The helicopter's position relative to the target, estimated and true, at the image time.
@@ -121,7 +121,11 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
     for (int i = 0; i < 4 && dt > 0; ++i) stick_rate_[i].Add((now[i] - before[i]) / dt);
   }
   last_command_ = command;
-  if (mode == control::ControlMode::kAttitudeHold && t_s >= settle_s_) attitude_hold_s_ += control_cycle_s_;
+  // What the hold is judged on: flying (not on the skids, lifting off, or landing, where height
+  // is not held).
+  const bool flying = phase == control::FlightPhase::kFlying;
+  const bool airborne = flying || phase == control::FlightPhase::kLanding;
+  if (mode == control::ControlMode::kAttitudeHold && airborne && t_s >= settle_s_) attitude_hold_s_ += control_cycle_s_;
   if (ref_psi_ && *ref_psi_ != ref.psi) {
     if (heading_change_s_) heading_settling_max_s_ = std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_);
     heading_change_s_ = heading_last_off_s_ = t_s;
@@ -129,7 +133,7 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   ref_psi_ = ref.psi;
   const double heading_error_deg = Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref.psi));
   if (heading_change_s_ && std::abs(heading_error_deg) > kHeadingToleranceDeg) heading_last_off_s_ = t_s;
-  if (t_s < settle_s_) return;
+  if (t_s < settle_s_ || !airborne) return;
   if (ref.follow_target && target_ && target_fixes_ > 0) {
     // Horizontally the offset from the target is held, not the point over the ground.
     const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, t_s).p_ned;
@@ -137,7 +141,7 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   } else {
     hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m));
   }
-  if (ref.fly) hold_height_.Add(-truth.p_ned.z() - ref.height_m);  // landing, the height is not held
+  if (flying) hold_height_.Add(-truth.p_ned.z() - ref.height_m);
   hold_heading_deg_.Add(heading_error_deg);
 }
 
@@ -170,7 +174,7 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["horizontal_estimate_drift_ratio"] = first > 0 ? last / first : kUnmeasured;
   m["horizontal_estimate_error_rms_m"] = est_horizontal_.Rms();
   m["horizontal_estimate_error_max_m"] = est_horizontal_.max;
-  m["horizontal_estimate_error_max_in_use_m"] = est_horizontal_in_use_.max;
+  m["horizontal_estimate_error_max_not_lost_m"] = est_horizontal_not_lost_.max;
   m["height_estimate_error_rms_m"] = est_height_.Rms();
   m["height_estimate_error_max_m"] = est_height_.max;
   m["heading_estimate_error_rms_deg"] = est_heading_deg_.Rms();

@@ -43,7 +43,7 @@ class MetricsAccumulator {
   };
   double settle_s_;
   Stat est_horizontal_, est_height_, est_heading_deg_;
-  Stat est_horizontal_in_use_;  ///< while the sensor offers the estimate (tracking or coasting, not lost)
+  Stat est_horizontal_not_lost_;  ///< while the sensor offers the estimate (tracking or coasting, not lost)
   Stat hold_horizontal_, hold_height_, hold_heading_deg_;
   Stat stick_rate_[4];               ///< collective, lon, lat, pedal [1/s], after settling
   std::optional<Command> last_command_;

@@ -277,5 +277,41 @@ TEST(PositionHoldTest, TheEstimatesVelocityNoiseIsFilteredOut) {
   EXPECT_GT(rms, 0.1 * 0.01);
 }
 
+TEST(PositionHoldTest, ALandingAskedForWhileClimbingLowDownIsNotATouchdown) {
+  // GIVEN a takeoff just clear of the ground, climbing at 1.5 m/s, when a landing is asked for
+  const PositionHoldParams params;
+  PositionHoldState state;
+  Cycles cycles{params, state};
+  Reference ref{0, 0, 20, 0};
+  ref.fly = false;
+  cycles.Run(ref, 0.2, 1.5, 0.0);
+  ref.fly = true;
+  cycles.Run(ref, 1.0, 1.5, 0.0);
+  cycles.Run(ref, 0.2, 2.1, 1.5);
+  ASSERT_EQ(state.phase, FlightPhase::kFlying);
+  ref.fly = false;
+  // WHEN it levels off at 2.3 m (below the touchdown height, no descent yet)
+  cycles.Run(ref, 1.0, 2.3, 0.0);
+  // THEN it is still landing: a stop only counts after a descent
+  EXPECT_EQ(state.phase, FlightPhase::kLanding);
+  EXPECT_LT(state.inner.model_rate[kHeave], 0);  // the final descent is asked for
+}
+
+TEST(PositionHoldTest, ATakeoffAbortedOnTheSkidsLowersTheCollectiveFromWhereItIs) {
+  const PositionHoldParams params;
+  PositionHoldState state;
+  Cycles cycles{params, state};
+  Reference ref{0, 0, 20, 0};
+  ref.fly = false;
+  cycles.Run(ref, 0.2, 1.5, 0.0);
+  ref.fly = true;
+  const Command raised = cycles.Run(ref, 1.5, 1.5, 0.0);  // collective half way up, still standing
+  ref.fly = false;
+  const Command next = cycles.Run(ref, 0.02, 1.5, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kOnGround);
+  EXPECT_LE(next.collective, raised.collective);
+  EXPECT_GE(next.collective, raised.collective - 0.02 * params.collective_rate_per_s - 1e-9);
+}
+
 }  // namespace
 }  // namespace heli::control
