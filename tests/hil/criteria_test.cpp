@@ -60,11 +60,11 @@ using namespace heli::hil::testing;
 constexpr int kExitDiverged = 3;
 
 TEST(DivergenceTest, StopsWithMessageAndKeepsTelemetry) {
-  // GIVEN a 25 m/s side gust from the east at 1 s, against a 10 deg roll envelope: the hover
-  // controller cannot hold the attitude inside it
+  // GIVEN a 25 m/s side gust from the east at 1 s, against a 6 deg attitude envelope (the hover
+  // trim rolls 3 deg): the roll it takes to hold position against the gust leaves the envelope
   const auto dir = TempDir("diverge");
   const auto scenario = dir / "scenario.yaml";
-  WriteText(scenario, ShortScenario(5.0, "plant: {max_angle_deg: 10, environment: {gusts: "
+  WriteText(scenario, ShortScenario(5.0, "plant: {max_angle_deg: 6, environment: {gusts: "
                                          "[{start_s: 1.0, duration_s: 2.0, amplitude_mps: 25, from_deg: 90}]}}\n"));
   const auto out = dir / "run";
   // WHEN run
