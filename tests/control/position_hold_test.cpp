@@ -182,6 +182,14 @@ struct Cycles {
     }
     return c;
   }
+  /// Standing on the skids for a moment, then asked to fly (returns that reference).
+  Reference StandThenTakeOff() {
+    Reference ref{0, 0, 20, 0};
+    ref.fly = false;
+    Run(ref, 0.2, 1.5, 0.0);
+    ref.fly = true;
+    return ref;
+  }
 };
 
 TEST(PositionHoldTest, TakeoffRampsTheCollectiveFromFlatPitchUntilLiftoff) {
@@ -282,10 +290,7 @@ TEST(PositionHoldTest, ALandingAskedForWhileClimbingLowDownIsNotATouchdown) {
   const PositionHoldParams params;
   PositionHoldState state;
   Cycles cycles{params, state};
-  Reference ref{0, 0, 20, 0};
-  ref.fly = false;
-  cycles.Run(ref, 0.2, 1.5, 0.0);
-  ref.fly = true;
+  Reference ref = cycles.StandThenTakeOff();
   cycles.Run(ref, 1.0, 1.5, 0.0);
   cycles.Run(ref, 0.2, 2.1, 1.5);
   ASSERT_EQ(state.phase, FlightPhase::kFlying);
@@ -301,10 +306,7 @@ TEST(PositionHoldTest, ATakeoffAbortedOnTheSkidsLowersTheCollectiveFromWhereItIs
   const PositionHoldParams params;
   PositionHoldState state;
   Cycles cycles{params, state};
-  Reference ref{0, 0, 20, 0};
-  ref.fly = false;
-  cycles.Run(ref, 0.2, 1.5, 0.0);
-  ref.fly = true;
+  Reference ref = cycles.StandThenTakeOff();
   const Command raised = cycles.Run(ref, 1.5, 1.5, 0.0);  // collective half way up, still standing
   ref.fly = false;
   const Command next = cycles.Run(ref, 0.02, 1.5, 0.0);
