@@ -157,6 +157,38 @@ bool Airborne(const PositionHoldState& s) {
   return s.phase == FlightPhase::kFlying || s.phase == FlightPhase::kLanding;
 }
 
+// Horizontal: position -> ground speed -> acceleration (forward, right: the heading frame).
+// Without a usable estimate only the integrals' last correction, which keeps the drift slow
+// (attitude hold at the trim attitude plus that).
+Eigen::Vector2d HorizontalAcceleration(const PositionHoldParams& k, const Reference& ref, const ControlInputs& in,
+                                       double dt, bool have_position, PositionHoldState& s) {
+  constexpr double kG = 9.80665;
+  const double c = std::cos(in.ahrs.psi), sn = std::sin(in.ahrs.psi);
+  const double max_tilt = Rad(k.max_tilt_deg);
+  const double i_limit = Rad(k.max_integral_tilt_deg) * kG / std::max(k.velocity_integral_gain, 1e-9);
+  double accel_fwd = k.velocity_integral_gain * s.velocity_integral_fwd;
+  double accel_right = k.velocity_integral_gain * s.velocity_integral_right;
+  if (!have_position) {
+    s.position_model_running = false;  // resumes from wherever the helicopter is then
+    s.smoothing_running = false;
+    return {accel_fwd, accel_right};
+  }
+  const HorizontalDemand demand = Demand(k, ref, in.nav, in.t_us, dt, s);
+  const Eigen::Vector2d ev_ne = demand.v_ne - SmoothedVelocity(k, in, dt, s);
+  const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
+  const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
+  accel_fwd = accel_fwd + k.velocity_gain * ev_fwd + c * demand.a_ne.x() + sn * demand.a_ne.y();
+  accel_right = accel_right + k.velocity_gain * ev_right - sn * demand.a_ne.x() + c * demand.a_ne.y();
+  // Anti-windup: an integral holds still while the tilt it adds to is limited.
+  if (std::abs(accel_fwd) < kG * max_tilt || accel_fwd * ev_fwd < 0) {
+    s.velocity_integral_fwd = Clamp(s.velocity_integral_fwd + ev_fwd * dt, i_limit);
+  }
+  if (std::abs(accel_right) < kG * max_tilt || accel_right * ev_right < 0) {
+    s.velocity_integral_right = Clamp(s.velocity_integral_right + ev_right * dt, i_limit);
+  }
+  return {accel_fwd, accel_right};
+}
+
 }  // namespace
 
 std::vector<std::string> PositionHoldParams::Validate() const {
@@ -212,7 +244,6 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   const double dt = s.last_t_us < 0 ? 0.0 : SecondsFromUs(in.t_us - s.last_t_us);
   s.last_t_us = in.t_us;
   const double psi = in.ahrs.psi;
-  const double c = std::cos(psi), sn = std::sin(psi);
 
   // Height from the estimate (radio height fused; it stays aided when the features are lost),
   // carried forward to now.
@@ -227,36 +258,12 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   const bool have_position = airborne && UsableForPositionHold(k, in.nav);
   s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
 
-  // Horizontal: position -> ground speed -> acceleration -> attitude, in the heading frame.
-  // Without an estimate this is attitude hold at the trim attitude plus the integrals' last
-  // correction, which keeps the drift slow.
+  const Eigen::Vector2d accel_fr = HorizontalAcceleration(k, ref, in, dt, have_position, s);
   constexpr double kG = 9.80665;
   const double max_tilt = Rad(k.max_tilt_deg);
-  const double i_limit = Rad(k.max_integral_tilt_deg) * kG / std::max(k.velocity_integral_gain, 1e-9);
-  double accel_fwd = k.velocity_integral_gain * s.velocity_integral_fwd;
-  double accel_right = k.velocity_integral_gain * s.velocity_integral_right;
-  if (have_position) {
-    const HorizontalDemand demand = Demand(k, ref, in.nav, in.t_us, dt, s);
-    const Eigen::Vector2d ev_ne = demand.v_ne - SmoothedVelocity(k, in, dt, s);
-    const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
-    const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
-    const double fwd = accel_fwd + k.velocity_gain * ev_fwd + c * demand.a_ne.x() + sn * demand.a_ne.y();
-    const double right = accel_right + k.velocity_gain * ev_right - sn * demand.a_ne.x() + c * demand.a_ne.y();
-    // Anti-windup: an integral holds still while the tilt it adds to is limited.
-    if (std::abs(fwd) < kG * max_tilt || fwd * ev_fwd < 0) {
-      s.velocity_integral_fwd = Clamp(s.velocity_integral_fwd + ev_fwd * dt, i_limit);
-    }
-    if (std::abs(right) < kG * max_tilt || right * ev_right < 0) {
-      s.velocity_integral_right = Clamp(s.velocity_integral_right + ev_right * dt, i_limit);
-    }
-    accel_fwd = fwd, accel_right = right;
-  } else {
-    s.position_model_running = false;  // resumes from wherever the helicopter is then
-    s.smoothing_running = false;
-  }
   InnerCommand command;
-  command.theta = design.trim_theta + Clamp(-accel_fwd / kG, max_tilt);
-  command.phi = design.trim_phi + Clamp(accel_right / kG, max_tilt);
+  command.theta = design.trim_theta + Clamp(-accel_fr.x() / kG, max_tilt);
+  command.phi = design.trim_phi + Clamp(accel_fr.y() / kG, max_tilt);
   if (!airborne) s.velocity_integral_fwd = s.velocity_integral_right = 0;
   if (s.phase == FlightPhase::kOnGround) {
     // Standing, the attitude is the ground's: asked for what it is, the cyclic rests at its trim
