@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/config.h"
 #include "core/rotation.h"
@@ -25,6 +26,46 @@ Eigen::Matrix3d EulerRatesToBody(double phi, double theta) {
 }
 
 double AngleDifference(int axis, double a, double b) { return axis == kYaw ? WrapPi(a - b) : a - b; }
+
+// The sticks within their travel. A stick beyond its limit is held there and the others are
+// solved again for the demands of the remaining axes (the held stick's own axis gives way):
+// a collective at its stop must not take the heading with it through the decoupling, which
+// had its pedal sized for the torque of the collective asked for, not the one given.
+Eigen::Vector4d LimitSticks(const ControlResponse& response, const Eigen::Vector4d& trim, const Eigen::Vector4d& demand,
+                            const Eigen::Vector4d& unlimited, const Eigen::Vector4d& upper) {
+  Eigen::Vector4d sticks = unlimited;
+  bool held[4] = {false, false, false, false};
+  for (int pass = 0; pass < 4; ++pass) {
+    int worst = -1;
+    double excess = 0;
+    for (int j = 0; j < 4; ++j) {
+      const double e = std::max(sticks[j] - upper[j], -1.0 - sticks[j]);
+      if (!held[j] && e > excess) worst = j, excess = e;
+    }
+    if (worst < 0) break;
+    held[worst] = true;
+    sticks[worst] = std::clamp(sticks[worst], -1.0, upper[worst]);
+    // The free sticks for the axes whose own stick is free (as many of one as of the other).
+    std::vector<int> free, axes;
+    for (int i = 0; i < kAxes; ++i) {
+      if (!held[kStickOf[i]]) axes.push_back(i), free.push_back(kStickOf[i]);
+    }
+    if (free.empty()) break;
+    const int n = static_cast<int>(free.size());
+    Eigen::MatrixXd m(n, n);
+    Eigen::VectorXd rhs(n);
+    for (int a = 0; a < n; ++a) {
+      rhs[a] = demand[axes[a]];
+      for (int j = 0; j < 4; ++j) {
+        if (held[j]) rhs[a] -= response.per_stick(axes[a], j) * (sticks[j] - trim[j]);
+      }
+      for (int b = 0; b < n; ++b) m(a, b) = response.per_stick(axes[a], free[b]);
+    }
+    const Eigen::VectorXd x = m.partialPivLu().solve(rhs);
+    for (int b = 0; b < n; ++b) sticks[free[b]] = trim[free[b]] + x[b];
+  }
+  return sticks.cwiseMax(-1.0).cwiseMin(upper);
+}
 
 }  // namespace
 
@@ -107,7 +148,8 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
   const Eigen::Vector4d demand = feedforward + feedback;
   const Eigen::Vector4d unlimited = Sticks(trim) + stick_per_accel * demand;
   const Eigen::Vector4d upper(std::clamp(command.max_collective, -1.0, 1.0), 1.0, 1.0, 1.0);
-  const Eigen::Vector4d sticks = unlimited.cwiseMax(-1.0).cwiseMin(upper);
+  const Eigen::Vector4d sticks = command.on_skids ? Eigen::Vector4d(unlimited.cwiseMax(-1.0).cwiseMin(upper))
+                                                  : LimitSticks(response, Sticks(trim), demand, unlimited, upper);
 
   // Graceful saturation: what a limited stick cannot give, the models do not ask for (they
   // slow down with the helicopter instead of running away from it), and an integral that
@@ -127,7 +169,7 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
     }
     const double authority = std::abs(stick_per_accel(kStickOf[i], i)) * loop[i]->integral_gain;
     const double limit = authority > 0 ? k.integrator_limit / authority : 0.0;
-    if (!pushes_limit && !command.hold_integrals) s.integral[i] = std::clamp(s.integral[i] + e_value[i] * dt_s, -limit, limit);
+    if (!pushes_limit && !command.on_skids) s.integral[i] = std::clamp(s.integral[i] + e_value[i] * dt_s, -limit, limit);
     s.model[i] += s.model_rate[i] * dt_s;
     s.model_rate[i] += (model_accel[i] - lost_euler[i]) * dt_s;
   }

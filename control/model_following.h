@@ -73,7 +73,9 @@ struct InnerCommand {
   double phi{0}, theta{0}, psi{0}, height{0};
   std::optional<double> climb_rate_mps;  ///< instead of the height: a climb rate (landing)
   double max_collective{1.0};  ///< the collective's upper limit (ramped at takeoff and touchdown)
-  bool hold_integrals{false};  ///< on the ground: the skids hold the attitude, nothing to integrate
+  /// Standing or lifting off: the skids hold attitude and heading, so nothing is integrated
+  /// and a limited collective is not made up for on the other sticks.
+  bool on_skids{false};
 };
 
 /// What they measure: AHRS attitude and heading, IMU body rates, height and climb rate.

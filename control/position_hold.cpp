@@ -283,7 +283,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   // On the skids (and lifting off them, the collective's ramp the limit) nothing is integrated
   // and the models wait where the helicopter is, moving with it: airborne, they take over from
   // its height and climb rate.
-  command.hold_integrals = !airborne;
+  command.on_skids = !airborne;
   if (!airborne) s.inner.started = false;
   Command cmd = StepModelFollowing(k.inner, design.response, design.trim, command, measured, dt, s.inner);
   cmd.t_us = in.t_us;

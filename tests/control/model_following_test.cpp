@@ -161,5 +161,40 @@ TEST(ModelFollowingTest, WithoutHeightTheHeaveLoopHoldsTrim) {
   EXPECT_NEAR(c.collective, kTrim.collective, 1e-12);
 }
 
+TEST(ModelFollowingTest, ACollectiveAtItsStopDoesNotTakeTheHeadingWithIt) {
+  // GIVEN a climb asked for near the collective's top (trim 0.9): the collective stops at 1
+  const ModelFollowingParams k;
+  ControlResponse response = Bo105Like();
+  response.per_rate.setZero();  // nothing asked of roll, pitch and yaw by the climb's rate
+  const Command high_trim{0, 0.9, -0.3, 0.0, -0.2};
+  const InnerCommand climb{0, 0, 0, 30};
+  InnerMeasurement m;
+  m.height = 20;
+  const auto step = [&](bool on_skids, ModelFollowingState& s) {
+    InnerCommand c = climb;
+    c.on_skids = on_skids;
+    StepModelFollowing(k, response, high_trim, c, m, kDt, s);  // starts the models
+    return StepModelFollowing(k, response, high_trim, c, m, kDt, s);
+  };
+  ModelFollowingState flying;
+  const Command sticks = step(false, flying);
+  ASSERT_DOUBLE_EQ(sticks.collective, 1.0);
+  // THEN the other sticks are solved again with the collective held: roll, pitch and yaw get
+  // what they asked for (nothing), only the climb gives way
+  const Eigen::Vector4d given = response.per_stick * Eigen::Vector4d(sticks.collective - high_trim.collective,
+                                                                         sticks.lon_cyclic - high_trim.lon_cyclic,
+                                                                         sticks.lat_cyclic - high_trim.lat_cyclic,
+                                                                         sticks.pedal - high_trim.pedal);
+  EXPECT_NEAR(given[kRoll], 0, 1e-9);
+  EXPECT_NEAR(given[kPitch], 0, 1e-9);
+  EXPECT_NEAR(given[kYaw], 0, 1e-9);
+  EXPECT_NEAR(flying.model_rate[kYaw], 0, 1e-12);  // the heading model is not hedged
+  EXPECT_LT(flying.model_rate[kHeave], (k.max_climb_rate_mps / k.height.model_time_constant_s) * 2 * kDt);
+  // ... where only clipping it (as on the skids) would have yawed the helicopter
+  ModelFollowingState standing;
+  const Command clipped = step(true, standing);
+  EXPECT_NE(clipped.pedal, sticks.pedal);
+}
+
 }  // namespace
 }  // namespace heli::control
