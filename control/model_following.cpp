@@ -14,8 +14,6 @@ namespace {
 // The stick each axis is mainly flown with: [collective, lon, lat, pedal] indices.
 constexpr int kStickOf[kAxes] = {2, 1, 3, 0};
 
-Eigen::Vector4d Sticks(const Command& c) { return {c.collective, c.lon_cyclic, c.lat_cyclic, c.pedal}; }
-
 // Body rates from Euler-angle rates: omega_body = T(phi, theta) [phi' theta' psi'].
 Eigen::Matrix3d EulerRatesToBody(double phi, double theta) {
   Eigen::Matrix3d t;
@@ -146,15 +144,15 @@ Command StepModelFollowing(const ModelFollowingParams& k, const ControlResponse&
   // Through the inverse of the control response; sticks limited to their travel.
   const Eigen::Matrix4d stick_per_accel = response.per_stick.inverse();
   const Eigen::Vector4d demand = feedforward + feedback;
-  const Eigen::Vector4d unlimited = Sticks(trim) + stick_per_accel * demand;
+  const Eigen::Vector4d unlimited = trim.Sticks() + stick_per_accel * demand;
   const Eigen::Vector4d upper(std::clamp(command.max_collective, -1.0, 1.0), 1.0, 1.0, 1.0);
   const Eigen::Vector4d sticks = command.on_skids ? Eigen::Vector4d(unlimited.cwiseMax(-1.0).cwiseMin(upper))
-                                                  : LimitSticks(response, Sticks(trim), demand, unlimited, upper);
+                                                  : LimitSticks(response, trim.Sticks(), demand, unlimited, upper);
 
   // Graceful saturation: what a limited stick cannot give, the models do not ask for (they
   // slow down with the helicopter instead of running away from it), and an integral that
   // would push a limited stick further holds still.
-  const Eigen::Vector4d lost = demand - response.per_stick * (sticks - Sticks(trim));
+  const Eigen::Vector4d lost = demand - response.per_stick * (sticks - trim.Sticks());
   Eigen::Vector4d lost_euler;
   lost_euler << t_model.inverse() * lost.head<3>(), lost[kHeave];
   for (int i = 0; i < kAxes; ++i) {

@@ -21,6 +21,9 @@ struct Command {
   double lon_cyclic{0};
   double lat_cyclic{0};
   double pedal{0};
+
+  /// The four controls as a vector, in this order: [collective lon_cyclic lat_cyclic pedal].
+  Eigen::Vector4d Sticks() const { return {collective, lon_cyclic, lat_cyclic, pedal}; }
 };
 
 /// Strapdown IMU output at the IMU's position, body axes.

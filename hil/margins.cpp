@@ -150,7 +150,7 @@ ControllerModel MakeController(const control::PositionHoldParams& k, const contr
     s.last_t_us = kNowUs - kStepUs;
     const Command c = control::StepPositionHold(k, design, ref, inputs(y), s);
     rate = (control::StateVector(s) - (x0 + dx)) / SecondsFromUs(kStepUs);
-    return Eigen::Vector4d(c.collective, c.lon_cyclic, c.lat_cyclic, c.pedal);
+    return c.Sticks();
   };
   ControllerModel model;
   model.d.resize(4, kMeasurements);

@@ -113,12 +113,10 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   }
   landed_ = truth.skid_contacts > 0 && phase == control::FlightPhase::kOnGround;
   // How hard the sticks work (the servos' rate limit is 2/s): what noise in the loop costs.
-  if (last_command_ && t_s >= settle_s_) {
-    const double dt = SecondsFromUs(command.t_us - last_command_->t_us);
-    const double now[4] = {command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal};
-    const double before[4] = {last_command_->collective, last_command_->lon_cyclic, last_command_->lat_cyclic,
-                              last_command_->pedal};
-    for (int i = 0; i < 4 && dt > 0; ++i) stick_rate_[i].Add((now[i] - before[i]) / dt);
+  const double dt = last_command_ ? SecondsFromUs(command.t_us - last_command_->t_us) : 0.0;
+  if (dt > 0 && t_s >= settle_s_) {
+    const Eigen::Vector4d rate = (command.Sticks() - last_command_->Sticks()) / dt;
+    for (int i = 0; i < 4; ++i) stick_rate_[i].Add(rate[i]);
   }
   last_command_ = command;
   // What the hold is judged on: flying (not on the skids, lifting off, or landing, where height

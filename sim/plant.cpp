@@ -47,7 +47,7 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
   const Command start = InitialCommand();
   const AirRelativeMotion air = AirMotion();
   rotor_ = std::make_unique<RotorSystem>(
-      params_, SteadyRotorSystem(params_, Eigen::Vector4d(start.collective, start.lon_cyclic, start.lat_cyclic, start.pedal), air));
+      params_, SteadyRotorSystem(params_, start.Sticks(), air));
   UpdateLoads(air);
 }
 
@@ -77,8 +77,7 @@ void Plant::Step(const Command& command) {
   truth_.t_us = t_next;
   ReadKinematics();
   const AirRelativeMotion air = AirMotion();
-  rotor_->Advance(t_now, t_next, Eigen::Vector4d(command.collective, command.lon_cyclic, command.lat_cyclic, command.pedal),
-                  air);
+  rotor_->Advance(t_now, t_next, command.Sticks(), air);
   UpdateLoads(air);
   CheckEnvelope();
 }

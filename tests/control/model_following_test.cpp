@@ -26,8 +26,7 @@ struct LinearPlant {
   Eigen::Vector4d angles{0, 0, 0, 20.0};            // phi theta psi h
 
   void Advance(const Command& c, double dt) {
-    const Eigen::Vector4d sticks(c.collective - kTrim.collective, c.lon_cyclic - kTrim.lon_cyclic,
-                                 c.lat_cyclic - kTrim.lat_cyclic, c.pedal - kTrim.pedal);
+    const Eigen::Vector4d sticks = c.Sticks() - kTrim.Sticks();
     for (int i = 0; i < 20; ++i) {
       const Eigen::Vector4d accel = response.per_rate * rates + response.per_stick * sticks + disturbance;
       angles += rates * (dt / 20);
@@ -181,10 +180,7 @@ TEST(ModelFollowingTest, ACollectiveAtItsStopDoesNotTakeTheHeadingWithIt) {
   ASSERT_DOUBLE_EQ(sticks.collective, 1.0);
   // THEN the other sticks are solved again with the collective held: roll, pitch and yaw get
   // what they asked for (nothing), only the climb gives way
-  const Eigen::Vector4d given = response.per_stick * Eigen::Vector4d(sticks.collective - high_trim.collective,
-                                                                         sticks.lon_cyclic - high_trim.lon_cyclic,
-                                                                         sticks.lat_cyclic - high_trim.lat_cyclic,
-                                                                         sticks.pedal - high_trim.pedal);
+  const Eigen::Vector4d given = response.per_stick * (sticks.Sticks() - high_trim.Sticks());
   EXPECT_NEAR(given[kRoll], 0, 1e-9);
   EXPECT_NEAR(given[kPitch], 0, 1e-9);
   EXPECT_NEAR(given[kYaw], 0, 1e-9);
