@@ -9,6 +9,8 @@
 namespace heli::control {
 namespace {
 
+constexpr double kG = kStandardGravity;
+
 double Clamp(double x, double limit) { return std::clamp(x, -limit, limit); }
 
 // Horizontal position and velocity of the estimate carried forward from its image time to
@@ -58,7 +60,6 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
     s.position_model_running = true;
   }
   // The model asks for at most half the tilt authority, leaving the rest to the feedback.
-  constexpr double kG = 9.80665;
   const Eigen::Vector2d rate_demand = LimitNorm(k.position_model_gain * (hold_ne - s.model_p_ne), k.max_speed_mps);
   const Eigen::Vector2d a_model = LimitNorm((rate_demand - s.model_v_ne) / k.position_model_time_constant_s,
                                             0.5 * kG * std::tan(Rad(k.max_tilt_deg)));
@@ -145,7 +146,6 @@ Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInput
     s.v_smoothed_ne = in.nav.v_ne;
     s.smoothing_running = true;
   }
-  constexpr double kG = 9.80665;
   const Eigen::Vector3d a_ned =
       QuatFromEuler321({in.ahrs.psi, in.ahrs.theta, in.ahrs.phi}) * in.imu.f_body + Eigen::Vector3d(0, 0, kG);
   const Eigen::Vector2d v = s.v_smoothed_ne;
@@ -162,7 +162,6 @@ bool Airborne(const PositionHoldState& s) {
 // (attitude hold at the trim attitude plus that).
 Eigen::Vector2d HorizontalAcceleration(const PositionHoldParams& k, const Reference& ref, const ControlInputs& in,
                                        double dt, bool have_position, PositionHoldState& s) {
-  constexpr double kG = 9.80665;
   const double c = std::cos(in.ahrs.psi), sn = std::sin(in.ahrs.psi);
   const double max_tilt = Rad(k.max_tilt_deg);
   const double i_limit = Rad(k.max_integral_tilt_deg) * kG / std::max(k.velocity_integral_gain, 1e-9);
@@ -259,7 +258,6 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
 
   const Eigen::Vector2d accel_fr = HorizontalAcceleration(k, ref, in, dt, have_position, s);
-  constexpr double kG = 9.80665;
   const double max_tilt = Rad(k.max_tilt_deg);
   InnerCommand command;
   command.theta = design.trim_theta + Clamp(-accel_fr.x() / kG, max_tilt);

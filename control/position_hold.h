@@ -15,6 +15,10 @@
 
 namespace heli::control {
 
+/// The gravity the controller assumes (tilt from acceleration, the accelerometers' ground
+/// acceleration) [m/s^2].
+constexpr double kStandardGravity = 9.80665;
+
 /// Gains and limits (control/control.yaml). Control units: normalized stick (-1..1).
 struct PositionHoldParams {
   double position_model_gain{0.8};      ///< the hold point's command model: speed per metre [1/s]

@@ -131,7 +131,7 @@ ControllerModel MakeController(const control::PositionHoldParams& k, const contr
     in.imu.omega_body = Eigen::Vector3d(y[kP], y[kQ], y[kR]);
     // The specific force that, turned by the attitude the AHRS gives, is this acceleration.
     const Eigen::Quaterniond q_body_to_ned = QuatFromEuler321({in.ahrs.psi, in.ahrs.theta, in.ahrs.phi});
-    in.imu.f_body = q_body_to_ned.conjugate() * (Eigen::Vector3d(y[kAn], y[kAe], 0) - Eigen::Vector3d(0, 0, 9.80665));
+    in.imu.f_body = q_body_to_ned.conjugate() * (Eigen::Vector3d(y[kAn], y[kAe], 0) - Eigen::Vector3d(0, 0, control::kStandardGravity));
     in.imu.valid = true;
     return in;
   };
@@ -314,7 +314,10 @@ int MarginsCommand(const MarginsOptions& o) {
   condition.speed_mps = o.speed_kt * 1852.0 / 3600.0;
   const sim::TrimResult trim = sim::TrimFlight(params, rho, condition);
   const PlantModel plant = MakePlant(params, trim, rho);
-  const Rates rates;
+  // The loop's rates as a run has them (hil/defaults.yaml).
+  RunConfig defaults;
+  config::Load(config::Document::Load((std::filesystem::path(DataDir()) / "hil/defaults.yaml").string()), defaults);
+  const Rates& rates = defaults.rates;
   const ControllerModel ctrl = MakeController(gains, DesignPointAt(params, trim, rho), rates);
   // The estimate: processing latency, half a vision cycle (held), half the exposure; the
   // command: half a control cycle (held) and the tick before it acts.
