@@ -12,3 +12,10 @@ rates:
   exposure_ms: 2.0         # each field's exposure time, ending at its frame tick
 metrics:
   settle_s: 5.0            # hold errors are judged from this time on
+  # ADS-33E-PRF hover mission task element (3.11.1): the true position against the hold point
+  # (longitudinal and lateral each, in the held heading's axes), height and heading, from
+  # stabilize_s after each change of the reference; metrics ads33_hover_desired/_adequate.
+  ads33_hover:
+    min_hover_s: 30        # "maintain a stabilized hover for at least 30 s": a shorter one is not judged
+    desired: {position_m: 0.9144, height_m: 0.6096, heading_deg: 5, stabilize_s: 3}     # +-3 ft, +-2 ft
+    adequate: {position_m: 1.8288, height_m: 1.2192, heading_deg: 10, stabilize_s: 8}   # +-6 ft, +-4 ft

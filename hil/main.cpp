@@ -1,6 +1,10 @@
 // heli-hil: the command line of the closed-loop simulator.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,8 +13,11 @@
 #include "core/config.h"
 #include "hil/margins.h"
 #include "hil/metrics.h"
+#include "hil/montecarlo.h"
 #include "hil/plant_tools.h"
 #include "hil/render_tool.h"
+#include "hil/report.h"
+#include "hil/run_tools.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
 #include "hil/step_tool.h"
@@ -37,18 +44,6 @@ struct RunOptions {
   bool quiet{false};
 };
 
-void CheckCriteriaNames(const RunConfig& config, const std::string& file) {
-  std::vector<std::string> problems;
-  const auto& known = heli::hil::KnownMetrics();
-  for (size_t i = 0; i < config.criteria.size(); ++i) {
-    const std::string& name = config.criteria[i].metric;
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      problems.push_back("criteria." + std::to_string(i) + ".metric: unknown metric '" + name + "'");
-    }
-  }
-  heli::config::ThrowIfAny(file, problems);
-}
-
 // A folder may be replaced only if it is absent or a previous run folder: --out must never
 // delete a user's files.
 void CheckReplaceable(const fs::path& out) {
@@ -66,27 +61,56 @@ void WriteFile(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
-void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
-  const heli::hil::StageTimes& t = outcome.times;
-  const std::pair<const char*, double> stages[] = {
+// The wall-clock time per stage: timing.json and the --timing report. Kept out of metrics.json,
+// which is part of the run's bit-identical results.
+std::vector<std::pair<const char*, double>> StageSeconds(const heli::hil::StageTimes& t) {
+  std::vector<std::pair<const char*, double>> stages = {
       {"sensors", t.sensors}, {"render", t.render}, {"vision", t.vision},
       {"control", t.control}, {"dynamics", t.dynamics}, {"telemetry", t.telemetry}};
   double accounted = 0;
+  for (const auto& [name, seconds] : stages) accounted += seconds;
+  stages.emplace_back("other", t.total - accounted);
+  return stages;
+}
+
+std::string TimingJson(const heli::hil::RunOutcome& outcome, double simulated_s) {
+  nlohmann::ordered_json j;
+  j["renderer"] = outcome.gl_renderer;
+  j["stages_s"] = nlohmann::ordered_json::object();
+  for (const auto& [name, seconds] : StageSeconds(outcome.times)) j["stages_s"][name] = seconds;
+  j["total_s"] = outcome.times.total;
+  j["simulated_s"] = simulated_s;
+  j["real_time_factor"] = outcome.times.total > 0 ? simulated_s / outcome.times.total : 0.0;
+  return j.dump(2) + "\n";
+}
+
+void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
+  const double total = outcome.times.total;
   std::printf("timing (%s):\n", outcome.gl_renderer.c_str());
-  for (const auto& [name, seconds] : stages) {
-    std::printf("  %-10s %9.3f s  %5.1f %%\n", name, seconds, 100.0 * seconds / t.total);
-    accounted += seconds;
+  for (const auto& [name, seconds] : StageSeconds(outcome.times)) {
+    std::printf("  %-10s %9.3f s  %5.1f %%\n", name, seconds, 100.0 * seconds / total);
   }
-  std::printf("  %-10s %9.3f s  %5.1f %%\n", "other", t.total - accounted, 100.0 * (t.total - accounted) / t.total);
-  std::printf("  total      %9.3f s for %.1f s simulated: real-time factor %.2f\n", t.total, simulated_s,
-              simulated_s / t.total);
+  std::printf("  total      %9.3f s for %.1f s simulated: real-time factor %.2f\n", total, simulated_s,
+              simulated_s / total);
+}
+
+// On a terminal: simulated time, real-time factor and the time left, redrawn in place.
+heli::hil::ProgressCallback ProgressLine(double duration_s) {
+  return [duration_s, last_wall_s = -1.0](double simulated_s, double wall_s) mutable {
+    if (wall_s - last_wall_s < 0.25 && simulated_s < duration_s) return;
+    last_wall_s = wall_s;
+    const double factor = wall_s > 0 ? simulated_s / wall_s : 0.0;
+    std::fprintf(stderr, "\r\033[K  t %6.1f / %.1f s   %5.2fx real time   %4.0f s left", simulated_s, duration_s,
+                 factor, factor > 0 ? (duration_s - simulated_s) / factor : 0.0);
+    if (simulated_s >= duration_s) std::fprintf(stderr, "\r\033[K");
+  };
 }
 
 int Run(const RunOptions& options) {
   std::vector<std::string> sets = options.sets;
   if (options.seed) sets.insert(sets.begin(), "seed=" + std::to_string(*options.seed));
   const RunConfig config = heli::hil::LoadRunConfig(options.scenario, sets);
-  CheckCriteriaNames(config, options.scenario);
+  heli::hil::CheckCriteriaNames(config.criteria, options.scenario);
 
   const fs::path out =
       options.out.empty() ? fs::path("runs") / fs::path(options.scenario).stem() : heli::hil::OutputFolder(options.out);
@@ -96,27 +120,28 @@ int Run(const RunOptions& options) {
   fs::remove_all(partial);
   fs::create_directories(partial);
   heli::hil::RunOutcome outcome;
+  bool all_pass = true;
   try {
     WriteFile(partial / "config.yaml", heli::hil::ResolvedYaml(config));
-    outcome = heli::hil::RunClosedLoop(config, partial.string());
+    const bool terminal = !options.quiet && isatty(STDERR_FILENO);
+    outcome = heli::hil::RunClosedLoop(config, partial.string(),
+                                       terminal ? ProgressLine(config.duration_s) : heli::hil::ProgressCallback{});
+    const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
+    WriteFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
+    WriteFile(partial / "timing.json", TimingJson(outcome, outcome.metrics.at("simulated_s")));
+    try {
+      heli::hil::WriteReport(partial);
+    } catch (const std::runtime_error& e) {  // the run's records stand without their plots
+      std::fprintf(stderr, "heli-hil: report not drawn: %s\n", e.what());
+    }
+    heli::hil::PrintVerdicts(verdicts, options.quiet);
+    for (const auto& v : verdicts) all_pass = all_pass && v.pass;
   } catch (...) {
     fs::remove_all(partial);
     throw;
   }
-  const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
-  WriteFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
   fs::remove_all(out);
   fs::rename(partial, out);
-
-  bool all_pass = true;
-  for (const auto& v : verdicts) {
-    all_pass = all_pass && v.pass;
-    if (!options.quiet || !v.pass) {
-      std::printf("%s %-34s %12.4f  (%s%s)\n", v.pass ? "PASS" : "FAIL", v.criterion.metric.c_str(), v.value,
-                  v.criterion.max ? ("max " + std::to_string(*v.criterion.max)).c_str() : "",
-                  v.criterion.min ? (" min " + std::to_string(*v.criterion.min)).c_str() : "");
-    }
-  }
   if (options.timing) PrintTiming(outcome, outcome.metrics.at("simulated_s"));
   std::printf("run folder: %s\n", out.string().c_str());
   if (outcome.diverged) {
@@ -128,7 +153,7 @@ int Run(const RunOptions& options) {
 
 // A sweep variant's configuration, loaded as `run` would (ConfigError when bad).
 void ValidateVariant(const std::string& scenario, const std::vector<std::string>& sets) {
-  CheckCriteriaNames(heli::hil::LoadRunConfig(scenario, sets), scenario);
+  heli::hil::CheckCriteriaNames(heli::hil::LoadRunConfig(scenario, sets).criteria, scenario);
 }
 
 std::string SelfExecutable(const char* argv0) {
@@ -161,6 +186,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   scenario_sweep_cmd->add_option("--out", sweep.out, "sweep folder (default: runs/<scenario>_sweep)");
   scenario_sweep_cmd->add_option("--seed", sweep.seed, "scenario seed for every variant (overrides the file's)");
+
+  heli::hil::MonteCarloOptions montecarlo;
+  CLI::App* montecarlo_cmd =
+      app.add_subcommand("montecarlo", "run a scenario with N seeds in parallel; mean, 95th percentile and worst per metric");
+  montecarlo_cmd->add_option("scenario", montecarlo.scenario, "scenario file (YAML)")->required();
+  montecarlo_cmd->add_option("--runs", montecarlo.runs, "number of runs (seeds)")->required();
+  montecarlo_cmd->add_option("--jobs", montecarlo.jobs, "runs at once (default: one per core)")->check(CLI::Range(1, 256));
+  montecarlo_cmd->add_option("--seed", montecarlo.seed, "first seed (default: the scenario's)");
+  montecarlo_cmd->add_option("--out", montecarlo.out, "folder (default: runs/<scenario>_montecarlo)");
+  montecarlo_cmd->add_option("--set", montecarlo.sets, "override a parameter for every run: path=value");
 
   heli::hil::MarginsOptions margins;
   CLI::App* tune_cmd = app.add_subcommand("tune", "tools to tune the control laws");
@@ -213,6 +248,20 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--radiance", render.radiance, "the rendered radiance, before the CCD and frame grabber");
   render_cmd->add_option("--seed", render.seed, "scene and noise seed");
   render_cmd->add_option("--set", render.sets, "override a parameter as for run (e.g. camera.effects.gain=1.5)");
+  heli::hil::CheckOptions check;
+  CLI::App* check_cmd = app.add_subcommand("check", "judge a finished run's criteria again on its metrics.json");
+  check_cmd->add_option("run_dir", check.run_dir, "run folder")->required();
+  check_cmd->add_option("--criteria", check.criteria_from, "take the criteria from this scenario file instead");
+  check_cmd->add_option("--set", check.sets, "override a criterion: criteria.N.max=V");
+  check_cmd->add_flag("--quiet", check.quiet, "print only failed criteria");
+  std::string report_dir;
+  CLI::App* report_cmd = app.add_subcommand("report", "redraw a run folder's plots and index.html");
+  report_cmd->add_option("run_dir", report_dir, "run folder")->required();
+  heli::hil::CompareOptions compare;
+  CLI::App* compare_cmd = app.add_subcommand("compare", "two runs' metrics side by side");
+  compare_cmd->add_option("run_a", compare.run_a, "run folder A")->required();
+  compare_cmd->add_option("run_b", compare.run_b, "run folder B")->required();
+  compare_cmd->add_option("--format", compare.format, "text or csv");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -224,6 +273,12 @@ int main(int argc, char** argv) {
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::hil::TrimSweepCommand(plant_options);
     if (render_cmd->parsed()) return heli::hil::RenderCommand(render);
+    if (montecarlo_cmd->parsed()) {
+      return heli::hil::MonteCarloCommand(montecarlo, SelfExecutable(argv[0]), ValidateVariant);
+    }
+    if (check_cmd->parsed()) return heli::hil::CheckCommand(check);
+    if (report_cmd->parsed()) return heli::hil::ReportCommand(report_dir);
+    if (compare_cmd->parsed()) return heli::hil::CompareCommand(compare);
   } catch (const heli::config::ConfigError& e) {
     std::fprintf(stderr, "heli-hil: bad input:\n");
     for (const std::string& p : e.problems()) std::fprintf(stderr, "  %s\n", p.c_str());

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/config.h"
 #include "core/rotation.h"
 
 namespace heli::hil {
@@ -30,6 +31,12 @@ const std::vector<std::string>& KnownMetrics() {
       "stick_rate_rms_per_s",            "attitude_hold_s",
       "touchdown_speed_mps",             "touchdown_hold_error_m",
       "landed",
+      "horizontal_estimate_error_final_m", "height_estimate_error_final_m",
+      "heading_estimate_error_final_deg", "horizontal_estimate_drift_rate_m_per_min",
+      "reacquisitions",
+      "ads33_hover_desired",             "ads33_hover_adequate",
+      "ads33_hover_judged_s",            "ads33_hover_position_max_m",
+      "ads33_hover_height_max_m",        "ads33_hover_heading_max_deg",
       "vision_cycles",                   "simulated_s",
       "diverged"};
   return names;
@@ -47,7 +54,7 @@ MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
     : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz),
       control_cycle_s_(1.0 / config.rates.control_hz),
       occluders_(config.scene_params.image_occluders), field_width_px_(config.camera.geometry.frame_width_px),
-      field_height_px_(config.camera.geometry.frame_height_px / 2) {
+      field_height_px_(config.camera.geometry.frame_height_px / 2), ads33_(config.metrics.ads33_hover) {
   if (!config.vision.target.enabled) return;
   for (const scenes::FlatObjectParams& o : config.scene_params.objects) {
     if (o.name == "target") target_ = o;
@@ -60,6 +67,7 @@ void MetricsAccumulator::TrackOutage(double t_s, int used) {
       reacquisition_max_s_ = std::max(reacquisition_max_s_, t_s - reacquire_from_s_);
       outage_max_s_ = std::max(outage_max_s_, t_s - outage_start_s_);
       total_covers_ += covered_in_outage_;
+      ++reacquisitions_;
     }
     in_outage_ = false;
     return;
@@ -96,12 +104,55 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
     target_relative_.Add((nav.target.p_ne_from_target - (truth.p_ned - target_ned).head<2>()).norm());
     ++target_fixes_;
   }
-  est_height_.Add(nav.height - (-truth.p_ned.z()));
-  est_heading_deg_.Add(Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi)));
+  last_horizontal_m_ = horizontal_error_m;
+  last_height_m_ = nav.height - (-truth.p_ned.z());
+  last_heading_deg_ = Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi));
+  est_height_.Add(last_height_m_);
+  est_heading_deg_.Add(last_heading_deg_);
+}
+
+void MetricsAccumulator::Tally(const Ads33Box& box, double lon_m, double lat_m, double height_m, double heading_deg,
+                               double cycle_s, Ads33Tally& tally) {
+  tally.judged_s += cycle_s;
+  tally.longest_s = std::max(tally.longest_s, tally.judged_s);
+  tally.position_max_m = std::max({tally.position_max_m, std::abs(lon_m), std::abs(lat_m)});
+  tally.height_max_m = std::max(tally.height_max_m, std::abs(height_m));
+  tally.heading_max_deg = std::max(tally.heading_max_deg, std::abs(heading_deg));
+  tally.inside = tally.inside && std::abs(lon_m) <= box.position_m && std::abs(lat_m) <= box.position_m &&
+                 std::abs(height_m) <= box.height_m && std::abs(heading_deg) <= box.heading_deg;
+}
+
+void MetricsAccumulator::JudgeAds33(double t_s, const TruthState& truth, const control::Reference& ref, bool flying,
+                                    bool at_rest) {
+  // The clock of a stabilized hover starts again when the hold point, height or heading
+  // changes, while the command models still fly to it, and when flight (after a takeoff) begins.
+  const bool same = held_ && held_->north_m == ref.north_m && held_->east_m == ref.east_m &&
+                    held_->height_m == ref.height_m && held_->psi == ref.psi &&
+                    held_->follow_target == ref.follow_target;
+  if (!same || !at_rest || (flying && !was_flying_)) {
+    held_ = ref;
+    held_since_s_ = t_s;
+    ads33_desired_.judged_s = ads33_adequate_.judged_s = 0;
+  }
+  was_flying_ = flying;
+  if (!flying || ref.follow_target) return;  // a point over the ground, held in flight
+  const double since_s = t_s - held_since_s_;
+  const double dn = truth.p_ned.x() - ref.north_m, de = truth.p_ned.y() - ref.east_m;
+  const double lon_m = std::cos(ref.psi) * dn + std::sin(ref.psi) * de;
+  const double lat_m = -std::sin(ref.psi) * dn + std::cos(ref.psi) * de;
+  const double height_m = -truth.p_ned.z() - ref.height_m;
+  const double heading_deg = Deg(WrapPi(Euler321FromQuat(truth.q_body_to_ned).psi - ref.psi));
+  if (since_s >= ads33_.desired.stabilize_s) {
+    Tally(ads33_.desired, lon_m, lat_m, height_m, heading_deg, control_cycle_s_, ads33_desired_);
+  }
+  if (since_s >= ads33_.adequate.stabilize_s) {
+    Tally(ads33_.adequate, lon_m, lat_m, height_m, heading_deg, control_cycle_s_, ads33_adequate_);
+  }
 }
 
 void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref,
-                                   const Command& command, control::ControlMode mode, control::FlightPhase phase) {
+                                   const Command& command, control::ControlMode mode, control::FlightPhase phase,
+                                   bool commanded_at_rest) {
   const double t_s = SecondsFromUs(t_us);
   // Touchdown: the first skid contact after being airborne, clear of the ground for a second
   // (not a skid's bounce at liftoff); seen a cycle's 20 ms after it at most.
@@ -123,6 +174,7 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   // is not held).
   const bool flying = phase == control::FlightPhase::kFlying;
   const bool airborne = flying || phase == control::FlightPhase::kLanding;
+  JudgeAds33(t_s, truth, ref, flying, commanded_at_rest);
   if (mode == control::ControlMode::kAttitudeHold && airborne && t_s >= settle_s_) attitude_hold_s_ += control_cycle_s_;
   if (ref_psi_ && *ref_psi_ != ref.psi) {
     if (heading_change_s_) heading_settling_max_s_ = std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_);
@@ -157,6 +209,17 @@ double RmsBetween(const std::vector<std::pair<double, double>>& errors, double f
   return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
 }
 
+// The least-squares slope of the errors against time from `from_s` on [per minute].
+double SlopePerMinute(const std::vector<std::pair<double, double>>& errors, double from_s) {
+  double n = 0, st = 0, se = 0, stt = 0, ste = 0;
+  for (const auto& [t, e] : errors) {
+    if (t < from_s) continue;
+    n += 1, st += t, se += e, stt += t * t, ste += t * e;
+  }
+  const double denominator = n * stt - st * st;
+  return n >= 2 && denominator > 0 ? 60.0 * (n * ste - st * se) / denominator : 0.0;
+}
+
 }  // namespace
 
 Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
@@ -167,9 +230,22 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   const double last = RmsBetween(horizontal_errors_, end_s - 60.0, end_s + 1.0);
   m["horizontal_estimate_error_rms_first_60s_m"] = first;
   m["horizontal_estimate_error_rms_last_60s_m"] = last;
-  // Never captured, or nothing to compare with: a value no "max" criterion passes.
-  constexpr double kUnmeasured = 1e9;
   m["horizontal_estimate_drift_ratio"] = first > 0 ? last / first : kUnmeasured;
+  m["horizontal_estimate_drift_rate_m_per_min"] = capture_s_ >= 0 ? SlopePerMinute(horizontal_errors_, from_s) : kUnmeasured;
+  m["horizontal_estimate_error_final_m"] = cycles_ ? last_horizontal_m_ : kUnmeasured;
+  m["height_estimate_error_final_m"] = cycles_ ? std::abs(last_height_m_) : kUnmeasured;
+  m["heading_estimate_error_final_deg"] = cycles_ ? std::abs(last_heading_deg_) : kUnmeasured;
+  // ADS-33E verdicts: 1 met, 0 not met, -1 not judged (no stabilized hover of min_hover_s).
+  auto verdict = [&](const Ads33Tally& tally) {
+    return tally.longest_s + 1e-9 < ads33_.min_hover_s ? -1.0 : tally.inside ? 1.0 : 0.0;
+  };
+  m["ads33_hover_desired"] = verdict(ads33_desired_);
+  m["ads33_hover_adequate"] = verdict(ads33_adequate_);
+  m["ads33_hover_judged_s"] = ads33_desired_.longest_s;
+  const bool judged = ads33_desired_.longest_s > 0;
+  m["ads33_hover_position_max_m"] = judged ? ads33_desired_.position_max_m : kUnmeasured;
+  m["ads33_hover_height_max_m"] = judged ? ads33_desired_.height_max_m : kUnmeasured;
+  m["ads33_hover_heading_max_deg"] = judged ? ads33_desired_.heading_max_deg : kUnmeasured;
   m["horizontal_estimate_error_rms_m"] = est_horizontal_.Rms();
   m["horizontal_estimate_error_max_m"] = est_horizontal_.max;
   m["horizontal_estimate_error_max_not_lost_m"] = est_horizontal_not_lost_.max;
@@ -204,6 +280,7 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["heading_settling_time_s"] =
       heading_change_s_ ? std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_) : 0.0;
   m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);
+  m["reacquisitions"] = reacquisitions_;
   m["target_relative_error_rms_m"] = target_fixes_ ? target_relative_.Rms() : kUnmeasured;
   m["target_relative_error_max_m"] = target_fixes_ ? target_relative_.max : kUnmeasured;
   m["target_hold_error_rms_m"] = target_hold_.n ? target_hold_.Rms() : kUnmeasured;
@@ -213,6 +290,18 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["simulated_s"] = SecondsFromUs(end_us);
   m["diverged"] = diverged ? 1.0 : 0.0;
   return m;
+}
+
+void CheckCriteriaNames(const std::vector<Criterion>& criteria, const std::string& file) {
+  std::vector<std::string> problems;
+  const auto& known = KnownMetrics();
+  for (size_t i = 0; i < criteria.size(); ++i) {
+    const std::string& name = criteria[i].metric;
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      problems.push_back("criteria." + std::to_string(i) + ".metric: unknown metric '" + name + "'");
+    }
+  }
+  config::ThrowIfAny(file, problems);
 }
 
 std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics& metrics) {

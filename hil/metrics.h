@@ -14,6 +14,10 @@
 
 namespace heli::hil {
 
+/// The value of a metric that was never measured (never captured, nothing to compare with):
+/// one no "max" criterion passes.
+inline constexpr double kUnmeasured = 1e9;
+
 /// Metric name -> value, as written to metrics.json.
 using Metrics = std::map<std::string, double>;
 
@@ -27,14 +31,26 @@ class MetricsAccumulator {
 
   /// A vision cycle's estimate beside the truth at the estimate's image time.
   void OnEstimate(const NavEstimate& nav, const TruthState& truth_at_image);
-  /// A controller cycle: the truth beside the reference being held, the command it gave and
-  /// the mode it was in.
+  /// A controller cycle: the truth beside the reference being held, the command it gave, the
+  /// mode it was in and whether its command models have reached the reference (no manoeuvre
+  /// commanded: the ADS-33E hover clock runs).
   void OnControl(TimeUs t_us, const TruthState& truth, const control::Reference& ref, const Command& command = {},
                  control::ControlMode mode = control::ControlMode::kPositionHold,
-                 control::FlightPhase phase = control::FlightPhase::kFlying);
+                 control::FlightPhase phase = control::FlightPhase::kFlying, bool commanded_at_rest = true);
   Metrics Finish(bool diverged, TimeUs end_us) const;
 
  private:
+  /// One ADS-33E hover box: how long it was judged and whether the helicopter stayed in it.
+  struct Ads33Tally {
+    double judged_s{0};   ///< the stabilized hover being judged now
+    double longest_s{0};  ///< the longest one
+    bool inside{true};
+    double position_max_m{0}, height_max_m{0}, heading_max_deg{0};
+  };
+  /// A control cycle against the ADS-33E hover boxes: flying, holding a point over the ground.
+  void JudgeAds33(double t_s, const TruthState& truth, const control::Reference& ref, bool flying, bool at_rest);
+  static void Tally(const Ads33Box& box, double lon_m, double lat_m, double height_m, double heading_deg,
+                    double cycle_s, Ads33Tally& tally);
   struct Stat {
     double sum_sq{0}, max{0};
     long n{0};
@@ -79,6 +95,13 @@ class MetricsAccumulator {
   std::vector<std::pair<double, double>> horizontal_errors_;  ///< (image time [s], error [m]): the drift
   long target_fixes_{0};
   bool covered_in_outage_{false};
+  int reacquisitions_{0};
+  double last_horizontal_m_{0}, last_height_m_{0}, last_heading_deg_{0};  ///< the latest estimate's errors
+  Ads33Hover ads33_;
+  Ads33Tally ads33_desired_, ads33_adequate_;
+  std::optional<control::Reference> held_;  ///< the reference being held, and since when (flying)
+  double held_since_s_{0};
+  bool was_flying_{false};
 };
 
 /// A criterion's verdict.
@@ -88,6 +111,9 @@ struct Verdict {
   bool found{false};
   bool pass{false};
 };
+
+/// ConfigError naming `file` and each criterion whose metric is not one of KnownMetrics().
+void CheckCriteriaNames(const std::vector<Criterion>& criteria, const std::string& file);
 
 /// Judges every criterion against the metrics.
 std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics& metrics);

@@ -37,6 +37,20 @@ struct Range {
   }
 };
 
+// The series' labels in one row above the plot area, ending at `right_px`: never over the data.
+void DrawLegend(cv::Mat& canvas, const Chart& chart, int right_px, int baseline_px) {
+  int x = right_px;
+  for (size_t i = chart.series.size(); i-- > 0;) {
+    int text_baseline = 0;
+    const cv::Size text = cv::getTextSize(chart.series[i].label, kFont, kFontScale, 1, &text_baseline);
+    x -= text.width + 30;
+    const cv::Point start(x, baseline_px - 4);
+    cv::line(canvas, start, start + cv::Point(22, 0), kColors[i % std::size(kColors)], 2, cv::LINE_AA);
+    cv::putText(canvas, chart.series[i].label, {x + 26, baseline_px}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
+    x -= 12;
+  }
+}
+
 void DrawChart(cv::Mat& canvas, const cv::Rect& panel, const Chart& chart) {
   Range rx, ry;
   for (const Series& s : chart.series) {
@@ -72,10 +86,8 @@ void DrawChart(cv::Mat& canvas, const cv::Rect& panel, const Chart& chart) {
       if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) points.emplace_back(px(s.x[k]), py(s.y[k]));
     }
     if (points.size() > 1) cv::polylines(canvas, points, false, color, 2, cv::LINE_AA);
-    const cv::Point legend(area.x + area.width - 170, area.y + 18 + 18 * static_cast<int>(i));
-    cv::line(canvas, legend, legend + cv::Point(24, 0), color, 2, cv::LINE_AA);
-    cv::putText(canvas, s.label, legend + cv::Point(30, 5), kFont, kFontScale, kInk, 1, cv::LINE_AA);
   }
+  DrawLegend(canvas, chart, area.x + area.width, panel.y + 15);
 }
 
 }  // namespace

@@ -64,9 +64,30 @@ std::vector<std::string> Criterion::Validate() const {
   return p.Take();
 }
 
+std::vector<std::string> Ads33Box::Validate() const {
+  config::Problems p;
+  p.Require(position_m > 0, "position_m", "must be > 0");
+  p.Require(height_m > 0, "height_m", "must be > 0");
+  p.Require(heading_deg > 0 && heading_deg < 180, "heading_deg", "must be in (0, 180) deg");
+  p.Require(stabilize_s >= 0, "stabilize_s", "must be >= 0");
+  return p.Take();
+}
+
+std::vector<std::string> Ads33Hover::Validate() const {
+  config::Problems p;
+  p.Require(min_hover_s > 0, "min_hover_s", "must be > 0");
+  p.Nest("desired", desired.Validate());
+  p.Nest("adequate", adequate.Validate());
+  const bool nested = adequate.position_m >= desired.position_m && adequate.height_m >= desired.height_m &&
+                      adequate.heading_deg >= desired.heading_deg && adequate.stabilize_s >= desired.stabilize_s;
+  p.Require(nested, "adequate", "must be at least as wide and as slow as desired");
+  return p.Take();
+}
+
 std::vector<std::string> MetricsParams::Validate() const {
   config::Problems p;
   p.Require(settle_s >= 0, "settle_s", "must be >= 0");
+  p.Nest("ads33_hover", ads33_hover.Validate());
   return p.Take();
 }
 

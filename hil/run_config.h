@@ -82,12 +82,38 @@ struct Criterion {
   std::vector<std::string> Validate() const;
 };
 
+/// One of ADS-33E-PRF's hover performance boxes: the true deviation from the hold point
+/// (longitudinal and lateral each, in the held heading's axes), height and heading, judged
+/// from `stabilize_s` after each change of the reference.
+struct Ads33Box {
+  double position_m{0.9144}, height_m{0.6096}, heading_deg{5.0}, stabilize_s{3.0};
+
+  template <class V>
+  void Visit(V& v) {
+    v("position_m", position_m); v("height_m", height_m); v("heading_deg", heading_deg);
+    v("stabilize_s", stabilize_s);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+/// The ADS-33E-PRF hover mission task element's desired and adequate performance.
+struct Ads33Hover {
+  double min_hover_s{30.0};  ///< a stabilized hover shorter than this is not judged
+  Ads33Box desired;
+  Ads33Box adequate{1.8288, 1.2192, 10.0, 8.0};
+
+  template <class V>
+  void Visit(V& v) { v("min_hover_s", min_hover_s); v("desired", desired); v("adequate", adequate); }
+  std::vector<std::string> Validate() const;
+};
+
 /// How metrics are windowed.
 struct MetricsParams {
   double settle_s{5.0};  ///< hold errors are judged from this time on
+  Ads33Hover ads33_hover;
 
   template <class V>
-  void Visit(V& v) { v("settle_s", settle_s); }
+  void Visit(V& v) { v("settle_s", settle_s); v("ads33_hover", ads33_hover); }
   std::vector<std::string> Validate() const;
 };
 

@@ -71,6 +71,16 @@ void ApplyEvent(const Event& e, control::Reference& ref) {
   if (e.land) ref.fly = false;
 }
 
+// Whether the controller's command models have reached the reference: no manoeuvre is being
+// commanded (a new hold point, height or heading flown to).
+bool CommandAtRest(const control::PositionHoldState& s, const control::Reference& ref) {
+  constexpr double kPositionM = 0.01, kHeadingRad = 0.1 * M_PI / 180.0;
+  const bool position = ref.follow_target || !s.position_model_running ||
+                        (s.model_p_ne - Eigen::Vector2d(ref.north_m, ref.east_m)).norm() < kPositionM;
+  return position && std::abs(s.inner.model[control::kHeave] - ref.height_m) < kPositionM &&
+         std::abs(WrapPi(s.inner.model[control::kYaw] - ref.psi)) < kHeadingRad;
+}
+
 scenes::RenderBackend Backend(const std::string& name) {
   return name == "device" ? scenes::RenderBackend::kDevice : scenes::RenderBackend::kSoftware;
 }
@@ -99,6 +109,7 @@ class ClosedLoop {
         telemetry_(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m),
         feature_log_(run_dir + "/features.csv"),
         object_log_(run_dir + "/objects.csv"),
+        event_log_(run_dir + "/events.csv"),
         events_(c.events),
         command_(plant_.InitialCommand()) {
     outcome.gl_renderer = renderer_->gl_renderer();
@@ -129,6 +140,7 @@ class ClosedLoop {
     telemetry_.Flush();
     feature_log_.Flush();
     object_log_.Flush();
+    event_log_.Flush();
   }
   Metrics Finish(bool diverged, TimeUs end_us) const { return metrics_.Finish(diverged, end_us); }
 
@@ -139,6 +151,7 @@ class ClosedLoop {
     control::Reference reference = onboard_.reference();
     bool changed = false;
     while (next_event_ < events_.size() && UsFromSeconds(events_[next_event_].at_s) <= t_us) {
+      event_log_.Write(t_us, events_[next_event_]);
       ApplyEvent(events_[next_event_++], reference);
       changed = true;
     }
@@ -202,9 +215,11 @@ class ClosedLoop {
     const control::Reference& ref = onboard_.reference();
     const control::PositionHoldState& control_state = onboard_.control_state();
     metrics_.OnControl(t_us, truth, ref, next, control_state.mode,
-                       control_state.phase.value_or(control::FlightPhase::kFlying));
+                       control_state.phase.value_or(control::FlightPhase::kFlying), CommandAtRest(control_state, ref));
     StageTimer timer(times_.telemetry);
-    telemetry_.Write({t_us, truth, onboard_.estimate(), next, last_altimeter_, last_ahrs_, &onboard_.control_state()});
+    const NavEstimate& nav = onboard_.estimate();
+    telemetry_.Write({t_us, truth, nav, history_.At(nav.t_us), next, last_altimeter_, last_ahrs_,
+                      &onboard_.control_state()});
     return next;
   }
 
@@ -226,6 +241,7 @@ class ClosedLoop {
   TelemetryWriter telemetry_;
   FeatureLogWriter feature_log_;
   ObjectLogWriter object_log_;
+  EventLogWriter event_log_;
   TruthHistory history_;
   std::vector<Event> events_;
   size_t next_event_{0};
@@ -237,14 +253,20 @@ class ClosedLoop {
 
 }  // namespace
 
-RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir) {
+RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const ProgressCallback& progress) {
   cv::setNumThreads(1);  // bit-exact results whatever the machine's core count
   RunOutcome outcome;
   ClosedLoop loop(config, run_dir, outcome);
   const auto wall_start = Clock::now();
   long k = 0;
   try {
-    for (; k < loop.Ticks(); ++k) loop.Tick(k);
+    const long ticks_per_second = UsFromSeconds(1.0) / loop.TickUs();
+    for (; k < loop.Ticks(); ++k) {
+      loop.Tick(k);
+      if (progress && (k + 1) % ticks_per_second == 0) {
+        progress(SecondsFromUs((k + 1) * loop.TickUs()), std::chrono::duration<double>(Clock::now() - wall_start).count());
+      }
+    }
   } catch (const sim::DivergenceError& e) {
     outcome.diverged = true;
     outcome.divergence = e.what();

@@ -2,6 +2,7 @@
 // The organizer: owns time, runs the stages in DESIGN.md's fixed order at their rates
 // (events -> sensors -> render -> vision -> control -> actuators -> dynamics), applies
 // scenario events, records telemetry and computes metrics.
+#include <functional>
 #include <string>
 
 #include "core/signals.h"
@@ -26,8 +27,12 @@ struct RunOutcome {
   std::string gl_renderer;
 };
 
+/// Called every simulated second with the simulated and the wall-clock time so far (for a
+/// progress line; it cannot change the run).
+using ProgressCallback = std::function<void(double simulated_s, double wall_s)>;
+
 /// Runs the closed loop, streaming telemetry.csv into `run_dir` (which must exist).
-RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir);
+RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const ProgressCallback& progress = {});
 
 /// The camera's pose for the helicopter's true pose (the mounting in `camera`).
 CameraPose CameraPoseOf(const TruthState& truth, const CameraGeometry& camera);

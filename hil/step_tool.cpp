@@ -13,6 +13,7 @@
 #include "hil/plot.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
+#include "hil/telemetry.h"
 
 namespace heli::hil {
 namespace {
@@ -24,21 +25,6 @@ constexpr double kDurationS = 30.0;  // long enough to settle
 constexpr double kBand = 0.05;       // settling band, of the step
 
 // The telemetry's columns by name.
-std::map<std::string, std::vector<double>> ReadTelemetry(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
-  std::map<std::string, std::vector<double>> columns;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    for (size_t i = 0; i < names.size() && std::getline(ss, cell, ','); ++i) columns[names[i]].push_back(std::stod(cell));
-  }
-  return columns;
-}
-
 struct Axis {
   const char* true_column;
   const char* estimate_column;
@@ -100,7 +86,7 @@ int StepCommand(const StepOptions& o) {
   try {
     const RunOutcome outcome = RunClosedLoop(config, partial.string());
     if (outcome.diverged) throw std::runtime_error("the loop diverged: " + outcome.divergence);
-    auto columns = ReadTelemetry(partial / "telemetry.csv");
+    auto columns = ReadCsvColumns((partial / "telemetry.csv").string());
     for (const char* c : {"t_s", "est_image_t_s", axis.true_column, axis.estimate_column}) {
       if (columns[c].empty()) throw std::runtime_error(std::string("telemetry.csv: no column ") + c);
     }

@@ -1,6 +1,9 @@
 #include "hil/telemetry.h"
 
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/rotation.h"
@@ -16,7 +19,8 @@ constexpr const char* kHeader =
     "collective,lon_cyclic,lat_cyclic,pedal,radio_range_m,ahrs_phi_deg,ahrs_theta_deg,ahrs_psi_deg,"
     "rotor_speed_true_rad_s,rotor_power_true_kw,"
     "target_status,x_from_target_est_m,y_from_target_est_m,vx_target_est_mps,vy_target_est_mps,"
-    "control_mode,flight_phase,x_model_m,y_model_m,h_model_m,psi_model_deg,phi_model_deg,theta_model_deg\n";
+    "control_mode,flight_phase,x_model_m,y_model_m,h_model_m,psi_model_deg,phi_model_deg,theta_model_deg,"
+    "x_true_at_image_m,y_true_at_image_m,h_true_at_image_m,psi_true_at_image_deg\n";
 
 }  // namespace
 
@@ -28,13 +32,15 @@ TelemetryWriter::TelemetryWriter(const std::string& path, double start_north_m, 
 
 void TelemetryWriter::Write(const TelemetryRow& r) {
   const Euler321 e = Euler321FromQuat(r.truth.q_body_to_ned);
+  const double psi_at_image = Euler321FromQuat(r.truth_at_image.q_body_to_ned).psi;
   static const control::PositionHoldState kNoController;
   const control::PositionHoldState& c = r.control ? *r.control : kNoController;
   char line[1024];
   const int n = std::snprintf(
       line, sizeof line,
       "%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.6f,%.6f,%.3f,%d,%d,%d,"
-      "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f\n",
+      "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,"
+      "%.6f,%.6f,%.6f,%.5f\n",
       SecondsFromUs(r.t_us), r.truth.p_ned.x() - start_north_m_, r.truth.p_ned.y() - start_east_m_,
       -r.truth.p_ned.z(), Deg(e.psi), Deg(e.theta), Deg(e.phi), r.truth.v_ned.x(), r.truth.v_ned.y(),
       -r.truth.v_ned.z(), r.nav.p_ne.x() - start_north_m_, r.nav.p_ne.y() - start_east_m_, r.nav.height,
@@ -46,7 +52,9 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       r.nav.target.v_target_ne.y(), static_cast<int>(c.mode),
       static_cast<int>(c.phase.value_or(control::FlightPhase::kFlying)), c.model_p_ne.x() - start_north_m_,
       c.model_p_ne.y() - start_east_m_, c.inner.model[control::kHeave], Deg(c.inner.model[control::kYaw]),
-      Deg(c.inner.model[control::kRoll]), Deg(c.inner.model[control::kPitch]));
+      Deg(c.inner.model[control::kRoll]), Deg(c.inner.model[control::kPitch]),
+      r.truth_at_image.p_ned.x() - start_north_m_, r.truth_at_image.p_ned.y() - start_east_m_,
+      -r.truth_at_image.p_ned.z(), Deg(psi_at_image));
   out_.write(line, n);
 }
 
@@ -67,6 +75,38 @@ void FeatureLogWriter::Write(TimeUs image_t_us, const std::vector<vision::Featur
   }
 }
 
+EventLogWriter::EventLogWriter(const std::string& path) : out_(path) {
+  if (!out_) throw std::runtime_error(path + ": cannot open for writing");
+  out_ << "t_s,at_s,what\n";
+}
+
+void EventLogWriter::Write(TimeUs applied_us, const Event& e) {
+  std::string what;
+  auto add = [&what](const char* key, const std::string& value) {
+    what += (what.empty() ? "" : " ") + std::string(key) + "=" + value;
+  };
+  auto number = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  if (e.north_m) add("north_m", number(*e.north_m));
+  if (e.east_m) add("east_m", number(*e.east_m));
+  if (e.altitude_m) add("altitude_m", number(*e.altitude_m));
+  if (e.heading_deg) add("heading_deg", number(*e.heading_deg));
+  if (e.follow_target) add("follow_target", *e.follow_target ? "true" : "false");
+  if (e.offset_from_target_ne_m) {
+    add("offset_from_target_ne_m", "[" + number(e.offset_from_target_ne_m->x()) + " " +
+                                       number(e.offset_from_target_ne_m->y()) + "]");
+  }
+  if (e.takeoff) add("takeoff", "true");
+  if (e.land) add("land", "true");
+  char head[64];
+  const int n = std::snprintf(head, sizeof head, "%.3f,%.3f,", SecondsFromUs(applied_us), e.at_s);
+  out_.write(head, n);
+  out_ << what << "\n";
+}
+
 ObjectLogWriter::ObjectLogWriter(const std::string& path) : out_(path) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   out_ << "image_t_s,parity,name,centre_u_px,centre_v_px,fully_in_view,partly_in_view\n";
@@ -80,6 +120,26 @@ void ObjectLogWriter::Write(TimeUs image_t_us, FieldParity parity, const std::ve
                                 o.fully_in_view ? 1 : 0, o.partly_in_view ? 1 : 0);
     out_.write(line, n);
   }
+}
+
+std::map<std::string, std::vector<double>> ReadCsvColumns(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) throw std::runtime_error(path + ": cannot be read, or has no header");
+  std::vector<std::string> names;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) names.push_back(line);
+  std::map<std::string, std::vector<double>> columns;
+  for (const std::string& n : names) columns[n];
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (size_t i = 0; i < names.size() && std::getline(ss, cell, ','); ++i) {
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      columns[names[i]].push_back(end != cell.c_str() ? v : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  return columns;
 }
 
 }  // namespace heli::hil

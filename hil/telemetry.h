@@ -2,9 +2,12 @@
 // telemetry.csv: one row per controller cycle, units in the column names. x is north and y
 // east of the start point; h is the CG's height above ground.
 #include <fstream>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "control/position_hold.h"
+#include "hil/run_config.h"
 #include "core/signals.h"
 #include "core/truth.h"
 #include "scenes/objects.h"
@@ -17,6 +20,7 @@ struct TelemetryRow {
   TimeUs t_us{0};
   TruthState truth;
   NavEstimate nav;  ///< the latest estimate the controller has
+  TruthState truth_at_image;  ///< the truth at that estimate's image time: what it is judged against
   Command command;
   AltimeterSample altimeter;
   AhrsSample ahrs;
@@ -47,6 +51,17 @@ class FeatureLogWriter {
   std::ofstream out_;
 };
 
+/// events.csv: one row per scenario event, at the tick it was applied, with what it set.
+class EventLogWriter {
+ public:
+  explicit EventLogWriter(const std::string& path);
+  void Write(TimeUs applied_us, const Event& event);
+  void Flush() { out_.flush(); }
+
+ private:
+  std::ofstream out_;
+};
+
 /// objects.csv: per field and scene object, where the object truly is in the image (the
 /// camera model at mid-exposure): the truth for judging what vision reports about it.
 class ObjectLogWriter {
@@ -58,5 +73,9 @@ class ObjectLogWriter {
  private:
   std::ofstream out_;
 };
+
+/// A numeric CSV file (telemetry.csv) by column name; a cell that is not a number reads as NaN.
+/// Throws std::runtime_error when the file cannot be read or has no header.
+std::map<std::string, std::vector<double>> ReadCsvColumns(const std::string& path);
 
 }  // namespace heli::hil

@@ -1,0 +1,242 @@
+#include "hil/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "hil/metrics.h"
+#include "hil/plot.h"
+#include "hil/telemetry.h"
+
+namespace heli::hil {
+namespace {
+
+namespace fs = std::filesystem;
+using Columns = std::map<std::string, std::vector<double>>;
+
+// The telemetry's columns, each checked to be there.
+class Telemetry {
+ public:
+  explicit Telemetry(const fs::path& path) : path_(path), columns_(ReadCsvColumns(path.string())) {}
+  const std::vector<double>& operator[](const std::string& name) const {
+    const auto it = columns_.find(name);
+    if (it == columns_.end()) throw std::runtime_error(path_.string() + ": no column " + name);
+    return it->second;
+  }
+
+ private:
+  fs::path path_;
+  Columns columns_;
+};
+
+// Degrees made continuous across +-180 deg, so that a turn plots as one line.
+std::vector<double> Unwrapped(std::vector<double> deg) {
+  for (size_t i = 1; i < deg.size(); ++i) deg[i] = deg[i - 1] + std::remainder(deg[i] - deg[i - 1], 360.0);
+  return deg;
+}
+
+// The rows that carry a new estimate from the first one that used features on: the telemetry
+// repeats an estimate until the next arrives, and before capture it is the seed, not a
+// measurement.
+std::vector<size_t> EstimateRows(const Telemetry& t) {
+  const std::vector<double>& image_t = t["est_image_t_s"];
+  const std::vector<double>& used = t["features_used"];
+  std::vector<size_t> rows;
+  bool captured = false;
+  for (size_t i = 0; i < image_t.size(); ++i) {
+    captured = captured || used[i] > 0;
+    if (captured && (rows.empty() || image_t[i] != image_t[rows.back()])) rows.push_back(i);
+  }
+  return rows;
+}
+
+std::vector<double> Pick(const std::vector<double>& column, const std::vector<size_t>& rows) {
+  std::vector<double> picked;
+  picked.reserve(rows.size());
+  for (size_t i : rows) picked.push_back(column[i]);
+  return picked;
+}
+
+// One of Figure 5's panels: the truth, the measurement at its image time and the command
+// model the controller asked for.
+Chart MeasuredVsTrue(const Telemetry& t, const std::vector<size_t>& rows, const std::string& title,
+                     const std::string& unit, const std::string& true_column, const std::string& measured_column,
+                     const std::string& measured_label, const std::string& model_column, bool angle) {
+  const std::vector<double>& time = t["t_s"];
+  const bool at_image = measured_column.find("_est_") != std::string::npos;
+  std::vector<double> measured_t = at_image ? Pick(t["est_image_t_s"], rows) : time;
+  std::vector<double> measured = at_image ? Pick(t[measured_column], rows) : t[measured_column];
+  auto shape = [angle](std::vector<double> v) { return angle ? Unwrapped(std::move(v)) : v; };
+  Chart chart{title, "t [s]", unit, {}};
+  chart.series.push_back({"true", time, shape(t[true_column])});
+  chart.series.push_back({measured_label, std::move(measured_t), shape(std::move(measured))});
+  chart.series.push_back({"commanded (model)", time, shape(t[model_column])});
+  return chart;
+}
+
+std::vector<Chart> Figure5(const Telemetry& t) {
+  const std::vector<size_t> rows = EstimateRows(t);
+  return {MeasuredVsTrue(t, rows, "North", "m", "x_true_m", "x_est_m", "measured (vision)", "x_model_m", false),
+          MeasuredVsTrue(t, rows, "East", "m", "y_true_m", "y_est_m", "measured (vision)", "y_model_m", false),
+          MeasuredVsTrue(t, rows, "Height", "m", "h_true_m", "h_est_m", "measured (vision)", "h_model_m", false),
+          MeasuredVsTrue(t, rows, "Heading", "deg", "psi_true_deg", "psi_est_deg", "measured (vision)", "psi_model_deg",
+                         true),
+          MeasuredVsTrue(t, rows, "Roll", "deg", "phi_true_deg", "ahrs_phi_deg", "measured (AHRS)", "phi_model_deg",
+                         false),
+          MeasuredVsTrue(t, rows, "Pitch", "deg", "theta_true_deg", "ahrs_theta_deg", "measured (AHRS)",
+                         "theta_model_deg", false)};
+}
+
+// Each estimate against the truth at its image time, as the metrics judge it.
+std::vector<Chart> EstimateErrors(const Telemetry& t) {
+  const std::vector<size_t> rows = EstimateRows(t);
+  std::vector<double> time, horizontal, height, heading;
+  for (size_t i : rows) {
+    time.push_back(t["est_image_t_s"][i]);
+    horizontal.push_back(std::hypot(t["x_est_m"][i] - t["x_true_at_image_m"][i], t["y_est_m"][i] - t["y_true_at_image_m"][i]));
+    height.push_back(t["h_est_m"][i] - t["h_true_at_image_m"][i]);
+    heading.push_back(std::remainder(t["psi_est_deg"][i] - t["psi_true_at_image_deg"][i], 360.0));
+  }
+  return {{"Horizontal estimate error", "t [s]", "m", {{"|estimate - truth|", time, horizontal}}},
+          {"Height estimate error", "t [s]", "m", {{"estimate - truth", time, height}}},
+          {"Heading estimate error", "t [s]", "deg", {{"estimate - truth", time, heading}}},
+          {"Features",
+           "t [s]",
+           "count",
+           {{"tracked", t["t_s"], t["features_tracked"]}, {"used", t["t_s"], t["features_used"]}}}};
+}
+
+std::string Escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string Number(double v) {
+  if (v >= kUnmeasured) return "not measured";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+nlohmann::json ReadJson(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path.string() + ": cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path.string() + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+std::string CriteriaTable(const nlohmann::json& metrics) {
+  std::string html = "<h2>Criteria</h2>\n<table>\n<tr><th>metric</th><th>bound</th><th>value</th><th>verdict</th></tr>\n";
+  const nlohmann::json criteria = metrics.value("criteria", nlohmann::json::array());
+  for (const auto& c : criteria) {
+    std::string bound;
+    if (c.contains("min")) bound += "&ge; " + Number(c["min"].get<double>());
+    if (c.contains("max")) bound += std::string(bound.empty() ? "" : ", ") + "&le; " + Number(c["max"].get<double>());
+    const bool pass = c.value("pass", false);
+    html += "<tr><td>" + Escaped(c.value("metric", "")) + "</td><td>" + bound + "</td><td>" +
+            Number(c.value("value", 0.0)) + "</td><td class=\"" + (pass ? "pass\">PASS" : "fail\">FAIL") +
+            "</td></tr>\n";
+  }
+  return html + "</table>\n";
+}
+
+std::string Ads33Line(const nlohmann::json& m) {
+  auto verdict = [&](const char* key) {
+    const double v = m.value(key, -1.0);
+    return v > 0 ? std::string("<span class=\"pass\">met</span>")
+                 : v == 0 ? std::string("<span class=\"fail\">not met</span>") : std::string("not judged");
+  };
+  return "<p>ADS-33E hover (true position against the hold point, " + Number(m.value("ads33_hover_judged_s", 0.0)) +
+         " s judged): desired " + verdict("ads33_hover_desired") + ", adequate " + verdict("ads33_hover_adequate") +
+         "; largest deviations " + Number(m.value("ads33_hover_position_max_m", kUnmeasured)) + " m horizontally, " +
+         Number(m.value("ads33_hover_height_max_m", kUnmeasured)) + " m in height, " +
+         Number(m.value("ads33_hover_heading_max_deg", kUnmeasured)) + " deg in heading.</p>\n";
+}
+
+std::string TimingTable(const fs::path& run_dir) {
+  if (!fs::exists(run_dir / "timing.json")) return "";
+  const nlohmann::json t = ReadJson(run_dir / "timing.json");
+  std::string html = "<h2>Time per stage (wall clock, " + Escaped(t.value("renderer", "")) + ")</h2>\n<table>\n";
+  const double total = t.value("total_s", 0.0);
+  const nlohmann::json stages = t.value("stages_s", nlohmann::json::object());
+  for (const auto& [stage, seconds] : stages.items()) {
+    char row[160];
+    std::snprintf(row, sizeof row, "<tr><td>%s</td><td>%.3f s</td><td>%.1f %%</td></tr>\n", stage.c_str(),
+                  seconds.get<double>(), total > 0 ? 100.0 * seconds.get<double>() / total : 0.0);
+    html += row;
+  }
+  char last[200];
+  std::snprintf(last, sizeof last, "<tr><th>total</th><th>%.3f s</th><th>real-time factor %.2f</th></tr>\n", total,
+                t.value("real_time_factor", 0.0));
+  return html + last + "</table>\n";
+}
+
+std::string MetricsTable(const nlohmann::json& m) {
+  std::string html = "<h2>Metrics</h2>\n<table>\n";
+  for (const auto& [name, value] : m.items()) {
+    html += "<tr><td>" + Escaped(name) + "</td><td>" + Number(value.get<double>()) + "</td></tr>\n";
+  }
+  return html + "</table>\n";
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
+  const std::string name = Escaped(run_dir.filename().string());
+  const bool pass = metrics.value("pass", false);
+  std::string html =
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + name +
+      "</title>\n<style>body{font-family:sans-serif;margin:2em;max-width:1300px}table{border-collapse:collapse;"
+      "margin-bottom:1em}td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}.pass{color:#1a7f1a;"
+      "font-weight:bold}.fail{color:#c0141c;font-weight:bold}img{max-width:100%}</style></head><body>\n";
+  html += "<h1>" + name + ": <span class=\"" + (pass ? "pass\">PASS" : "fail\">FAIL") + "</span></h1>\n";
+  html += "<p>Files: <a href=\"config.yaml\">config.yaml</a> (the resolved configuration, itself a scenario), "
+          "<a href=\"telemetry.csv\">telemetry.csv</a>, <a href=\"features.csv\">features.csv</a>, "
+          "<a href=\"events.csv\">events.csv</a>, <a href=\"metrics.json\">metrics.json</a>";
+  if (fs::exists(run_dir / "camera.mp4")) html += ", <a href=\"camera.mp4\">camera.mp4</a>";
+  html += ".</p>\n";
+  const nlohmann::json& m = metrics.at("metrics");
+  html += CriteriaTable(metrics) + Ads33Line(m);
+  html += "<h2>Time histories (the paper's Figure 5)</h2>\n<img src=\"figure5.png\" alt=\"figure 5\">\n";
+  html += "<h2>Estimate errors against the truth at each image's time, and features</h2>\n"
+          "<img src=\"estimate_errors.png\" alt=\"estimate errors\">\n";
+  html += TimingTable(run_dir) + MetricsTable(m);
+  return html + "</body></html>\n";
+}
+
+}  // namespace
+
+nlohmann::json ReadMetricsJson(const fs::path& run_dir) {
+  nlohmann::json j = ReadJson(run_dir / "metrics.json");
+  if (!j.contains("metrics") || !j["metrics"].is_object()) {
+    throw std::runtime_error((run_dir / "metrics.json").string() + ": has no \"metrics\" object");
+  }
+  return j;
+}
+
+void WriteReport(const fs::path& run_dir) {
+  const Telemetry telemetry(run_dir / "telemetry.csv");
+  const nlohmann::json metrics = ReadMetricsJson(run_dir);
+  WritePng(Figure5(telemetry), (run_dir / "figure5.png").string(), 2, 640, 300);
+  WritePng(EstimateErrors(telemetry), (run_dir / "estimate_errors.png").string(), 2, 640, 300);
+  WriteText(run_dir / "index.html", IndexHtml(run_dir, metrics));
+}
+
+}  // namespace heli::hil
