@@ -125,7 +125,10 @@ class ClosedLoop {
     history_.Push(plant_.truth());
     ApplyEvents(t_us);
     Sense(k);
-    if (Due(k, rates_.camera_fields_hz)) Render(k, t_us);
+    if (Due(k, rates_.camera_fields_hz)) {
+      LogObjects(k, t_us);
+      if (FieldSeen(k)) Render(k, t_us);
+    }
     if (Due(k, rates_.vision_hz)) See();
     std::optional<Command> next;
     if (Due(k, rates_.control_hz)) next = Control(t_us);
@@ -146,6 +149,16 @@ class ClosedLoop {
 
  private:
   bool Due(long k, int rate_hz) const { return k % rates_.Ticks(rate_hz) == 0; }
+
+  // Whether the field exposed up to tick k is one a vision cycle takes: it is the latest field
+  // at every vision tick before the next field. The camera delivers every field; one that no
+  // cycle looks at (every other one at 50 fields/s and a 25 Hz vision) is not drawn, which
+  // changes nothing: each field's noise is keyed by its exposure time, not by a running count.
+  bool FieldSeen(long k) const {
+    const long field_ticks = rates_.Ticks(rates_.camera_fields_hz), vision_ticks = rates_.Ticks(rates_.vision_hz);
+    const long next_vision = (k + vision_ticks - 1) / vision_ticks * vision_ticks;
+    return next_vision < k + field_ticks;
+  }
 
   void ApplyEvents(TimeUs t_us) {
     control::Reference reference = onboard_.reference();
@@ -169,25 +182,33 @@ class ClosedLoop {
   // The field exposed over [t - exposure, t] while the camera moves from its pose at the start
   // to its pose at the end (motion blur); fields alternate in parity.
   void Render(long k, TimeUs t_us) {
-    const long field_index = k / rates_.Ticks(rates_.camera_fields_hz);
-    const FieldParity parity = field_index % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
+    const FieldParity parity = ParityOf(k);
     const TimeUs start_us = t_us - exposure_us_;
     const scenes::ExposureMotion motion{CameraPoseOf(history_.At(start_us), c_.camera.geometry),
                                         CameraPoseOf(history_.At(t_us), c_.camera.geometry)};
-    {
-      StageTimer timer(times_.render);  // the camera's effects included: the field program applies them
-      field_ = renderer_->RenderField(motion, parity, start_us, t_us);
+    StageTimer timer(times_.render);  // the camera's effects included: the field program applies them
+    field_ = renderer_->RenderField(motion, parity, start_us, t_us);
+  }
+
+  // Where the scene's objects truly are in every field, drawn or not.
+  void LogObjects(long k, TimeUs t_us) {
+    if (c_.scene_params.objects.empty() && c_.scene_params.boxes.empty()) return;
+    const FieldParity parity = ParityOf(k);
+    const TimeUs mid_us = t_us - exposure_us_ / 2;
+    const FieldIntrinsics intrinsics = MakeFieldIntrinsics(c_.camera.geometry, parity);
+    const CameraPose pose = CameraPoseOf(history_.At(mid_us), c_.camera.geometry);
+    const double mid_s = SecondsFromUs(mid_us);
+    std::vector<scenes::VisibleObject> seen = scenes::VisibleBoxes(c_.scene_params.boxes, intrinsics, pose, mid_s);
+    for (scenes::VisibleObject& v : scenes::VisibleObjects(c_.scene_params.objects, intrinsics, pose, mid_s)) {
+      seen.push_back(std::move(v));
     }
-    if (!c_.scene_params.objects.empty() || !c_.scene_params.boxes.empty()) {
-      const TimeUs mid_us = t_us - exposure_us_ / 2;
-      const FieldIntrinsics k = MakeFieldIntrinsics(c_.camera.geometry, parity);
-      const CameraPose pose = CameraPoseOf(history_.At(mid_us), c_.camera.geometry);
-      std::vector<scenes::VisibleObject> seen = scenes::VisibleBoxes(c_.scene_params.boxes, k, pose, SecondsFromUs(mid_us));
-      for (scenes::VisibleObject& v : scenes::VisibleObjects(c_.scene_params.objects, k, pose, SecondsFromUs(mid_us))) {
-        seen.push_back(std::move(v));
-      }
-      object_log_.Write(mid_us, parity, seen);
-    }
+    object_log_.Write(mid_us, parity, seen);
+  }
+
+  // Fields alternate in parity, the first even.
+  FieldParity ParityOf(long k) const {
+    const long field_index = k / rates_.Ticks(rates_.camera_fields_hz);
+    return field_index % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
   }
 
   // A vision cycle on the latest field; its estimate leaves for the controller with the
