@@ -7,6 +7,7 @@
 
 #include "core/signals.h"
 #include "core/truth.h"
+#include "sim/divergence.h"
 #include "sim/loads.h"
 #include "sim/params.h"
 #include "sim/rotor_system.h"
@@ -29,12 +30,6 @@ struct InitialCondition {
     v("north_m", north_m); v("east_m", east_m); v("on_ground", on_ground);
   }
   std::vector<std::string> Validate() const;
-};
-
-/// The simulation left the modelled envelope (NaN, speed or attitude limits).
-class DivergenceError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 /// Rigid body + rotor system. One Step advances one dynamics tick: the body under the loads of

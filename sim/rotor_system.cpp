@@ -5,11 +5,13 @@
 #include <sundials/sundials_context.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
 #include "core/check.h"
 #include "sim/actuators.h"
+#include "sim/divergence.h"
 
 namespace heli::sim {
 namespace {
@@ -25,6 +27,17 @@ constexpr int kFixedPointAcceleration = 0;  // plain fixed-point iteration (Adam
 
 void CheckFlag(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed, flag " + std::to_string(flag));
+}
+
+// CVODE could not integrate the rotor, servo and engine states across a tick (its error test
+// or corrector failing at the smallest step, or too much work): they have blown up, which is
+// the simulation diverging, not an internal error.
+void CheckIntegration(int flag, double t_s) {
+  if (flag >= 0) return;
+  char* name = CVodeGetReturnFlagName(flag);
+  const std::string reason = name ? name : std::to_string(flag);
+  std::free(name);
+  throw DivergenceError("the rotor system's integration (CVODE) failed at t = " + std::to_string(t_s) + " s: " + reason);
 }
 
 }  // namespace
@@ -160,7 +173,7 @@ void RotorSystem::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4
   }
   CheckFlag(CVodeSetStopTime(s.cvode, t1), "CVodeSetStopTime");
   sunrealtype t_reached = t0;
-  CheckFlag(CVode(s.cvode, t1, s.y, &t_reached, CV_NORMAL), "CVode");
+  CheckIntegration(CVode(s.cvode, t1, s.y, &t_reached, CV_NORMAL), t_reached);
   state_ = RotorSystemState::FromVector(Eigen::Map<const RotorSystemState::Vector>(N_VGetArrayPointer(s.y)));
 }
 

@@ -40,6 +40,23 @@ TEST(ServoTest, SmallStepFollowsTheSecondOrderClosedForm) {
   }
 }
 
+TEST(RotorSystemTest, AFailedIntegrationIsADivergenceNotAnInternalError) {
+  // GIVEN the rotor system in equilibrium and air motion that is not a number (the body's
+  // state having blown up)
+  const PlantParams plant;
+  RotorSystem rotor = ServosAt(plant, Eigen::Vector4d::Zero());
+  AirRelativeMotion air;
+  air.v_air_body = Eigen::Vector3d::Constant(std::nan(""));
+  // THEN CVODE's failure comes back as the simulation's divergence, naming CVODE's reason
+  try {
+    rotor.Advance(0, kDtUs, Eigen::Vector4d::Zero(), air);
+    FAIL() << "no exception";
+  } catch (const DivergenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("CVODE) failed at t = "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("CV_"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ServoTest, LargeStepIsRateLimitedAndStopsAtTheTravelLimit) {
   // GIVEN a full-travel step from -1 to a command beyond +1
   const PlantParams plant;
