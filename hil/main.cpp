@@ -42,6 +42,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   bool timing{false};
   bool quiet{false};
+  bool video{false};
 };
 
 // A folder may be replaced only if it is absent or a previous run folder: --out must never
@@ -124,8 +125,10 @@ int Run(const RunOptions& options) {
   try {
     WriteFile(partial / "config.yaml", heli::hil::ResolvedYaml(config));
     const bool terminal = !options.quiet && isatty(STDERR_FILENO);
-    outcome = heli::hil::RunClosedLoop(config, partial.string(),
-                                       terminal ? ProgressLine(config.duration_s) : heli::hil::ProgressCallback{});
+    heli::hil::LoopOptions loop;
+    if (terminal) loop.progress = ProgressLine(config.duration_s);
+    loop.video = options.video;
+    outcome = heli::hil::RunClosedLoop(config, partial.string(), loop);
     const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
     WriteFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
     WriteFile(partial / "timing.json", TimingJson(outcome, outcome.metrics.at("simulated_s")));
@@ -175,6 +178,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "override a parameter: path=value (e.g. vision.tracking.min_peak=0.7)");
   run_cmd->add_flag("--timing", run.timing, "print time per stage and the real-time factor");
   run_cmd->add_flag("--quiet", run.quiet, "print only failed criteria and the run folder");
+  run_cmd->add_flag("--video", run.video, "camera.mp4: the fields vision took, with its windows and features drawn in");
 
   heli::hil::SweepOptions sweep;
   CLI::App* scenario_sweep_cmd =

@@ -217,6 +217,10 @@ std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
   html += "<h2>Time histories (the paper's Figure 5)</h2>\n<img src=\"figure5.png\" alt=\"figure 5\">\n";
   html += "<h2>Estimate errors against the truth at each image's time, and features</h2>\n"
           "<img src=\"estimate_errors.png\" alt=\"estimate errors\">\n";
+  if (fs::exists(run_dir / "camera.mp4")) {
+    html += "<h2>Camera (the fields vision took: search windows, templates, predictions, shades)</h2>\n"
+            "<video controls src=\"camera.mp4\" width=\"756\"></video>\n";
+  }
   html += TimingTable(run_dir) + MetricsTable(m);
   return html + "</body></html>\n";
 }

@@ -11,6 +11,7 @@
 #include "hil/design_point.h"
 #include "hil/onboard.h"
 #include "hil/telemetry.h"
+#include "hil/video.h"
 #include "scenes/camera_sensor.h"
 #include "scenes/renderer.h"
 #include "sim/atmosphere.h"
@@ -88,7 +89,7 @@ scenes::RenderBackend Backend(const std::string& name) {
 // The loop's stages and state; Tick runs one dynamics tick in DESIGN.md's order.
 class ClosedLoop {
  public:
-  ClosedLoop(const RunConfig& c, const std::string& run_dir, RunOutcome& outcome)
+  ClosedLoop(const RunConfig& c, const std::string& run_dir, bool video, RunOutcome& outcome)
       : c_(c), rates_(c.rates), tick_us_(rates_.TickUs()),
         exposure_us_(UsFromSeconds(rates_.exposure_ms * 1e-3)),
         latency_us_(UsFromSeconds(rates_.vision_latency_ms * 1e-3)),
@@ -113,6 +114,7 @@ class ClosedLoop {
         events_(c.events),
         command_(plant_.InitialCommand()) {
     outcome.gl_renderer = renderer_->gl_renderer();
+    if (video) video_.emplace(run_dir + "/camera.mp4", c);
     std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.at_s < b.at_s; });
   }
 
@@ -214,12 +216,17 @@ class ClosedLoop {
   // A vision cycle on the latest field; its estimate leaves for the controller with the
   // modelled latency and is judged against the truth at its image time.
   void See() {
-    StageTimer timer(times_.vision);
-    NavEstimate nav = onboard_.OnField(field_);
+    NavEstimate nav;
+    {
+      StageTimer timer(times_.vision);
+      nav = onboard_.OnField(field_);
+    }
     nav.available_us = nav.t_us + latency_us_;
+    in_flight_.push_back(nav);
+    StageTimer timer(times_.telemetry);  // the records, the video included
     metrics_.OnEstimate(nav, history_.At(nav.t_us));
     feature_log_.Write(nav.t_us, onboard_.vision().reports());
-    in_flight_.push_back(nav);
+    if (video_) video_->Write(field_, nav, onboard_.vision().reports());
   }
 
   Command Control(TimeUs t_us) {
@@ -263,6 +270,7 @@ class ClosedLoop {
   FeatureLogWriter feature_log_;
   ObjectLogWriter object_log_;
   EventLogWriter event_log_;
+  std::optional<CameraVideoWriter> video_;
   TruthHistory history_;
   std::vector<Event> events_;
   size_t next_event_{0};
@@ -274,10 +282,11 @@ class ClosedLoop {
 
 }  // namespace
 
-RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const ProgressCallback& progress) {
+RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const LoopOptions& options) {
   cv::setNumThreads(1);  // bit-exact results whatever the machine's core count
   RunOutcome outcome;
-  ClosedLoop loop(config, run_dir, outcome);
+  ClosedLoop loop(config, run_dir, options.video, outcome);
+  const ProgressCallback& progress = options.progress;
   const auto wall_start = Clock::now();
   long k = 0;
   try {

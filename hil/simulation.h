@@ -31,8 +31,14 @@ struct RunOutcome {
 /// progress line; it cannot change the run).
 using ProgressCallback = std::function<void(double simulated_s, double wall_s)>;
 
+/// What a run writes besides its results.
+struct LoopOptions {
+  ProgressCallback progress;  ///< none: no progress reports
+  bool video{false};          ///< camera.mp4 (hil/video.h)
+};
+
 /// Runs the closed loop, streaming telemetry.csv into `run_dir` (which must exist).
-RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const ProgressCallback& progress = {});
+RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const LoopOptions& options = {});
 
 /// The camera's pose for the helicopter's true pose (the mounting in `camera`).
 CameraPose CameraPoseOf(const TruthState& truth, const CameraGeometry& camera);
