@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -47,25 +48,49 @@ struct Document::Impl {
   YAML::Node root;
 };
 
+namespace {
+
+YAML::Node ParseYaml(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg});
+  }
+}
+
+// YAML allows no control characters but tab, line feed and carriage return; yaml-cpp would
+// read a binary file as one odd scalar.
+bool IsText(const std::string& text) {
+  return std::none_of(text.begin(), text.end(), [](char c) {
+    const auto byte = static_cast<unsigned char>(c);
+    return (byte < 0x20 && c != '\t' && c != '\n' && c != '\r') || byte == 0x7f;
+  });
+}
+
+}  // namespace
+
 Document Document::Load(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) {
     throw ConfigError({path + ": file not found (expected a YAML file)"});
   }
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
-  return Parse(text.str(), path);
+  if (!IsText(text.str())) throw ConfigError({path + ": (root): not a text file (expected YAML)"});
+  Document doc;
+  doc.impl_ = std::make_shared<Impl>();
+  doc.impl_->name = path;
+  doc.impl_->root = ParseYaml(text.str(), path);
+  // A file with nothing in it (or only comments) is a mistake, not a file of defaults.
+  if (doc.impl_->root.IsNull()) throw ConfigError({path + ": (root): the file is empty (expected a map of keys)"});
+  return doc;
 }
 
 Document Document::Parse(const std::string& text, const std::string& name) {
   Document doc;
   doc.impl_ = std::make_shared<Impl>();
   doc.impl_->name = name;
-  try {
-    doc.impl_->root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError({name + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg});
-  }
+  doc.impl_->root = ParseYaml(text, name);
   if (doc.impl_->root.IsNull()) doc.impl_->root = YAML::Node(YAML::NodeType::Map);
   return doc;
 }
@@ -209,9 +234,19 @@ bool Reader::EnterMap(const char* key) {
 
 void Reader::LeaveMap() {
   Impl::Frame& top = impl_->stack.back();
+  std::set<std::string> seen;
   for (const auto& entry : top.node) {
-    const std::string key = entry.first.as<std::string>();
-    if (!top.used.count(key)) impl_->Problem(JoinPath(top.path, key), "unknown key");
+    if (!entry.first.IsScalar()) {
+      impl_->Problem(top.path, "expected a plain name as a key, got a list, a map or nothing");
+      continue;
+    }
+    const std::string key = entry.first.Scalar();
+    // yaml-cpp keeps both and finds the first: the second would be ignored without a word.
+    if (!seen.insert(key).second) {
+      impl_->Problem(JoinPath(top.path, key), "duplicate key");
+    } else if (!top.used.count(key)) {
+      impl_->Problem(JoinPath(top.path, key), "unknown key");
+    }
   }
   impl_->stack.pop_back();
 }

@@ -1,5 +1,6 @@
 #include "hil/run_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -54,6 +55,9 @@ std::vector<std::string> Event::Validate() const {
   p.Require(!offset_from_target_ne_m || offset_from_target_ne_m->norm() < 50, "offset_from_target_ne_m",
             "must be within 50 m of the target");
   p.Require(!altitude_m || (*altitude_m > 2 && *altitude_m < 500), "altitude_m", "must be in 2..500 m");
+  p.Require(!north_m || std::isfinite(*north_m), "north_m", "must be finite");
+  p.Require(!east_m || std::isfinite(*east_m), "east_m", "must be finite");
+  p.Require(!heading_deg || std::isfinite(*heading_deg), "heading_deg", "must be finite");
   return p.Take();
 }
 
@@ -61,6 +65,9 @@ std::vector<std::string> Criterion::Validate() const {
   config::Problems p;
   p.Require(!metric.empty(), "metric", "must name a metric of metrics.json");
   p.Require(max || min, "(criterion)", "must set max or min");
+  p.Require(!max || std::isfinite(*max), "max", "must be a finite number");
+  p.Require(!min || std::isfinite(*min), "min", "must be a finite number");
+  p.Require(!max || !min || *min <= *max, "min", "must not exceed max (no value could pass)");
   return p.Take();
 }
 
@@ -69,6 +76,41 @@ std::vector<std::string> MetricsParams::Validate() const {
   p.Require(settle_s >= 0, "settle_s", "must be >= 0");
   return p.Take();
 }
+
+namespace {
+
+// The events in the order they happen (as the loop applies them): each takeoff from the
+// ground, each landing from the air, a target to follow there to be seen and followed.
+void CheckEventSequence(const RunConfig& c, config::Problems& p) {
+  const std::vector<Event>& events = c.events;
+  std::vector<size_t> order(events.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&events](size_t a, size_t b) { return events[a].at_s < events[b].at_s; });
+  const bool has_target = std::any_of(c.scene_params.objects.begin(), c.scene_params.objects.end(),
+                                      [](const scenes::FlatObjectParams& o) { return o.name == "target"; });
+  bool flying = !c.initial.on_ground;
+  for (const size_t i : order) {
+    const Event& e = events[i];
+    const std::string key = "events." + std::to_string(i);
+    const bool takeoff = e.takeoff.value_or(false), land = e.land.value_or(false);
+    if (takeoff && !land) {
+      p.Require(!flying, key + ".takeoff",
+                "the helicopter is already flying then (takeoff is from the ground: a start on_ground, or after a land)");
+      flying = true;
+    }
+    if (land && !takeoff) {
+      p.Require(flying, key + ".land",
+                "the helicopter is already on the ground then (land is from the air: a start in the air, or after a takeoff)");
+      flying = false;
+    }
+    if (e.follow_target.value_or(false)) {
+      p.Require(c.vision.target.enabled, key + ".follow_target", "needs vision.target.enabled (moving-target mode)");
+      p.Require(has_target, key + ".follow_target", "the scene has no object named 'target' to follow");
+    }
+  }
+}
+
+}  // namespace
 
 std::vector<std::string> RunConfig::Validate() const {
   config::Problems p;
@@ -87,6 +129,7 @@ std::vector<std::string> RunConfig::Validate() const {
     p.Nest("events." + std::to_string(i), events[i].Validate());
     p.Require(events[i].at_s <= duration_s, "events." + std::to_string(i) + ".at_s", "is after the run's end");
   }
+  CheckEventSequence(*this, p);
   for (size_t i = 0; i < criteria.size(); ++i) p.Nest("criteria." + std::to_string(i), criteria[i].Validate());
   return p.Take();
 }

@@ -27,6 +27,11 @@ heli_tests(hil core sim scenes vision control hil)
 if(TARGET heli_hil_tests)
   target_link_libraries(heli_hil_tests PRIVATE CLI11::CLI11)
   add_dependencies(heli_hil_tests heli-hil)
+  # The bad-input corpus is read when the tests are discovered: a new file there rebuilds the
+  # test, so that it is discovered (tests/bad_input/README.md).
+  file(GLOB_RECURSE bad_input_corpus CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/bad_input/*")
+  set_source_files_properties("${CMAKE_SOURCE_DIR}/tests/hil/bad_input_corpus_test.cpp" PROPERTIES
+                              OBJECT_DEPENDS "${bad_input_corpus}")
 endif()
 
 # The stage boundaries, proved by the compiler: what vision and control must not see fails

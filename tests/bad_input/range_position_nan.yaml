@@ -1,0 +1,5 @@
+# expect: initial.north_m: must be finite
+seed: 1
+duration_s: 1
+scene: ../../scenes/grass.yaml
+initial: {altitude_m: 20, north_m: .nan}

@@ -1,0 +1,3 @@
+# A scene defect: a ground style that does not exist.
+ground:
+  style: gravel

@@ -1,0 +1,6 @@
+# expect: events: expected a list
+seed: 1
+duration_s: 1
+scene: ../../scenes/grass.yaml
+initial: {altitude_m: 20}
+events: {at_s: 0.5, altitude_m: 25}
