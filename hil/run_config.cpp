@@ -98,19 +98,23 @@ std::vector<std::string> MetricsParams::Validate() const {
   return p.Take();
 }
 
+std::vector<size_t> EventOrder(const std::vector<Event>& events) {
+  std::vector<size_t> order(events.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&events](size_t a, size_t b) { return events[a].at_s < events[b].at_s; });
+  return order;
+}
+
 namespace {
 
 // The events in the order they happen (as the loop applies them): each takeoff from the
 // ground, each landing from the air, a target to follow there to be seen and followed.
 void CheckEventSequence(const RunConfig& c, config::Problems& p) {
   const std::vector<Event>& events = c.events;
-  std::vector<size_t> order(events.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&events](size_t a, size_t b) { return events[a].at_s < events[b].at_s; });
   const bool has_target = std::any_of(c.scene_params.objects.begin(), c.scene_params.objects.end(),
                                       [](const scenes::FlatObjectParams& o) { return o.name == "target"; });
   bool flying = !c.initial.on_ground;
-  for (const size_t i : order) {
+  for (const size_t i : EventOrder(events)) {
     const Event& e = events[i];
     const std::string key = "events." + std::to_string(i);
     const bool takeoff = e.takeoff.value_or(false), land = e.land.value_or(false);

@@ -145,6 +145,9 @@ struct RunConfig {
   std::vector<std::string> Validate() const;
 };
 
+/// The events' indices in the order the loop applies them: by time, ties in the file's order.
+std::vector<size_t> EventOrder(const std::vector<Event>& events);
+
 /// Loads a scenario: module defaults, the scenario, `--set` overrides (path=value), the scene
 /// file. Throws config::ConfigError naming the file and key of every problem.
 RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std::string>& overrides);

@@ -82,6 +82,12 @@ bool CommandAtRest(const control::PositionHoldState& s, const control::Reference
          std::abs(WrapPi(s.inner.model[control::kYaw] - ref.psi)) < kHeadingRad;
 }
 
+std::vector<Event> InOrder(const std::vector<Event>& events) {
+  std::vector<Event> ordered;
+  for (size_t i : EventOrder(events)) ordered.push_back(events[i]);
+  return ordered;
+}
+
 scenes::RenderBackend Backend(const std::string& name) {
   return name == "device" ? scenes::RenderBackend::kDevice : scenes::RenderBackend::kSoftware;
 }
@@ -111,11 +117,10 @@ class ClosedLoop {
         feature_log_(run_dir + "/features.csv"),
         object_log_(run_dir + "/objects.csv"),
         event_log_(run_dir + "/events.csv"),
-        events_(c.events),
+        events_(InOrder(c.events)),
         command_(plant_.InitialCommand()) {
     outcome.gl_renderer = renderer_->gl_renderer();
     if (video) video_.emplace(run_dir + "/camera.mp4", c);
-    std::stable_sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.at_s < b.at_s; });
   }
 
   long Ticks() const { return static_cast<long>(UsFromSeconds(c_.duration_s) / tick_us_); }

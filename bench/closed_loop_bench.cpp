@@ -1,0 +1,46 @@
+// The whole loop with the paper's settings (1 kHz dynamics, 50 fields/s at 756x288, 25 Hz
+// vision, 50 Hz control, software EGL) on scenarios/hover.yaml: simulated seconds per wall
+// second (real_time_factor) and each stage's share of the wall time. What `heli-hil run
+// --timing` reports, as a benchmark.
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "hil/run_config.h"
+#include "hil/simulation.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void BM_ClosedLoopHover(benchmark::State& state) {
+  const double duration_s = static_cast<double>(state.range(0));
+  const heli::hil::RunConfig config = heli::hil::LoadRunConfig(
+      std::string(HELI_DATA_DIR) + "/scenarios/hover.yaml", {"duration_s=" + std::to_string(duration_s)});
+  const fs::path dir = fs::temp_directory_path() / ("heli_bench_loop_" + std::to_string(::getpid()));
+  heli::hil::StageTimes sum;
+  std::string renderer;
+  for (auto _ : state) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const heli::hil::RunOutcome outcome = heli::hil::RunClosedLoop(config, dir.string());
+    const heli::hil::StageTimes& t = outcome.times;
+    sum.sensors += t.sensors, sum.render += t.render, sum.vision += t.vision, sum.control += t.control;
+    sum.dynamics += t.dynamics, sum.telemetry += t.telemetry, sum.total += t.total;
+    renderer = outcome.gl_renderer;
+  }
+  fs::remove_all(dir);
+  const double n = static_cast<double>(state.iterations());
+  state.counters["real_time_factor"] = duration_s * n / sum.total;
+  const std::pair<const char*, double> stages[] = {{"render_share", sum.render},   {"vision_share", sum.vision},
+                                                   {"dynamics_share", sum.dynamics}, {"control_share", sum.control},
+                                                   {"sensors_share", sum.sensors}, {"telemetry_share", sum.telemetry}};
+  for (const auto& [name, seconds] : stages) state.counters[name] = seconds / sum.total;
+  state.SetLabel(renderer);
+}
+BENCHMARK(BM_ClosedLoopHover)->Arg(20)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
