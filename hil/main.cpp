@@ -43,6 +43,7 @@ struct RunOptions {
   bool timing{false};
   bool quiet{false};
   bool video{false};
+  bool single_thread{false};
 };
 
 // A folder may be replaced only if it is absent or a previous run folder: --out must never
@@ -63,11 +64,17 @@ void WriteFile(const fs::path& path, const std::string& text) {
 }
 
 // The wall-clock time per stage: timing.json and the --timing report. Kept out of metrics.json,
-// which is part of the run's bit-identical results.
+// which is part of the run's bit-identical results. With render and vision on their own
+// thread, the loop's stages and its wait for vision add up to the total, and the vision
+// thread's two stages are beside them.
 std::vector<std::pair<const char*, double>> StageSeconds(const heli::hil::StageTimes& t) {
   std::vector<std::pair<const char*, double>> stages = {
-      {"sensors", t.sensors}, {"render", t.render}, {"vision", t.vision},
-      {"control", t.control}, {"dynamics", t.dynamics}, {"telemetry", t.telemetry}};
+      {"sensors", t.sensors}, {"control", t.control}, {"dynamics", t.dynamics}, {"telemetry", t.telemetry}};
+  if (t.threaded) {
+    stages.emplace_back("vision_wait", t.vision_wait);
+  } else {
+    stages.insert(stages.begin() + 1, {{"render", t.render}, {"vision", t.vision}});
+  }
   double accounted = 0;
   for (const auto& [name, seconds] : stages) accounted += seconds;
   stages.emplace_back("other", t.total - accounted);
@@ -75,24 +82,31 @@ std::vector<std::pair<const char*, double>> StageSeconds(const heli::hil::StageT
 }
 
 std::string TimingJson(const heli::hil::RunOutcome& outcome, double simulated_s) {
+  const heli::hil::StageTimes& t = outcome.times;
   nlohmann::ordered_json j;
   j["renderer"] = outcome.gl_renderer;
+  j["vision_thread"] = t.threaded;
   j["stages_s"] = nlohmann::ordered_json::object();
-  for (const auto& [name, seconds] : StageSeconds(outcome.times)) j["stages_s"][name] = seconds;
-  j["total_s"] = outcome.times.total;
+  for (const auto& [name, seconds] : StageSeconds(t)) j["stages_s"][name] = seconds;
+  if (t.threaded) j["vision_thread_s"] = {{"render", t.render}, {"vision", t.vision}};
+  j["total_s"] = t.total;
   j["simulated_s"] = simulated_s;
-  j["real_time_factor"] = outcome.times.total > 0 ? simulated_s / outcome.times.total : 0.0;
+  j["real_time_factor"] = t.total > 0 ? simulated_s / t.total : 0.0;
   return j.dump(2) + "\n";
 }
 
 void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
-  const double total = outcome.times.total;
-  std::printf("timing (%s):\n", outcome.gl_renderer.c_str());
-  for (const auto& [name, seconds] : StageSeconds(outcome.times)) {
-    std::printf("  %-10s %9.3f s  %5.1f %%\n", name, seconds, 100.0 * seconds / total);
+  const heli::hil::StageTimes& t = outcome.times;
+  std::printf("timing (%s%s):\n", outcome.gl_renderer.c_str(), t.threaded ? "; render and vision on their own thread" : "");
+  for (const auto& [name, seconds] : StageSeconds(t)) {
+    std::printf("  %-12s %9.3f s  %5.1f %%\n", name, seconds, 100.0 * seconds / t.total);
   }
-  std::printf("  total      %9.3f s for %.1f s simulated: real-time factor %.2f\n", total, simulated_s,
-              simulated_s / total);
+  if (t.threaded) {
+    std::printf("  vision thread: render %.3f s (%.1f %%), vision %.3f s (%.1f %%)\n", t.render,
+                100.0 * t.render / t.total, t.vision, 100.0 * t.vision / t.total);
+  }
+  std::printf("  total        %9.3f s for %.1f s simulated: real-time factor %.2f\n", t.total, simulated_s,
+              simulated_s / t.total);
 }
 
 // On a terminal: simulated time, real-time factor and the time left, redrawn in place.
@@ -128,6 +142,7 @@ int Run(const RunOptions& options) {
     heli::hil::LoopOptions loop;
     if (terminal) loop.progress = ProgressLine(config.duration_s);
     loop.video = options.video;
+    loop.single_thread = options.single_thread;
     outcome = heli::hil::RunClosedLoop(config, partial.string(), loop);
     const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
     WriteFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
@@ -178,6 +193,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "override a parameter: path=value (e.g. vision.tracking.min_peak=0.7)");
   run_cmd->add_flag("--timing", run.timing, "print time per stage and the real-time factor");
   run_cmd->add_flag("--quiet", run.quiet, "print only failed criteria and the run folder");
+  run_cmd->add_flag("--single-thread", run.single_thread,
+                    "render and vision in line with the loop, not on a thread of their own (the same results)");
   run_cmd->add_flag("--video", run.video, "camera.mp4: the fields vision took, with its windows and features drawn in");
 
   heli::hil::SweepOptions sweep;

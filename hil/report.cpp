@@ -166,18 +166,25 @@ std::string Ads33Line(const nlohmann::json& m) {
          Number(m.value("ads33_hover_heading_max_deg", kUnmeasured)) + " deg in heading.</p>\n";
 }
 
+// Rows of stage, seconds and share of the total, each stage's name prefixed.
+std::string StageRows(const nlohmann::json& stages, double total, const std::string& prefix) {
+  std::string html;
+  for (const auto& [stage, seconds] : stages.items()) {
+    char row[200];
+    std::snprintf(row, sizeof row, "<tr><td>%s%s</td><td>%.3f s</td><td>%.1f %%</td></tr>\n", prefix.c_str(),
+                  stage.c_str(), seconds.get<double>(), total > 0 ? 100.0 * seconds.get<double>() / total : 0.0);
+    html += row;
+  }
+  return html;
+}
+
 std::string TimingTable(const fs::path& run_dir) {
   if (!fs::exists(run_dir / "timing.json")) return "";
   const nlohmann::json t = ReadJson(run_dir / "timing.json");
   std::string html = "<h2>Time per stage (wall clock, " + Escaped(t.value("renderer", "")) + ")</h2>\n<table>\n";
   const double total = t.value("total_s", 0.0);
-  const nlohmann::json stages = t.value("stages_s", nlohmann::json::object());
-  for (const auto& [stage, seconds] : stages.items()) {
-    char row[160];
-    std::snprintf(row, sizeof row, "<tr><td>%s</td><td>%.3f s</td><td>%.1f %%</td></tr>\n", stage.c_str(),
-                  seconds.get<double>(), total > 0 ? 100.0 * seconds.get<double>() / total : 0.0);
-    html += row;
-  }
+  html += StageRows(t.value("stages_s", nlohmann::json::object()), total, "");
+  html += StageRows(t.value("vision_thread_s", nlohmann::json::object()), total, "vision thread: ");
   char last[200];
   std::snprintf(last, sizeof last, "<tr><th>total</th><th>%.3f s</th><th>real-time factor %.2f</th></tr>\n", total,
                 t.value("real_time_factor", 0.0));

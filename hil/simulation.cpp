@@ -2,6 +2,10 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <deque>
 #include <memory>
@@ -12,6 +16,7 @@
 #include "hil/onboard.h"
 #include "hil/telemetry.h"
 #include "hil/video.h"
+#include "hil/vision_pipeline.h"
 #include "scenes/camera_sensor.h"
 #include "scenes/renderer.h"
 #include "sim/atmosphere.h"
@@ -72,6 +77,13 @@ void ApplyEvent(const Event& e, control::Reference& ref) {
   if (e.land) ref.fly = false;
 }
 
+// The loop's thread at the lowest priority (Linux: nice is per thread), beside the vision
+// thread and the rasterizer's threads: its dynamics then fill their idle moments instead of
+// taking time slices from them, which would hold up a whole field (llvmpipe waits for its
+// slowest tile). Measured on 2 cores (hover, 60 s): vision in line 5.6x real time; on its own
+// thread, the loop's at normal priority 5.6x, at the lowest 6.0x. Results do not depend on it.
+void GiveWayToVisionThread() { setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19); }
+
 // Whether the controller's command models have reached the reference: no manoeuvre is being
 // commanded (a new hold point, height or heading flown to).
 bool CommandAtRest(const control::PositionHoldState& s, const control::Reference& ref) {
@@ -88,14 +100,10 @@ std::vector<Event> InOrder(const std::vector<Event>& events) {
   return ordered;
 }
 
-scenes::RenderBackend Backend(const std::string& name) {
-  return name == "device" ? scenes::RenderBackend::kDevice : scenes::RenderBackend::kSoftware;
-}
-
 // The loop's stages and state; Tick runs one dynamics tick in DESIGN.md's order.
 class ClosedLoop {
  public:
-  ClosedLoop(const RunConfig& c, const std::string& run_dir, bool video, RunOutcome& outcome)
+  ClosedLoop(const RunConfig& c, const std::string& run_dir, const LoopOptions& options, RunOutcome& outcome)
       : c_(c), rates_(c.rates), tick_us_(rates_.TickUs()),
         exposure_us_(UsFromSeconds(rates_.exposure_ms * 1e-3)),
         latency_us_(UsFromSeconds(rates_.vision_latency_ms * 1e-3)),
@@ -104,11 +112,10 @@ class ClosedLoop {
         imu_(c.plant.imu, c.seed, rates_.imu_hz),
         ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
-        renderer_(scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend),
-                                           c.camera.effects)),
-        // The on-board half is designed around the model's trim at the start and its
-        // linearized control response there.
-        onboard_(c.vision, c.camera.geometry, c.control,
+        vision_(c, !options.single_thread),
+        // The controller is designed around the model's trim at the start and its linearized
+        // control response there.
+        onboard_(c.control,
                  DesignPointAt(c.plant, plant_.trim(),
                                sim::IsaDensity(c.plant.environment.ground_elevation_m + c.initial.altitude_m)),
                  InitialReference(c)),
@@ -119,8 +126,9 @@ class ClosedLoop {
         event_log_(run_dir + "/events.csv"),
         events_(InOrder(c.events)),
         command_(plant_.InitialCommand()) {
-    outcome.gl_renderer = renderer_->gl_renderer();
-    if (video) video_.emplace(run_dir + "/camera.mp4", c);
+    outcome.gl_renderer = vision_.gl_renderer();
+    times_.threaded = !options.single_thread;
+    if (options.video) video_.emplace(run_dir + "/camera.mp4", c);
   }
 
   long Ticks() const { return static_cast<long>(UsFromSeconds(c_.duration_s) / tick_us_); }
@@ -134,9 +142,9 @@ class ClosedLoop {
     Sense(k);
     if (Due(k, rates_.camera_fields_hz)) {
       LogObjects(k, t_us);
-      if (FieldSeen(k)) Render(k, t_us);
+      if (FieldSeen(k)) field_ = FieldAt(k, t_us);
     }
-    if (Due(k, rates_.vision_hz)) See();
+    if (Due(k, rates_.vision_hz)) vision_.Submit(field_, t_us);
     std::optional<Command> next;
     if (Due(k, rates_.control_hz)) next = Control(t_us);
     {
@@ -146,6 +154,12 @@ class ClosedLoop {
     if (next) command_ = *next;  // computed at tick k, acts from tick k + 1
   }
 
+  /// The vision cycles still on their way: recorded as they would have been in line.
+  void Drain() {
+    while (vision_.Pending()) Record(Collect());
+    while (!control_records_.empty()) ApplyControlRecord();
+  }
+
   void Flush() {
     telemetry_.Flush();
     feature_log_.Flush();
@@ -153,6 +167,11 @@ class ClosedLoop {
     event_log_.Flush();
   }
   Metrics Finish(bool diverged, TimeUs end_us) const { return metrics_.Finish(diverged, end_us); }
+  /// The vision thread's own wall time drawing and processing.
+  void AddVisionTimes() {
+    times_.render += vision_.render_s();
+    times_.vision += vision_.vision_s();
+  }
 
  private:
   bool Due(long k, int rate_hz) const { return k % rates_.Ticks(rate_hz) == 0; }
@@ -181,20 +200,28 @@ class ClosedLoop {
   void Sense(long k) {
     StageTimer timer(times_.sensors);
     const TruthState& truth = plant_.truth();
-    if (Due(k, rates_.imu_hz)) onboard_.OnImu(imu_.Sample(truth));
-    if (Due(k, rates_.ahrs_hz)) onboard_.OnAhrs(last_ahrs_ = ahrs_.Sample(truth));
-    if (Due(k, rates_.altimeter_hz)) onboard_.OnAltimeter(last_altimeter_ = altimeter_.Sample(truth));
+    if (Due(k, rates_.imu_hz)) {
+      const ImuSample imu = imu_.Sample(truth);
+      onboard_.OnImu(imu);
+      vision_.OnImu(imu);
+    }
+    if (Due(k, rates_.ahrs_hz)) {
+      last_ahrs_ = ahrs_.Sample(truth);
+      onboard_.OnAhrs(last_ahrs_);
+      vision_.OnAhrs(last_ahrs_);
+    }
+    if (Due(k, rates_.altimeter_hz)) vision_.OnAltimeter(last_altimeter_ = altimeter_.Sample(truth));
   }
 
   // The field exposed over [t - exposure, t] while the camera moves from its pose at the start
-  // to its pose at the end (motion blur); fields alternate in parity.
-  void Render(long k, TimeUs t_us) {
-    const FieldParity parity = ParityOf(k);
+  // to its pose at the end (motion blur); fields alternate in parity. Drawn (the camera's
+  // effects included: the field program applies them) with the vision cycle that takes it.
+  FieldJob FieldAt(long k, TimeUs t_us) const {
     const TimeUs start_us = t_us - exposure_us_;
-    const scenes::ExposureMotion motion{CameraPoseOf(history_.At(start_us), c_.camera.geometry),
-                                        CameraPoseOf(history_.At(t_us), c_.camera.geometry)};
-    StageTimer timer(times_.render);  // the camera's effects included: the field program applies them
-    field_ = renderer_->RenderField(motion, parity, start_us, t_us);
+    return {t_us,
+            {CameraPoseOf(history_.At(start_us), c_.camera.geometry), CameraPoseOf(history_.At(t_us), c_.camera.geometry)},
+            ParityOf(k),
+            start_us};
   }
 
   // Where the scene's objects truly are in every field, drawn or not.
@@ -218,23 +245,45 @@ class ClosedLoop {
     return field_index % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
   }
 
-  // A vision cycle on the latest field; its estimate leaves for the controller with the
-  // modelled latency and is judged against the truth at its image time.
-  void See() {
-    NavEstimate nav;
-    {
-      StageTimer timer(times_.vision);
-      nav = onboard_.OnField(field_);
-    }
-    nav.available_us = nav.t_us + latency_us_;
-    in_flight_.push_back(nav);
+  // A control cycle's metrics inputs.
+  struct ControlRecord {
+    TimeUs t_us;
+    TruthState truth;
+    control::Reference ref;
+    Command command;
+    control::ControlMode mode;
+    control::FlightPhase phase;
+    bool at_rest;
+  };
+  void ApplyControlRecord() {
+    const ControlRecord& c = control_records_.front();
+    metrics_.OnControl(c.t_us, c.truth, c.ref, c.command, c.mode, c.phase, c.at_rest);
+    control_records_.pop_front();
+  }
+
+  VisionResult Collect() {
+    StageTimer timer(times_.vision_wait);
+    return vision_.Collect();
+  }
+
+  // A vision cycle's estimate leaves for the controller with the modelled latency and is
+  // judged against the truth at its image time.
+  void Record(VisionResult r) {
+    r.nav.available_us = r.nav.t_us + latency_us_;
+    in_flight_.push_back(r.nav);
     StageTimer timer(times_.telemetry);  // the records, the video included
-    metrics_.OnEstimate(nav, history_.At(nav.t_us));
-    feature_log_.Write(nav.t_us, onboard_.vision().reports());
-    if (video_) video_->Write(field_, nav, onboard_.vision().reports());
+    // The metrics take their inputs in the loop's order: the control cycles before this vision
+    // cycle first.
+    while (!control_records_.empty() && control_records_.front().t_us < r.cycle_us) ApplyControlRecord();
+    metrics_.OnEstimate(r.nav, history_.At(r.nav.t_us));
+    feature_log_.Write(r.nav.t_us, r.reports);
+    if (video_) video_->Write(r.field, r.nav, r.reports);
   }
 
   Command Control(TimeUs t_us) {
+    // A vision cycle is collected once its estimate could be due: it cannot be before its
+    // exposure started plus the latency. Until then it is drawn and processed beside the loop.
+    while (vision_.Pending() && vision_.OldestExposureStartUs() + latency_us_ <= t_us) Record(Collect());
     Command next;
     {
       StageTimer timer(times_.control);
@@ -247,8 +296,11 @@ class ClosedLoop {
     const TruthState& truth = plant_.truth();
     const control::Reference& ref = onboard_.reference();
     const control::PositionHoldState& control_state = onboard_.control_state();
-    metrics_.OnControl(t_us, truth, ref, next, control_state.mode,
-                       control_state.phase.value_or(control::FlightPhase::kFlying), CommandAtRest(control_state, ref));
+    control_records_.push_back({t_us, truth, ref, next, control_state.mode,
+                                control_state.phase.value_or(control::FlightPhase::kFlying),
+                                CommandAtRest(control_state, ref)});
+    // Held while an earlier vision cycle is still on its way.
+    if (!vision_.Pending()) ApplyControlRecord();
     StageTimer timer(times_.telemetry);
     const NavEstimate& nav = onboard_.estimate();
     telemetry_.Write({t_us, truth, nav, history_.At(nav.t_us), next, last_altimeter_, last_ahrs_,
@@ -265,12 +317,13 @@ class ClosedLoop {
   sim::ImuModel imu_;
   sim::AhrsModel ahrs_;
   sim::AltimeterModel altimeter_;
-  std::unique_ptr<scenes::Renderer> renderer_;
-  // The on-board half and the links to it.
+  // The view simulation and the vision sensor beside the loop; the controller and the links to it.
+  VisionPipeline vision_;
   Onboard onboard_;
   std::deque<NavEstimate> in_flight_;  ///< estimates on their way to the controller
   // The organizer's records.
   MetricsAccumulator metrics_;
+  std::deque<ControlRecord> control_records_;  ///< not yet taken by the metrics
   TelemetryWriter telemetry_;
   FeatureLogWriter feature_log_;
   ObjectLogWriter object_log_;
@@ -280,7 +333,7 @@ class ClosedLoop {
   std::vector<Event> events_;
   size_t next_event_{0};
   Command command_;  ///< acting on the current tick
-  Image field_;      ///< the latest field
+  FieldJob field_;  ///< the latest field (drawn when a vision cycle takes it)
   AltimeterSample last_altimeter_;
   AhrsSample last_ahrs_;
 };
@@ -290,7 +343,8 @@ class ClosedLoop {
 RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const LoopOptions& options) {
   cv::setNumThreads(1);  // bit-exact results whatever the machine's core count
   RunOutcome outcome;
-  ClosedLoop loop(config, run_dir, options.video, outcome);
+  ClosedLoop loop(config, run_dir, options, outcome);
+  if (!options.single_thread) GiveWayToVisionThread();
   const ProgressCallback& progress = options.progress;
   const auto wall_start = Clock::now();
   long k = 0;
@@ -306,7 +360,9 @@ RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, co
     outcome.diverged = true;
     outcome.divergence = e.what();
   }
+  loop.Drain();
   loop.Flush();
+  loop.AddVisionTimes();
   outcome.times.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
   outcome.metrics = loop.Finish(outcome.diverged, k * loop.TickUs());
   return outcome;

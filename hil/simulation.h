@@ -15,7 +15,9 @@ namespace heli::hil {
 /// Wall-clock time spent per stage [s] (for --timing; never part of results).
 struct StageTimes {
   double sensors{0}, render{0}, vision{0}, control{0}, dynamics{0}, telemetry{0};
+  double vision_wait{0};  ///< the loop waiting for a vision cycle (threaded)
   double total{0};
+  bool threaded{false};   ///< render and vision ran on their own thread, beside the others
 };
 
 /// How a run ended.
@@ -35,6 +37,7 @@ using ProgressCallback = std::function<void(double simulated_s, double wall_s)>;
 struct LoopOptions {
   ProgressCallback progress;  ///< none: no progress reports
   bool video{false};          ///< camera.mp4 (hil/video.h)
+  bool single_thread{false};  ///< render and vision in line with the loop (the same bits, slower)
 };
 
 /// Runs the closed loop, streaming telemetry.csv into `run_dir` (which must exist).

@@ -29,5 +29,23 @@ TEST(DeterminismTest, SameSeedSameBitsOtherSeedOtherNoise) {
   EXPECT_NE(ta, ReadText(c / "telemetry.csv"));
 }
 
+TEST(DeterminismTest, VisionOnItsOwnThreadGivesTheBitsOfVisionInLine) {
+  // GIVEN the moving-target scenario (a target to acquire and follow, gusts), shortened
+  const auto dir = TempDir("determinism_thread");
+  const std::string scenario = std::string(HELI_SOURCE_DIR) + "/scenarios/moving_target.yaml";
+  // WHEN it runs with render and vision on their own thread, and in line with the loop
+  const auto threaded = dir / "threaded", in_line = dir / "in_line";
+  ASSERT_EQ(RunCli("run " + scenario + " --quiet --set duration_s=6 --out " + threaded.string()).exit_code, 0);
+  ASSERT_EQ(RunCli("run " + scenario + " --quiet --set duration_s=6 --single-thread --out " + in_line.string()).exit_code,
+            0);
+  // THEN every result is the same bytes, the metrics judged while following included
+  for (const char* file : {"telemetry.csv", "features.csv", "objects.csv", "metrics.json", "events.csv"}) {
+    EXPECT_EQ(ReadText(threaded / file), ReadText(in_line / file)) << file;
+  }
+  const std::string metrics = ReadText(threaded / "metrics.json");
+  EXPECT_NE(metrics.find("\"target_hold_error_rms_m\""), std::string::npos);
+  EXPECT_EQ(metrics.find("\"target_hold_error_rms_m\": 1000000000.0"), std::string::npos);  // measured
+}
+
 }  // namespace
 }  // namespace heli::hil

@@ -44,7 +44,8 @@ TEST_F(RunToolsTest, RunFolderHasThePlotsTheIndexTheEventsAndTheTiming) {
   EXPECT_EQ(ReadText(run_ / "events.csv"), "t_s,at_s,what\n1.000,1.000,heading_deg=5\n");
   const auto timing = nlohmann::json::parse(ReadText(run_ / "timing.json"));
   EXPECT_GT(timing["real_time_factor"].get<double>(), 0.0);
-  EXPECT_GT(timing["stages_s"]["render"].get<double>(), 0.0);
+  EXPECT_GT(timing["vision_thread_s"]["render"].get<double>(), 0.0);
+  EXPECT_GT(timing["stages_s"]["dynamics"].get<double>(), 0.0);
 }
 
 TEST_F(RunToolsTest, ReportRedrawsTheSamePlots) {

@@ -251,6 +251,22 @@ TEST_F(RendererTest, TwoInstancesRenderIdentically) {
   EXPECT_TRUE(a2.pixels == b2.pixels);
 }
 
+TEST_F(RendererTest, AFieldIsTheSameWhetherTheOnesBeforeItWereDrawnOrNot) {
+  // GIVEN two renderers with the CCD's noise, one drawing a field before the one both draw
+  const CameraEffects effects;
+  auto every = Renderer::Create(scene_, geometry_, kSeed, RenderBackend::kSoftware, effects);
+  auto skipping = Renderer::Create(scene_, geometry_, kSeed, RenderBackend::kSoftware, effects);
+  const Image before = every->RenderField(kDown20m, FieldParity::kEven, 18000, 20000);
+  const Image a = every->RenderField(kDown20m, FieldParity::kOdd, 38000, 40000);
+  const Image b = skipping->RenderField(kDown20m, FieldParity::kOdd, 38000, 40000);
+  // THEN it is the same bits (the loop leaves out fields no vision cycle takes), while the
+  // noise of another exposure time is other noise
+  EXPECT_TRUE(a.pixels == b.pixels);
+  const Image later = skipping->RenderField(kDown20m, FieldParity::kOdd, 78000, 80000);
+  EXPECT_FALSE(later.pixels == a.pixels);
+  EXPECT_FALSE(before.pixels.empty());
+}
+
 std::string SelfExecutable() {
   char path[4096] = {};
   const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);

@@ -1,0 +1,137 @@
+#include "hil/vision_pipeline.h"
+
+#include <opencv2/core/utility.hpp>
+
+#include <chrono>
+
+namespace heli::hil {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+scenes::RenderBackend Backend(const std::string& name) {
+  return name == "device" ? scenes::RenderBackend::kDevice : scenes::RenderBackend::kSoftware;
+}
+
+std::unique_ptr<scenes::Renderer> MakeRenderer(const RunConfig& c) {
+  return scenes::Renderer::Create(c.scene_params, c.camera.geometry, c.seed, Backend(c.render_backend),
+                                  c.camera.effects);
+}
+
+}  // namespace
+
+VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded)
+    : config_(c),
+      vision_(std::make_unique<vision::VisionSensor>(c.vision, c.camera.geometry,
+                                                     Eigen::Vector2d(c.initial.north_m, c.initial.east_m))),
+      threaded_(threaded) {
+  if (!threaded_) {
+    renderer_ = MakeRenderer(c);
+    gl_renderer_ = renderer_->gl_renderer();
+    return;
+  }
+  // The GL context is current on the thread that made it: the worker makes the renderer, and
+  // the loop waits until it has (or has failed to).
+  worker_ = std::thread([this] { WorkerLoop(); });
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return started_ || failure_; });
+  if (failure_) {
+    lock.unlock();
+    worker_.join();
+    std::rethrow_exception(failure_);
+  }
+}
+
+VisionPipeline::~VisionPipeline() {
+  if (!worker_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
+  worker_.join();
+}
+
+void VisionPipeline::Submit(const FieldJob& job, TimeUs cycle_us) {
+  Work work{job, cycle_us, std::move(pending_)};
+  pending_.clear();
+  exposure_starts_us_.push_back(job.exposure_start_us);
+  if (!threaded_) {
+    done_.push_back(Process(work));
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    work_.push_back(std::move(work));
+  }
+  changed_.notify_all();
+}
+
+VisionResult VisionPipeline::Collect() {
+  VisionResult result;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return !done_.empty() || failure_; });
+    if (done_.empty()) std::rethrow_exception(failure_);
+    result = std::move(done_.front());
+    done_.pop_front();
+  }
+  exposure_starts_us_.pop_front();
+  return result;
+}
+
+VisionResult VisionPipeline::Process(const Work& w) {
+  VisionResult r;
+  r.cycle_us = w.cycle_us;
+  const auto render_start = Clock::now();
+  r.field = renderer_->RenderField(w.job.motion, w.job.parity, w.job.exposure_start_us, w.job.tick_us);
+  render_s_ += SecondsSince(render_start);
+  const auto vision_start = Clock::now();
+  for (const Sample& s : w.samples) {
+    if (const auto* imu = std::get_if<ImuSample>(&s)) vision_->OnImu(*imu);
+    else if (const auto* ahrs = std::get_if<AhrsSample>(&s)) vision_->OnAhrs(*ahrs);
+    else vision_->OnAltimeter(std::get<AltimeterSample>(s));
+  }
+  r.nav = vision_->ProcessField(r.field);
+  r.reports = vision_->reports();
+  vision_s_ += SecondsSince(vision_start);
+  return r;
+}
+
+void VisionPipeline::WorkerLoop() {
+  cv::setNumThreads(1);  // as the loop's thread: bit-exact whatever the core count
+  try {
+    renderer_ = MakeRenderer(config_);
+    gl_renderer_ = renderer_->gl_renderer();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      started_ = true;
+    }
+    changed_.notify_all();
+    while (true) {
+      Work work;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        changed_.wait(lock, [this] { return stop_ || !work_.empty(); });
+        if (stop_) break;  // the loop ended: what is left is not wanted
+        work = std::move(work_.front());
+        work_.pop_front();
+      }
+      VisionResult result = Process(work);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        done_.push_back(std::move(result));
+      }
+      changed_.notify_all();
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    failure_ = std::current_exception();
+  }
+  changed_.notify_all();
+  renderer_.reset();  // its GL context goes with the thread that made it current
+}
+
+}  // namespace heli::hil

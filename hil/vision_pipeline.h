@@ -1,0 +1,97 @@
+#pragma once
+// The camera and the vision sensor, on a worker thread of their own: a field is drawn and
+// processed while the loop runs on, and its estimate is collected when the loop needs it (a
+// processing latency later). The sensor samples the vision sensor gets are queued with each
+// field, so it sees exactly what it would see in line with the loop: the same bits, on one
+// core or two. (The paper's rig had the same split: the view simulation and the vision
+// computer worked beside the helicopter model.)
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+#include "core/signals.h"
+#include "hil/run_config.h"
+#include "scenes/renderer.h"
+#include "vision/vision_sensor.h"
+
+namespace heli::hil {
+
+/// One field to draw and process.
+struct FieldJob {
+  TimeUs tick_us{0};  ///< the loop's tick: the exposure's end
+  scenes::ExposureMotion motion;
+  FieldParity parity{FieldParity::kEven};
+  TimeUs exposure_start_us{0};
+};
+
+/// What a vision cycle gave.
+struct VisionResult {
+  TimeUs cycle_us{0};  ///< the loop's tick the cycle ran at
+  NavEstimate nav;
+  std::vector<vision::FeatureReport> reports;
+  Image field;
+};
+
+class VisionPipeline {
+ public:
+  /// `threaded` false: each job is done at Submit, on the caller's thread. Throws what
+  /// creating the renderer throws (scenes::RenderError for a bad scene).
+  VisionPipeline(const RunConfig& config, bool threaded);
+  ~VisionPipeline();
+  VisionPipeline(const VisionPipeline&) = delete;
+  VisionPipeline& operator=(const VisionPipeline&) = delete;
+
+  /// Sensor samples for the vision sensor, in the loop's order: they reach it before the
+  /// next submitted field is processed.
+  void OnImu(const ImuSample& s) { pending_.emplace_back(s); }
+  void OnAhrs(const AhrsSample& s) { pending_.emplace_back(s); }
+  void OnAltimeter(const AltimeterSample& s) { pending_.emplace_back(s); }
+
+  /// A vision cycle at the loop's tick `cycle_us` on the field `job`.
+  void Submit(const FieldJob& job, TimeUs cycle_us);
+  /// Whether a submitted cycle has not been collected yet, and when the oldest's exposure began.
+  bool Pending() const { return !exposure_starts_us_.empty(); }
+  TimeUs OldestExposureStartUs() const { return exposure_starts_us_.front(); }
+  /// The oldest submitted field's result, waiting for it. Rethrows what the worker threw.
+  VisionResult Collect();
+
+  const std::string& gl_renderer() const { return gl_renderer_; }
+  /// Wall time drawing and processing [s] (the worker's own clock).
+  double render_s() const { return render_s_; }
+  double vision_s() const { return vision_s_; }
+
+ private:
+  using Sample = std::variant<ImuSample, AhrsSample, AltimeterSample>;
+  struct Work {
+    FieldJob job;
+    TimeUs cycle_us{0};
+    std::vector<Sample> samples;
+  };
+  VisionResult Process(const Work& work);
+  void WorkerLoop();
+
+  const RunConfig& config_;
+  std::unique_ptr<scenes::Renderer> renderer_;  ///< made and used on the worker's thread only
+  std::unique_ptr<vision::VisionSensor> vision_;
+  std::string gl_renderer_;
+  double render_s_{0}, vision_s_{0};
+  std::vector<Sample> pending_;
+  std::deque<TimeUs> exposure_starts_us_;  ///< of the cycles submitted and not collected
+  // The hand-over between the loop and the worker.
+  bool threaded_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Work> work_;
+  std::deque<VisionResult> done_;
+  std::exception_ptr failure_;
+  bool stop_{false}, started_{false};
+  std::thread worker_;
+};
+
+}  // namespace heli::hil
