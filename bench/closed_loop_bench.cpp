@@ -1,7 +1,9 @@
 // The whole loop with the paper's settings (1 kHz dynamics, 50 fields/s at 756x288, 25 Hz
 // vision, 50 Hz control, software EGL) on scenarios/hover.yaml: simulated seconds per wall
 // second (real_time_factor) and each stage's share of the wall time. What `heli-hil run
-// --timing` reports, as a benchmark.
+// --timing` reports, as a benchmark. Render and vision run on their own thread: their shares
+// are that thread's, beside the loop thread's (sensors, control, dynamics, telemetry and its
+// wait for vision), so the shares add up to more than 1.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -29,7 +31,7 @@ void BM_ClosedLoopHover(benchmark::State& state) {
     const heli::hil::RunOutcome outcome = heli::hil::RunClosedLoop(config, dir.string());
     const heli::hil::StageTimes& t = outcome.times;
     sum.sensors += t.sensors, sum.render += t.render, sum.vision += t.vision, sum.control += t.control;
-    sum.dynamics += t.dynamics, sum.telemetry += t.telemetry, sum.total += t.total;
+    sum.dynamics += t.dynamics, sum.telemetry += t.telemetry, sum.vision_wait += t.vision_wait, sum.total += t.total;
     renderer = outcome.gl_renderer;
   }
   fs::remove_all(dir);
@@ -37,7 +39,8 @@ void BM_ClosedLoopHover(benchmark::State& state) {
   state.counters["real_time_factor"] = duration_s * n / sum.total;
   const std::pair<const char*, double> stages[] = {{"render_share", sum.render},   {"vision_share", sum.vision},
                                                    {"dynamics_share", sum.dynamics}, {"control_share", sum.control},
-                                                   {"sensors_share", sum.sensors}, {"telemetry_share", sum.telemetry}};
+                                                   {"sensors_share", sum.sensors}, {"telemetry_share", sum.telemetry},
+                                                   {"vision_wait_share", sum.vision_wait}};
   for (const auto& [name, seconds] : stages) state.counters[name] = seconds / sum.total;
   state.SetLabel(renderer);
 }
