@@ -81,7 +81,10 @@ void ApplyEvent(const Event& e, control::Reference& ref) {
 // thread and the rasterizer's threads: its dynamics then fill their idle moments instead of
 // taking time slices from them, which would hold up a whole field (llvmpipe waits for its
 // slowest tile). Measured on 2 cores (hover, 60 s): vision in line 5.6x real time; on its own
-// thread, the loop's at normal priority 5.6x, at the lowest 6.0x. Results do not depend on it.
+// thread, the loop's at normal priority 5.6x (no better: a rasterizer thread preempted holds up
+// its field), at the lowest 6.0x; beside a busy process 3.6x, in line 3.7x. Results do not
+// depend on it. (Two render threads with a context each gain nothing: llvmpipe's contexts in
+// one process share one rasterizer.)
 void GiveWayToVisionThread() { setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19); }
 
 // Whether the controller's command models have reached the reference: no manoeuvre is being
@@ -300,7 +303,7 @@ class ClosedLoop {
                                 control_state.phase.value_or(control::FlightPhase::kFlying),
                                 CommandAtRest(control_state, ref)});
     // Held while an earlier vision cycle is still on its way.
-    if (!vision_.Pending()) ApplyControlRecord();
+    while (!vision_.Pending() && !control_records_.empty()) ApplyControlRecord();
     StageTimer timer(times_.telemetry);
     const NavEstimate& nav = onboard_.estimate();
     telemetry_.Write({t_us, truth, nav, history_.At(nav.t_us), next, last_altimeter_, last_ahrs_,
