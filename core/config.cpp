@@ -97,6 +97,12 @@ Document Document::Parse(const std::string& text, const std::string& name) {
 
 const std::string& Document::name() const { return impl_->name; }
 
+std::optional<std::string> Document::TopLevelScalar(const std::string& key) const {
+  const YAML::Node& root = impl_->root;
+  if (!root.IsMap() || !root[key] || !root[key].IsScalar()) return std::nullopt;
+  return root[key].Scalar();
+}
+
 void Document::Set(const std::string& path, const std::string& value) {
   YAML::Node parsed;
   try {

@@ -41,6 +41,9 @@ class Document {
   void Set(const std::string& path, const std::string& value);
   /// Applies command-line overrides, each "path=value" (as Set).
   void SetAll(const std::vector<std::string>& path_equals_value);
+  /// The scalar at a top-level key, if there is one (what it holds decides how the rest of
+  /// the file is read, as a scenario's scene file does; a Reader checks it in its turn).
+  std::optional<std::string> TopLevelScalar(const std::string& key) const;
 
   struct Impl;
   std::shared_ptr<Impl> impl() const { return impl_; }

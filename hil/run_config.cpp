@@ -198,19 +198,17 @@ RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_d
   config::Load(config::Document::Load((data / "control/control.yaml").string()), rc.control);
 
   scenario.SetAll(overrides);
+  // The scene file first: its ground style decides which sections of the scenario's inline
+  // scene_params are keys, and those are read on top of it.
+  const std::optional<std::string> scene_file = scenario.TopLevelScalar("scene");
+  const fs::path scene_path = (fs::path(scenario_dir) / scene_file.value_or("")).lexically_normal();
+  if (scene_file && !scene_file->empty()) config::Load(config::Document::Load(scene_path.string()), rc.scene_params);
   {
     config::Reader reader(scenario);
     reader.ReadRoot(rc);
   }
   if (!rc.scene.empty()) {
-    // The scene file first, then any inline scene_params of the scenario on top of it.
-    const fs::path scene_path = fs::path(scenario_dir) / rc.scene;
-    scenes::SceneParams scene;
-    config::Load(config::Document::Load(scene_path.lexically_normal().string()), scene);
-    config::Reader inline_scene(scenario, "scene_params");
-    inline_scene.ReadRoot(scene);
-    ResolveGroundImage(scene_path.lexically_normal(), scene);
-    rc.scene_params = scene;
+    ResolveGroundImage(scene_path, rc.scene_params);
   } else {
     // A scene inlined in the scenario (a run's resolved config.yaml): relative to the scenario.
     ResolveGroundImage(fs::path(scenario_dir) / fs::path(scenario.name()).filename(), rc.scene_params);
