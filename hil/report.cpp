@@ -10,6 +10,7 @@
 
 #include "hil/metrics.h"
 #include "hil/plot.h"
+#include "hil/run_config.h"
 #include "hil/telemetry.h"
 
 namespace heli::hil {
@@ -128,11 +129,14 @@ std::string Number(double v) {
   return b;
 }
 
-nlohmann::json ReadJson(const fs::path& path) {
+// Json: nlohmann::ordered_json keeps the file's order (timing.json lists the stages in the
+// loop's order).
+template <class Json>
+Json ReadJson(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot be read");
   try {
-    return nlohmann::json::parse(in);
+    return Json::parse(in);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(path.string() + ": not valid JSON (" + e.what() + ")");
   }
@@ -167,7 +171,7 @@ std::string Ads33Line(const nlohmann::json& m) {
 }
 
 // Rows of stage, seconds and share of the total, each stage's name prefixed.
-std::string StageRows(const nlohmann::json& stages, double total, const std::string& prefix) {
+std::string StageRows(const nlohmann::ordered_json& stages, double total, const std::string& prefix) {
   std::string html;
   for (const auto& [stage, seconds] : stages.items()) {
     char row[200];
@@ -180,11 +184,11 @@ std::string StageRows(const nlohmann::json& stages, double total, const std::str
 
 std::string TimingTable(const fs::path& run_dir) {
   if (!fs::exists(run_dir / "timing.json")) return "";
-  const nlohmann::json t = ReadJson(run_dir / "timing.json");
+  const auto t = ReadJson<nlohmann::ordered_json>(run_dir / "timing.json");
   std::string html = "<h2>Time per stage (wall clock, " + Escaped(t.value("renderer", "")) + ")</h2>\n<table>\n";
   const double total = t.value("total_s", 0.0);
-  html += StageRows(t.value("stages_s", nlohmann::json::object()), total, "");
-  html += StageRows(t.value("vision_thread_s", nlohmann::json::object()), total, "vision thread: ");
+  html += StageRows(t.value("stages_s", nlohmann::ordered_json::object()), total, "");
+  html += StageRows(t.value("vision_thread_s", nlohmann::ordered_json::object()), total, "vision thread: ");
   char last[200];
   std::snprintf(last, sizeof last, "<tr><th>total</th><th>%.3f s</th><th>real-time factor %.2f</th></tr>\n", total,
                 t.value("real_time_factor", 0.0));
@@ -206,7 +210,13 @@ void WriteText(const fs::path& path, const std::string& text) {
 }
 
 std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
-  const std::string name = Escaped(run_dir.filename().string());
+  // The run's name: its folder's, without the suffix of the folder it is written in first.
+  std::string folder = run_dir.filename().string();
+  const std::string partial_suffix = PartialFolder("x").filename().string().substr(1);
+  if (folder.size() > partial_suffix.size() && folder.ends_with(partial_suffix)) {
+    folder.resize(folder.size() - partial_suffix.size());
+  }
+  const std::string name = Escaped(folder);
   const bool pass = metrics.value("pass", false);
   std::string html =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + name +
@@ -235,7 +245,7 @@ std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
 }  // namespace
 
 nlohmann::json ReadMetricsJson(const fs::path& run_dir) {
-  nlohmann::json j = ReadJson(run_dir / "metrics.json");
+  nlohmann::json j = ReadJson<nlohmann::json>(run_dir / "metrics.json");
   if (!j.contains("metrics") || !j["metrics"].is_object()) {
     throw std::runtime_error((run_dir / "metrics.json").string() + ": has no \"metrics\" object");
   }

@@ -37,7 +37,8 @@ TEST_F(RunToolsTest, RunFolderHasThePlotsTheIndexTheEventsAndTheTiming) {
     EXPECT_TRUE(std::filesystem::exists(run_ / file)) << file;
   }
   const std::string html = ReadText(run_ / "index.html");
-  EXPECT_THAT(html, HasSubstr("PASS"));
+  EXPECT_THAT(html, HasSubstr("<h1>run: <span class=\"pass\">PASS"));  // the folder's name, not where it was written
+  EXPECT_THAT(html, Not(HasSubstr(".partial")));
   EXPECT_THAT(html, HasSubstr("horizontal_estimate_error_rms_m"));
   EXPECT_THAT(html, HasSubstr("figure5.png"));
   EXPECT_THAT(html, HasSubstr("real-time factor"));
