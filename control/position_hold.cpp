@@ -98,13 +98,15 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
       break;
     case FlightPhase::kTakeoff:
       if (!ref.fly) {
-        // Aborted: still standing, it is down; already light on the skids or off them, it lands.
-        if (m.height > s.ground_height_m + k.touchdown_rate_mps * k.touchdown_confirm_s) {
-          s.phase = FlightPhase::kLanding, s.touchdown_s = 0, s.descent_seen = false;
+        // Aborted: still standing, it is down; already light on the skids or off them, it lands,
+        // and a stop back near where it stood is a touchdown (no descent may come first: it
+        // may not have risen).
+        if (m.height > *s.ground_height_m + k.touchdown_rate_mps * k.touchdown_confirm_s) {
+          s.phase = FlightPhase::kLanding, s.touchdown_s = 0, s.descent_seen = true;
         } else {
           set_down();
         }
-      } else if (m.height > s.ground_height_m + k.liftoff_height_m) {
+      } else if (m.height > *s.ground_height_m + k.liftoff_height_m) {
         s.phase = FlightPhase::kFlying;
       }
       break;
@@ -117,10 +119,13 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
         break;
       }
       // A touchdown ends a descent: only after one is under way (half the final rate) does a
-      // stop near the ground count, not a climb or a hover low down.
+      // stop near the ground count, not a climb or a hover low down; a stop, neither sinking
+      // nor rising (the top of a bounce is not one); and where it stood before, near that
+      // height (a stop higher up, the air cushion under the rotor, is not the ground).
       s.descent_seen |= m.height_known && m.height_rate < -0.5 * k.final_descent_rate_mps;
-      const bool stopped = s.descent_seen && m.height_known && m.height < k.touchdown_height_m &&
-                           m.height_rate > -k.touchdown_rate_mps;
+      const bool near_stand = !s.ground_height_m || m.height < *s.ground_height_m + k.touchdown_stand_margin_m;
+      const bool stopped = s.descent_seen && m.height_known && m.height < k.touchdown_height_m && near_stand &&
+                           std::abs(m.height_rate) < k.touchdown_rate_mps;
       s.touchdown_s = stopped ? s.touchdown_s + dt : 0.0;
       if (s.touchdown_s >= k.touchdown_confirm_s) set_down();
       break;
@@ -206,6 +211,9 @@ std::vector<std::string> PositionHoldParams::Validate() const {
   p.Require(max_integral_tilt_deg >= 0 && max_integral_tilt_deg <= max_tilt_deg, "max_integral_tilt_deg",
             "must be in 0..max_tilt_deg");
   p.Require(touchdown_confirm_s >= 0, "touchdown_confirm_s", "must be >= 0");
+  p.Require(touchdown_stand_margin_m > touchdown_rate_mps * touchdown_confirm_s &&
+                touchdown_stand_margin_m < liftoff_height_m,
+            "touchdown_stand_margin_m", "must be above touchdown_rate_mps x touchdown_confirm_s and below liftoff_height_m");
   p.Require(velocity_smoothing_s >= 0, "velocity_smoothing_s", "must be >= 0 (0: the estimate's velocity)");
   p.Require(final_descent_rate_mps > 0 && final_descent_rate_mps <= landing_rate_mps, "final_descent_rate_mps",
             "must be in (0, landing_rate_mps]");

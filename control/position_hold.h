@@ -45,8 +45,9 @@ struct PositionHoldParams {
   double landing_rate_mps{0.5};         ///< the descent's climb rate (negative) magnitude
   double touchdown_height_m{3.0};       ///< below this height: the final descent, and touchdown looked for
   double final_descent_rate_mps{0.25};  ///< the final descent's rate
-  double touchdown_rate_mps{0.1};       ///< descending slower than this, once a descent was under way, ...
+  double touchdown_rate_mps{0.1};       ///< moving up or down slower than this, once a descent was under way, ...
   double touchdown_confirm_s{0.3};      ///< ... for this long: on the skids
+  double touchdown_stand_margin_m{0.3}; ///< ... and, where it took off from the ground, this near the height it stood at
 
   template <class V>
   void Visit(V& v) {
@@ -61,6 +62,7 @@ struct PositionHoldParams {
     v("landing_rate_mps", landing_rate_mps); v("touchdown_height_m", touchdown_height_m);
     v("final_descent_rate_mps", final_descent_rate_mps);
     v("touchdown_rate_mps", touchdown_rate_mps); v("touchdown_confirm_s", touchdown_confirm_s);
+    v("touchdown_stand_margin_m", touchdown_stand_margin_m);
   }
   std::vector<std::string> Validate() const;
 };
@@ -116,7 +118,7 @@ struct PositionHoldState {
   ControlMode mode{ControlMode::kAttitudeHold};
   std::optional<FlightPhase> phase;  ///< set at the first cycle: flying, or on the ground if not asked to fly
   double max_collective{1.0};        ///< the collective's ramped upper limit
-  double ground_height_m{0};         ///< the height it stood at before takeoff
+  std::optional<double> ground_height_m;  ///< the height it stood at before takeoff (none: started flying)
   double touchdown_s{0};             ///< how long the descent has looked stopped
   bool descent_seen{false};          ///< landing: the descent got under way
   double last_collective{0};         ///< the last command's

@@ -315,5 +315,44 @@ TEST(PositionHoldTest, ATakeoffAbortedOnTheSkidsLowersTheCollectiveFromWhereItIs
   EXPECT_GE(next.collective, raised.collective - 0.02 * params.collective_rate_per_s - 1e-9);
 }
 
+TEST(PositionHoldTest, ATakeoffAbortedLightOnTheSkidsEndsOnTheGround) {
+  // GIVEN a takeoff under way, the skids unloading (reading 5 cm above where it stood)
+  const PositionHoldParams params;
+  PositionHoldState state;
+  Cycles cycles{params, state};
+  Reference ref = cycles.StandThenTakeOff();
+  cycles.Run(ref, 0.5, 1.5, 0.0);  // the takeoff starts where it stands
+  cycles.Run(ref, 1.0, 1.55, 0.0);
+  // WHEN the takeoff is called off and it never climbs or descends
+  ref.fly = false;
+  cycles.Run(ref, 0.1, 1.55, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kLanding);
+  cycles.Run(ref, params.touchdown_confirm_s + 0.1, 1.55, 0.0);
+  // THEN the stop there is its touchdown: on the ground (it used to wait for a descent forever)
+  EXPECT_EQ(state.phase, FlightPhase::kOnGround);
+}
+
+TEST(PositionHoldTest, AStopAboveWhereItStoodOrTheTopOfABounceIsNotATouchdown) {
+  // GIVEN a landing after a takeoff from 1.5 m: a descent seen, then at 2.1 m (0.6 m above the
+  // skids' height) a pause in the descent (the air cushion), then the top of a bounce lower down
+  const PositionHoldParams params;
+  PositionHoldState state;
+  Cycles cycles{params, state};
+  Reference ref = cycles.StandThenTakeOff();
+  cycles.Run(ref, 0.5, 1.5, 0.0);  // the takeoff starts where it stands
+  cycles.Run(ref, 3.0, 2.5, 1.0);
+  ASSERT_EQ(state.phase, FlightPhase::kFlying);
+  ref.fly = false;
+  cycles.Run(ref, 0.5, 2.4, -0.4);
+  cycles.Run(ref, 1.0, 2.1, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kLanding);
+  // rising out of the bounce at 0.2 m/s, 10 cm above the skids: neither sinking nor stopped
+  cycles.Run(ref, 1.0, 1.6, 0.2);
+  EXPECT_EQ(state.phase, FlightPhase::kLanding);
+  // THEN only a stop at the skids' height is the touchdown
+  cycles.Run(ref, params.touchdown_confirm_s + 0.1, 1.52, 0.0);
+  EXPECT_EQ(state.phase, FlightPhase::kOnGround);
+}
+
 }  // namespace
 }  // namespace heli::control
