@@ -17,5 +17,7 @@ metrics:
   # stabilize_s after each change of the reference; metrics ads33_hover_desired/_adequate.
   ads33_hover:
     min_hover_s: 30        # "maintain a stabilized hover for at least 30 s": a shorter one is not judged
+    model_at_rest_m: 0.01  # the controller's command models this near the commanded position and height ...
+    model_at_rest_deg: 0.1 # ... and heading: the manoeuvre is over, the clock runs
     desired: {position_m: 0.9144, height_m: 0.6096, heading_deg: 5, stabilize_s: 3}     # +-3 ft, +-2 ft
     adequate: {position_m: 1.8288, height_m: 1.2192, heading_deg: 10, stabilize_s: 8}   # +-6 ft, +-4 ft

@@ -83,6 +83,8 @@ std::vector<std::string> Ads33Box::Validate() const {
 std::vector<std::string> Ads33Hover::Validate() const {
   config::Problems p;
   p.Require(min_hover_s > 0, "min_hover_s", "must be > 0");
+  p.Require(model_at_rest_m > 0, "model_at_rest_m", "must be > 0");
+  p.Require(model_at_rest_deg > 0, "model_at_rest_deg", "must be > 0");
   p.Nest("desired", desired.Validate());
   p.Nest("adequate", adequate.Validate());
   const bool nested = adequate.position_m >= desired.position_m && adequate.height_m >= desired.height_m &&

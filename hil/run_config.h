@@ -99,11 +99,16 @@ struct Ads33Box {
 /// The ADS-33E-PRF hover mission task element's desired and adequate performance.
 struct Ads33Hover {
   double min_hover_s{30.0};  ///< a stabilized hover shorter than this is not judged
+  /// The controller's command models this near the reference: no manoeuvre commanded.
+  double model_at_rest_m{0.01}, model_at_rest_deg{0.1};
   Ads33Box desired;
   Ads33Box adequate{1.8288, 1.2192, 10.0, 8.0};
 
   template <class V>
-  void Visit(V& v) { v("min_hover_s", min_hover_s); v("desired", desired); v("adequate", adequate); }
+  void Visit(V& v) {
+    v("min_hover_s", min_hover_s); v("model_at_rest_m", model_at_rest_m);
+    v("model_at_rest_deg", model_at_rest_deg); v("desired", desired); v("adequate", adequate);
+  }
   std::vector<std::string> Validate() const;
 };
 

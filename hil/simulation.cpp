@@ -89,12 +89,12 @@ void GiveWayToVisionThread() { setpriority(PRIO_PROCESS, static_cast<id_t>(sysca
 
 // Whether the controller's command models have reached the reference: no manoeuvre is being
 // commanded (a new hold point, height or heading flown to).
-bool CommandAtRest(const control::PositionHoldState& s, const control::Reference& ref) {
-  constexpr double kPositionM = 0.01, kHeadingRad = 0.1 * M_PI / 180.0;
+bool CommandAtRest(const control::PositionHoldState& s, const control::Reference& ref, const Ads33Hover& at_rest) {
+  const double position_m = at_rest.model_at_rest_m, heading_rad = Rad(at_rest.model_at_rest_deg);
   const bool position = ref.follow_target || !s.position_model_running ||
-                        (s.model_p_ne - Eigen::Vector2d(ref.north_m, ref.east_m)).norm() < kPositionM;
-  return position && std::abs(s.inner.model[control::kHeave] - ref.height_m) < kPositionM &&
-         std::abs(WrapPi(s.inner.model[control::kYaw] - ref.psi)) < kHeadingRad;
+                        (s.model_p_ne - Eigen::Vector2d(ref.north_m, ref.east_m)).norm() < position_m;
+  return position && std::abs(s.inner.model[control::kHeave] - ref.height_m) < position_m &&
+         std::abs(WrapPi(s.inner.model[control::kYaw] - ref.psi)) < heading_rad;
 }
 
 std::vector<Event> InOrder(const std::vector<Event>& events) {
@@ -301,7 +301,7 @@ class ClosedLoop {
     const control::PositionHoldState& control_state = onboard_.control_state();
     control_records_.push_back({t_us, truth, ref, next, control_state.mode,
                                 control_state.phase.value_or(control::FlightPhase::kFlying),
-                                CommandAtRest(control_state, ref)});
+                                CommandAtRest(control_state, ref, c_.metrics.ads33_hover)});
     // Held while an earlier vision cycle is still on its way.
     while (!vision_.Pending() && !control_records_.empty()) ApplyControlRecord();
     StageTimer timer(times_.telemetry);
