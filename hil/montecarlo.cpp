@@ -94,10 +94,9 @@ int MonteCarloCommand(const MonteCarloOptions& o, const std::string& self,
   for (const std::string& m : KnownMetrics()) values.push_back({m, {}});
   int passed = 0, measured = 0;
   for (int i = 0; i < o.runs; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "variant_%03d", i);
-    if (!fs::exists(out / name / "metrics.json")) continue;
-    const nlohmann::json j = ReadMetricsJson(out / name);
+    const fs::path run = out / VariantFolderName(static_cast<size_t>(i));
+    if (!fs::exists(run / "metrics.json")) continue;
+    const nlohmann::json j = ReadMetricsJson(run);
     ++measured;
     passed += j.value("pass", false) ? 1 : 0;
     for (auto& [metric, column] : values) column.push_back(j["metrics"].value(metric, kUnmeasured));

@@ -142,6 +142,12 @@ bool WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, cons
 
 }  // namespace
 
+std::string VariantFolderName(size_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "variant_%03zu", index);
+  return name;
+}
+
 std::vector<SweepAxis> ParseSweepAxes(const std::vector<std::string>& sets) {
   std::vector<SweepAxis> axes;
   std::vector<std::string> problems;
@@ -192,11 +198,7 @@ int SweepCommand(const SweepOptions& o, const std::string& self,
   fs::remove_all(partial);
   fs::create_directories(partial);
   std::vector<Variant> variants;
-  for (size_t i = 0; i < sets.size(); ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "variant_%03zu", i);
-    variants.push_back({sets[i], partial / name});
-  }
+  for (size_t i = 0; i < sets.size(); ++i) variants.push_back({sets[i], partial / VariantFolderName(i)});
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool all_measured = false;
   try {

@@ -30,6 +30,9 @@ std::vector<SweepAxis> ParseSweepAxes(const std::vector<std::string>& sets);
 /// first axis varies slowest).
 std::vector<std::vector<std::string>> SweepVariants(const std::vector<SweepAxis>& axes);
 
+/// The folder of variant `index` in a sweep folder: variant_000, variant_001, ...
+std::string VariantFolderName(size_t index);
+
 /// The command. `self` is this executable (the runs are its `run` subcommand); `validate`
 /// loads a variant's configuration and throws ConfigError when it is bad, before anything runs.
 /// Returns 0 when every variant ran to its metrics, whatever its verdict; 4 when one did not.
