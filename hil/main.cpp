@@ -21,6 +21,7 @@
 #include "hil/run_config.h"
 #include "hil/simulation.h"
 #include "hil/step_tool.h"
+#include "hil/telemetry.h"
 #include "hil/sweep.h"
 #include "scenes/renderer.h"
 #include "sim/trim.h"
@@ -55,12 +56,6 @@ void CheckReplaceable(const fs::path& out) {
   if (!run_folder) {
     throw heli::config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil run folder (left untouched)"});
   }
-}
-
-void WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
 // The wall-clock time per stage: timing.json and the --timing report. Kept out of metrics.json,
@@ -137,7 +132,7 @@ int Run(const RunOptions& options) {
   heli::hil::RunOutcome outcome;
   bool all_pass = true;
   try {
-    WriteFile(partial / "config.yaml", heli::hil::ResolvedYaml(config));
+    heli::hil::WriteTextFile(partial / "config.yaml", heli::hil::ResolvedYaml(config));
     const bool terminal = !options.quiet && isatty(STDERR_FILENO);
     heli::hil::LoopOptions loop;
     if (terminal) loop.progress = ProgressLine(config.duration_s);
@@ -145,8 +140,8 @@ int Run(const RunOptions& options) {
     loop.single_thread = options.single_thread;
     outcome = heli::hil::RunClosedLoop(config, partial.string(), loop);
     const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
-    WriteFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
-    WriteFile(partial / "timing.json", TimingJson(outcome, outcome.metrics.at("simulated_s")));
+    heli::hil::WriteTextFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
+    heli::hil::WriteTextFile(partial / "timing.json", TimingJson(outcome, outcome.metrics.at("simulated_s")));
     try {
       heli::hil::WriteReport(partial);
     } catch (const std::runtime_error& e) {  // the run's records stand without their plots

@@ -12,6 +12,7 @@
 #include "core/rotation.h"
 #include "hil/plot.h"
 #include "hil/run_config.h"
+#include "hil/telemetry.h"
 #include "sim/atmosphere.h"
 #include "sim/linearize.h"
 #include "sim/trim.h"
@@ -141,9 +142,7 @@ int TrimSweepCommand(const PlantToolOptions& o) {
   }
   std::printf("%s", table.c_str());
   if (!o.csv.empty()) {
-    std::ofstream out(o.csv);
-    out << table;
-    if (!out) throw std::runtime_error(o.csv + ": cannot write");
+    WriteTextFile(o.csv, table);
   }
   if (!o.plot.empty()) {
     auto series = [&](const char* label, int c) { return Series{label, speeds, columns[c]}; };

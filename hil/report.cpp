@@ -62,34 +62,42 @@ std::vector<double> Pick(const std::vector<double>& column, const std::vector<si
   return picked;
 }
 
-// One of Figure 5's panels: the truth, the measurement at its image time and the command
-// model the controller asked for.
-Chart MeasuredVsTrue(const Telemetry& t, const std::vector<size_t>& rows, const std::string& title,
-                     const std::string& unit, const std::string& true_column, const std::string& measured_column,
-                     const std::string& measured_label, const std::string& model_column, bool angle) {
+// Where a panel's measurement comes from: a vision estimate, drawn at its image's time from the
+// rows that carry a new one, or the AHRS, drawn at every row's own time.
+struct Measurement {
+  const std::vector<size_t>* estimate_rows;  ///< null: the AHRS
+  std::string column, label;
+};
+
+// One of Figure 5's panels: the truth, the measurement and the command model the controller
+// asked for.
+Chart MeasuredVsTrue(const Telemetry& t, const std::string& title, const std::string& unit,
+                     const std::string& true_column, const Measurement& measurement, const std::string& model_column,
+                     bool angle) {
   const std::vector<double>& time = t["t_s"];
-  const bool at_image = measured_column.find("_est_") != std::string::npos;
-  std::vector<double> measured_t = at_image ? Pick(t["est_image_t_s"], rows) : time;
-  std::vector<double> measured = at_image ? Pick(t[measured_column], rows) : t[measured_column];
+  const std::vector<size_t>* rows = measurement.estimate_rows;
+  const std::string& measured_column = measurement.column;
+  const bool at_image = rows != nullptr;
+  std::vector<double> measured_t = at_image ? Pick(t["est_image_t_s"], *rows) : time;
+  std::vector<double> measured = at_image ? Pick(t[measured_column], *rows) : t[measured_column];
   auto shape = [angle](std::vector<double> v) { return angle ? Unwrapped(std::move(v)) : v; };
   Chart chart{title, "t [s]", unit, {}};
   chart.series.push_back({"true", time, shape(t[true_column])});
-  chart.series.push_back({measured_label, std::move(measured_t), shape(std::move(measured))});
+  chart.series.push_back({measurement.label, std::move(measured_t), shape(std::move(measured))});
   chart.series.push_back({"commanded (model)", time, shape(t[model_column])});
   return chart;
 }
 
 std::vector<Chart> Figure5(const Telemetry& t) {
   const std::vector<size_t> rows = EstimateRows(t);
-  return {MeasuredVsTrue(t, rows, "North", "m", "x_true_m", "x_est_m", "measured (vision)", "x_model_m", false),
-          MeasuredVsTrue(t, rows, "East", "m", "y_true_m", "y_est_m", "measured (vision)", "y_model_m", false),
-          MeasuredVsTrue(t, rows, "Height", "m", "h_true_m", "h_est_m", "measured (vision)", "h_model_m", false),
-          MeasuredVsTrue(t, rows, "Heading", "deg", "psi_true_deg", "psi_est_deg", "measured (vision)", "psi_model_deg",
-                         true),
-          MeasuredVsTrue(t, rows, "Roll", "deg", "phi_true_deg", "ahrs_phi_deg", "measured (AHRS)", "phi_model_deg",
-                         false),
-          MeasuredVsTrue(t, rows, "Pitch", "deg", "theta_true_deg", "ahrs_theta_deg", "measured (AHRS)",
-                         "theta_model_deg", false)};
+  const auto vision = [&rows](const char* column) { return Measurement{&rows, column, "measured (vision)"}; };
+  const auto ahrs = [](const char* column) { return Measurement{nullptr, column, "measured (AHRS)"}; };
+  return {MeasuredVsTrue(t, "North", "m", "x_true_m", vision("x_est_m"), "x_model_m", false),
+          MeasuredVsTrue(t, "East", "m", "y_true_m", vision("y_est_m"), "y_model_m", false),
+          MeasuredVsTrue(t, "Height", "m", "h_true_m", vision("h_est_m"), "h_model_m", false),
+          MeasuredVsTrue(t, "Heading", "deg", "psi_true_deg", vision("psi_est_deg"), "psi_model_deg", true),
+          MeasuredVsTrue(t, "Roll", "deg", "phi_true_deg", ahrs("ahrs_phi_deg"), "phi_model_deg", false),
+          MeasuredVsTrue(t, "Pitch", "deg", "theta_true_deg", ahrs("ahrs_theta_deg"), "theta_model_deg", false)};
 }
 
 // Each estimate against the truth at its image time, as the metrics judge it.
@@ -203,12 +211,6 @@ std::string MetricsTable(const nlohmann::json& m) {
   return html + "</table>\n";
 }
 
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
-}
-
 std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
   // The run's name: its folder's, without the suffix of the folder it is written in first.
   std::string folder = run_dir.filename().string();
@@ -257,7 +259,7 @@ void WriteReport(const fs::path& run_dir) {
   const nlohmann::json metrics = ReadMetricsJson(run_dir);
   WritePng(Figure5(telemetry), (run_dir / "figure5.png").string(), 2, 640, 300);
   WritePng(EstimateErrors(telemetry), (run_dir / "estimate_errors.png").string(), 2, 640, 300);
-  WriteText(run_dir / "index.html", IndexHtml(run_dir, metrics));
+  WriteTextFile(run_dir / "index.html", IndexHtml(run_dir, metrics));
 }
 
 }  // namespace heli::hil

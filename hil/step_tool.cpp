@@ -115,7 +115,7 @@ int StepCommand(const StepOptions& o) {
     nlohmann::ordered_json j = {{"axis", o.axis}, {"size", size}, {"unit", axis.unit},
                                 {"rise_time_s", f.rise_time_s}, {"overshoot_pct", f.overshoot_pct},
                                 {"settling_time_s", f.settling_time_s}};
-    std::ofstream(partial / "step.json") << j.dump(2) << "\n";
+    WriteTextFile(partial / "step.json", j.dump(2) + "\n");
     fs::remove_all(out);
     fs::rename(partial, out);
     std::printf("%s step of %g %s: rise time (10-90 %%) %.2f s, overshoot %.1f %%, settling (5 %%) %.2f s\n",

@@ -122,6 +122,12 @@ void ObjectLogWriter::Write(TimeUs image_t_us, FieldParity parity, const std::ve
   }
 }
 
+void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
 std::map<std::string, std::vector<double>> ReadCsvColumns(const std::string& path) {
   std::ifstream in(path);
   std::string line;

@@ -1,6 +1,7 @@
 #pragma once
 // telemetry.csv: one row per controller cycle, units in the column names. x is north and y
 // east of the start point; h is the CG's height above ground.
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
@@ -73,6 +74,9 @@ class ObjectLogWriter {
  private:
   std::ofstream out_;
 };
+
+/// Writes a whole text file of the run folder; std::runtime_error naming it when it cannot.
+void WriteTextFile(const std::filesystem::path& path, const std::string& text);
 
 /// A numeric CSV file (telemetry.csv) by column name; a cell that is not a number reads as NaN.
 /// Throws std::runtime_error when the file cannot be read or has no header.
