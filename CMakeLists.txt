@@ -14,6 +14,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
@@ -37,15 +38,26 @@ heli_module(scenes  SEES core scenes        LINKS heli_core PkgConfig::EGL PkgCo
                                                   opencv_core opencv_imgproc opencv_imgcodecs)
 heli_module(vision  SEES core vision ONBOARD LINKS heli_core opencv_core opencv_imgproc)
 heli_module(control SEES core control ONBOARD LINKS heli_core)
-heli_module(hil     SEES core sim scenes vision control hil
-                    LINKS heli_sim heli_scenes heli_vision heli_control nlohmann_json::nlohmann_json
+# The link between the simulation computer and the on-board computer (protocol, sockets,
+# faults): on-board code too, so that no truth can cross it.
+heli_module(link    SEES core link ONBOARD LINKS heli_core ZLIB::ZLIB)
+# heli-hil-onboard's computer: the vision sensor and the controller behind the link.
+heli_module(onboard SEES core vision control link onboard ONBOARD
+                    LINKS heli_vision heli_control heli_link)
+heli_module(hil     SEES core sim scenes vision control link onboard hil
+                    LINKS heli_sim heli_scenes heli_onboard nlohmann_json::nlohmann_json
                           opencv_videoio opencv_imgcodecs)
 target_link_libraries(heli_core PRIVATE yaml-cpp)
 
 add_executable(heli-hil hil/main.cpp)
 target_link_libraries(heli-hil PRIVATE heli_hil CLI11::CLI11)
-heli_sees(heli-hil core sim scenes vision control hil)
+heli_sees(heli-hil core sim scenes vision control link onboard hil)
 target_compile_definitions(heli_hil PUBLIC HELI_DATA_DIR="${CMAKE_SOURCE_DIR}")
+# The on-board computer as a program of its own: it links no simulation (sim, scenes).
+add_executable(heli-hil-onboard onboard/main.cpp)
+target_link_libraries(heli-hil-onboard PRIVATE heli_onboard CLI11::CLI11)
+heli_sees(heli-hil-onboard core vision control link onboard)
+target_compile_definitions(heli-hil-onboard PRIVATE HELI_ONBOARD)
 
 add_subdirectory(bench)
 

@@ -1,5 +1,24 @@
 # Run defaults every scenario starts from (a scenario overrides any of them).
 render_backend: software   # "software": Mesa's surfaceless EGL (any Linux, CI); "device": an EGL GPU
+# Where the on-board computer (vision sensor, controller) runs: in_process (fast, deterministic),
+# or heli-hil-onboard behind the link (docs/protocol.md): lockstep (the same results as
+# in_process) or realtime (paced to the wall clock; nobody waits). heli-hil run --onboard overrides.
+onboard: in_process
+link:
+  connect_timeout_s: 20    # for heli-hil-onboard to connect and answer the hello
+  lockstep_timeout_ms: 200 # lockstep: a frame unanswered this long is sent again ...
+  lockstep_retries: 25     # ... this often before the link is given up (the run stops, exit 5)
+  estimate_timeout_ms: 250 # on board: an estimate this old is not flown on; attitude and height hold
+  # Faults injected on the simulation's side, each direction on its own seeded stream. Lockstep
+  # masks loss, duplication, corruption and delay (the retries) and leaves out the stream's
+  # faults and the outages; real time has them all.
+  faults:
+    loss_percent: 0        # messages dropped (datagrams; and fields, vision cycles in real time)
+    duplicate_percent: 0   # sent twice
+    corrupt_percent: 0     # datagrams with a byte changed (the checksum catches them)
+    delay_ms: 0            # added to every message
+    jitter_ms: 0           # a further delay, uniform in [0, jitter]: messages overtake each other
+    outages: []            # [{from_s, to_s}] of simulated time: nothing passes (real time)
 rates:
   dynamics_hz: 1000        # base tick: every other period is a whole number of ticks
   imu_hz: 200

@@ -23,6 +23,7 @@
 #include "hil/step_tool.h"
 #include "hil/telemetry.h"
 #include "hil/sweep.h"
+#include "link/net.h"
 #include "scenes/renderer.h"
 #include "sim/trim.h"
 
@@ -35,6 +36,7 @@ constexpr int kExitCriteriaFailed = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitDiverged = 3;
 constexpr int kExitInternalError = 4;
+constexpr int kExitLinkLost = 5;
 
 struct RunOptions {
   std::string scenario;
@@ -45,6 +47,10 @@ struct RunOptions {
   bool quiet{false};
   bool video{false};
   bool single_thread{false};
+  bool realtime{false};
+  std::string onboard;   ///< in_process, lockstep or realtime (overrides the scenario's)
+  std::string listen;    ///< the link's address
+  bool external{false};  ///< wait for a heli-hil-onboard started elsewhere
 };
 
 // A folder may be replaced only if it is absent or a previous run folder: --out must never
@@ -64,7 +70,7 @@ void CheckReplaceable(const fs::path& out) {
 // thread's two stages are beside them.
 std::vector<std::pair<const char*, double>> StageSeconds(const heli::hil::StageTimes& t) {
   std::vector<std::pair<const char*, double>> stages = {
-      {"sensors", t.sensors}, {"control", t.control}, {"dynamics", t.dynamics}, {"telemetry", t.telemetry}};
+      {"sensors", t.sensors}, {"control", t.control}, {"link", t.link}, {"dynamics", t.dynamics}, {"telemetry", t.telemetry}};
   if (t.threaded) {
     stages.emplace_back("vision_wait", t.vision_wait);
   } else {
@@ -84,6 +90,7 @@ std::string TimingJson(const heli::hil::RunOutcome& outcome, double simulated_s)
   j["stages_s"] = nlohmann::ordered_json::object();
   for (const auto& [name, seconds] : StageSeconds(t)) j["stages_s"][name] = seconds;
   if (t.threaded) j["vision_thread_s"] = {{"render", t.render}, {"vision", t.vision}};
+  if (!outcome.realtime_stages_json.empty()) j["realtime_stages"] = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
   j["total_s"] = t.total;
   j["simulated_s"] = simulated_s;
   j["real_time_factor"] = t.total > 0 ? simulated_s / t.total : 0.0;
@@ -116,9 +123,10 @@ heli::hil::ProgressCallback ProgressLine(double duration_s) {
   };
 }
 
-int Run(const RunOptions& options) {
+int Run(const RunOptions& options, const std::string& onboard_executable) {
   std::vector<std::string> sets = options.sets;
   if (options.seed) sets.insert(sets.begin(), "seed=" + std::to_string(*options.seed));
+  if (!options.onboard.empty()) sets.push_back("onboard=" + options.onboard);
   const RunConfig config = heli::hil::LoadRunConfig(options.scenario, sets);
   heli::hil::CheckCriteriaNames(config.criteria, options.scenario);
 
@@ -138,6 +146,9 @@ int Run(const RunOptions& options) {
     if (terminal) loop.progress = ProgressLine(config.duration_s);
     loop.video = options.video;
     loop.single_thread = options.single_thread;
+    loop.realtime = options.realtime;
+    if (!options.listen.empty()) loop.remote.listen = options.listen;
+    if (!options.external) loop.remote.onboard_executable = onboard_executable;
     outcome = heli::hil::RunClosedLoop(config, partial.string(), loop);
     const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
     heli::hil::WriteTextFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
@@ -160,6 +171,10 @@ int Run(const RunOptions& options) {
   if (outcome.diverged) {
     std::fprintf(stderr, "heli-hil: %s (telemetry kept up to that point)\n", outcome.divergence.c_str());
     return kExitDiverged;
+  }
+  if (outcome.link_lost) {
+    std::fprintf(stderr, "heli-hil: link: %s (telemetry kept up to that point)\n", outcome.link_error.c_str());
+    return kExitLinkLost;
   }
   return all_pass ? 0 : kExitCriteriaFailed;
 }
@@ -191,6 +206,13 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--single-thread", run.single_thread,
                     "render and vision in line with the loop, not on a thread of their own (the same results)");
   run_cmd->add_flag("--video", run.video, "camera.mp4: the fields vision took, with its windows and features drawn in");
+  run_cmd->add_flag("--realtime", run.realtime, "pace the loop to the wall clock; deadline misses and jitter per stage");
+  run_cmd->add_option("--onboard", run.onboard,
+                      "the on-board computer in this process (in_process), or heli-hil-onboard in lockstep or realtime")
+      ->check(CLI::IsMember({"in_process", "lockstep", "realtime"}));
+  run_cmd->add_option("--listen", run.listen, "the link's address, HOST:PORT (default 127.0.0.1, any free port)");
+  run_cmd->add_flag("--external", run.external,
+                    "start no heli-hil-onboard: wait for one to connect (heli-hil-onboard --connect HOST:PORT)");
 
   heli::hil::SweepOptions sweep;
   CLI::App* scenario_sweep_cmd =
@@ -281,7 +303,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (run_cmd->parsed()) return Run(run);
+    if (run_cmd->parsed()) {
+      return Run(run, (fs::path(SelfExecutable(argv[0])).parent_path() / "heli-hil-onboard").string());
+    }
     if (margins_cmd->parsed()) return heli::hil::MarginsCommand(margins);
     if (step_cmd->parsed()) return heli::hil::StepCommand(step);
     if (scenario_sweep_cmd->parsed()) return heli::hil::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
@@ -302,6 +326,9 @@ int main(int argc, char** argv) {
   } catch (const heli::sim::TrimError& e) {
     std::fprintf(stderr, "heli-hil: no trim: %s\n", e.what());
     return kExitBadInput;
+  } catch (const heli::link::LinkError& e) {
+    std::fprintf(stderr, "heli-hil: link: %s\n", e.what());
+    return kExitLinkLost;
   } catch (const heli::scenes::RenderError& e) {
     std::fprintf(stderr, "heli-hil: renderer: %s\n", e.what());
     return kExitBadInput;

@@ -144,6 +144,16 @@ std::vector<std::string> RunConfig::Validate() const {
   p.Require(duration_s > 0 && duration_s <= 3600, "duration_s", "must be in (0, 3600] s");
   p.Require(render_backend == "software" || render_backend == "device", "render_backend",
             "must be 'software' or 'device'");
+  p.Require(onboard == "in_process" || onboard == "lockstep" || onboard == "realtime", "onboard",
+            "must be 'in_process', 'lockstep' or 'realtime'");
+  p.Nest("link", link.Validate());
+  // Lockstep gives the same results as in this process only if the controller never waits
+  // out its estimate timeout where the loop here would not: at least a vision period and the
+  // latency (twice, for the margin).
+  const double estimate_period_ms = 1e3 / std::max(rates.vision_hz, 1) + rates.vision_latency_ms;
+  p.Require(link.estimate_timeout_ms >= 2 * estimate_period_ms, "link.estimate_timeout_ms",
+            "must be at least twice the vision period plus the latency (" + std::to_string(2 * estimate_period_ms) +
+                " ms)");
   p.Nest("initial", initial.Validate());
   p.Nest("rates", rates.Validate());
   p.Nest("plant", plant.Validate());

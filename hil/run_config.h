@@ -10,6 +10,7 @@
 #include "control/position_hold.h"
 #include "core/camera_model.h"
 #include "core/config.h"
+#include "link/faults.h"
 #include "scenes/camera_sensor.h"
 #include "scenes/scene_params.h"
 #include "sim/params.h"
@@ -128,6 +129,10 @@ struct RunConfig {
   double duration_s{60};
   std::string scene;  ///< scene file, relative to the scenario file; "" when inline
   std::string render_backend{"software"};  ///< "software" (Mesa surfaceless) or "device" (GPU)
+  /// Where the on-board computer runs: "in_process" (here: fast, deterministic), or as
+  /// heli-hil-onboard behind the link in "lockstep" (the same results) or "realtime".
+  std::string onboard{"in_process"};
+  link::LinkParams link;  ///< the link to heli-hil-onboard and its faults
   sim::InitialCondition initial;
   Rates rates;
   sim::PlantParams plant;
@@ -142,7 +147,8 @@ struct RunConfig {
   template <class V>
   void Visit(V& v) {
     v("seed", seed); v("duration_s", duration_s); v("scene", scene);
-    v("render_backend", render_backend); v("initial", initial); v("rates", rates);
+    v("render_backend", render_backend); v("onboard", onboard); v("link", link);
+    v("initial", initial); v("rates", rates);
     v("plant", plant); v("camera", camera); v("vision", vision); v("control", control);
     v("scene_params", scene_params); v("metrics", metrics); v("events", events);
     v("criteria", criteria);

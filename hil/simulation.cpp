@@ -13,9 +13,12 @@
 
 #include "core/rotation.h"
 #include "hil/design_point.h"
-#include "hil/onboard.h"
+#include "hil/onboard_port.h"
+#include "hil/realtime.h"
+#include "hil/remote_onboard.h"
 #include "hil/telemetry.h"
 #include "hil/video.h"
+#include "link/net.h"
 #include "hil/vision_pipeline.h"
 #include "scenes/camera_sensor.h"
 #include "scenes/renderer.h"
@@ -28,14 +31,21 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Adds the wall time of a scope to a stage's account.
+// Adds the wall time of a scope to a stage's account (and, paced to the wall clock, to its
+// jitter record, against the tick's deadline).
 class StageTimer {
  public:
-  explicit StageTimer(double& account) : account_(account), start_(Clock::now()) {}
-  ~StageTimer() { account_ += std::chrono::duration<double>(Clock::now() - start_).count(); }
+  explicit StageTimer(double& account, RealtimePacer::Stage* realtime = nullptr)
+      : account_(account), realtime_(realtime), start_(Clock::now()) {}
+  ~StageTimer() {
+    const auto end = Clock::now();
+    account_ += std::chrono::duration<double>(end - start_).count();
+    if (realtime_) realtime_->Record(start_, end);
+  }
 
  private:
   double& account_;
+  RealtimePacer::Stage* realtime_;
   Clock::time_point start_;
 };
 
@@ -59,12 +69,6 @@ class TruthHistory {
   static constexpr size_t kCapacity = 256;
   std::deque<TruthState> history_;
 };
-
-control::Reference InitialReference(const RunConfig& c) {
-  control::Reference ref{c.initial.north_m, c.initial.east_m, c.initial.altitude_m, Rad(c.initial.heading_deg)};
-  ref.fly = !c.initial.on_ground;  // standing on the skids until a takeoff event
-  return ref;
-}
 
 void ApplyEvent(const Event& e, control::Reference& ref) {
   if (e.north_m) ref.north_m = *e.north_m;
@@ -103,25 +107,35 @@ std::vector<Event> InOrder(const std::vector<Event>& events) {
   return ordered;
 }
 
+// The on-board half where the run puts it: in this process, or heli-hil-onboard behind the link.
+std::unique_ptr<OnboardPort> MakeOnboard(const RunConfig& c, const control::DesignPoint& design,
+                                         const LoopOptions& options) {
+  if (c.onboard == "in_process") return MakeInProcessOnboard(c, design, !options.single_thread);
+  RemoteOptions remote = options.remote;
+  remote.mode = c.onboard == "realtime" ? link::LinkMode::kRealtime : link::LinkMode::kLockstep;
+  return MakeRemoteOnboard(c, design, remote);
+}
+
 // The loop's stages and state; Tick runs one dynamics tick in DESIGN.md's order.
 class ClosedLoop {
  public:
-  ClosedLoop(const RunConfig& c, const std::string& run_dir, const LoopOptions& options, RunOutcome& outcome)
+  ClosedLoop(const RunConfig& c, const std::string& run_dir, const LoopOptions& options, RunOutcome& outcome,
+             RealtimePacer* pacer)
       : c_(c), rates_(c.rates), tick_us_(rates_.TickUs()),
         exposure_us_(UsFromSeconds(rates_.exposure_ms * 1e-3)),
         latency_us_(UsFromSeconds(rates_.vision_latency_ms * 1e-3)),
         times_(outcome.times),
+        pacer_(pacer),
         plant_(c.plant, c.initial, tick_us_, c.seed),
         imu_(c.plant.imu, c.seed, rates_.imu_hz),
         ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
-        vision_(c, !options.single_thread),
         // The controller is designed around the model's trim at the start and its linearized
         // control response there.
-        onboard_(c.control,
-                 DesignPointAt(c.plant, plant_.trim(),
-                               sim::IsaDensity(c.plant.environment.ground_elevation_m + c.initial.altitude_m)),
-                 InitialReference(c)),
+        onboard_(MakeOnboard(c,
+                             DesignPointAt(c.plant, plant_.trim(),
+                                           sim::IsaDensity(c.plant.environment.ground_elevation_m + c.initial.altitude_m)),
+                             options)),
         metrics_(c),
         telemetry_(run_dir + "/telemetry.csv", c.initial.north_m, c.initial.east_m),
         feature_log_(run_dir + "/features.csv"),
@@ -129,7 +143,7 @@ class ClosedLoop {
         event_log_(run_dir + "/events.csv"),
         events_(InOrder(c.events)),
         command_(plant_.InitialCommand()) {
-    outcome.gl_renderer = vision_.gl_renderer();
+    outcome.gl_renderer = onboard_->gl_renderer();
     times_.threaded = !options.single_thread;
     if (options.video) video_.emplace(run_dir + "/camera.mp4", c);
   }
@@ -147,20 +161,29 @@ class ClosedLoop {
       LogObjects(k, t_us);
       if (FieldSeen(k)) field_ = FieldAt(k, t_us);
     }
-    if (Due(k, rates_.vision_hz)) vision_.Submit(field_, t_us);
+    if (Due(k, rates_.vision_hz)) onboard_->Submit(field_, t_us);
     std::optional<Command> next;
     if (Due(k, rates_.control_hz)) next = Control(t_us);
     {
-      StageTimer timer(times_.dynamics);
+      StageTimer timer(times_.link, Jitter(RealtimePacer::kLink));
+      if (auto arrived = onboard_->Poll(t_us)) next = arrived;  // real time: a command as it comes
+    }
+    {
+      StageTimer timer(times_.dynamics, Jitter(RealtimePacer::kDynamics));
       plant_.Step(command_);
     }
-    if (next) command_ = *next;  // computed at tick k, acts from tick k + 1
+    if (next) command_ = *next;  // computed (or arrived) at tick k, acts from tick k + 1
   }
 
   /// The vision cycles still on their way: recorded as they would have been in line.
   void Drain() {
-    while (vision_.Pending()) Record(Collect());
+    while (onboard_->Pending()) Record(Collect());
     while (!control_records_.empty()) ApplyControlRecord();
+  }
+  /// Tells the on-board half the run is over; the link's figures join the metrics.
+  void EndLink(Metrics& metrics) {
+    onboard_->Finish();
+    for (const auto& [name, value] : onboard_->LinkMetrics()) metrics[name] = value;
   }
 
   void Flush() {
@@ -172,8 +195,8 @@ class ClosedLoop {
   Metrics Finish(bool diverged, TimeUs end_us) const { return metrics_.Finish(diverged, end_us); }
   /// The vision thread's own wall time drawing and processing.
   void AddVisionTimes() {
-    times_.render += vision_.render_s();
-    times_.vision += vision_.vision_s();
+    times_.render += onboard_->render_s();
+    times_.vision += onboard_->vision_s();
   }
 
  private:
@@ -190,30 +213,22 @@ class ClosedLoop {
   }
 
   void ApplyEvents(TimeUs t_us) {
-    control::Reference reference = onboard_.reference();
+    control::Reference reference = onboard_->reference();
     bool changed = false;
     while (next_event_ < events_.size() && UsFromSeconds(events_[next_event_].at_s) <= t_us) {
       event_log_.Write(t_us, events_[next_event_]);
       ApplyEvent(events_[next_event_++], reference);
       changed = true;
     }
-    if (changed) onboard_.SetReference(reference);
+    if (changed) onboard_->SetReference(reference);
   }
 
   void Sense(long k) {
-    StageTimer timer(times_.sensors);
+    StageTimer timer(times_.sensors, Jitter(RealtimePacer::kSensors));
     const TruthState& truth = plant_.truth();
-    if (Due(k, rates_.imu_hz)) {
-      const ImuSample imu = imu_.Sample(truth);
-      onboard_.OnImu(imu);
-      vision_.OnImu(imu);
-    }
-    if (Due(k, rates_.ahrs_hz)) {
-      last_ahrs_ = ahrs_.Sample(truth);
-      onboard_.OnAhrs(last_ahrs_);
-      vision_.OnAhrs(last_ahrs_);
-    }
-    if (Due(k, rates_.altimeter_hz)) vision_.OnAltimeter(last_altimeter_ = altimeter_.Sample(truth));
+    if (Due(k, rates_.imu_hz)) onboard_->OnImu(imu_.Sample(truth));
+    if (Due(k, rates_.ahrs_hz)) onboard_->OnAhrs(last_ahrs_ = ahrs_.Sample(truth));
+    if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = altimeter_.Sample(truth));
   }
 
   // The field exposed over [t - exposure, t] while the camera moves from its pose at the start
@@ -265,15 +280,12 @@ class ClosedLoop {
   }
 
   VisionResult Collect() {
-    StageTimer timer(times_.vision_wait);
-    return vision_.Collect();
+    StageTimer timer(times_.vision_wait, Jitter(RealtimePacer::kVisionWait));
+    return onboard_->Collect();
   }
 
-  // A vision cycle's estimate leaves for the controller with the modelled latency and is
-  // judged against the truth at its image time.
-  void Record(VisionResult r) {
-    r.nav.available_us = r.nav.t_us + latency_us_;
-    in_flight_.push_back(r.nav);
+  // A vision cycle's estimate, judged against the truth at its image time.
+  void Record(const VisionResult& r) {
     StageTimer timer(times_.telemetry);  // the records, the video included
     // The metrics take their inputs in the loop's order: the control cycles before this vision
     // cycle first.
@@ -283,47 +295,46 @@ class ClosedLoop {
     if (video_) video_->Write(r.field, r.nav, r.reports);
   }
 
-  Command Control(TimeUs t_us) {
+  // One controller cycle. Real time, its command comes later: the record has the one acting.
+  std::optional<Command> Control(TimeUs t_us) {
     // A vision cycle is collected once its estimate could be due: it cannot be before its
     // exposure started plus the latency. Until then it is drawn and processed beside the loop.
-    while (vision_.Pending() && vision_.OldestExposureStartUs() + latency_us_ <= t_us) Record(Collect());
-    Command next;
+    while (onboard_->Pending() && onboard_->OldestExposureStartUs() + latency_us_ <= t_us) Record(Collect());
+    std::optional<Command> next;
     {
-      StageTimer timer(times_.control);
-      while (!in_flight_.empty() && in_flight_.front().available_us <= t_us) {
-        onboard_.OnEstimate(in_flight_.front());
-        in_flight_.pop_front();
-      }
-      next = onboard_.Control(t_us);
+      StageTimer timer(times_.control, Jitter(RealtimePacer::kControl));
+      next = onboard_->Control(t_us);
     }
+    const Command recorded = next.value_or(command_);
     const TruthState& truth = plant_.truth();
-    const control::Reference& ref = onboard_.reference();
-    const control::PositionHoldState& control_state = onboard_.control_state();
-    control_records_.push_back({t_us, truth, ref, next, control_state.mode,
+    const control::Reference& ref = onboard_->reference();
+    const control::PositionHoldState& control_state = onboard_->control_state();
+    control_records_.push_back({t_us, truth, ref, recorded, control_state.mode,
                                 control_state.phase.value_or(control::FlightPhase::kFlying),
                                 CommandAtRest(control_state, ref, c_.metrics.ads33_hover)});
     // Held while an earlier vision cycle is still on its way.
-    while (!vision_.Pending() && !control_records_.empty()) ApplyControlRecord();
-    StageTimer timer(times_.telemetry);
-    const NavEstimate& nav = onboard_.estimate();
-    telemetry_.Write({t_us, truth, nav, history_.At(nav.t_us), next, last_altimeter_, last_ahrs_,
-                      &onboard_.control_state()});
+    while (!onboard_->Pending() && !control_records_.empty()) ApplyControlRecord();
+    StageTimer timer(times_.telemetry, Jitter(RealtimePacer::kTelemetry));
+    const NavEstimate& nav = onboard_->estimate();
+    telemetry_.Write({t_us, truth, nav, history_.At(nav.t_us), recorded, last_altimeter_, last_ahrs_,
+                      &onboard_->control_state()});
     return next;
   }
+
+  RealtimePacer::Stage* Jitter(RealtimePacer::StageId stage) { return pacer_ ? &pacer_->stage(stage) : nullptr; }
 
   const RunConfig& c_;
   const Rates& rates_;
   const TimeUs tick_us_, exposure_us_, latency_us_;
   StageTimes& times_;
+  RealtimePacer* pacer_;  ///< paced to the wall clock (none: as fast as it goes)
   // The simulation half.
   sim::Plant plant_;
   sim::ImuModel imu_;
   sim::AhrsModel ahrs_;
   sim::AltimeterModel altimeter_;
-  // The view simulation and the vision sensor beside the loop; the controller and the links to it.
-  VisionPipeline vision_;
-  Onboard onboard_;
-  std::deque<NavEstimate> in_flight_;  ///< estimates on their way to the controller
+  // The view simulation, the vision sensor and the controller, here or behind the link.
+  std::unique_ptr<OnboardPort> onboard_;
   // The organizer's records.
   MetricsAccumulator metrics_;
   std::deque<ControlRecord> control_records_;  ///< not yet taken by the metrics
@@ -346,15 +357,24 @@ class ClosedLoop {
 RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const LoopOptions& options) {
   cv::setNumThreads(1);  // bit-exact results whatever the machine's core count
   RunOutcome outcome;
-  ClosedLoop loop(config, run_dir, options, outcome);
-  if (!options.single_thread) GiveWayToVisionThread();
+  std::optional<RealtimePacer> pacer;
+  if (options.realtime || config.onboard == "realtime") pacer.emplace(config.rates.TickUs());
+  ClosedLoop loop(config, run_dir, options, outcome, pacer ? &*pacer : nullptr);
+  // Paced, the loop keeps its priority: its ticks have deadlines.
+  if (!options.single_thread && !pacer) GiveWayToVisionThread();
   const ProgressCallback& progress = options.progress;
   const auto wall_start = Clock::now();
   long k = 0;
+  const auto stop_on_link_error = [&outcome](const link::LinkError& e) {
+    outcome.link_lost = true;
+    if (outcome.link_error.empty()) outcome.link_error = e.what();
+  };
   try {
     const long ticks_per_second = UsFromSeconds(1.0) / loop.TickUs();
     for (; k < loop.Ticks(); ++k) {
+      if (pacer) pacer->BeginTick(k);
       loop.Tick(k);
+      if (pacer) pacer->EndTick();
       if (progress && (k + 1) % ticks_per_second == 0) {
         progress(SecondsFromUs((k + 1) * loop.TickUs()), std::chrono::duration<double>(Clock::now() - wall_start).count());
       }
@@ -362,12 +382,23 @@ RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, co
   } catch (const sim::DivergenceError& e) {
     outcome.diverged = true;
     outcome.divergence = e.what();
+  } catch (const link::LinkError& e) {
+    stop_on_link_error(e);
   }
-  loop.Drain();
+  try {
+    if (!outcome.link_lost) loop.Drain();
+  } catch (const link::LinkError& e) {
+    stop_on_link_error(e);
+  }
   loop.Flush();
   loop.AddVisionTimes();
   outcome.times.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
   outcome.metrics = loop.Finish(outcome.diverged, k * loop.TickUs());
+  loop.EndLink(outcome.metrics);
+  if (pacer) {
+    for (const auto& [name, value] : pacer->ToMetrics()) outcome.metrics[name] = value;
+    outcome.realtime_stages_json = pacer->StagesJson();
+  }
   return outcome;
 }
 

@@ -8,13 +8,14 @@
 #include "core/signals.h"
 #include "core/truth.h"
 #include "hil/metrics.h"
+#include "hil/remote_onboard.h"
 #include "hil/run_config.h"
 
 namespace heli::hil {
 
 /// Wall-clock time spent per stage [s] (for --timing; never part of results).
 struct StageTimes {
-  double sensors{0}, render{0}, vision{0}, control{0}, dynamics{0}, telemetry{0};
+  double sensors{0}, render{0}, vision{0}, control{0}, link{0}, dynamics{0}, telemetry{0};
   double vision_wait{0};  ///< the loop waiting for a vision cycle (threaded)
   double total{0};
   bool threaded{false};   ///< render and vision ran on their own thread, beside the others
@@ -25,8 +26,11 @@ struct RunOutcome {
   Metrics metrics;
   bool diverged{false};
   std::string divergence;  ///< the reason, when diverged
+  bool link_lost{false};   ///< the on-board computer stopped answering (or its link broke)
+  std::string link_error;
   StageTimes times;
   std::string gl_renderer;
+  std::string realtime_stages_json;  ///< paced to the wall clock: per stage jitter and misses
 };
 
 /// Called every simulated second with the simulated and the wall-clock time so far (for a
@@ -38,6 +42,8 @@ struct LoopOptions {
   ProgressCallback progress;  ///< none: no progress reports
   bool video{false};          ///< camera.mp4 (hil/video.h)
   bool single_thread{false};  ///< render and vision in line with the loop (the same bits, slower)
+  bool realtime{false};       ///< paced to the wall clock (always so with the on-board computer in real time)
+  RemoteOptions remote;       ///< where heli-hil-onboard is (config.onboard lockstep or realtime)
 };
 
 /// Runs the closed loop, streaming telemetry.csv into `run_dir` (which must exist).

@@ -22,11 +22,12 @@ std::unique_ptr<scenes::Renderer> MakeRenderer(const RunConfig& c) {
 
 }  // namespace
 
-VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded)
-    : config_(c),
-      vision_(std::make_unique<vision::VisionSensor>(c.vision, c.camera.geometry,
-                                                     Eigen::Vector2d(c.initial.north_m, c.initial.east_m))),
-      threaded_(threaded) {
+VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded, bool with_vision)
+    : config_(c), threaded_(threaded) {
+  if (with_vision) {
+    vision_ = std::make_unique<vision::VisionSensor>(c.vision, c.camera.geometry,
+                                                     Eigen::Vector2d(c.initial.north_m, c.initial.east_m));
+  }
   if (!threaded_) {
     renderer_ = MakeRenderer(c);
     gl_renderer_ = renderer_->gl_renderer();
@@ -82,12 +83,21 @@ VisionResult VisionPipeline::Collect() {
   return result;
 }
 
+std::optional<VisionResult> VisionPipeline::TryCollect() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (done_.empty() && !failure_) return std::nullopt;
+  }
+  return Collect();
+}
+
 VisionResult VisionPipeline::Process(const Work& w) {
   VisionResult r;
   r.cycle_us = w.cycle_us;
   const auto render_start = Clock::now();
   r.field = renderer_->RenderField(w.job.motion, w.job.parity, w.job.exposure_start_us, w.job.tick_us);
   render_s_ += SecondsSince(render_start);
+  if (!vision_) return r;
   const auto vision_start = Clock::now();
   for (const Sample& s : w.samples) {
     if (const auto* imu = std::get_if<ImuSample>(&s)) vision_->OnImu(*imu);

@@ -10,6 +10,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <variant>
@@ -40,9 +41,10 @@ struct VisionResult {
 
 class VisionPipeline {
  public:
-  /// `threaded` false: each job is done at Submit, on the caller's thread. Throws what
-  /// creating the renderer throws (scenes::RenderError for a bad scene).
-  VisionPipeline(const RunConfig& config, bool threaded);
+  /// `threaded` false: each job is done at Submit, on the caller's thread. `with_vision`
+  /// false: fields are drawn only (for an on-board computer elsewhere). Throws what creating
+  /// the renderer throws (scenes::RenderError for a bad scene).
+  VisionPipeline(const RunConfig& config, bool threaded, bool with_vision = true);
   ~VisionPipeline();
   VisionPipeline(const VisionPipeline&) = delete;
   VisionPipeline& operator=(const VisionPipeline&) = delete;
@@ -60,6 +62,8 @@ class VisionPipeline {
   TimeUs OldestExposureStartUs() const { return exposure_starts_us_.front(); }
   /// The oldest submitted field's result, waiting for it. Rethrows what the worker threw.
   VisionResult Collect();
+  /// The same if it is done, without waiting.
+  std::optional<VisionResult> TryCollect();
 
   const std::string& gl_renderer() const { return gl_renderer_; }
   /// Wall time drawing and processing [s] (the worker's own clock).

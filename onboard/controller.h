@@ -1,16 +1,16 @@
 #pragma once
 // The on-board controller of the paper's rig. Everything it receives and sends is a core/
-// signal, so it can move to another process unchanged. (The vision sensor, the rig's other
-// on-board computer, runs beside the loop: hil/vision_pipeline.h.)
+// signal: the same class runs in the simulation's process (hil/simulation.cpp, the vision
+// sensor beside it in hil/vision_pipeline.h) and in heli-hil-onboard (onboard/computer.h).
 #include "control/position_hold.h"
 #include "core/signals.h"
 
-namespace heli::hil {
+namespace heli::onboard {
 
 /// The controller, fed only sensor signals and delayed estimates.
-class Onboard {
+class Controller {
  public:
-  Onboard(const control::PositionHoldParams& control, const control::DesignPoint& design,
+  Controller(const control::PositionHoldParams& control, const control::DesignPoint& design,
           const control::Reference& reference)
       : control_(control), design_(design), reference_(reference) {}
 
@@ -38,4 +38,4 @@ class Onboard {
   NavEstimate nav_;
 };
 
-}  // namespace heli::hil
+}  // namespace heli::onboard

@@ -1,0 +1,94 @@
+#include "hil/realtime.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <thread>
+
+namespace heli::hil {
+namespace {
+
+double Us(RealtimePacer::Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
+
+// Nearest-rank percentile [same unit].
+double Percentile(std::vector<float> x, double p) {
+  if (x.empty()) return 0;
+  std::sort(x.begin(), x.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(x.size())));
+  return x[std::clamp<std::size_t>(rank, 1, x.size()) - 1];
+}
+
+double Mean(const std::vector<float>& x) {
+  return x.empty() ? 0.0 : std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
+}
+
+double Max(const std::vector<float>& x) { return x.empty() ? 0.0 : *std::max_element(x.begin(), x.end()); }
+
+}  // namespace
+
+const char* RealtimePacer::StageName(StageId id) {
+  static constexpr const char* kNames[] = {"sensors", "control", "link", "dynamics", "telemetry", "vision_wait"};
+  return kNames[id];
+}
+
+void RealtimePacer::Stage::Record(Clock::time_point start, Clock::time_point end) {
+  duration_us_.push_back(static_cast<float>(Us(end - start)));
+  if (end > pacer_->deadline()) ++misses_;
+}
+
+RealtimePacer::RealtimePacer(TimeUs tick_us)
+    : tick_(std::chrono::microseconds(tick_us)),
+      stages_{Stage(this), Stage(this), Stage(this), Stage(this), Stage(this), Stage(this)} {}
+
+void RealtimePacer::BeginTick(long k) {
+  const auto now = Clock::now();
+  if (!started_) start_ = now, started_ = true;
+  const Clock::time_point scheduled = start_ + k * tick_;
+  if (now < scheduled) std::this_thread::sleep_until(scheduled);
+  lateness_us_.push_back(static_cast<float>(std::max(0.0, Us(Clock::now() - scheduled))));
+  deadline_ = scheduled + tick_;
+}
+
+void RealtimePacer::EndTick() {
+  if (Clock::now() > deadline_) ++misses_;
+}
+
+Metrics RealtimePacer::ToMetrics() const {
+  const auto ticks = static_cast<double>(lateness_us_.size());
+  Metrics m = {{"realtime_ticks", ticks},
+               {"realtime_deadline_misses", static_cast<double>(misses_)},
+               {"realtime_deadline_miss_percent", ticks > 0 ? 100.0 * misses_ / ticks : 0.0},
+               {"realtime_lateness_mean_ms", Mean(lateness_us_) * 1e-3},
+               {"realtime_lateness_p99_ms", Percentile(lateness_us_, 99) * 1e-3},
+               {"realtime_lateness_max_ms", Max(lateness_us_) * 1e-3}};
+  for (int i = 0; i < kStages; ++i) {
+    const std::string name = std::string("realtime_") + StageName(static_cast<StageId>(i));
+    m[name + "_misses"] = static_cast<double>(stages_[i].misses());
+    m[name + "_p99_ms"] = Percentile(stages_[i].duration_us(), 99) * 1e-3;
+  }
+  return m;
+}
+
+std::vector<std::string> RealtimePacer::MetricNames() {
+  std::vector<std::string> names;
+  const RealtimePacer none(1000);
+  for (const auto& [name, value] : none.ToMetrics()) names.push_back(name);
+  return names;
+}
+
+std::string RealtimePacer::StagesJson() const {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (int i = 0; i < kStages; ++i) {
+    const Stage& s = stages_[i];
+    j[StageName(static_cast<StageId>(i))] = {{"calls", s.calls()},
+                                             {"mean_ms", Mean(s.duration_us()) * 1e-3},
+                                             {"p99_ms", Percentile(s.duration_us(), 99) * 1e-3},
+                                             {"max_ms", Max(s.duration_us()) * 1e-3},
+                                             {"misses", s.misses()}};
+  }
+  return j.dump();
+}
+
+}  // namespace heli::hil

@@ -1,0 +1,137 @@
+#pragma once
+// The link's two ends. The simulation side listens (loopback unless another address is named),
+// the on-board side connects; the stream carries the hello, fields and vision cycles, the
+// datagrams sensor frames and commands. Every packet is decoded with the checks of wire.h;
+// what is refused is counted, never trusted. docs/protocol.md says what each side does.
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "link/faults.h"
+#include "link/net.h"
+#include "link/wire.h"
+
+namespace heli::link {
+
+/// Wall-clock seconds on a monotonic clock (for delays and latencies, never for results).
+double WallSeconds();
+
+/// The simulation side's record of the link.
+struct SimLinkStats {
+  std::uint64_t frames_sent{0}, frames_resent{0}, fields_sent{0};
+  std::uint64_t commands{0};          ///< answers taken
+  std::uint64_t commands_stale{0};    ///< repeats, or answers to a frame older than the latest answered
+  std::uint64_t commands_missing{0};  ///< controller cycles asked for and never answered
+  std::uint64_t commands_late{0};     ///< answered after the next controller cycle was asked for
+  std::uint64_t vision_cycles{0};
+  std::uint64_t rejected{0};          ///< malformed, corrupt, foreign or unexpected packets
+  std::vector<double> latency_ms;     ///< frame sent -> its answer taken, per answered controller cycle
+  FaultCounters uplink, downlink;     ///< what the fault injector did
+};
+
+class SimLink {
+ public:
+  /// Listens on `listen` (port 0: any free one) for the stream and takes datagrams beside it.
+  SimLink(const LinkParams& params, LinkMode mode, std::uint64_t seed, const Endpoint& listen);
+  Endpoint listening() const { return listener_.local(); }
+
+  /// Waits for the on-board computer, sends it `hello` and takes its answer. LinkError when
+  /// none connects or answers within the connect timeout.
+  HelloAck Connect(Hello hello);
+
+  /// Sends a field (stream) at simulated time `sim_s`.
+  void SendField(const FieldMsg& field, double sim_s);
+  /// Real time: sends a frame and goes on. Its answer comes through TakeCommand.
+  void SendFrame(const SensorFrame& frame, double sim_s);
+  /// Lockstep: sends a frame and waits for its answer, sending it again while none comes.
+  /// LinkError once it has been sent lockstep_retries times unanswered.
+  CommandMsg Exchange(const SensorFrame& frame, double sim_s);
+  /// Releases delayed messages and takes what has arrived, waiting up to `timeout_ms`.
+  void Pump(int timeout_ms);
+  /// The newest answer not taken yet (real time; older ones are counted stale).
+  std::optional<CommandMsg> TakeCommand();
+  /// The oldest vision cycle not taken yet.
+  std::optional<VisionCycleMsg> TakeVisionCycle();
+  /// Waits (pumping) up to `timeout_ms` for a vision cycle. LinkError when the stream closes.
+  std::optional<VisionCycleMsg> WaitVisionCycle(int timeout_ms);
+  /// Tells the on-board computer the run is over.
+  void Bye();
+
+  const SimLinkStats& stats() const;
+  const OnboardCounters& onboard() const { return onboard_; }
+
+ private:
+  void SendDatagram(std::vector<std::uint8_t> bytes, double sim_s);
+  void SendStream(std::vector<std::uint8_t> bytes, double sim_s);
+  void Release(double wall_s);
+  void TakeDatagram(std::span<const std::uint8_t> bytes);
+  void TakeStream(const Packet& packet);
+  int WaitMs(int timeout_ms) const;
+
+  LinkParams params_;
+  LinkMode mode_;
+  TcpListener listener_;
+  UdpSocket udp_;
+  std::optional<TcpStream> stream_;
+  Endpoint onboard_udp_;
+  StreamReader reader_{kMaxStreamPayloadBytes};
+  FaultInjector uplink_, uplink_stream_, downlink_, downlink_stream_;
+  std::uint32_t next_seq_{1}, next_stream_seq_{1};
+  std::optional<std::uint32_t> latest_answered_;
+  std::map<std::uint32_t, double> control_sent_s_;  ///< controller cycles asked for, not yet answered: when
+  std::deque<CommandMsg> commands_;
+  std::deque<VisionCycleMsg> vision_cycles_;
+  std::optional<HelloAck> hello_ack_;
+  OnboardCounters onboard_;
+  mutable SimLinkStats stats_;
+  bool closed_{false};
+};
+
+/// The on-board side.
+class OnboardLink {
+ public:
+  /// Connects to the simulation at `sim` and waits for its hello.
+  OnboardLink(const Endpoint& sim, int timeout_ms);
+  const Hello& hello() const { return hello_; }
+  /// Answers the hello with the datagram port.
+  void SendHelloAck(const std::string& software);
+
+  /// Takes what has arrived, waiting up to `timeout_ms`.
+  void Pump(int timeout_ms);
+  /// The next frame in sequence order (a gap counted lost, a repeat answered again).
+  std::optional<std::pair<std::uint32_t, SensorFrame>> TakeFrame();
+  /// A field that has arrived, by its number (and the older ones dropped as missed).
+  std::optional<FieldMsg> TakeField(std::uint32_t field_seq);
+  /// The newest field that has arrived (real time), the older ones dropped as missed.
+  std::optional<FieldMsg> TakeNewestField();
+  /// Answers frame `command.ack_seq`.
+  void SendCommand(CommandMsg command);
+  void SendVisionCycle(const VisionCycleMsg& cycle);
+  /// The simulation said bye, or its stream closed or broke.
+  bool closed() const { return closed_; }
+  OnboardCounters& counters() { return counters_; }
+
+ private:
+  void TakeDatagram(std::span<const std::uint8_t> bytes, const Endpoint& from);
+  void TakeStream(Packet packet);
+
+  TcpStream stream_;
+  UdpSocket udp_;
+  Endpoint sim_udp_;
+  Hello hello_;
+  StreamReader reader_{kMaxStreamPayloadBytes};
+  std::deque<std::pair<std::uint32_t, SensorFrame>> frames_;
+  std::map<std::uint32_t, FieldMsg> fields_;
+  std::optional<std::uint32_t> last_frame_;
+  std::optional<std::uint32_t> last_field_;  ///< taken, or dropped as missed
+  std::vector<std::uint8_t> last_answer_;    ///< sent again when its frame comes again
+  std::uint32_t last_answer_seq_{0};
+  std::uint32_t next_seq_{1};
+  OnboardCounters counters_;
+  bool closed_{false};
+};
+
+}  // namespace heli::link

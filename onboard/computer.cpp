@@ -1,0 +1,84 @@
+#include "onboard/computer.h"
+
+#include <cmath>
+
+namespace heli::onboard {
+namespace {
+
+// The aiding-only height rate: the radio height's change, smoothed over this time constant.
+constexpr double kHeightRateSmoothingS = 0.3;
+
+}  // namespace
+
+OnboardComputer::OnboardComputer(const OnboardConfig& config, const control::DesignPoint& design,
+                                 const control::Reference& reference)
+    : config_(config),
+      vision_(config.vision, config.camera, config.start_ne),
+      controller_(config.control, design, reference) {}
+
+void OnboardComputer::OnImu(const ImuSample& s) {
+  imu_ = s;
+  controller_.OnImu(s);
+  vision_.OnImu(s);
+}
+
+void OnboardComputer::OnAhrs(const AhrsSample& s) {
+  ahrs_ = s;
+  controller_.OnAhrs(s);
+  vision_.OnAhrs(s);
+}
+
+void OnboardComputer::OnAltimeter(const AltimeterSample& s) {
+  if (s.valid) {
+    const double h_m = s.range * std::cos(ahrs_.theta) * std::cos(ahrs_.phi);
+    if (altimeter_ && s.t_us > altimeter_->t_us) {
+      const double dt_s = SecondsFromUs(s.t_us - altimeter_->t_us);
+      const double rate = (h_m - altimeter_height_m_) / dt_s;
+      const double a = std::min(1.0, dt_s / kHeightRateSmoothingS);
+      height_rate_mps_ += a * (rate - height_rate_mps_);
+    }
+    altimeter_ = s;
+    altimeter_height_m_ = h_m;
+  }
+  vision_.OnAltimeter(s);
+}
+
+TimeUs OnboardComputer::AvailableUs(TimeUs image_t_us) const {
+  return image_t_us + UsFromSeconds(config_.vision_latency_ms * 1e-3);  // as the simulation's own loop rounds it
+}
+
+VisionCycle OnboardComputer::ProcessField(const Image& field, std::optional<TimeUs> available_us) {
+  VisionCycle cycle{vision_.ProcessField(field), vision_.reports()};
+  cycle.nav.available_us = available_us.value_or(AvailableUs(cycle.nav.t_us));
+  in_flight_.push_back(cycle.nav);
+  return cycle;
+}
+
+Command OnboardComputer::Control(TimeUs t_us) {
+  while (!in_flight_.empty() && in_flight_.front().available_us <= t_us) {
+    delivered_ = in_flight_.front();
+    controller_.OnEstimate(in_flight_.front());
+    in_flight_.pop_front();
+  }
+  const TimeUs timeout_us = UsFromSeconds(config_.estimate_timeout_ms * 1e-3);
+  if (delivered_ && t_us - delivered_->t_us > timeout_us) {
+    ++estimate_timeouts_;
+    controller_.OnEstimate(AidingOnly(t_us));
+  }
+  return controller_.Control(t_us);
+}
+
+NavEstimate OnboardComputer::AidingOnly(TimeUs t_us) const {
+  NavEstimate nav = *delivered_;  // its position and covariance, no longer flown on
+  nav.t_us = nav.available_us = t_us;
+  nav.status = NavStatus::kLost;
+  nav.features_used = 0;
+  nav.target = {};
+  nav.aided = altimeter_.has_value() && ahrs_.valid;
+  if (altimeter_) nav.height = altimeter_height_m_, nav.height_rate = height_rate_mps_;
+  if (ahrs_.valid) nav.psi = ahrs_.psi;
+  nav.psi_rate = 0;
+  return nav;
+}
+
+}  // namespace heli::onboard

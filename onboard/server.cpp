@@ -1,0 +1,96 @@
+#include "onboard/server.h"
+
+#include <opencv2/core/utility.hpp>
+
+#include "onboard/computer.h"
+#include "onboard/wire_convert.h"
+
+namespace heli::onboard {
+namespace {
+
+constexpr int kFieldTimeoutMs = 10'000;  // lockstep: the field a frame names is on its way
+
+class Server {
+ public:
+  Server(link::OnboardLink& link, const OnboardConfig& config, const control::DesignPoint& design)
+      : link_(link), computer_(config, design, control::Reference{}),
+        lockstep_(link.hello().mode == link::LinkMode::kLockstep) {}
+
+  void Run() {
+    while (!link_.closed()) {
+      link_.Pump(lockstep_ ? 100 : 1);
+      if (!lockstep_) {
+        while (auto field = link_.TakeNewestField()) Vision(*field);
+      }
+      while (auto frame = link_.TakeFrame()) Take(frame->first, frame->second);
+    }
+  }
+
+ private:
+  void Take(std::uint32_t seq, const link::SensorFrame& frame) {
+    now_us_ = frame.t_us;
+    computer_.SetReference(FromWire(frame.reference));
+    for (const ImuSample& s : frame.imu) computer_.OnImu(s);
+    for (const AhrsSample& s : frame.ahrs) computer_.OnAhrs(s);
+    for (const AltimeterSample& s : frame.altimeter) computer_.OnAltimeter(s);
+    if (!lockstep_) {
+      if (frame.control) Answer(seq, frame);
+      return;
+    }
+    // The cycle's estimate is needed by this frame's controller cycle only if it is due by then.
+    const bool vision_first = frame.field_seq && computer_.AvailableUs(frame.field_t_us) <= frame.t_us;
+    if (vision_first) Vision(WaitField(*frame.field_seq));
+    Answer(seq, frame);
+    if (frame.field_seq && !vision_first) Vision(WaitField(*frame.field_seq));
+  }
+
+  link::FieldMsg WaitField(std::uint32_t field_seq) {
+    const double deadline_s = link::WallSeconds() + kFieldTimeoutMs * 1e-3;
+    while (true) {
+      if (auto field = link_.TakeField(field_seq)) return std::move(*field);
+      if (link_.closed()) throw link::LinkError("the simulation closed the link");
+      if (link::WallSeconds() > deadline_s) throw link::LinkError("field " + std::to_string(field_seq) + " never came");
+      link_.Pump(10);
+    }
+  }
+
+  void Vision(const link::FieldMsg& field) {
+    // Real time: the estimate is the controller's as soon as it is done.
+    const VisionCycle cycle = computer_.ProcessField(field.image, lockstep_ ? std::nullopt : std::optional(now_us_));
+    ++link_.counters().vision_cycles;
+    link_.SendVisionCycle({field.field_seq, field.cycle_us, cycle.nav, ToWire(cycle.reports)});
+  }
+
+  void Answer(std::uint32_t seq, const link::SensorFrame& frame) {
+    link::CommandMsg answer;
+    answer.ack_seq = seq;
+    answer.t_us = frame.t_us;
+    if (frame.control) answer.command = computer_.Control(frame.t_us);
+    answer.nav = computer_.estimate();
+    answer.status = ToWire(computer_.control_state());
+    link_.counters().estimate_timeouts = computer_.estimate_timeouts();
+    link_.SendCommand(std::move(answer));
+  }
+
+  link::OnboardLink& link_;
+  OnboardComputer computer_;
+  bool lockstep_;
+  TimeUs now_us_{0};  ///< the latest frame's tick: the on-board computer's idea of the time
+};
+
+}  // namespace
+
+void Serve(link::OnboardLink& link) {
+  cv::setNumThreads(1);  // bit-exact whatever the core count, as the simulation's own vision
+  const OnboardConfig config = ParseOnboardConfig(link.hello().config_yaml, "the simulation's hello");
+  control::DesignPoint design;
+  try {
+    design = DesignPointFromWire(link.hello().design_point);
+  } catch (const std::invalid_argument& e) {
+    throw link::LinkError(std::string("hello: ") + e.what());
+  }
+  link.SendHelloAck(kSoftware);
+  Server(link, config, design).Run();
+}
+
+}  // namespace heli::onboard
