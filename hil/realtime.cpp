@@ -35,7 +35,7 @@ const char* RealtimePacer::StageName(StageId id) {
 
 void RealtimePacer::Stage::Record(Clock::time_point start, Clock::time_point end) {
   duration_us_.push_back(static_cast<float>(Us(end - start)));
-  if (end > pacer_->deadline()) ++misses_;
+  if (start <= pacer_->deadline() && end > pacer_->deadline()) ++misses_;  // this stage took the tick past it
 }
 
 RealtimePacer::RealtimePacer(TimeUs tick_us)

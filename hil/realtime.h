@@ -4,7 +4,7 @@
 // records is wall-clock time, so it goes to metrics.json only for runs paced so (which are not
 // bit-reproducible anyway) and to timing.json: per tick how late it started and whether it
 // ended past its deadline (the next tick's start); per stage each call's duration and whether
-// it ended past the deadline of its tick.
+// it took its tick past the deadline (began before it, ended after it).
 #include <array>
 #include <chrono>
 #include <string>

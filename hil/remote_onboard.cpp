@@ -221,8 +221,11 @@ class RemoteOnboard final : public OnboardPort {
   template <class S>
   void Add(std::vector<S>& samples, const S& s) {
     samples.push_back(s);
-    if (samples.size() < link::kMaxSamplesPerFrame) return;
-    frame_.t_us = s.t_us;
+    if (samples.size() < link::kMaxSamplesPerFrame / 2) return;  // the other half: the repeated ones
+    FullFrame(s.t_us);
+  }
+  void FullFrame(TimeUs t_us) {
+    frame_.t_us = t_us;
     if (lockstep_) {
       Apply(Exchange());
     } else {
@@ -231,14 +234,38 @@ class RemoteOnboard final : public OnboardPort {
   }
 
   link::CommandMsg Exchange() {
-    frame_.reference = onboard::ToWire(reference_);
+    Complete();
     link::CommandMsg answer = link_.Exchange(frame_, SecondsFromUs(frame_.t_us));
-    frame_ = {};
+    Next();
     return answer;
   }
   void Send() {
-    frame_.reference = onboard::ToWire(reference_);
+    Complete();
     link_.SendFrame(frame_, SecondsFromUs(frame_.t_us));
+    Next();
+  }
+  // The reference, and the samples of the frame before ahead of this one's: a lost frame's
+  // samples come with the next (docs/protocol.md).
+  void Complete() {
+    frame_.reference = onboard::ToWire(reference_);
+    Prepend(repeat_.imu, frame_.imu);
+    Prepend(repeat_.ahrs, frame_.ahrs);
+    Prepend(repeat_.altimeter, frame_.altimeter);
+  }
+  template <class S>
+  static void Prepend(const std::vector<S>& before, std::vector<S>& samples) {
+    samples.insert(samples.begin(), before.begin(), before.end());
+  }
+  // What the next frame repeats: this one's newest samples, as many as leave room for its own.
+  void Next() {
+    static constexpr std::size_t kRepeated = link::kMaxSamplesPerFrame / 2;
+    const auto newest = [](const auto& samples) {
+      using V = std::decay_t<decltype(samples)>;
+      return V(samples.end() - static_cast<std::ptrdiff_t>(std::min(samples.size(), kRepeated)), samples.end());
+    };
+    repeat_.imu = newest(frame_.imu);
+    repeat_.ahrs = newest(frame_.ahrs);
+    repeat_.altimeter = newest(frame_.altimeter);
     frame_ = {};
   }
   std::optional<Command> Apply(link::CommandMsg answer) {
@@ -267,6 +294,7 @@ class RemoteOnboard final : public OnboardPort {
   bool lockstep_;
   control::Reference reference_;
   link::SensorFrame frame_;  ///< the samples since the last frame, and what this one asks for
+  link::SensorFrame repeat_; ///< the samples the next frame repeats
   std::uint32_t next_field_{1}, next_sent_field_{1};
   std::deque<Submitted> submitted_;
   std::map<std::uint32_t, Image> fields_;

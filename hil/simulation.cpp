@@ -51,7 +51,8 @@ class StageTimer {
 
 
 // The last truths, one per tick, so that a field is drawn from the pose at its mid-exposure
-// and estimates are compared with the truth at their image time.
+// and estimates are compared with the truth at their image time (in real time, over a link
+// with delays, up to seconds after it).
 class TruthHistory {
  public:
   void Push(const TruthState& t) {
@@ -66,7 +67,7 @@ class TruthHistory {
   }
 
  private:
-  static constexpr size_t kCapacity = 256;
+  static constexpr size_t kCapacity = 8192;  // 8 s at 1 kHz
   std::deque<TruthState> history_;
 };
 

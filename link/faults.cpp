@@ -36,8 +36,8 @@ std::vector<std::string> LinkParams::Validate() const {
   return p.Take();
 }
 
-FaultInjector::FaultInjector(const LinkFaultParams& params, Rng rng, bool corrupt, bool outages)
-    : params_(params), rng_(rng), corrupt_(corrupt), outages_(outages) {}
+FaultInjector::FaultInjector(const LinkFaultParams& params, Rng rng, bool datagrams, bool outages)
+    : params_(params), rng_(rng), datagrams_(datagrams), outages_(outages) {}
 
 void FaultInjector::Offer(std::vector<std::uint8_t> bytes, double sim_s, double wall_s) {
   ++counters_.offered;
@@ -53,7 +53,7 @@ void FaultInjector::Offer(std::vector<std::uint8_t> bytes, double sim_s, double 
     ++counters_.lost;
     return;
   }
-  if (corrupt_ && !bytes.empty() && Chance(params_.corrupt_percent)) {
+  if (datagrams_ && !bytes.empty() && Chance(params_.corrupt_percent)) {
     ++counters_.corrupted;
     const std::size_t at = rng_.Bits() % bytes.size();
     bytes[at] ^= static_cast<std::uint8_t>(1 + rng_.Bits() % 255);  // never XOR 0: always a change
@@ -67,7 +67,10 @@ void FaultInjector::Offer(std::vector<std::uint8_t> bytes, double sim_s, double 
 
 void FaultInjector::Queue(std::vector<std::uint8_t> bytes, double wall_s) {
   const double delay_s = (params_.delay_ms + params_.jitter_ms * rng_.Uniform()) * 1e-3;
-  Queued q{wall_s + delay_s, next_order_++, std::move(bytes)};
+  double release_s = wall_s + delay_s;
+  if (!datagrams_) release_s = std::max(release_s, last_release_s_);  // a stream keeps its order
+  last_release_s_ = release_s;
+  Queued q{release_s, next_order_++, std::move(bytes)};
   const auto at = std::upper_bound(queue_.begin(), queue_.end(), q, [](const Queued& a, const Queued& b) {
     return a.release_s < b.release_s || (a.release_s == b.release_s && a.order < b.order);
   });

@@ -66,8 +66,9 @@ struct FaultCounters {
 
 class FaultInjector {
  public:
-  /// `corrupt`: whether corruption applies (datagrams; a stream is checksummed by TCP itself).
-  FaultInjector(const LinkFaultParams& params, Rng rng, bool corrupt, bool outages);
+  /// `datagrams`: corruption applies and jitter reorders; else (a stream, checksummed and kept
+  /// in order by TCP) a message delayed holds up those behind it.
+  FaultInjector(const LinkFaultParams& params, Rng rng, bool datagrams, bool outages);
   /// A message offered at simulated time `sim_s` and wall time `wall_s`: queued to leave at
   /// its release time (twice if duplicated), or dropped.
   void Offer(std::vector<std::uint8_t> bytes, double sim_s, double wall_s);
@@ -88,7 +89,8 @@ class FaultInjector {
 
   LinkFaultParams params_;
   Rng rng_;
-  bool corrupt_, outages_;
+  bool datagrams_, outages_;
+  double last_release_s_{0};
   std::deque<Queued> queue_;  ///< by release time
   std::uint64_t next_order_{0};
   FaultCounters counters_;

@@ -19,13 +19,13 @@ OnboardComputer::OnboardComputer(const OnboardConfig& config, const control::Des
 void OnboardComputer::OnImu(const ImuSample& s) {
   imu_ = s;
   controller_.OnImu(s);
-  vision_.OnImu(s);
+  imu_for_vision_.push_back(s);
 }
 
 void OnboardComputer::OnAhrs(const AhrsSample& s) {
   ahrs_ = s;
   controller_.OnAhrs(s);
-  vision_.OnAhrs(s);
+  ahrs_for_vision_.push_back(s);
 }
 
 void OnboardComputer::OnAltimeter(const AltimeterSample& s) {
@@ -40,7 +40,24 @@ void OnboardComputer::OnAltimeter(const AltimeterSample& s) {
     altimeter_ = s;
     altimeter_height_m_ = h_m;
   }
-  vision_.OnAltimeter(s);
+  altimeter_for_vision_.push_back(s);
+}
+
+void OnboardComputer::FeedVision(TimeUs t_us) {
+  // Each kind in time order; between kinds the vision sensor does not care (it keeps the
+  // latest AHRS and altimeter sample and queues the IMU's).
+  while (!imu_for_vision_.empty() && imu_for_vision_.front().t_us <= t_us) {
+    vision_.OnImu(imu_for_vision_.front());
+    imu_for_vision_.pop_front();
+  }
+  while (!ahrs_for_vision_.empty() && ahrs_for_vision_.front().t_us <= t_us) {
+    vision_.OnAhrs(ahrs_for_vision_.front());
+    ahrs_for_vision_.pop_front();
+  }
+  while (!altimeter_for_vision_.empty() && altimeter_for_vision_.front().t_us <= t_us) {
+    vision_.OnAltimeter(altimeter_for_vision_.front());
+    altimeter_for_vision_.pop_front();
+  }
 }
 
 TimeUs OnboardComputer::AvailableUs(TimeUs image_t_us) const {
@@ -48,6 +65,7 @@ TimeUs OnboardComputer::AvailableUs(TimeUs image_t_us) const {
 }
 
 VisionCycle OnboardComputer::ProcessField(const Image& field, std::optional<TimeUs> available_us) {
+  FeedVision(field.exposure_end_us);  // the field's tick: the samples taken with it
   VisionCycle cycle{vision_.ProcessField(field), vision_.reports()};
   cycle.nav.available_us = available_us.value_or(AvailableUs(cycle.nav.t_us));
   in_flight_.push_back(cycle.nav);

@@ -27,7 +27,9 @@ class OnboardComputer {
  public:
   OnboardComputer(const OnboardConfig& config, const control::DesignPoint& design, const control::Reference& reference);
 
-  /// Sensor samples, to the controller and the vision sensor (which keeps them for its next field).
+  /// Sensor samples: the controller takes them now, the vision sensor those up to the tick of
+  /// the field it processes next (so that its aiding is of the image's time, as in the
+  /// simulation's own process, even when samples arrive ahead of their field).
   void OnImu(const ImuSample& s);
   void OnAhrs(const AhrsSample& s);
   void OnAltimeter(const AltimeterSample& s);
@@ -49,10 +51,15 @@ class OnboardComputer {
  private:
   /// Height and heading from the AHRS and radio altimeter, the position unknown.
   NavEstimate AidingOnly(TimeUs t_us) const;
+  /// The vision sensor's samples up to `t_us`.
+  void FeedVision(TimeUs t_us);
 
   OnboardConfig config_;
   vision::VisionSensor vision_;
   Controller controller_;
+  std::deque<ImuSample> imu_for_vision_;
+  std::deque<AhrsSample> ahrs_for_vision_;
+  std::deque<AltimeterSample> altimeter_for_vision_;
   std::deque<NavEstimate> in_flight_;
   std::optional<NavEstimate> delivered_;  ///< the latest estimate the controller got from vision
   ImuSample imu_;

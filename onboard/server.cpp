@@ -2,6 +2,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <optional>
+
 #include "onboard/computer.h"
 #include "onboard/wire_convert.h"
 
@@ -9,6 +11,20 @@ namespace heli::onboard {
 namespace {
 
 constexpr int kFieldTimeoutMs = 10'000;  // lockstep: the field a frame names is on its way
+// Real time: a field waits for the samples of its time (a frame of its tick or later) this
+// long at most: the vision sensor's attitude aiding is to be of the image's time, not older.
+constexpr double kFieldWaitS = 0.1;
+
+// Each frame repeats the samples of the one before (a lost frame's come with the next): only
+// those newer than the newest taken of their kind are new.
+template <class S, class F>
+void TakeNew(const std::vector<S>& samples, std::optional<TimeUs>& newest_us, F take) {
+  for (const S& s : samples) {
+    if (newest_us && s.t_us <= *newest_us) continue;
+    newest_us = s.t_us;
+    take(s);
+  }
+}
 
 class Server {
  public:
@@ -19,10 +35,8 @@ class Server {
   void Run() {
     while (!link_.closed()) {
       link_.Pump(lockstep_ ? 100 : 1);
-      if (!lockstep_) {
-        while (auto field = link_.TakeNewestField()) Vision(*field);
-      }
       while (auto frame = link_.TakeFrame()) Take(frame->first, frame->second);
+      if (!lockstep_) VisionWhenSynchronized();
     }
   }
 
@@ -30,9 +44,9 @@ class Server {
   void Take(std::uint32_t seq, const link::SensorFrame& frame) {
     now_us_ = frame.t_us;
     computer_.SetReference(FromWire(frame.reference));
-    for (const ImuSample& s : frame.imu) computer_.OnImu(s);
-    for (const AhrsSample& s : frame.ahrs) computer_.OnAhrs(s);
-    for (const AltimeterSample& s : frame.altimeter) computer_.OnAltimeter(s);
+    TakeNew(frame.imu, imu_us_, [this](const ImuSample& s) { computer_.OnImu(s); });
+    TakeNew(frame.ahrs, ahrs_us_, [this](const AhrsSample& s) { computer_.OnAhrs(s); });
+    TakeNew(frame.altimeter, altimeter_us_, [this](const AltimeterSample& s) { computer_.OnAltimeter(s); });
     if (!lockstep_) {
       if (frame.control) Answer(seq, frame);
       return;
@@ -42,6 +56,19 @@ class Server {
     if (vision_first) Vision(WaitField(*frame.field_seq));
     Answer(seq, frame);
     if (frame.field_seq && !vision_first) Vision(WaitField(*frame.field_seq));
+  }
+
+  // Real time: the newest field, once the samples of its time are in (or it has waited long enough).
+  void VisionWhenSynchronized() {
+    if (auto field = link_.TakeNewestField()) {
+      if (waiting_) ++link_.counters().fields_missed;  // overtaken before it was processed
+      waiting_ = std::move(field);
+      waiting_since_s_ = link::WallSeconds();
+    }
+    if (!waiting_) return;
+    if (now_us_ < waiting_->cycle_us && link::WallSeconds() - waiting_since_s_ < kFieldWaitS) return;
+    Vision(*waiting_);
+    waiting_.reset();
   }
 
   link::FieldMsg WaitField(std::uint32_t field_seq) {
@@ -76,6 +103,9 @@ class Server {
   OnboardComputer computer_;
   bool lockstep_;
   TimeUs now_us_{0};  ///< the latest frame's tick: the on-board computer's idea of the time
+  std::optional<TimeUs> imu_us_, ahrs_us_, altimeter_us_;  ///< the newest sample taken of each kind
+  std::optional<link::FieldMsg> waiting_;  ///< real time: a field waiting for its samples
+  double waiting_since_s_{0};
 };
 
 }  // namespace
