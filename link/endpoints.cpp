@@ -164,6 +164,10 @@ void SimLink::TakeDatagram(std::span<const std::uint8_t> bytes) {
     ++stats_.rejected;
     return;
   }
+  if (answer->ack_seq >= next_seq_) {  // no such frame was sent
+    ++stats_.rejected;
+    return;
+  }
   if (latest_answered_ && answer->ack_seq <= *latest_answered_) {
     ++stats_.commands_stale;
     return;
@@ -183,12 +187,23 @@ void SimLink::TakeDatagram(std::span<const std::uint8_t> bytes) {
     it = control_sent_s_.erase(it);
   }
   commands_.push_back(std::move(*answer));
+  if (commands_.size() > kMaxQueued) commands_.pop_front();
 }
 
 void SimLink::TakeStream(const Packet& packet) {
   if (const auto* cycle = std::get_if<VisionCycleMsg>(&packet.message)) {
+    // Of a field sent, and after the last one's (the on-board computer takes them in order).
+    if (cycle->field_seq > stats_.fields_sent || cycle->field_seq <= last_vision_field_) {
+      ++stats_.rejected;
+      return;
+    }
+    last_vision_field_ = cycle->field_seq;
     ++stats_.vision_cycles;
     vision_cycles_.push_back(*cycle);
+    if (vision_cycles_.size() > kMaxQueued) {
+      vision_cycles_.pop_front();
+      ++stats_.rejected;
+    }
   } else if (const auto* ack = std::get_if<HelloAck>(&packet.message); ack && !hello_ack_) {
     hello_ack_ = *ack;
   } else {
@@ -287,6 +302,11 @@ void OnboardLink::TakeDatagram(std::span<const std::uint8_t> bytes, const Endpoi
     return;
   }
   const std::uint32_t seq = r.packet->seq;
+  const std::uint32_t last = last_frame_.value_or(0);
+  if (seq > last && seq - last > kMaxSeqJump) {
+    ++counters_.rejected;
+    return;
+  }
   if (last_frame_ && seq <= *last_frame_) {
     // A repeat: its answer was lost (lockstep sends a frame again until it is answered).
     if (seq == last_answer_seq_ && !last_answer_.empty()) udp_.SendTo(sim_udp_, last_answer_);
@@ -297,12 +317,17 @@ void OnboardLink::TakeDatagram(std::span<const std::uint8_t> bytes, const Endpoi
   last_frame_ = seq;
   ++counters_.frames;
   frames_.emplace_back(seq, std::move(*frame));
+  if (frames_.size() > kMaxQueued) {
+    frames_.pop_front();
+    ++counters_.frames_lost;
+  }
 }
 
 void OnboardLink::TakeStream(Packet packet) {
   if (auto* field = std::get_if<FieldMsg>(&packet.message)) {
-    if (last_field_ && field->field_seq <= *last_field_) {
-      ++counters_.rejected;  // a field already taken or given up
+    const std::uint32_t last = last_field_.value_or(0);
+    if (field->field_seq <= last || field->field_seq - last > kMaxSeqJump) {
+      ++counters_.rejected;  // a field already taken or given up, or a number not believed
       return;
     }
     ++counters_.fields;

@@ -32,6 +32,13 @@ struct SimLinkStats {
   FaultCounters uplink, downlink;     ///< what the fault injector did
 };
 
+/// What either side keeps of messages it has not handed on yet: a peer sending faster than it
+/// is read loses its oldest, counted, and never makes a queue grow without bound.
+inline constexpr std::size_t kMaxQueued = 256;
+/// A sequence number further ahead than this of the last one taken is not believed (a damaged
+/// or hostile message would otherwise make every honest one after it look old): 20 s of frames.
+inline constexpr std::uint32_t kMaxSeqJump = 1000;
+
 class SimLink {
  public:
   /// Listens on `listen` (port 0: any free one) for the stream and takes datagrams beside it.
@@ -59,6 +66,10 @@ class SimLink {
   std::optional<VisionCycleMsg> WaitVisionCycle(int timeout_ms);
   /// Tells the on-board computer the run is over.
   void Bye();
+  /// Bytes as they are, to the on-board computer's datagram port or down the stream (tests:
+  /// what a broken or hostile simulation would send).
+  void SendRawDatagram(std::span<const std::uint8_t> bytes) { udp_.SendTo(onboard_udp_, bytes); }
+  void SendRawStream(std::span<const std::uint8_t> bytes) { stream_->Send(bytes); }
 
   const SimLinkStats& stats() const;
   const OnboardCounters& onboard() const { return onboard_; }
@@ -81,6 +92,7 @@ class SimLink {
   FaultInjector uplink_, uplink_stream_, downlink_, downlink_stream_;
   std::uint32_t next_seq_{1}, next_stream_seq_{1};
   std::optional<std::uint32_t> latest_answered_;
+  std::uint32_t last_vision_field_{0};  ///< the field of the latest vision cycle taken
   std::map<std::uint32_t, double> control_sent_s_;  ///< controller cycles asked for, not yet answered: when
   std::deque<CommandMsg> commands_;
   std::deque<VisionCycleMsg> vision_cycles_;
@@ -110,6 +122,8 @@ class OnboardLink {
   /// Answers frame `command.ack_seq`.
   void SendCommand(CommandMsg command);
   void SendVisionCycle(const VisionCycleMsg& cycle);
+  /// Bytes as they are, to the simulation's datagram port (tests).
+  void SendRawDatagram(std::span<const std::uint8_t> bytes) { udp_.SendTo(sim_udp_, bytes); }
   /// The simulation said bye, or its stream closed or broke.
   bool closed() const { return closed_; }
   OnboardCounters& counters() { return counters_; }
