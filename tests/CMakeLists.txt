@@ -82,6 +82,16 @@ foreach(tier IN ITEMS scenario full)
   endforeach()
 endforeach()
 
+# The scenarios with heli-hil-onboard behind the link (scenarios/link/): real time, so each
+# runs alone (RUN_SERIAL): its deadlines are the wall clock's.
+file(GLOB link_scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenarios/link/*.yaml")
+foreach(scenario IN LISTS link_scenarios)
+  get_filename_component(name "${scenario}" NAME_WE)
+  add_test(NAME link.${name}
+           COMMAND heli-hil run "${scenario}" --quiet --out "${CMAKE_BINARY_DIR}/scenario_runs/link_${name}")
+  set_tests_properties(link.${name} PROPERTIES LABELS scenario TIMEOUT 600 RUN_SERIAL TRUE)
+endforeach()
+
 # The link's tests again, the fuzz among them, built with AddressSanitizer and UBSan (the
 # link's and core's own sources compiled in, instrumented): hostile packets must not crash,
 # overrun or leak, with the checks on (ctest runs both builds).

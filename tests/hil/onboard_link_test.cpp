@@ -1,0 +1,120 @@
+// heli-hil-onboard behind the link, against the same run in one process: lockstep gives the
+// same bytes, even over a link that loses, doubles, corrupts and delays; an on-board computer
+// started by hand (--external) works as the child does; one that never comes is exit 5 with
+// nothing half-written.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <thread>
+
+#include "cli_support.h"
+
+namespace heli::hil {
+namespace {
+
+using namespace heli::hil::testing;
+
+const std::string kHover = std::string(HELI_SOURCE_DIR) + "/scenarios/hover.yaml";
+const std::string kMovingTarget = std::string(HELI_SOURCE_DIR) + "/scenarios/moving_target.yaml";
+
+// metrics.json without the link's own figures (and the onboard key of config.yaml aside, the
+// runs are the same run).
+nlohmann::json MetricsWithoutLink(const std::filesystem::path& run) {
+  nlohmann::json j = nlohmann::json::parse(ReadText(run / "metrics.json"));
+  nlohmann::json& m = j["metrics"];
+  for (auto it = m.begin(); it != m.end();) {
+    const std::string key = it.key();
+    it = key.rfind("link_", 0) == 0 || key.rfind("onboard_", 0) == 0 ? m.erase(it) : std::next(it);
+  }
+  return j;
+}
+
+void ExpectSameRecords(const std::filesystem::path& a, const std::filesystem::path& b) {
+  const std::string telemetry = ReadText(a / "telemetry.csv");
+  ASSERT_GT(telemetry.size(), 10'000u);
+  EXPECT_TRUE(telemetry == ReadText(b / "telemetry.csv")) << "telemetry.csv differs";
+  EXPECT_TRUE(ReadText(a / "features.csv") == ReadText(b / "features.csv")) << "features.csv differs";
+  EXPECT_EQ(ReadText(a / "events.csv"), ReadText(b / "events.csv"));
+  EXPECT_EQ(MetricsWithoutLink(a), MetricsWithoutLink(b));
+}
+
+TEST(OnboardLinkTest, LockstepAcrossTwoProcessesGivesTheBytesOfTheRunInOne) {
+  // GIVEN the moving-target scenario (a target acquired and followed, gusts), shortened
+  const auto dir = TempDir("lockstep");
+  const std::string common = "run " + kMovingTarget + " --quiet --set duration_s=6 --out ";
+  // WHEN it runs in one process and with heli-hil-onboard in lockstep
+  ASSERT_EQ(RunCli(common + (dir / "in_process").string()).exit_code, 0);
+  const CliResult lockstep = RunCli(common + (dir / "lockstep").string() + " --onboard lockstep");
+  ASSERT_EQ(lockstep.exit_code, 0) << lockstep.output;
+  // THEN every record is the same, byte for byte
+  ExpectSameRecords(dir / "in_process", dir / "lockstep");
+  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "lockstep" / "metrics.json"))["metrics"];
+  EXPECT_GT(m["link_vision_cycles"].get<double>(), 100);
+  EXPECT_EQ(m["onboard_exit_status"].get<double>(), 0);
+}
+
+TEST(OnboardLinkTest, LockstepOverALinkThatLosesDoublesAndCorruptsStillGivesTheSameBytes) {
+  // GIVEN the hover, and a link losing 10 %, doubling 5 %, corrupting 5 % with 3 ms of jitter
+  const auto dir = TempDir("lockstep_faults");
+  const std::string common = "run " + kHover + " --quiet --set duration_s=4 --out ";
+  ASSERT_EQ(RunCli(common + (dir / "in_process").string()).exit_code, 0);
+  const CliResult faulty = RunCli(common + (dir / "lockstep").string() +
+                                  " --onboard lockstep --set link.faults.loss_percent=10"
+                                  " --set link.faults.duplicate_percent=5 --set link.faults.corrupt_percent=5"
+                                  " --set link.faults.jitter_ms=3 --set link.lockstep_timeout_ms=20");
+  ASSERT_EQ(faulty.exit_code, 0) << faulty.output;
+  // THEN the retries mask it all
+  ExpectSameRecords(dir / "in_process", dir / "lockstep");
+  // AND the statistics show what happened
+  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "lockstep" / "metrics.json"))["metrics"];
+  EXPECT_GT(m["link_faults_lost"].get<double>(), 0);
+  EXPECT_GT(m["link_faults_corrupted"].get<double>(), 0);
+  EXPECT_GT(m["link_frames_resent"].get<double>(), 0);
+  EXPECT_GT(m["link_rejected"].get<double>() + m["onboard_rejected"].get<double>(), 0);  // the corrupt ones
+  EXPECT_GT(m["onboard_frames_stale"].get<double>(), 0);  // frames sent again, or doubled
+}
+
+TEST(OnboardLinkTest, AnOnboardComputerStartedByHandConnectsToTheNamedAddress) {
+  // GIVEN a run waiting for an on-board computer on a named loopback port
+  const auto dir = TempDir("external");
+  const int port = 42000 + static_cast<int>(::getpid() % 2000);
+  const std::string address = "127.0.0.1:" + std::to_string(port);
+  CliResult run;
+  std::thread sim([&] {
+    run = RunCli("run " + kHover + " --quiet --set duration_s=2 --onboard lockstep --external --listen " + address +
+                 " --out " + (dir / "run").string());
+  });
+  // WHEN heli-hil-onboard is started on its own and told where
+  const std::string onboard = std::filesystem::path(HELI_CLI).parent_path() / "heli-hil-onboard";
+  int onboard_exit = -1;
+  for (int attempt = 0; attempt < 50 && onboard_exit != 0; ++attempt) {  // until the run listens
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    onboard_exit = std::system((onboard + " --connect " + address + " --timeout-s 1 2>/dev/null").c_str());
+  }
+  sim.join();
+  // THEN the run is made with it
+  EXPECT_EQ(onboard_exit, 0);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("waiting for the on-board computer"), std::string::npos);
+}
+
+TEST(OnboardLinkTest, AnOnboardComputerThatNeverComesIsExit5WithNothingHalfWritten) {
+  const auto dir = TempDir("no_onboard");
+  const CliResult r = RunCli("run " + kHover + " --quiet --onboard lockstep --external --set link.connect_timeout_s=0.5"
+                             " --out " + (dir / "run").string());
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("no on-board computer connected"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run.partial"));
+}
+
+TEST(OnboardLinkTest, AnUnknownOnboardModeIsBadInputNamingTheKey) {
+  const auto dir = TempDir("bad_onboard");
+  const CliResult r = RunCli("run " + kHover + " --quiet --set onboard=elsewhere --out " + (dir / "run").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("onboard"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace heli::hil
