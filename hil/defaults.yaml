@@ -18,7 +18,8 @@ link:
     corrupt_percent: 0     # datagrams with a byte changed (the checksum catches them)
     delay_ms: 0            # added to every message
     jitter_ms: 0           # a further delay, uniform in [0, jitter]: messages overtake each other
-    outages: []            # [{from_s, to_s}] of simulated time: nothing passes (real time)
+    outages: []            # [{from_s, to_s}] of simulated time: nothing passes (real time);
+                           # with fields_only: true, only the camera's fields are out
 rates:
   dynamics_hz: 1000        # base tick: every other period is a whole number of ticks
   imu_hz: 200

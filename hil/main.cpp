@@ -109,6 +109,18 @@ void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
   }
   std::printf("  total        %9.3f s for %.1f s simulated: real-time factor %.2f\n", t.total, simulated_s,
               simulated_s / t.total);
+  if (outcome.realtime_stages_json.empty()) return;
+  const heli::hil::Metrics& m = outcome.metrics;
+  std::printf("paced to the wall clock: %.0f ticks, %.0f past their deadline (%.2f %%); start late by %.3f ms "
+              "at the 99th percentile, %.3f ms at most\n",
+              m.at("realtime_ticks"), m.at("realtime_deadline_misses"), m.at("realtime_deadline_miss_percent"),
+              m.at("realtime_lateness_p99_ms"), m.at("realtime_lateness_max_ms"));
+  std::printf("  %-12s %8s %9s %9s %9s %8s\n", "stage", "calls", "mean ms", "p99 ms", "max ms", "misses");
+  const nlohmann::ordered_json stages = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
+  for (const auto& [name, s] : stages.items()) {
+    std::printf("  %-12s %8ld %9.3f %9.3f %9.3f %8ld\n", name.c_str(), s["calls"].get<long>(), s["mean_ms"].get<double>(),
+                s["p99_ms"].get<double>(), s["max_ms"].get<double>(), s["misses"].get<long>());
+  }
 }
 
 // On a terminal: simulated time, real-time factor and the time left, redrawn in place.

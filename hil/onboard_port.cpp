@@ -17,8 +17,8 @@ namespace {
 
 class InProcessOnboard final : public OnboardPort {
  public:
-  InProcessOnboard(const RunConfig& c, const control::DesignPoint& design, bool threaded)
-      : vision_(c, threaded),
+  InProcessOnboard(const RunConfig& c, const control::DesignPoint& design, bool threaded, bool paced)
+      : vision_(c, threaded, /*with_vision=*/true, paced ? kPacedWorkerNice : 0),
         controller_(c.control, design, InitialReference(c)),
         latency_us_(UsFromSeconds(c.rates.vision_latency_ms * 1e-3)) {}
 
@@ -70,8 +70,8 @@ class InProcessOnboard final : public OnboardPort {
 }  // namespace
 
 std::unique_ptr<OnboardPort> MakeInProcessOnboard(const RunConfig& config, const control::DesignPoint& design,
-                                                  bool threaded) {
-  return std::make_unique<InProcessOnboard>(config, design, threaded);
+                                                  bool threaded, bool paced) {
+  return std::make_unique<InProcessOnboard>(config, design, threaded, paced);
 }
 
 }  // namespace heli::hil

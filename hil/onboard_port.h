@@ -63,7 +63,12 @@ control::Reference InitialReference(const RunConfig& config);
 
 /// The on-board half in this process: the vision sensor beside the loop (hil/vision_pipeline.h)
 /// and the controller, its estimates delivered a modelled latency after their images.
+/// `paced`: the loop keeps deadlines, the vision thread yields to it.
 std::unique_ptr<OnboardPort> MakeInProcessOnboard(const RunConfig& config, const control::DesignPoint& design,
-                                                  bool threaded);
+                                                  bool threaded, bool paced = false);
+
+/// The niceness of the drawing (and vision) thread beside a loop paced to the wall clock: it
+/// has a vision cycle's slack, the loop's ticks have a millisecond.
+inline constexpr int kPacedWorkerNice = 10;
 
 }  // namespace heli::hil

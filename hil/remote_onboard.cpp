@@ -79,7 +79,8 @@ double Percentile(std::vector<double> x, double p) {
 class RemoteOnboard final : public OnboardPort {
  public:
   RemoteOnboard(const RunConfig& c, const control::DesignPoint& design, const RemoteOptions& options)
-      : renderer_(c, /*threaded=*/true, /*with_vision=*/false),
+      : renderer_(c, /*threaded=*/true, /*with_vision=*/false,
+                  options.mode == link::LinkMode::kRealtime ? kPacedWorkerNice : 0),
         link_(c.link, options.mode, c.seed, link::ParseEndpoint(options.listen)),
         lockstep_(options.mode == link::LinkMode::kLockstep),
         reference_(InitialReference(c)) {

@@ -111,7 +111,7 @@ std::vector<Event> InOrder(const std::vector<Event>& events) {
 // The on-board half where the run puts it: in this process, or heli-hil-onboard behind the link.
 std::unique_ptr<OnboardPort> MakeOnboard(const RunConfig& c, const control::DesignPoint& design,
                                          const LoopOptions& options) {
-  if (c.onboard == "in_process") return MakeInProcessOnboard(c, design, !options.single_thread);
+  if (c.onboard == "in_process") return MakeInProcessOnboard(c, design, !options.single_thread, options.realtime);
   RemoteOptions remote = options.remote;
   remote.mode = c.onboard == "realtime" ? link::LinkMode::kRealtime : link::LinkMode::kLockstep;
   return MakeRemoteOnboard(c, design, remote);

@@ -2,6 +2,10 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <chrono>
 
 namespace heli::hil {
@@ -22,8 +26,8 @@ std::unique_ptr<scenes::Renderer> MakeRenderer(const RunConfig& c) {
 
 }  // namespace
 
-VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded, bool with_vision)
-    : config_(c), threaded_(threaded) {
+VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded, bool with_vision, int worker_nice)
+    : config_(c), threaded_(threaded), worker_nice_(worker_nice) {
   if (with_vision) {
     vision_ = std::make_unique<vision::VisionSensor>(c.vision, c.camera.geometry,
                                                      Eigen::Vector2d(c.initial.north_m, c.initial.east_m));
@@ -112,6 +116,8 @@ VisionResult VisionPipeline::Process(const Work& w) {
 
 void VisionPipeline::WorkerLoop() {
   cv::setNumThreads(1);  // as the loop's thread: bit-exact whatever the core count
+  // Before the renderer: the rasterizer's threads inherit it (Linux: nice is per thread).
+  if (worker_nice_ != 0) setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), worker_nice_);
   try {
     renderer_ = MakeRenderer(config_);
     gl_renderer_ = renderer_->gl_renderer();

@@ -42,9 +42,10 @@ struct VisionResult {
 class VisionPipeline {
  public:
   /// `threaded` false: each job is done at Submit, on the caller's thread. `with_vision`
-  /// false: fields are drawn only (for an on-board computer elsewhere). Throws what creating
-  /// the renderer throws (scenes::RenderError for a bad scene).
-  VisionPipeline(const RunConfig& config, bool threaded, bool with_vision = true);
+  /// false: fields are drawn only (for an on-board computer elsewhere). `worker_nice`: the
+  /// worker's (and the rasterizer threads' it starts) niceness, above the loop's when the loop
+  /// has deadlines. Throws what creating the renderer throws (scenes::RenderError for a bad scene).
+  VisionPipeline(const RunConfig& config, bool threaded, bool with_vision = true, int worker_nice = 0);
   ~VisionPipeline();
   VisionPipeline(const VisionPipeline&) = delete;
   VisionPipeline& operator=(const VisionPipeline&) = delete;
@@ -89,6 +90,7 @@ class VisionPipeline {
   std::deque<TimeUs> exposure_starts_us_;  ///< of the cycles submitted and not collected
   // The hand-over between the loop and the worker.
   bool threaded_;
+  int worker_nice_;
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Work> work_;

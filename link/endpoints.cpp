@@ -11,10 +11,11 @@ int MsUntil(double wall_s) { return std::max(0, static_cast<int>(std::ceil((wall
 
 // The faults one channel gets: datagrams all but outages in lockstep (the retries mask them);
 // the stream none in lockstep (TCP is reliable and a lost field cannot be asked for again).
-FaultInjector Injector(const LinkParams& p, LinkMode mode, std::uint64_t seed, const char* stream, bool datagram) {
+FaultInjector Injector(const LinkParams& p, LinkMode mode, std::uint64_t seed, const char* stream, bool datagram,
+                       bool fields = false) {
   const bool realtime = mode == LinkMode::kRealtime;
   const LinkFaultParams faults = realtime || datagram ? p.faults : LinkFaultParams{};
-  return FaultInjector(faults, Rng::ForStream(seed, stream), datagram, realtime);
+  return FaultInjector(faults, Rng::ForStream(seed, stream), datagram, realtime, fields);
 }
 
 }  // namespace
@@ -33,7 +34,7 @@ SimLink::SimLink(const LinkParams& params, LinkMode mode, std::uint64_t seed, co
         return any;
       }()),
       uplink_(Injector(params, mode, seed, "link.uplink", true)),
-      uplink_stream_(Injector(params, mode, seed, "link.uplink_stream", false)),
+      uplink_stream_(Injector(params, mode, seed, "link.uplink_stream", false, /*fields=*/true)),
       downlink_(Injector(params, mode, seed, "link.downlink", true)),
       downlink_stream_(Injector(params, mode, seed, "link.downlink_stream", false)) {}
 

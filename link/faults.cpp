@@ -36,14 +36,14 @@ std::vector<std::string> LinkParams::Validate() const {
   return p.Take();
 }
 
-FaultInjector::FaultInjector(const LinkFaultParams& params, Rng rng, bool datagrams, bool outages)
-    : params_(params), rng_(rng), datagrams_(datagrams), outages_(outages) {}
+FaultInjector::FaultInjector(const LinkFaultParams& params, Rng rng, bool datagrams, bool outages, bool fields)
+    : params_(params), rng_(rng), datagrams_(datagrams), outages_(outages), fields_(fields) {}
 
 void FaultInjector::Offer(std::vector<std::uint8_t> bytes, double sim_s, double wall_s) {
   ++counters_.offered;
   if (outages_) {
     for (const OutageWindow& w : params_.outages) {
-      if (sim_s >= w.from_s && sim_s < w.to_s) {
+      if (sim_s >= w.from_s && sim_s < w.to_s && (fields_ || !w.fields_only)) {
         ++counters_.in_outage;
         return;
       }

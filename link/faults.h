@@ -16,9 +16,10 @@ namespace heli::link {
 struct OutageWindow {
   double from_s{0};
   double to_s{0};
+  bool fields_only{false};  ///< only the camera's fields are out (the sensor frames and commands pass)
 
   template <class V>
-  void Visit(V& v) { v("from_s", from_s); v("to_s", to_s); }
+  void Visit(V& v) { v("from_s", from_s); v("to_s", to_s); v("fields_only", fields_only); }
   std::vector<std::string> Validate() const;
 };
 
@@ -67,8 +68,9 @@ struct FaultCounters {
 class FaultInjector {
  public:
   /// `datagrams`: corruption applies and jitter reorders; else (a stream, checksummed and kept
-  /// in order by TCP) a message delayed holds up those behind it.
-  FaultInjector(const LinkFaultParams& params, Rng rng, bool datagrams, bool outages);
+  /// in order by TCP) a message delayed holds up those behind it. `outages`: whether outage
+  /// windows apply at all, `fields`: whether those of the fields alone do (the camera's channel).
+  FaultInjector(const LinkFaultParams& params, Rng rng, bool datagrams, bool outages, bool fields = false);
   /// A message offered at simulated time `sim_s` and wall time `wall_s`: queued to leave at
   /// its release time (twice if duplicated), or dropped.
   void Offer(std::vector<std::uint8_t> bytes, double sim_s, double wall_s);
@@ -89,7 +91,7 @@ class FaultInjector {
 
   LinkFaultParams params_;
   Rng rng_;
-  bool datagrams_, outages_;
+  bool datagrams_, outages_, fields_;
   double last_release_s_{0};
   std::deque<Queued> queue_;  ///< by release time
   std::uint64_t next_order_{0};
