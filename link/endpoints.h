@@ -24,7 +24,7 @@ struct SimLinkStats {
   std::uint64_t frames_sent{0}, frames_resent{0}, fields_sent{0};
   std::uint64_t commands{0};          ///< answers taken
   std::uint64_t commands_stale{0};    ///< repeats, or answers to a frame older than the latest answered
-  std::uint64_t commands_missing{0};  ///< controller cycles asked for and never answered
+  std::uint64_t commands_missing{0};  ///< controller cycles whose answer did not come before a later cycle's
   std::uint64_t commands_late{0};     ///< answered after the next controller cycle was asked for
   std::uint64_t vision_cycles{0};
   std::uint64_t rejected{0};          ///< malformed, corrupt, foreign or unexpected packets

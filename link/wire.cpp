@@ -35,7 +35,12 @@ class Out {
     bytes_.insert(bytes_.end(), p, p + sizeof(T));
   }
   void Bool(bool b) { Put<std::uint8_t>(b ? 1 : 0); }
-  void Bytes(std::span<const std::uint8_t> b) { bytes_.insert(bytes_.end(), b.begin(), b.end()); }
+  void Bytes(std::span<const std::uint8_t> b) {
+    const std::size_t at = bytes_.size();
+    bytes_.resize(at + b.size());
+    if (!b.empty()) std::memcpy(bytes_.data() + at, b.data(), b.size());
+  }
+  void Reserve(std::size_t n) { bytes_.reserve(n); }
   template <int N>
   void Vec(const Eigen::Matrix<double, N, 1>& v) {
     for (int i = 0; i < N; ++i) Put(v[i]);
@@ -374,21 +379,41 @@ const char* DecodeErrorName(DecodeError e) {
   return "?";
 }
 
-std::vector<std::uint8_t> Encode(std::uint32_t seq, const Message& message) {
+namespace {
+
+template <class M>
+std::vector<std::uint8_t> EncodeAs(std::uint32_t seq, MessageType type, const M& message, std::size_t payload_hint) {
   Out o;
+  o.Reserve(kHeaderBytes + payload_hint);
   o.Bytes(kMagic);
   o.Put(kProtocolVersion);
-  o.Put(static_cast<std::uint16_t>(message.index() + 1));  // MessageType follows the variant's order
+  o.Put(static_cast<std::uint16_t>(type));
   o.Put(seq);
   o.Put<std::uint32_t>(0);  // payload size, below
   o.Put<std::uint32_t>(0);  // CRC, below
-  std::visit([&o](const auto& m) { PutPayload(o, m); }, message);
+  PutPayload(o, message);
   std::vector<std::uint8_t>& bytes = o.bytes();
   const auto payload_bytes = static_cast<std::uint32_t>(bytes.size() - kHeaderBytes);
   std::memcpy(bytes.data() + 12, &payload_bytes, 4);
   const std::uint32_t crc = Crc32(bytes, std::span(bytes).subspan(kHeaderBytes));
   std::memcpy(bytes.data() + kCrcOffset, &crc, 4);
   return std::move(bytes);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> Encode(std::uint32_t seq, const Message& message) {
+  return std::visit(
+      [seq, &message](const auto& m) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(m)>, FieldMsg>) return Encode(seq, m);
+        // MessageType follows the variant's order.
+        return EncodeAs(seq, static_cast<MessageType>(message.index() + 1), m, 1024);
+      },
+      message);
+}
+
+std::vector<std::uint8_t> Encode(std::uint32_t seq, const FieldMsg& field) {
+  return EncodeAs(seq, MessageType::kField, field, 64 + field.image.pixels.size());
 }
 
 HeaderCheck CheckHeader(std::span<const std::uint8_t> header, std::size_t max_payload_bytes) {

@@ -150,6 +150,8 @@ struct Packet {
 
 /// A whole message: header and payload.
 std::vector<std::uint8_t> Encode(std::uint32_t seq, const Message& message);
+/// The same for a field, without copying it into a Message first.
+std::vector<std::uint8_t> Encode(std::uint32_t seq, const FieldMsg& field);
 
 /// A whole message (a datagram, or a stream message once all of it is in).
 struct DecodeResult {

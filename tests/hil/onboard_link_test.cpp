@@ -75,6 +75,33 @@ TEST(OnboardLinkTest, LockstepOverALinkThatLosesDoublesAndCorruptsStillGivesTheS
   EXPECT_GT(m["onboard_frames_stale"].get<double>(), 0);  // frames sent again, or doubled
 }
 
+TEST(RealtimeTest, PacedInOneProcessTheRunKeepsTheWallClockAndItsBitsAndReportsItsDeadlines) {
+  // GIVEN the hover, 3 s of it
+  const auto dir = TempDir("realtime_in_process");
+  const std::string common = "run " + kHover + " --quiet --set duration_s=3 --out ";
+  // WHEN it runs as fast as it can, and paced to the wall clock
+  ASSERT_EQ(RunCli(common + (dir / "fast").string()).exit_code, 0);
+  const CliResult paced = RunCli(common + (dir / "paced").string() + " --realtime");
+  ASSERT_EQ(paced.exit_code, 0) << paced.output;
+  // THEN the paced one took the wall clock's time (not faster than real time) ...
+  const nlohmann::json timing = nlohmann::json::parse(ReadText(dir / "paced" / "timing.json"));
+  EXPECT_GE(timing["total_s"].get<double>(), 3.0 - 0.002);
+  // ... made the same records (in one process the loop waits for vision, paced or not) ...
+  EXPECT_TRUE(ReadText(dir / "fast" / "telemetry.csv") == ReadText(dir / "paced" / "telemetry.csv"));
+  // ... and reports its ticks' deadlines and each stage's jitter
+  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "paced" / "metrics.json"))["metrics"];
+  EXPECT_EQ(m["realtime_ticks"].get<double>(), 3000);
+  EXPECT_TRUE(m.contains("realtime_deadline_miss_percent"));
+  EXPECT_TRUE(m.contains("realtime_dynamics_p99_ms"));
+  for (const char* stage : {"sensors", "control", "dynamics", "telemetry", "vision_wait"}) {
+    EXPECT_GT(timing["realtime_stages"][stage]["calls"].get<long>(), 0) << stage;
+  }
+  // AND a run as fast as it can has none of it in its metrics (they are wall-clock figures)
+  const nlohmann::json fast = nlohmann::json::parse(ReadText(dir / "fast" / "metrics.json"))["metrics"];
+  EXPECT_FALSE(fast.contains("realtime_ticks"));
+  EXPECT_FALSE(fast.contains("link_commands"));
+}
+
 TEST(OnboardLinkTest, AnOnboardComputerStartedByHandConnectsToTheNamedAddress) {
   // GIVEN a run waiting for an on-board computer on a named loopback port
   const auto dir = TempDir("external");
