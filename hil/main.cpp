@@ -50,6 +50,7 @@ struct RunOptions {
   bool realtime{false};
   std::string onboard;   ///< in_process, lockstep or realtime (overrides the scenario's)
   std::string listen;    ///< the link's address
+  std::string onboard_program;  ///< started with --connect (default: heli-hil-onboard beside heli-hil)
   bool external{false};  ///< wait for a heli-hil-onboard started elsewhere
 };
 
@@ -160,7 +161,9 @@ int Run(const RunOptions& options, const std::string& onboard_executable) {
     loop.single_thread = options.single_thread;
     loop.realtime = options.realtime;
     if (!options.listen.empty()) loop.remote.listen = options.listen;
-    if (!options.external) loop.remote.onboard_executable = onboard_executable;
+    if (!options.external) {
+      loop.remote.onboard_executable = options.onboard_program.empty() ? onboard_executable : options.onboard_program;
+    }
     outcome = heli::hil::RunClosedLoop(config, partial.string(), loop);
     const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
     heli::hil::WriteTextFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
@@ -223,6 +226,8 @@ int main(int argc, char** argv) {
                       "the on-board computer in this process (in_process), or heli-hil-onboard in lockstep or realtime")
       ->check(CLI::IsMember({"in_process", "lockstep", "realtime"}));
   run_cmd->add_option("--listen", run.listen, "the link's address, HOST:PORT (default 127.0.0.1, any free port)");
+  run_cmd->add_option("--onboard-program", run.onboard_program,
+                      "the on-board program to start, given --connect HOST:PORT (default: heli-hil-onboard)");
   run_cmd->add_flag("--external", run.external,
                     "start no heli-hil-onboard: wait for one to connect (heli-hil-onboard --connect HOST:PORT)");
 

@@ -53,6 +53,15 @@ class Child {
     kill(pid_, SIGTERM);
     waitpid(pid_, nullptr, 0);
   }
+  /// LinkError if it has ended (it was to connect, and will not).
+  void ThrowIfEnded(const std::string& executable) {
+    int status = 0;
+    if (pid_ <= 0 || waitpid(pid_, &status, WNOHANG) != pid_) return;
+    pid_ = 0;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    throw link::LinkError(executable + " ended (exit status " + std::to_string(code) +
+                          (code == 127 ? ": could not be run" : "") + ") before it connected");
+  }
   /// Waits up to `timeout_s` for it to end; its exit status (-1: it had to be stopped).
   int Wait(double timeout_s) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -95,7 +104,10 @@ class RemoteOnboard final : public OnboardPort {
     hello.mode = options.mode;
     hello.config_yaml = onboard::OnboardConfigYaml(OnboardConfigOf(c));
     hello.design_point = onboard::ToWire(design);
-    software_ = link_.Connect(std::move(hello)).software;
+    const std::string executable = options.onboard_executable;
+    software_ = link_.Connect(std::move(hello), [this, &executable] {
+                       if (child_) child_->ThrowIfEnded(executable);
+                     }).software;
   }
 
   void OnImu(const ImuSample& s) override { Add(frame_.imu, s); }

@@ -38,10 +38,11 @@ SimLink::SimLink(const LinkParams& params, LinkMode mode, std::uint64_t seed, co
       downlink_(Injector(params, mode, seed, "link.downlink", true)),
       downlink_stream_(Injector(params, mode, seed, "link.downlink_stream", false)) {}
 
-HelloAck SimLink::Connect(Hello hello) {
+HelloAck SimLink::Connect(Hello hello, const std::function<void()>& still_coming) {
   const double deadline_s = WallSeconds() + params_.connect_timeout_s;
   while (!stream_) {
-    stream_ = listener_.Accept(MsUntil(deadline_s));
+    if (still_coming) still_coming();
+    stream_ = listener_.Accept(std::min(100, MsUntil(deadline_s)));
     if (!stream_ && WallSeconds() >= deadline_s) {
       throw LinkError("no on-board computer connected to " + listening().ToString() + " within " +
                       std::to_string(params_.connect_timeout_s) + " s");
@@ -50,9 +51,10 @@ HelloAck SimLink::Connect(Hello hello) {
   hello.udp_port = ntohs(udp_.local().addr.sin_port);
   stream_->Send(Encode(next_stream_seq_++, hello));
   while (!hello_ack_) {
+    if (still_coming) still_coming();
     if (closed_) throw LinkError("the on-board computer closed the link before answering its hello");
     if (WallSeconds() >= deadline_s) throw LinkError("the on-board computer did not answer its hello");
-    Pump(MsUntil(deadline_s));
+    Pump(std::min(100, MsUntil(deadline_s)));
   }
   onboard_udp_ = stream_->peer();
   onboard_udp_.addr.sin_port = htons(hello_ack_->udp_port);

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <optional>
 #include <vector>
@@ -46,8 +47,9 @@ class SimLink {
   Endpoint listening() const { return listener_.local(); }
 
   /// Waits for the on-board computer, sends it `hello` and takes its answer. LinkError when
-  /// none connects or answers within the connect timeout.
-  HelloAck Connect(Hello hello);
+  /// none connects or answers within the connect timeout, or when `still_coming` (called
+  /// while waiting) throws it: e.g. the child process that was to connect has ended.
+  HelloAck Connect(Hello hello, const std::function<void()>& still_coming = {});
 
   /// Sends a field (stream) at simulated time `sim_s`.
   void SendField(const FieldMsg& field, double sim_s);

@@ -136,6 +136,20 @@ TEST(OnboardLinkTest, AnOnboardComputerThatNeverComesIsExit5WithNothingHalfWritt
   EXPECT_FALSE(std::filesystem::exists(dir / "run.partial"));
 }
 
+TEST(OnboardLinkTest, AnOnboardProgramThatEndsBeforeConnectingIsExit5AtOnceWithItsStatus) {
+  // GIVEN an on-board program that ends at once (as one would that cannot start)
+  const auto dir = TempDir("onboard_ends");
+  const auto start = std::chrono::steady_clock::now();
+  const CliResult r = RunCli("run " + kHover + " --quiet --onboard lockstep --onboard-program /bin/false --out " +
+                             (dir / "run").string());
+  // THEN the run stops with the link's exit code and the program's status, without waiting out
+  // the 20 s connect timeout, and leaves nothing behind
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("ended (exit status 1) before it connected"), std::string::npos) << r.output;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+}
+
 TEST(OnboardLinkTest, AnUnknownOnboardModeIsBadInputNamingTheKey) {
   const auto dir = TempDir("bad_onboard");
   const CliResult r = RunCli("run " + kHover + " --quiet --set onboard=elsewhere --out " + (dir / "run").string());
