@@ -1,6 +1,7 @@
 #include "hil/metrics.h"
 
 #include "hil/realtime.h"
+#include "hil/remote_onboard.h"
 
 #include <nlohmann/json.hpp>
 
@@ -40,20 +41,15 @@ const std::vector<std::string>& KnownMetrics() {
       "ads33_hover_judged_s",            "ads33_hover_position_max_m",
       "ads33_hover_height_max_m",        "ads33_hover_heading_max_deg",
       "vision_cycles",                   "simulated_s",
-      "diverged",
-      // A run with heli-hil-onboard (hil/remote_onboard.cpp), and one paced to the wall clock.
-      "link_frames_sent", "link_frames_resent", "link_fields_sent", "link_commands", "link_commands_stale",
-      "link_commands_missing", "link_commands_late", "link_vision_cycles", "link_rejected",
-      "link_latency_mean_ms", "link_latency_p95_ms", "link_latency_max_ms", "link_faults_lost",
-      "link_faults_duplicated", "link_faults_corrupted", "link_faults_in_outage", "onboard_frames",
-      "onboard_frames_lost", "onboard_frames_stale", "onboard_rejected", "onboard_fields",
-      "onboard_fields_missed", "onboard_estimate_timeouts", "onboard_vision_cycles", "onboard_exit_status"};
-  static const std::vector<std::string> with_realtime = [] {
+      "diverged"};
+  // A run with heli-hil-onboard has the link's figures, one paced to the wall clock its deadlines'.
+  static const std::vector<std::string> all = [] {
     std::vector<std::string> all = names;
-    for (const std::string& n : RealtimePacer::MetricNames()) all.push_back(n);
+    for (const auto& [name, value] : LinkMetricsOf({}, {}, 0)) all.push_back(name);
+    for (const std::string& name : RealtimePacer::MetricNames()) all.push_back(name);
     return all;
   }();
-  return with_realtime;
+  return all;
 }
 
 void MetricsAccumulator::Stat::Add(double x) {

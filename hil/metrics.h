@@ -1,5 +1,7 @@
 #pragma once
 // Metrics of a run, computed against the simulation's truth, and the criteria judged on them.
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -20,6 +22,15 @@ inline constexpr double kUnmeasured = 1e9;
 
 /// Metric name -> value, as written to metrics.json.
 using Metrics = std::map<std::string, double>;
+
+/// The nearest-rank percentile p (0..100] of `values`; 0 when there are none.
+template <class T>
+double NearestRankPercentile(std::vector<T> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(values.size())));
+  return values[std::clamp<std::size_t>(rank, 1, values.size()) - 1];
+}
 
 /// The metrics a criterion may name.
 const std::vector<std::string>& KnownMetrics();

@@ -19,12 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The nearest-rank percentile p of sorted values.
-double Percentile(const std::vector<double>& sorted, double p) {
-  const size_t rank = static_cast<size_t>(std::ceil(p / 100.0 * static_cast<double>(sorted.size())));
-  return sorted[std::clamp<size_t>(rank, 1, sorted.size()) - 1];
-}
-
 bool LowerIsWorse(const std::string& metric, const std::vector<Criterion>& criteria) {
   for (const Criterion& c : criteria) {
     if (c.metric == metric) return c.min && !c.max;
@@ -67,7 +61,7 @@ std::vector<MetricSpread> Spreads(const std::vector<std::pair<std::string, std::
       s.min = measured.front();
       s.max = measured.back();
       s.worst = s.lower_is_worse ? s.min : s.max;
-      s.p95 = s.lower_is_worse ? Percentile(measured, 5.0) : Percentile(measured, 95.0);
+      s.p95 = s.lower_is_worse ? NearestRankPercentile(measured, 5.0) : NearestRankPercentile(measured, 95.0);
     }
     spreads.push_back(s);
   }

@@ -12,14 +12,6 @@ namespace {
 
 double Us(RealtimePacer::Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
 
-// Nearest-rank percentile [same unit].
-double Percentile(std::vector<float> x, double p) {
-  if (x.empty()) return 0;
-  std::sort(x.begin(), x.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(x.size())));
-  return x[std::clamp<std::size_t>(rank, 1, x.size()) - 1];
-}
-
 double Mean(const std::vector<float>& x) {
   return x.empty() ? 0.0 : std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
 }
@@ -61,12 +53,12 @@ Metrics RealtimePacer::ToMetrics() const {
                {"realtime_deadline_misses", static_cast<double>(misses_)},
                {"realtime_deadline_miss_percent", ticks > 0 ? 100.0 * misses_ / ticks : 0.0},
                {"realtime_lateness_mean_ms", Mean(lateness_us_) * 1e-3},
-               {"realtime_lateness_p99_ms", Percentile(lateness_us_, 99) * 1e-3},
+               {"realtime_lateness_p99_ms", NearestRankPercentile(lateness_us_, 99) * 1e-3},
                {"realtime_lateness_max_ms", Max(lateness_us_) * 1e-3}};
   for (int i = 0; i < kStages; ++i) {
     const std::string name = std::string("realtime_") + StageName(static_cast<StageId>(i));
     m[name + "_misses"] = static_cast<double>(stages_[i].misses());
-    m[name + "_p99_ms"] = Percentile(stages_[i].duration_us(), 99) * 1e-3;
+    m[name + "_p99_ms"] = NearestRankPercentile(stages_[i].duration_us(), 99) * 1e-3;
   }
   return m;
 }
@@ -84,7 +76,7 @@ std::string RealtimePacer::StagesJson() const {
     const Stage& s = stages_[i];
     j[StageName(static_cast<StageId>(i))] = {{"calls", s.calls()},
                                              {"mean_ms", Mean(s.duration_us()) * 1e-3},
-                                             {"p99_ms", Percentile(s.duration_us(), 99) * 1e-3},
+                                             {"p99_ms", NearestRankPercentile(s.duration_us(), 99) * 1e-3},
                                              {"max_ms", Max(s.duration_us()) * 1e-3},
                                              {"misses", s.misses()}};
   }

@@ -78,13 +78,6 @@ class Child {
   pid_t pid_{0};
 };
 
-double Percentile(std::vector<double> x, double p) {
-  if (x.empty()) return 0;
-  std::sort(x.begin(), x.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(x.size())));
-  return x[std::clamp<std::size_t>(rank, 1, x.size()) - 1];
-}
-
 class RemoteOnboard final : public OnboardPort {
  public:
   RemoteOnboard(const RunConfig& c, const control::DesignPoint& design, const RemoteOptions& options)
@@ -186,39 +179,7 @@ class RemoteOnboard final : public OnboardPort {
     if (child_) child_exit_ = child_->Wait(5.0);
   }
 
-  Metrics LinkMetrics() const override {
-    const link::SimLinkStats& s = link_.stats();
-    const link::OnboardCounters& o = link_.onboard();
-    double latency_sum = 0;
-    for (double x : s.latency_ms) latency_sum += x;
-    const auto n = static_cast<double>(s.latency_ms.size());
-    const auto f = [](std::uint64_t x) { return static_cast<double>(x); };
-    return {{"link_frames_sent", f(s.frames_sent)},
-            {"link_frames_resent", f(s.frames_resent)},
-            {"link_fields_sent", f(s.fields_sent)},
-            {"link_commands", f(s.commands)},
-            {"link_commands_stale", f(s.commands_stale)},
-            {"link_commands_missing", f(s.commands_missing)},
-            {"link_commands_late", f(s.commands_late)},
-            {"link_vision_cycles", f(s.vision_cycles)},
-            {"link_rejected", f(s.rejected)},
-            {"link_latency_mean_ms", n > 0 ? latency_sum / n : 0.0},
-            {"link_latency_p95_ms", Percentile(s.latency_ms, 95)},
-            {"link_latency_max_ms", s.latency_ms.empty() ? 0.0 : *std::max_element(s.latency_ms.begin(), s.latency_ms.end())},
-            {"link_faults_lost", f(s.uplink.lost + s.downlink.lost)},
-            {"link_faults_duplicated", f(s.uplink.duplicated + s.downlink.duplicated)},
-            {"link_faults_corrupted", f(s.uplink.corrupted + s.downlink.corrupted)},
-            {"link_faults_in_outage", f(s.uplink.in_outage + s.downlink.in_outage)},
-            {"onboard_frames", f(o.frames)},
-            {"onboard_frames_lost", f(o.frames_lost)},
-            {"onboard_frames_stale", f(o.frames_stale)},
-            {"onboard_rejected", f(o.rejected)},
-            {"onboard_fields", f(o.fields)},
-            {"onboard_fields_missed", f(o.fields_missed)},
-            {"onboard_estimate_timeouts", f(o.estimate_timeouts)},
-            {"onboard_vision_cycles", f(o.vision_cycles)},
-            {"onboard_exit_status", child_exit_}};
-  }
+  Metrics LinkMetrics() const override { return LinkMetricsOf(link_.stats(), link_.onboard(), child_exit_); }
 
   const std::string& gl_renderer() const override { return renderer_.gl_renderer(); }
   double render_s() const override { return renderer_.render_s(); }
@@ -319,6 +280,38 @@ class RemoteOnboard final : public OnboardPort {
 };
 
 }  // namespace
+
+Metrics LinkMetricsOf(const link::SimLinkStats& s, const link::OnboardCounters& o, double onboard_exit_status) {
+  double latency_sum = 0;
+  for (double x : s.latency_ms) latency_sum += x;
+  const auto n = static_cast<double>(s.latency_ms.size());
+  const auto f = [](std::uint64_t x) { return static_cast<double>(x); };
+  return {{"link_frames_sent", f(s.frames_sent)},
+          {"link_frames_resent", f(s.frames_resent)},
+          {"link_fields_sent", f(s.fields_sent)},
+          {"link_commands", f(s.commands)},
+          {"link_commands_stale", f(s.commands_stale)},
+          {"link_commands_missing", f(s.commands_missing)},
+          {"link_commands_late", f(s.commands_late)},
+          {"link_vision_cycles", f(s.vision_cycles)},
+          {"link_rejected", f(s.rejected)},
+          {"link_latency_mean_ms", n > 0 ? latency_sum / n : 0.0},
+          {"link_latency_p95_ms", NearestRankPercentile(s.latency_ms, 95)},
+          {"link_latency_max_ms", NearestRankPercentile(s.latency_ms, 100)},
+          {"link_faults_lost", f(s.uplink.lost + s.downlink.lost)},
+          {"link_faults_duplicated", f(s.uplink.duplicated + s.downlink.duplicated)},
+          {"link_faults_corrupted", f(s.uplink.corrupted + s.downlink.corrupted)},
+          {"link_faults_in_outage", f(s.uplink.in_outage + s.downlink.in_outage)},
+          {"onboard_frames", f(o.frames)},
+          {"onboard_frames_lost", f(o.frames_lost)},
+          {"onboard_frames_stale", f(o.frames_stale)},
+          {"onboard_rejected", f(o.rejected)},
+          {"onboard_fields", f(o.fields)},
+          {"onboard_fields_missed", f(o.fields_missed)},
+          {"onboard_estimate_timeouts", f(o.estimate_timeouts)},
+          {"onboard_vision_cycles", f(o.vision_cycles)},
+          {"onboard_exit_status", onboard_exit_status}};
+}
 
 std::unique_ptr<OnboardPort> MakeRemoteOnboard(const RunConfig& config, const control::DesignPoint& design,
                                                const RemoteOptions& options) {

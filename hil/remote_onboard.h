@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hil/onboard_port.h"
+#include "link/endpoints.h"
 #include "link/wire.h"
 
 namespace heli::hil {
@@ -17,6 +18,10 @@ struct RemoteOptions {
   std::string listen{"127.0.0.1:0"};  ///< where the link listens (loopback unless named)
   std::string onboard_executable;     ///< started with --connect; empty: wait for one to connect
 };
+
+/// The link's figures for metrics.json: link_* (the simulation's side, the fault injector's)
+/// and onboard_* (the on-board computer's counters, its exit status).
+Metrics LinkMetricsOf(const link::SimLinkStats& stats, const link::OnboardCounters& onboard, double onboard_exit_status);
 
 /// Starts (or waits for) the on-board computer and sends it its configuration.
 /// link::LinkError when it does not connect or answer.
