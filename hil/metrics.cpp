@@ -1,8 +1,5 @@
 #include "hil/metrics.h"
 
-#include "hil/realtime.h"
-#include "hil/remote_onboard.h"
-
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -10,6 +7,8 @@
 
 #include "core/config.h"
 #include "core/rotation.h"
+#include "hil/realtime.h"
+#include "hil/remote_onboard.h"
 
 namespace heli::hil {
 
