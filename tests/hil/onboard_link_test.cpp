@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <thread>
 
 #include "cli_support.h"
@@ -148,6 +149,46 @@ TEST(OnboardLinkTest, AnOnboardProgramThatEndsBeforeConnectingIsExit5AtOnceWithI
   EXPECT_NE(r.output.find("ended (exit status 1) before it connected"), std::string::npos) << r.output;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
   EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+}
+
+// An on-board program that is killed 2 s after it starts (heli-hil-onboard under `timeout`).
+std::filesystem::path DyingOnboard(const std::filesystem::path& dir) {
+  const auto script = dir / "dying_onboard.sh";
+  const std::string onboard = std::filesystem::path(HELI_CLI).parent_path() / "heli-hil-onboard";
+  WriteText(script, "#!/bin/sh\nexec timeout -s KILL 2 " + onboard + " \"$@\"\n");
+  std::filesystem::permissions(script, std::filesystem::perms::owner_all);
+  return script;
+}
+
+long Rows(const std::filesystem::path& csv) {
+  const std::string text = ReadText(csv);
+  return static_cast<long>(std::count(text.begin(), text.end(), '\n')) - 1;
+}
+
+TEST(OnboardLinkTest, InRealTimeTheSimulationRunsOnWhenTheOnboardComputerDies) {
+  // GIVEN a real-time run of 5 s whose on-board computer is killed after 2 s
+  const auto dir = TempDir("onboard_dies_realtime");
+  const CliResult r = RunCli("run " + kHover + " --quiet --set duration_s=5 --onboard realtime --onboard-program " +
+                             DyingOnboard(dir).string() + " --out " + (dir / "run").string());
+  // THEN the simulation flies on to the end (the servos hold the last command): no link
+  // error, every controller cycle recorded, and the metrics say what happened
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.output;
+  EXPECT_EQ(Rows(dir / "run" / "telemetry.csv"), 5 * 50);
+  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "run" / "metrics.json"))["metrics"];
+  EXPECT_EQ(m["onboard_exit_status"].get<double>(), -1);  // killed
+  EXPECT_LT(m["link_commands"].get<double>(), 5 * 50);
+  EXPECT_EQ(m["simulated_s"].get<double>(), 5);
+}
+
+TEST(OnboardLinkTest, InLockstepAnOnboardComputerThatDiesStopsTheRunWithExit5AndItsRecordsKept) {
+  const auto dir = TempDir("onboard_dies_lockstep");
+  const CliResult r = RunCli("run " + kHover + " --quiet --set duration_s=30 --onboard lockstep --onboard-program " +
+                             DyingOnboard(dir).string() + " --out " + (dir / "run").string());
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_NE(r.output.find("the on-board computer closed the link"), std::string::npos) << r.output;
+  const long rows = Rows(dir / "run" / "telemetry.csv");
+  EXPECT_GT(rows, 0);
+  EXPECT_LT(rows, 30 * 50);
 }
 
 TEST(OnboardLinkTest, AnUnknownOnboardModeIsBadInputNamingTheKey) {
