@@ -54,6 +54,27 @@ struct RunOptions {
   bool external{false};  ///< wait for a heli-hil-onboard started elsewhere
 };
 
+// The link's options make sense only with the on-board computer behind it, at an address.
+void CheckLinkOptions(const RunOptions& options, const RunConfig& config) {
+  std::vector<std::string> problems;
+  const bool remote = config.onboard != "in_process";
+  for (const auto& [given, name] : {std::pair{!options.listen.empty(), "--listen"}, {options.external, "--external"},
+                                    {!options.onboard_program.empty(), "--onboard-program"}}) {
+    if (given && !remote) problems.push_back(std::string(name) + ": needs --onboard lockstep or realtime (or the scenario's onboard key)");
+  }
+  if (options.external && !options.onboard_program.empty()) {
+    problems.push_back("--external and --onboard-program: one starts no on-board program, the other names one");
+  }
+  if (!options.listen.empty()) {
+    try {
+      heli::link::ParseEndpoint(options.listen);
+    } catch (const heli::link::LinkError& e) {
+      problems.push_back(std::string("--listen ") + e.what());
+    }
+  }
+  if (!problems.empty()) throw heli::config::ConfigError(problems);
+}
+
 // A folder may be replaced only if it is absent or a previous run folder: --out must never
 // delete a user's files.
 void CheckReplaceable(const fs::path& out) {
@@ -91,7 +112,10 @@ std::string TimingJson(const heli::hil::RunOutcome& outcome, double simulated_s)
   j["stages_s"] = nlohmann::ordered_json::object();
   for (const auto& [name, seconds] : StageSeconds(t)) j["stages_s"][name] = seconds;
   if (t.threaded) j["vision_thread_s"] = {{"render", t.render}, {"vision", t.vision}};
-  if (!outcome.realtime_stages_json.empty()) j["realtime_stages"] = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
+  if (!outcome.realtime_stages_json.empty()) {
+    j["realtime_scheduling"] = outcome.realtime_scheduling;
+    j["realtime_stages"] = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
+  }
   j["total_s"] = t.total;
   j["simulated_s"] = simulated_s;
   j["real_time_factor"] = t.total > 0 ? simulated_s / t.total : 0.0;
@@ -112,9 +136,9 @@ void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
               simulated_s / t.total);
   if (outcome.realtime_stages_json.empty()) return;
   const heli::hil::Metrics& m = outcome.metrics;
-  std::printf("paced to the wall clock: %.0f ticks, %.0f past their deadline (%.2f %%); start late by %.3f ms "
-              "at the 99th percentile, %.3f ms at most\n",
-              m.at("realtime_ticks"), m.at("realtime_deadline_misses"), m.at("realtime_deadline_miss_percent"),
+  std::printf("paced to the wall clock (loop thread %s): %.0f ticks, %.0f past their deadline (%.2f %%); start "
+              "late by %.3f ms at the 99th percentile, %.3f ms at most\n",
+              outcome.realtime_scheduling.c_str(), m.at("realtime_ticks"), m.at("realtime_deadline_misses"), m.at("realtime_deadline_miss_percent"),
               m.at("realtime_lateness_p99_ms"), m.at("realtime_lateness_max_ms"));
   std::printf("  %-12s %8s %9s %9s %9s %8s\n", "stage", "calls", "mean ms", "p99 ms", "max ms", "misses");
   const nlohmann::ordered_json stages = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
@@ -142,6 +166,7 @@ int Run(const RunOptions& options, const std::string& onboard_executable) {
   if (!options.onboard.empty()) sets.push_back("onboard=" + options.onboard);
   const RunConfig config = heli::hil::LoadRunConfig(options.scenario, sets);
   heli::hil::CheckCriteriaNames(config.criteria, options.scenario);
+  CheckLinkOptions(options, config);
 
   const fs::path out =
       options.out.empty() ? fs::path("runs") / fs::path(options.scenario).stem() : heli::hil::OutputFolder(options.out);

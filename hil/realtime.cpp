@@ -7,6 +7,9 @@
 #include <numeric>
 #include <thread>
 
+#include <pthread.h>
+#include <sched.h>
+
 namespace heli::hil {
 namespace {
 
@@ -28,6 +31,21 @@ const char* RealtimePacer::StageName(StageId id) {
 void RealtimePacer::Stage::Record(Clock::time_point start, Clock::time_point end) {
   duration_us_.push_back(static_cast<float>(Us(end - start)));
   if (start <= pacer_->deadline() && end > pacer_->deadline()) ++misses_;  // this stage took the tick past it
+}
+
+bool RealtimePacer::RaiseCallingThread() {
+  // A low real-time priority: above every normal thread, below the kernel's own. The loop
+  // sleeps between its ticks, so it cannot starve the others.
+  sched_param param{};
+  param.sched_priority = 10;
+  raised_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  return raised_;
+}
+
+RealtimePacer::~RealtimePacer() {
+  if (!raised_) return;
+  sched_param param{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);
 }
 
 RealtimePacer::RealtimePacer(TimeUs tick_us)

@@ -37,6 +37,11 @@ class RealtimePacer {
   };
 
   explicit RealtimePacer(TimeUs tick_us);
+  ~RealtimePacer();
+  /// Puts the calling thread (the loop's) in the real-time scheduling class (SCHED_FIFO), above
+  /// the drawing threads and other processes, until the pacer goes, where the system allows it
+  /// (root, or CAP_SYS_NICE); false, and the thread as it was, where it does not.
+  bool RaiseCallingThread();
   RealtimePacer(const RealtimePacer&) = delete;  // its stages point at it
   RealtimePacer& operator=(const RealtimePacer&) = delete;
   /// Waits until tick k's start; records how late it is.
@@ -62,6 +67,7 @@ class RealtimePacer {
   std::vector<float> lateness_us_;
   long misses_{0};
   std::array<Stage, kStages> stages_;
+  bool raised_{false};
 };
 
 }  // namespace heli::hil

@@ -363,6 +363,7 @@ RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, co
   ClosedLoop loop(config, run_dir, options, outcome, pacer ? &*pacer : nullptr);
   // Paced, the loop keeps its priority: its ticks have deadlines.
   if (!options.single_thread && !pacer) GiveWayToVisionThread();
+  if (pacer) outcome.realtime_scheduling = pacer->RaiseCallingThread() ? "SCHED_FIFO" : "normal";
   const ProgressCallback& progress = options.progress;
   const auto wall_start = Clock::now();
   long k = 0;

@@ -31,6 +31,7 @@ struct RunOutcome {
   StageTimes times;
   std::string gl_renderer;
   std::string realtime_stages_json;  ///< paced to the wall clock: per stage jitter and misses
+  std::string realtime_scheduling;   ///< and the loop thread's scheduling: SCHED_FIFO, or normal
 };
 
 /// Called every simulated second with the simulated and the wall-clock time so far (for a

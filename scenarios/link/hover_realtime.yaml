@@ -13,8 +13,10 @@ criteria:
   - {metric: min_features_tracked, min: 4}
   - {metric: diverged, max: 0}
   # Real time on 2 cores beside the software renderer: ticks may start late (the loop catches
-  # up), but the controller's answers come in time and none goes missing.
+  # up), but the controller's answers come in time and none goes missing. (With the loop thread
+  # in SCHED_FIFO, as root: 0.6 % of the ticks late, p99 0.13 ms; without: 6 %, 3 ms.)
   - {metric: realtime_lateness_p99_ms, max: 10}
+  - {metric: realtime_deadline_miss_percent, max: 20}
   - {metric: link_commands_missing, max: 0}
   - {metric: link_latency_p95_ms, max: 20}
   - {metric: onboard_exit_status, max: 0}

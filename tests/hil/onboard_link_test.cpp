@@ -191,6 +191,18 @@ TEST(OnboardLinkTest, InLockstepAnOnboardComputerThatDiesStopsTheRunWithExit5And
   EXPECT_LT(rows, 30 * 50);
 }
 
+TEST(OnboardLinkTest, LinkOptionsWithoutALinkOrABadAddressAreBadInput) {
+  const auto dir = TempDir("bad_link_options");
+  const std::string run = "run " + kHover + " --quiet --out " + (dir / "run").string();
+  const CliResult no_link = RunCli(run + " --external");
+  EXPECT_EQ(no_link.exit_code, 2) << no_link.output;
+  EXPECT_NE(no_link.output.find("--external: needs --onboard"), std::string::npos) << no_link.output;
+  const CliResult bad_address = RunCli(run + " --onboard lockstep --listen nowhere");
+  EXPECT_EQ(bad_address.exit_code, 2) << bad_address.output;
+  EXPECT_NE(bad_address.output.find("--listen 'nowhere': expected HOST:PORT"), std::string::npos) << bad_address.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+}
+
 TEST(OnboardLinkTest, AnUnknownOnboardModeIsBadInputNamingTheKey) {
   const auto dir = TempDir("bad_onboard");
   const CliResult r = RunCli("run " + kHover + " --quiet --set onboard=elsewhere --out " + (dir / "run").string());
