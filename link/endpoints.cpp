@@ -62,11 +62,13 @@ HelloAck SimLink::Connect(Hello hello, const std::function<void()>& still_coming
 }
 
 void SimLink::SendDatagram(std::vector<std::uint8_t> bytes, double sim_s) {
+  sim_s_ = std::max(sim_s_, sim_s);
   uplink_.Offer(std::move(bytes), sim_s, WallSeconds());
   Release(WallSeconds());
 }
 
 void SimLink::SendStream(std::vector<std::uint8_t> bytes, double sim_s) {
+  sim_s_ = std::max(sim_s_, sim_s);
   uplink_stream_.Offer(std::move(bytes), sim_s, WallSeconds());
   Release(WallSeconds());
 }
@@ -129,13 +131,13 @@ void SimLink::Pump(int timeout_ms) {
       ++stats_.rejected;
       continue;
     }
-    downlink_.Offer(std::move(*datagram), 0.0, WallSeconds());
+    downlink_.Offer(std::move(*datagram), sim_s_, WallSeconds());
   }
   if (stream_ && !closed_) {
     std::vector<std::uint8_t> bytes;
     if (!stream_->Read(0, bytes)) closed_ = true;
     reader_.Feed(bytes);
-    while (auto message = reader_.Next()) downlink_stream_.Offer(std::move(*message), 0.0, WallSeconds());
+    while (auto message = reader_.Next()) downlink_stream_.Offer(std::move(*message), sim_s_, WallSeconds());
     if (reader_.broken()) {
       ++stats_.rejected;
       closed_ = true;

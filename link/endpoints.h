@@ -95,6 +95,7 @@ class SimLink {
   std::uint32_t next_seq_{1}, next_stream_seq_{1};
   std::optional<std::uint32_t> latest_answered_;
   std::uint32_t last_vision_field_{0};  ///< the field of the latest vision cycle taken
+  double sim_s_{0};  ///< the simulated time of the latest message sent: when what arrives arrives
   std::map<std::uint32_t, double> control_sent_s_;  ///< controller cycles asked for, not yet answered: when
   std::deque<CommandMsg> commands_;
   std::deque<VisionCycleMsg> vision_cycles_;

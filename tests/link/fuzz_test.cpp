@@ -142,6 +142,60 @@ TEST(FuzzTest, HostileDatagramsAtBothEndsAreCountedAndHonestOnesStillAccountedFo
   EXPECT_FALSE(link.onboard->closed());
 }
 
+TEST(LiveLinkTest, AnOutageHoldsBothDirectionsForItsWindowOfSimulatedTimeOnly) {
+  // GIVEN a real-time link with an outage from 1 s to 2 s of simulated time
+  LinkParams params;
+  params.faults.outages = {{1.0, 2.0}};
+  SimLink sim(params, LinkMode::kRealtime, 1, MakeEndpoint("127.0.0.1", 0));
+  std::unique_ptr<OnboardLink> onboard;
+  std::thread connect([&] {
+    onboard = std::make_unique<OnboardLink>(sim.listening(), 5000);
+    onboard->SendHelloAck("test");
+  });
+  sim.Connect(Hello{LinkMode::kRealtime, 0, "", {}});
+  connect.join();
+  const auto send = [&sim](double t_s) {
+    SensorFrame frame;
+    frame.t_us = UsFromSeconds(t_s), frame.control = true;
+    sim.SendFrame(frame, t_s);
+  };
+  const auto take_frame = [&onboard] {
+    for (int i = 0; i < 100; ++i) {
+      onboard->Pump(5);
+      if (auto f = onboard->TakeFrame()) return f->first;
+    }
+    return 0u;
+  };
+  const auto answered = [&sim] {
+    for (int i = 0; i < 20; ++i) {
+      sim.Pump(5);
+      if (sim.TakeCommand()) return true;
+    }
+    return false;
+  };
+  // WHEN a frame goes at 0.5 s and is taken, but its answer comes back only once the
+  // simulation is at 1.5 s (it sent a frame then), and another frame goes at 2.5 s
+  send(0.5);
+  const std::uint32_t first = take_frame();
+  ASSERT_EQ(first, 1u);
+  send(1.5);
+  CommandMsg answer;
+  answer.ack_seq = first;
+  onboard->SendCommand(answer);
+  const bool first_answered = answered();
+  send(2.5);
+  answer.ack_seq = take_frame();
+  onboard->SendCommand(answer);
+  // THEN the frame sent in the outage never arrived, nor did the answer that came in it; the
+  // last one went and came back
+  EXPECT_FALSE(first_answered);
+  EXPECT_EQ(answer.ack_seq, 3u);
+  EXPECT_TRUE(answered());
+  EXPECT_EQ(sim.stats().uplink.in_outage, 1u);
+  EXPECT_EQ(sim.stats().downlink.in_outage, 1u);
+  EXPECT_EQ(onboard->counters().frames_lost, 1u);
+}
+
 TEST(FuzzTest, ReSignedGarbageDownTheStreamIsRefusedAndJunkClosesIt) {
   Pair link;
   Rng rng = Rng::ForStream(2027, "fuzz.stream");
