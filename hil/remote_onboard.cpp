@@ -98,9 +98,9 @@ class RemoteOnboard final : public OnboardPort {
     hello.config_yaml = onboard::OnboardConfigYaml(OnboardConfigOf(c));
     hello.design_point = onboard::ToWire(design);
     const std::string executable = options.onboard_executable;
-    software_ = link_.Connect(std::move(hello), [this, &executable] {
-                       if (child_) child_->ThrowIfEnded(executable);
-                     }).software;
+    link_.Connect(std::move(hello), [this, &executable] {
+      if (child_) child_->ThrowIfEnded(executable);
+    });
   }
 
   void OnImu(const ImuSample& s) override { Add(frame_.imu, s); }
@@ -275,7 +275,6 @@ class RemoteOnboard final : public OnboardPort {
   mutable std::deque<link::VisionCycleMsg> arrived_;
   NavEstimate nav_;
   control::PositionHoldState status_;
-  std::string software_;
   double child_exit_{0};
 };
 
