@@ -81,6 +81,10 @@ void SimLink::SendField(const FieldMsg& field, double sim_s) {
 void SimLink::SendFrame(const SensorFrame& frame, double sim_s) {
   const std::uint32_t seq = next_seq_++;
   if (frame.control) control_sent_s_[seq] = WallSeconds();
+  if (control_sent_s_.size() > kMaxQueued) {  // an on-board computer that has stopped answering
+    control_sent_s_.erase(control_sent_s_.begin());
+    ++stats_.commands_missing;
+  }
   ++stats_.frames_sent;
   SendDatagram(Encode(seq, frame), sim_s);
 }
