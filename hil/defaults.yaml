@@ -8,7 +8,9 @@ link:
   connect_timeout_s: 20    # for heli-hil-onboard to connect and answer the hello
   lockstep_timeout_ms: 200 # lockstep: a frame unanswered this long is sent again ...
   lockstep_retries: 25     # ... this often before the link is given up (the run stops, exit 5)
-  estimate_timeout_ms: 250 # on board: an estimate this old is not flown on; attitude and height hold
+  estimate_timeout_ms: 250 # on board: an estimate this old is not flown on; attitude and height hold,
+  aiding_height_rate_smoothing_s: 0.3  # the height rate then the radio height's change, smoothed so
+  field_wait_ms: 100       # on board, real time: a field waits this long at most for the samples of its time
   # Faults injected on the simulation's side, each direction on its own seeded stream. Lockstep
   # masks loss, duplication, corruption and delay (the retries) and leaves out the stream's
   # faults and the outages; real time has them all.

@@ -23,8 +23,6 @@ extern char** environ;
 namespace heli::hil {
 namespace {
 
-constexpr int kVisionCycleTimeoutMs = 10'000;  // lockstep: a vision cycle is on its way
-
 onboard::OnboardConfig OnboardConfigOf(const RunConfig& c) {
   onboard::OnboardConfig o;
   o.vision = c.vision;
@@ -32,6 +30,9 @@ onboard::OnboardConfig OnboardConfigOf(const RunConfig& c) {
   o.camera = c.camera.geometry;
   o.vision_latency_ms = c.rates.vision_latency_ms;
   o.estimate_timeout_ms = c.link.estimate_timeout_ms;
+  o.aiding_height_rate_smoothing_s = c.link.aiding_height_rate_smoothing_s;
+  o.field_wait_ms = c.link.field_wait_ms;
+  o.lockstep_give_up_ms = c.link.LockstepGiveUpMs();
   o.start_ne = {c.initial.north_m, c.initial.east_m};
   return o;
 }
@@ -85,6 +86,7 @@ class RemoteOnboard final : public OnboardPort {
                   options.mode == link::LinkMode::kRealtime ? kPacedWorkerNice : 0),
         link_(c.link, options.mode, c.seed, link::ParseEndpoint(options.listen)),
         lockstep_(options.mode == link::LinkMode::kLockstep),
+        give_up_ms_(c.link.LockstepGiveUpMs()),
         reference_(InitialReference(c)) {
     const std::string address = link_.listening().ToString();
     if (options.onboard_executable.empty()) {
@@ -115,7 +117,6 @@ class RemoteOnboard final : public OnboardPort {
     submitted_.push_back({field_seq, job.exposure_start_us});
     frame_.field_seq = field_seq;
     frame_.field_t_us = (job.exposure_start_us + job.tick_us) / 2;  // as Image::t_us()
-    frame_.t_us = cycle_us;
     // Lockstep: the field goes before its frame (the on-board computer may need it to answer).
     if (lockstep_) SendField(renderer_.Collect());
   }
@@ -132,7 +133,7 @@ class RemoteOnboard final : public OnboardPort {
   VisionResult Collect() override {
     std::optional<link::VisionCycleMsg> cycle;
     if (lockstep_) {
-      cycle = link_.WaitVisionCycle(kVisionCycleTimeoutMs);
+      cycle = link_.WaitVisionCycle(static_cast<int>(give_up_ms_));
       if (!cycle) throw link::LinkError("no vision cycle for field " + std::to_string(submitted_.front().field_seq));
       if (cycle->field_seq != submitted_.front().field_seq) throw link::LinkError("vision cycles out of order");
     } else {
@@ -148,22 +149,12 @@ class RemoteOnboard final : public OnboardPort {
   }
 
   std::optional<Command> Control(TimeUs t_us) override {
-    frame_.t_us = t_us;
     frame_.control = true;
-    if (lockstep_) return Apply(Exchange());
-    Send();
-    return std::nullopt;
+    return SendFrame(t_us);
   }
 
   std::optional<Command> Poll(TimeUs t_us) override {
-    if (frame_.field_seq) {  // a vision cycle with no controller cycle at its tick
-      frame_.t_us = t_us;
-      if (lockstep_) {
-        Apply(Exchange());
-      } else {
-        Send();
-      }
-    }
+    if (frame_.field_seq) SendFrame(t_us);  // a vision cycle with no controller cycle at its tick
     if (lockstep_) return std::nullopt;
     while (auto rendered = renderer_.TryCollect()) SendField(std::move(*rendered));
     link_.Pump(0);
@@ -196,27 +187,22 @@ class RemoteOnboard final : public OnboardPort {
   void Add(std::vector<S>& samples, const S& s) {
     samples.push_back(s);
     if (samples.size() < link::kMaxSamplesPerFrame / 2) return;  // the other half: the repeated ones
-    FullFrame(s.t_us);
-  }
-  void FullFrame(TimeUs t_us) {
-    frame_.t_us = t_us;
-    if (lockstep_) {
-      Apply(Exchange());
-    } else {
-      Send();
-    }
+    SendFrame(s.t_us);
   }
 
-  link::CommandMsg Exchange() {
+  // The frame so far, as of `t_us`. Lockstep: its answer, waited for (and the command in it);
+  // real time: nothing yet (answers come through Poll).
+  std::optional<Command> SendFrame(TimeUs t_us) {
+    frame_.t_us = t_us;
     Complete();
-    link::CommandMsg answer = link_.Exchange(frame_, SecondsFromUs(frame_.t_us));
+    std::optional<Command> command;
+    if (lockstep_) {
+      command = Apply(link_.Exchange(frame_, SecondsFromUs(t_us)));
+    } else {
+      link_.SendFrame(frame_, SecondsFromUs(t_us));
+    }
     Next();
-    return answer;
-  }
-  void Send() {
-    Complete();
-    link_.SendFrame(frame_, SecondsFromUs(frame_.t_us));
-    Next();
+    return command;
   }
   // The reference, and the samples of the frame before ahead of this one's: a lost frame's
   // samples come with the next (docs/protocol.md).
@@ -266,6 +252,7 @@ class RemoteOnboard final : public OnboardPort {
   mutable link::SimLink link_;
   std::optional<Child> child_;
   bool lockstep_;
+  double give_up_ms_;  ///< lockstep: a vision cycle not come in this time is given up
   control::Reference reference_;
   link::SensorFrame frame_;  ///< the samples since the last frame, and what this one asks for
   link::SensorFrame repeat_; ///< the samples the next frame repeats

@@ -78,7 +78,7 @@ void SimLink::SendField(const FieldMsg& field, double sim_s) {
   SendStream(Encode(next_stream_seq_++, field), sim_s);
 }
 
-void SimLink::SendFrame(const SensorFrame& frame, double sim_s) {
+std::uint32_t SimLink::NextFrame(const SensorFrame& frame) {
   const std::uint32_t seq = next_seq_++;
   if (frame.control) control_sent_s_[seq] = WallSeconds();
   if (control_sent_s_.size() > kMaxQueued) {  // an on-board computer that has stopped answering
@@ -86,14 +86,16 @@ void SimLink::SendFrame(const SensorFrame& frame, double sim_s) {
     ++stats_.commands_missing;
   }
   ++stats_.frames_sent;
-  SendDatagram(Encode(seq, frame), sim_s);
+  return seq;
+}
+
+void SimLink::SendFrame(const SensorFrame& frame, double sim_s) {
+  SendDatagram(Encode(NextFrame(frame), frame), sim_s);
 }
 
 CommandMsg SimLink::Exchange(const SensorFrame& frame, double sim_s) {
-  const std::uint32_t seq = next_seq_++;
+  const std::uint32_t seq = NextFrame(frame);
   const std::vector<std::uint8_t> bytes = Encode(seq, frame);
-  if (frame.control) control_sent_s_[seq] = WallSeconds();
-  ++stats_.frames_sent;
   for (int attempt = 0; attempt < params_.lockstep_retries; ++attempt) {
     if (attempt > 0) ++stats_.frames_resent;
     SendDatagram(bytes, sim_s);

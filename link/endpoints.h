@@ -77,6 +77,8 @@ class SimLink {
   const OnboardCounters& onboard() const { return onboard_; }
 
  private:
+  /// A new frame's sequence number, its controller cycle (if it asks for one) awaiting an answer.
+  std::uint32_t NextFrame(const SensorFrame& frame);
   void SendDatagram(std::vector<std::uint8_t> bytes, double sim_s);
   void SendStream(std::vector<std::uint8_t> bytes, double sim_s);
   void Release(double wall_s);

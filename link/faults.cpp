@@ -33,6 +33,9 @@ std::vector<std::string> LinkParams::Validate() const {
   p.Require(std::isfinite(lockstep_timeout_ms) && lockstep_timeout_ms >= 1, "lockstep_timeout_ms", "must be >= 1");
   p.Require(lockstep_retries >= 1, "lockstep_retries", "must be >= 1");
   p.Require(std::isfinite(estimate_timeout_ms) && estimate_timeout_ms > 0, "estimate_timeout_ms", "must be > 0");
+  p.Require(std::isfinite(aiding_height_rate_smoothing_s) && aiding_height_rate_smoothing_s > 0,
+            "aiding_height_rate_smoothing_s", "must be > 0");
+  p.Require(std::isfinite(field_wait_ms) && field_wait_ms >= 0, "field_wait_ms", "must be >= 0");
   return p.Take();
 }
 

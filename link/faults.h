@@ -50,14 +50,23 @@ struct LinkParams {
   /// On board: the controller holds attitude and height on the aiding sensors once its latest
   /// estimate's image is this old (no fields, or their estimates lost on the link).
   double estimate_timeout_ms{250};
+  /// Then its height rate is the radio height's change, smoothed over this time constant [s].
+  double aiding_height_rate_smoothing_s{0.3};
+  /// On board, real time: a field waits this long at most for the samples of its time (a
+  /// frame of its tick or later), so that the vision sensor's aiding is of the image's time.
+  double field_wait_ms{100};
 
   template <class V>
   void Visit(V& v) {
     v("faults", faults); v("connect_timeout_s", connect_timeout_s);
     v("lockstep_timeout_ms", lockstep_timeout_ms); v("lockstep_retries", lockstep_retries);
     v("estimate_timeout_ms", estimate_timeout_ms);
+    v("aiding_height_rate_smoothing_s", aiding_height_rate_smoothing_s); v("field_wait_ms", field_wait_ms);
   }
   std::vector<std::string> Validate() const;
+  /// How long lockstep waits for anything before it gives the link up [ms]: a frame's answer
+  /// sent lockstep_retries times, a field, a vision cycle.
+  double LockstepGiveUpMs() const { return lockstep_timeout_ms * lockstep_retries; }
 };
 
 /// What the injector did.

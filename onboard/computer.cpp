@@ -3,13 +3,6 @@
 #include <cmath>
 
 namespace heli::onboard {
-namespace {
-
-// The aiding-only height rate: the radio height's change, smoothed over this time constant.
-constexpr double kHeightRateSmoothingS = 0.3;
-
-}  // namespace
-
 OnboardComputer::OnboardComputer(const OnboardConfig& config, const control::DesignPoint& design,
                                  const control::Reference& reference)
     : config_(config),
@@ -34,7 +27,7 @@ void OnboardComputer::OnAltimeter(const AltimeterSample& s) {
     if (altimeter_ && s.t_us > altimeter_->t_us) {
       const double dt_s = SecondsFromUs(s.t_us - altimeter_->t_us);
       const double rate = (h_m - altimeter_height_m_) / dt_s;
-      const double a = std::min(1.0, dt_s / kHeightRateSmoothingS);
+      const double a = std::min(1.0, dt_s / config_.aiding_height_rate_smoothing_s);
       height_rate_mps_ += a * (rate - height_rate_mps_);
     }
     altimeter_ = s;
@@ -46,18 +39,15 @@ void OnboardComputer::OnAltimeter(const AltimeterSample& s) {
 void OnboardComputer::FeedVision(TimeUs t_us) {
   // Each kind in time order; between kinds the vision sensor does not care (it keeps the
   // latest AHRS and altimeter sample and queues the IMU's).
-  while (!imu_for_vision_.empty() && imu_for_vision_.front().t_us <= t_us) {
-    vision_.OnImu(imu_for_vision_.front());
-    imu_for_vision_.pop_front();
-  }
-  while (!ahrs_for_vision_.empty() && ahrs_for_vision_.front().t_us <= t_us) {
-    vision_.OnAhrs(ahrs_for_vision_.front());
-    ahrs_for_vision_.pop_front();
-  }
-  while (!altimeter_for_vision_.empty() && altimeter_for_vision_.front().t_us <= t_us) {
-    vision_.OnAltimeter(altimeter_for_vision_.front());
-    altimeter_for_vision_.pop_front();
-  }
+  const auto feed = [t_us](auto& queue, auto take) {
+    while (!queue.empty() && queue.front().t_us <= t_us) {
+      take(queue.front());
+      queue.pop_front();
+    }
+  };
+  feed(imu_for_vision_, [this](const ImuSample& s) { vision_.OnImu(s); });
+  feed(ahrs_for_vision_, [this](const AhrsSample& s) { vision_.OnAhrs(s); });
+  feed(altimeter_for_vision_, [this](const AltimeterSample& s) { vision_.OnAltimeter(s); });
 }
 
 TimeUs OnboardComputer::AvailableUs(TimeUs image_t_us) const {

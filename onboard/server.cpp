@@ -10,11 +10,6 @@
 namespace heli::onboard {
 namespace {
 
-constexpr int kFieldTimeoutMs = 10'000;  // lockstep: the field a frame names is on its way
-// Real time: a field waits for the samples of its time (a frame of its tick or later) this
-// long at most: the vision sensor's attitude aiding is to be of the image's time, not older.
-constexpr double kFieldWaitS = 0.1;
-
 // Each frame repeats the samples of the one before (a lost frame's come with the next): only
 // those newer than the newest taken of their kind are new.
 template <class S, class F>
@@ -29,7 +24,7 @@ void TakeNew(const std::vector<S>& samples, std::optional<TimeUs>& newest_us, F 
 class Server {
  public:
   Server(link::OnboardLink& link, const OnboardConfig& config, const control::DesignPoint& design)
-      : link_(link), computer_(config, design, control::Reference{}),
+      : link_(link), config_(config), computer_(config, design, control::Reference{}),
         lockstep_(link.hello().mode == link::LinkMode::kLockstep) {}
 
   void Run() {
@@ -66,13 +61,13 @@ class Server {
       waiting_since_s_ = link::WallSeconds();
     }
     if (!waiting_) return;
-    if (now_us_ < waiting_->cycle_us && link::WallSeconds() - waiting_since_s_ < kFieldWaitS) return;
+    if (now_us_ < waiting_->cycle_us && link::WallSeconds() - waiting_since_s_ < config_.field_wait_ms * 1e-3) return;
     Vision(*waiting_);
     waiting_.reset();
   }
 
   link::FieldMsg WaitField(std::uint32_t field_seq) {
-    const double deadline_s = link::WallSeconds() + kFieldTimeoutMs * 1e-3;
+    const double deadline_s = link::WallSeconds() + config_.lockstep_give_up_ms * 1e-3;
     while (true) {
       if (auto field = link_.TakeField(field_seq)) return std::move(*field);
       if (link_.closed()) throw link::LinkError("the simulation closed the link");
@@ -100,6 +95,7 @@ class Server {
   }
 
   link::OnboardLink& link_;
+  const OnboardConfig& config_;
   OnboardComputer computer_;
   bool lockstep_;
   TimeUs now_us_{0};  ///< the latest frame's tick: the on-board computer's idea of the time

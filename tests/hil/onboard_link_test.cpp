@@ -31,6 +31,10 @@ nlohmann::json MetricsWithoutLink(const std::filesystem::path& run) {
   return j;
 }
 
+nlohmann::json MetricsOf(const std::filesystem::path& run) {
+  return nlohmann::json::parse(ReadText(run / "metrics.json"))["metrics"];
+}
+
 void ExpectSameRecords(const std::filesystem::path& a, const std::filesystem::path& b) {
   const std::string telemetry = ReadText(a / "telemetry.csv");
   ASSERT_GT(telemetry.size(), 10'000u);
@@ -50,7 +54,7 @@ TEST(OnboardLinkTest, LockstepAcrossTwoProcessesGivesTheBytesOfTheRunInOne) {
   ASSERT_EQ(lockstep.exit_code, 0) << lockstep.output;
   // THEN every record is the same, byte for byte
   ExpectSameRecords(dir / "in_process", dir / "lockstep");
-  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "lockstep" / "metrics.json"))["metrics"];
+  const nlohmann::json m = MetricsOf(dir / "lockstep");
   EXPECT_GT(m["link_vision_cycles"].get<double>(), 100);
   EXPECT_EQ(m["onboard_exit_status"].get<double>(), 0);
 }
@@ -68,7 +72,7 @@ TEST(OnboardLinkTest, LockstepOverALinkThatLosesDoublesAndCorruptsStillGivesTheS
   // THEN the retries mask it all
   ExpectSameRecords(dir / "in_process", dir / "lockstep");
   // AND the statistics show what happened
-  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "lockstep" / "metrics.json"))["metrics"];
+  const nlohmann::json m = MetricsOf(dir / "lockstep");
   EXPECT_GT(m["link_faults_lost"].get<double>(), 0);
   EXPECT_GT(m["link_faults_corrupted"].get<double>(), 0);
   EXPECT_GT(m["link_frames_resent"].get<double>(), 0);
@@ -90,7 +94,7 @@ TEST(RealtimeTest, PacedInOneProcessTheRunKeepsTheWallClockAndItsBitsAndReportsI
   // ... made the same records (in one process the loop waits for vision, paced or not) ...
   EXPECT_TRUE(ReadText(dir / "fast" / "telemetry.csv") == ReadText(dir / "paced" / "telemetry.csv"));
   // ... and reports its ticks' deadlines and each stage's jitter
-  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "paced" / "metrics.json"))["metrics"];
+  const nlohmann::json m = MetricsOf(dir / "paced");
   EXPECT_EQ(m["realtime_ticks"].get<double>(), 3000);
   EXPECT_TRUE(m.contains("realtime_deadline_miss_percent"));
   EXPECT_TRUE(m.contains("realtime_dynamics_p99_ms"));
@@ -98,7 +102,7 @@ TEST(RealtimeTest, PacedInOneProcessTheRunKeepsTheWallClockAndItsBitsAndReportsI
     EXPECT_GT(timing["realtime_stages"][stage]["calls"].get<long>(), 0) << stage;
   }
   // AND a run as fast as it can has none of it in its metrics (they are wall-clock figures)
-  const nlohmann::json fast = nlohmann::json::parse(ReadText(dir / "fast" / "metrics.json"))["metrics"];
+  const nlohmann::json fast = MetricsOf(dir / "fast");
   EXPECT_FALSE(fast.contains("realtime_ticks"));
   EXPECT_FALSE(fast.contains("link_commands"));
 }
@@ -174,7 +178,7 @@ TEST(OnboardLinkTest, InRealTimeTheSimulationRunsOnWhenTheOnboardComputerDies) {
   // error, every controller cycle recorded, and the metrics say what happened
   EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.output;
   EXPECT_EQ(Rows(dir / "run" / "telemetry.csv"), 5 * 50);
-  const nlohmann::json m = nlohmann::json::parse(ReadText(dir / "run" / "metrics.json"))["metrics"];
+  const nlohmann::json m = MetricsOf(dir / "run");
   EXPECT_EQ(m["onboard_exit_status"].get<double>(), -1);  // killed
   EXPECT_LT(m["link_commands"].get<double>(), 5 * 50);
   EXPECT_EQ(m["simulated_s"].get<double>(), 5);

@@ -62,11 +62,13 @@ std::vector<std::vector<std::uint8_t>> ValidMessages() {
           Encode(12, HelloAck{1, "x"})};
 }
 
+// The two ends of a real-time link on loopback, connected.
 struct Pair {
-  SimLink sim{LinkParams{}, LinkMode::kRealtime, 1, MakeEndpoint("127.0.0.1", 0)};
+  SimLink sim;
   std::unique_ptr<OnboardLink> onboard;
   Endpoint sim_udp, onboard_udp;
-  Pair() {
+  explicit Pair(const LinkParams& params = {})
+      : sim(params, LinkMode::kRealtime, 1, MakeEndpoint("127.0.0.1", 0)) {
     std::thread connect([this] {
       onboard = std::make_unique<OnboardLink>(sim.listening(), 5000);
       onboard->SendHelloAck("fuzz");
@@ -146,14 +148,9 @@ TEST(LiveLinkTest, AnOutageHoldsBothDirectionsForItsWindowOfSimulatedTimeOnly) {
   // GIVEN a real-time link with an outage from 1 s to 2 s of simulated time
   LinkParams params;
   params.faults.outages = {{1.0, 2.0}};
-  SimLink sim(params, LinkMode::kRealtime, 1, MakeEndpoint("127.0.0.1", 0));
-  std::unique_ptr<OnboardLink> onboard;
-  std::thread connect([&] {
-    onboard = std::make_unique<OnboardLink>(sim.listening(), 5000);
-    onboard->SendHelloAck("test");
-  });
-  sim.Connect(Hello{LinkMode::kRealtime, 0, "", {}});
-  connect.join();
+  Pair link(params);
+  SimLink& sim = link.sim;
+  std::unique_ptr<OnboardLink>& onboard = link.onboard;
   const auto send = [&sim](double t_s) {
     SensorFrame frame;
     frame.t_us = UsFromSeconds(t_s), frame.control = true;
