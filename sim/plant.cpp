@@ -47,10 +47,10 @@ Plant::Plant(const PlantParams& params, const InitialCondition& initial, TimeUs 
   truth_.t_us = 0;
   ReadKinematics();
   const Command start = InitialCommand();
-  const AirRelativeMotion air = AirMotion();
+  air_ = AirMotion();
   rotor_ = std::make_unique<RotorSystem>(
-      params_, SteadyRotorSystem(params_, start.Sticks(), air));
-  UpdateLoads(air);
+      params_, SteadyRotorSystem(params_, start.Sticks(), air_));
+  UpdateLoads(air_);
 }
 
 Plant::~Plant() = default;
@@ -79,7 +79,8 @@ void Plant::Step(const Command& command) {
   truth_.t_us = t_next;
   ReadKinematics();
   const AirRelativeMotion air = AirMotion();
-  rotor_->Advance(t_now, t_next, command.Sticks(), air);
+  rotor_->Advance(t_now, t_next, command.Sticks(), air_, air);
+  air_ = air;
   UpdateLoads(air);
   CheckEnvelope();
 }

@@ -33,7 +33,8 @@ struct InitialCondition {
 };
 
 /// Rigid body + rotor system. One Step advances one dynamics tick: the body under the loads of
-/// the tick's start, then the rotor system with the body's new motion held, then the loads.
+/// the tick's start, then the rotor system with the body's motion going from the tick's start
+/// to its end (linear), then the loads.
 class Plant {
  public:
   /// `seed` drives the wind's turbulence stream.
@@ -49,6 +50,8 @@ class Plant {
   const TruthState& truth() const { return truth_; }
   /// Servo, rotor and engine states.
   const RotorSystemState& rotor_state() const { return rotor_->state(); }
+  /// The rotor system's integrator (its work, for benchmarks).
+  const RotorSystem& rotor_system() const { return *rotor_; }
   const TrimResult& trim() const { return trim_; }
   /// The servo positions the run starts with: the trim in hover, flat pitch on the ground.
   Command InitialCommand() const;
@@ -71,6 +74,7 @@ class Plant {
   std::unique_ptr<RotorSystem> rotor_;
   WindModel wind_;
   Loads loads_;  ///< at the current state, applied over the next step
+  AirRelativeMotion air_;  ///< the body's motion at the current state (the next step's start)
   Eigen::Vector3d f_contact_ned_{Eigen::Vector3d::Zero()};  ///< ground force of the last step [N]
   Eigen::Vector3d tau_contact_ned_{Eigen::Vector3d::Zero()};  ///< ground moment of the last step [N m]
   int contacts_{0};

@@ -5,6 +5,7 @@
 #include <sundials/sundials_context.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -107,7 +108,25 @@ struct RotorSystem::Solver {
   bool started{false};
   const PlantParams* params{nullptr};
   Eigen::Vector4d command{Eigen::Vector4d::Zero()};  ///< held over the current interval
-  AirRelativeMotion air;                              ///< held over the current interval
+  AirRelativeMotion air_from, air_to;                 ///< the body's motion at the interval's ends
+  double t_from{0}, t_to{0};                          ///< the interval [s]
+  long steps{0}, evaluations{0};                      ///< CVODE's counts before its last start
+
+  /// The body's motion at t within the interval: linear between its ends.
+  AirRelativeMotion AirAt(double t) const {
+    const double f = t_to > t_from ? std::clamp((t - t_from) / (t_to - t_from), 0.0, 1.0) : 1.0;
+    AirRelativeMotion a;
+    a.v_air_body = (1 - f) * air_from.v_air_body + f * air_to.v_air_body;
+    a.omega_body = (1 - f) * air_from.omega_body + f * air_to.omega_body;
+    a.air_density = (1 - f) * air_from.air_density + f * air_to.air_density;
+    a.hub_height_m = (1 - f) * air_from.hub_height_m + f * air_to.hub_height_m;
+    return a;
+  }
+  long CvodeCount(int (*get)(void*, long*)) const {
+    long n = 0;
+    if (started) get(cvode, &n);
+    return n;
+  }
 
   ~Solver() {
     if (cvode) CVodeFree(&cvode);
@@ -120,11 +139,11 @@ struct RotorSystem::Solver {
 
 namespace {
 
-int Rhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
+int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   const auto* solver = static_cast<const RotorSystem::Solver*>(user);
   const Eigen::Map<const RotorSystemState::Vector> x(N_VGetArrayPointer(y));
   const RotorSystemState::Vector d =
-      RotorSystemDerivative(*solver->params, RotorSystemState::FromVector(x), solver->command, solver->air);
+      RotorSystemDerivative(*solver->params, RotorSystemState::FromVector(x), solver->command, solver->AirAt(t));
   if (!d.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
   Eigen::Map<RotorSystemState::Vector>(N_VGetArrayPointer(ydot)) = d;
   return 0;
@@ -156,12 +175,15 @@ RotorSystem::RotorSystem(const PlantParams& params, const RotorSystemState& init
 RotorSystem::~RotorSystem() = default;
 
 void RotorSystem::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command,
-                          const AirRelativeMotion& air) {
+                          const AirRelativeMotion& air_from, const AirRelativeMotion& air_to) {
   Solver& s = *solver_;
   const double t0 = SecondsFromUs(t_from_us);
   const double t1 = SecondsFromUs(t_to_us);
-  s.air = air;
-  s.command = command.cwiseMax(-1.0).cwiseMin(1.0);
+  s.air_from = air_from;
+  s.air_to = air_to;
+  s.t_from = t0;
+  s.t_to = t1;
+  const Eigen::Vector4d held = command.cwiseMax(-1.0).cwiseMin(1.0);
   if (!s.started) {  // CVODE starts at the first interval's beginning
     Eigen::Map<RotorSystemState::Vector>(N_VGetArrayPointer(s.y)) = state_.AsVector();
     CheckFlag(CVodeInit(s.cvode, Rhs, t0, s.y), "CVodeInit");
@@ -170,11 +192,21 @@ void RotorSystem::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4
     CheckFlag(CVodeSetMaxNumSteps(s.cvode, kMaxStepsPerTick), "CVodeSetMaxNumSteps");
     CheckFlag(CVodeSetUserData(s.cvode, solver_.get()), "CVodeSetUserData");
     s.started = true;
+  } else if (held != s.command) {
+    // The command steps here: the history before it would only fail the error test.
+    s.steps += s.CvodeCount(CVodeGetNumSteps);
+    s.evaluations += s.CvodeCount(CVodeGetNumRhsEvals);
+    CheckFlag(CVodeReInit(s.cvode, t0, s.y), "CVodeReInit");
   }
+  s.command = held;
   CheckFlag(CVodeSetStopTime(s.cvode, t1), "CVodeSetStopTime");
   sunrealtype t_reached = t0;
   CheckIntegration(CVode(s.cvode, t1, s.y, &t_reached, CV_NORMAL), t_reached);
   state_ = RotorSystemState::FromVector(Eigen::Map<const RotorSystemState::Vector>(N_VGetArrayPointer(s.y)));
 }
+
+long RotorSystem::steps() const { return solver_->steps + solver_->CvodeCount(CVodeGetNumSteps); }
+
+long RotorSystem::evaluations() const { return solver_->evaluations + solver_->CvodeCount(CVodeGetNumRhsEvals); }
 
 }  // namespace heli::sim

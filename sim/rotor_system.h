@@ -1,6 +1,6 @@
 #pragma once
 // The states that CVODE integrates across each dynamics step, with the rigid body's motion
-// held over it: the four servos, the main rotor's flapping and inflow, rotor speed and engines.
+// linear over it: the four servos, the main rotor's flapping and inflow, rotor speed and engines.
 #include <Eigen/Core>
 #include <memory>
 
@@ -46,10 +46,21 @@ class RotorSystem {
   RotorSystem(const RotorSystem&) = delete;
   RotorSystem& operator=(const RotorSystem&) = delete;
 
-  /// Integrates from t_from to t_to with the command and the body's motion held. Input steps
-  /// (a new command, the body's new motion) are left to CVODE's error control: restarting at
-  /// each would cost more than the few rejected steps they cause. `params` must outlive this.
-  void Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command, const AirRelativeMotion& air);
+  /// Integrates from t_from to t_to with the command held and the body's motion going linearly
+  /// from `air_from` (at t_from) to `air_to` (at t_to): both are known, the rigid body having
+  /// stepped first. The body's motion is continuous, so it is not held: a held motion steps at
+  /// every tick, and CVODE's multistep history then fails its error test at nearly every one
+  /// (hover: 13.6 evaluations a tick, against 2.9). A new command is a true step (the digital
+  /// controller's hold): CVODE starts afresh there. `params` must outlive this.
+  void Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command, const AirRelativeMotion& air_from,
+               const AirRelativeMotion& air_to);
+  /// The same with the body's motion constant over the interval.
+  void Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command, const AirRelativeMotion& air) {
+    Advance(t_from_us, t_to_us, command, air, air);
+  }
+  /// CVODE's work so far: steps taken and right-hand sides evaluated (for benchmarks).
+  long steps() const;
+  long evaluations() const;
   const RotorSystemState& state() const { return state_; }
 
   struct Solver;  ///< CVODE memory and the held inputs (rotor_system.cpp)

@@ -40,6 +40,56 @@ TEST(ServoTest, SmallStepFollowsTheSecondOrderClosedForm) {
   }
 }
 
+TEST(ServoTest, SecondStepFollowsTheSuperposedClosedForm) {
+  // GIVEN servos at rest, a small step at 0 and a second one at 50 ms (a new controller
+  // command: CVODE starts afresh there)
+  const PlantParams plant;
+  const ActuatorParams& params = plant.actuators;
+  RotorSystem servos = ServosAt(plant, Eigen::Vector4d::Zero());
+  constexpr double kFirst = 0.01, kSecond = -0.004;
+  constexpr int kSecondAtTick = 50;
+  const double w = params.natural_frequency_rad_s, z = params.damping_ratio;
+  const double wd = w * std::sqrt(1 - z * z);
+  const auto response = [&](double t) {  // the unit step response of the linear servo
+    return t <= 0 ? 0.0 : 1 - std::exp(-z * w * t) * (std::cos(wd * t) + z / std::sqrt(1 - z * z) * std::sin(wd * t));
+  };
+  // THEN every millisecond the position is the sum of both steps' responses (linear below the rate limit)
+  constexpr double kTol = 1e-7;  // CVODE tolerances, relative to a 0.01 step
+  for (int k = 0; k < 200; ++k) {
+    const double command = k < kSecondAtTick ? kFirst : kFirst + kSecond;
+    servos.Advance(k * kDtUs, (k + 1) * kDtUs, Eigen::Vector4d::Constant(command), AirRelativeMotion{});
+    const double t = (k + 1) * 1e-3;
+    const double x = kFirst * response(t) + kSecond * response(t - kSecondAtTick * 1e-3);
+    ASSERT_NEAR(servos.state().ServoPosition()[0], x, kTol) << "t = " << t;
+  }
+}
+
+TEST(RotorSystemTest, TheBodysMotionIsLinearOverTheInterval) {
+  // GIVEN the rotor in a hover equilibrium and the body rolling up over 2 ms
+  const PlantParams plant;
+  AirRelativeMotion start, middle, end;
+  start.omega_body = Eigen::Vector3d::Zero();
+  end.omega_body = Eigen::Vector3d(0.4, -0.2, 0.1);  // [rad/s]
+  end.v_air_body = Eigen::Vector3d(1.0, 0.5, -0.3);  // [m/s]
+  middle.omega_body = 0.5 * end.omega_body;
+  middle.v_air_body = 0.5 * end.v_air_body;
+  const Eigen::Vector4d trim = Eigen::Vector4d(0.1, 0.05, 0.0, 0.0);
+  RotorSystem whole(plant, SteadyRotorSystem(plant, trim, start));
+  RotorSystem halves(plant, SteadyRotorSystem(plant, trim, start));
+  RotorSystem held(plant, SteadyRotorSystem(plant, trim, start));
+  // WHEN one advances over the whole interval, one over its halves (through the midpoint's
+  // motion), and one with the end's motion held
+  whole.Advance(0, 2 * kDtUs, trim, start, end);
+  halves.Advance(0, kDtUs, trim, start, middle);
+  halves.Advance(kDtUs, 2 * kDtUs, trim, middle, end);
+  held.Advance(0, 2 * kDtUs, trim, end);
+  // THEN the whole and the halves agree to CVODE's tolerances, and differ from the held motion
+  const auto flapping = [](const RotorSystem& r) { return r.state().rotor.beta_rate; };
+  constexpr double kTol = 1e-6;  // [rad/s] CVODE's error on the flap rates (abs 1e-7, rel 1e-7)
+  EXPECT_LT((flapping(whole) - flapping(halves)).norm(), kTol);
+  EXPECT_GT((flapping(whole) - flapping(held)).norm(), 100 * kTol);
+}
+
 TEST(RotorSystemTest, AFailedIntegrationIsADivergenceNotAnInternalError) {
   // GIVEN the rotor system in equilibrium and air motion that is not a number (the body's
   // state having blown up)
