@@ -1,5 +1,10 @@
 # Run defaults every scenario starts from (a scenario overrides any of them).
 render_backend: software   # "software": Mesa's surfaceless EGL (any Linux, CI); "device": an EGL GPU
+# What of each field the camera's renderer draws: windowed (the pixels the vision sensor reads:
+# its search windows, the whole field only when it extracts new features; every result the same
+# bits as full) or full (every field whole). --video and --onboard lockstep|realtime draw whole
+# fields whatever this says. heli-hil run --render overrides.
+render: windowed
 # Where the on-board computer (vision sensor, controller) runs: in_process (fast, deterministic),
 # or heli-hil-onboard behind the link (docs/protocol.md): lockstep (the same results as
 # in_process) or realtime (paced to the wall clock; nobody waits). heli-hil run --onboard overrides.

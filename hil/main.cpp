@@ -49,6 +49,7 @@ struct RunOptions {
   bool single_thread{false};
   bool realtime{false};
   std::string onboard;   ///< in_process, lockstep or realtime (overrides the scenario's)
+  std::string render;    ///< windowed or full (overrides the scenario's)
   std::string listen;    ///< the link's address
   std::string onboard_program;  ///< started with --connect (default: heli-hil-onboard beside heli-hil)
   bool external{false};  ///< wait for a heli-hil-onboard started elsewhere
@@ -112,6 +113,9 @@ std::string TimingJson(const heli::hil::RunOutcome& outcome, double simulated_s)
   j["stages_s"] = nlohmann::ordered_json::object();
   for (const auto& [name, seconds] : StageSeconds(t)) j["stages_s"][name] = seconds;
   if (t.threaded) j["vision_thread_s"] = {{"render", t.render}, {"vision", t.vision}};
+  j["fields"] = {{"drawing", t.drawn.drawing == heli::hil::FieldDrawing::kWhole ? "whole" : "windowed"},
+                 {"drawn", t.drawn.fields},
+                 {"pixels_drawn_share", t.drawn.Share()}};
   if (!outcome.realtime_stages_json.empty()) {
     j["realtime_scheduling"] = outcome.realtime_scheduling;
     j["realtime_stages"] = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
@@ -132,6 +136,9 @@ void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
     std::printf("  vision thread: render %.3f s (%.1f %%), vision %.3f s (%.1f %%)\n", t.render,
                 100.0 * t.render / t.total, t.vision, 100.0 * t.vision / t.total);
   }
+  std::printf("  fields: %ld drawn %s, %.1f %% of their pixels\n", t.drawn.fields,
+              t.drawn.drawing == heli::hil::FieldDrawing::kWhole ? "whole" : "as the vision sensor asked",
+              100.0 * t.drawn.Share());
   std::printf("  total        %9.3f s for %.1f s simulated: real-time factor %.2f\n", t.total, simulated_s,
               simulated_s / t.total);
   if (outcome.realtime_stages_json.empty()) return;
@@ -164,6 +171,7 @@ int Run(const RunOptions& options, const std::string& onboard_executable) {
   std::vector<std::string> sets = options.sets;
   if (options.seed) sets.insert(sets.begin(), "seed=" + std::to_string(*options.seed));
   if (!options.onboard.empty()) sets.push_back("onboard=" + options.onboard);
+  if (!options.render.empty()) sets.push_back("render=" + options.render);
   const RunConfig config = heli::hil::LoadRunConfig(options.scenario, sets);
   heli::hil::CheckCriteriaNames(config.criteria, options.scenario);
   CheckLinkOptions(options, config);
@@ -247,6 +255,10 @@ int main(int argc, char** argv) {
                     "render and vision in line with the loop, not on a thread of their own (the same results)");
   run_cmd->add_flag("--video", run.video, "camera.mp4: the fields vision took, with its windows and features drawn in");
   run_cmd->add_flag("--realtime", run.realtime, "pace the loop to the wall clock; deadline misses and jitter per stage");
+  run_cmd->add_option("--render", run.render,
+                      "draw what the vision sensor reads of each field (windowed, the default: the same results) "
+                      "or every field whole (full)")
+      ->check(CLI::IsMember({"windowed", "full"}));
   run_cmd->add_option("--onboard", run.onboard,
                       "the on-board computer in this process (in_process), or heli-hil-onboard in lockstep or realtime")
       ->check(CLI::IsMember({"in_process", "lockstep", "realtime"}));

@@ -17,8 +17,9 @@ namespace {
 
 class InProcessOnboard final : public OnboardPort {
  public:
-  InProcessOnboard(const RunConfig& c, const control::DesignPoint& design, bool threaded, bool paced)
-      : vision_(c, threaded, /*with_vision=*/true, paced ? kPacedWorkerNice : 0),
+  InProcessOnboard(const RunConfig& c, const control::DesignPoint& design, bool threaded, bool paced,
+                   FieldDrawing drawing)
+      : vision_(c, threaded, /*with_vision=*/true, drawing, paced ? kPacedWorkerNice : 0),
         controller_(c.control, design, InitialReference(c)),
         latency_us_(UsFromSeconds(c.rates.vision_latency_ms * 1e-3)) {}
 
@@ -59,6 +60,7 @@ class InProcessOnboard final : public OnboardPort {
   const std::string& gl_renderer() const override { return vision_.gl_renderer(); }
   double render_s() const override { return vision_.render_s(); }
   double vision_s() const override { return vision_.vision_s(); }
+  DrawStats draw_stats() const override { return vision_.draw_stats(); }
 
  private:
   VisionPipeline vision_;
@@ -70,8 +72,8 @@ class InProcessOnboard final : public OnboardPort {
 }  // namespace
 
 std::unique_ptr<OnboardPort> MakeInProcessOnboard(const RunConfig& config, const control::DesignPoint& design,
-                                                  bool threaded, bool paced) {
-  return std::make_unique<InProcessOnboard>(config, design, threaded, paced);
+                                                  bool threaded, bool paced, FieldDrawing drawing) {
+  return std::make_unique<InProcessOnboard>(config, design, threaded, paced, drawing);
 }
 
 }  // namespace heli::hil

@@ -55,6 +55,8 @@ class OnboardPort {
   /// The view simulation's and the vision sensor's own wall time [s].
   virtual double render_s() const = 0;
   virtual double vision_s() const = 0;
+  /// What the view simulation drew.
+  virtual DrawStats draw_stats() const = 0;
 };
 
 /// What the controller holds at the start: the initial hold point, height and heading, and
@@ -63,9 +65,11 @@ control::Reference InitialReference(const RunConfig& config);
 
 /// The on-board half in this process: the vision sensor beside the loop (hil/vision_pipeline.h)
 /// and the controller, its estimates delivered a modelled latency after their images.
-/// `paced`: the loop keeps deadlines, the vision thread yields to it.
+/// `paced`: the loop keeps deadlines, the vision thread yields to it. `drawing`: what of each
+/// field is drawn.
 std::unique_ptr<OnboardPort> MakeInProcessOnboard(const RunConfig& config, const control::DesignPoint& design,
-                                                  bool threaded, bool paced = false);
+                                                  bool threaded, bool paced = false,
+                                                  FieldDrawing drawing = FieldDrawing::kWindowed);
 
 /// The niceness of the drawing (and vision) thread beside a loop paced to the wall clock: it
 /// has a vision cycle's slack, the loop's ticks have a millisecond.

@@ -82,7 +82,7 @@ class Child {
 class RemoteOnboard final : public OnboardPort {
  public:
   RemoteOnboard(const RunConfig& c, const control::DesignPoint& design, const RemoteOptions& options)
-      : renderer_(c, /*threaded=*/true, /*with_vision=*/false,
+      : renderer_(c, /*threaded=*/true, /*with_vision=*/false, FieldDrawing::kWhole,
                   options.mode == link::LinkMode::kRealtime ? kPacedWorkerNice : 0),
         link_(c.link, options.mode, c.seed, link::ParseEndpoint(options.listen)),
         lockstep_(options.mode == link::LinkMode::kLockstep),
@@ -175,6 +175,7 @@ class RemoteOnboard final : public OnboardPort {
   const std::string& gl_renderer() const override { return renderer_.gl_renderer(); }
   double render_s() const override { return renderer_.render_s(); }
   double vision_s() const override { return 0; }  // on board
+  DrawStats draw_stats() const override { return renderer_.draw_stats(); }  // whole: the link carries them
 
  private:
   struct Submitted {

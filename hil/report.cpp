@@ -197,6 +197,13 @@ std::string TimingTable(const fs::path& run_dir) {
   const double total = t.value("total_s", 0.0);
   html += StageRows(t.value("stages_s", nlohmann::ordered_json::object()), total, "");
   html += StageRows(t.value("vision_thread_s", nlohmann::ordered_json::object()), total, "vision thread: ");
+  if (t.contains("fields")) {
+    const auto& f = t["fields"];
+    char row[200];
+    std::snprintf(row, sizeof row, "<tr><td>fields drawn (%s)</td><td>%ld</td><td>%.1f %% of their pixels</td></tr>\n",
+                  f.value("drawing", "").c_str(), f.value("drawn", 0L), 100.0 * f.value("pixels_drawn_share", 0.0));
+    html += row;
+  }
   char last[200];
   std::snprintf(last, sizeof last, "<tr><th>total</th><th>%.3f s</th><th>real-time factor %.2f</th></tr>\n", total,
                 t.value("real_time_factor", 0.0));

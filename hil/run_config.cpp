@@ -144,6 +144,7 @@ std::vector<std::string> RunConfig::Validate() const {
   p.Require(duration_s > 0 && duration_s <= 3600, "duration_s", "must be in (0, 3600] s");
   p.Require(render_backend == "software" || render_backend == "device", "render_backend",
             "must be 'software' or 'device'");
+  p.Require(render == "windowed" || render == "full", "render", "must be 'windowed' or 'full'");
   p.Require(onboard == "in_process" || onboard == "lockstep" || onboard == "realtime", "onboard",
             "must be 'in_process', 'lockstep' or 'realtime'");
   p.Nest("link", link.Validate());

@@ -129,6 +129,9 @@ struct RunConfig {
   double duration_s{60};
   std::string scene;  ///< scene file, relative to the scenario file; "" when inline
   std::string render_backend{"software"};  ///< "software" (Mesa surfaceless) or "device" (GPU)
+  /// What of each field is drawn: "windowed" (the pixels the vision sensor reads: the same
+  /// results, faster) or "full" (every field whole). The video and the link draw whole fields.
+  std::string render{"windowed"};
   /// Where the on-board computer runs: "in_process" (here: fast, deterministic), or as
   /// heli-hil-onboard behind the link in "lockstep" (the same results) or "realtime".
   std::string onboard{"in_process"};
@@ -147,7 +150,7 @@ struct RunConfig {
   template <class V>
   void Visit(V& v) {
     v("seed", seed); v("duration_s", duration_s); v("scene", scene);
-    v("render_backend", render_backend); v("onboard", onboard); v("link", link);
+    v("render_backend", render_backend); v("render", render); v("onboard", onboard); v("link", link);
     v("initial", initial); v("rates", rates);
     v("plant", plant); v("camera", camera); v("vision", vision); v("control", control);
     v("scene_params", scene_params); v("metrics", metrics); v("events", events);

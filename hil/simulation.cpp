@@ -111,7 +111,11 @@ std::vector<Event> InOrder(const std::vector<Event>& events) {
 // The on-board half where the run puts it: in this process, or heli-hil-onboard behind the link.
 std::unique_ptr<OnboardPort> MakeOnboard(const RunConfig& c, const control::DesignPoint& design,
                                          const LoopOptions& options) {
-  if (c.onboard == "in_process") return MakeInProcessOnboard(c, design, !options.single_thread, options.realtime);
+  // Whole fields where a person sees them (the video); else what the vision sensor reads.
+  const FieldDrawing drawing = options.video || c.render == "full" ? FieldDrawing::kWhole : FieldDrawing::kWindowed;
+  if (c.onboard == "in_process") {
+    return MakeInProcessOnboard(c, design, !options.single_thread, options.realtime, drawing);
+  }
   RemoteOptions remote = options.remote;
   remote.mode = c.onboard == "realtime" ? link::LinkMode::kRealtime : link::LinkMode::kLockstep;
   return MakeRemoteOnboard(c, design, remote);
@@ -198,6 +202,7 @@ class ClosedLoop {
   void AddVisionTimes() {
     times_.render += onboard_->render_s();
     times_.vision += onboard_->vision_s();
+    times_.drawn = onboard_->draw_stats();
   }
 
  private:

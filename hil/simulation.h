@@ -10,6 +10,7 @@
 #include "hil/metrics.h"
 #include "hil/remote_onboard.h"
 #include "hil/run_config.h"
+#include "hil/vision_pipeline.h"
 
 namespace heli::hil {
 
@@ -19,6 +20,7 @@ struct StageTimes {
   double vision_wait{0};  ///< the loop waiting for a vision cycle (threaded)
   double total{0};
   bool threaded{false};   ///< render and vision ran on their own thread, beside the others
+  DrawStats drawn;        ///< what of the fields was drawn
 };
 
 /// How a run ended.
@@ -41,7 +43,7 @@ using ProgressCallback = std::function<void(double simulated_s, double wall_s)>;
 /// What a run writes besides its results.
 struct LoopOptions {
   ProgressCallback progress;  ///< none: no progress reports
-  bool video{false};          ///< camera.mp4 (hil/video.h)
+  bool video{false};          ///< camera.mp4 (hil/video.h): whole fields drawn
   bool single_thread{false};  ///< render and vision in line with the loop (the same bits, slower)
   bool realtime{false};       ///< paced to the wall clock (always so with the on-board computer in real time)
   RemoteOptions remote;       ///< where heli-hil-onboard is (config.onboard lockstep or realtime)

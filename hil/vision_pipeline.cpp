@@ -8,6 +8,8 @@
 
 #include <chrono>
 
+#include "scenes/lazy_field.h"
+
 namespace heli::hil {
 namespace {
 
@@ -26,8 +28,10 @@ std::unique_ptr<scenes::Renderer> MakeRenderer(const RunConfig& c) {
 
 }  // namespace
 
-VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded, bool with_vision, int worker_nice)
-    : config_(c), threaded_(threaded), worker_nice_(worker_nice) {
+VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded, bool with_vision, FieldDrawing drawing,
+                               int worker_nice)
+    : config_(c), drawing_(with_vision ? drawing : FieldDrawing::kWhole), threaded_(threaded),
+      worker_nice_(worker_nice) {
   if (with_vision) {
     vision_ = std::make_unique<vision::VisionSensor>(c.vision, c.camera.geometry,
                                                      Eigen::Vector2d(c.initial.north_m, c.initial.east_m));
@@ -98,9 +102,17 @@ std::optional<VisionResult> VisionPipeline::TryCollect() {
 VisionResult VisionPipeline::Process(const Work& w) {
   VisionResult r;
   r.cycle_us = w.cycle_us;
-  const auto render_start = Clock::now();
-  r.field = renderer_->RenderField(w.job.motion, w.job.parity, w.job.exposure_start_us, w.job.tick_us);
-  render_s_ += SecondsSince(render_start);
+  const scenes::FieldExposure exposure{w.job.motion, w.job.parity, w.job.exposure_start_us, w.job.tick_us};
+  ++fields_drawn_;
+  std::optional<scenes::LazyField> lazy;
+  if (drawing_ == FieldDrawing::kWhole) {
+    const auto render_start = Clock::now();
+    r.field = renderer_->RenderField(exposure);
+    render_s_ += SecondsSince(render_start);
+    pixels_drawn_ += static_cast<double>(r.field.width) * r.field.height;
+  } else {
+    lazy.emplace(*renderer_, exposure);
+  }
   if (!vision_) return r;
   const auto vision_start = Clock::now();
   for (const Sample& s : w.samples) {
@@ -108,10 +120,23 @@ VisionResult VisionPipeline::Process(const Work& w) {
     else if (const auto* ahrs = std::get_if<AhrsSample>(&s)) vision_->OnAhrs(*ahrs);
     else vision_->OnAltimeter(std::get<AltimeterSample>(s));
   }
-  r.nav = vision_->ProcessField(r.field);
+  if (lazy) {
+    r.nav = vision_->ProcessField(*lazy);  // drawing what it asks for as it goes
+    render_s_ += lazy->draw_s();
+    vision_s_ -= lazy->draw_s();
+    pixels_drawn_ += static_cast<double>(lazy->pixels_drawn());
+    r.field = lazy->TakeImage();
+  } else {
+    r.nav = vision_->ProcessField(r.field);
+  }
   r.reports = vision_->reports();
   vision_s_ += SecondsSince(vision_start);
   return r;
+}
+
+DrawStats VisionPipeline::draw_stats() const {
+  const FieldIntrinsics k = MakeFieldIntrinsics(config_.camera.geometry, FieldParity::kEven);
+  return {drawing_, fields_drawn_, pixels_drawn_, static_cast<double>(k.width_px) * k.height_px};
 }
 
 void VisionPipeline::WorkerLoop() {

@@ -31,21 +31,37 @@ struct FieldJob {
   TimeUs exposure_start_us{0};
 };
 
+/// How the fields are drawn: what the vision sensor asks for (scenes/lazy_field.h), or whole
+/// (where a person or another process sees them: the video, the on-board computer elsewhere).
+enum class FieldDrawing : std::uint8_t { kWindowed, kWhole };
+
+/// What the view simulation drew.
+struct DrawStats {
+  FieldDrawing drawing{FieldDrawing::kWhole};
+  long fields{0};             ///< fields drawn (in part or whole)
+  double pixels{0};           ///< pixels drawn, all fields together
+  double pixels_per_field{0}; ///< of a whole field
+  /// The share of the fields' pixels drawn (1: whole fields; 0 when none was drawn).
+  double Share() const { return fields > 0 ? pixels / (pixels_per_field * static_cast<double>(fields)) : 0.0; }
+};
+
 /// What a vision cycle gave.
 struct VisionResult {
   TimeUs cycle_us{0};  ///< the loop's tick the cycle ran at
   NavEstimate nav;
   std::vector<vision::FeatureReport> reports;
-  Image field;
+  Image field;  ///< as drawn: whole, or what the vision sensor asked for (the rest 0)
 };
 
 class VisionPipeline {
  public:
   /// `threaded` false: each job is done at Submit, on the caller's thread. `with_vision`
-  /// false: fields are drawn only (for an on-board computer elsewhere). `worker_nice`: the
-  /// worker's (and the rasterizer threads' it starts) niceness, above the loop's when the loop
-  /// has deadlines. Throws what creating the renderer throws (scenes::RenderError for a bad scene).
-  VisionPipeline(const RunConfig& config, bool threaded, bool with_vision = true, int worker_nice = 0);
+  /// false: fields are drawn only, whole (for an on-board computer elsewhere). `drawing`: with
+  /// vision, what of each field is drawn. `worker_nice`: the worker's (and the rasterizer
+  /// threads' it starts) niceness, above the loop's when the loop has deadlines. Throws what
+  /// creating the renderer throws (scenes::RenderError for a bad scene).
+  VisionPipeline(const RunConfig& config, bool threaded, bool with_vision = true,
+                 FieldDrawing drawing = FieldDrawing::kWindowed, int worker_nice = 0);
   ~VisionPipeline();
   VisionPipeline(const VisionPipeline&) = delete;
   VisionPipeline& operator=(const VisionPipeline&) = delete;
@@ -70,6 +86,8 @@ class VisionPipeline {
   /// Wall time drawing and processing [s] (the worker's own clock).
   double render_s() const { return render_s_; }
   double vision_s() const { return vision_s_; }
+  /// What was drawn (the worker's count: read once the cycles are collected).
+  DrawStats draw_stats() const;
 
  private:
   using Sample = std::variant<ImuSample, AhrsSample, AltimeterSample>;
@@ -85,7 +103,10 @@ class VisionPipeline {
   std::unique_ptr<scenes::Renderer> renderer_;  ///< made and used on the worker's thread only
   std::unique_ptr<vision::VisionSensor> vision_;
   std::string gl_renderer_;
+  FieldDrawing drawing_;
   double render_s_{0}, vision_s_{0};
+  long fields_drawn_{0};
+  double pixels_drawn_{0};
   std::vector<Sample> pending_;
   std::deque<TimeUs> exposure_starts_us_;  ///< of the cycles submitted and not collected
   // The hand-over between the loop and the worker.

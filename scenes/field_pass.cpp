@@ -199,7 +199,7 @@ bool FieldPass::Magnified(int slot, const std::vector<Footprint>& footprints) co
   });
 }
 
-void FieldPass::Draw(const FieldDraw& draw) {
+void FieldPass::Draw(const FieldDraw& draw, const std::vector<PixelRect>& rects) {
   FieldShaderSpec spec = spec_;
   spec.output = draw.output;
   last_magnified_ = 0;
@@ -226,7 +226,14 @@ void FieldPass::Draw(const FieldDraw& draw) {
   glBindTexture(GL_TEXTURE_2D, draw.radiance);
   glActiveTexture(GL_TEXTURE0);
   glBindVertexArray(vertex_array_);
-  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  // The same quad each time, cut by the scissor: every pixel's fragment (and its 2 x 2 quad's
+  // derivatives) is computed as in a whole draw; only which are written changes.
+  glEnable(GL_SCISSOR_TEST);
+  for (const PixelRect& r : rects) {
+    glScissor(r.x, r.y, r.width, r.height);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+  glDisable(GL_SCISSOR_TEST);
   glBindVertexArray(0);
 }
 

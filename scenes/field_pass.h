@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/camera_model.h"
+#include "core/field_pixels.h"
 #include "core/signals.h"
 #include "core/time.h"
 #include "scenes/camera_sensor.h"
@@ -48,7 +49,8 @@ class FieldPass {
   FieldPass(const FieldPass&) = delete;
   FieldPass& operator=(const FieldPass&) = delete;
 
-  void Draw(const FieldDraw& draw);
+  /// Draws the field's pixels in `rects` (scissored: the same bits as in a whole draw).
+  void Draw(const FieldDraw& draw, const std::vector<PixelRect>& rects);
 
   /// Iterations the lens's inversion takes in the program (the fewest that reach 1e-3 px).
   int ray_iterations() const { return spec_.ray_iterations; }

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "core/check.h"
 #include "scenes/gl_util.h"
 #include "scenes/renderer.h"
 
@@ -44,16 +45,34 @@ void FieldTarget::ReadInto(Image& image) {
   image.height = height_px_;
   image.stride = width_px_;
   image.pixels.resize(static_cast<size_t>(width_px_) * height_px_);
+  ReadRects({{0, 0, width_px_, height_px_}}, image);
+}
+
+void FieldTarget::ReadRects(const std::vector<PixelRect>& rects, Image& image) {
+  HELI_CHECK(image.width == width_px_ && image.height == height_px_ &&
+                 image.pixels.size() >= static_cast<size_t>(image.stride) * height_px_,
+             "reading " << width_px_ << "x" << height_px_ << " into an image of " << image.width << "x" << image.height);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  if (read_red_) {
-    glReadPixels(0, 0, width_px_, height_px_, GL_RED, GL_UNSIGNED_BYTE, image.pixels.data());
-  } else {
+  std::vector<std::uint8_t> rgba;
+  for (const PixelRect& r : rects) {
+    std::uint8_t* first = image.pixels.data() + static_cast<size_t>(r.y) * image.stride + r.x;
+    if (read_red_) {
+      glPixelStorei(GL_PACK_ROW_LENGTH, image.stride);  // straight into the image's rows
+      glReadPixels(r.x, r.y, r.width, r.height, GL_RED, GL_UNSIGNED_BYTE, first);
+      continue;
+    }
     // RGBA/UNSIGNED_BYTE is the one read every GLES 3 implementation must accept.
-    std::vector<std::uint8_t> rgba(image.pixels.size() * 4);
-    glReadPixels(0, 0, width_px_, height_px_, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = rgba[4 * i];
+    glPixelStorei(GL_PACK_ROW_LENGTH, 0);
+    rgba.resize(static_cast<size_t>(r.width) * r.height * 4);
+    glReadPixels(r.x, r.y, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    for (int row = 0; row < r.height; ++row) {
+      for (int col = 0; col < r.width; ++col) {
+        first[static_cast<size_t>(row) * image.stride + col] = rgba[4 * (static_cast<size_t>(row) * r.width + col)];
+      }
+    }
   }
+  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
   ThrowIfGlError("reading the field back");
 }
 

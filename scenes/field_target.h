@@ -3,6 +3,9 @@
 // field pass draws (read back), RGBA8 for the object layer (sampled by the field pass).
 #include <GLES3/gl3.h>
 
+#include <vector>
+
+#include "core/field_pixels.h"
 #include "core/signals.h"
 
 namespace heli::scenes {
@@ -21,6 +24,8 @@ class FieldTarget {
   void Bind();
   /// Reads the red channel into `image` (width, height, stride and pixels), row 0 first.
   void ReadInto(Image& image);
+  /// Reads the red channel of `rects` into the same pixels of `image` (of this size).
+  void ReadRects(const std::vector<PixelRect>& rects, Image& image);
   GLuint color_texture() const { return color_; }
 
  private:

@@ -121,6 +121,17 @@ CameraPose Interpolate(const ExposureMotion& m, double fraction) {
   return p;
 }
 
+// The bounding box of the rectangles: what the object layer is drawn over (the field pass reads
+// it at its own pixel only).
+PixelRect BoundsOf(const std::vector<PixelRect>& rects) {
+  int x0 = rects[0].x, y0 = rects[0].y, x1 = x0 + rects[0].width, y1 = y0 + rects[0].height;
+  for (const PixelRect& r : rects) {
+    x0 = std::min(x0, r.x), y0 = std::min(y0, r.y);
+    x1 = std::max(x1, r.x + r.width), y1 = std::max(y1, r.y + r.height);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
 }  // namespace
 
 std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const CameraGeometry& geometry,
@@ -156,43 +167,79 @@ Image Renderer::RenderField(const CameraPose& pose, FieldParity parity, TimeUs e
 
 Image Renderer::RenderField(const ExposureMotion& motion, FieldParity parity, TimeUs exposure_start_us,
                             TimeUs exposure_end_us) {
+  return RenderField(FieldExposure{motion, parity, exposure_start_us, exposure_end_us});
+}
+
+Image Renderer::RenderField(const FieldExposure& field) {
+  Image image = BlankField(field);
+  DrawRects(field, {{0, 0, image.width, image.height}}, image);
+  return image;
+}
+
+Image Renderer::BlankField(const FieldExposure& field, std::uint8_t fill) const {
+  const FieldIntrinsics& k = impl_->intrinsics[static_cast<size_t>(field.parity)];
+  Image image;
+  image.width = k.width_px;
+  image.height = k.height_px;
+  image.stride = k.width_px;
+  image.parity = field.parity;
+  image.exposure_start_us = field.exposure_start_us;
+  image.exposure_end_us = field.exposure_end_us;
+  image.pixels.assign(static_cast<size_t>(image.stride) * image.height, fill);
+  return image;
+}
+
+void Renderer::DrawRects(const FieldExposure& field, const std::vector<PixelRect>& rects, Image& image) {
+  const ExposureMotion& motion = field.motion;
+  const TimeUs exposure_start_us = field.exposure_start_us, exposure_end_us = field.exposure_end_us;
   HELI_CHECK(IsFinite(motion.start) && IsFinite(motion.end),
              "camera pose is not finite: p_cam_ned " << motion.start.p_cam_ned.transpose() << " .. "
                                                      << motion.end.p_cam_ned.transpose());
   HELI_CHECK(exposure_end_us >= exposure_start_us,
              "exposure ends (" << exposure_end_us << " us) before it starts (" << exposure_start_us << " us)");
-  const FieldIntrinsics& k = impl_->intrinsics[static_cast<size_t>(parity)];
+  const FieldIntrinsics& k = impl_->intrinsics[static_cast<size_t>(field.parity)];
+  HELI_CHECK(image.width == k.width_px && image.height == k.height_px && image.parity == field.parity,
+             "drawing into an image that is not a blank of this field");
+  for (const PixelRect& r : rects) {
+    HELI_CHECK(!r.empty() && r.ClippedTo(k.width_px, k.height_px) == r,
+               "rectangle " << r.x << "," << r.y << " " << r.width << "x" << r.height << " is not inside the field");
+  }
+  // The sub-exposures depend on the whole field's motion, never on what is drawn of it.
   const double start_s = SecondsFromUs(exposure_start_us), end_s = SecondsFromUs(exposure_end_us);
   const double blur_px = std::max(BlurLengthPx(k, motion), ObjectBlurLengthPx(impl_->scene, k, motion, start_s, end_s));
   const int count = std::clamp(static_cast<int>(std::ceil(blur_px / kMaxSubExposureStepPx)), 1, kMaxSubExposures);
   impl_->last_sub_exposures = count;
-  Image image;
-  image.parity = parity;
-  image.exposure_start_us = exposure_start_us;
-  image.exposure_end_us = exposure_end_us;
+  if (rects.empty()) return;
   if (count == 1) {
-    DrawField(Interpolate(motion, 0.5), parity, exposure_start_us + (exposure_end_us - exposure_start_us) / 2,
-              impl_->exposes, exposure_start_us, image);
-    return image;
+    DrawField(Interpolate(motion, 0.5), field.parity, exposure_start_us + (exposure_end_us - exposure_start_us) / 2,
+              impl_->exposes, exposure_start_us, rects, image);
+    return;
   }
   // Sub-exposure i at the middle of its 1/count of the exposure; the sum rounded once, then
   // the sensor sees the mean.
   std::vector<std::uint16_t>& sum = impl_->accumulator;
+  sum.assign(image.pixels.size(), 0);
+  const auto each_pixel = [&](const auto& f) {
+    for (const PixelRect& r : rects) {
+      for (int row = r.y; row < r.y + r.height; ++row) {
+        const size_t first = static_cast<size_t>(row) * image.stride + r.x;
+        for (size_t p = first; p < first + r.width; ++p) f(p);
+      }
+    }
+  };
   for (int i = 0; i < count; ++i) {
     const double fraction = (i + 0.5) / count;
     const TimeUs t_us = exposure_start_us + static_cast<TimeUs>(std::llround(
                                                 fraction * static_cast<double>(exposure_end_us - exposure_start_us)));
-    DrawField(Interpolate(motion, fraction), parity, t_us, false, exposure_start_us, image);
-    if (i == 0) sum.assign(image.pixels.size(), 0);
-    for (size_t p = 0; p < sum.size(); ++p) sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]);
+    DrawField(Interpolate(motion, fraction), field.parity, t_us, false, exposure_start_us, rects, image);
+    each_pixel([&](size_t p) { sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]); });
   }
-  for (size_t p = 0; p < sum.size(); ++p) image.pixels[p] = static_cast<std::uint8_t>((sum[p] + count / 2) / count);
-  if (impl_->exposes) ExposeRadiance(parity, exposure_start_us, image);
-  return image;
+  each_pixel([&](size_t p) { image.pixels[p] = static_cast<std::uint8_t>((sum[p] + count / 2) / count); });
+  if (impl_->exposes) ExposeRadiance(field.parity, exposure_start_us, rects, image);
 }
 
 void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, bool expose,
-                         TimeUs exposure_start_us, Image& image) {
+                         TimeUs exposure_start_us, const std::vector<PixelRect>& rects, Image& image) {
   const double t_s = SecondsFromUs(t_us);
   impl_->context->MakeCurrent();
   glDisable(GL_DEPTH_TEST);
@@ -203,9 +250,13 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us
   if (impl_->object_layer) {
     // Nothing drawn: no object radiance, all the ground seen.
     impl_->object_layer->Bind();
+    const PixelRect bounds = BoundsOf(rects);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(bounds.x, bounds.y, bounds.width, bounds.height);
     glClearColor(0.0f, 1.0f, 0.0f, 0.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
+    glDisable(GL_SCISSOR_TEST);
     draw.objects = impl_->object_layer->color_texture();
   }
   impl_->target->Bind();
@@ -214,12 +265,13 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us
   draw.t_us = t_us;
   draw.output = expose ? FieldOutput::kExposed : FieldOutput::kRadiance;
   draw.exposure_start_us = exposure_start_us;
-  impl_->field->Draw(draw);
+  impl_->field->Draw(draw, rects);
   ThrowIfGlError("drawing the field");
-  impl_->target->ReadInto(image);
+  impl_->target->ReadRects(rects, image);
 }
 
-void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, Image& image) {
+void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, const std::vector<PixelRect>& rects,
+                              Image& image) {
   impl_->context->MakeCurrent();
   if (impl_->blurred == 0) {
     glGenTextures(1, &impl_->blurred);
@@ -229,17 +281,23 @@ void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, Imag
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
   glBindTexture(GL_TEXTURE_2D, impl_->blurred);
+  // The rectangles' mean radiance where the field pass will read it (its own pixel only).
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image.width, image.height, GL_RED, GL_UNSIGNED_BYTE, image.pixels.data());
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, image.stride);
+  for (const PixelRect& r : rects) {
+    const std::uint8_t* first = image.pixels.data() + static_cast<size_t>(r.y) * image.stride + r.x;
+    glTexSubImage2D(GL_TEXTURE_2D, 0, r.x, r.y, r.width, r.height, GL_RED, GL_UNSIGNED_BYTE, first);
+  }
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   impl_->target->Bind();
   FieldDraw draw;
   draw.parity = parity;
   draw.output = FieldOutput::kExposeTexture;
   draw.exposure_start_us = exposure_start_us;
   draw.radiance = impl_->blurred;
-  impl_->field->Draw(draw);
+  impl_->field->Draw(draw, rects);
   ThrowIfGlError("exposing the blurred field");
-  impl_->target->ReadInto(image);
+  impl_->target->ReadRects(rects, image);
 }
 
 int Renderer::last_sub_exposures() const { return impl_->last_sub_exposures; }

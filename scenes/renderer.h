@@ -13,8 +13,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/camera_model.h"
+#include "core/field_pixels.h"
 #include "core/signals.h"
 #include "core/time.h"
 #include "scenes/camera_sensor.h"
@@ -49,6 +51,15 @@ struct ExposureMotion {
   CameraPose end;
 };
 
+/// One field to draw: the camera's motion over the exposure, the field's parity (which lines
+/// of the frame) and its exposure interval.
+struct FieldExposure {
+  ExposureMotion motion;
+  FieldParity parity{FieldParity::kEven};
+  TimeUs exposure_start_us{0};
+  TimeUs exposure_end_us{0};
+};
+
 /// Renders fields of the downward camera. Each instance owns its own EGL context and makes it
 /// current on the calling thread before every call, so several may live in one process; one
 /// instance must not be used from two threads at once.
@@ -78,6 +89,18 @@ class Renderer {
   Image RenderField(const CameraPose& pose, FieldParity parity, TimeUs exposure_start_us,
                     TimeUs exposure_end_us);
 
+  /// The field drawn whole: RenderField(field.motion, ...).
+  Image RenderField(const FieldExposure& field);
+
+  /// An image of the field's size and stamps with nothing drawn: every pixel `fill`.
+  Image BlankField(const FieldExposure& field, std::uint8_t fill = 0) const;
+  /// Draws the pixels of `rects` (inside the field, none overlapping another) into `image` (a
+  /// BlankField of the same field): each pixel the same bits as in the field drawn whole,
+  /// whatever else is drawn, since every stage is per pixel (keyed by the pixel, the field's
+  /// pose and its exposure, never by what is drawn around it). The rest of `image` is left as
+  /// it is. RenderField is this with one rectangle: the whole field.
+  void DrawRects(const FieldExposure& field, const std::vector<PixelRect>& rects, Image& image);
+
   /// Sub-exposures drawn for the last field.
   int last_sub_exposures() const;
 
@@ -90,8 +113,8 @@ class Renderer {
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
   void DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, bool expose, TimeUs exposure_start_us,
-                 Image& image);
-  void ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, Image& image);
+                 const std::vector<PixelRect>& rects, Image& image);
+  void ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, const std::vector<PixelRect>& rects, Image& image);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -25,6 +25,15 @@ Eigen::Vector2d Centre(int width_px, int height_px) { return {0.5 * (width_px - 
 
 }  // namespace
 
+PixelRect PatchFootprint(const Eigen::Vector2d& centre_px, int size_px) {
+  const double half = 0.5 * (size_px - 1);
+  const int x0 = static_cast<int>(std::floor(centre_px.x() - half)) - 1;
+  const int y0 = static_cast<int>(std::floor(centre_px.y() - half)) - 1;
+  const int x1 = static_cast<int>(std::floor(centre_px.x() + half)) + 2;  // the last sample's right neighbour, + 1
+  const int y1 = static_cast<int>(std::floor(centre_px.y() + half)) + 2;
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
 std::optional<FeaturePatch> CapturePatch(const cv::Mat& image, const Eigen::Vector2d& centre_px, int size_px,
                                          const StateVector& x, const TiltAngles& tilt) {
   const double half = 0.5 * (size_px - 1);

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "core/camera_model.h"
+#include "core/field_pixels.h"
 #include "vision/observer.h"
 
 namespace heli::vision {
@@ -26,6 +27,10 @@ struct FeaturePatch {
 /// from state `x` and `tilt`; none when it does not fit inside the image.
 std::optional<FeaturePatch> CapturePatch(const cv::Mat& image, const Eigen::Vector2d& centre_px, int size_px,
                                          const StateVector& x, const TiltAngles& tilt);
+
+/// The pixels CapturePatch reads for a patch at `centre_px`: its bilinear samples' neighbours,
+/// and a pixel to spare each way (warpAffine rounds its source coordinates to 1/32 px).
+PixelRect PatchFootprint(const Eigen::Vector2d& centre_px, int size_px);
 
 /// d(patch pixel) / d(template pixel) at the feature: the ground-plane image Jacobian at
 /// capture times the inverse of the predicted view's; none when either view misses it.

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "core/config.h"
+#include "vision/vision_image.h"
 
 namespace heli::vision {
 namespace {
@@ -231,6 +232,16 @@ TargetEstimate TargetTracker::Estimate(const StateVector& x, bool measured) cons
 
 TargetEstimate TargetTracker::Process(const cv::Mat1b& image, const FieldIntrinsics& k, const StateVector& x,
                                       const TiltAngles& tilt, TimeUs t_us) {
+  return Run(image, nullptr, k, x, tilt, t_us);
+}
+
+TargetEstimate TargetTracker::Process(FieldPixels& field, const FieldIntrinsics& k, const StateVector& x,
+                                      const TiltAngles& tilt, TimeUs t_us) {
+  return Run(AsMat(field.image()), &field, k, x, tilt, t_us);
+}
+
+TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k,
+                                  const StateVector& x, const TiltAngles& tilt, TimeUs t_us) {
   if (started_ && SecondsFromUs(t_us - last_fix_us_) > params_.lost_after_s) started_ = false;
   if (started_) Predict(t_us);
   const StateVector on_plane = OnTargetPlane(x, params_.height_m);
@@ -249,7 +260,16 @@ TargetEstimate TargetTracker::Process(const cv::Mat1b& image, const FieldIntrins
     range_u = static_cast<int>(std::ceil(params_.track_search_m / mu));
     range_v = static_cast<int>(std::ceil(params_.track_search_m / mv));
     for (int i = -2; i <= 2; ++i) orientations.push_back(orientation_rad_ + i * step);
+    if (field && !starts.empty()) {
+      // What Seek reads: the masks over the range and the 3 x 3 refinement around it, and the
+      // centroid taken again about a pixel up to a mask's extent away; a pixel to spare.
+      const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, mu, mv);
+      const int reach_u = range_u + 1 + 2 * extent.half_width_px + 1;
+      const int reach_v = range_v + 1 + 2 * extent.half_height_px + 1;
+      field->Ask({{starts[0].x - reach_u, starts[0].y - reach_v, 2 * reach_u + 1, 2 * reach_v + 1}});
+    }
   } else {
+    if (field) field->AskAll();  // acquiring: the darkest spots anywhere
     starts = DarkSpots(image, mu, mv);
     for (int i = 0; i < params_.orientations; ++i) orientations.push_back(i * step);
   }

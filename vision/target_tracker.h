@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/camera_model.h"
+#include "core/field_pixels.h"
 #include "core/signals.h"
 #include "vision/observer.h"
 
@@ -84,10 +85,17 @@ class TargetTracker {
   /// the relative filter; `x` is the 4D observer's state at the field's time.
   TargetEstimate Process(const cv::Mat1b& image, const FieldIntrinsics& k, const StateVector& x,
                          const TiltAngles& tilt, TimeUs t_us);
+  /// The same on a field drawn on request: it asks for the region around the prediction while
+  /// tracked, the whole field while acquiring.
+  TargetEstimate Process(FieldPixels& field, const FieldIntrinsics& k, const StateVector& x, const TiltAngles& tilt,
+                         TimeUs t_us);
 
   const std::optional<SquareDetection>& last_detection() const { return detection_; }
 
  private:
+  /// `field`: asked for what is read (none: `image` is whole).
+  TargetEstimate Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k, const StateVector& x,
+                     const TiltAngles& tilt, TimeUs t_us);
   std::optional<SquareDetection> Seek(const cv::Mat1b& image, const std::vector<cv::Point>& starts, int range_u,
                                       int range_v, const std::vector<double>& orientations, double mu,
                                       double mv) const;

@@ -22,9 +22,11 @@ Eigen::Vector2d CentreOf(const cv::Point& top_left, int w, int h) {
   return {top_left.x + 0.5 * (w - 1), top_left.y + 0.5 * (h - 1)};
 }
 
-bool Inside(const cv::Rect& box, const cv::Mat& image) {
-  return box.x >= 0 && box.y >= 0 && box.x + box.width <= image.cols && box.y + box.height <= image.rows;
+bool Inside(const cv::Rect& box, const cv::Size& image) {
+  return box.x >= 0 && box.y >= 0 && box.x + box.width <= image.width && box.y + box.height <= image.height;
 }
+
+PixelRect AsPixelRect(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
 
 }  // namespace
 
@@ -138,7 +140,7 @@ void VisionSensor::ApplyAidingMeasurements() {
 }
 
 std::optional<cv::Rect> VisionSensor::SearchWindow(const Track& track, const FeatureProjection& predicted,
-                                                   const cv::Mat& image) const {
+                                                   const cv::Size& image) const {
   const NccParams& ncc = params_.ncc;
   int w = ncc.window_width_px, h = ncc.window_height_px;
   if (track.dormant) {
@@ -159,13 +161,13 @@ std::optional<cv::Rect> VisionSensor::SearchWindow(const Track& track, const Fea
   const cv::Rect paper(TopLeftOf(predicted.uv_px, ncc.window_width_px, ncc.window_height_px),
                        cv::Size(ncc.window_width_px, ncc.window_height_px));
   if (!Inside(paper, image)) return std::nullopt;
-  return window & cv::Rect(0, 0, image.cols, image.rows);
+  return window & cv::Rect(cv::Point(0, 0), image);
 }
 
-std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image, const FieldIntrinsics& k,
-                                                           const TiltAngles& tilt) {
+std::vector<VisionSensor::Search> VisionSensor::PlanSearches(const cv::Size& image_size, const FieldIntrinsics& k,
+                                                             const TiltAngles& tilt) {
   const NccParams& ncc = params_.ncc;
-  std::vector<Match> matches;
+  std::vector<Search> searches;
   int dormant_searched = 0;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& track = tracks_[i];
@@ -174,7 +176,7 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
     const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
     // Lost features are sought as long as this cycle's budget for them lasts (most recently lost first).
     const bool over_budget = track.dormant && dormant_searched >= params_.tracking.target_features;
-    const auto window = predicted && !over_budget ? SearchWindow(track, *predicted, image) : std::nullopt;
+    const auto window = predicted && !over_budget ? SearchWindow(track, *predicted, image_size) : std::nullopt;
     dormant_searched += track.dormant && window;
     const auto warp = window ? PatchFromTemplate(track.patch, *predicted, camera_, k, track.p_ned) : std::nullopt;
     if (!warp || !TemplateFitsPatch(track.patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
@@ -185,19 +187,33 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
       continue;
     }
     report.predicted_uv_px = predicted->uv_px;
-    const NccTemplate templ =
-        MakeTemplate(WarpTemplate(track.patch, *warp, ncc.template_width_px, ncc.template_height_px), ncc.Mode());
-    const NccMatch m = MatchInWindow(templ, image(*window), ncc.peak_exclusion_px);
+    report.status = FeatureStatus::kMissed;
+    searches.push_back({i, reports_.size(), *predicted, *window, *warp});
+    reports_.push_back(report);
+  }
+  return searches;
+}
+
+std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image, const std::vector<Search>& searches) {
+  const NccParams& ncc = params_.ncc;
+  std::vector<Match> matches;
+  for (const Search& search : searches) {
+    Track& track = tracks_[search.track];
+    FeatureReport& report = reports_[search.report];
+    const NccTemplate templ = MakeTemplate(
+        WarpTemplate(track.patch, search.patch_from_template, ncc.template_width_px, ncc.template_height_px),
+        ncc.Mode());
+    const NccMatch m = MatchInWindow(templ, image(search.window), ncc.peak_exclusion_px);
     track.peak = m.peak;
     report.peak = m.peak;
     report.second_peak = m.second_peak;
-    const Eigen::Vector2d uv = Eigen::Vector2d(window->x, window->y) + m.offset_px +
+    const Eigen::Vector2d uv = Eigen::Vector2d(search.window.x, search.window.y) + m.offset_px +
                                Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
     report.measured_uv_px = uv;
-    report.status = FeatureStatus::kMissed;
-    reports_.push_back(report);
     const bool ambiguous = m.second_peak >= params_.tracking.max_second_peak_ratio * m.peak;
-    if (m.valid && m.peak >= params_.tracking.min_peak && !ambiguous) matches.push_back({i, {*predicted, uv}});
+    if (m.valid && m.peak >= params_.tracking.min_peak && !ambiguous) {
+      matches.push_back({search.track, {search.predicted, uv}});
+    }
   }
   return matches;
 }
@@ -242,10 +258,11 @@ void VisionSensor::UpdateQuality(const std::vector<bool>& used) {
   }
 }
 
-void VisionSensor::RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
-                                  const std::vector<bool>& used) {
+void VisionSensor::RefreshPatches(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k,
+                                  const TiltAngles& tilt, const std::vector<bool>& used) {
   const TrackingParams& p = params_.tracking;
   const StateVector& x = observer_->x();
+  std::vector<std::pair<size_t, Eigen::Vector2d>> refresh;  // track, where its patch is captured
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& track = tracks_[i];
     if (!used[i] || track.peak < p.patch_refresh_min_peak) continue;
@@ -253,9 +270,15 @@ void VisionSensor::RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k
     const double scale = x[kHeight] / track.patch.x[kHeight];
     if (turned < Rad(p.patch_refresh_rotation_deg) && std::abs(scale - 1.0) < p.patch_refresh_scale) continue;
     const auto predicted = ProjectFeature(x, tilt, camera_, k, track.p_ned);
-    if (!predicted) continue;
-    auto patch = CapturePatch(image, predicted->uv_px, params_.extraction.patch_size_px, x, tilt);
-    if (patch) track.patch = std::move(*patch);
+    if (predicted) refresh.emplace_back(i, predicted->uv_px);
+  }
+  if (refresh.empty()) return;
+  std::vector<PixelRect> footprints;
+  for (const auto& [i, uv] : refresh) footprints.push_back(PatchFootprint(uv, params_.extraction.patch_size_px));
+  field.Ask(footprints);
+  for (const auto& [i, uv] : refresh) {
+    auto patch = CapturePatch(image, uv, params_.extraction.patch_size_px, x, tilt);
+    if (patch) tracks_[i].patch = std::move(*patch);
   }
 }
 
@@ -327,8 +350,8 @@ bool VisionSensor::WaitForRecall(TimeUs t_us) {
   return SecondsFromUs(t_us - *recall_wait_since_us_) < params_.tracking.recall_wait_s;
 }
 
-void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us,
-                               bool coasting_with_map) {
+void VisionSensor::AddFeatures(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k,
+                               const TiltAngles& tilt, TimeUs t_us, bool coasting_with_map) {
   const int wanted = params_.tracking.target_features - static_cast<int>(tracks_.size());
   edge_threshold_ = AdaptThreshold(edge_threshold_, static_cast<int>(tracks_.size()), params_.extraction);
   if (wanted <= 0) return;
@@ -339,6 +362,7 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
                       r.status == FeatureStatus::kRecalled;
     if (held) avoid.push_back(r.measured_uv_px);
   }
+  field.AskAll();  // extraction reads the whole field
   const std::vector<Candidate> candidates =
       ExtractCandidates(image, params_.extraction, edge_threshold_, avoid, params_.tracking.new_feature_spacing_px,
                         extraction_workspace_);
@@ -349,7 +373,7 @@ void VisionSensor::AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, c
   for (const Candidate& c : candidates) {
     if (added >= wanted) break;
     const cv::Rect box(TopLeftOf(c.uv_px, tw, th), cv::Size(tw, th));
-    if (!Inside(box, image)) continue;
+    if (!Inside(box, image.size())) continue;
     const Eigen::Vector2d centre = CentreOf(box.tl(), tw, th);
     const auto p_ned = GroundPointOfPixel(observer_->x(), tilt, camera_, k, centre);
     auto patch = CapturePatch(image, centre, params_.extraction.patch_size_px, observer_->x(), tilt);
@@ -388,29 +412,38 @@ NavEstimate VisionSensor::MakeEstimate(TimeUs t_us, int used) const {
 }
 
 NavEstimate VisionSensor::ProcessField(const Image& field) {
-  const TimeUs t_us = field.t_us();
+  WholeField whole(field);
+  return ProcessField(whole);
+}
+
+NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
+  const TimeUs t_us = field.image().t_us();
   reports_.clear();
   if (!Initialize(t_us)) return MakeEstimate(t_us, 0);
   const TiltAngles tilt{ahrs_.phi, ahrs_.theta};
   PredictTo(t_us, tilt);
   ApplyAidingMeasurements();
-  const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.parity);
-  const cv::Mat image = AsMat(field);
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.image().parity);
+  const cv::Mat image = AsMat(field.image());  // its pixels read only where asked for
   // The map's lost features are sought with the tracked ones (and before new ones are placed).
   for (auto it = dormant_.rbegin(); it != dormant_.rend(); ++it) tracks_.push_back(std::move(*it));
   dormant_.clear();
-  const std::vector<Match> matches = MatchTracks(image, k, tilt);
+  const std::vector<Search> searches = PlanSearches(image.size(), k, tilt);
+  std::vector<PixelRect> windows;
+  for (const Search& search : searches) windows.push_back(AsPixelRect(search.window));
+  field.Ask(windows);
+  const std::vector<Match> matches = MatchTracks(image, searches);
   const std::vector<bool> used_tracks = UpdateWithMatches(matches);
   const int used = static_cast<int>(std::count(used_tracks.begin(), used_tracks.end(), true));
   if (used > 0) last_used_us_ = t_us;
-  RefreshPatches(image, k, tilt, used_tracks);
+  RefreshPatches(field, image, k, tilt, used_tracks);
   DropRejectedTracks(t_us);
   // The wait for the map's features is timed from the first candidates of one coasting spell.
   const bool coasting_with_map = CoastingWithAMap(used);
   if (!coasting_with_map) recall_wait_since_us_.reset();
-  AddFeatures(image, k, tilt, t_us, coasting_with_map);
+  AddFeatures(field, image, k, tilt, t_us, coasting_with_map);
   NavEstimate nav = MakeEstimate(t_us, used);
-  if (target_) nav.target = target_->Process(image, k, observer_->x(), tilt, t_us);
+  if (target_) nav.target = target_->Process(field, k, observer_->x(), tilt, t_us);
   return nav;
 }
 

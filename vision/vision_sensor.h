@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/camera_model.h"
+#include "core/field_pixels.h"
 #include "core/signals.h"
 #include "vision/extraction.h"
 #include "vision/feature_patch.h"
@@ -111,7 +112,11 @@ class VisionSensor {
   void OnAltimeter(const AltimeterSample& sample);
   /// The IMU's samples (the extended mode's prediction; the seed mode ignores them).
   void OnImu(const ImuSample& sample);
-  /// One vision cycle on a field; the estimate belongs to the field's exposure time.
+  /// One vision cycle on a field; the estimate belongs to the field's exposure time. It asks
+  /// for the pixels it reads, in batches: the search windows, the patches to refresh, and the
+  /// whole field only when it extracts new features (or acquires the moving target).
+  NavEstimate ProcessField(FieldPixels& field);
+  /// The same on a whole field.
   NavEstimate ProcessField(const Image& field);
 
   /// The features of the last cycle.
@@ -134,15 +139,26 @@ class VisionSensor {
     size_t track;
     FeatureMeasurement measurement;  ///< the prediction it was searched at, and where it was found
   };
+  /// Where and with what a track is sought this cycle.
+  struct Search {
+    size_t track;
+    size_t report;  ///< its report's index
+    FeatureProjection predicted;
+    cv::Rect window;
+    Eigen::Matrix2d patch_from_template;
+  };
 
   bool Initialize(TimeUs t_us);
   /// To the field's time: through the IMU samples up to it (extended) or at constant velocity.
   void PredictTo(TimeUs t_us, const TiltAngles& tilt);
   void ApplyAidingMeasurements();
-  std::vector<Match> MatchTracks(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt);
+  /// Each track's search, reported; those that cannot be sought are dropped. `image_size`:
+  /// the field's (its pixels are not read).
+  std::vector<Search> PlanSearches(const cv::Size& image_size, const FieldIntrinsics& k, const TiltAngles& tilt);
+  std::vector<Match> MatchTracks(const cv::Mat& image, const std::vector<Search>& searches);
   /// Where a track is sought; none when that is not wholly in the image.
   std::optional<cv::Rect> SearchWindow(const Track& track, const FeatureProjection& predicted,
-                                       const cv::Mat& image) const;
+                                       const cv::Size& image_size) const;
   std::vector<bool> UpdateWithMatches(const std::vector<Match>& matches);
   /// Each used track's mean NIS, from this cycle's (in its report).
   void UpdateQuality(const std::vector<bool>& used);
@@ -153,12 +169,12 @@ class VisionSensor {
   /// Rejected tracks leave; those lost to misses, and dormant ones not found again, wait in
   /// the map until recall_s has passed.
   void DropRejectedTracks(TimeUs t_us);
-  void RefreshPatches(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
+  void RefreshPatches(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
                       const std::vector<bool>& used);
   FeatureReport& ReportOf(int id);
   /// `coasting_with_map`: CoastingWithAMap this cycle (placing may wait for recall).
-  void AddFeatures(const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt, TimeUs t_us,
-                   bool coasting_with_map);
+  void AddFeatures(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
+                   TimeUs t_us, bool coasting_with_map);
   /// No feature used this cycle, the position uncertain, lost features in the map.
   bool CoastingWithAMap(int used) const;
   /// While coasting with a map: whether placing is still held back for its features.

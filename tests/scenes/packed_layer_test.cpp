@@ -123,11 +123,12 @@ TEST(FieldPassTest, LevelZeroShortcutGivesTheFullFiltersBits) {
     draw.pose = test_util::Pose({3.0, 4.0, -height_m}, test_util::DownwardCamera(0.3));
     draw.exposure_start_us = 1000;
     Image a, b;
+    const std::vector<PixelRect> whole = {{0, 0, k[0].width_px, k[0].height_px}};
     target.Bind();
-    quick.Draw(draw);
+    quick.Draw(draw, whole);
     target.ReadInto(a);
     target.Bind();
-    full.Draw(draw);
+    full.Draw(draw, whole);
     target.ReadInto(b);
     // THEN the bits are the same, and the shortcut was taken for the mid layer below ~70 m
     // and for the fine one only very low
