@@ -7,9 +7,11 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 
 #include "core/rotation.h"
 #include "hil/simulation.h"
+#include "scenes/lazy_field.h"
 #include "scenes/objects.h"
 #include "scenes/renderer.h"
 #include "sim/sensors.h"
@@ -57,6 +59,9 @@ struct OpenLoopRun {
   int recalled{0};                   // lost features found again (cycles x features)
   int max_tracked{0};                // features held after a cycle, at most
   double min_new_spacing_px{1e9};    // of a new feature from those held in its cycle
+  std::vector<NavEstimate> navs;     // every cycle's estimate ...
+  std::vector<std::vector<vision::FeatureReport>> reports;  // ... and its features' reports
+  double pixels_drawn_share{1};      // drawn as the vision sensor asked: the share of the fields' pixels
   double max_used_mean_nis{0};       // the largest quality (mean NIS) of a feature that updated the estimate
   double ErrorMax(double from_s = 0, double to_s = 1e9) const {
     double m = 0;
@@ -97,8 +102,11 @@ struct OpenLoopRun {
 
 // Vision cycles every 40 ms over `duration_s`, each on an even field exposed over the last
 // 2 ms before it (as the loop: 50 fields/s, vision on every other one), the default camera.
+// `lazy_fill`: each field drawn as the vision sensor asks for it, the rest of it that value
+// (none: drawn whole).
 OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::SceneParams& scene = {},
-                        const vision::VisionParams& params = {}) {
+                        const vision::VisionParams& params = {},
+                        std::optional<std::uint8_t> lazy_fill = std::nullopt) {
   const CameraGeometry camera;
   const auto renderer = scenes::Renderer::Create(scene, camera, kSeed, scenes::RenderBackend::kSoftware,
                                                  scenes::CameraEffects{});
@@ -109,6 +117,7 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
   sim::ImuModel imu(sim::ImuParams{}, kSeed, 1.0 / kImuPeriodS);
   double next_imu_s = kImuPeriodS;
   OpenLoopRun run;
+  double pixels_drawn = 0, pixels = 0;
   for (double t = kVisionPeriodS; t <= duration_s + 1e-9; t += kVisionPeriodS) {
     for (; next_imu_s <= t + 1e-9; next_imu_s += kImuPeriodS) sensor.OnImu(imu.Sample(TruthAt(motion, next_imu_s)));
     const TimeUs end_us = UsFromSeconds(t), start_us = end_us - UsFromSeconds(kExposureS);
@@ -116,10 +125,23 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
     const TruthState mid = TruthAt(motion, SecondsFromUs((start_us + end_us) / 2));
     sensor.OnAhrs(ahrs.Sample(mid));
     sensor.OnAltimeter(altimeter.Sample(mid));
-    const Image field = renderer->RenderField(
+    const scenes::FieldExposure exposure{
         scenes::ExposureMotion{CameraPoseOf(start, camera), CameraPoseOf(end, camera)}, FieldParity::kEven, start_us,
-        end_us);
-    const NavEstimate nav = sensor.ProcessField(field);
+        end_us};
+    Image field;
+    NavEstimate nav;
+    if (lazy_fill) {
+      scenes::LazyField lazy(*renderer, exposure, *lazy_fill);
+      nav = sensor.ProcessField(lazy);
+      pixels_drawn += static_cast<double>(lazy.pixels_drawn());
+      field = lazy.TakeImage();
+    } else {
+      field = renderer->RenderField(exposure);
+      nav = sensor.ProcessField(field);
+    }
+    pixels += static_cast<double>(field.width) * field.height;
+    run.navs.push_back(nav);
+    run.reports.push_back(sensor.reports());
     run.t_s.push_back(t);
     run.error_m.push_back((nav.p_ne - mid.p_ned.head<2>()).norm());
     run.used.push_back(nav.features_used);
@@ -149,6 +171,7 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
       if (r.status == vision::FeatureStatus::kTracked) run.max_used_mean_nis = std::max(run.max_used_mean_nis, r.mean_nis);
     }
   }
+  if (lazy_fill) run.pixels_drawn_share = pixels_drawn / pixels;
   return run;
 }
 
@@ -327,6 +350,77 @@ TEST(VisionOpenLoopTest, MovingTargetModeFindsNoSquareInGrass) {
   vision::VisionParams params;
   params.target.enabled = true;
   EXPECT_EQ(RunOpenLoop({At20m}, 3.0, {}, params).target_fixes, 0);
+}
+
+}  // namespace
+}  // namespace heli::hil
+
+namespace heli::hil {
+namespace {
+
+// Every output of two runs of the vision sensor, bit for bit: the estimates and each cycle's
+// feature reports.
+void ExpectSameOutputs(const OpenLoopRun& a, const OpenLoopRun& b) {
+  ASSERT_EQ(a.navs.size(), b.navs.size());
+  for (size_t i = 0; i < a.navs.size(); ++i) {
+    const NavEstimate &x = a.navs[i], &y = b.navs[i];
+    SCOPED_TRACE("cycle at t = " + std::to_string(a.t_s[i]) + " s");
+    EXPECT_EQ(x.p_ne, y.p_ne);
+    EXPECT_EQ(x.v_ne, y.v_ne);
+    EXPECT_EQ(x.height, y.height);
+    EXPECT_EQ(x.psi, y.psi);
+    EXPECT_EQ(x.covariance, y.covariance);
+    EXPECT_EQ(x.features_used, y.features_used);
+    EXPECT_EQ(x.features_tracked, y.features_tracked);
+    EXPECT_EQ(x.status, y.status);
+    EXPECT_EQ(x.target.status, y.target.status);
+    EXPECT_EQ(x.target.p_ne_from_target, y.target.p_ne_from_target);
+    EXPECT_EQ(x.target.score, y.target.score);
+    ASSERT_EQ(a.reports[i].size(), b.reports[i].size());
+    for (size_t n = 0; n < a.reports[i].size(); ++n) {
+      const vision::FeatureReport &r = a.reports[i][n], &q = b.reports[i][n];
+      EXPECT_EQ(r.id, q.id);
+      EXPECT_EQ(r.status, q.status);
+      EXPECT_EQ(r.predicted_uv_px, q.predicted_uv_px);
+      EXPECT_EQ(r.measured_uv_px, q.measured_uv_px);
+      EXPECT_EQ(r.peak, q.peak);
+      EXPECT_EQ(r.second_peak, q.second_peak);
+      EXPECT_EQ(r.nis, q.nis);
+      EXPECT_EQ(r.mean_nis, q.mean_nis);
+    }
+  }
+}
+
+// The undrawn pixels poisoned black and white: had the vision sensor read one pixel it did
+// not ask for, a correlation, a patch or an extraction would differ from the whole field's.
+void ExpectReadsOnlyWhatItAsks(const Motion& motion, double duration_s, const scenes::SceneParams& scene = {},
+                               const vision::VisionParams& params = {}) {
+  const OpenLoopRun whole = RunOpenLoop(motion, duration_s, scene, params);
+  const OpenLoopRun black = RunOpenLoop(motion, duration_s, scene, params, 0);
+  const OpenLoopRun white = RunOpenLoop(motion, duration_s, scene, params, 255);
+  ExpectSameOutputs(whole, black);
+  ExpectSameOutputs(whole, white);
+  EXPECT_LT(black.pixels_drawn_share, 1.0);  // some of it was left undrawn
+}
+
+TEST(VisionOpenLoopTest, WindowedFieldsReadNothingBeyondTheirWindowsInAYawTurn) {
+  // Tracking, templates warped and patches refreshed as the view turns; new features placed.
+  ExpectReadsOnlyWhatItAsks({At20m, [](double t) { return Rad(15.0) * std::clamp(t - 0.5, 0.0, 3.0); }}, 4.0);
+}
+
+TEST(VisionOpenLoopTest, WindowedFieldsReadNothingBeyondTheirWindowsThroughATotalCover) {
+  // Features lost, sought again over their wide recall windows, the whole field extracted.
+  ExpectReadsOnlyWhatItAsks({At20m}, 4.5, Occluded("left", 1.0, 1.0, 2.5, 0.0));
+}
+
+TEST(VisionOpenLoopTest, WindowedFieldsReadNothingBeyondTheirWindowsTrackingTheTarget) {
+  // The moving target acquired over the whole field, then tracked in its region (the car
+  // blurred by its motion).
+  vision::VisionParams params;
+  params.target.enabled = true;
+  const scenes::SceneParams scene = DrivingCar(37.0, 1.0);
+  EXPECT_GT(RunOpenLoop({At20m}, 2.0, scene, params, 0).target_fixes, 10);
+  ExpectReadsOnlyWhatItAsks({At20m}, 2.0, scene, params);
 }
 
 }  // namespace
