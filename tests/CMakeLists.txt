@@ -82,6 +82,26 @@ foreach(tier IN ITEMS scenario full)
   endforeach()
 endforeach()
 
+# Fields drawn as the vision sensor asks for them against whole fields: every scenario's
+# telemetry, features, events and metrics byte-identical. The short scenarios, and those whose
+# events come late (the second height step, figure5's covers, the landing), in full; the others
+# cut to 20 s. The link's scenarios draw whole fields either way (and run in real time).
+file(GLOB identity_scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenarios/*.yaml"
+     "${CMAKE_SOURCE_DIR}/scenarios/full/*.yaml")
+set(identity_in_full altitude_change figure5 occlusion_total takeoff_landing target_track yaw_turn)
+foreach(scenario IN LISTS identity_scenarios)
+  get_filename_component(name "${scenario}" NAME_WE)
+  set(duration -DDURATION_S=20)
+  if(name IN_LIST identity_in_full)
+    set(duration "")
+  endif()
+  add_test(NAME render_identity.${name}
+           COMMAND ${CMAKE_COMMAND} -DHELI_HIL=$<TARGET_FILE:heli-hil> -DSCENARIO=${scenario}
+                   -DOUT=${CMAKE_BINARY_DIR}/render_identity/${name} ${duration}
+                   -P ${CMAKE_SOURCE_DIR}/cmake/RenderIdentity.cmake)
+  set_tests_properties(render_identity.${name} PROPERTIES LABELS render TIMEOUT 900)
+endforeach()
+
 # The scenarios with heli-hil-onboard behind the link (scenarios/link/): real time, so each
 # runs alone (RUN_SERIAL): its deadlines are the wall clock's.
 file(GLOB link_scenarios CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/scenarios/link/*.yaml")
