@@ -1,6 +1,7 @@
 // The whole loop with the paper's settings (1 kHz dynamics, 50 fields/s at 756x288, 25 Hz
 // vision, 50 Hz control, software EGL) on scenarios/hover.yaml: simulated seconds per wall
-// second (real_time_factor) and each stage's share of the wall time. What `heli-hil run
+// second (real_time_factor) and each stage's share of the wall time, with the fields drawn as
+// the vision sensor asks for them and whole. What `heli-hil run
 // --timing` reports, as a benchmark. Render and vision run on their own thread: their shares
 // are that thread's, beside the loop thread's (sensors, control, dynamics, telemetry and its
 // wait for vision), so the shares add up to more than 1.
@@ -20,11 +21,14 @@ namespace fs = std::filesystem;
 
 void BM_ClosedLoopHover(benchmark::State& state) {
   const double duration_s = static_cast<double>(state.range(0));
-  const heli::hil::RunConfig config = heli::hil::LoadRunConfig(
-      std::string(HELI_DATA_DIR) + "/scenarios/hover.yaml", {"duration_s=" + std::to_string(duration_s)});
+  const bool full = state.range(1) != 0;
+  const heli::hil::RunConfig config =
+      heli::hil::LoadRunConfig(std::string(HELI_DATA_DIR) + "/scenarios/hover.yaml",
+                               {"duration_s=" + std::to_string(duration_s), full ? "render=full" : "render=windowed"});
   const fs::path dir = fs::temp_directory_path() / ("heli_bench_loop_" + std::to_string(::getpid()));
   heli::hil::StageTimes sum;
   std::string renderer;
+  double drawn_share = 0;
   for (auto _ : state) {
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -33,6 +37,7 @@ void BM_ClosedLoopHover(benchmark::State& state) {
     sum.sensors += t.sensors, sum.render += t.render, sum.vision += t.vision, sum.control += t.control;
     sum.dynamics += t.dynamics, sum.telemetry += t.telemetry, sum.vision_wait += t.vision_wait, sum.total += t.total;
     renderer = outcome.gl_renderer;
+    drawn_share = t.drawn.Share();
   }
   fs::remove_all(dir);
   const double n = static_cast<double>(state.iterations());
@@ -42,8 +47,16 @@ void BM_ClosedLoopHover(benchmark::State& state) {
                                                    {"sensors_share", sum.sensors}, {"telemetry_share", sum.telemetry},
                                                    {"vision_wait_share", sum.vision_wait}};
   for (const auto& [name, seconds] : stages) state.counters[name] = seconds / sum.total;
+  state.counters["pixels_drawn_share"] = drawn_share;
   state.SetLabel(renderer);
 }
-BENCHMARK(BM_ClosedLoopHover)->Arg(20)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+// full 0: fields drawn as the vision sensor asks (the default); 1: whole (--render full).
+BENCHMARK(BM_ClosedLoopHover)
+    ->ArgNames({"s", "full"})
+    ->Args({20, 0})
+    ->Args({20, 1})
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The view simulation's cost per field: rendering one 756x288 field with every stage of the
 // field program (the camera's effects included) and its readback. Software EGL (llvmpipe)
-// unless HELI_BENCH_DEVICE=1.
+// unless HELI_BENCH_DEVICE=1. BM_RenderWindows: only the search windows of a field.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -10,9 +10,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/camera_model.h"
 #include "core/config.h"
+#include "scenes/lazy_field.h"
 #include "scenes/renderer.h"
 
 namespace heli::scenes {
@@ -66,6 +68,41 @@ void RenderFields(benchmark::State& state, const SceneParams& scene, bool with_e
 void BM_RenderField(benchmark::State& state) { RenderFields(state, SceneParams{}, true); }
 // Real time: llvmpipe rasterizes on its own threads, which the CPU timer does not see.
 BENCHMARK(BM_RenderField)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+// What the vision sensor asks of a tracking cycle's field: 8 search windows of 80 x 52 (the
+// paper's), spread over the field and moving from field to field as features do, drawn as the
+// loop draws them (scenes/lazy_field.h: their tiles, in one scissored pass), the default scene
+// with every effect. Reports the share of the field's pixels drawn.
+void BM_RenderWindows(benchmark::State& state) {
+  std::unique_ptr<Renderer> renderer;
+  try {
+    renderer = Renderer::Create(SceneParams{}, CameraGeometry{}, kSeed, BenchBackend(), CameraEffects{});
+  } catch (const RenderError& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  long field = 0;
+  double drawn = 0, pixels = 0;
+  for (auto _ : state) {
+    const FieldParity parity = field % 2 == 0 ? FieldParity::kEven : FieldParity::kOdd;
+    const CameraPose pose = MovingPose(field);
+    LazyField lazy(*renderer, {{pose, pose}, parity, field * 20000, field * 20000 + 2000});
+    std::vector<PixelRect> windows;
+    for (int i = 0; i < 8; ++i) {  // a 4 x 2 grid, each drifting by a few pixels a field
+      const int drift = static_cast<int>((field * (3 + i)) % 17);
+      windows.push_back({60 + 170 * (i % 4) + drift, 40 + 140 * (i / 4) + drift / 2, 80, 52});
+    }
+    lazy.Ask(windows);
+    benchmark::DoNotOptimize(lazy.image().pixels.data());
+    drawn += static_cast<double>(lazy.pixels_drawn());
+    pixels += static_cast<double>(lazy.image().width) * lazy.image().height;
+    ++field;
+  }
+  state.SetItemsProcessed(state.iterations());  // fields
+  state.counters["pixels_drawn_share"] = drawn / pixels;
+  state.SetLabel(renderer->gl_renderer());
+}
+BENCHMARK(BM_RenderWindows)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 // The floor: one filtered texture on the ground plane (the fine layer, one tap), no CCD effects.
 void BM_RenderBarePlane(benchmark::State& state) {
