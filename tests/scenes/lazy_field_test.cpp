@@ -81,18 +81,27 @@ const std::vector<PixelRect> kFirstBatch = {{37, 21, 80, 52}, {101, 60, 80, 52},
                                             {-10, -5, 40, 30}, {700, 250, 80, 52}, {331, 117, 150, 92}};
 const std::vector<PixelRect> kSecondBatch = {{120, 70, 52, 52}, {400, 3, 49, 49}, {0, 280, 756, 8}};
 
-class LazyFieldTest : public ::testing::TestWithParam<LazyCase> {};
+// The case's renderer (with the camera's effects) and its field; skipped only where EGL is missing.
+class LazyFieldTest : public ::testing::TestWithParam<LazyCase> {
+ protected:
+  void SetUp() override {
+    const LazyCase& c = GetParam();
+    try {
+      renderer_ = Renderer::Create(c.scene, CameraGeometry{}, kSeed, RenderBackend::kSoftware, CameraEffects{});
+    } catch (const RenderError& e) {
+      if (e.unavailable()) GTEST_SKIP() << "EGL unavailable: " << e.what();
+      throw;
+    }
+    exposure_ = {c.motion, c.parity, c.exposure_start_us, c.exposure_start_us + 2000};
+  }
+  std::unique_ptr<Renderer> renderer_;
+  FieldExposure exposure_;
+};
 
 TEST_P(LazyFieldTest, AskedPixelsAreTheWholeFieldsAndNothingElseIsDrawn) {
   const LazyCase& c = GetParam();
-  std::unique_ptr<Renderer> renderer;
-  try {
-    renderer = Renderer::Create(c.scene, CameraGeometry{}, kSeed, RenderBackend::kSoftware, CameraEffects{});
-  } catch (const RenderError& e) {
-    if (e.unavailable()) GTEST_SKIP() << "EGL unavailable: " << e.what();
-    throw;
-  }
-  const FieldExposure exposure{c.motion, c.parity, c.exposure_start_us, c.exposure_start_us + 2000};
+  Renderer* renderer = renderer_.get();
+  const FieldExposure& exposure = exposure_;
   // GIVEN the field drawn whole
   const Image whole = renderer->RenderField(exposure);
   const int sub_exposures = renderer->last_sub_exposures();
@@ -138,18 +147,9 @@ TEST_P(LazyFieldTest, AskedPixelsAreTheWholeFieldsAndNothingElseIsDrawn) {
 }
 
 TEST_P(LazyFieldTest, AskingForEverythingIsTheWholeField) {
-  const LazyCase& c = GetParam();
-  std::unique_ptr<Renderer> renderer;
-  try {
-    renderer = Renderer::Create(c.scene, CameraGeometry{}, kSeed, RenderBackend::kSoftware, CameraEffects{});
-  } catch (const RenderError& e) {
-    if (e.unavailable()) GTEST_SKIP() << "EGL unavailable: " << e.what();
-    throw;
-  }
-  const FieldExposure exposure{c.motion, c.parity, c.exposure_start_us, c.exposure_start_us + 2000};
-  const Image whole = renderer->RenderField(exposure);
+  const Image whole = renderer_->RenderField(exposure_);
   // WHEN a few windows are asked for first, then the whole field (a cycle that extracts)
-  LazyField lazy(*renderer, exposure, kPoison);
+  LazyField lazy(*renderer_, exposure_, kPoison);
   lazy.Ask(kSecondBatch);
   lazy.AskAll();
   // THEN it is the whole field, bit for bit, each pixel drawn once
