@@ -1,5 +1,6 @@
 #include "scenes/field_target.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "core/check.h"
@@ -52,28 +53,32 @@ void FieldTarget::ReadRects(const std::vector<PixelRect>& rects, Image& image) {
   HELI_CHECK(image.width == width_px_ && image.height == height_px_ &&
                  image.pixels.size() >= static_cast<size_t>(image.stride) * height_px_,
              "reading " << width_px_ << "x" << height_px_ << " into an image of " << image.width << "x" << image.height);
+  if (rects.empty()) return;
+  // One read of the rectangles' bounding box, then each rectangle copied out of it: every
+  // glReadPixels waits for the rasterizer (llvmpipe: a flush and a sync of its threads each).
+  int x0 = rects[0].x, y0 = rects[0].y, x1 = x0, y1 = y0;
+  for (const PixelRect& r : rects) {
+    x0 = std::min(x0, r.x), y0 = std::min(y0, r.y);
+    x1 = std::max(x1, r.x + r.width), y1 = std::max(y1, r.y + r.height);
+  }
+  const int w = x1 - x0, h = y1 - y0;
+  const int channels = read_red_ ? 1 : 4;  // else RGBA/UNSIGNED_BYTE: what every GLES 3 must accept
+  read_.resize(static_cast<size_t>(w) * h * channels);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<std::uint8_t> rgba;
+  glReadPixels(x0, y0, w, h, read_red_ ? GL_RED : GL_RGBA, GL_UNSIGNED_BYTE, read_.data());
+  ThrowIfGlError("reading the field back");
   for (const PixelRect& r : rects) {
-    std::uint8_t* first = image.pixels.data() + static_cast<size_t>(r.y) * image.stride + r.x;
-    if (read_red_) {
-      glPixelStorei(GL_PACK_ROW_LENGTH, image.stride);  // straight into the image's rows
-      glReadPixels(r.x, r.y, r.width, r.height, GL_RED, GL_UNSIGNED_BYTE, first);
-      continue;
-    }
-    // RGBA/UNSIGNED_BYTE is the one read every GLES 3 implementation must accept.
-    glPixelStorei(GL_PACK_ROW_LENGTH, 0);
-    rgba.resize(static_cast<size_t>(r.width) * r.height * 4);
-    glReadPixels(r.x, r.y, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    for (int row = 0; row < r.height; ++row) {
-      for (int col = 0; col < r.width; ++col) {
-        first[static_cast<size_t>(row) * image.stride + col] = rgba[4 * (static_cast<size_t>(row) * r.width + col)];
+    for (int row = r.y; row < r.y + r.height; ++row) {
+      const std::uint8_t* from = read_.data() + (static_cast<size_t>(row - y0) * w + (r.x - x0)) * channels;
+      std::uint8_t* to = image.pixels.data() + static_cast<size_t>(row) * image.stride + r.x;
+      if (channels == 1) {
+        std::copy(from, from + r.width, to);
+      } else {
+        for (int col = 0; col < r.width; ++col) to[col] = from[4 * col];
       }
     }
   }
-  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
-  ThrowIfGlError("reading the field back");
 }
 
 }  // namespace heli::scenes

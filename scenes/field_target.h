@@ -34,6 +34,7 @@ class FieldTarget {
   GLuint framebuffer_{0};
   GLuint color_{0};
   bool read_red_{false};  // GL_RED readable directly; else RGBA, then the red channel
+  std::vector<std::uint8_t> read_;  // the last read's bounding box
 };
 
 }  // namespace heli::scenes

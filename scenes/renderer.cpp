@@ -281,13 +281,13 @@ void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, cons
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   }
   glBindTexture(GL_TEXTURE_2D, impl_->blurred);
-  // The rectangles' mean radiance where the field pass will read it (its own pixel only).
+  // The rectangles' mean radiance where the field pass will read it (its own pixel only), in
+  // one upload of their bounding box (what lies between them is never read).
+  const PixelRect bounds = BoundsOf(rects);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, image.stride);
-  for (const PixelRect& r : rects) {
-    const std::uint8_t* first = image.pixels.data() + static_cast<size_t>(r.y) * image.stride + r.x;
-    glTexSubImage2D(GL_TEXTURE_2D, 0, r.x, r.y, r.width, r.height, GL_RED, GL_UNSIGNED_BYTE, first);
-  }
+  const std::uint8_t* first = image.pixels.data() + static_cast<size_t>(bounds.y) * image.stride + bounds.x;
+  glTexSubImage2D(GL_TEXTURE_2D, 0, bounds.x, bounds.y, bounds.width, bounds.height, GL_RED, GL_UNSIGNED_BYTE, first);
   glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
   impl_->target->Bind();
   FieldDraw draw;

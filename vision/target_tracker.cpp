@@ -240,6 +240,40 @@ TargetEstimate TargetTracker::Process(FieldPixels& field, const FieldIntrinsics&
   return Run(AsMat(field.image()), &field, k, x, tilt, t_us);
 }
 
+int TargetTracker::RangeU(const FieldIntrinsics& k, const StateVector& on_plane) const {
+  return static_cast<int>(std::ceil(params_.track_search_m / (std::max(on_plane[kHeight], 0.5) / k.fx_px)));
+}
+
+int TargetTracker::RangeV(const FieldIntrinsics& k, const StateVector& on_plane) const {
+  return static_cast<int>(std::ceil(params_.track_search_m / (std::max(on_plane[kHeight], 0.5) / k.fy_px)));
+}
+
+std::optional<TargetTracker::TrackedSearch> TargetTracker::Around(const Eigen::Vector2d& from_target_ne,
+                                                                  const FieldIntrinsics& k,
+                                                                  const StateVector& on_plane,
+                                                                  const TiltAngles& tilt) const {
+  const auto predicted =
+      ProjectFeature(on_plane, tilt, camera_, k, Eigen::Vector3d(-from_target_ne.x(), -from_target_ne.y(), 0.0));
+  if (!predicted) return std::nullopt;
+  const cv::Point start(static_cast<int>(std::lround(predicted->uv_px.x())),
+                        static_cast<int>(std::lround(predicted->uv_px.y())));
+  // What Seek reads: the masks over the range and the 3 x 3 refinement around it, and the
+  // centroid taken again about a pixel up to a mask's extent away; a pixel to spare.
+  const double depth_m = std::max(on_plane[kHeight], 0.5);
+  const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, depth_m / k.fx_px, depth_m / k.fy_px);
+  const int reach_u = RangeU(k, on_plane) + 1 + 2 * extent.half_width_px + 1;
+  const int reach_v = RangeV(k, on_plane) + 1 + 2 * extent.half_height_px + 1;
+  return TrackedSearch{start, {start.x - reach_u, start.y - reach_v, 2 * reach_u + 1, 2 * reach_v + 1}};
+}
+
+std::optional<PixelRect> TargetTracker::ExpectedRegion(const FieldIntrinsics& k, const StateVector& x,
+                                                       const TiltAngles& tilt, TimeUs t_us) const {
+  if (!started_ || SecondsFromUs(t_us - last_fix_us_) > params_.lost_after_s) return std::nullopt;
+  const double dt = std::max(SecondsFromUs(t_us - t_us_), 0.0);
+  const auto search = Around(r_.head<2>() + dt * r_.tail<2>(), k, OnTargetPlane(x, params_.height_m), tilt);
+  return search ? std::optional<PixelRect>(search->region) : std::nullopt;
+}
+
 TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k,
                                   const StateVector& x, const TiltAngles& tilt, TimeUs t_us) {
   if (started_ && SecondsFromUs(t_us - last_fix_us_) > params_.lost_after_s) started_ = false;
@@ -253,21 +287,13 @@ TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, co
   int range_u = 4, range_v = 2;
   if (started_) {
     // Around the prediction, at the orientations next to the last.
-    const auto predicted =
-        ProjectFeature(on_plane, tilt, camera_, k, Eigen::Vector3d(-r_[0], -r_[1], 0.0));
-    if (predicted) starts.emplace_back(static_cast<int>(std::lround(predicted->uv_px.x())),
-                                       static_cast<int>(std::lround(predicted->uv_px.y())));
-    range_u = static_cast<int>(std::ceil(params_.track_search_m / mu));
-    range_v = static_cast<int>(std::ceil(params_.track_search_m / mv));
-    for (int i = -2; i <= 2; ++i) orientations.push_back(orientation_rad_ + i * step);
-    if (field && !starts.empty()) {
-      // What Seek reads: the masks over the range and the 3 x 3 refinement around it, and the
-      // centroid taken again about a pixel up to a mask's extent away; a pixel to spare.
-      const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, mu, mv);
-      const int reach_u = range_u + 1 + 2 * extent.half_width_px + 1;
-      const int reach_v = range_v + 1 + 2 * extent.half_height_px + 1;
-      field->Ask({{starts[0].x - reach_u, starts[0].y - reach_v, 2 * reach_u + 1, 2 * reach_v + 1}});
+    const std::optional<TrackedSearch> search = Around(r_.head<2>(), k, on_plane, tilt);
+    if (search) {
+      starts.push_back(search->start);
+      if (field) field->Ask({search->region});
     }
+    range_u = RangeU(k, on_plane), range_v = RangeV(k, on_plane);
+    for (int i = -2; i <= 2; ++i) orientations.push_back(orientation_rad_ + i * step);
   } else {
     if (field) field->AskAll();  // acquiring: the darkest spots anywhere
     starts = DarkSpots(image, mu, mv);

@@ -92,7 +92,25 @@ class TargetTracker {
 
   const std::optional<SquareDetection>& last_detection() const { return detection_; }
 
+  /// While tracking, the region the next Process on a field at `t_us` would read around its
+  /// prediction, judged from `x` (the observer's state before the cycle's updates): asked for
+  /// early, with the search windows, it is drawn in the same pass; Process asks again for
+  /// exactly what it reads. None while acquiring (the whole field).
+  std::optional<PixelRect> ExpectedRegion(const FieldIntrinsics& k, const StateVector& x, const TiltAngles& tilt,
+                                          TimeUs t_us) const;
+
  private:
+  /// Where the square is sought around a prediction of the helicopter from the target, and
+  /// the region that search reads.
+  struct TrackedSearch {
+    cv::Point start;
+    PixelRect region;
+  };
+  std::optional<TrackedSearch> Around(const Eigen::Vector2d& from_target_ne, const FieldIntrinsics& k,
+                                      const StateVector& on_plane, const TiltAngles& tilt) const;
+  /// The search's half range across and down [px] (track_search_m at the square's depth).
+  int RangeU(const FieldIntrinsics& k, const StateVector& on_plane) const;
+  int RangeV(const FieldIntrinsics& k, const StateVector& on_plane) const;
   /// `field`: asked for what is read (none: `image` is whole).
   TargetEstimate Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k, const StateVector& x,
                      const TiltAngles& tilt, TimeUs t_us);

@@ -431,6 +431,12 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   const std::vector<Search> searches = PlanSearches(image.size(), k, tilt);
   std::vector<PixelRect> windows;
   for (const Search& search : searches) windows.push_back(AsPixelRect(search.window));
+  if (target_) {
+    // The target's region in the same pass, a tile to spare for the update's shift of the state.
+    constexpr int kTargetMarginPx = 8;
+    const auto region = target_->ExpectedRegion(k, observer_->x(), tilt, t_us);
+    if (region) windows.push_back(region->Grown(kTargetMarginPx));
+  }
   field.Ask(windows);
   const std::vector<Match> matches = MatchTracks(image, searches);
   const std::vector<bool> used_tracks = UpdateWithMatches(matches);
