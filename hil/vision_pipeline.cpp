@@ -26,6 +26,23 @@ std::unique_ptr<scenes::Renderer> MakeRenderer(const RunConfig& c) {
                                   c.camera.effects);
 }
 
+// A field drawn as it is asked for, its drawing timed (the wall clock is the organizer's, never
+// the view simulation's).
+class TimedField final : public FieldPixels {
+ public:
+  explicit TimedField(scenes::LazyField& field) : field_(field) {}
+  const Image& image() const override { return field_.image(); }
+  void Ask(const std::vector<PixelRect>& rects) override {
+    const auto start = Clock::now();
+    field_.Ask(rects);
+    draw_s += SecondsSince(start);
+  }
+  double draw_s{0};
+
+ private:
+  scenes::LazyField& field_;
+};
+
 }  // namespace
 
 VisionPipeline::VisionPipeline(const RunConfig& c, bool threaded, bool with_vision, FieldDrawing drawing,
@@ -121,9 +138,10 @@ VisionResult VisionPipeline::Process(const Work& w) {
     else vision_->OnAltimeter(std::get<AltimeterSample>(s));
   }
   if (lazy) {
-    r.nav = vision_->ProcessField(*lazy);  // drawing what it asks for as it goes
-    render_s_ += lazy->draw_s();
-    vision_s_ -= lazy->draw_s();
+    TimedField timed(*lazy);
+    r.nav = vision_->ProcessField(timed);  // drawing what it asks for as it goes
+    render_s_ += timed.draw_s;
+    vision_s_ -= timed.draw_s;
     pixels_drawn_ += static_cast<double>(lazy->pixels_drawn());
     r.field = lazy->TakeImage();
   } else {

@@ -1,7 +1,6 @@
 #include "scenes/lazy_field.h"
 
 #include <algorithm>
-#include <chrono>
 
 namespace heli::scenes {
 
@@ -13,9 +12,7 @@ LazyField::LazyField(Renderer& renderer, const FieldExposure& field, std::uint8_
 void LazyField::Ask(const std::vector<PixelRect>& rects) {
   const std::vector<PixelRect> missing = Undrawn(rects);
   if (missing.empty()) return;
-  const auto start = std::chrono::steady_clock::now();
   renderer_.DrawRects(field_, missing, image_);
-  draw_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++passes_;
   for (const PixelRect& r : missing) pixels_drawn_ += static_cast<long>(r.width) * r.height;
 }

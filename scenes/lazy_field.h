@@ -27,8 +27,6 @@ class LazyField final : public FieldPixels {
   long pixels_drawn() const { return pixels_drawn_; }
   /// Batches that drew anything.
   int passes() const { return passes_; }
-  /// Wall time spent drawing [s] (for timing only).
-  double draw_s() const { return draw_s_; }
   /// The field as drawn so far; this is left empty.
   Image TakeImage() { return std::move(image_); }
 
@@ -44,7 +42,6 @@ class LazyField final : public FieldPixels {
   std::vector<std::uint8_t> drawn_;  ///< per tile, row-major
   long pixels_drawn_{0};
   int passes_{0};
-  double draw_s_{0};
 };
 
 }  // namespace heli::scenes
