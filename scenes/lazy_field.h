@@ -1,8 +1,9 @@
 #pragma once
 // A field drawn as the vision sensor asks for it (core/field_pixels.h): the field is split into
-// 8 x 8 pixel tiles, and each batch asked for draws the tiles it touches that are not drawn
-// yet, merged into rectangles, in one pass of the renderer (scissored draws). Every pixel it
-// gives is the same bits as in the field drawn whole (Renderer::DrawRects).
+// 4 x 4 pixel tiles (llvmpipe shades in 4 x 4 blocks), and each batch asked for draws the tiles
+// it touches that are not drawn yet, merged into rectangles, in one pass of the renderer
+// (scissored draws). Every pixel it gives is the same bits as in the field drawn whole
+// (Renderer::DrawRects).
 #include <cstdint>
 #include <vector>
 
@@ -13,8 +14,9 @@ namespace heli::scenes {
 
 class LazyField final : public FieldPixels {
  public:
-  /// Tiles' side [px]: a multiple of the 2 x 2 quads fragments are shaded in.
-  static constexpr int kTilePx = 8;
+  /// Tiles' side [px]: a multiple of the 2 x 2 quads fragments are shaded in. 4 draws 11 % fewer
+  /// pixels than 8 for the search windows (BM_RenderWindows: 16.7 % of the field, not 18.8 %).
+  static constexpr int kTilePx = 4;
 
   /// Nothing drawn yet: every pixel is `fill` (tests poison the undrawn with it). `renderer`
   /// must outlive this and be used on this thread only.

@@ -432,7 +432,7 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   std::vector<PixelRect> windows;
   for (const Search& search : searches) windows.push_back(AsPixelRect(search.window));
   if (target_) {
-    // The target's region in the same pass, a tile to spare for the update's shift of the state.
+    // The target's region in the same pass, a tile or two to spare for the update's shift of the state.
     constexpr int kTargetMarginPx = 8;
     const auto region = target_->ExpectedRegion(k, observer_->x(), tilt, t_us);
     if (region) windows.push_back(region->Grown(kTargetMarginPx));
