@@ -4,6 +4,7 @@
 // whole field only where the cycle extracts new features), and every pixel it gives is the
 // same bits as the same pixel of the field drawn whole. A reader asks before it reads and
 // reads nothing it did not ask for: the pixels outside are undefined (tests poison them).
+#include <algorithm>
 #include <vector>
 
 #include "core/signals.h"
@@ -24,6 +25,9 @@ struct PixelRect {
   PixelRect Grown(int margin) const { return {x - margin, y - margin, width + 2 * margin, height + 2 * margin}; }
   friend bool operator==(const PixelRect&, const PixelRect&) = default;
 };
+
+/// The smallest rectangle holding all of `rects` (at least one).
+PixelRect BoundsOf(const std::vector<PixelRect>& rects);
 
 /// A field whose pixels are made on request.
 class FieldPixels {
@@ -51,10 +55,18 @@ class WholeField final : public FieldPixels {
 };
 
 inline PixelRect PixelRect::ClippedTo(int image_width, int image_height) const {
-  const int x0 = x < 0 ? 0 : x, y0 = y < 0 ? 0 : y;
-  const int x1 = x + width > image_width ? image_width : x + width;
-  const int y1 = y + height > image_height ? image_height : y + height;
+  const int x0 = std::max(x, 0), y0 = std::max(y, 0);
+  const int x1 = std::min(x + width, image_width), y1 = std::min(y + height, image_height);
   if (x1 <= x0 || y1 <= y0) return {};
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+inline PixelRect BoundsOf(const std::vector<PixelRect>& rects) {
+  int x0 = rects.at(0).x, y0 = rects[0].y, x1 = x0 + rects[0].width, y1 = y0 + rects[0].height;
+  for (const PixelRect& r : rects) {
+    x0 = std::min(x0, r.x), y0 = std::min(y0, r.y);
+    x1 = std::max(x1, r.x + r.width), y1 = std::max(y1, r.y + r.height);
+  }
   return {x0, y0, x1 - x0, y1 - y0};
 }
 

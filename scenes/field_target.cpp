@@ -56,12 +56,8 @@ void FieldTarget::ReadRects(const std::vector<PixelRect>& rects, Image& image) {
   if (rects.empty()) return;
   // One read of the rectangles' bounding box, then each rectangle copied out of it: every
   // glReadPixels waits for the rasterizer (llvmpipe: a flush and a sync of its threads each).
-  int x0 = rects[0].x, y0 = rects[0].y, x1 = x0, y1 = y0;
-  for (const PixelRect& r : rects) {
-    x0 = std::min(x0, r.x), y0 = std::min(y0, r.y);
-    x1 = std::max(x1, r.x + r.width), y1 = std::max(y1, r.y + r.height);
-  }
-  const int w = x1 - x0, h = y1 - y0;
+  const PixelRect bounds = BoundsOf(rects);
+  const int x0 = bounds.x, y0 = bounds.y, w = bounds.width, h = bounds.height;
   const int channels = read_red_ ? 1 : 4;  // else RGBA/UNSIGNED_BYTE: what every GLES 3 must accept
   read_.resize(static_cast<size_t>(w) * h * channels);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_);

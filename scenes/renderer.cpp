@@ -121,16 +121,6 @@ CameraPose Interpolate(const ExposureMotion& m, double fraction) {
   return p;
 }
 
-// The bounding box of the rectangles: what the object layer is drawn over (the field pass reads
-// it at its own pixel only).
-PixelRect BoundsOf(const std::vector<PixelRect>& rects) {
-  int x0 = rects[0].x, y0 = rects[0].y, x1 = x0 + rects[0].width, y1 = y0 + rects[0].height;
-  for (const PixelRect& r : rects) {
-    x0 = std::min(x0, r.x), y0 = std::min(y0, r.y);
-    x1 = std::max(x1, r.x + r.width), y1 = std::max(y1, r.y + r.height);
-  }
-  return {x0, y0, x1 - x0, y1 - y0};
-}
 
 }  // namespace
 

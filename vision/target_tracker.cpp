@@ -37,6 +37,12 @@ StateVector OnTargetPlane(const StateVector& x, double height_m) {
   return y;
 }
 
+// Metres per pixel across and down on the square's plane (its depth at least 0.5 m).
+Eigen::Vector2d MetresPerPixel(const FieldIntrinsics& k, const StateVector& on_plane) {
+  const double depth_m = std::max(on_plane[kHeight], 0.5);
+  return {depth_m / k.fx_px, depth_m / k.fy_px};
+}
+
 }  // namespace
 
 std::vector<std::string> TargetParams::Validate() const {
@@ -240,14 +246,6 @@ TargetEstimate TargetTracker::Process(FieldPixels& field, const FieldIntrinsics&
   return Run(AsMat(field.image()), &field, k, x, tilt, t_us);
 }
 
-int TargetTracker::RangeU(const FieldIntrinsics& k, const StateVector& on_plane) const {
-  return static_cast<int>(std::ceil(params_.track_search_m / (std::max(on_plane[kHeight], 0.5) / k.fx_px)));
-}
-
-int TargetTracker::RangeV(const FieldIntrinsics& k, const StateVector& on_plane) const {
-  return static_cast<int>(std::ceil(params_.track_search_m / (std::max(on_plane[kHeight], 0.5) / k.fy_px)));
-}
-
 std::optional<TargetTracker::TrackedSearch> TargetTracker::Around(const Eigen::Vector2d& from_target_ne,
                                                                   const FieldIntrinsics& k,
                                                                   const StateVector& on_plane,
@@ -255,15 +253,19 @@ std::optional<TargetTracker::TrackedSearch> TargetTracker::Around(const Eigen::V
   const auto predicted =
       ProjectFeature(on_plane, tilt, camera_, k, Eigen::Vector3d(-from_target_ne.x(), -from_target_ne.y(), 0.0));
   if (!predicted) return std::nullopt;
-  const cv::Point start(static_cast<int>(std::lround(predicted->uv_px.x())),
-                        static_cast<int>(std::lround(predicted->uv_px.y())));
+  TrackedSearch search;
+  search.start = cv::Point(static_cast<int>(std::lround(predicted->uv_px.x())),
+                           static_cast<int>(std::lround(predicted->uv_px.y())));
+  const Eigen::Vector2d m = MetresPerPixel(k, on_plane);
+  search.range_u = static_cast<int>(std::ceil(params_.track_search_m / m.x()));
+  search.range_v = static_cast<int>(std::ceil(params_.track_search_m / m.y()));
   // What Seek reads: the masks over the range and the 3 x 3 refinement around it, and the
   // centroid taken again about a pixel up to a mask's extent away; a pixel to spare.
-  const double depth_m = std::max(on_plane[kHeight], 0.5);
-  const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, depth_m / k.fx_px, depth_m / k.fy_px);
-  const int reach_u = RangeU(k, on_plane) + 1 + 2 * extent.half_width_px + 1;
-  const int reach_v = RangeV(k, on_plane) + 1 + 2 * extent.half_height_px + 1;
-  return TrackedSearch{start, {start.x - reach_u, start.y - reach_v, 2 * reach_u + 1, 2 * reach_v + 1}};
+  const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, m.x(), m.y());
+  const int reach_u = search.range_u + 1 + 2 * extent.half_width_px + 1;
+  const int reach_v = search.range_v + 1 + 2 * extent.half_height_px + 1;
+  search.region = {search.start.x - reach_u, search.start.y - reach_v, 2 * reach_u + 1, 2 * reach_v + 1};
+  return search;
 }
 
 std::optional<PixelRect> TargetTracker::ExpectedRegion(const FieldIntrinsics& k, const StateVector& x,
@@ -279,8 +281,8 @@ TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, co
   if (started_ && SecondsFromUs(t_us - last_fix_us_) > params_.lost_after_s) started_ = false;
   if (started_) Predict(t_us);
   const StateVector on_plane = OnTargetPlane(x, params_.height_m);
-  const double depth_m = std::max(on_plane[kHeight], 0.5);
-  const double mu = depth_m / k.fx_px, mv = depth_m / k.fy_px;
+  const Eigen::Vector2d m = MetresPerPixel(k, on_plane);
+  const double mu = m.x(), mv = m.y();
   const double step = kQuarterTurn / params_.orientations;
   std::vector<cv::Point> starts;
   std::vector<double> orientations;
@@ -290,9 +292,9 @@ TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, co
     const std::optional<TrackedSearch> search = Around(r_.head<2>(), k, on_plane, tilt);
     if (search) {
       starts.push_back(search->start);
+      range_u = search->range_u, range_v = search->range_v;
       if (field) field->Ask({search->region});
     }
-    range_u = RangeU(k, on_plane), range_v = RangeV(k, on_plane);
     for (int i = -2; i <= 2; ++i) orientations.push_back(orientation_rad_ + i * step);
   } else {
     if (field) field->AskAll();  // acquiring: the darkest spots anywhere

@@ -100,17 +100,15 @@ class TargetTracker {
                                           TimeUs t_us) const;
 
  private:
-  /// Where the square is sought around a prediction of the helicopter from the target, and
-  /// the region that search reads.
+  /// Where the square is sought around a prediction of the helicopter from the target, how
+  /// far each way (track_search_m at the square's depth) [px], and the region that search reads.
   struct TrackedSearch {
     cv::Point start;
+    int range_u{0}, range_v{0};
     PixelRect region;
   };
   std::optional<TrackedSearch> Around(const Eigen::Vector2d& from_target_ne, const FieldIntrinsics& k,
                                       const StateVector& on_plane, const TiltAngles& tilt) const;
-  /// The search's half range across and down [px] (track_search_m at the square's depth).
-  int RangeU(const FieldIntrinsics& k, const StateVector& on_plane) const;
-  int RangeV(const FieldIntrinsics& k, const StateVector& on_plane) const;
   /// `field`: asked for what is read (none: `image` is whole).
   TargetEstimate Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k, const StateVector& x,
                      const TiltAngles& tilt, TimeUs t_us);
