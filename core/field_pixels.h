@@ -20,7 +20,11 @@ struct PixelRect {
 
   bool empty() const { return width <= 0 || height <= 0; }
   /// The part inside a width x height image (empty when none is).
-  PixelRect ClippedTo(int image_width, int image_height) const;
+  PixelRect ClippedTo(int image_width, int image_height) const {
+    return IntersectedWith({0, 0, image_width, image_height});
+  }
+  /// The pixels in both (empty when none is).
+  PixelRect IntersectedWith(const PixelRect& other) const;
   /// Grown by `margin` pixels on every side.
   PixelRect Grown(int margin) const { return {x - margin, y - margin, width + 2 * margin, height + 2 * margin}; }
   friend bool operator==(const PixelRect&, const PixelRect&) = default;
@@ -28,6 +32,10 @@ struct PixelRect {
 
 /// The smallest rectangle holding all of `rects` (at least one).
 PixelRect BoundsOf(const std::vector<PixelRect>& rects);
+
+/// The pixels of `r` outside `hole`, as at most four disjoint rectangles (bands above and below
+/// the hole, then left and right of it).
+std::vector<PixelRect> Outside(const PixelRect& r, const PixelRect& hole);
 
 /// A field whose pixels are made on request.
 class FieldPixels {
@@ -54,11 +62,25 @@ class WholeField final : public FieldPixels {
   const Image& image_;
 };
 
-inline PixelRect PixelRect::ClippedTo(int image_width, int image_height) const {
-  const int x0 = std::max(x, 0), y0 = std::max(y, 0);
-  const int x1 = std::min(x + width, image_width), y1 = std::min(y + height, image_height);
+inline PixelRect PixelRect::IntersectedWith(const PixelRect& o) const {
+  const int x0 = std::max(x, o.x), y0 = std::max(y, o.y);
+  const int x1 = std::min(x + width, o.x + o.width), y1 = std::min(y + height, o.y + o.height);
   if (x1 <= x0 || y1 <= y0) return {};
   return {x0, y0, x1 - x0, y1 - y0};
+}
+
+inline std::vector<PixelRect> Outside(const PixelRect& r, const PixelRect& hole) {
+  const PixelRect h = r.IntersectedWith(hole);
+  if (h.empty()) return r.empty() ? std::vector<PixelRect>{} : std::vector<PixelRect>{r};
+  std::vector<PixelRect> out;
+  const auto keep = [&out](const PixelRect& band) {
+    if (!band.empty()) out.push_back(band);
+  };
+  keep({r.x, r.y, r.width, h.y - r.y});                                    // above
+  keep({r.x, h.y + h.height, r.width, r.y + r.height - (h.y + h.height)});  // below
+  keep({r.x, h.y, h.x - r.x, h.height});                                   // left
+  keep({h.x + h.width, h.y, r.x + r.width - (h.x + h.width), h.height});    // right
+  return out;
 }
 
 inline PixelRect BoundsOf(const std::vector<PixelRect>& rects) {

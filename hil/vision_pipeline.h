@@ -41,8 +41,12 @@ struct DrawStats {
   long fields{0};             ///< fields drawn (in part or whole)
   double pixels{0};           ///< pixels drawn, all fields together
   double pixels_per_field{0}; ///< of a whole field
+  long passes{0};             ///< renderer passes (batches of rectangles), all fields together
+  long sub_exposures{0};      ///< motion blur's sub-exposures, all fields together (1 a field: none)
   /// The share of the fields' pixels drawn (1: whole fields; 0 when none was drawn).
   double Share() const { return fields > 0 ? pixels / (pixels_per_field * static_cast<double>(fields)) : 0.0; }
+  /// A count's mean per field (0 when none was drawn).
+  double PerField(long count) const { return fields > 0 ? static_cast<double>(count) / static_cast<double>(fields) : 0.0; }
 };
 
 /// What a vision cycle gave.
@@ -107,6 +111,7 @@ class VisionPipeline {
   double render_s_{0}, vision_s_{0};
   long fields_drawn_{0};
   double pixels_drawn_{0};
+  long passes_{0}, sub_exposures_{0};
   std::vector<Sample> pending_;
   std::deque<TimeUs> exposure_starts_us_;  ///< of the cycles submitted and not collected
   // The hand-over between the loop and the worker.

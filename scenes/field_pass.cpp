@@ -66,8 +66,8 @@ int RayIterations(const FieldIntrinsics& k) {
                     false);
 }
 
-std::uint32_t ProgramKey(FieldOutput output, std::uint32_t magnified) {
-  return (magnified << 2) | static_cast<std::uint32_t>(output);
+std::uint32_t ProgramKey(FieldOutput output, bool objects, std::uint32_t magnified) {
+  return (magnified << 3) | (objects ? 4u : 0u) | static_cast<std::uint32_t>(output);
 }
 
 }  // namespace
@@ -158,7 +158,7 @@ GLuint FieldPass::Program(const FieldShaderSpec& spec) {
   for (int i = 0; i < kSlotCount; ++i) {
     if (spec.sampling[static_cast<size_t>(i)] == SlotSampling::kMagnified) magnified |= 1u << i;
   }
-  const std::uint32_t key = ProgramKey(spec.output, magnified);
+  const std::uint32_t key = ProgramKey(spec.output, spec.objects, magnified);
   const auto found = programs_.find(key);
   if (found != programs_.end()) return found->second;
   const GLuint program = BuildProgram(kFieldVertexShader, FieldFragmentShader(spec).c_str());
@@ -202,6 +202,7 @@ bool FieldPass::Magnified(int slot, const std::vector<Footprint>& footprints) co
 void FieldPass::Draw(const FieldDraw& draw, const std::vector<PixelRect>& rects) {
   FieldShaderSpec spec = spec_;
   spec.output = draw.output;
+  spec.objects = spec_.objects && draw.objects != 0;
   last_magnified_ = 0;
   const auto footprints = magnified_variants_ && draw.output != FieldOutput::kExposeTexture
                               ? Footprints(draw.pose, draw.parity)

@@ -31,14 +31,15 @@ struct FieldDraw {
   TimeUs t_us{0};              ///< the scene's time (waves, clouds, light, occluders)
   FieldOutput output{FieldOutput::kExposed};
   TimeUs exposure_start_us{0}; ///< keys the field's noise
-  GLuint objects{0};           ///< the object layer (RGBA8), when the scene has objects
+  GLuint objects{0};           ///< the object layer (RGBA8) over these pixels; 0: no object reaches them
   GLuint radiance{0};          ///< kExposeTexture's input (R8)
 };
 
 class FieldPass {
  public:
   /// Uploads the textures (RenderError on failure); `effects` for the sensor stage (none:
-  /// only kRadiance draws); `objects`: whether draws composite an object layer.
+  /// only kRadiance draws); `objects`: whether draws may composite an object layer (those
+  /// given one, FieldDraw::objects).
   /// `magnified_variants`: a layer magnified at every pixel of a field is sampled at level 0
   /// only, which gives the same bits as the full filter there, cheaper (off: always the full
   /// filter, to check exactly that).
@@ -85,7 +86,7 @@ class FieldPass {
   std::array<float, 3> contrast_{};  ///< the layers' weights as the program applies them
   double cloud_tile_m_{1};
   StyleUniforms style_uniforms_;
-  std::map<std::uint32_t, GLuint> programs_;  ///< by output and magnified slots
+  std::map<std::uint32_t, GLuint> programs_;  ///< by output, objects and magnified slots
   GLuint vertex_array_{0};
   GLuint vertex_buffer_{0};
 };

@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "scenes/gl_util.h"
@@ -64,7 +66,7 @@ void main() {
   for (int i = 0; i < 8; ++i) {
     if (i >= u_count) break;
     vec2 a = u_corners[i];
-    vec2 e = u_corners[(i + 1) % u_count] - a;
+    vec2 e = u_corners[i + 1 < u_count ? i + 1 : 0] - a;  // not %: llvmpipe divides lane by lane
     vec2 n = u_orientation * vec2(-e.y, e.x) / length(e);
     float d = dot(p - a, n);
     float half_extent = 0.5 * (abs(n.x) + abs(n.y));
@@ -109,10 +111,97 @@ ObjectPass::~ObjectPass() {
   if (program_) glDeleteProgram(program_);
 }
 
-void ObjectPass::DrawOutline(const std::vector<Eigen::Vector2d>& c, const FieldIntrinsics& k,
-                             const std::array<GLfloat, kMaxOutlineCorners>& soft) {
+namespace {
+
+// The pixels a quad around the outline can shade: its box grown by the ramps' margin, and a
+// pixel more each way for the rounding of the quad's corners to the pixel centres.
+PixelRect QuadPixels(const std::vector<Eigen::Vector2d>& c) {
+  Eigen::Vector2d lo = c[0], hi = c[0];
+  for (const Eigen::Vector2d& p : c) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const int x0 = static_cast<int>(std::floor(lo.x() - kMarginPx)) - 1;
+  const int y0 = static_cast<int>(std::floor(lo.y() - kMarginPx)) - 1;
+  const int x1 = static_cast<int>(std::ceil(hi.x() + kMarginPx)) + 2;
+  const int y1 = static_cast<int>(std::ceil(hi.y() + kMarginPx)) + 2;
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// An outline worth drawing (3 to 8 corners), or none.
+void Add(std::vector<Eigen::Vector2d> corners, const std::array<GLfloat, kMaxOutlineCorners>& soft, bool shadow,
+         GLfloat radiance, std::vector<ObjectOutline>& out) {
+  if (corners.size() < 3 || corners.size() > static_cast<size_t>(kMaxOutlineCorners)) return;
+  ObjectOutline o;
+  o.pixels = QuadPixels(corners);
+  o.corners_px = std::move(corners);
+  o.soft = soft;
+  o.shadow = shadow;
+  o.radiance = radiance;
+  out.push_back(std::move(o));
+}
+
+constexpr std::array<GLfloat, kMaxOutlineCorners> kAllSoft = {1, 1, 1, 1, 1, 1, 1, 1};
+
+}  // namespace
+
+PixelRect PixelsOf(const std::vector<ObjectOutline>& outlines, const FieldIntrinsics& k) {
+  std::vector<PixelRect> inside;
+  for (const ObjectOutline& o : outlines) {
+    const PixelRect r = o.pixels.ClippedTo(k.width_px, k.height_px);
+    if (!r.empty()) inside.push_back(r);
+  }
+  return inside.empty() ? PixelRect{} : BoundsOf(inside);
+}
+
+std::vector<ObjectOutline> ObjectPass::Outlines(const CameraPose& pose, const FieldIntrinsics& k, double t_s) const {
+  std::vector<ObjectOutline> out;
+  if (empty()) return out;
+  AddShadows(pose, k, t_s, out);
+  const std::vector<VisibleObject> visible = VisibleObjects(objects_, k, pose, t_s);  // in objects_' order
+  const auto add_flats = [&](bool raised) {
+    for (size_t n = 0; n < visible.size(); ++n) {
+      const VisibleObject& v = visible[n];
+      if ((objects_[n].height_m > kGroundLevelM) != raised) continue;
+      if (!v.partly_in_view || v.corners_px.size() != 4) continue;  // wholly outside, or behind the camera
+      Add(v.corners_px, kAllSoft, false, static_cast<GLfloat>(std::clamp(brightness_ * objects_[n].albedo, 0.0, 1.0)),
+          out);
+    }
+  };
+  add_flats(false);
+  AddBoxes(pose, k, t_s, out);
+  add_flats(true);
+  return out;
+}
+
+void ObjectPass::Draw(const std::vector<ObjectOutline>& outlines, const FieldIntrinsics& k, const PixelRect& within) {
+  glUseProgram(program_);
+  glBindVertexArray(vertex_array_);
+  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
+  glDisable(GL_DEPTH_TEST);  // painter's order
+  glEnable(GL_BLEND);
+  glEnable(GL_SCISSOR_TEST);
+  std::optional<bool> blending_shadow;
+  for (const ObjectOutline& o : outlines) {
+    const PixelRect scissor = o.pixels.ClippedTo(k.width_px, k.height_px);
+    const PixelRect cut = scissor.IntersectedWith(within);
+    if (cut.empty()) continue;
+    if (blending_shadow != o.shadow) {
+      // A shadow multiplies the ground by the light it keeps; an object blends over it.
+      if (o.shadow) glBlendFunc(GL_ZERO, GL_SRC_COLOR);
+      else glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glUniform1f(shadow_keep_loc_, o.shadow ? static_cast<GLfloat>(lighting_.ambient_fraction) : -1.0f);
+      blending_shadow = o.shadow;
+    }
+    glScissor(cut.x, cut.y, cut.width, cut.height);
+    DrawOutline(o, k);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_BLEND);
+  glBindVertexArray(0);
+  ThrowIfGlError("drawing the objects");
+}
+
+void ObjectPass::DrawOutline(const ObjectOutline& o, const FieldIntrinsics& k) {
+  const std::vector<Eigen::Vector2d>& c = o.corners_px;
   const int n = static_cast<int>(c.size());
-  if (n < 3 || n > kMaxOutlineCorners) return;
   Eigen::Vector2d lo = c[0], hi = c[0];
   std::array<GLfloat, 2 * kMaxOutlineCorners> corners{};
   double area = 0;  // signed: which side of each edge is inside
@@ -132,43 +221,16 @@ void ObjectPass::DrawOutline(const std::vector<Eigen::Vector2d>& c, const FieldI
                                        ndc(hi.x(), k.width_px), ndc(hi.y(), k.height_px)};
   glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof(quad), quad.data());
   glUniform2fv(corners_loc_, kMaxOutlineCorners, corners.data());
-  glUniform1fv(soft_loc_, kMaxOutlineCorners, soft.data());
+  glUniform1fv(soft_loc_, kMaxOutlineCorners, o.soft.data());
   glUniform1i(count_loc_, n);
   glUniform1f(orientation_loc_, area > 0 ? 1.0f : -1.0f);
+  if (!o.shadow) glUniform1f(radiance_loc_, o.radiance);
   glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
 }
 
-void ObjectPass::Draw(const CameraPose& pose, const FieldIntrinsics& k, double t_s) {
-  if (empty()) return;
-  glUseProgram(program_);
-  glBindVertexArray(vertex_array_);
-  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer_);
-  glDisable(GL_DEPTH_TEST);  // painter's order: shadows, ground-level flats, boxes far to near, raised flats
-  glEnable(GL_BLEND);
-  DrawShadows(pose, k, t_s);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glUniform1f(shadow_keep_loc_, -1.0f);
-  const std::vector<VisibleObject> visible = VisibleObjects(objects_, k, pose, t_s);  // in objects_' order
-  const auto draw_flats = [&](bool raised) {
-    for (size_t n = 0; n < visible.size(); ++n) {
-      const VisibleObject& v = visible[n];
-      if ((objects_[n].height_m > kGroundLevelM) != raised) continue;
-      if (!v.partly_in_view || v.corners_px.size() != 4) continue;  // wholly outside, or behind the camera
-      glUniform1f(radiance_loc_, static_cast<GLfloat>(std::clamp(brightness_ * objects_[n].albedo, 0.0, 1.0)));
-      DrawOutline(v.corners_px, k);
-    }
-  };
-  draw_flats(false);
-  DrawBoxes(pose, k, t_s);
-  draw_flats(true);
-  glDisable(GL_BLEND);
-  glBindVertexArray(0);
-  ThrowIfGlError("drawing the objects");
-}
-
-void ObjectPass::DrawShadows(const CameraPose& pose, const FieldIntrinsics& k, double t_s) {
-  // Each raised outline (and each box's eight corners, hulled) cast along the sun onto z = 0,
-  // multiplying the ground by the ambient share.
+void ObjectPass::AddShadows(const CameraPose& pose, const FieldIntrinsics& k, double t_s,
+                            std::vector<ObjectOutline>& out) const {
+  // Each raised outline (and each box's eight corners, hulled) cast along the sun onto z = 0.
   const Eigen::Quaterniond q_ned_to_cam = pose.q_cam_to_ned.normalized().conjugate();
   const Eigen::Vector2d offset = lighting_.ShadowOffsetPerMetre();
   const auto cast = [&](const std::vector<Eigen::Vector3d>& corners) {
@@ -181,20 +243,19 @@ void ObjectPass::DrawShadows(const CameraPose& pose, const FieldIntrinsics& k, d
     }
     std::vector<cv::Point2f> hull;
     cv::convexHull(pixels, hull);
-    std::vector<Eigen::Vector2d> out;
-    for (const cv::Point2f& p : hull) out.emplace_back(p.x, p.y);
-    return out;
+    std::vector<Eigen::Vector2d> hulled;
+    for (const cv::Point2f& p : hull) hulled.emplace_back(p.x, p.y);
+    return hulled;
   };
-  glBlendFunc(GL_ZERO, GL_SRC_COLOR);
-  glUniform1f(shadow_keep_loc_, static_cast<GLfloat>(lighting_.ambient_fraction));
   for (size_t n = 0; n < objects_.size(); ++n) {
     if (objects_[n].height_m <= kGroundLevelM || LiesOnAnother(objects_, boxes_, n, t_s)) continue;
-    DrawOutline(cast(CornersAt(objects_[n], t_s)), k);
+    Add(cast(CornersAt(objects_[n], t_s)), kAllSoft, true, 0.0f, out);
   }
-  for (const BoxObjectParams& b : boxes_) DrawOutline(cast(BoxCornersAt(b, t_s)), k);
+  for (const BoxObjectParams& b : boxes_) Add(cast(BoxCornersAt(b, t_s)), kAllSoft, true, 0.0f, out);
 }
 
-void ObjectPass::DrawBoxes(const CameraPose& pose, const FieldIntrinsics& k, double t_s) {
+void ObjectPass::AddBoxes(const CameraPose& pose, const FieldIntrinsics& k, double t_s,
+                          std::vector<ObjectOutline>& out) const {
   // Far boxes first; within a convex box the faces that face the camera do not overlap.
   std::vector<std::pair<double, const BoxObjectParams*>> order;
   for (const BoxObjectParams& b : boxes_) {
@@ -247,8 +308,8 @@ void ObjectPass::DrawBoxes(const CameraPose& pose, const FieldIntrinsics& k, dou
       // Lambert: the sky's share plus the sun's on this face, relative to a level surface's.
       const double direct = std::max(0.0, normal.dot(to_sun)) / std::max(to_sun.dot(-Eigen::Vector3d::UnitZ()), 1e-3);
       const double light = lighting_.ambient_fraction + (1.0 - lighting_.ambient_fraction) * direct;
-      glUniform1f(radiance_loc_, static_cast<GLfloat>(std::clamp(brightness_ * box->albedo * light, 0.0, 1.0)));
-      DrawOutline(outline, k, soft);
+      const auto radiance = static_cast<GLfloat>(std::clamp(brightness_ * box->albedo * light, 0.0, 1.0));
+      Add(std::move(outline), soft, false, radiance, out);
     }
   }
 }

@@ -9,11 +9,24 @@
 #include <vector>
 
 #include "core/camera_model.h"
+#include "core/field_pixels.h"
 #include "core/signals.h"
 #include "scenes/lighting.h"
 #include "scenes/objects.h"
 
 namespace heli::scenes {
+
+/// The most corners an outline has (a box's eight, hulled).
+inline constexpr int kMaxOutlineCorners = 8;
+
+/// One convex outline the pass draws.
+struct ObjectOutline {
+  std::vector<Eigen::Vector2d> corners_px;
+  std::array<GLfloat, kMaxOutlineCorners> soft{};  ///< per edge (corner i to i + 1): 1 ramps the coverage over the pixel, 0 a hard step
+  bool shadow{false};             ///< multiplies the ground by the ambient share; else paints `radiance` over it
+  GLfloat radiance{0};
+  PixelRect pixels;               ///< every pixel its fragments can reach (the outline's box, the ramps' margin)
+};
 
 class ObjectPass {
  public:
@@ -25,25 +38,20 @@ class ObjectPass {
   ObjectPass(const ObjectPass&) = delete;
   ObjectPass& operator=(const ObjectPass&) = delete;
 
-  /// Draws every raised object's shadow on the ground (the outline cast along the sun's
-  /// direction, keeping the ambient light), then every object, lowest first, at t_s seen from
-  /// `pose` through `k` into the bound framebuffer.
-  void Draw(const CameraPose& pose, const FieldIntrinsics& k, double t_s);
+  /// What Draw draws at t_s seen from `pose` through `k`, in painter's order: every raised
+  /// object's shadow on the ground (the outline cast along the sun's direction, keeping the
+  /// ambient light), the ground-level flats, the boxes far to near, the raised flats.
+  std::vector<ObjectOutline> Outlines(const CameraPose& pose, const FieldIntrinsics& k, double t_s) const;
+  /// Draws `outlines` into the bound framebuffer, only their pixels within `within` (a
+  /// scissor): drawn rectangle by rectangle, every pixel gets the same fragments in the same
+  /// order as in one draw of the whole field.
+  void Draw(const std::vector<ObjectOutline>& outlines, const FieldIntrinsics& k, const PixelRect& within);
   bool empty() const { return objects_.empty() && boxes_.empty(); }
-  static constexpr int kMaxOutlineCorners = 8;
 
  private:
-  /// Draws a convex outline (at most kMaxOutlineCorners), `soft` per edge (from corner i to i + 1):
-  /// 1 ramps the coverage over the pixel, 0 is a hard step.
-  void DrawOutline(const std::vector<Eigen::Vector2d>& corners_px, const FieldIntrinsics& k,
-                   const std::array<GLfloat, 8>& soft = AllSoft());
-  static std::array<GLfloat, 8> AllSoft() {
-    std::array<GLfloat, 8> s{};
-    s.fill(1.0f);
-    return s;
-  }
-  void DrawShadows(const CameraPose& pose, const FieldIntrinsics& k, double t_s);
-  void DrawBoxes(const CameraPose& pose, const FieldIntrinsics& k, double t_s);
+  void AddShadows(const CameraPose& pose, const FieldIntrinsics& k, double t_s, std::vector<ObjectOutline>& out) const;
+  void AddBoxes(const CameraPose& pose, const FieldIntrinsics& k, double t_s, std::vector<ObjectOutline>& out) const;
+  void DrawOutline(const ObjectOutline& outline, const FieldIntrinsics& k);
 
   std::vector<FlatObjectParams> objects_;  ///< sorted by height, lowest first
   std::vector<BoxObjectParams> boxes_;
@@ -59,5 +67,8 @@ class ObjectPass {
   GLint count_loc_{-1};
   GLint soft_loc_{-1};
 };
+
+/// The smallest rectangle holding every outline's pixels, clipped to the field (empty: none).
+PixelRect PixelsOf(const std::vector<ObjectOutline>& outlines, const FieldIntrinsics& k);
 
 }  // namespace heli::scenes

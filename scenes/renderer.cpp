@@ -35,6 +35,21 @@ struct Renderer::Impl {
   int last_sub_exposures{0};
   std::vector<std::uint16_t> accumulator;  // sums of the sub-exposures, reused
 
+  /// The object layer over `rects` (cleared: nothing drawn is no object radiance, all the
+  /// ground seen), in one clear and one draw per outline over their bounds: what lies between
+  /// them is never read.
+  void DrawObjectLayer(const std::vector<ObjectOutline>& outlines, const FieldIntrinsics& k,
+                       const std::vector<PixelRect>& rects) {
+    const PixelRect bounds = BoundsOf(rects);
+    object_layer->Bind();
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(bounds.x, bounds.y, bounds.width, bounds.height);
+    glClearColor(0.0f, 1.0f, 0.0f, 0.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    objects->Draw(outlines, k, bounds);
+  }
+
   ~Impl() {
     // GL objects die with their context current; a failure here must not escape.
     try {
@@ -111,6 +126,21 @@ double ObjectBlurLengthPx(const SceneParams& scene, const FieldIntrinsics& k, co
     }
   }
   return longest;
+}
+
+// The rectangles' parts inside `reach` and the rest (all of them when `reach` is empty).
+struct SplitRects {
+  std::vector<PixelRect> with_objects, plain;
+};
+SplitRects SplitByReach(const std::vector<PixelRect>& rects, const PixelRect& reach) {
+  if (reach.empty()) return {{}, rects};
+  SplitRects split;
+  for (const PixelRect& r : rects) {
+    const PixelRect inside = r.IntersectedWith(reach);
+    if (!inside.empty()) split.with_objects.push_back(inside);
+    for (const PixelRect& rest : Outside(r, reach)) split.plain.push_back(rest);
+  }
+  return split;
 }
 
 CameraPose Interpolate(const ExposureMotion& m, double fraction) {
@@ -236,26 +266,27 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us
   glDisable(GL_CULL_FACE);  // the y-down projection flips winding
   glDisable(GL_BLEND);
   glDisable(GL_DITHER);     // dithering may perturb the quantization to 8 bits
+  // The objects reach only the pixels of their outlines: the rectangles' parts there take the
+  // object layer, the rest is drawn without it, which gives the same bits (an empty layer
+  // leaves the ground as it is) for less.
+  const FieldIntrinsics& k = impl_->intrinsics[static_cast<size_t>(parity)];
+  const std::vector<ObjectOutline> outlines =
+      impl_->object_layer ? impl_->objects->Outlines(pose, k, t_s) : std::vector<ObjectOutline>{};
+  const SplitRects split = SplitByReach(rects, PixelsOf(outlines, k));
+  if (!split.with_objects.empty()) impl_->DrawObjectLayer(outlines, k, split.with_objects);
   FieldDraw draw;
-  if (impl_->object_layer) {
-    // Nothing drawn: no object radiance, all the ground seen.
-    impl_->object_layer->Bind();
-    const PixelRect bounds = BoundsOf(rects);
-    glEnable(GL_SCISSOR_TEST);
-    glScissor(bounds.x, bounds.y, bounds.width, bounds.height);
-    glClearColor(0.0f, 1.0f, 0.0f, 0.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
-    impl_->objects->Draw(pose, impl_->intrinsics[static_cast<size_t>(parity)], t_s);
-    glDisable(GL_SCISSOR_TEST);
-    draw.objects = impl_->object_layer->color_texture();
-  }
-  impl_->target->Bind();
   draw.pose = pose;
   draw.parity = parity;
   draw.t_us = t_us;
   draw.output = expose ? FieldOutput::kExposed : FieldOutput::kRadiance;
   draw.exposure_start_us = exposure_start_us;
-  impl_->field->Draw(draw, rects);
+  impl_->target->Bind();
+  if (!split.with_objects.empty()) {
+    draw.objects = impl_->object_layer->color_texture();
+    impl_->field->Draw(draw, split.with_objects);
+  }
+  draw.objects = 0;
+  if (!split.plain.empty()) impl_->field->Draw(draw, split.plain);
   ThrowIfGlError("drawing the field");
   impl_->target->ReadRects(rects, image);
 }

@@ -43,6 +43,37 @@ Eigen::Vector2d MetresPerPixel(const FieldIntrinsics& k, const StateVector& on_p
   return {depth_m / k.fx_px, depth_m / k.fy_px};
 }
 
+// The runs along rows of `points` (in row order, each row's left to right, as MakeTernaryMask
+// lists them).
+std::vector<TernaryMask::Run> RunsOf(const std::vector<cv::Point>& points) {
+  std::vector<TernaryMask::Run> runs;
+  for (const cv::Point& d : points) {
+    if (!runs.empty() && runs.back().dy == d.y && runs.back().dx1 + 1 == d.x) {
+      runs.back().dx1 = d.x;
+    } else {
+      runs.push_back({d.y, d.x, d.x});
+    }
+  }
+  return runs;
+}
+
+// The response from the sums over the +1 and -1 pixels (counts at least 1).
+MaskResponse FromSums(long sum_plus, long sq_plus, size_t n_plus, long sum_minus, long sq_minus, size_t n_minus) {
+  const auto moments = [](long sum, long sum_sq, size_t count, double& mean, double& var) {
+    const double n = static_cast<double>(count);
+    mean = static_cast<double>(sum) / n;
+    var = std::max(0.0, static_cast<double>(sum_sq) / n - mean * mean);
+  };
+  double mean_plus, var_plus, mean_minus, var_minus;
+  moments(sum_plus, sq_plus, n_plus, mean_plus, var_plus);
+  moments(sum_minus, sq_minus, n_minus, mean_minus, var_minus);
+  MaskResponse r;
+  r.contrast_dn = mean_plus - mean_minus;
+  r.ring_mean_dn = mean_plus;
+  r.score = r.contrast_dn / std::sqrt(0.5 * (var_plus + var_minus) + 1.0);
+  return r;
+}
+
 }  // namespace
 
 std::vector<std::string> TargetParams::Validate() const {
@@ -78,30 +109,47 @@ TernaryMask MakeTernaryMask(const TargetParams& p, double orientation_rad, doubl
       else if (a < half + p.guard_m) mask.guard.emplace_back(du, dv);
     }
   }
+  mask.minus_runs = RunsOf(mask.minus);
+  mask.plus_runs = RunsOf(mask.plus);
   return mask;
 }
 
 MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre) {
-  const auto moments = [&](const std::vector<cv::Point>& set, double& mean, double& var) {
-    long sum = 0, sum_sq = 0;
+  if (mask.plus.empty() || mask.minus.empty()) return {};  // the square below a pixel: no response
+  const auto add = [&](const std::vector<cv::Point>& set, long& sum, long& sum_sq) {
     for (const cv::Point& d : set) {
       const int g = image(centre.y + d.y, centre.x + d.x);
       sum += g;
       sum_sq += g * g;
     }
-    const double n = static_cast<double>(set.size());
-    mean = static_cast<double>(sum) / n;
-    var = std::max(0.0, static_cast<double>(sum_sq) / n - mean * mean);
   };
-  if (mask.plus.empty() || mask.minus.empty()) return {};  // the square below a pixel: no response
-  double mean_plus, var_plus, mean_minus, var_minus;
-  moments(mask.plus, mean_plus, var_plus);
-  moments(mask.minus, mean_minus, var_minus);
-  MaskResponse r;
-  r.contrast_dn = mean_plus - mean_minus;
-  r.ring_mean_dn = mean_plus;
-  r.score = r.contrast_dn / std::sqrt(0.5 * (var_plus + var_minus) + 1.0);
-  return r;
+  long sum_plus = 0, sq_plus = 0, sum_minus = 0, sq_minus = 0;
+  add(mask.plus, sum_plus, sq_plus);
+  add(mask.minus, sum_minus, sq_minus);
+  return FromSums(sum_plus, sq_plus, mask.plus.size(), sum_minus, sq_minus, mask.minus.size());
+}
+
+RegionSums::RegionSums(const cv::Mat1b& image, const cv::Rect& region) {
+  const cv::Rect inside = region & cv::Rect(0, 0, image.cols, image.rows);
+  origin_ = inside.tl();
+  cv::integral(image(inside), sum_, sum_sq_, CV_32S, CV_64F);
+}
+
+void RegionSums::Add(const std::vector<TernaryMask::Run>& runs, const cv::Point& centre, long& sum,
+                     long& sum_sq) const {
+  for (const TernaryMask::Run& r : runs) {
+    const int y = centre.y + r.dy - origin_.y, x0 = centre.x + r.dx0 - origin_.x, x1 = centre.x + r.dx1 - origin_.x + 1;
+    sum += sum_(y + 1, x1) - sum_(y, x1) - sum_(y + 1, x0) + sum_(y, x0);
+    sum_sq += static_cast<long>(sum_sq_(y + 1, x1) - sum_sq_(y, x1) - sum_sq_(y + 1, x0) + sum_sq_(y, x0));
+  }
+}
+
+MaskResponse RegionSums::Respond(const TernaryMask& mask, const cv::Point& centre) const {
+  if (mask.plus.empty() || mask.minus.empty()) return {};
+  long sum_plus = 0, sq_plus = 0, sum_minus = 0, sq_minus = 0;
+  Add(mask.plus_runs, centre, sum_plus, sq_plus);
+  Add(mask.minus_runs, centre, sum_minus, sq_minus);
+  return FromSums(sum_plus, sq_plus, mask.plus.size(), sum_minus, sq_minus, mask.minus.size());
 }
 
 Eigen::Vector2d DarknessCentroid(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre) {
@@ -150,22 +198,28 @@ std::vector<cv::Point> TargetTracker::DarkSpots(const cv::Mat1b& image, double m
   return spots;
 }
 
-std::optional<SquareDetection> TargetTracker::Seek(const cv::Mat1b& image, const std::vector<cv::Point>& starts,
-                                                   int range_u, int range_v, const std::vector<double>& orientations,
-                                                   double mu, double mv) const {
+std::optional<SquareDetection> TargetTracker::Seek(const cv::Mat1b& image, FieldPixels* field,
+                                                   const std::vector<cv::Point>& starts, int range_u, int range_v,
+                                                   const std::vector<double>& orientations, double mu,
+                                                   double mv) const {
   std::vector<TernaryMask> masks;
   for (const double o : orientations) masks.push_back(MakeTernaryMask(params_, o, mu, mv));
   const auto fits = [&](const TernaryMask& m, const cv::Point& c) {
     return c.x - m.half_width_px >= 0 && c.y - m.half_height_px >= 0 && c.x + m.half_width_px < image.cols &&
            c.y + m.half_height_px < image.rows;
   };
+  // What the search, its refinement and the turned masks read (all orientations share an extent).
+  const int reach_u = range_u + 1 + masks.front().half_width_px, reach_v = range_v + 1 + masks.front().half_height_px;
+  cv::Rect reach;
+  for (const cv::Point& s : starts) reach |= cv::Rect(s.x - reach_u, s.y - reach_v, 2 * reach_u + 1, 2 * reach_v + 1);
+  const RegionSums sums(image, reach);
   // Coarse: every other pixel over the range, every orientation; then the 3x3 around the best.
   double best = -1e9;
   cv::Point best_at;
   size_t best_mask = 0;
   const auto consider = [&](const cv::Point& c, size_t m) {
     if (!fits(masks[m], c)) return;
-    const double score = Respond(image, masks[m], c).score;
+    const double score = sums.Respond(masks[m], c).score;
     if (score > best) best = score, best_at = c, best_mask = m;
   };
   for (const cv::Point& start : starts) {
@@ -182,16 +236,22 @@ std::optional<SquareDetection> TargetTracker::Seek(const cv::Mat1b& image, const
   }
   const TernaryMask& mask = masks[best_mask];
   SquareDetection d;
-  d.response = Respond(image, mask, best_at);
+  d.response = sums.Respond(mask, best_at);
   // The centroid, taken again about the pixel it points to (the mask then sits symmetric).
   d.uv_px = DarknessCentroid(image, mask, best_at);
   const cv::Point recentred(static_cast<int>(std::lround(d.uv_px.x())), static_cast<int>(std::lround(d.uv_px.y())));
-  if (fits(mask, recentred)) d.uv_px = DarknessCentroid(image, mask, recentred);
+  if (fits(mask, recentred)) {
+    if (field) {
+      field->Ask({{recentred.x - mask.half_width_px, recentred.y - mask.half_height_px, 2 * mask.half_width_px + 1,
+                   2 * mask.half_height_px + 1}});
+    }
+    d.uv_px = DarknessCentroid(image, mask, recentred);
+  }
   // The orientation between the mask's neighbours (a step of the acquisition's set apart).
   const double step = kQuarterTurn / params_.orientations, o = orientations[best_mask];
   const auto score_turned = [&](double turn) {
     const TernaryMask m = MakeTernaryMask(params_, o + turn, mu, mv);
-    return fits(m, best_at) ? Respond(image, m, best_at).score : d.response.score;
+    return fits(m, best_at) ? sums.Respond(m, best_at).score : d.response.score;
   };
   d.orientation_rad = WrapQuarter(o + step * ParabolaPeak(score_turned(-step), d.response.score, score_turned(step)));
   return d;
@@ -259,11 +319,11 @@ std::optional<TargetTracker::TrackedSearch> TargetTracker::Around(const Eigen::V
   const Eigen::Vector2d m = MetresPerPixel(k, on_plane);
   search.range_u = static_cast<int>(std::ceil(params_.track_search_m / m.x()));
   search.range_v = static_cast<int>(std::ceil(params_.track_search_m / m.y()));
-  // What Seek reads: the masks over the range and the 3 x 3 refinement around it, and the
-  // centroid taken again about a pixel up to a mask's extent away; a pixel to spare.
+  // What Seek reads before it recentres: the masks (all orientations share one extent) over the
+  // range and the 3 x 3 refinement around it; a pixel to spare. Where it recentres it asks again.
   const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, m.x(), m.y());
-  const int reach_u = search.range_u + 1 + 2 * extent.half_width_px + 1;
-  const int reach_v = search.range_v + 1 + 2 * extent.half_height_px + 1;
+  const int reach_u = search.range_u + 1 + extent.half_width_px + 1;
+  const int reach_v = search.range_v + 1 + extent.half_height_px + 1;
   search.region = {search.start.x - reach_u, search.start.y - reach_v, 2 * reach_u + 1, 2 * reach_v + 1};
   return search;
 }
@@ -301,7 +361,7 @@ TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, co
     starts = DarkSpots(image, mu, mv);
     for (int i = 0; i < params_.orientations; ++i) orientations.push_back(i * step);
   }
-  detection_ = starts.empty() ? std::nullopt : Seek(image, starts, range_u, range_v, orientations, mu, mv);
+  detection_ = starts.empty() ? std::nullopt : Seek(image, field, starts, range_u, range_v, orientations, mu, mv);
   const bool found = detection_ && detection_->response.score >= params_.min_score &&
                      detection_->response.contrast_dn >= params_.min_contrast_dn;
   const auto point = found ? GroundPointOfPixel(on_plane, tilt, camera_, k, detection_->uv_px) : std::nullopt;

@@ -49,6 +49,11 @@ struct TargetParams {
 /// those of the zero band between them.
 struct TernaryMask {
   std::vector<cv::Point> minus, plus, guard;
+  /// The -1 and +1 pixels again, as runs along rows: offsets dy and dx0..dx1 (inclusive).
+  struct Run {
+    int dy, dx0, dx1;
+  };
+  std::vector<Run> minus_runs, plus_runs;
   int half_width_px{0}, half_height_px{0};  ///< extent of the ring around the centre
 };
 
@@ -64,6 +69,23 @@ struct MaskResponse {
   double ring_mean_dn{0};  ///< mean over +1
 };
 MaskResponse Respond(const cv::Mat1b& image, const TernaryMask& mask, const cv::Point& centre);
+
+/// Respond over a region, from its integral images: a sum over a run of a row costs four
+/// look-ups, not a read per pixel. The same responses as Respond, exactly (integer sums).
+class RegionSums {
+ public:
+  /// Reads only `region` of `image` (clipped to it).
+  RegionSums(const cv::Mat1b& image, const cv::Rect& region);
+  /// Respond(image, mask, centre), for a mask that lies in the region there.
+  MaskResponse Respond(const TernaryMask& mask, const cv::Point& centre) const;
+
+ private:
+  /// Sums of gray values and their squares over `runs` around `centre`.
+  void Add(const std::vector<TernaryMask::Run>& runs, const cv::Point& centre, long& sum, long& sum_sq) const;
+  cv::Point origin_;    ///< the region's top left in the image
+  cv::Mat1i sum_;       ///< (rows + 1) x (cols + 1)
+  cv::Mat1d sum_sq_;    ///< squares: whole numbers, exact in double
+};
 
 /// The square's centre to a fraction of a pixel: the centroid of darkness (the ring's mean
 /// minus the gray value, clipped to 0..contrast) over the mask's square, band and ring. The
@@ -112,8 +134,11 @@ class TargetTracker {
   /// `field`: asked for what is read (none: `image` is whole).
   TargetEstimate Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k, const StateVector& x,
                      const TiltAngles& tilt, TimeUs t_us);
-  std::optional<SquareDetection> Seek(const cv::Mat1b& image, const std::vector<cv::Point>& starts, int range_u,
-                                      int range_v, const std::vector<double>& orientations, double mu,
+  /// The best mask response over `range_u`, `range_v` around each start. What that reads must be
+  /// in `image` already; `field` (when not null) is asked for the one mask's footprint the
+  /// centroid is taken again around, which lies up to a mask's extent beyond it.
+  std::optional<SquareDetection> Seek(const cv::Mat1b& image, FieldPixels* field, const std::vector<cv::Point>& starts,
+                                      int range_u, int range_v, const std::vector<double>& orientations, double mu,
                                       double mv) const;
   std::vector<cv::Point> DarkSpots(const cv::Mat1b& image, double mu, double mv) const;
   void Predict(TimeUs t_us);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/rng.h"
 #include "core/rotation.h"
 
 namespace heli::vision {
@@ -54,6 +55,45 @@ TEST(TernaryMaskTest, CoversTheSquareAndItsRingByArea) {
     const double ring = (outer_m * outer_m - ring_inner_m * ring_inner_m) / (mu * mv);
     EXPECT_NEAR(m.minus.size(), inner, 0.04 * inner) << turn;
     EXPECT_NEAR(m.plus.size(), ring, 0.04 * ring) << turn;
+  }
+}
+
+TEST(TernaryMaskTest, RunsHoldTheSamePixelsAsTheLists) {
+  const TargetParams p;
+  for (const double turn : {0.0, 0.3, 0.7, 1.2}) {
+    const TernaryMask m = MakeTernaryMask(p, turn, 0.027, 0.053);
+    for (const auto& [points, runs] : {std::pair{&m.minus, &m.minus_runs}, std::pair{&m.plus, &m.plus_runs}}) {
+      std::vector<cv::Point> expanded;
+      for (const TernaryMask::Run& r : *runs) {
+        for (int dx = r.dx0; dx <= r.dx1; ++dx) expanded.emplace_back(dx, r.dy);
+      }
+      EXPECT_EQ(expanded, *points) << turn;
+    }
+  }
+}
+
+TEST(RegionSumsTest, RespondsAsThePixelByPixelSumsAndReadsOnlyItsRegion) {
+  // Random gray values (the full 0..255 range: the squares' sums at their largest); outside the
+  // region the image it is given is poisoned, the reference reads the clean one.
+  const TargetParams p;
+  cv::Mat1b clean(288, 756);
+  Rng rng = Rng::ForStream(3, "tests.region_sums");
+  for (std::uint8_t& g : clean) g = static_cast<std::uint8_t>(rng.Uniform() * 256);
+  const cv::Rect region(200, 60, 260, 150);
+  cv::Mat1b poisoned(clean.size(), static_cast<std::uint8_t>(255));
+  clean(region).copyTo(poisoned(region));
+  const RegionSums sums(poisoned, region);
+  for (const double turn : {0.0, 0.4, 1.1}) {
+    for (const auto& [mu, mv] : {std::pair{0.027, 0.053}, std::pair{0.05, 0.1}}) {
+      const TernaryMask m = MakeTernaryMask(p, turn, mu, mv);
+      for (const cv::Point& c : {cv::Point(region.x + m.half_width_px, region.y + m.half_height_px),
+                                 cv::Point(330, 135), cv::Point(region.br().x - 1 - m.half_width_px, 140)}) {
+        const MaskResponse a = sums.Respond(m, c), b = Respond(clean, m, c);
+        EXPECT_EQ(a.score, b.score) << turn << " " << mu << " at " << c.x << "," << c.y;
+        EXPECT_EQ(a.contrast_dn, b.contrast_dn);
+        EXPECT_EQ(a.ring_mean_dn, b.ring_mean_dn);
+      }
+    }
   }
 }
 
