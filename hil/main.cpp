@@ -117,7 +117,7 @@ std::string TimingJson(const heli::hil::RunOutcome& outcome, double simulated_s)
                  {"drawn", t.drawn.fields},
                  {"pixels_drawn_share", t.drawn.Share()},
                  {"passes_per_field", t.drawn.PerField(t.drawn.passes)},
-                 {"sub_exposures_per_field", t.drawn.PerField(t.drawn.sub_exposures)}};
+                 {"sub_exposures_per_field", t.drawn.SubExposuresPerField()}};
   if (!outcome.realtime_stages_json.empty()) {
     j["realtime_scheduling"] = outcome.realtime_scheduling;
     j["realtime_stages"] = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
@@ -140,7 +140,7 @@ void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
   }
   std::printf("  fields: %ld drawn %s, %.1f %% of their pixels, %.2f passes and %.2f sub-exposures a field\n",
               t.drawn.fields, t.drawn.drawing == heli::hil::FieldDrawing::kWhole ? "whole" : "as the vision sensor asked",
-              100.0 * t.drawn.Share(), t.drawn.PerField(t.drawn.passes), t.drawn.PerField(t.drawn.sub_exposures));
+              100.0 * t.drawn.Share(), t.drawn.PerField(t.drawn.passes), t.drawn.SubExposuresPerField());
   std::printf("  total        %9.3f s for %.1f s simulated: real-time factor %.2f\n", t.total, simulated_s,
               simulated_s / t.total);
   if (outcome.realtime_stages_json.empty()) return;

@@ -199,9 +199,12 @@ std::string TimingTable(const fs::path& run_dir) {
   html += StageRows(t.value("vision_thread_s", nlohmann::ordered_json::object()), total, "vision thread: ");
   if (t.contains("fields")) {
     const auto& f = t["fields"];
-    char row[200];
-    std::snprintf(row, sizeof row, "<tr><td>fields drawn (%s)</td><td>%ld</td><td>%.1f %% of their pixels</td></tr>\n",
-                  f.value("drawing", "").c_str(), f.value("drawn", 0L), 100.0 * f.value("pixels_drawn_share", 0.0));
+    char row[300];
+    std::snprintf(row, sizeof row,
+                  "<tr><td>fields drawn (%s)</td><td>%ld</td><td>%.1f %% of their pixels; %.2f passes, %.2f "
+                  "sub-exposures a field</td></tr>\n",
+                  f.value("drawing", "").c_str(), f.value("drawn", 0L), 100.0 * f.value("pixels_drawn_share", 0.0),
+                  f.value("passes_per_field", 0.0), f.value("sub_exposures_per_field", 0.0));
     html += row;
   }
   char last[200];

@@ -128,6 +128,7 @@ VisionResult VisionPipeline::Process(const Work& w) {
     render_s_ += SecondsSince(render_start);
     pixels_drawn_ += static_cast<double>(r.field.width) * r.field.height;
     ++passes_;
+    ++fields_with_pixels_;
     sub_exposures_ += renderer_->last_sub_exposures();
   } else {
     lazy.emplace(*renderer_, exposure);
@@ -146,7 +147,10 @@ VisionResult VisionPipeline::Process(const Work& w) {
     vision_s_ -= timed.draw_s;
     pixels_drawn_ += static_cast<double>(lazy->pixels_drawn());
     passes_ += lazy->passes();
-    if (lazy->passes() > 0) sub_exposures_ += renderer_->last_sub_exposures();
+    if (lazy->passes() > 0) {
+      ++fields_with_pixels_;
+      sub_exposures_ += renderer_->last_sub_exposures();
+    }
     r.field = lazy->TakeImage();
   } else {
     r.nav = vision_->ProcessField(r.field);
@@ -159,7 +163,7 @@ VisionResult VisionPipeline::Process(const Work& w) {
 DrawStats VisionPipeline::draw_stats() const {
   const FieldIntrinsics k = MakeFieldIntrinsics(config_.camera.geometry, FieldParity::kEven);
   return {drawing_, fields_drawn_, pixels_drawn_, static_cast<double>(k.width_px) * k.height_px, passes_,
-          sub_exposures_};
+          sub_exposures_, fields_with_pixels_};
 }
 
 void VisionPipeline::WorkerLoop() {

@@ -42,11 +42,18 @@ struct DrawStats {
   double pixels{0};           ///< pixels drawn, all fields together
   double pixels_per_field{0}; ///< of a whole field
   long passes{0};             ///< renderer passes (batches of rectangles), all fields together
-  long sub_exposures{0};      ///< motion blur's sub-exposures, all fields together (1 a field: none)
+  long sub_exposures{0};      ///< motion blur's sub-exposures (1 a field: none) of the fields drawn at all
+  long fields_with_pixels{0}; ///< fields of which anything was drawn
   /// The share of the fields' pixels drawn (1: whole fields; 0 when none was drawn).
   double Share() const { return fields > 0 ? pixels / (pixels_per_field * static_cast<double>(fields)) : 0.0; }
   /// A count's mean per field (0 when none was drawn).
-  double PerField(long count) const { return fields > 0 ? static_cast<double>(count) / static_cast<double>(fields) : 0.0; }
+  double PerField(long count) const {
+    return fields > 0 ? static_cast<double>(count) / static_cast<double>(fields) : 0.0;
+  }
+  /// Sub-exposures a field that was drawn at all (0 when none was).
+  double SubExposuresPerField() const {
+    return fields_with_pixels > 0 ? static_cast<double>(sub_exposures) / static_cast<double>(fields_with_pixels) : 0.0;
+  }
 };
 
 /// What a vision cycle gave.
@@ -111,7 +118,7 @@ class VisionPipeline {
   double render_s_{0}, vision_s_{0};
   long fields_drawn_{0};
   double pixels_drawn_{0};
-  long passes_{0}, sub_exposures_{0};
+  long passes_{0}, sub_exposures_{0}, fields_with_pixels_{0};
   std::vector<Sample> pending_;
   std::deque<TimeUs> exposure_starts_us_;  ///< of the cycles submitted and not collected
   // The hand-over between the loop and the worker.

@@ -47,6 +47,16 @@ TEST_F(RunToolsTest, RunFolderHasThePlotsTheIndexTheEventsAndTheTiming) {
   EXPECT_GT(timing["real_time_factor"].get<double>(), 0.0);
   EXPECT_GT(timing["vision_thread_s"]["render"].get<double>(), 0.0);
   EXPECT_GT(timing["stages_s"]["dynamics"].get<double>(), 0.0);
+  // Drawn as the vision sensor asked: a part of each field, in a pass or two, the blur's
+  // sub-exposures at least one a field drawn.
+  const auto& fields = timing["fields"];
+  EXPECT_EQ(fields["drawing"], "windowed");
+  EXPECT_GT(fields["pixels_drawn_share"].get<double>(), 0.0);
+  EXPECT_LT(fields["pixels_drawn_share"].get<double>(), 1.0);
+  EXPECT_GT(fields["passes_per_field"].get<double>(), 0.5);
+  EXPECT_LT(fields["passes_per_field"].get<double>(), 3.0);
+  EXPECT_GE(fields["sub_exposures_per_field"].get<double>(), 1.0);
+  EXPECT_THAT(html, HasSubstr("sub-exposures a field"));
 }
 
 TEST_F(RunToolsTest, ReportRedrawsTheSamePlots) {
