@@ -47,6 +47,8 @@ heli_module(onboard SEES core vision control link onboard ONBOARD
 heli_module(hil     SEES core sim scenes vision control link onboard hil
                     LINKS heli_sim heli_scenes heli_onboard nlohmann_json::nlohmann_json
                           opencv_videoio opencv_imgcodecs)
+# Many runs: dispersed campaigns (their draws so far; the engine, backends and statistics follow).
+heli_module(campaign SEES core campaign LINKS heli_core)
 target_link_libraries(heli_core PRIVATE yaml-cpp)
 
 add_executable(heli-hil hil/main.cpp)

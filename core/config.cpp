@@ -331,6 +331,25 @@ void Reader::operator()(const char* key, std::vector<double>& value) {
   value = std::move(out);
 }
 
+void Reader::operator()(const char* key, std::vector<std::string>& value) {
+  std::string path;
+  const YAML::Node child = impl_->Child(key, &path);
+  if (!child) return;
+  if (!child.IsSequence()) {
+    impl_->Problem(path, "expected a list");
+    return;
+  }
+  std::vector<std::string> out;
+  for (size_t i = 0; i < child.size(); ++i) {
+    if (!child[i].IsScalar()) {
+      impl_->Problem(path + "." + std::to_string(i), "expected a scalar");
+      return;
+    }
+    out.push_back(child[i].Scalar());
+  }
+  value = std::move(out);
+}
+
 bool Reader::Present(const char* key) {
   std::string path;
   return static_cast<bool>(impl_->Child(key, &path));
@@ -375,14 +394,11 @@ void Emit(YAML::Emitter& out, const char* key, const T& value) {
 }
 }  // namespace
 
-namespace {
-// Shortest text that reads back as the same double.
 std::string ExactText(double value) {
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
 }
-}  // namespace
 
 void Writer::operator()(const char* key, const double& value) {
   Emit(impl_->out, key, ExactText(value));
@@ -400,6 +416,12 @@ void Writer::operator()(const char* key, const std::string& value) { Emit(impl_-
 void Writer::operator()(const char* key, const std::vector<double>& value) {
   impl_->out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const double x : value) impl_->out << ExactText(x);
+  impl_->out << YAML::EndSeq;
+}
+
+void Writer::operator()(const char* key, const std::vector<std::string>& value) {
+  impl_->out << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (const std::string& x : value) impl_->out << x;
   impl_->out << YAML::EndSeq;
 }
 

@@ -76,6 +76,7 @@ class Reader {
   void operator()(const char* key, Eigen::Vector3d& value);
   void operator()(const char* key, Eigen::Vector2d& value);
   void operator()(const char* key, std::vector<double>& value);
+  void operator()(const char* key, std::vector<std::string>& value);  ///< a list of scalars, as written
   void operator()(const char* key, std::optional<double>& value);  ///< absent stays unset
   /// Any other optional scalar or vector (a flag, a position): absent stays unset.
   template <class T>
@@ -93,6 +94,14 @@ class Reader {
       sub.Visit(*this);
       LeaveMap();
     }
+  }
+  /// An optional sub-struct: set (from its defaults) only where the key is present.
+  template <Visitable T>
+  void operator()(const char* key, std::optional<T>& sub) {
+    if (!Present(key)) return;
+    T x{};
+    (*this)(key, x);
+    sub = std::move(x);
   }
 
   template <Visitable T>
@@ -152,6 +161,7 @@ class Writer {
   void operator()(const char* key, const Eigen::Vector3d& value);
   void operator()(const char* key, const Eigen::Vector2d& value);
   void operator()(const char* key, const std::vector<double>& value);
+  void operator()(const char* key, const std::vector<std::string>& value);
   void operator()(const char* key, const std::optional<double>& value);  ///< unset: omitted
   template <class T>
   void operator()(const char* key, const std::optional<T>& value) {
@@ -211,6 +221,9 @@ class Problems {
  private:
   std::vector<std::string> list_;
 };
+
+/// The shortest text that reads back as the same double.
+std::string ExactText(double value);
 
 /// Throws ConfigError with every problem of `problems`, each prefixed with `file`.
 void ThrowIfAny(const std::string& file, const std::vector<std::string>& problems);

@@ -136,5 +136,31 @@ TEST(ConfigTest, WrittenYamlReadsBackToTheSameValues) {
   EXPECT_EQ(back.items[1].max, std::nullopt);
 }
 
+// Lists of scalars kept as written, and a sub-struct that is there only when its key is.
+struct Options {
+  std::vector<std::string> names;
+  std::optional<Inner> tuned;
+  template <class V>
+  void Visit(V& v) { v("names", names); v("tuned", tuned); }
+  std::vector<std::string> Validate() const { return {}; }
+};
+
+TEST(ConfigTest, ScalarListsAndOptionalSubStructsReadAndWriteBack) {
+  Options absent;
+  Load(Document::Parse("names: [../scenes/grass.yaml, 12.5, yes]\n", "o.yaml"), absent);
+  EXPECT_EQ(absent.names, (std::vector<std::string>{"../scenes/grass.yaml", "12.5", "yes"}));
+  EXPECT_FALSE(absent.tuned.has_value());
+  Options present;
+  Load(Document::Parse("tuned: {count: 5}\n", "o.yaml"), present);
+  ASSERT_TRUE(present.tuned.has_value());
+  EXPECT_EQ(present.tuned->count, 5);
+  EXPECT_EQ(present.tuned->gain, 1.0);  // its own default
+  Options back;
+  Load(Document::Parse(Writer::ToYaml(present), "written.yaml"), back);
+  EXPECT_EQ(back.tuned->count, 5);
+  Options bad;
+  EXPECT_THROW(Load(Document::Parse("names: [[1, 2]]\ntuned: {speed: 1}\n", "o.yaml"), bad), ConfigError);
+}
+
 }  // namespace
 }  // namespace heli::config
