@@ -1,0 +1,54 @@
+// The pass rate's Clopper-Pearson interval against its closed forms at the ends, a published
+// value in the middle, its symmetry, and the binomial tail against a direct sum.
+#include "campaign/statistics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace heli::campaign {
+namespace {
+
+TEST(BinomialCdfTest, IsTheSumOfTheProbabilities) {
+  // n = 10, p = 0.3: C(10, i) 0.3^i 0.7^(10 - i) summed over i = 0..3.
+  const double c[] = {1, 10, 45, 120};
+  double direct = 0;
+  for (int i = 0; i <= 3; ++i) direct += c[i] * std::pow(0.3, i) * std::pow(0.7, 10 - i);
+  EXPECT_NEAR(BinomialCdf(3, 10, 0.3), direct, 1e-12);
+  EXPECT_NEAR(direct, 0.6496107184, 1e-9);
+  EXPECT_EQ(BinomialCdf(10, 10, 0.3), 1.0);
+  EXPECT_EQ(BinomialCdf(-1, 10, 0.3), 0.0);
+}
+
+TEST(ClopperPearsonTest, AtTheEndsItIsTheClosedForm) {
+  // None in n: [0, 1 - (alpha / 2)^(1/n)]; all in n: [(alpha / 2)^(1/n), 1].
+  for (const long n : {1L, 10L, 200L}) {
+    const Interval none = ClopperPearson(0, n), all = ClopperPearson(n, n);
+    EXPECT_EQ(none.low, 0.0);
+    EXPECT_NEAR(none.high, 1.0 - std::pow(0.025, 1.0 / n), 1e-9) << n;
+    EXPECT_NEAR(all.low, std::pow(0.025, 1.0 / n), 1e-9) << n;
+    EXPECT_EQ(all.high, 1.0);
+  }
+}
+
+TEST(ClopperPearsonTest, InTheMiddleItIsThePublishedIntervalAndSymmetric) {
+  // 5 in 10 at 95 %: [0.1871, 0.8129] (Clopper and Pearson's exact interval, as tabulated).
+  const Interval half = ClopperPearson(5, 10);
+  EXPECT_NEAR(half.low, 0.187086, 1e-6);
+  EXPECT_NEAR(half.high, 0.812914, 1e-6);
+  // k in n and n - k in n mirror each other; a wider confidence is a wider interval.
+  const Interval a = ClopperPearson(190, 200), b = ClopperPearson(10, 200);
+  EXPECT_NEAR(a.low, 1.0 - b.high, 1e-9);
+  EXPECT_NEAR(a.high, 1.0 - b.low, 1e-9);
+  EXPECT_LT(a.low, 0.95);
+  EXPECT_GT(a.high, 0.95);
+  const Interval wide = ClopperPearson(190, 200, 0.99);
+  EXPECT_LT(wide.low, a.low);
+  EXPECT_GT(wide.high, a.high);
+  // Each bound puts alpha / 2 in its tail.
+  EXPECT_NEAR(1.0 - BinomialCdf(189, 200, a.low), 0.025, 1e-9);
+  EXPECT_NEAR(BinomialCdf(190, 200, a.high), 0.025, 1e-9);
+}
+
+}  // namespace
+}  // namespace heli::campaign
