@@ -47,13 +47,14 @@ heli_module(onboard SEES core vision control link onboard ONBOARD
 heli_module(hil     SEES core sim scenes vision control link onboard hil
                     LINKS heli_sim heli_scenes heli_onboard nlohmann_json::nlohmann_json
                           opencv_videoio opencv_imgcodecs)
-# Many runs: dispersed campaigns (their draws so far; the engine, backends and statistics follow).
-heli_module(campaign SEES core campaign LINKS heli_core)
+# Many runs, each a `heli-hil run` process: sweeps, Monte Carlo and dispersed campaigns.
+heli_module(campaign SEES core sim scenes vision control link onboard hil campaign  # hil's headers name them
+                    LINKS heli_hil)
 target_link_libraries(heli_core PRIVATE yaml-cpp)
 
 add_executable(heli-hil hil/main.cpp)
-target_link_libraries(heli-hil PRIVATE heli_hil CLI11::CLI11)
-heli_sees(heli-hil core sim scenes vision control link onboard hil)
+target_link_libraries(heli-hil PRIVATE heli_hil heli_campaign CLI11::CLI11)
+heli_sees(heli-hil core sim scenes vision control link onboard hil campaign)
 target_compile_definitions(heli_hil PUBLIC HELI_DATA_DIR="${CMAKE_SOURCE_DIR}")
 # The on-board computer as a program of its own: it links no simulation (sim, scenes).
 add_executable(heli-hil-onboard onboard/main.cpp)

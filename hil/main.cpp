@@ -10,10 +10,11 @@
 #include <fstream>
 #include <iostream>
 
+#include "campaign/montecarlo.h"
+#include "campaign/sweep.h"
 #include "core/config.h"
 #include "hil/margins.h"
 #include "hil/metrics.h"
-#include "hil/montecarlo.h"
 #include "hil/plant_tools.h"
 #include "hil/render_tool.h"
 #include "hil/report.h"
@@ -22,7 +23,6 @@
 #include "hil/simulation.h"
 #include "hil/step_tool.h"
 #include "hil/telemetry.h"
-#include "hil/sweep.h"
 #include "link/net.h"
 #include "scenes/renderer.h"
 #include "sim/trim.h"
@@ -270,7 +270,7 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--external", run.external,
                     "start no heli-hil-onboard: wait for one to connect (heli-hil-onboard --connect HOST:PORT)");
 
-  heli::hil::SweepOptions sweep;
+  heli::campaign::SweepOptions sweep;
   CLI::App* scenario_sweep_cmd =
       app.add_subcommand("sweep", "run variants of a scenario in parallel processes; a CSV summary of their metrics");
   scenario_sweep_cmd->add_option("scenario", sweep.scenario, "scenario file (YAML)")->required();
@@ -281,7 +281,7 @@ int main(int argc, char** argv) {
   scenario_sweep_cmd->add_option("--out", sweep.out, "sweep folder (default: runs/<scenario>_sweep)");
   scenario_sweep_cmd->add_option("--seed", sweep.seed, "scenario seed for every variant (overrides the file's)");
 
-  heli::hil::MonteCarloOptions montecarlo;
+  heli::campaign::MonteCarloOptions montecarlo;
   CLI::App* montecarlo_cmd =
       app.add_subcommand("montecarlo", "run a scenario with N seeds in parallel; mean, 95th percentile and worst per metric");
   montecarlo_cmd->add_option("scenario", montecarlo.scenario, "scenario file (YAML)")->required();
@@ -364,13 +364,13 @@ int main(int argc, char** argv) {
     }
     if (margins_cmd->parsed()) return heli::hil::MarginsCommand(margins);
     if (step_cmd->parsed()) return heli::hil::StepCommand(step);
-    if (scenario_sweep_cmd->parsed()) return heli::hil::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
+    if (scenario_sweep_cmd->parsed()) return heli::campaign::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
     if (trim_cmd->parsed()) return heli::hil::TrimCommand(plant_options);
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::hil::TrimSweepCommand(plant_options);
     if (render_cmd->parsed()) return heli::hil::RenderCommand(render);
     if (montecarlo_cmd->parsed()) {
-      return heli::hil::MonteCarloCommand(montecarlo, SelfExecutable(argv[0]), ValidateVariant);
+      return heli::campaign::MonteCarloCommand(montecarlo, SelfExecutable(argv[0]), ValidateVariant);
     }
     if (check_cmd->parsed()) return heli::hil::CheckCommand(check);
     if (report_cmd->parsed()) return heli::hil::ReportCommand(report_dir);

@@ -9,7 +9,7 @@
 
 #include "hil/run_config.h"
 
-namespace heli::hil {
+namespace heli::campaign {
 
 struct MonteCarloOptions {
   std::string scenario;
@@ -32,7 +32,7 @@ struct MetricSpread {
 
 /// The spread of each metric in `values` (metric -> one value per run).
 std::vector<MetricSpread> Spreads(const std::vector<std::pair<std::string, std::vector<double>>>& values,
-                                  const std::vector<Criterion>& criteria);
+                                  const std::vector<hil::Criterion>& criteria);
 
 /// The command: DIR/summary.csv (one row per run: seed, exit code, verdict, every metric),
 /// DIR/statistics.csv (one row per metric) and a table of the criteria's metrics. Returns 0
@@ -40,4 +40,4 @@ std::vector<MetricSpread> Spreads(const std::vector<std::pair<std::string, std::
 int MonteCarloCommand(const MonteCarloOptions& options, const std::string& self,
                       void (*validate)(const std::string& scenario, const std::vector<std::string>& sets));
 
-}  // namespace heli::hil
+}  // namespace heli::campaign

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace heli::hil {
+namespace heli::campaign {
 
 struct SweepOptions {
   std::string scenario;
@@ -39,4 +39,4 @@ std::string VariantFolderName(size_t index);
 int SweepCommand(const SweepOptions& options, const std::string& self,
                  void (*validate)(const std::string& scenario, const std::vector<std::string>& sets));
 
-}  // namespace heli::hil
+}  // namespace heli::campaign

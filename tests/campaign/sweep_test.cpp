@@ -1,15 +1,15 @@
 // heli-hil sweep: variants of a scenario in parallel processes and their summary.
-#include "hil/sweep.h"
+#include "campaign/sweep.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "cli_support.h"
+#include "../hil/cli_support.h"
 #include "core/config.h"
 
-namespace heli::hil {
+namespace heli::campaign {
 namespace {
 
 using ::testing::ElementsAre;
@@ -77,4 +77,4 @@ TEST(SweepTest, ABadVariantStopsTheSweepBeforeItRuns) {
 }
 
 }  // namespace
-}  // namespace heli::hil
+}  // namespace heli::campaign

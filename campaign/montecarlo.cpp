@@ -1,4 +1,4 @@
-#include "hil/montecarlo.h"
+#include "campaign/montecarlo.h"
 
 #include <nlohmann/json.hpp>
 
@@ -12,9 +12,19 @@
 #include "core/config.h"
 #include "hil/metrics.h"
 #include "hil/report.h"
-#include "hil/sweep.h"
+#include "campaign/sweep.h"
 
-namespace heli::hil {
+namespace heli::campaign {
+
+using hil::Criterion;
+using hil::kUnmeasured;
+using hil::KnownMetrics;
+using hil::NearestRankPercentile;
+using hil::ReadMetricsJson;
+using hil::LoadRunConfig;
+using hil::OutputFolder;
+using hil::RunConfig;
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -114,4 +124,4 @@ int MonteCarloCommand(const MonteCarloOptions& o, const std::string& self,
   return passed == o.runs ? 0 : 1;
 }
 
-}  // namespace heli::hil
+}  // namespace heli::campaign

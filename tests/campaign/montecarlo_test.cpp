@@ -1,16 +1,18 @@
 // heli-hil montecarlo: the statistics against hand-computed values, and a small batch run.
-#include "hil/montecarlo.h"
+#include "campaign/montecarlo.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "cli_support.h"
+#include "../hil/cli_support.h"
 #include "hil/metrics.h"
 
-namespace heli::hil {
+namespace heli::campaign {
 namespace {
 
 using ::testing::HasSubstr;
+using hil::Criterion;
+using hil::kUnmeasured;
 using namespace heli::hil::testing;
 
 TEST(MonteCarloSpreadTest, MeanNearestRankPercentileAndWorstInTheBoundsDirection) {
@@ -55,4 +57,4 @@ TEST(MonteCarloTest, RunsOneSeedEachAndTabulatesThem) {
 }
 
 }  // namespace
-}  // namespace heli::hil
+}  // namespace heli::campaign

@@ -1,4 +1,4 @@
-#include "hil/sweep.h"
+#include "campaign/sweep.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -22,8 +22,12 @@
 
 extern char** environ;
 
-namespace heli::hil {
+namespace heli::campaign {
 namespace {
+
+using hil::KnownMetrics;
+using hil::OutputFolder;
+using hil::PartialFolder;
 
 namespace fs = std::filesystem;
 
@@ -214,4 +218,4 @@ int SweepCommand(const SweepOptions& o, const std::string& self,
   return all_measured ? 0 : 4;
 }
 
-}  // namespace heli::hil
+}  // namespace heli::campaign
