@@ -1,26 +1,16 @@
 #include "campaign/sweep.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <stdexcept>
-#include <thread>
 
+#include "campaign/local_runs.h"
 #include "core/config.h"
 #include "hil/metrics.h"
 #include "hil/run_config.h"
-
-extern char** environ;
 
 namespace heli::campaign {
 namespace {
@@ -42,66 +32,6 @@ std::vector<std::string> SplitCommas(const std::string& s) {
   }
 }
 
-struct Variant {
-  std::vector<std::string> sets;
-  fs::path dir;
-  pid_t pid{-1};
-  int exit_code{-1};
-};
-
-// Starts `self run SCENARIO --quiet --out DIR --set ...`, its output into DIR.log.
-pid_t Spawn(const std::string& self, const SweepOptions& o, const Variant& v) {
-  std::vector<std::string> args = {self, "run", o.scenario, "--quiet", "--out", v.dir.string()};
-  if (o.seed) args.insert(args.end(), {"--seed", std::to_string(*o.seed)});
-  for (const std::string& s : v.sets) args.insert(args.end(), {"--set", s});
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  const std::string log = v.dir.string() + ".log";
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, self.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + self + ": " + std::strerror(rc));
-  return pid;
-}
-
-// Runs every variant, at most `jobs` at once.
-void RunAll(const std::string& self, const SweepOptions& o, std::vector<Variant>& variants, int jobs) {
-  std::map<pid_t, Variant*> running;
-  // On any failure the runs still going are stopped and reaped before the folder is removed.
-  struct Reaper {
-    std::map<pid_t, Variant*>& running;
-    ~Reaper() {
-      for (const auto& [pid, v] : running) kill(pid, SIGTERM);
-      for (const auto& [pid, v] : running) waitpid(pid, nullptr, 0);
-    }
-  } reaper{running};
-  size_t next = 0;
-  while (next < variants.size() || !running.empty()) {
-    while (next < variants.size() && static_cast<int>(running.size()) < jobs) {
-      Variant& v = variants[next++];
-      v.pid = Spawn(self, o, v);
-      running[v.pid] = &v;
-    }
-    int status = 0;
-    const pid_t done = waitpid(-1, &status, 0);
-    if (done < 0) throw std::runtime_error("waitpid failed");
-    const auto it = running.find(done);
-    if (it == running.end()) continue;
-    it->second->exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::printf("variant %s: %s\n", it->second->dir.filename().c_str(),
-                it->second->exit_code == 0   ? "pass"
-                : it->second->exit_code == 1 ? "criteria failed"
-                : it->second->exit_code == 3 ? "diverged"
-                                             : "error (see its .log)");
-    running.erase(it);
-  }
-}
-
 std::string CsvField(std::string s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string quoted = "\"";
@@ -111,7 +41,8 @@ std::string CsvField(std::string s) {
 
 // summary.csv: one row per variant, its values, exit code, verdict and every metric.
 // Returns whether every variant had its metrics.
-bool WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, const std::vector<Variant>& variants) {
+bool WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, const std::vector<RunJob>& variants,
+                  const std::vector<std::vector<std::string>>& sets) {
   std::ofstream out(path);
   out << "variant";
   for (const SweepAxis& a : axes) out << "," << CsvField(a.path);
@@ -119,9 +50,10 @@ bool WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, cons
   for (const std::string& m : KnownMetrics()) out << "," << m;
   out << "\n";
   bool all_measured = true;
-  for (const Variant& v : variants) {
+  for (size_t i = 0; i < variants.size(); ++i) {
+    const RunJob& v = variants[i];
     out << v.dir.filename().string();
-    for (const std::string& s : v.sets) out << "," << CsvField(s.substr(s.find('=') + 1));
+    for (const std::string& s : sets[i]) out << "," << CsvField(s.substr(s.find('=') + 1));
     out << "," << v.exit_code;
     std::ifstream metrics_file(v.dir / "metrics.json");
     if (!metrics_file) {
@@ -201,13 +133,20 @@ int SweepCommand(const SweepOptions& o, const std::string& self,
   const fs::path partial = PartialFolder(out);
   fs::remove_all(partial);
   fs::create_directories(partial);
-  std::vector<Variant> variants;
-  for (size_t i = 0; i < sets.size(); ++i) variants.push_back({sets[i], partial / VariantFolderName(i)});
-  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<RunJob> variants;
+  for (size_t i = 0; i < sets.size(); ++i) {
+    RunJob job{o.scenario, {}, partial / VariantFolderName(i)};
+    if (o.seed) job.args.insert(job.args.end(), {"--seed", std::to_string(*o.seed)});
+    for (const std::string& s : sets[i]) job.args.insert(job.args.end(), {"--set", s});
+    variants.push_back(std::move(job));
+  }
+  const int jobs = JobsOrCores(o.jobs);
   bool all_measured = false;
   try {
-    RunAll(self, o, variants, jobs);
-    all_measured = WriteSummary(partial / "summary.csv", axes, variants);
+    RunLocally(self, variants, jobs, [](const RunJob& v) {
+      std::printf("variant %s: %s\n", v.dir.filename().c_str(), DescribeExit(v.exit_code));
+    });
+    all_measured = WriteSummary(partial / "summary.csv", axes, variants, sets);
   } catch (...) {
     fs::remove_all(partial);
     throw;
