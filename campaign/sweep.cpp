@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "campaign/local_runs.h"
+#include "campaign/results.h"
 #include "core/config.h"
 #include "hil/metrics.h"
 #include "hil/run_config.h"
@@ -32,13 +33,6 @@ std::vector<std::string> SplitCommas(const std::string& s) {
   }
 }
 
-std::string CsvField(std::string s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string quoted = "\"";
-  for (const char c : s) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 // summary.csv: one row per variant, its values, exit code, verdict and every metric.
 // Returns whether every variant had its metrics.
 bool WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, const std::vector<RunJob>& variants,
@@ -46,31 +40,15 @@ bool WriteSummary(const fs::path& path, const std::vector<SweepAxis>& axes, cons
   std::ofstream out(path);
   out << "variant";
   for (const SweepAxis& a : axes) out << "," << CsvField(a.path);
-  out << ",exit_code,pass";
-  for (const std::string& m : KnownMetrics()) out << "," << m;
-  out << "\n";
+  out << MetricHeader() << "\n";
   bool all_measured = true;
   for (size_t i = 0; i < variants.size(); ++i) {
     const RunJob& v = variants[i];
     out << v.dir.filename().string();
     for (const std::string& s : sets[i]) out << "," << CsvField(s.substr(s.find('=') + 1));
-    out << "," << v.exit_code;
-    std::ifstream metrics_file(v.dir / "metrics.json");
-    if (!metrics_file) {
-      all_measured = false;
-      out << "," << std::string(KnownMetrics().size(), ',') << "\n";  // pass and every metric empty
-      continue;
-    }
-    // A variant's unreadable metrics leave its cells empty, not the sweep lost.
-    const nlohmann::json j = nlohmann::json::parse(metrics_file, nullptr, /*allow_exceptions=*/false);
-    const bool readable = j.is_object() && j.contains("pass") && j["pass"].is_boolean() && j.contains("metrics");
-    all_measured = all_measured && readable;
-    out << "," << (readable ? (j["pass"].get<bool>() ? "1" : "0") : "");
-    for (const std::string& m : KnownMetrics()) {
-      out << ",";
-      if (readable && j["metrics"].contains(m) && j["metrics"][m].is_number()) out << j["metrics"][m].get<double>();
-    }
-    out << "\n";
+    const std::optional<nlohmann::json> metrics = ReadRunMetrics(v.dir);
+    all_measured = all_measured && metrics.has_value();
+    out << MetricCells(v.exit_code, metrics) << "\n";
   }
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
   return all_measured;
