@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "campaign/campaign.h"
 #include "campaign/montecarlo.h"
 #include "campaign/sweep.h"
 #include "core/config.h"
@@ -281,6 +282,15 @@ int main(int argc, char** argv) {
   scenario_sweep_cmd->add_option("--out", sweep.out, "sweep folder (default: runs/<scenario>_sweep)");
   scenario_sweep_cmd->add_option("--seed", sweep.seed, "scenario seed for every variant (overrides the file's)");
 
+  heli::campaign::CampaignOptions campaign;
+  CLI::App* campaign_cmd = app.add_subcommand(
+      "campaign", "run a campaign file: a scenario with its parameters dispersed, resumable; pass rates with intervals");
+  campaign_cmd->add_option("file", campaign.file, "campaign file (YAML, campaigns/*.yaml)")->required();
+  campaign_cmd->add_option("--out", campaign.out, "campaign folder (default: runs/<campaign name>); the same "
+                                                  "command on it again runs only the runs without metrics");
+  campaign_cmd->add_option("--runs", campaign.runs, "number of runs (instead of the file's)")->check(CLI::Range(1, 1000000));
+  campaign_cmd->add_option("--set", campaign.sets, "override a parameter for every run: path=value");
+  campaign_cmd->add_option("--jobs", campaign.jobs, "runs at once (default: one per core)")->check(CLI::Range(1, 256));
   heli::campaign::MonteCarloOptions montecarlo;
   CLI::App* montecarlo_cmd =
       app.add_subcommand("montecarlo", "run a scenario with N seeds in parallel; mean, 95th percentile and worst per metric");
@@ -369,6 +379,7 @@ int main(int argc, char** argv) {
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::hil::TrimSweepCommand(plant_options);
     if (render_cmd->parsed()) return heli::hil::RenderCommand(render);
+    if (campaign_cmd->parsed()) return heli::campaign::CampaignCommand(campaign, SelfExecutable(argv[0]), ValidateVariant);
     if (montecarlo_cmd->parsed()) {
       return heli::campaign::MonteCarloCommand(montecarlo, SelfExecutable(argv[0]), ValidateVariant);
     }

@@ -1,0 +1,109 @@
+// heli-hil campaign on this machine's cores: the same summary whatever the number of workers, a
+// resume that runs only what has no metrics, and bad campaign files refused by file and key
+// before anything runs.
+#include "campaign/campaign.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "../hil/cli_support.h"
+
+namespace heli::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using namespace heli::hil::testing;
+
+constexpr int kExitBadInput = 2;
+
+// A 2 s hover with a criterion, three runs of it with the wind, the turbulence and the heading
+// dispersed.
+class CampaignTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = TempDir("campaign");
+    WriteText(dir_ / "hover.yaml",
+              ShortScenario(2.0, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.91}\n"));
+    WriteText(dir_ / "dispersed.yaml", Campaign(""));
+  }
+  std::string Campaign(const std::string& extra_dispersion) const {
+    return "scenario: hover.yaml\nruns: 3\nseed: 4\ndispersions:\n"
+           "  - {key: plant.environment.wind_ned, wind: {speed_mps: {uniform: {low: 0, high: 5}}, "
+           "from_deg: {uniform: {low: 0, high: 360}}}}\n"
+           "  - {key: plant.environment.turbulence.w20_kt, uniform: {low: 0, high: 10}}\n"
+           "  - {key: initial.heading_deg, normal: {mean: 0, sigma: 30, low: -90, high: 90}}\n" +
+           extra_dispersion;
+  }
+  CliResult Run(const std::string& file, const fs::path& out, int jobs) const {
+    return RunCli("campaign " + (dir_ / file).string() + " --out " + out.string() + " --jobs " + std::to_string(jobs));
+  }
+  fs::path dir_;
+};
+
+TEST_F(CampaignTest, OneWorkerOrTwoGiveTheSameSummaryAndAResumeRunsOnlyWhatIsMissing) {
+  const CliResult one = Run("dispersed.yaml", dir_ / "one", 1);
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const CliResult two = Run("dispersed.yaml", dir_ / "two", 2);
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const std::string summary = ReadText(dir_ / "one" / "summary.csv");
+  EXPECT_EQ(ReadText(dir_ / "two" / "summary.csv"), summary);
+  EXPECT_EQ(ReadText(dir_ / "two" / "statistics.csv"), ReadText(dir_ / "one" / "statistics.csv"));
+  EXPECT_THAT(summary, HasSubstr("run,seed,plant.environment.wind_ned,plant.environment.turbulence.w20_kt,"
+                                 "initial.heading_deg,exit_code,pass,"));
+  // Each run's drawn values are in its resolved configuration.
+  EXPECT_THAT(ReadText(dir_ / "one" / "run_0002" / "config.yaml"), Not(HasSubstr("w20_kt: 0\n")));
+  EXPECT_THAT(ReadText(dir_ / "one" / "statistics.csv"),
+              HasSubstr("hold_horizontal_error_max_m,3,0,"));
+  EXPECT_THAT(ReadText(dir_ / "one" / "statistics.csv"), HasSubstr(",max 0.91,3,3,1,0.29240177382128"));
+
+  // WHEN one run is lost (a worker killed mid-run leaves only its .partial) and another never
+  // finished writing its exit code, and the same command runs again
+  const fs::path two_dir = dir_ / "two";
+  const auto kept = fs::last_write_time(two_dir / "run_0000" / "metrics.json");
+  fs::remove_all(two_dir / "run_0001");
+  fs::create_directories(two_dir / "run_0001.partial");
+  fs::remove(two_dir / "run_0001.exit");
+  const CliResult resumed = Run("dispersed.yaml", two_dir, 2);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  // THEN only that run ran again, and the summary is the same bits
+  EXPECT_THAT(resumed.output, HasSubstr("1 of 3 runs to do"));
+  EXPECT_THAT(resumed.output, HasSubstr("run_0001: pass"));
+  EXPECT_THAT(resumed.output, Not(HasSubstr("run_0000:")));
+  EXPECT_EQ(fs::last_write_time(two_dir / "run_0000" / "metrics.json"), kept);
+  EXPECT_EQ(ReadText(two_dir / "summary.csv"), summary);
+}
+
+TEST_F(CampaignTest, AnotherCampaignInTheSameFolderIsRefused) {
+  ASSERT_EQ(Run("dispersed.yaml", dir_ / "out", 2).exit_code, 0);
+  WriteText(dir_ / "other.yaml", Campaign("  - {key: initial.altitude_m, uniform: {low: 18, high: 22}}\n"));
+  const CliResult r = Run("other.yaml", dir_ / "out", 2);
+  EXPECT_EQ(r.exit_code, kExitBadInput);
+  EXPECT_THAT(r.output, HasSubstr("holds another campaign"));
+}
+
+TEST_F(CampaignTest, BadCampaignFilesAreRefusedByFileAndKeyBeforeAnythingRuns) {
+  const auto refused = [&](const std::string& name, const std::string& text, const std::string& expected) {
+    WriteText(dir_ / name, text);
+    const CliResult r = Run(name, dir_ / ("out_" + name), 2);
+    EXPECT_EQ(r.exit_code, kExitBadInput) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(expected)) << name;
+    EXPECT_FALSE(fs::exists(dir_ / ("out_" + name))) << name;  // nothing written, nothing run
+  };
+  refused("unknown.yaml", Campaign("") + "repeats: 2\n", "unknown.yaml: repeats");
+  refused("sigma.yaml", Campaign("  - {key: initial.altitude_m, normal: {mean: 20, sigma: -1}}\n"),
+          "sigma.yaml: dispersions.3.normal.sigma: must be >= 0");
+  refused("truncation.yaml", Campaign("  - {key: initial.altitude_m, normal: {mean: 20, sigma: 1, high: 19}}\n"),
+          "dispersions.3.normal.high: must be >= mean: the truncation excludes the mean");
+  refused("no_such_key.yaml", Campaign("  - {key: plant.main_rotor.no_such_gain, uniform: {low: 0, high: 1}}\n"),
+          "plant.main_rotor.no_such_gain: unknown key");
+  refused("twice.yaml", Campaign("  - {key: initial.heading_deg, uniform: {low: 0, high: 1}}\n"), "dispersed twice");
+  refused("impossible.yaml", Campaign("  - {key: initial.altitude_m, uniform: {low: 900, high: 1000}}\n"),
+          "initial.altitude_m");
+}
+
+}  // namespace
+}  // namespace heli::campaign
