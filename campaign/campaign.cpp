@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include "campaign/local_runs.h"
 #include "campaign/results.h"
 #include "campaign/statistics.h"
@@ -42,9 +44,10 @@ std::string ReadText(const fs::path& path) {
   return ss.str();
 }
 
-// Written whole or not at all: a campaign killed while writing leaves no half file.
+// Written whole or not at all: a campaign killed while writing leaves no half file (and two
+// processes writing the same file at once, Slurm tasks, do not share a temporary).
 void WriteAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
+  const fs::path tmp = path.string() + "." + std::to_string(static_cast<long>(::getpid())) + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);
     out << text;
@@ -212,8 +215,11 @@ std::vector<std::string> CampaignFile::Validate() const {
 CampaignFile LoadCampaignFile(const std::string& path) {
   CampaignFile file;
   config::Load(config::Document::Load(path), file);
+  // Absolute: the same campaign wherever it is started from (a Slurm task, a resume elsewhere).
   const fs::path scenario(file.scenario);
-  if (scenario.is_relative()) file.scenario = (fs::path(path).parent_path() / scenario).lexically_normal().string();
+  file.scenario = fs::absolute(scenario.is_relative() ? fs::path(path).parent_path() / scenario : scenario)
+                      .lexically_normal()
+                      .string();
   return file;
 }
 
@@ -238,46 +244,232 @@ std::vector<PlannedRun> PlanRuns(const CampaignFile& file, const std::vector<std
   return plan;
 }
 
-int CampaignCommand(const CampaignOptions& o, const std::string& self,
-                    void (*validate)(const std::string& scenario, const std::vector<std::string>& sets)) {
-  CampaignFile file = LoadCampaignFile(o.file);
-  if (o.runs) file.runs = *o.runs;
-  config::ThrowIfAny(o.file + " (with --runs)", file.Validate());
-  const std::vector<PlannedRun> plan = PlanRuns(file, o.sets);
-  for (const PlannedRun& r : plan) {  // every run's configuration before anything runs
+namespace {
+
+// A campaign ready to run: its file, its plan, its folder.
+struct Prepared {
+  CampaignFile file;
+  std::vector<PlannedRun> plan;
+  fs::path out;
+};
+
+// The options a later `collect` or `status` needs, kept in the folder.
+void WriteInvocation(const CampaignOptions& o, const CampaignFile& file, const fs::path& out) {
+  nlohmann::json j;
+  j["file"] = fs::absolute(o.file).lexically_normal().string();
+  j["runs"] = file.runs;
+  j["sets"] = o.sets;
+  WriteAtomically(out / "invocation.json", j.dump(2) + "\n");
+}
+
+CampaignOptions ReadInvocation(const fs::path& dir) {
+  const fs::path path = dir / "invocation.json";
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("file") || !j.contains("runs") || !j.contains("sets")) {
+    throw config::ConfigError({dir.string() + ": not a heli-hil campaign folder (no readable invocation.json)"});
+  }
+  CampaignOptions o;
+  o.file = j["file"].get<std::string>();
+  o.runs = j["runs"].get<int>();
+  o.sets = j["sets"].get<std::vector<std::string>>();
+  o.out = dir.string();
+  return o;
+}
+
+Prepared Prepare(const CampaignOptions& o, ValidateFn validate) {
+  Prepared c;
+  c.file = LoadCampaignFile(o.file);
+  if (o.runs) c.file.runs = *o.runs;
+  config::ThrowIfAny(o.file + " (with --runs)", c.file.Validate());
+  if (o.task && (*o.task < 0 || *o.task >= c.file.runs)) {
+    throw config::ConfigError({"--task " + std::to_string(*o.task) + ": not a run of this campaign (0.." +
+                               std::to_string(c.file.runs - 1) + ")"});
+  }
+  c.plan = PlanRuns(c.file, o.sets);
+  for (const PlannedRun& r : c.plan) {  // every run's configuration before anything runs
+    if (o.task && r.index != *o.task) continue;
     try {
-      validate(file.scenario, r.sets);
+      validate(c.file.scenario, r.sets);
     } catch (const config::ConfigError& e) {
       std::vector<std::string> problems;
       for (const std::string& p : e.problems()) problems.push_back(o.file + ": " + RunFolderName(r.index) + ": " + p);
       throw config::ConfigError(problems);
     }
   }
-  const fs::path out =
-      o.out.empty() ? fs::path("runs") / fs::path(o.file).stem() : hil::OutputFolder(o.out);
-  PrepareFolder(out, PlanText(file.scenario, plan));
-  std::vector<RunJob> jobs;
-  for (const PlannedRun& r : plan) {
-    const fs::path dir = out / RunFolderName(r.index);
-    if (ReadRunMetrics(dir)) continue;  // done in an earlier pass
-    fs::remove_all(dir);
-    fs::remove(dir.string() + ".exit");
-    RunJob job{file.scenario, {"--seed", std::to_string(r.seed)}, dir};
-    for (const std::string& s : r.sets) job.args.insert(job.args.end(), {"--set", s});
-    jobs.push_back(std::move(job));
+  c.out = o.out.empty() ? fs::path("runs") / fs::path(o.file).stem() : hil::OutputFolder(o.out);
+  PrepareFolder(c.out, PlanText(c.file.scenario, c.plan));
+  if (!o.task && !o.collect) WriteInvocation(o, c.file, c.out);  // the tasks and the collector read it
+  return c;
+}
+
+// The runs without metrics: never run, failed before writing them, or killed mid-way.
+std::vector<const PlannedRun*> Missing(const Prepared& c) {
+  std::vector<const PlannedRun*> missing;
+  for (const PlannedRun& r : c.plan) {
+    if (!ReadRunMetrics(c.out / RunFolderName(r.index))) missing.push_back(&r);
   }
-  const int parallel = JobsOrCores(o.jobs);
-  std::printf("%zu of %d runs to do, %d at a time, in %s\n", jobs.size(), file.runs, parallel, out.c_str());
+  return missing;
+}
+
+RunJob JobFor(const Prepared& c, const PlannedRun& r) {
+  const fs::path dir = c.out / RunFolderName(r.index);
+  fs::remove_all(dir);
+  fs::remove(dir.string() + ".exit");
+  RunJob job{c.file.scenario, {"--seed", std::to_string(r.seed)}, dir};
+  for (const std::string& s : r.sets) job.args.insert(job.args.end(), {"--set", s});
+  return job;
+}
+
+void RunHere(const Prepared& c, const std::string& self, const std::vector<const PlannedRun*>& runs, int parallel) {
+  std::vector<RunJob> jobs;
+  for (const PlannedRun* r : runs) jobs.push_back(JobFor(c, *r));
   RunLocally(self, jobs, parallel, [](const RunJob& j) {
     WriteAtomically(j.dir.string() + ".exit", std::to_string(j.exit_code) + "\n");
     std::printf("%s: %s\n", j.dir.filename().c_str(), DescribeExit(j.exit_code));
   });
-  const bool all_measured = WriteSummary(out, plan);
-  WriteStatistics(out, plan, hil::LoadRunConfig(file.scenario, plan.front().sets).criteria);
-  std::printf("per run: %s\nper metric: %s\n", (out / "summary.csv").c_str(), (out / "statistics.csv").c_str());
+}
+
+int Collect(const Prepared& c) {
+  const bool all_measured = WriteSummary(c.out, c.plan);
+  WriteStatistics(c.out, c.plan, hil::LoadRunConfig(c.file.scenario, c.plan.front().sets).criteria);
+  std::printf("per run: %s\nper metric: %s\n", (c.out / "summary.csv").c_str(), (c.out / "statistics.csv").c_str());
   if (!all_measured) return 4;
-  for (const PlannedRun& r : plan) {
-    if (!(*ReadRunMetrics(out / RunFolderName(r.index)))["pass"].get<bool>()) return 1;
+  for (const PlannedRun& r : c.plan) {
+    if (!(*ReadRunMetrics(c.out / RunFolderName(r.index)))["pass"].get<bool>()) return 1;
+  }
+  return 0;
+}
+
+// A word for a POSIX shell: single-quoted.
+std::string ShellWord(const std::string& s) {
+  std::string out = "'";
+  for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
+// Slurm's array spec of the indices (ascending): runs of consecutive ones as ranges.
+std::string ArraySpec(const std::vector<const PlannedRun*>& runs) {
+  std::string spec;
+  for (size_t i = 0; i < runs.size();) {
+    size_t j = i;
+    while (j + 1 < runs.size() && runs[j + 1]->index == runs[j]->index + 1) ++j;
+    if (!spec.empty()) spec += ",";
+    spec += std::to_string(runs[i]->index);
+    if (j > i) spec += "-" + std::to_string(runs[j]->index);
+    i = j + 1;
+  }
+  return spec;
+}
+
+// Runs `command`, its output returned; runtime_error naming it when it fails.
+std::string Capture(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot run: " + command);
+  std::string output;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  if (status != 0) throw std::runtime_error(command + " failed: " + output);
+  return output;
+}
+
+void WriteScript(const fs::path& path, const std::string& command) {
+  WriteAtomically(path, "#!/bin/sh\n" + command + "\n");
+  fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+}
+
+// Slurm refuses array indices from its MaxArraySize (1001 unless the cluster raises it).
+constexpr long kMaxArrayIndex = 1000;
+
+int Submit(const Prepared& c, const CampaignOptions& o, const std::string& self,
+           const std::vector<const PlannedRun*>& runs) {
+  if (!runs.empty() && runs.back()->index > kMaxArrayIndex) {
+    throw config::ConfigError({"--backend slurm: runs beyond index " + std::to_string(kMaxArrayIndex) +
+                               " need Slurm's MaxArraySize raised (several runs a task are not written yet)"});
+  }
+  const fs::path slurm = c.out / "slurm";
+  fs::create_directories(slurm);
+  const std::string out = ShellWord(fs::absolute(c.out).string());
+  std::string task = "exec " + ShellWord(self) + " campaign " + ShellWord(fs::absolute(o.file).string()) + " --out " +
+                     out + " --runs " + std::to_string(c.file.runs) + " --task \"$SLURM_ARRAY_TASK_ID\"";
+  for (const std::string& s : o.sets) task += " --set " + ShellWord(s);
+  WriteScript(slurm / "task.sh", task);
+  WriteScript(slurm / "collect.sh", "exec " + ShellWord(self) + " campaign collect " + out);
+  std::string options;
+  for (const std::string& s : o.slurm_options) options += " " + ShellWord(s);
+  std::string array_id;
+  if (!runs.empty()) {
+    array_id = Capture("sbatch --parsable --job-name=heli-campaign --cpus-per-task=1 --array=" + ArraySpec(runs) +
+                       " --output=" + ShellWord((fs::absolute(slurm) / "task_%a.out").string()) + options + " " +
+                       ShellWord((fs::absolute(slurm) / "task.sh").string()));
+    array_id = array_id.substr(0, array_id.find_first_of(";\n"));
+  }
+  const std::string after = array_id.empty() ? "" : " --dependency=afterany:" + array_id;
+  std::string collect_id = Capture("sbatch --parsable --job-name=heli-campaign-collect --cpus-per-task=1" + after +
+                                   " --output=" + ShellWord((fs::absolute(slurm) / "collect.out").string()) + options +
+                                   " " + ShellWord((fs::absolute(slurm) / "collect.sh").string()));
+  collect_id = collect_id.substr(0, collect_id.find_first_of(";\n"));
+  const std::string jobs = (array_id.empty() ? "" : "array " + array_id + "\n") + "collect " + collect_id + "\n";
+  WriteAtomically(slurm / "jobs.txt", jobs);
+  std::printf("submitted %zu runs as job array %s, collected by job %s once it ends: heli-hil campaign status %s\n",
+              runs.size(), array_id.empty() ? "(none)" : array_id.c_str(), collect_id.c_str(), c.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int CampaignCommand(const CampaignOptions& o, const std::string& self, ValidateFn validate) {
+  if (o.backend != "local" && o.backend != "slurm") {
+    throw config::ConfigError({"--backend " + o.backend + ": expected local or slurm"});
+  }
+  const Prepared c = Prepare(o, validate);
+  if (o.collect) return Collect(c);
+  if (o.task) {
+    const PlannedRun& r = c.plan[static_cast<size_t>(*o.task)];
+    if (ReadRunMetrics(c.out / RunFolderName(r.index))) return 0;  // done already: not run twice
+    RunHere(c, self, {&r}, 1);
+    return *ReadExitCode(c.out / (RunFolderName(r.index) + ".exit"));
+  }
+  const std::vector<const PlannedRun*> missing = Missing(c);
+  if (o.backend == "slurm") return Submit(c, o, self, missing);
+  const int parallel = JobsOrCores(o.jobs);
+  std::printf("%zu of %d runs to do, %d at a time, in %s\n", missing.size(), c.file.runs, parallel, c.out.c_str());
+  RunHere(c, self, missing, parallel);
+  return Collect(c);
+}
+
+int CampaignCollectCommand(const std::string& dir, ValidateFn validate) {
+  CampaignOptions o = ReadInvocation(dir);
+  o.collect = true;
+  return CampaignCommand(o, "", validate);
+}
+
+int CampaignStatusCommand(const std::string& dir) {
+  const CampaignOptions o = ReadInvocation(dir);
+  CampaignFile file = LoadCampaignFile(o.file);
+  file.runs = *o.runs;
+  int done = 0, failed = 0, waiting = 0;
+  for (long i = 0; i < file.runs; ++i) {
+    const fs::path run = fs::path(dir) / RunFolderName(i);
+    if (ReadRunMetrics(run)) ++done;
+    else if (fs::exists(run.string() + ".exit")) ++failed;
+    else ++waiting;
+  }
+  std::printf("%s: %d runs: %d done, %d failed (no metrics: see run_NNNN.log), %d not yet run\n", dir.c_str(),
+              file.runs, done, failed, waiting);
+  std::ifstream jobs(fs::path(dir) / "slurm" / "jobs.txt");
+  std::string what, id, ids;
+  while (jobs >> what >> id) ids += (ids.empty() ? "" : ",") + id;
+  if (!ids.empty()) {
+    std::string queued;
+    try {
+      queued = Capture("squeue -h -j " + ids + " -o '%i %T %R'");
+    } catch (const std::runtime_error&) {
+      queued = "";  // squeue forgets ended jobs: nothing queued
+    }
+    std::printf("slurm jobs %s: %s\n", ids.c_str(), queued.empty() ? "none queued or running" : "");
+    if (!queued.empty()) std::printf("%s", queued.c_str());
   }
   return 0;
 }

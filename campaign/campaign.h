@@ -26,7 +26,7 @@ struct CampaignFile {
 };
 
 /// Reads and validates `path` (ConfigError naming it and each bad key); the scenario's path
-/// made relative to where the program runs.
+/// made absolute (it is written relative to the campaign file).
 CampaignFile LoadCampaignFile(const std::string& path);
 
 /// One run of a campaign: what is drawn for it and how it is started.
@@ -48,14 +48,28 @@ struct CampaignOptions {
   std::string out;                ///< campaign folder (default: runs/<campaign name>)
   std::optional<int> runs;        ///< instead of the file's
   std::vector<std::string> sets;  ///< overrides for every run, after the file's
-  int jobs{0};                    ///< runs at once (0: one per core)
+  int jobs{0};                    ///< local: runs at once (0: one per core)
+  std::string backend{"local"};   ///< local: processes here; slurm: a job array through sbatch
+  std::vector<std::string> slurm_options;  ///< passed to sbatch as they are (--partition=..., --time=...)
+  std::optional<long> task;       ///< run only this run (a Slurm array task)
+  bool collect{false};            ///< run nothing: tabulate what the runs left
 };
+
+using ValidateFn = void (*)(const std::string& scenario, const std::vector<std::string>& sets);
 
 /// The command. Every run's configuration is loaded first (`validate`, as `run` would): bad
 /// input stops the campaign before anything runs. In an existing folder of the same campaign
-/// only the runs without metrics run again. Writes DIR/summary.csv and DIR/statistics.csv.
-/// Returns 0 when every run passed, 1 when one failed a criterion, 4 when one has no metrics.
-int CampaignCommand(const CampaignOptions& options, const std::string& self,
-                    void (*validate)(const std::string& scenario, const std::vector<std::string>& sets));
+/// only the runs without metrics run again. Local: runs them, then writes DIR/summary.csv and
+/// DIR/statistics.csv; returns 0 when every run passed, 1 when one failed a criterion, 4 when
+/// one has no metrics. Slurm: submits them as one job array and a job that collects once it
+/// has ended; returns 0 once submitted.
+int CampaignCommand(const CampaignOptions& options, const std::string& self, ValidateFn validate);
+
+/// `heli-hil campaign status DIR`: how many runs are done, failed and still to run, from the
+/// folders, and the Slurm jobs still queued or running (squeue). Returns 0.
+int CampaignStatusCommand(const std::string& dir);
+
+/// `heli-hil campaign collect DIR`: the tables of the campaign in DIR from what its runs left.
+int CampaignCollectCommand(const std::string& dir, ValidateFn validate);
 
 }  // namespace heli::campaign

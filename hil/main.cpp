@@ -285,12 +285,23 @@ int main(int argc, char** argv) {
   heli::campaign::CampaignOptions campaign;
   CLI::App* campaign_cmd = app.add_subcommand(
       "campaign", "run a campaign file: a scenario with its parameters dispersed, resumable; pass rates with intervals");
-  campaign_cmd->add_option("file", campaign.file, "campaign file (YAML, campaigns/*.yaml)")->required();
+  campaign_cmd->add_option("file", campaign.file, "campaign file (YAML, campaigns/*.yaml)");
   campaign_cmd->add_option("--out", campaign.out, "campaign folder (default: runs/<campaign name>); the same "
                                                   "command on it again runs only the runs without metrics");
   campaign_cmd->add_option("--runs", campaign.runs, "number of runs (instead of the file's)")->check(CLI::Range(1, 1000000));
   campaign_cmd->add_option("--set", campaign.sets, "override a parameter for every run: path=value");
-  campaign_cmd->add_option("--jobs", campaign.jobs, "runs at once (default: one per core)")->check(CLI::Range(1, 256));
+  campaign_cmd->add_option("--jobs", campaign.jobs, "local: runs at once (default: one per core)")->check(CLI::Range(1, 256));
+  campaign_cmd->add_option("--backend", campaign.backend, "local (processes here) or slurm (a job array, sbatch)")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  campaign_cmd->add_option("--slurm-option", campaign.slurm_options,
+                           "an sbatch option for every job, as it is (--partition=P, --time=10, --account=A)");
+  campaign_cmd->add_option("--task", campaign.task, "run only this run (what a Slurm array task does)")
+      ->group("");  // internal
+  std::string campaign_dir;
+  CLI::App* campaign_status_cmd = campaign_cmd->add_subcommand("status", "how far a campaign folder is: done, failed, to run; its Slurm jobs");
+  campaign_status_cmd->add_option("dir", campaign_dir, "campaign folder")->required();
+  CLI::App* campaign_collect_cmd = campaign_cmd->add_subcommand("collect", "a campaign folder's tables from what its runs left");
+  campaign_collect_cmd->add_option("dir", campaign_dir, "campaign folder")->required();
   heli::campaign::MonteCarloOptions montecarlo;
   CLI::App* montecarlo_cmd =
       app.add_subcommand("montecarlo", "run a scenario with N seeds in parallel; mean, 95th percentile and worst per metric");
@@ -379,7 +390,14 @@ int main(int argc, char** argv) {
     if (linearize_cmd->parsed()) return heli::hil::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::hil::TrimSweepCommand(plant_options);
     if (render_cmd->parsed()) return heli::hil::RenderCommand(render);
-    if (campaign_cmd->parsed()) return heli::campaign::CampaignCommand(campaign, SelfExecutable(argv[0]), ValidateVariant);
+    if (campaign_status_cmd->parsed()) return heli::campaign::CampaignStatusCommand(campaign_dir);
+    if (campaign_collect_cmd->parsed()) return heli::campaign::CampaignCollectCommand(campaign_dir, ValidateVariant);
+    if (campaign_cmd->parsed()) {
+      if (campaign.file.empty()) {
+        throw heli::config::ConfigError({"heli-hil campaign: a campaign file (or: status DIR, collect DIR)"});
+      }
+      return heli::campaign::CampaignCommand(campaign, SelfExecutable(argv[0]), ValidateVariant);
+    }
     if (montecarlo_cmd->parsed()) {
       return heli::campaign::MonteCarloCommand(montecarlo, SelfExecutable(argv[0]), ValidateVariant);
     }

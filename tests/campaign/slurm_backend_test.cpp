@@ -1,0 +1,130 @@
+// heli-hil campaign --backend slurm on a real one-node Slurm cluster (Debian's slurm-wlm and
+// munge, started by campaign/slurm/one-node-cluster.sh for this suite): the same summary as the
+// local backend, and a task cancelled mid-run (scancel) is the only run the same command
+// submits again. Skipped only where Slurm is not installed or the tests do not run as root.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "../hil/cli_support.h"
+
+namespace heli::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using namespace heli::hil::testing;
+
+CliResult Shell(const std::string& command) {
+  CliResult result;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (!pipe) return result;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+// Waits up to `seconds` for `done`; whether it came.
+template <class F>
+bool WaitFor(F done, int seconds) {
+  for (int i = 0; i < 10 * seconds; ++i) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return done();
+}
+
+class SlurmBackendTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (Shell("command -v sbatch slurmctld slurmd munged").exit_code != 0) {
+      skip_reason_ = "slurm-wlm or munge is not installed";
+      return;
+    }
+    if (geteuid() != 0) {
+      skip_reason_ = "a one-node cluster's slurmd runs as root";
+      return;
+    }
+    cluster_ = TempDir("slurm_cluster");
+    const CliResult started =
+        Shell(std::string(HELI_SOURCE_DIR) + "/campaign/slurm/one-node-cluster.sh start " + cluster_.string());
+    if (started.exit_code != 0) {
+      setup_error_ = started.output;
+      return;
+    }
+    setenv("SLURM_CONF", (cluster_ / "slurm.conf").c_str(), 1);
+  }
+  static void TearDownTestSuite() {
+    if (cluster_.empty()) return;
+    Shell(std::string(HELI_SOURCE_DIR) + "/campaign/slurm/one-node-cluster.sh stop " + cluster_.string());
+  }
+  void SetUp() override {
+    if (!skip_reason_.empty()) GTEST_SKIP() << skip_reason_;
+    ASSERT_TRUE(setup_error_.empty()) << "the one-node cluster did not start:\n" << setup_error_;
+    dir_ = TempDir("slurm_campaign");
+    WriteText(dir_ / "hover.yaml",
+              ShortScenario(3.0, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.91}\n"));
+    WriteText(dir_ / "dispersed.yaml",
+              "scenario: hover.yaml\nruns: 3\nseed: 8\ndispersions:\n"
+              "  - {key: plant.environment.turbulence.w20_kt, uniform: {low: 0, high: 10}}\n"
+              "  - {key: initial.heading_deg, uniform: {low: -45, high: 45}}\n");
+  }
+  CliResult Campaign(const fs::path& out, const std::string& extra) const {
+    return RunCli("campaign " + (dir_ / "dispersed.yaml").string() + " --out " + out.string() + " " + extra);
+  }
+  // Until the campaign's collecting job has written its tables (and ended).
+  static bool Collected(const fs::path& out) {
+    return WaitFor([&] { return fs::exists(out / "summary.csv") && fs::exists(out / "statistics.csv"); }, 180) &&
+           WaitFor([&] { return Shell("squeue -h -n heli-campaign,heli-campaign-collect").output.empty(); }, 60);
+  }
+
+  static inline fs::path cluster_;
+  static inline std::string skip_reason_, setup_error_;
+  fs::path dir_;
+};
+
+TEST_F(SlurmBackendTest, AJobArrayGivesTheLocalSummaryAndACancelledTaskIsTheOnlyOneSubmittedAgain) {
+  const CliResult local = Campaign(dir_ / "local", "--jobs 2");
+  ASSERT_EQ(local.exit_code, 0) << local.output;
+  const std::string summary = ReadText(dir_ / "local" / "summary.csv");
+
+  // A job array and a job that collects once it ends.
+  const CliResult submitted = Campaign(dir_ / "slurm", "--backend slurm");
+  ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
+  EXPECT_THAT(submitted.output, HasSubstr("submitted 3 runs as job array"));
+  ASSERT_TRUE(Collected(dir_ / "slurm")) << Shell("squeue; cat " + (dir_ / "slurm/slurm/*.out").string()).output;
+  EXPECT_EQ(ReadText(dir_ / "slurm" / "summary.csv"), summary);
+  EXPECT_THAT(RunCli("campaign status " + (dir_ / "slurm").string()).output, HasSubstr("3 done, 0 failed"));
+
+  // WHEN a task is cancelled while its run flies (runs of 120 s: seconds of wall time), then the same command
+  const fs::path cancelled = dir_ / "cancelled";
+  const CliResult long_runs = Campaign(cancelled, "--backend slurm --set duration_s=120");
+  ASSERT_EQ(long_runs.exit_code, 0) << long_runs.output;
+  std::string array;
+  std::istringstream(ReadText(cancelled / "slurm" / "jobs.txt")) >> array >> array;
+  ASSERT_TRUE(WaitFor([&] { return fs::exists(cancelled / "run_0000.log"); }, 60));
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // under way
+  ASSERT_EQ(Shell("scancel " + array + "_0").exit_code, 0);
+  ASSERT_TRUE(Collected(cancelled));
+  EXPECT_THAT(RunCli("campaign status " + cancelled.string()).output, HasSubstr("2 done"));
+  const auto kept = fs::last_write_time(cancelled / "run_0001" / "metrics.json");
+  const CliResult again = Campaign(cancelled, "--backend slurm --set duration_s=120");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  // THEN only the cancelled run is submitted; every run then has its metrics once
+  EXPECT_THAT(again.output, HasSubstr("submitted 1 runs"));
+  fs::remove(cancelled / "summary.csv");
+  ASSERT_TRUE(Collected(cancelled));
+  EXPECT_THAT(RunCli("campaign status " + cancelled.string()).output, HasSubstr("3 done, 0 failed"));
+  EXPECT_EQ(fs::last_write_time(cancelled / "run_0001" / "metrics.json"), kept);
+}
+
+}  // namespace
+}  // namespace heli::campaign
