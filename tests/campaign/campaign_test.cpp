@@ -6,7 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <thread>
 
 #include "../hil/cli_support.h"
 
@@ -75,6 +78,32 @@ TEST_F(CampaignTest, OneWorkerOrTwoGiveTheSameSummaryAndAResumeRunsOnlyWhatIsMis
   EXPECT_THAT(resumed.output, Not(HasSubstr("run_0000:")));
   EXPECT_EQ(fs::last_write_time(two_dir / "run_0000" / "metrics.json"), kept);
   EXPECT_EQ(ReadText(two_dir / "summary.csv"), summary);
+}
+
+TEST_F(CampaignTest, AWorkerKilledMidRunIsTheOnlyRunTheSameCommandRunsAgain) {
+  // GIVEN runs of 60 s (seconds of wall time), one at a time
+  const fs::path out = dir_ / "killed";
+  const std::string command = "campaign " + (dir_ / "dispersed.yaml").string() + " --out " + out.string() +
+                              " --jobs 1 --set duration_s=60";
+  CliResult first;
+  std::thread campaign([&] { first = RunCli(command); });
+  // WHEN the first run's process is killed while it flies
+  for (int i = 0; i < 600 && !fs::exists(out / "run_0000.log"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const std::string kill = "pkill -9 -f -- '--out " + (out / "run_0000").string() + "( |$)'";
+  EXPECT_EQ(std::system(kill.c_str()), 0);
+  campaign.join();
+  EXPECT_EQ(first.exit_code, 4) << first.output;  // a run without metrics
+  EXPECT_THAT(first.output, HasSubstr("run_0000: error"));
+  const auto kept = fs::last_write_time(out / "run_0001" / "metrics.json");
+  // THEN the same command runs that one again, and only it
+  const CliResult again = RunCli(command);
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("1 of 3 runs to do"));
+  EXPECT_EQ(fs::last_write_time(out / "run_0001" / "metrics.json"), kept);
+  EXPECT_THAT(RunCli("campaign status " + out.string()).output, HasSubstr("3 done, 0 failed"));
 }
 
 TEST_F(CampaignTest, AnotherCampaignInTheSameFolderIsRefused) {
