@@ -21,17 +21,6 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using namespace heli::hil::testing;
 
-CliResult Shell(const std::string& command) {
-  CliResult result;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
 // Waits up to `seconds` for `done`; whether it came.
 template <class F>
 bool WaitFor(F done, int seconds) {
@@ -45,7 +34,7 @@ bool WaitFor(F done, int seconds) {
 class SlurmBackendTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (Shell("command -v sbatch slurmctld slurmd munged").exit_code != 0) {
+    if (RunShell("command -v sbatch slurmctld slurmd munged").exit_code != 0) {
       skip_reason_ = "slurm-wlm or munge is not installed";
       return;
     }
@@ -54,8 +43,12 @@ class SlurmBackendTest : public ::testing::Test {
       return;
     }
     cluster_ = TempDir("slurm_cluster");
+    // Ports of this test process's own: two test runs on one machine start two clusters.
+    const long base = 6900 + 2 * (static_cast<long>(::getpid()) % 500);
+    setenv("HELI_SLURMCTLD_PORT", std::to_string(base).c_str(), 1);
+    setenv("HELI_SLURMD_PORT", std::to_string(base + 1).c_str(), 1);
     const CliResult started =
-        Shell(std::string(HELI_SOURCE_DIR) + "/campaign/slurm/one-node-cluster.sh start " + cluster_.string());
+        RunShell(std::string(HELI_SOURCE_DIR) + "/campaign/slurm/one-node-cluster.sh start " + cluster_.string());
     if (started.exit_code != 0) {
       setup_error_ = started.output;
       return;
@@ -64,7 +57,7 @@ class SlurmBackendTest : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     if (cluster_.empty()) return;
-    Shell(std::string(HELI_SOURCE_DIR) + "/campaign/slurm/one-node-cluster.sh stop " + cluster_.string());
+    RunShell(std::string(HELI_SOURCE_DIR) + "/campaign/slurm/one-node-cluster.sh stop " + cluster_.string());
   }
   void SetUp() override {
     if (!skip_reason_.empty()) GTEST_SKIP() << skip_reason_;
@@ -83,7 +76,7 @@ class SlurmBackendTest : public ::testing::Test {
   // Until the campaign's collecting job has written its tables (and ended).
   static bool Collected(const fs::path& out) {
     return WaitFor([&] { return fs::exists(out / "summary.csv") && fs::exists(out / "statistics.csv"); }, 180) &&
-           WaitFor([&] { return Shell("squeue -h -n heli-campaign,heli-campaign-collect").output.empty(); }, 60);
+           WaitFor([&] { return RunShell("squeue -h -n heli-campaign,heli-campaign-collect").output.empty(); }, 60);
   }
 
   static inline fs::path cluster_;
@@ -100,7 +93,7 @@ TEST_F(SlurmBackendTest, AJobArrayGivesTheLocalSummaryAndACancelledTaskIsTheOnly
   const CliResult submitted = Campaign(dir_ / "slurm", "--backend slurm");
   ASSERT_EQ(submitted.exit_code, 0) << submitted.output;
   EXPECT_THAT(submitted.output, HasSubstr("submitted 3 runs as job array"));
-  ASSERT_TRUE(Collected(dir_ / "slurm")) << Shell("squeue; cat " + (dir_ / "slurm/slurm/*.out").string()).output;
+  ASSERT_TRUE(Collected(dir_ / "slurm")) << RunShell("squeue; cat " + (dir_ / "slurm/slurm/*.out").string()).output;
   EXPECT_EQ(ReadText(dir_ / "slurm" / "summary.csv"), summary);
   EXPECT_THAT(RunCli("campaign status " + (dir_ / "slurm").string()).output, HasSubstr("3 done, 0 failed"));
 
@@ -112,7 +105,7 @@ TEST_F(SlurmBackendTest, AJobArrayGivesTheLocalSummaryAndACancelledTaskIsTheOnly
   std::istringstream(ReadText(cancelled / "slurm" / "jobs.txt")) >> array >> array;
   ASSERT_TRUE(WaitFor([&] { return fs::exists(cancelled / "run_0000.log"); }, 60));
   std::this_thread::sleep_for(std::chrono::seconds(1));  // under way
-  ASSERT_EQ(Shell("scancel " + array + "_0").exit_code, 0);
+  ASSERT_EQ(RunShell("scancel " + array + "_0").exit_code, 0);
   ASSERT_TRUE(Collected(cancelled));
   EXPECT_THAT(RunCli("campaign status " + cancelled.string()).output, HasSubstr("2 done"));
   const auto kept = fs::last_write_time(cancelled / "run_0001" / "metrics.json");

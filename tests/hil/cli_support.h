@@ -17,9 +17,9 @@ struct CliResult {
   std::string output;  ///< stdout and stderr together
 };
 
-/// Runs `heli-hil ARGS` from the source tree, capturing its output.
-inline CliResult RunCli(const std::string& args) {
-  const std::string command = std::string(HELI_CLI) + " " + args + " 2>&1";
+/// Runs a shell command, capturing its output (stdout and stderr).
+inline CliResult RunShell(const std::string& shell_command) {
+  const std::string command = shell_command + " 2>&1";
   CliResult result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
@@ -29,6 +29,9 @@ inline CliResult RunCli(const std::string& args) {
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
 }
+
+/// Runs `heli-hil ARGS` from the source tree, capturing its output.
+inline CliResult RunCli(const std::string& args) { return RunShell(std::string(HELI_CLI) + " " + args); }
 
 /// A fresh temporary folder for one test.
 // Per process: two test runs on one machine (two checkouts, ctest -j) must not share folders.
