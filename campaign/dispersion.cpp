@@ -128,8 +128,8 @@ std::vector<DrawnValue> DrawRun(const std::vector<Dispersion>& dispersions, std:
       Rng speed_rng = stream(".speed_mps"), from_rng = stream(".from_deg");
       const double speed = Draw(d.wind->speed_mps, speed_rng);
       const double from = Draw(d.wind->from_deg, from_rng) * std::numbers::pi / 180.0;
-      text = "[" + config::ExactText(-speed * std::cos(from)) + ", " + config::ExactText(-speed * std::sin(from)) +
-             ", 0]";
+      text = std::string("[").append(config::ExactText(-speed * std::cos(from)));  // (GCC 12 warns of "[" + ...)
+      text.append(", ").append(config::ExactText(-speed * std::sin(from))).append(", 0]");
     }
     drawn.push_back({d.key, text});
   }
