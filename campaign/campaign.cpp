@@ -327,6 +327,7 @@ void RunHere(const Prepared& c, const std::string& self, const std::vector<const
   RunLocally(self, jobs, parallel, [](const RunJob& j) {
     WriteAtomically(j.dir.string() + ".exit", std::to_string(j.exit_code) + "\n");
     std::printf("%s: %s\n", j.dir.filename().c_str(), DescribeExit(j.exit_code));
+    std::fflush(stdout);  // progress, also where the output goes to a file
   });
 }
 

@@ -123,6 +123,7 @@ int SweepCommand(const SweepOptions& o, const std::string& self,
   try {
     RunLocally(self, variants, jobs, [](const RunJob& v) {
       std::printf("variant %s: %s\n", v.dir.filename().c_str(), DescribeExit(v.exit_code));
+      std::fflush(stdout);  // progress, also where the output goes to a file
     });
     all_measured = WriteSummary(partial / "summary.csv", axes, variants, sets);
   } catch (...) {
