@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "../hil/cli_support.h"
+#include "hil/run_config.h"
 
 namespace heli::campaign {
 namespace {
@@ -104,6 +105,21 @@ TEST_F(CampaignTest, AWorkerKilledMidRunIsTheOnlyRunTheSameCommandRunsAgain) {
   EXPECT_THAT(again.output, HasSubstr("1 of 3 runs to do"));
   EXPECT_EQ(fs::last_write_time(out / "run_0001" / "metrics.json"), kept);
   EXPECT_THAT(RunCli("campaign status " + out.string()).output, HasSubstr("3 done, 0 failed"));
+}
+
+TEST(CampaignFilesTest, EveryCampaignInTheRepositoryLoadsAndItsRunsConfigure) {
+  // campaigns/*.yaml: strict, valid, and the first runs' drawn values accepted by the scenario.
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(HELI_SOURCE_DIR) / "campaigns")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    CampaignFile file = LoadCampaignFile(entry.path().string());
+    file.runs = 5;
+    for (const PlannedRun& r : PlanRuns(file, {})) {
+      EXPECT_NO_THROW(hil::LoadRunConfig(file.scenario, r.sets)) << entry.path() << " " << RunFolderName(r.index);
+    }
+  }
+  EXPECT_GE(files, 2);
 }
 
 TEST_F(CampaignTest, AnotherCampaignInTheSameFolderIsRefused) {
