@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "campaign/campaign_report.h"
 #include "campaign/local_runs.h"
 #include "campaign/results.h"
 #include "campaign/statistics.h"
@@ -333,8 +334,11 @@ void RunHere(const Prepared& c, const std::string& self, const std::vector<const
 
 int Collect(const Prepared& c) {
   const bool all_measured = WriteSummary(c.out, c.plan);
-  WriteStatistics(c.out, c.plan, hil::LoadRunConfig(c.file.scenario, c.plan.front().sets).criteria);
-  std::printf("per run: %s\nper metric: %s\n", (c.out / "summary.csv").c_str(), (c.out / "statistics.csv").c_str());
+  const std::vector<hil::Criterion> criteria = hil::LoadRunConfig(c.file.scenario, c.plan.front().sets).criteria;
+  WriteStatistics(c.out, c.plan, criteria);
+  WriteCampaignReport(c.out, c.plan, criteria);
+  std::printf("per run: %s\nper metric: %s\nreport: %s\n", (c.out / "summary.csv").c_str(),
+              (c.out / "statistics.csv").c_str(), (c.out / "index.html").c_str());
   if (!all_measured) return 4;
   for (const PlannedRun& r : c.plan) {
     if (!(*ReadRunMetrics(c.out / RunFolderName(r.index)))["pass"].get<bool>()) return 1;

@@ -85,7 +85,11 @@ void DrawChart(cv::Mat& canvas, const cv::Rect& panel, const Chart& chart) {
     for (size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
       if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) points.emplace_back(px(s.x[k]), py(s.y[k]));
     }
-    if (points.size() > 1) cv::polylines(canvas, points, false, color, 2, cv::LINE_AA);
+    if (s.markers) {
+      for (const cv::Point& p : points) cv::circle(canvas, p, 3, color, cv::FILLED, cv::LINE_AA);
+    } else if (points.size() > 1) {
+      cv::polylines(canvas, points, false, color, 2, cv::LINE_AA);
+    }
   }
   DrawLegend(canvas, chart, area.x + area.width, panel.y + 15);
 }

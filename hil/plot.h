@@ -6,10 +6,11 @@
 
 namespace heli::hil {
 
-/// One line of a chart.
+/// One line of a chart (or, with `markers`, its points alone: a scatter).
 struct Series {
   std::string label;
   std::vector<double> x, y;
+  bool markers{false};
 };
 
 /// One panel: axes with ticks, labelled lines and a legend.

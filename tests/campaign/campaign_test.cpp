@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "../hil/cli_support.h"
+#include "campaign/campaign_report.h"
 #include "hil/run_config.h"
 
 namespace heli::campaign {
@@ -63,6 +64,14 @@ TEST_F(CampaignTest, OneWorkerOrTwoGiveTheSameSummaryAndAResumeRunsOnlyWhatIsMis
   EXPECT_THAT(ReadText(dir_ / "one" / "statistics.csv"),
               HasSubstr("hold_horizontal_error_max_m,3,0,"));
   EXPECT_THAT(ReadText(dir_ / "one" / "statistics.csv"), HasSubstr(",max 0.91,3,3,1,0.29240177382128"));
+  // The report: the figures the same bytes, the worst runs linked to their own reports.
+  for (const char* file : {"criteria.png", "sensitivity.png", "index.html"}) {
+    ASSERT_TRUE(fs::exists(dir_ / "one" / file)) << file;
+    EXPECT_EQ(ReadText(dir_ / "two" / file), ReadText(dir_ / "one" / file)) << file;
+  }
+  const std::string index = ReadText(dir_ / "one" / "index.html");
+  EXPECT_THAT(index, HasSubstr("3 of 3 runs passed every criterion: 1.000, 95 % interval [0.292, 1.000]"));
+  EXPECT_THAT(index, HasSubstr("<a href=\"run_0000/index.html\">"));
 
   // WHEN one run is lost (a worker killed mid-run leaves only its .partial) and another never
   // finished writing its exit code, and the same command runs again
@@ -105,6 +114,15 @@ TEST_F(CampaignTest, AWorkerKilledMidRunIsTheOnlyRunTheSameCommandRunsAgain) {
   EXPECT_THAT(again.output, HasSubstr("1 of 3 runs to do"));
   EXPECT_EQ(fs::last_write_time(out / "run_0001" / "metrics.json"), kept);
   EXPECT_THAT(RunCli("campaign status " + out.string()).output, HasSubstr("3 done, 0 failed"));
+}
+
+TEST(CampaignReportTest, AMarginIsTheShareOfTheBoundLeft) {
+  const hil::Criterion below{"m", 0.5, std::nullopt}, above{"m", std::nullopt, 4.0}, zero{"m", 0.0, std::nullopt};
+  EXPECT_DOUBLE_EQ(*RelativeMargin(below, 0.4), 0.2);
+  EXPECT_DOUBLE_EQ(*RelativeMargin(below, 0.6), -0.2);  // failed
+  EXPECT_DOUBLE_EQ(*RelativeMargin(above, 5.0), 0.25);
+  EXPECT_FALSE(RelativeMargin(zero, 0.0).has_value());   // no scale to share it by
+  EXPECT_FALSE(RelativeMargin(below, std::nan("")).has_value());
 }
 
 TEST(CampaignFilesTest, EveryCampaignInTheRepositoryLoadsAndItsRunsConfigure) {

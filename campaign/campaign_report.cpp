@@ -1,0 +1,187 @@
+#include "campaign/campaign_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "campaign/results.h"
+#include "campaign/statistics.h"
+#include "hil/metrics.h"
+#include "hil/plot.h"
+
+namespace heli::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+constexpr int kHistogramBins = 20;
+constexpr size_t kWorstRunsListed = 5;
+
+// Each run's value of `metric` (NaN where it has none).
+std::vector<double> Column(const std::vector<std::optional<nlohmann::json>>& metrics, const std::string& metric) {
+  std::vector<double> out;
+  for (const auto& m : metrics) {
+    const bool has = m && (*m)["metrics"].contains(metric) && (*m)["metrics"][metric].is_number();
+    const double v = has ? (*m)["metrics"][metric].get<double>() : kNone;
+    out.push_back(v < hil::kUnmeasured ? v : kNone);
+  }
+  return out;
+}
+
+std::vector<double> Finite(const std::vector<double>& x) {
+  std::vector<double> out;
+  for (const double v : x) {
+    if (std::isfinite(v)) out.push_back(v);
+  }
+  return out;
+}
+
+double BoundOf(const hil::Criterion& c) { return c.max ? *c.max : *c.min; }
+
+// A vertical line at `x` spanning [lo, hi].
+hil::Series Vertical(const std::string& label, double x, double lo, double hi) { return {label, {x, x}, {lo, hi}}; }
+
+// The histogram as a step outline, and the empirical CDF, each with the bound.
+std::vector<hil::Chart> CriterionCharts(const hil::Criterion& c, const std::vector<double>& values) {
+  const double bound = BoundOf(c);
+  const double lo = std::min(*std::min_element(values.begin(), values.end()), bound);
+  const double hi = std::max(*std::max_element(values.begin(), values.end()), bound);
+  const double width = hi > lo ? (hi - lo) / kHistogramBins : 1.0;
+  std::vector<int> counts(kHistogramBins, 0);
+  for (const double v : values) ++counts[std::min(kHistogramBins - 1, static_cast<int>((v - lo) / width))];
+  hil::Series outline{"runs", {}, {}};
+  for (int b = 0; b < kHistogramBins; ++b) {
+    outline.x.insert(outline.x.end(), {lo + b * width, lo + (b + 1) * width});
+    outline.y.insert(outline.y.end(), {static_cast<double>(counts[b]), static_cast<double>(counts[b])});
+  }
+  const double top = *std::max_element(counts.begin(), counts.end());
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  hil::Series cdf{"empirical CDF", {}, {}};
+  for (size_t i = 0; i < sorted.size(); ++i) {
+    cdf.x.insert(cdf.x.end(), {sorted[i], sorted[i]});
+    cdf.y.insert(cdf.y.end(), {static_cast<double>(i) / sorted.size(), static_cast<double>(i + 1) / sorted.size()});
+  }
+  const std::string bound_label = (c.max ? "max " : "min ") + config::ExactText(bound);
+  return {{c.metric, c.metric, "runs", {outline, Vertical(bound_label, bound, 0.0, top)}},
+          {c.metric, c.metric, "share of runs", {cdf, Vertical(bound_label, bound, 0.0, 1.0)}}};
+}
+
+// A drawn value as a number: itself, a wind's speed, or a choice's place among the values seen.
+double AsNumber(const std::string& text, std::vector<std::string>& seen) {
+  if (!text.empty() && text.front() == '[') {
+    double n = 0, e = 0;
+    std::sscanf(text.c_str(), "[%lf, %lf", &n, &e);
+    return std::hypot(n, e);
+  }
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() && *end == '\0') return v;
+  const auto it = std::find(seen.begin(), seen.end(), text);
+  if (it != seen.end()) return static_cast<double>(it - seen.begin());
+  seen.push_back(text);
+  return static_cast<double>(seen.size() - 1);
+}
+
+std::string Escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+  return out;
+}
+
+}  // namespace
+
+std::optional<double> RelativeMargin(const hil::Criterion& c, double value) {
+  const double bound = BoundOf(c);
+  if (!std::isfinite(value) || bound == 0.0) return std::nullopt;
+  return (c.max ? bound - value : value - bound) / std::abs(bound);
+}
+
+void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& plan,
+                         const std::vector<hil::Criterion>& criteria) {
+  std::vector<std::optional<nlohmann::json>> metrics;
+  for (const PlannedRun& r : plan) metrics.push_back(ReadRunMetrics(out / RunFolderName(r.index)));
+  // Each run's worst margin over the criteria it can be judged on.
+  std::vector<double> worst(plan.size(), kNone);
+  std::vector<hil::Chart> criterion_charts;
+  for (const hil::Criterion& c : criteria) {
+    const std::vector<double> column = Column(metrics, c.metric);
+    const std::vector<double> measured = Finite(column);
+    if (!measured.empty()) {
+      for (hil::Chart& chart : CriterionCharts(c, measured)) criterion_charts.push_back(std::move(chart));
+    }
+    for (size_t i = 0; i < plan.size(); ++i) {
+      const std::optional<double> m = RelativeMargin(c, column[i]);
+      if (m) worst[i] = std::isfinite(worst[i]) ? std::min(worst[i], *m) : *m;
+    }
+  }
+  if (!criterion_charts.empty()) hil::WritePng(criterion_charts, (out / "criteria.png").string(), 2, 520, 300);
+  std::vector<hil::Chart> sensitivity;
+  for (size_t d = 0; !plan.empty() && d < plan.front().drawn.size(); ++d) {
+    std::vector<std::string> seen;
+    hil::Series runs{"runs", {}, {}, true};
+    for (size_t i = 0; i < plan.size(); ++i) {
+      if (!std::isfinite(worst[i])) continue;
+      runs.x.push_back(AsNumber(plan[i].drawn[d].text, seen));
+      runs.y.push_back(worst[i]);
+    }
+    if (runs.x.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(runs.x.begin(), runs.x.end());
+    const std::string& key = plan.front().drawn[d].key;
+    const std::string x_label = key + (plan.front().drawn[d].text.front() == '[' ? " (speed)" : "");
+    sensitivity.push_back({key, x_label, "worst margin", {runs, {"failed below", {*lo, *hi}, {0.0, 0.0}}}});
+  }
+  if (!sensitivity.empty()) hil::WritePng(sensitivity, (out / "sensitivity.png").string(), 3, 420, 280);
+
+  // index.html: the verdicts, the figures, the worst runs.
+  long passed_all = 0, judged = static_cast<long>(plan.size());
+  for (const auto& m : metrics) passed_all += m && (*m)["pass"].get<bool>() ? 1 : 0;
+  std::ostringstream html;
+  html << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>campaign</title></head><body>\n";
+  html << "<h1>campaign: " << plan.size() << " runs</h1>\n";
+  if (judged > 0) {
+    const Interval ci = ClopperPearson(passed_all, judged);
+    char line[200];
+    std::snprintf(line, sizeof line, "<p>%ld of %ld runs passed every criterion: %.3f, 95 %% interval [%.3f, %.3f] "
+                                     "(Clopper-Pearson).</p>\n",
+                  passed_all, judged, static_cast<double>(passed_all) / judged, ci.low, ci.high);
+    html << line;
+  }
+  html << "<p>Per run: <a href=\"summary.csv\">summary.csv</a>; per metric: <a href=\"statistics.csv\">"
+          "statistics.csv</a>.</p>\n";
+  if (!criterion_charts.empty()) html << "<h2>Criteria</h2>\n<img src=\"criteria.png\" alt=\"criteria\">\n";
+  if (!sensitivity.empty()) {
+    html << "<h2>What drives the failures</h2>\n<p>Each run's worst margin to a criterion (a share of its bound; "
+            "below 0 it failed) against each drawn value.</p>\n<img src=\"sensitivity.png\" alt=\"sensitivity\">\n";
+  }
+  std::vector<size_t> order;
+  for (size_t i = 0; i < plan.size(); ++i) {
+    if (std::isfinite(worst[i])) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return worst[a] < worst[b]; });
+  html << "<h2>The worst runs</h2>\n<table>\n<tr><th>run</th><th>worst margin</th>";
+  if (!plan.empty()) {
+    for (const DrawnValue& d : plan.front().drawn) html << "<th>" << Escaped(d.key) << "</th>";
+  }
+  html << "</tr>\n";
+  for (size_t n = 0; n < std::min(order.size(), kWorstRunsListed); ++n) {
+    const PlannedRun& r = plan[order[n]];
+    const std::string name = RunFolderName(r.index);
+    char margin[32];
+    std::snprintf(margin, sizeof margin, "%+.3f", worst[order[n]]);
+    html << "<tr><td><a href=\"" << name << "/index.html\">" << name << "</a></td><td>" << margin << "</td>";
+    for (const DrawnValue& d : r.drawn) html << "<td>" << Escaped(d.text) << "</td>";
+    html << "</tr>\n";
+  }
+  html << "</table>\n</body></html>\n";
+  std::ofstream file(out / "index.html");
+  file << html.str();
+  if (!file) throw std::runtime_error((out / "index.html").string() + ": cannot write");
+}
+
+}  // namespace heli::campaign

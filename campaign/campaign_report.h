@@ -1,0 +1,23 @@
+#pragma once
+// A campaign's figures and its index.html: what a reviewer looks at first.
+#include <filesystem>
+#include <vector>
+
+#include "campaign/campaign.h"
+#include "hil/run_config.h"
+
+namespace heli::campaign {
+
+/// A run's margin to a criterion, as a share of its bound: (bound - value) / |bound| under a
+/// `max`, (value - bound) / |bound| over a `min`; below 0 it failed. None where the bound is 0
+/// (no scale to share it by) or the run did not measure the metric.
+std::optional<double> RelativeMargin(const hil::Criterion& c, double value);
+
+/// Writes into `out`: criteria.png (per criterion metric a histogram and the empirical CDF,
+/// each with the bound), sensitivity.png (per drawn value the worst criterion's margin of each
+/// run against it: what drives the failures) and index.html (the pass rates with their 95 %
+/// intervals, the figures, and the worst runs with links to their own reports).
+void WriteCampaignReport(const std::filesystem::path& out, const std::vector<PlannedRun>& plan,
+                         const std::vector<hil::Criterion>& criteria);
+
+}  // namespace heli::campaign
