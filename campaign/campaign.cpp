@@ -85,7 +85,7 @@ void PrepareFolder(const fs::path& out, const std::string& plan_text) {
 
 // summary.csv: one row per run: index, seed, every drawn value, exit code, verdict, every metric.
 // Returns whether every run has its metrics.
-bool WriteSummary(const fs::path& out, const std::vector<PlannedRun>& plan) {
+bool WriteSummary(const fs::path& out, const std::vector<PlannedRun>& plan, const RunMetrics& metrics) {
   std::ostringstream csv;
   csv << "run,seed";
   if (!plan.empty()) {
@@ -93,13 +93,12 @@ bool WriteSummary(const fs::path& out, const std::vector<PlannedRun>& plan) {
   }
   csv << MetricHeader() << "\n";
   bool all_measured = true;
-  for (const PlannedRun& r : plan) {
-    const fs::path dir = out / RunFolderName(r.index);
+  for (size_t i = 0; i < plan.size(); ++i) {
+    const PlannedRun& r = plan[i];
     csv << r.index << "," << r.seed;
     for (const DrawnValue& d : r.drawn) csv << "," << CsvField(d.text);
-    const std::optional<nlohmann::json> metrics = ReadRunMetrics(dir);
-    all_measured = all_measured && metrics.has_value();
-    csv << MetricCells(ReadExitCode(dir.string() + ".exit"), metrics) << "\n";
+    all_measured = all_measured && metrics[i].has_value();
+    csv << MetricCells(ReadExitCode(out / (RunFolderName(r.index) + ".exit")), metrics[i]) << "\n";
   }
   WriteAtomically(out / "summary.csv", csv.str());
   return all_measured;
@@ -150,8 +149,7 @@ std::string StatisticsLine(const MetricRow& m) {
 
 // statistics.csv: per metric the spread over the runs, and per criterion its pass rate with the
 // 95 % Clopper-Pearson interval. Prints the criteria's rows.
-void WriteStatistics(const fs::path& out, const std::vector<PlannedRun>& plan,
-                     const std::vector<hil::Criterion>& criteria) {
+void WriteStatistics(const fs::path& out, const RunMetrics& metrics, const std::vector<hil::Criterion>& criteria) {
   std::vector<MetricRow> rows;
   for (const std::string& m : hil::KnownMetrics()) {
     MetricRow row;
@@ -161,12 +159,9 @@ void WriteStatistics(const fs::path& out, const std::vector<PlannedRun>& plan,
     }
     rows.push_back(std::move(row));
   }
-  for (const PlannedRun& r : plan) {
-    const std::optional<nlohmann::json> metrics = ReadRunMetrics(out / RunFolderName(r.index));
+  for (const std::optional<nlohmann::json>& run : metrics) {
     for (MetricRow& row : rows) {
-      const bool has = metrics && (*metrics)["metrics"].contains(row.metric) &&
-                       (*metrics)["metrics"][row.metric].is_number();
-      const double v = has ? (*metrics)["metrics"][row.metric].get<double>() : hil::kUnmeasured;
+      const double v = MetricValue(run, row.metric).value_or(hil::kUnmeasured);
       if (v >= hil::kUnmeasured) {
         ++row.unmeasured;
         continue;
@@ -333,15 +328,17 @@ void RunHere(const Prepared& c, const std::string& self, const std::vector<const
 }
 
 int Collect(const Prepared& c) {
-  const bool all_measured = WriteSummary(c.out, c.plan);
+  RunMetrics metrics;  // read once, for every table
+  for (const PlannedRun& r : c.plan) metrics.push_back(ReadRunMetrics(c.out / RunFolderName(r.index)));
+  const bool all_measured = WriteSummary(c.out, c.plan, metrics);
   const std::vector<hil::Criterion> criteria = hil::LoadRunConfig(c.file.scenario, c.plan.front().sets).criteria;
-  WriteStatistics(c.out, c.plan, criteria);
-  WriteCampaignReport(c.out, c.plan, criteria);
+  WriteStatistics(c.out, metrics, criteria);
+  WriteCampaignReport(c.out, c.plan, metrics, criteria);
   std::printf("per run: %s\nper metric: %s\nreport: %s\n", (c.out / "summary.csv").c_str(),
               (c.out / "statistics.csv").c_str(), (c.out / "index.html").c_str());
   if (!all_measured) return 4;
-  for (const PlannedRun& r : c.plan) {
-    if (!(*ReadRunMetrics(c.out / RunFolderName(r.index)))["pass"].get<bool>()) return 1;
+  for (const std::optional<nlohmann::json>& run : metrics) {
+    if (!(*run)["pass"].get<bool>()) return 1;
   }
   return 0;
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -12,6 +11,8 @@
 #include "campaign/statistics.h"
 #include "hil/metrics.h"
 #include "hil/plot.h"
+#include "hil/report.h"
+#include "hil/telemetry.h"
 
 namespace heli::campaign {
 namespace {
@@ -23,11 +24,10 @@ constexpr int kHistogramBins = 20;
 constexpr size_t kWorstRunsListed = 5;
 
 // Each run's value of `metric` (NaN where it has none).
-std::vector<double> Column(const std::vector<std::optional<nlohmann::json>>& metrics, const std::string& metric) {
+std::vector<double> Column(const RunMetrics& metrics, const std::string& metric) {
   std::vector<double> out;
   for (const auto& m : metrics) {
-    const bool has = m && (*m)["metrics"].contains(metric) && (*m)["metrics"][metric].is_number();
-    const double v = has ? (*m)["metrics"][metric].get<double>() : kNone;
+    const double v = MetricValue(m, metric).value_or(kNone);
     out.push_back(v < hil::kUnmeasured ? v : kNone);
   }
   return out;
@@ -88,12 +88,6 @@ double AsNumber(const std::string& text, std::vector<std::string>& seen) {
   return static_cast<double>(seen.size() - 1);
 }
 
-std::string Escaped(const std::string& s) {
-  std::string out;
-  for (const char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return out;
-}
-
 }  // namespace
 
 std::optional<double> RelativeMargin(const hil::Criterion& c, double value) {
@@ -102,10 +96,8 @@ std::optional<double> RelativeMargin(const hil::Criterion& c, double value) {
   return (c.max ? bound - value : value - bound) / std::abs(bound);
 }
 
-void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& plan,
+void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& plan, const RunMetrics& metrics,
                          const std::vector<hil::Criterion>& criteria) {
-  std::vector<std::optional<nlohmann::json>> metrics;
-  for (const PlannedRun& r : plan) metrics.push_back(ReadRunMetrics(out / RunFolderName(r.index)));
   // Each run's worst margin over the criteria it can be judged on.
   std::vector<double> worst(plan.size(), kNone);
   std::vector<hil::Chart> criterion_charts;
@@ -166,7 +158,7 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return worst[a] < worst[b]; });
   html << "<h2>The worst runs</h2>\n<table>\n<tr><th>run</th><th>worst margin</th>";
   if (!plan.empty()) {
-    for (const DrawnValue& d : plan.front().drawn) html << "<th>" << Escaped(d.key) << "</th>";
+    for (const DrawnValue& d : plan.front().drawn) html << "<th>" << hil::Escaped(d.key) << "</th>";
   }
   html << "</tr>\n";
   for (size_t n = 0; n < std::min(order.size(), kWorstRunsListed); ++n) {
@@ -175,13 +167,11 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
     char margin[32];
     std::snprintf(margin, sizeof margin, "%+.3f", worst[order[n]]);
     html << "<tr><td><a href=\"" << name << "/index.html\">" << name << "</a></td><td>" << margin << "</td>";
-    for (const DrawnValue& d : r.drawn) html << "<td>" << Escaped(d.text) << "</td>";
+    for (const DrawnValue& d : r.drawn) html << "<td>" << hil::Escaped(d.text) << "</td>";
     html << "</tr>\n";
   }
   html << "</table>\n</body></html>\n";
-  std::ofstream file(out / "index.html");
-  file << html.str();
-  if (!file) throw std::runtime_error((out / "index.html").string() + ": cannot write");
+  hil::WriteTextFile(out / "index.html", html.str());
 }
 
 }  // namespace heli::campaign

@@ -24,6 +24,13 @@ std::optional<nlohmann::json> ReadRunMetrics(const std::filesystem::path& run_di
   return j;
 }
 
+std::optional<double> MetricValue(const std::optional<nlohmann::json>& metrics, const std::string& metric) {
+  if (!metrics || !(*metrics)["metrics"].contains(metric) || !(*metrics)["metrics"][metric].is_number()) {
+    return std::nullopt;
+  }
+  return (*metrics)["metrics"][metric].get<double>();
+}
+
 std::string MetricHeader() {
   std::string header = ",exit_code,pass";
   for (const std::string& m : hil::KnownMetrics()) header += "," + m;
@@ -38,9 +45,7 @@ std::string MetricCells(std::optional<int> exit_code, const std::optional<nlohma
   if (metrics) out << ((*metrics)["pass"].get<bool>() ? "1" : "0");
   for (const std::string& m : hil::KnownMetrics()) {
     out << ",";
-    if (metrics && (*metrics)["metrics"].contains(m) && (*metrics)["metrics"][m].is_number()) {
-      out << (*metrics)["metrics"][m].get<double>();
-    }
+    if (const std::optional<double> v = MetricValue(metrics, m)) out << *v;
   }
   return out.str();
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace heli::campaign {
 
@@ -14,6 +15,12 @@ std::string CsvField(std::string s);
 /// A run folder's metrics.json where it holds a verdict and its metrics; none where it is
 /// missing or unreadable (the run's cells are left empty, not the batch lost).
 std::optional<nlohmann::json> ReadRunMetrics(const std::filesystem::path& run_dir);
+
+/// A run's metrics read back, one per planned run (none where a run has none).
+using RunMetrics = std::vector<std::optional<nlohmann::json>>;
+
+/// `metric` in a run's metrics.json as written (kUnmeasured included); none where absent.
+std::optional<double> MetricValue(const std::optional<nlohmann::json>& metrics, const std::string& metric);
 
 /// The header cells after a run's own: ",exit_code,pass" and a column per known metric.
 std::string MetricHeader();

@@ -119,6 +119,8 @@ std::vector<Chart> EstimateErrors(const Telemetry& t) {
            {{"tracked", t["t_s"], t["features_tracked"]}, {"used", t["t_s"], t["features_used"]}}}};
 }
 
+}  // namespace
+
 std::string Escaped(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -129,6 +131,8 @@ std::string Escaped(const std::string& text) {
   }
   return out;
 }
+
+namespace {
 
 std::string Number(double v) {
   if (v >= kUnmeasured) return "not measured";

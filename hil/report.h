@@ -17,4 +17,7 @@ void WriteReport(const std::filesystem::path& run_dir);
 /// A run folder's metrics.json (std::runtime_error naming it when absent or malformed).
 nlohmann::json ReadMetricsJson(const std::filesystem::path& run_dir);
 
+/// `text` safe inside HTML: <, > and & escaped.
+std::string Escaped(const std::string& text);
+
 }  // namespace heli::hil
