@@ -25,7 +25,7 @@ using hil::WritePng;
 using hil::WriteTextFile;
 namespace {
 
-constexpr double kMaxSpeedKt = 120.0;  // the main-rotor model's validity (mu ~ 0.3)
+constexpr double kMaxSpeedKt = 140.0;  // the published data's last speed (mu 0.33, below the BO 105's 145 kt VNE)
 constexpr double kMpsPerKt = 1852.0 / 3600.0;
 
 // The flight condition of the options at `speed_kt`; the CG height for the ground effect out of
@@ -39,18 +39,27 @@ sim::FlightCondition Condition(const PlantToolOptions& o, double speed_kt) {
   return c;
 }
 
-sim::PlantParams LoadPlant(const PlantToolOptions& o) {
+}  // namespace
+
+sim::PlantParams LoadPlantFile(const std::vector<std::string>& sets) {
   const std::string path = (std::filesystem::path(DataDir()) / "sim/bo105.yaml").string();
   config::Document doc = config::Document::Load(path);
-  doc.SetAll(o.sets);
+  doc.SetAll(sets);
   sim::PlantParams params;
   config::Load(doc, params);
+  return params;
+}
+
+namespace {
+
+sim::PlantParams LoadPlant(const PlantToolOptions& o) {
+  sim::PlantParams params = LoadPlantFile(o.sets);
   if (o.mass_kg != 0) params.mass.mass = o.mass_kg;
   config::ThrowIfAny("--mass-kg", params.mass.Validate());
   params = sim::ReferredToCg(params);
   if (!(o.speed_kt >= 0 && o.speed_kt <= kMaxSpeedKt)) {
     // The rotor model (uniform inflow, linear lift, no stall or compressibility) holds to mu ~ 0.3.
-    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": expected 0..120 kt (level flight)"});
+    throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": expected 0..140 kt (level flight)"});
   }
   std::vector<std::string> flight = Condition(o, o.speed_kt).Validate();
   for (std::string& p : flight) p = "--climb-mps/--sideslip-deg: " + p;
@@ -122,7 +131,7 @@ int TrimCommand(const PlantToolOptions& o) {
 int TrimSweepCommand(const PlantToolOptions& o) {
   const sim::PlantParams params = LoadPlant(o);
   if (!(o.step_kt > 0) || o.to_kt < o.speed_kt || o.to_kt > kMaxSpeedKt) {
-    throw config::ConfigError({"--to-kt/--step-kt: expected speed_kt <= to_kt <= 120 kt and step_kt > 0"});
+    throw config::ConfigError({"--to-kt/--step-kt: expected speed_kt <= to_kt <= 140 kt and step_kt > 0"});
   }
   static constexpr const char* kColumns[] = {"collective_deg", "lon_cyclic_deg", "lat_cyclic_deg",
                                              "tail_collective_deg", "pitch_deg", "roll_deg", "power_kw"};
@@ -183,6 +192,36 @@ void PrintEigenvalues(const std::vector<std::complex<double>>& eigenvalues) {
   for (const auto& e : eigenvalues) std::printf("  %9.4f %+9.4fi\n", e.real(), e.imag());
 }
 
+// The force and moment rows of Padfield's layout and the columns' names.
+constexpr int kLoadRows[6] = {0, 1, 2, 4, 5, 7};
+constexpr const char* kLoadRowNames[6] = {"X", "Z", "M", "Y", "L", "N"};
+constexpr const char* kColumnNames[12] = {"u", "w", "q", "theta", "v", "p", "phi", "r",
+                                          "theta0", "theta1s", "theta1c", "theta0T"};
+
+nlohmann::ordered_json PartsJson(const sim::PartShares& shares) {
+  nlohmann::ordered_json j;
+  for (int k = 0; k < sim::kParts; ++k) j[sim::kPartNames[k]] = {{"A", Rows(shares.a[k])}, {"B", Rows(shares.b[k])}};
+  j["gravity_and_kinematics"] = {{"A", Rows(shares.a_rest)}};
+  return j;
+}
+
+// One line per derivative: the total and each part's share.
+void PrintParts(const sim::LinearModel& model, const sim::PartShares& shares) {
+  std::printf("\nderivatives by part (moment rows through the inertia tensor, as A's)\n%-12s %10s", "", "total");
+  for (const char* name : sim::kPartNames) std::printf(" %10s", name);
+  std::printf(" %10s\n", "grav+kin");
+  for (int i = 0; i < 6; ++i) {
+    const int row = kLoadRows[i];
+    for (int c = 0; c < 12; ++c) {
+      const bool state = c < 8;
+      std::printf("%-12s %10.4g", (std::string(kLoadRowNames[i]) + "_" + kColumnNames[c]).c_str(),
+                  state ? model.a(row, c) : model.b(row, c - 8));
+      for (int k = 0; k < sim::kParts; ++k) std::printf(" %10.4g", state ? shares.a[k](row, c) : shares.b[k](row, c - 8));
+      std::printf(" %10.4g\n", state ? shares.a_rest(row, c) : 0.0);
+    }
+  }
+}
+
 }  // namespace
 
 int LinearizeCommand(const PlantToolOptions& o) {
@@ -203,6 +242,11 @@ int LinearizeCommand(const PlantToolOptions& o) {
     j["full"] = {{"states", full->states}, {"controls", {"theta0_command", "theta1s_command", "theta1c_command", "theta0T_command"}},
                  {"A", Rows(full->a)}, {"B", Rows(full->b)}, {"eigenvalues", EigenvaluesJson(full->eigenvalues)}};
   }
+  std::optional<sim::PartShares> parts;
+  if (o.parts) {
+    parts = sim::LinearizeParts(params, trim, rho);
+    j["parts"] = PartsJson(*parts);
+  }
   j["trim"] = TrimJson(params, trim);
   if (o.format == "json") {
     std::printf("%s\n", j.dump(2).c_str());
@@ -220,6 +264,7 @@ int LinearizeCommand(const PlantToolOptions& o) {
     PrintMatrix("B", full->b);
     PrintEigenvalues(full->eigenvalues);
   }
+  if (parts) PrintParts(model, *parts);
   return 0;
 }
 

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/params.h"
+
 namespace heli::analysis {
 
 /// Options shared by `heli-hil trim` and `heli-hil linearize`.
@@ -20,7 +22,12 @@ struct PlantToolOptions {
   std::string csv;                      ///< trim-sweep: table file ("" none)
   std::string plot;                     ///< trim-sweep: PNG of the trim curves ("" none)
   bool full{false};                     ///< linearize: also the model with rotor, inflow, engine and servo states
+  bool parts{false};                    ///< linearize: also each part's share of every derivative
 };
+
+/// sim/bo105.yaml with the overrides (path=value), as loaded (not yet referred to the CG);
+/// throws config::ConfigError naming the file and key.
+sim::PlantParams LoadPlantFile(const std::vector<std::string>& sets);
 
 /// Prints the trim; returns the exit code (2 on bad input or where no trim exists).
 int TrimCommand(const PlantToolOptions& options);

@@ -24,6 +24,7 @@
 #include "hil/run_config.h"
 #include "hil/simulation.h"
 #include "analysis/step_tool.h"
+#include "analysis/validation_report.h"
 #include "hil/telemetry.h"
 #include "link/net.h"
 #include "scenes/renderer.h"
@@ -355,7 +356,7 @@ int main(int argc, char** argv) {
 
   heli::analysis::PlantToolOptions plant_options;
   auto add_plant_options = [&plant_options](CLI::App* cmd) {
-    cmd->add_option("--speed-kt", plant_options.speed_kt, "horizontal true airspeed, 0..120 [kt]");
+    cmd->add_option("--speed-kt", plant_options.speed_kt, "horizontal true airspeed, 0..140 [kt]");
     cmd->add_option("--climb-mps", plant_options.climb_mps, "climb rate through the air, -5..15 [m/s]");
     cmd->add_option("--sideslip-deg", plant_options.sideslip_deg, "sideslip, positive: air from the right [deg]");
     cmd->add_option("--altitude-m", plant_options.altitude_m, "height above the ground elevation [m]");
@@ -377,6 +378,13 @@ int main(int argc, char** argv) {
   add_plant_options(linearize_cmd);
   linearize_cmd->add_flag("--full", plant_options.full,
                           "also the model with servo, flapping, inflow and engine states");
+  linearize_cmd->add_flag("--parts", plant_options.parts,
+                          "also each derivative's shares: main rotor, tail rotor, fuselage, tailplane, fin");
+  heli::analysis::ValidateOptions validate;
+  CLI::App* validate_cmd = app.add_subcommand(
+      "validate", "the plant against Helisim's BO 105 derivatives and modes (0-140 kt) and the flight-test trims: a report");
+  validate_cmd->add_option("--out", validate.out, "report folder (default runs/validation)");
+  validate_cmd->add_option("--set", validate.sets, "plant parameter override: path=value (another configuration)");
   heli::hil::RenderToolOptions render;
   CLI::App* render_cmd = app.add_subcommand("render", "render a scene from a pose as the camera delivers it (PNG)");
   render_cmd->add_option("--scene", render.scene, "scene file (scenes/*.yaml)")->required();
@@ -408,6 +416,7 @@ int main(int argc, char** argv) {
       return Run(run, (fs::path(SelfExecutable(argv[0])).parent_path() / "heli-hil-onboard").string());
     }
     if (margins_cmd->parsed()) return heli::analysis::MarginsCommand(margins);
+    if (validate_cmd->parsed()) return heli::analysis::ValidateCommand(validate);
     if (step_cmd->parsed()) return heli::analysis::StepCommand(step);
     if (scenario_sweep_cmd->parsed()) return heli::campaign::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
     if (trim_cmd->parsed()) return heli::analysis::TrimCommand(plant_options);

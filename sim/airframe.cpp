@@ -76,7 +76,11 @@ RotorWake BuildRotorWake(const MainRotorParams& rotor, const RotorWakeParams& pa
   if (mu > 0.0) wake.downstream_dir_shaft_xy = -mu_shaft.head<2>() / mu;
   // No wake below the disc when it is switched off, the rotor pushes no air down, or the air
   // goes up through the disc (steep descent: momentum theory does not hold there anyway).
-  if (params.enabled && lambda0 > 0.0 && lambda_total > 0.0) wake.induced_velocity_mps = lambda0 * omega_r;
+  if (params.enabled && lambda0 > 0.0 && lambda_total > 0.0) {
+    const double fade = Smoothstep((mu - params.fade_start_advance_ratio) /
+                                   (params.fade_end_advance_ratio - params.fade_start_advance_ratio));
+    wake.induced_velocity_mps = (1.0 - fade) * lambda0 * omega_r;
+  }
   return wake;
 }
 
@@ -142,7 +146,7 @@ AirframeLoads FuselageLoadsAtReference(const FuselageParams& p, const AirRelativ
   const double scale = (air.air_density * speed * speed) / (p.reference_density * p.reference_speed_mps * p.reference_speed_mps);
   AirframeLoads poly;
   poly.f_body = scale * Eigen::Vector3d(Cubic(p.x_coefficients, a), Cubic(p.y_coefficients, b), Cubic(p.z_coefficients, a));
-  poly.tau_body = scale * Eigen::Vector3d(0.0, Cubic(p.m_coefficients, a), Cubic(p.n_coefficients, b));
+  poly.tau_body = p.moment_factor * scale * Eigen::Vector3d(0.0, Cubic(p.m_coefficients, a), Cubic(p.n_coefficients, b));
   AirframeLoads out;
   out.f_body = (1.0 - weight) * flat.f_body + weight * poly.f_body;
   out.tau_body = weight * poly.tau_body;
@@ -157,30 +161,35 @@ AirframeLoads ComputeFuselage(const FuselageParams& p, const AirRelativeMotion& 
   return out;
 }
 
-AirframeLoads ComputeEmpennage(const EmpennageParams& p, const AirRelativeMotion& air, const RotorWake& wake) {
+AirframeLoads ComputeTailplane(const EmpennageParams& p, const AirRelativeMotion& air, const RotorWake& wake) {
+  // Lift up (-z) for flow from below (w > 0); in (x, -z): (w, u) scaled. The wash moves the
+  // local air down: the surface's velocity relative to it has w reduced.
+  const LiftingSurfaceParams& s = p.horizontal;
+  const Eigen::Vector3d v = air.v_air_body + air.omega_body.cross(s.p_in_body) -
+                            WashVelocityBody(wake, s.p_in_body, p.tailplane_wash_factor);
+  const Eigen::Vector2d f = SurfaceForce(s, air.air_density, v.x(), v.z());
   AirframeLoads out;
-  {
-    // Tailplane: lift up (-z) for flow from below (w > 0); in (x, -z): (w, u) scaled. The
-    // wash moves the local air down: the surface's velocity relative to it has w reduced.
-    const LiftingSurfaceParams& s = p.horizontal;
-    const Eigen::Vector3d v = air.v_air_body + air.omega_body.cross(s.p_in_body) -
-                              WashVelocityBody(wake, s.p_in_body, p.tailplane_wash_factor);
-    const Eigen::Vector2d f = SurfaceForce(s, air.air_density, v.x(), v.z());
-    const Eigen::Vector3d force(f[0], 0.0, -f[1]);
-    out.f_body += force;
-    out.tau_body += s.p_in_body.cross(force);
-  }
-  {
-    // Fin: lift toward +y for flow from the left (v < 0); in (x, +y): (-v, u) scaled. Out of
-    // the wake (above the boom, aft of the disc): no wash.
-    const LiftingSurfaceParams& s = p.vertical;
-    const Eigen::Vector3d v = air.v_air_body + air.omega_body.cross(s.p_in_body);
-    const Eigen::Vector2d f = SurfaceForce(s, air.air_density, v.x(), -v.y());
-    const Eigen::Vector3d force(f[0], f[1], 0.0);
-    out.f_body += force;
-    out.tau_body += s.p_in_body.cross(force);
-  }
+  out.f_body = Eigen::Vector3d(f[0], 0.0, -f[1]);
+  out.tau_body = s.p_in_body.cross(out.f_body);
   return out;
+}
+
+AirframeLoads ComputeFin(const EmpennageParams& p, const AirRelativeMotion& air) {
+  // Lift toward +y for flow from the left (v < 0); in (x, +y): (-v, u) scaled. Out of the wake
+  // (above the boom, aft of the disc): no wash.
+  const LiftingSurfaceParams& s = p.vertical;
+  const Eigen::Vector3d v = air.v_air_body + air.omega_body.cross(s.p_in_body);
+  const Eigen::Vector2d f = SurfaceForce(s, air.air_density, v.x(), -v.y());
+  AirframeLoads out;
+  out.f_body = Eigen::Vector3d(f[0], f[1], 0.0);
+  out.tau_body = s.p_in_body.cross(out.f_body);
+  return out;
+}
+
+AirframeLoads ComputeEmpennage(const EmpennageParams& p, const AirRelativeMotion& air, const RotorWake& wake) {
+  const AirframeLoads tailplane = ComputeTailplane(p, air, wake);
+  const AirframeLoads fin = ComputeFin(p, air);
+  return {tailplane.f_body + fin.f_body, tailplane.tau_body + fin.tau_body};
 }
 
 }  // namespace heli::sim

@@ -58,6 +58,13 @@ double FuselagePolynomialWeight(const FuselageParams& p, double airspeed, double
 AirframeLoads ComputeFuselage(const FuselageParams& p, const AirRelativeMotion& air,
                               const RotorWake& wake = RotorWake{});
 
+/// The horizontal tailplane in the local flow (CG motion plus rotation, the wash).
+AirframeLoads ComputeTailplane(const EmpennageParams& p, const AirRelativeMotion& air,
+                               const RotorWake& wake = RotorWake{});
+
+/// The vertical fin in the local flow (CG motion plus rotation; out of the wake).
+AirframeLoads ComputeFin(const EmpennageParams& p, const AirRelativeMotion& air);
+
 /// Horizontal tailplane and vertical fin in the local flow (CG motion plus rotation; the wash
 /// on the tailplane, none by default).
 AirframeLoads ComputeEmpennage(const EmpennageParams& p, const AirRelativeMotion& air,

@@ -27,7 +27,18 @@ main_rotor:
   induced_power_factor: 1.15  # kappa on induced torque (non-uniform inflow, tip loss): assumption
   ground_effect: true         # Cheeseman-Bennett: inflow times 1 - (R / 4 z)^2 / (1 + (mu / lambda)^2)
   ground_effect_min_height_ratio: 0.5  # the factor is held below hub height 0.5 R (singular at 0.25 R)
-  harmonic_inflow: true       # Pitt-Peters uniform + first-harmonic dynamic inflow (false: uniform only)
+  # Induced inflow (sim/params.h): wake_skew is momentum theory's uniform part (Pitt-Peters's
+  # apparent mass) with Coleman's fore-aft gradient lambda1c = tan(chi / 2) lambda0 of the skewed
+  # wake, the assumption Padfield's Helisim derivatives hold: its hover cross/direct cyclic ratio
+  # is S_beta = 0.390 at gamma = 5.087 exactly (no Lock-number reduction by the disc moments' inflow),
+  # and its hover speed derivatives Lu, Mu, Mv need a wake-skew gradient of slope 0.5 (Coleman),
+  # not 0 (uniform) or 0.74 (Pitt-Peters). pitt_peters adds the disc moments' first-harmonic
+  # inflow (roll and pitch damping 25-35 % higher, docs/validation); uniform drops the gradient.
+  inflow: wake_skew
+  # false: the body's roll and pitch rates drive the flapping as if the shaft were upright, as in
+  # Helisim (its hover L_r holds the tail rotor's share only). true adds the yaw rate's component
+  # across the 3-deg tilted shaft, r sin(tilt), as a roll rate of the disc (L_r -0.6 1/s in hover).
+  shaft_axis_rates: false
 tail_rotor:
   radius: 0.95        # [m]
   omega: 232.5        # [rad/s] (2220 rpm)
@@ -36,7 +47,10 @@ tail_rotor:
   lift_slope: 5.7     # [1/rad]
   delta0: 0.008
   delta2: 9.5
-  p_hub_in_body: [-6.0, 0.0, -1.72]   # 6.0 m aft of, 1.72 m above the CG [m]
+  # 6.08 m aft of, 1.72 m above the CG [m]: Padfield's 6.0 m is from the point below the hub
+  # (0.08 m aft of the CG); Helisim's tail-rotor control derivatives fit this arm to 4 digits
+  # (docs/validation/helisim_reference.md, section 1.3).
+  p_hub_in_body: [-6.08, 0.0, -1.72]
 fuselage:
   # Below blend_start_mps: equivalent flat-plate areas per body axis [m^2] (well defined in hover
   # and for any flow direction). x from the reference X_f at alpha = 0 (580.6 N at
@@ -50,6 +64,15 @@ fuselage:
   m_coefficients: [-1191.8, 12752.0, 8201.3, -5796.7]  # M_f(alpha) [N m]
   y_coefficients: [-6.9, -2399.0, -1.7, 12.7]       # Y_f(beta) [N]
   n_coefficients: [0.0, -10028.0, 0.0, 0.0]         # N_f(beta) [N m]
+  # The moments M_f, N_f above times this. Helisim's own derivative tables imply the fuselage's
+  # moment derivatives at about a quarter of these polynomials': from 40 to 120 kt its N_v is
+  # matched, with the tail rotor's, fin's and main rotor's shares as modelled (its Y_v and its
+  # unprimed L_v are matched to 0.1 % at 100 kt, so the side forces are the same), only with the
+  # fuselage's N_beta at 0.242..0.265 of -10028; its M_w likewise needs 0.255..0.31 of the
+  # fuselage's M_alpha at 60..100 kt. We hold the transcription's moment coefficients (bo105.md,
+  # HEROES PadBo105Fus.m) too large by that factor, not Helisim's fuselage different: with 1.0
+  # the phugoid turns into two real divergences above 100 kt and the Dutch roll is 30 % slow.
+  moment_factor: 0.26
   reference_speed_mps: 30.48
   reference_density: 1.225
   # Smoothstep from flat plate to polynomials over 10..30 kt of airspeed: below it alpha is
@@ -100,7 +123,9 @@ empennage:
   # flow comes from above: a lift-only surface would turn the download into a forward force.
   horizontal:
     area_m2: 0.803
-    p_in_body: [-4.56, 0.0, 0.0]   # 4.56 m aft of the CG; height not in bo105.md: at CG level (assumption)
+    # 4.64 m aft of the CG (Padfield's 4.56 m from the point below the hub, as the tail rotor's);
+    # height not in bo105.md: at CG level (assumption)
+    p_in_body: [-4.64, 0.0, 0.0]
     incidence_deg: 4.0             # lift up at positive incidence
     lift_slope: 3.262              # [1/rad]
     max_lift_coefficient: 2.0
@@ -109,7 +134,7 @@ empennage:
     normal_force_coefficient: 1.2
   vertical:
     area_m2: 0.805
-    p_in_body: [-5.416, 0.0, -0.86]  # 5.416 m aft of, 0.86 m above the CG
+    p_in_body: [-5.496, 0.0, -0.86]  # 5.496 m aft of (Padfield's 5.416 from below the hub), 0.86 m above the CG
     incidence_deg: 4.65              # sign: side force toward +y (with the tail rotor's) in forward flight
     lift_slope: 2.704
     max_lift_coefficient: 2.0
@@ -121,8 +146,8 @@ empennage:
   # shaft, vortex cylinder as for the fuselage), more at low forward speed, where the rear of the
   # skewed wake carries the most (Coleman/Drees: inflow lambda0 (1 + tan(chi / 2)) at the
   # disc's rear edge, 1.5..1.7 lambda0 for chi 45..70 deg). The tailplane sits 4.40 m aft of the
-  # hub axis in shaft axes, inside R = 4.91 m: in the wake from hover until the skewed wake's
-  # front edge passes it (about 55 kt). The fin (above the boom, 5.4 m aft) is taken as out of
+  # hub axis in shaft axes (4.48 m with the tail arms from the CG), inside R = 4.91 m: in the wake
+  # from hover until the wash fades (rotor_wake below, 44..57 kt). The fin (above the boom, 5.4 m aft) is taken as out of
   # the wake: no wash on it.
   tailplane_wash_factor: 1.5
 rotor_wake:
@@ -134,10 +159,25 @@ rotor_wake:
   # nothing above the disc; no wake when the air goes up through the disc (lambda0 - mu_z <= 0).
   enabled: true             # false: no wash on any surface
   edge_width_ratio: 0.2     # the edge (shear layer) blends wash to free air over R +- 0.1 R, C1 (assumption)
+  # The wash fades out from mu 0.10 to 0.13 (44..57 kt; the fuselage's has faded by 30 kt): the
+  # speeds at which the skewed wake's front edge passes the tailplane (55 kt). A straight
+  # cylinder stands for the wake while it is a tube, but its sharp edge, with tan(chi) ~ 4,
+  # moves 0.6 m per m/s of w: the wash switching across the tailplane there gave M_w
+  # -0.46 1/(m s) at 55 kt (Helisim +0.016 at 60 kt); the fade spreads that passage over 13 kt
+  # of airspeed instead. Past mu ~0.27, with the disc tilted 8 deg nose down, the edge would
+  # sweep back over the tailplane (M_w -0.34 at 124 kt, Helisim +0.04): there the wake is a
+  # sheet rolling up into tip vortices, which no cylinder stands for. An earlier fade (from mu
+  # 0.05 or 0.08) draws M_u down at 40 kt (0.014 against Helisim's 0.038) and turns the 40 kt
+  # spiral divergent (+0.02 against -0.001).
+  fade_start_advance_ratio: 0.10
+  fade_end_advance_ratio: 0.13
 mixing:
   # Normalized controls (-1..1) to blade pitch; ranges after the FlightGear BO 105 (indicative).
-  collective_centre_deg: 7.8       # theta_0 -0.2..15.8 deg; +1 = full up
-  collective_half_range_deg: 8.0
+  # theta_0 -0.2..18.2 deg; +1 = full up. FlightGear's top, 15.8 deg, is below what level flight
+  # at 140 kt needs (16.5 deg in this model; the flight test already needs 14.5 deg at 100 kt),
+  # and the BO 105 flies to 145 kt: the top here is an assumption.
+  collective_centre_deg: 9.0
+  collective_half_range_deg: 9.2
   lon_centre_deg: 2.9              # forward disc tilt -4.7..10.5 deg (theta_1s = -tilt); +1 = stick forward
   lon_half_range_deg: 7.6
   lat_centre_deg: 0.71             # right disc tilt -4.23..5.65 deg (theta_1c = -tilt); +1 = stick right

@@ -26,11 +26,15 @@ Eigen::Vector3d EngineDerivative(const EngineParams& p, double nominal_speed, co
   const double demand = GovernorDemand(p, nominal_speed, x);
   const double limit = MaxTorque(p, x.rotor_speed);
   const double delivered = std::clamp(demand, 0.0, limit);
-  // Anti-windup: the integral stops where the demand is saturated and the error would push it further.
-  const bool saturated = (demand >= limit && error > 0) || (demand <= 0 && error < 0);
+  // Anti-windup by back-calculation: where the demand is clipped, the integral tracks the clip at
+  // the PI's own rate Ki / Kp, so held at the power limit it settles on the limit. Continuous in
+  // the state (a switch that stops the integral chatters across the limit and stalls CVODE:
+  // full collective in still air at the power limit, CV_TOO_MUCH_WORK at 1.9 s).
+  const double tracking_per_s =
+      p.governor_gain > 0 ? p.governor_integral_gain / p.governor_gain : 1.0 / p.engine_time_constant_s;
   return {(x.torque - load_torque) / p.rotor_polar_inertia_kg_m2,
           (delivered - x.torque) / p.engine_time_constant_s,
-          saturated ? 0.0 : p.governor_integral_gain * error};
+          p.governor_integral_gain * error + tracking_per_s * (delivered - demand)};
 }
 
 }  // namespace heli::sim

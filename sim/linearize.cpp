@@ -84,29 +84,80 @@ LinearModel LinearizeHover(const PlantParams& params, const TrimResult& trim, do
   return LinearizeTrim(params, trim, air_density);
 }
 
-LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, double air_density) {
+namespace {
+
+// Loads at the trim with state j (Padfield order, 0..7) or control j (8..11) stepped by
+// `sign` times its step.
+struct Perturbation {
+  RigidBodyState x;
+  BladePitch pitch;
+};
+
+Perturbation Perturb(const RigidBodyState& x0, const BladePitch& u0, int j, double sign) {
+  if (j < 8) {
+    Eigen::Matrix<double, 8, 1> dx = Eigen::Matrix<double, 8, 1>::Zero();
+    dx[j] = sign * kStateStep[j];
+    return {FromPadfield(x0, dx), u0};
+  }
+  return {x0, Perturbed(u0, j - 8, sign * kControlStep)};
+}
+
+double StepOf(int j) { return j < 8 ? kStateStep[j] : kControlStep; }
+
+// Central differences of f(perturbation) over the 8 states and 4 controls: columns of [A B].
+template <class F>
+Eigen::Matrix<double, 8, 12> CentralDifferences(const TrimResult& trim, const BladePitch& u0, const F& f) {
   RigidBodyState x0;
   x0.v_body = trim.v_body;
   x0.theta = trim.theta;
   x0.phi = trim.phi;
+  Eigen::Matrix<double, 8, 12> ab;
+  for (int j = 0; j < 12; ++j) ab.col(j) = (f(Perturb(x0, u0, j, 1.0)) - f(Perturb(x0, u0, j, -1.0))) / (2.0 * StepOf(j));
+  return ab;
+}
+
+// A part's loads as accelerations in Padfield's rows: force per mass, inertia^-1 moment, and
+// nothing in the kinematic rows.
+Eigen::Matrix<double, 8, 1> PartAcceleration(const PlantParams& params, const AirframeLoads& part) {
+  Eigen::Matrix<double, 8, 1> body = Eigen::Matrix<double, 8, 1>::Zero();
+  body.head<3>() = part.f_body / params.mass.mass;
+  body.segment<3>(3) = params.mass.InertiaTensor().ldlt().solve(part.tau_body);
+  return ToPadfield(body);
+}
+
+}  // namespace
+
+LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, double air_density) {
   const BladePitch u0 = MixControls(params.mixing, trim.servo);
+  const Eigen::Matrix<double, 8, 12> ab = CentralDifferences(trim, u0, [&](const Perturbation& d) {
+    return ToPadfield(RigidBodyDerivative(params, d.x, d.pitch, air_density, trim.cg_height_m));
+  });
   LinearModel model;
-  for (int j = 0; j < 8; ++j) {
-    Eigen::Matrix<double, 8, 1> dx = Eigen::Matrix<double, 8, 1>::Zero();
-    dx[j] = kStateStep[j];
-    const auto plus = RigidBodyDerivative(params, FromPadfield(x0, dx), u0, air_density, trim.cg_height_m);
-    const auto minus = RigidBodyDerivative(params, FromPadfield(x0, -dx), u0, air_density, trim.cg_height_m);
-    model.a.col(j) = ToPadfield(plus - minus) / (2.0 * kStateStep[j]);
-  }
-  for (int j = 0; j < 4; ++j) {
-    const auto plus = RigidBodyDerivative(params, x0, Perturbed(u0, j, kControlStep), air_density, trim.cg_height_m);
-    const auto minus = RigidBodyDerivative(params, x0, Perturbed(u0, j, -kControlStep), air_density, trim.cg_height_m);
-    model.b.col(j) = ToPadfield(plus - minus) / (2.0 * kControlStep);
-  }
+  model.a = ab.leftCols<8>();
+  model.b = ab.rightCols<4>();
   const Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> solver(model.a);
   for (int i = 0; i < 8; ++i) model.eigenvalues.push_back(solver.eigenvalues()[i]);
   SortEigenvalues(model.eigenvalues);
   return model;
+}
+
+PartShares LinearizeParts(const PlantParams& params, const TrimResult& trim, double air_density) {
+  const BladePitch u0 = MixControls(params.mixing, trim.servo);
+  PartShares shares;
+  Eigen::Matrix<double, 8, 12> sum = Eigen::Matrix<double, 8, 12>::Zero();
+  for (int k = 0; k < kParts; ++k) {
+    const Eigen::Matrix<double, 8, 12> ab = CentralDifferences(trim, u0, [&](const Perturbation& d) {
+      const Loads loads =
+          ComputeLoads(params, d.pitch, AirMotion(params, d.x, air_density, trim.cg_height_m));
+      return PartAcceleration(params, loads.parts[k]);
+    });
+    shares.a[k] = ab.leftCols<8>();
+    shares.b[k] = ab.rightCols<4>();
+    sum += ab;
+  }
+  const LinearModel total = LinearizeTrim(params, trim, air_density);
+  shares.a_rest = total.a - sum.leftCols<8>();
+  return shares;
 }
 
 namespace {

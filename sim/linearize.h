@@ -5,6 +5,7 @@
 // perturbed motion, as Padfield's derivatives are); and the full model with the servo, rotor,
 // inflow and engine states the plant integrates, its controls the commanded blade pitch.
 #include <Eigen/Core>
+#include <array>
 #include <complex>
 #include <string>
 #include <vector>
@@ -38,6 +39,19 @@ struct LinearModel {
 /// Central-difference linearization about a trim, hover or level flight (the trim's body
 /// velocity, attitude and controls).
 LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, double air_density);
+
+/// Each part's share of LinearizeTrim's A and B (Part order): the derivatives of its loads per
+/// mass and per inertia (moment rows through the inertia tensor, so with the product of
+/// inertia's coupling, as A's), zero in the kinematic rows. `a_rest` is A minus the parts:
+/// gravity, the kinematics and the rigid body's own coupling (-omega x v, -omega x I omega).
+struct PartShares {
+  std::array<Eigen::Matrix<double, 8, 8>, kParts> a;
+  std::array<Eigen::Matrix<double, 8, 4>, kParts> b;
+  Eigen::Matrix<double, 8, 8> a_rest;
+};
+
+/// LinearizeTrim's derivatives part by part, with the same steps.
+PartShares LinearizeParts(const PlantParams& params, const TrimResult& trim, double air_density);
 
 /// The full linear model: the 8 rigid-body states (Padfield order) followed by the rotor
 /// system's: servo pistons and rates in blade pitch [rad, rad/s], flapping (beta0 beta1c

@@ -59,12 +59,16 @@ Loads ComputeLoads(const PlantParams& p, const BladePitch& pitch, const AirRelat
 
   const Eigen::Vector3d f_tail(0.0, loads.tail_thrust, 0.0);
   const RotorWake wake = BuildRotorWake(p.main_rotor, p.rotor_wake, air, loads.main_rotor.inflow, main_rotor_speed);
-  const AirframeLoads fuselage = ComputeFuselage(p.fuselage, air, wake);
-  const AirframeLoads empennage = ComputeEmpennage(p.empennage, air, wake);
-
-  loads.f_body = loads.main_rotor.f_body + f_tail + fuselage.f_body + empennage.f_body;
-  loads.tau_body = loads.main_rotor.tau_body + p.tail_rotor.p_hub_in_body.cross(f_tail) + fuselage.tau_body +
-                   empennage.tau_body;
+  auto& parts = loads.parts;
+  parts[static_cast<int>(Part::kMainRotor)] = {loads.main_rotor.f_body, loads.main_rotor.tau_body};
+  parts[static_cast<int>(Part::kTailRotor)] = {f_tail, p.tail_rotor.p_hub_in_body.cross(f_tail)};
+  parts[static_cast<int>(Part::kFuselage)] = ComputeFuselage(p.fuselage, air, wake);
+  parts[static_cast<int>(Part::kTailplane)] = ComputeTailplane(p.empennage, air, wake);
+  parts[static_cast<int>(Part::kFin)] = ComputeFin(p.empennage, air);
+  for (const AirframeLoads& part : parts) {
+    loads.f_body += part.f_body;
+    loads.tau_body += part.tau_body;
+  }
   return loads;
 }
 

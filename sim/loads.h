@@ -5,10 +5,19 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
+
+#include "sim/airframe.h"
 #include "sim/main_rotor.h"
 #include "sim/params.h"
 
 namespace heli::sim {
+
+/// The airframe's parts whose loads add up to the total (derivative breakdowns).
+enum class Part : int { kMainRotor, kTailRotor, kFuselage, kTailplane, kFin };
+inline constexpr int kParts = 5;
+inline constexpr std::array<const char*, kParts> kPartNames = {"main_rotor", "tail_rotor", "fuselage", "tailplane",
+                                                               "fin"};
 
 /// Total aerodynamic loads on the airframe.
 struct Loads {
@@ -18,6 +27,8 @@ struct Loads {
   double tail_thrust{0};  ///< along body +y [N]
   double tail_torque{0};  ///< tail-rotor shaft torque [N m]
   double tail_rotor_speed{0};  ///< [rad/s]
+  /// Each part's force at the CG and moment about it (Part order); they sum to the totals.
+  std::array<AirframeLoads, kParts> parts{};
   /// Shaft power of both rotors [W]: what the engines deliver through the gearbox.
   double RotorPower(double main_rotor_speed) const { return main_rotor.torque * main_rotor_speed + tail_torque * tail_rotor_speed; }
 };

@@ -136,7 +136,9 @@ Disc MakeDisc(const MainRotorParams& p, const AirRelativeMotion& air, double rot
   d.r_shaft_to_body = Eigen::AngleAxisd(-Rad(p.shaft_tilt_deg), Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Vector3d v_hub_body = air.v_air_body + air.omega_body.cross(p.p_hub_in_body);
   const Eigen::Vector3d mu_shaft = d.r_shaft_to_body.transpose() * v_hub_body / omega_r;
-  const Eigen::Vector3d w_shaft = d.r_shaft_to_body.transpose() * air.omega_body / rotor_speed;
+  const Eigen::Vector3d w_shaft =
+      (p.shaft_axis_rates ? Eigen::Vector3d(d.r_shaft_to_body.transpose() * air.omega_body) : air.omega_body) /
+      rotor_speed;
   d.mu_x = mu_shaft.x();
   d.mu_y = mu_shaft.y();
   d.mu_z = mu_shaft.z();
@@ -205,14 +207,17 @@ Eigen::Vector3d DiscLoading(const Disc& d, const Eigen::Vector4d& lift_rows) {
   return d.half_sigma_a * Eigen::Vector3d(lift_rows[3], 0.5 * lift_rows[1], 0.5 * lift_rows[2]);
 }
 
-// The inflow equations' right-hand side R = loading - L^-1 nu (Pitt-Peters, shaft axes), or
-// with uniform inflow only (loading_T - 2 V_T nu0, -nu1c, -nu1s). Zero at equilibrium; the
+// The inflow equations' right-hand side R = loading - L^-1 nu (Pitt-Peters, shaft axes). With
+// the wake's skew only, the harmonics' target is Coleman's fore-aft gradient kappa nu0
+// downstream, kappa = tan(chi / 2) (Pitt-Peters's quasi-steady solution without the disc's
+// moments has 15 pi / 32 tan(chi / 2)); with uniform inflow their target is zero. Either way they
+// relax to it as Pitt-Peters's along-wind harmonic does, R = V_m / L_22 (target - nu), with the
+// uniform part Glauert's momentum balance, loading_T - 2 V_T nu0. Zero at equilibrium; the
 // inflow's rate per psi is M^-1 R.
 Eigen::Vector3d InflowBalance(const MainRotorParams& p, const Disc& d, const Eigen::Vector3d& loading,
                               const Eigen::Vector3d& nu) {
   const double through = nu[0] - d.mu_z;
   const double v_total = std::sqrt(d.mu * d.mu + through * through + kInflowRegularization);
-  if (!p.harmonic_inflow) return {loading[0] - 2.0 * v_total * nu[0], -nu[1], -nu[2]};
   const double v_mass = std::max((d.mu * d.mu + through * (through + nu[0])) / v_total, kMinMassFlow);
   // Wake skew chi from the shaft, from a smoothed |through-flow| (no kink at zero through-flow,
   // where the wake's direction has no meaning anyway).
@@ -220,18 +225,24 @@ Eigen::Vector3d InflowBalance(const MainRotorParams& p, const Disc& d, const Eig
   const double skew_root = std::sqrt(d.mu * d.mu + through_abs * through_abs);
   const double cos_chi = through_abs / skew_root;
   const double tan_half_chi = d.mu / (skew_root + through_abs);  // sin chi / (1 + cos chi): 0 in hover
+  const double l_22 = 4.0 / (1.0 + cos_chi);
+  // Downstream is where the blade's position (-cos psi, sin psi) points along -(mu_x, mu_y):
+  // wind axes to shaft axes turn the harmonics by (c, s).
+  const double c = d.mu > 0.0 ? d.mu_x / d.mu : 1.0;
+  const double s = d.mu > 0.0 ? -d.mu_y / d.mu : 0.0;
+  if (!p.PittPeters()) {
+    const double gradient = p.WakeSkew() ? tan_half_chi * nu[0] : 0.0;
+    const double relax = v_mass / l_22;
+    return {loading[0] - 2.0 * v_total * nu[0], relax * (c * gradient - nu[1]), relax * (s * gradient - nu[2])};
+  }
   const double coupling = 15.0 * kPi / 64.0 * tan_half_chi;
   // L_hat in wind axes (azimuth from the downstream direction): the skewed wake couples the
   // uniform part with the gradient along the wind; the cross-wind gradient shrinks with skew.
   Eigen::Matrix3d l_hat;
-  l_hat << 0.5, coupling, 0.0, coupling, 4.0 / (1.0 + cos_chi), 0.0, 0.0, 0.0, 4.0 * cos_chi / (1.0 + cos_chi);
-  if (d.mu > 0.0) {
-    // Downstream is where the blade's position (-cos psi, sin psi) points along -(mu_x, mu_y).
-    const double c = d.mu_x / d.mu, s = -d.mu_y / d.mu;
-    Eigen::Matrix3d t = Eigen::Matrix3d::Identity();
-    t.bottomRightCorner<2, 2>() << c, -s, s, c;
-    l_hat = t * l_hat * t.transpose();
-  }
+  l_hat << 0.5, coupling, 0.0, coupling, l_22, 0.0, 0.0, 0.0, l_22 * cos_chi;
+  Eigen::Matrix3d t = Eigen::Matrix3d::Identity();
+  t.bottomRightCorner<2, 2>() << c, -s, s, c;
+  l_hat = t * l_hat * t.transpose();
   // L = L_hat V^-1 with V = diag(V_T, V_m, V_m): L^-1 nu = V L_hat^-1 nu.
   const Eigen::Vector3d v(v_total, v_mass, v_mass);
   return loading - v.cwiseProduct(l_hat.partialPivLu().solve(nu));

@@ -45,6 +45,8 @@ std::vector<std::string> MainRotorParams::Validate() const {
             "ground_effect_min_height_ratio", "must be in 0.3..2 (Cheeseman-Bennett is singular at 0.25)");
   p.Require(induced_power_factor >= 1 && induced_power_factor < 2, "induced_power_factor",
             "must be in [1, 2)");
+  p.Require(inflow == "pitt_peters" || inflow == "wake_skew" || inflow == "uniform", "inflow",
+            "must be pitt_peters, wake_skew or uniform");
   return p.Take();
 }
 
@@ -80,6 +82,7 @@ std::vector<std::string> FuselageParams::Validate() const {
   p.Require(m_coefficients.size() == 4, "m_coefficients", "expected 4 (cubic in alpha)");
   p.Require(y_coefficients.size() == 4, "y_coefficients", "expected 4 (cubic in beta)");
   p.Require(n_coefficients.size() == 4, "n_coefficients", "expected 4 (cubic in beta)");
+  p.Require(moment_factor >= 0 && moment_factor <= 2, "moment_factor", "must be in 0..2");
   p.Require(reference_speed_mps > 0, "reference_speed_mps", kPositive);
   p.Require(reference_density > 0, "reference_density", kPositive);
   p.Require(blend_start_mps >= 0, "blend_start_mps", kNonNegative);
@@ -129,6 +132,9 @@ std::vector<std::string> EmpennageParams::Validate() const {
 std::vector<std::string> RotorWakeParams::Validate() const {
   config::Problems p;
   p.Require(edge_width_ratio > 0 && edge_width_ratio <= 1, "edge_width_ratio", "must be in (0, 1]");
+  p.Require(fade_start_advance_ratio > 0, "fade_start_advance_ratio", kPositive);
+  p.Require(fade_end_advance_ratio > fade_start_advance_ratio, "fade_end_advance_ratio",
+            "must be > fade_start_advance_ratio");
   return p.Take();
 }
 

@@ -48,7 +48,18 @@ struct MainRotorParams {
   double induced_power_factor{1.15};  ///< kappa on induced torque (non-uniform inflow, tip loss)
   bool ground_effect{true};           ///< Cheeseman-Bennett reduction of the inflow near the ground
   double ground_effect_min_height_ratio{0.5};  ///< hub height / R below which the effect stops growing
-  bool harmonic_inflow{true};  ///< Pitt-Peters first-harmonic inflow (false: uniform inflow only)
+  /// The induced inflow's model: "pitt_peters" (uniform and first harmonic, each driven by the
+  /// thrust and the disc's moments, with the skewed wake's coupling), "wake_skew" (the first
+  /// harmonic only as the skewed wake's fore-aft gradient of the uniform part, Pitt-Peters's
+  /// quasi-steady value without the moments' share: the Helisim derivatives' assumption) or
+  /// "uniform" (momentum theory only).
+  std::string inflow{"wake_skew"};
+  /// The flapping feels the hub's angular velocity in shaft axes (true: a yaw rate r reaches the
+  /// disc as a roll rate r sin(shaft tilt)) or the body's roll and pitch rates as they are
+  /// (false: the shaft taken as upright for the rates, the Helisim derivatives' assumption).
+  bool shaft_axis_rates{false};
+  bool PittPeters() const { return inflow == "pitt_peters"; }
+  bool WakeSkew() const { return inflow == "wake_skew"; }
 
   template <class V>
   void Visit(V& v) {
@@ -58,7 +69,7 @@ struct MainRotorParams {
     v("shaft_tilt_deg", shaft_tilt_deg); v("p_hub_in_body", p_hub_in_body);
     v("induced_power_factor", induced_power_factor); v("ground_effect", ground_effect);
     v("ground_effect_min_height_ratio", ground_effect_min_height_ratio);
-    v("harmonic_inflow", harmonic_inflow);
+    v("inflow", inflow); v("shaft_axis_rates", shaft_axis_rates);
   }
   std::vector<std::string> Validate() const;
   double Solidity() const;     ///< N c / (pi R)
@@ -75,7 +86,7 @@ struct TailRotorParams {
   double lift_slope{5.7};
   double delta0{0.008};
   double delta2{9.5};
-  Eigen::Vector3d p_hub_in_body{-6.0, 0.0, -1.72};
+  Eigen::Vector3d p_hub_in_body{-6.08, 0.0, -1.72};
 
   template <class V>
   void Visit(V& v) {
@@ -112,6 +123,9 @@ struct FuselageParams {
   std::vector<double> m_coefficients{-1191.8, 12752.0, 8201.3, -5796.7};  ///< [N m]
   std::vector<double> y_coefficients{-6.9, -2399.0, -1.7, 12.7};    ///< in beta [N]
   std::vector<double> n_coefficients{0.0, -10028.0, 0.0, 0.0};      ///< in beta [N m]
+  /// The polynomials' moments (M_f, N_f) are multiplied by this, the forces not (sim/bo105.yaml
+  /// says why it is not 1).
+  double moment_factor{0.26};
   double reference_speed_mps{30.48};
   double reference_density{1.225};
   double blend_start_mps{5.0};
@@ -135,7 +149,7 @@ struct FuselageParams {
     v("drag_area_m2", drag_area_m2); v("x_coefficients", x_coefficients);
     v("z_coefficients", z_coefficients); v("m_coefficients", m_coefficients);
     v("y_coefficients", y_coefficients); v("n_coefficients", n_coefficients);
-    v("reference_speed_mps", reference_speed_mps); v("reference_density", reference_density);
+    v("moment_factor", moment_factor); v("reference_speed_mps", reference_speed_mps); v("reference_density", reference_density);
     v("blend_start_mps", blend_start_mps); v("blend_end_mps", blend_end_mps);
     v("max_angle_deg", max_angle_deg); v("angle_fade_deg", angle_fade_deg);
     v("p_reference_in_body", p_reference_in_body); v("wash_factor", wash_factor); v("wash_stations", wash_stations);
@@ -174,8 +188,8 @@ struct LiftingSurfaceParams {
 /// its aerodynamic centre is in the wake (0: none); the fin is above the boom and aft of the
 /// disc, out of the wake.
 struct EmpennageParams {
-  LiftingSurfaceParams horizontal{0.803, {-4.56, 0.0, 0.0}, 4.0, 3.262, 2.0};
-  LiftingSurfaceParams vertical{0.805, {-5.416, 0.0, -0.86}, 4.65, 2.704, 2.0};
+  LiftingSurfaceParams horizontal{0.803, {-4.64, 0.0, 0.0}, 4.0, 3.262, 2.0};
+  LiftingSurfaceParams vertical{0.805, {-5.496, 0.0, -0.86}, 4.65, 2.704, 2.0};
   double tailplane_wash_factor{1.5};
 
   template <class V>
@@ -190,17 +204,24 @@ struct EmpennageParams {
 struct RotorWakeParams {
   bool enabled{true};            ///< false: no wash on any surface
   double edge_width_ratio{0.2};  ///< width of the wake's edge (shear layer), centred on R, / R
+  /// The wash fades out (smoothstep) from the first to the second in-plane advance ratio: a
+  /// straight cylinder stands for the wake only while it is a tube (sim/bo105.yaml says why).
+  double fade_start_advance_ratio{0.10};
+  double fade_end_advance_ratio{0.13};
 
   template <class V>
-  void Visit(V& v) { v("enabled", enabled); v("edge_width_ratio", edge_width_ratio); }
+  void Visit(V& v) {
+    v("enabled", enabled); v("edge_width_ratio", edge_width_ratio);
+    v("fade_start_advance_ratio", fade_start_advance_ratio); v("fade_end_advance_ratio", fade_end_advance_ratio);
+  }
   std::vector<std::string> Validate() const;
 };
 
 /// From normalized controls (-1..1) to blade pitch: pitch = centre + half_range * control
 /// in the sign stated per channel. Ranges after the FlightGear BO 105 (indicative).
 struct MixingParams {
-  double collective_centre_deg{7.8};    ///< theta_0 range -0.2..15.8 deg
-  double collective_half_range_deg{8.0};
+  double collective_centre_deg{9.0};    ///< theta_0 range -0.2..18.2 deg
+  double collective_half_range_deg{9.2};
   double lon_centre_deg{2.9};           ///< forward disc tilt -4.7..10.5 deg; theta_1s = -tilt
   double lon_half_range_deg{7.6};
   double lat_centre_deg{0.71};          ///< right disc tilt -4.23..5.65 deg; theta_1c = -tilt

@@ -31,8 +31,8 @@ TEST(PlantToolsTest, TrimJsonHasTheDocumentedKeys) {
 }
 
 TEST(PlantToolsTest, ForwardFlightTrimHasTheSameKeys) {
-  // WHEN a 60 kt level-flight trim is printed as JSON
-  const CliResult r = RunCli("trim --speed-kt 60 --format json");
+  // WHEN an 80 kt level-flight trim is printed as JSON
+  const CliResult r = RunCli("trim --speed-kt 80 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
   // THEN it has the hover keys, and the nose is down against the drag
@@ -40,8 +40,8 @@ TEST(PlantToolsTest, ForwardFlightTrimHasTheSameKeys) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_LT(j["pitch_deg"].get<double>(), 0.0);
-  // AND a heavy helicopter at 120 kt, beyond the collective's travel, has no trim: exit 2, why
-  const CliResult heavy_fast = RunCli("trim --speed-kt 120 --mass-kg 3400");
+  // AND a heavy helicopter at 140 kt, beyond the collective's travel, has no trim: exit 2, why
+  const CliResult heavy_fast = RunCli("trim --speed-kt 140 --mass-kg 4000");
   EXPECT_EQ(heavy_fast.exit_code, 2);
   EXPECT_THAT(heavy_fast.output, HasSubstr("no trim"));
   EXPECT_THAT(heavy_fast.output, HasSubstr("beyond their travel"));
@@ -82,7 +82,7 @@ TEST(PlantToolsTest, UnmodelledSpeedAndImpossibleMassFailClearly) {
   const CliResult speed = RunCli("trim --speed-kt 150");
   EXPECT_EQ(speed.exit_code, 2);
   EXPECT_THAT(speed.output, HasSubstr("--speed-kt"));
-  const CliResult fast_linearization = RunCli("linearize --speed-kt 130");
+  const CliResult fast_linearization = RunCli("linearize --speed-kt 145");
   EXPECT_EQ(fast_linearization.exit_code, 2);
   EXPECT_THAT(fast_linearization.output, HasSubstr("--speed-kt"));
   const CliResult mass = RunCli("trim --mass-kg -3");

@@ -25,8 +25,10 @@ AirRelativeMotion AtAlpha(double speed, double alpha, double beta = 0.0) {
 }
 
 TEST(FuselageTest, ReproducesTheReferencePolynomialsAndScalesWithDynamicPressure) {
-  // GIVEN the BO 105 fuselage at the reference speed, alpha = 5 deg, no sideslip
-  const FuselageParams p;
+  // GIVEN the BO 105 fuselage at the reference speed, alpha = 5 deg, no sideslip, its moments
+  // at the polynomials' own scale
+  FuselageParams p;
+  p.moment_factor = 1.0;
   const double a = Rad(5.0);
   // WHEN its loads are computed at 30.48 m/s and at twice that
   const AirframeLoads at_ref = ComputeFuselage(p, AtAlpha(kReferenceSpeed, a));
@@ -41,6 +43,12 @@ TEST(FuselageTest, ReproducesTheReferencePolynomialsAndScalesWithDynamicPressure
   const AirframeLoads slipping = ComputeFuselage(p, AtAlpha(kReferenceSpeed, 0.0, b));
   EXPECT_NEAR(slipping.f_body.y(), -6.9 - 2399 * b - 1.7 * b * b + 12.7 * b * b * b, kForceTol);
   EXPECT_NEAR(slipping.tau_body.z(), -10028 * b, kForceTol);
+  // AND the moment factor scales the moments, not the forces
+  FuselageParams scaled = p;
+  scaled.moment_factor = 0.26;
+  const AirframeLoads scaled_slip = ComputeFuselage(scaled, AtAlpha(kReferenceSpeed, 0.0, b));
+  EXPECT_NEAR(scaled_slip.tau_body.z(), 0.26 * -10028 * b, kForceTol);
+  EXPECT_NEAR(scaled_slip.f_body.y(), slipping.f_body.y(), kForceTol);
 }
 
 TEST(FuselageTest, IsFlatPlateDragAtLowSpeedAndBlendsContinuously) {

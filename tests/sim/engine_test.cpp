@@ -36,10 +36,14 @@ TEST(EngineTest, DemandIsLimitedByThePowerAndTheIntegralDoesNotWindUp) {
   constexpr double kOmega = 44.4;
   const double limit = 1e3 * p.max_power_kw / 40.0;
   EngineState x{40.0, limit, limit + 1000.0};
-  // THEN the engines hold the limit torque and the integral stops
+  // THEN the engines hold the limit torque and the integral, wound up past the limit, is pulled
+  // back (back-calculation at Ki / Kp: Ki e + Ki / Kp (limit - demand) = -Ki / Kp * 1000)
   const Eigen::Vector3d d = EngineDerivative(p, kOmega, x, 0.0);
   EXPECT_DOUBLE_EQ(d[1], 0.0);
-  EXPECT_DOUBLE_EQ(d[2], 0.0);
+  EXPECT_NEAR(d[2], -p.governor_integral_gain / p.governor_gain * 1000.0, 1e-9);
+  // AND at the limit it rests, however large the speed error (no windup, no switch)
+  x.governor_integral = limit;
+  EXPECT_NEAR(EngineDerivative(p, kOmega, x, 0.0)[2], 0.0, 1e-9);
   // AND with the rotor held, nothing moves at all
   EngineParams held = p;
   held.hold_rotor_speed = true;

@@ -26,7 +26,7 @@ constexpr double kQuadratureTol = 1e-12;
 // classical closed forms'; Pitt-Peters's harmonics have their own tests below).
 MainRotorParams ShaftAtCg() {
   MainRotorParams p;
-  p.harmonic_inflow = false;
+  p.inflow = "uniform";
   p.shaft_tilt_deg = 0.0;
   p.p_hub_in_body = Eigen::Vector3d::Zero();
   return p;
@@ -333,7 +333,7 @@ TEST(RotorDynamicsTest, HoverFlapModesMatchTheClosedForm) {
 TEST(RotorDynamicsTest, HoverInflowTimeConstantsMatchPittPeters) {
   // GIVEN the rotor in hover with its flapping held
   MainRotorParams p = ShaftAtCg();
-  p.harmonic_inflow = true;
+  p.inflow = "pitt_peters";
   BladePitch pitch;
   pitch.theta0 = Rad(14.0);
   const AirRelativeMotion air;
@@ -357,7 +357,7 @@ TEST(RotorDynamicsTest, HoverInflowTimeConstantsMatchPittPeters) {
 TEST(RotorDynamicsTest, HoverHarmonicInflowFollowsTheDiscMoment) {
   // GIVEN the spring rotor in hover with cyclic and rates, Pitt-Peters inflow
   MainRotorParams p = ShaftAtCg();
-  p.harmonic_inflow = true;
+  p.inflow = "pitt_peters";
   BladePitch pitch;
   pitch.theta0 = Rad(14.0);
   pitch.theta1s = Rad(1.5);
@@ -394,7 +394,7 @@ TEST(RotorDynamicsTest, HoverHarmonicInflowFollowsTheDiscMoment) {
 TEST(RotorDynamicsTest, ForwardFlightInflowHasPittPetersLongitudinalGradient) {
   // GIVEN an articulated rotor (no spring: no steady disc moment) at mu = 0.15 with sideslip
   MainRotorParams p = ShaftAtCg();
-  p.harmonic_inflow = true;
+  p.inflow = "pitt_peters";
   p.hub_stiffness = 0.0;
   const double omega_r = p.omega * p.radius;
   BladePitch pitch;
