@@ -15,6 +15,7 @@
 #include "core/config.h"
 #include "core/rotation.h"
 #include "hil/plot.h"
+#include "hil/report.h"
 #include "hil/run_config.h"
 #include "hil/telemetry.h"
 #include "sim/atmosphere.h"
@@ -89,17 +90,6 @@ std::vector<SweepPoint> Sweep(const sim::PlantParams& loaded, std::vector<std::s
 // -sin(Phi) on r, the phi-dot row cos(Phi) tan(Theta) on r.
 double HelisimPitchDeg(const ReferenceSpeed& r) { return Deg(std::atan2(r.a(6, 7), r.a(3, 2))); }
 double HelisimRollDeg(const ReferenceSpeed& r) { return Deg(std::atan2(-r.a(3, 7), r.a(3, 2))); }
-
-std::string Escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
-  }
-  return o;
-}
 
 std::string Num(double v, int digits = 4) {
   if (!std::isfinite(v)) return "—";
@@ -257,6 +247,22 @@ std::string DerivativesCsv(const Validation& v) {
   return s;
 }
 
+std::string ResponsesCsv(const std::vector<AxisResponse>& responses) {
+  std::string s = "t_s";
+  for (const AxisResponse& r : responses) {
+    for (const char* model : {"nonlinear", "full_linear", "rigid_linear"}) s += "," + r.control + "_" + r.output + "_" + model;
+  }
+  s += "\n";
+  for (size_t i = 0; !responses.empty() && i < responses.front().t_s.size(); ++i) {
+    s += Num(responses.front().t_s[i], 6);
+    for (const AxisResponse& r : responses) {
+      s += "," + Num(r.nonlinear[i], 8) + "," + Num(r.full_linear[i], 8) + "," + Num(r.rigid_linear[i], 8);
+    }
+    s += "\n";
+  }
+  return s;
+}
+
 std::string ModesHtml(const Validation& v) {
   std::ostringstream h;
   h << "<h2>Modes</h2><p>Eigenvalues [1/s] of the 8-state linearization (rotor quasi-steady) against Helisim's, "
@@ -266,7 +272,7 @@ std::string ModesHtml(const Validation& v) {
   for (const SpeedComparison& s : v.speeds) {
     h << "<h3>" << Num(s.speed_kt) << " kt " << Verdict(s.ModesPass()) << "</h3>";
     if (!s.trimmed) {
-      h << "<p>" << Escape(s.trim_error) << "</p>";
+      h << "<p>" << hil::Escaped(s.trim_error) << "</p>";
       continue;
     }
     h << "<table><tr><th>mode</th><th>model</th><th>Helisim</th><th>error</th><th>bounded</th><th></th></tr>";
@@ -295,7 +301,7 @@ std::string HoverDerivativesHtml(const SpeedComparison& s, const ReferenceData& 
       << Num(d.reference) << "</td><td>" << Percent(d.error) << "</td>";
     for (double p : d.parts) h << "<td>" << Num(p, 3) << "</td>";
     h << "<td>" << (second != ref.second_reference_hover.end() ? Num(second->second) : "") << "</td><td>"
-      << (d.within ? "" : d.reason.empty() ? "<b class=fail>none given</b>" : Escape(d.reason)) << "</td></tr>";
+      << (d.within ? "" : d.reason.empty() ? "<b class=fail>none given</b>" : hil::Escaped(d.reason)) << "</td></tr>";
   }
   h << "</table>";
   return h.str();
@@ -349,8 +355,9 @@ std::string TrimHtml(const Validation& v, const std::vector<SweepPoint>& sweep, 
 std::string ResponsesHtml(const std::vector<AxisResponse>& responses) {
   std::ostringstream h;
   h << "<h2>Time responses</h2><p>Hover at 100 m, still air: a doublet of commanded blade pitch on each control (1 s "
-       "each way from 0.5 s). The nonlinear plant as it flies in a run against its own full linearization (the same "
-       "servo, flapping, inflow and engine states) and the 8-state model. Largest difference full linear minus "
+       "each way from 0.5 s), small enough that the servos' rate limit is not reached. The nonlinear plant as it flies "
+       "in a run against its own full linearization (the same servo, flapping, inflow and engine states) and the "
+       "8-state model. Largest difference full linear minus "
        "nonlinear, of the nonlinear's peak:</p><table><tr><th>control</th><th>output</th><th>difference</th></tr>";
   for (const AxisResponse& r : responses) {
     h << "<tr><td>" << r.control << "</td><td>" << r.output << "</td><td>" << Percent(r.FullLinearError()) << "</td></tr>";
@@ -371,16 +378,16 @@ std::string IndexHtml(const Validation& v, const std::vector<SweepPoint>& sweep,
   h << "<p>Reference: Padfield, Helicopter Flight Dynamics (2nd ed.), Appendix 4B, Helisim BO 105 at 0-140 kt, and "
        "the flight-test trims of its chapter 4 (analysis/reference/helisim_bo105.json, whose provenance is "
        "docs/validation/helisim_reference.md). Plant: sim/bo105.yaml";
-  for (const std::string& s : sets) h << " --set " << Escape(s);
+  for (const std::string& s : sets) h << " --set " << hil::Escaped(s);
   h << ". Level flight, ISA sea level, 2200 kg.</p>";
-  for (const std::string& n : notes) h << "<p>" << Escape(n) << "</p>";
+  for (const std::string& n : notes) h << "<p>" << hil::Escaped(n) << "</p>";
   h << "<img src=root_locus.png>" << ModesHtml(v);
   for (const SpeedComparison& s : v.speeds) {
     if (s.speed_kt == 0 && s.trimmed) h << HoverDerivativesHtml(s, ref);
   }
   h << ForwardDerivativesHtml(v) << "<img src=derivatives.png>" << TrimHtml(v, sweep, ref) << ResponsesHtml(responses);
   h << "<p>Machine-readable: <a href=validation.json>validation.json</a>, <a href=modes.csv>modes.csv</a>, "
-       "<a href=derivatives.csv>derivatives.csv</a>.</p></body></html>\n";
+       "<a href=derivatives.csv>derivatives.csv</a>, <a href=responses.csv>responses.csv</a>.</p></body></html>\n";
   return h.str();
 }
 
@@ -422,6 +429,7 @@ int ValidateCommand(const ValidateOptions& o) {
     hil::WriteTextFile(partial / "validation.json", ValidationJson(v).dump(1) + "\n");
     hil::WriteTextFile(partial / "modes.csv", ModesCsv(v));
     hil::WriteTextFile(partial / "derivatives.csv", DerivativesCsv(v));
+    hil::WriteTextFile(partial / "responses.csv", ResponsesCsv(responses));
     hil::WriteTextFile(partial / "index.html", IndexHtml(v, sweep, reference, responses, o.sets, notes));
     fs::remove_all(out);
     fs::rename(partial, out);

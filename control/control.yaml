@@ -20,7 +20,11 @@ inner:
   roll: {model_gain: 4.0, model_time_constant_s: 0.08, rate_gain: 6.0, gain: 60.0, integral_gain: 30.0}
   pitch: {model_gain: 3.0, model_time_constant_s: 0.12, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
   heading: {model_gain: 1.5, model_time_constant_s: 0.3, rate_gain: 4.0, gain: 10.0, integral_gain: 4.0}
-  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 3.0, gain: 3.0, integral_gain: 1.0}
+  # Height rate_gain 2.5 (3.0 before the plant's validation, issue 19): over seeds 3..10 of a
+  # takeoff called off at 2 m, touchdown at 0.13..0.51 m/s against 0.24..0.77 with 3.0. Below
+  # ~2 m the camera loses its features and the estimate's height rate, which this gain feeds
+  # back, turns rough; collective loop 12.9 dB / 64 deg.
+  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 2.5, gain: 3.0, integral_gain: 1.0}
   max_tilt_rate_deg_s: 30.0
   max_yaw_rate_deg_s: 15.0    # the pedal turn's rate
   max_climb_rate_mps: 2.0

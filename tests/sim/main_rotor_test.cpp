@@ -422,5 +422,60 @@ TEST(RotorDynamicsTest, ForwardFlightInflowHasPittPetersLongitudinalGradient) {
   EXPECT_NEAR(x.inflow[2], -kappa * x.inflow[0] * mu.y() / mu_xy, kSkewTol * std::abs(x.inflow[2]));
 }
 
+TEST(RotorDynamicsTest, WakeSkewInflowIsColemansGradientWhateverTheDiscMoment) {
+  // GIVEN the spring rotor (a steady disc moment) at mu = 0.15 with sideslip, Coleman's wake-skew
+  // inflow, and the same rotor with cyclic that moves the disc's moment
+  MainRotorParams p = ShaftAtCg();
+  p.inflow = "wake_skew";
+  const double omega_r = p.omega * p.radius;
+  BladePitch pitch;
+  pitch.theta0 = Rad(10.0);
+  pitch.theta1s = Rad(-3.0);
+  AirRelativeMotion air;
+  const Eigen::Vector3d mu(0.12, -0.09, 0.005);
+  air.v_air_body = mu * omega_r;
+  BladePitch cyclic = pitch;
+  cyclic.theta1c = Rad(2.0);
+  // WHEN at equilibrium
+  for (const BladePitch& b : {pitch, cyclic}) {
+    const MainRotorState x = QuasiSteadyMainRotor(p, b, air, p.omega);
+    const MainRotorLoads loads = EvaluateMainRotor(p, b, air, x, p.omega);
+    // THEN the uniform part satisfies Glauert and the gradient is tan(chi / 2) nu0 along the
+    // wind (Coleman, Stempin and Maas), larger downstream, with no share of the disc's moment
+    const double ct = ThrustCoefficient(p, loads.thrust, kSeaLevelDensity);
+    const double mu_xy = mu.head<2>().norm();
+    const double through = x.inflow[0] - mu.z();
+    EXPECT_NEAR(x.inflow[0], ct / (2.0 * std::hypot(mu_xy, through)), 1e-12);
+    const double kappa = mu_xy / (std::hypot(mu_xy, through) + through);
+    constexpr double kSkewTol = 1e-3;  // the skew angle's 1e-3 smoothing of |through-flow|
+    EXPECT_NEAR(x.inflow[1], kappa * x.inflow[0] * mu.x() / mu_xy, kSkewTol * std::abs(x.inflow[1]));
+    EXPECT_NEAR(x.inflow[2], -kappa * x.inflow[0] * mu.y() / mu_xy, kSkewTol * std::abs(x.inflow[2]));
+  }
+}
+
+TEST(RotorDynamicsTest, WakeSkewHarmonicsRelaxAsPittPetersAlongWindHarmonicInHover) {
+  // GIVEN the rotor in hover with its flapping held, wake-skew and uniform inflow
+  for (const char* model : {"wake_skew", "uniform"}) {
+    MainRotorParams p = ShaftAtCg();
+    p.inflow = model;
+    BladePitch pitch;
+    pitch.theta0 = Rad(14.0);
+    const AirRelativeMotion air;
+    const MainRotorState x0 = QuasiSteadyMainRotor(p, pitch, air, p.omega);
+    // WHEN the inflow equations are linearized
+    const Eigen::MatrixXd j = RotorJacobian(p, pitch, air, x0, true);
+    // THEN the harmonics decay at Omega V_m / (L_22 M_1) = Omega 2 nu0 / (2 x 16 / (45 pi)), the
+    // disc's moments left out (Pitt-Peters's hover rate without its sigma a / 16), decoupled, and
+    // their target in hover is zero
+    const double nu0 = x0.inflow[0];
+    constexpr double kRateTol = 1e-5;
+    for (int k = 1; k < 3; ++k) {
+      EXPECT_NEAR(j(k, k), -p.omega * nu0 / (16.0 / (45.0 * kPi)), kRateTol) << model << k;
+      EXPECT_NEAR(x0.inflow[k], 0.0, 1e-12) << model;
+    }
+    EXPECT_NEAR(j(1, 2), 0.0, kRateTol) << model;
+  }
+}
+
 }  // namespace
 }  // namespace heli::sim
