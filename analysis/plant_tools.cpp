@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "analysis/validation.h"
 #include "core/config.h"
 #include "core/rotation.h"
 #include "hil/plot.h"
@@ -26,7 +27,6 @@ using hil::WriteTextFile;
 namespace {
 
 constexpr double kMaxSpeedKt = 140.0;  // the published data's last speed (mu 0.33, below the BO 105's 145 kt VNE)
-constexpr double kMpsPerKt = 1852.0 / 3600.0;
 
 // The flight condition of the options at `speed_kt`; the CG height for the ground effect out of
 // it unless --height-agl-m is given.
@@ -192,12 +192,6 @@ void PrintEigenvalues(const std::vector<std::complex<double>>& eigenvalues) {
   for (const auto& e : eigenvalues) std::printf("  %9.4f %+9.4fi\n", e.real(), e.imag());
 }
 
-// The force and moment rows of Padfield's layout and the columns' names.
-constexpr int kLoadRows[6] = {0, 1, 2, 4, 5, 7};
-constexpr const char* kLoadRowNames[6] = {"X", "Z", "M", "Y", "L", "N"};
-constexpr const char* kColumnNames[12] = {"u", "w", "q", "theta", "v", "p", "phi", "r",
-                                          "theta0", "theta1s", "theta1c", "theta0T"};
-
 nlohmann::ordered_json PartsJson(const sim::PartShares& shares) {
   nlohmann::ordered_json j;
   for (int k = 0; k < sim::kParts; ++k) j[sim::kPartNames[k]] = {{"A", Rows(shares.a[k])}, {"B", Rows(shares.b[k])}};
@@ -211,13 +205,10 @@ void PrintParts(const sim::LinearModel& model, const sim::PartShares& shares) {
   for (const char* name : sim::kPartNames) std::printf(" %10s", name);
   std::printf(" %10s\n", "grav+kin");
   for (int i = 0; i < 6; ++i) {
-    const int row = kLoadRows[i];
     for (int c = 0; c < 12; ++c) {
-      const bool state = c < 8;
-      std::printf("%-12s %10.4g", (std::string(kLoadRowNames[i]) + "_" + kColumnNames[c]).c_str(),
-                  state ? model.a(row, c) : model.b(row, c - 8));
-      for (int k = 0; k < sim::kParts; ++k) std::printf(" %10.4g", state ? shares.a[k](row, c) : shares.b[k](row, c - 8));
-      std::printf(" %10.4g\n", state ? shares.a_rest(row, c) : 0.0);
+      std::printf("%-12s %10.4g", DerivativeName(i, c).c_str(), ModelDerivative(model.a, model.b, i, c));
+      for (int k = 0; k < sim::kParts; ++k) std::printf(" %10.4g", ModelDerivative(shares.a[k], shares.b[k], i, c));
+      std::printf(" %10.4g\n", c < 8 ? shares.a_rest(kLoadRows[i], c) : 0.0);
     }
   }
 }

@@ -7,6 +7,8 @@
 
 namespace heli::analysis {
 
+inline constexpr double kMpsPerKt = 1852.0 / 3600.0;
+
 /// Options shared by `heli-hil trim` and `heli-hil linearize`.
 struct PlantToolOptions {
   double speed_kt{0};

@@ -2,13 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
+#include "analysis/plant_tools.h"
 #include "core/config.h"
 #include "core/rotation.h"
 #include "hil/run_config.h"
@@ -20,12 +20,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kMpsPerKt = 1852.0 / 3600.0;
 // Oscillatory: damping ratio below this. Helisim's hover heave and yaw subsidences have
 // coalesced into a pair of zeta 0.9999, which is two subsidences in kind.
 constexpr double kOscillatoryDampingRatio = 0.99;
-// The reference's rows of A that hold loads (the other two are the kinematics) and their names.
-constexpr int kLoadRows[6] = {0, 1, 2, 4, 5, 7};
 constexpr const char* kLoadRowNames[6] = {"X", "Z", "M", "Y", "L", "N"};
 constexpr const char* kColumnNames[12] = {"u", "w", "q", "theta", "v", "p", "phi", "r",
                                           "theta0", "theta1s", "theta1c", "theta0T"};
@@ -48,7 +45,12 @@ Eigen::Matrix<double, Rows, Cols> MatrixAt(const nlohmann::json& j, const std::s
     if (!j[i].is_array() || j[i].size() != Cols) {
       throw config::ConfigError({where + "." + std::to_string(i) + ": expected " + std::to_string(Cols) + " numbers"});
     }
-    for (int k = 0; k < Cols; ++k) m(i, k) = j[i][k].get<double>();
+    for (int k = 0; k < Cols; ++k) {
+      if (!j[i][k].is_number()) {
+        throw config::ConfigError({where + "." + std::to_string(i) + "." + std::to_string(k) + ": expected a number"});
+      }
+      m(i, k) = j[i][k].get<double>();
+    }
   }
   return m;
 }
@@ -56,13 +58,6 @@ Eigen::Matrix<double, Rows, Cols> MatrixAt(const nlohmann::json& j, const std::s
 bool Oscillatory(std::complex<double> e) {
   const double magnitude = std::abs(e);
   return magnitude > 0 && -e.real() / magnitude < kOscillatoryDampingRatio;
-}
-
-std::vector<std::complex<double>> EigenvaluesOf(const Eigen::Matrix<double, 8, 8>& a) {
-  const Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> solver(a, false);
-  std::vector<std::complex<double>> e(solver.eigenvalues().data(), solver.eigenvalues().data() + 8);
-  std::sort(e.begin(), e.end(), [](auto x, auto y) { return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag(); });
-  return e;
 }
 
 // The modes of an eigenvalue set: an oscillatory pair once (its upper member), the rest each on
@@ -81,6 +76,16 @@ std::vector<std::complex<double>> Modes(const std::vector<std::complex<double>>&
 
 std::string DerivativeName(int load_row, int column) {
   return std::string(kLoadRowNames[load_row]) + "_" + kColumnNames[column];
+}
+
+double ModelDerivative(const Eigen::Matrix<double, 8, 8>& a, const Eigen::Matrix<double, 8, 4>& b, int load_row,
+                       int column) {
+  const int row = kLoadRows[load_row];
+  return column < 8 ? a(row, column) : b(row, column - 8);
+}
+
+double ReferenceDerivative(const ReferenceSpeed& reference, int load_row, int column) {
+  return column < 8 ? reference.a(kLoadRows[load_row], column) : reference.b(load_row, column - 8);
 }
 
 ReferenceData LoadReferenceData() {
@@ -109,12 +114,19 @@ ReferenceData LoadReferenceData() {
   } catch (const nlohmann::json::exception& e) {
     throw config::ConfigError({file + ": " + e.what()});
   }
+  for (const char* judged : {"collective_deg", "pitch_deg"}) {
+    if (!r.flight_test.count(judged)) throw config::ConfigError({file + ": flight_test_trim." + judged + ": missing"});
+  }
   const fs::path differences_path = folder / "differences.json";
+  const std::string differences_file = differences_path.string();
   const nlohmann::json d = ReadJson(differences_path);
   for (const auto& [key, value] : d.items()) {
     if (key.rfind("_", 0) == 0) continue;  // "_about": the file's own note
-    if (!value.is_string()) throw config::ConfigError({differences_path.string() + ": " + key + ": expected a string"});
-    r.differences[key] = value.get<std::string>();
+    if (!value.is_object() || !value.contains("model") || !value["model"].is_number() || !value.contains("reason") ||
+        !value["reason"].is_string()) {
+      throw config::ConfigError({differences_file + ": " + key + ": expected {model: number, reason: text}"});
+    }
+    r.differences[key] = {value["model"].get<double>(), value["reason"].get<std::string>()};
   }
   return r;
 }
@@ -153,12 +165,7 @@ std::vector<ModeComparison> CompareModes(const std::vector<std::complex<double>>
                                          bool hover) {
   // Candidates: the model's modes, an oscillatory pair by its upper member; a coalesced or
   // real pair may stand for two reference subsidences, so real-kind roots are listed each.
-  std::vector<std::complex<double>> candidates;
-  for (const auto& e : model) {
-    if (std::abs(e) < 1e-9) continue;
-    if (Oscillatory(e) && e.imag() < 0) continue;
-    candidates.push_back(e);
-  }
+  const std::vector<std::complex<double>> candidates = Modes(model);
   std::vector<ModeComparison> out(reference.size());
   std::vector<bool> used_ref(reference.size(), false), used_model(candidates.size(), false);
   // Closest pairs first, by the error relative to the reference's magnitude.
@@ -169,32 +176,42 @@ std::vector<ModeComparison> CompareModes(const std::vector<std::complex<double>>
       if (used_ref[i]) continue;
       for (size_t j = 0; j < candidates.size(); ++j) {
         if (used_model[j]) continue;
-        const std::complex<double> m = candidates[j], r = reference[i].second;
-        const double error = std::abs(m - r) / std::abs(r);
+        const double error = std::abs(candidates[j] - reference[i].second) / std::abs(reference[i].second);
         if (error < best) best = error, bi = i, bj = j;
       }
     }
+    if (!std::isfinite(best)) break;  // what is left matches nothing (not finite): unmatched
     used_ref[bi] = used_model[bj] = true;
     ModeComparison& c = out[bi];
-    c.mode = reference[bi].first;
-    c.reference = reference[bi].second;
     c.model = candidates[bj];
     c.error = best;
   }
   for (size_t i = 0; i < reference.size(); ++i) {
     ModeComparison& c = out[i];
+    c.mode = reference[i].first;
+    c.reference = reference[i].second;
+    c.oscillatory_reference = Oscillatory(c.reference);
+    c.bounded = hover || c.mode == "roll subsidence" || c.mode == "pitch subsidence" || c.mode == "Dutch roll";
     if (!used_ref[i]) {  // no model mode left for it
-      c.mode = reference[i].first;
-      c.reference = reference[i].second;
       c.model = std::complex<double>(std::nan(""), std::nan(""));
       c.error = std::numeric_limits<double>::infinity();
       continue;
     }
     c.oscillatory_model = Oscillatory(c.model);
-    c.oscillatory_reference = Oscillatory(c.reference);
-    c.bounded = hover || c.mode == "roll subsidence" || c.mode == "pitch subsidence" || c.mode == "Dutch roll";
-    const bool divergence = !c.oscillatory_model && c.model.real() > 0 && c.reference.real() <= 0;
-    c.pass = c.oscillatory_model == c.oscillatory_reference && !divergence && (!c.bounded || c.error <= kModeBound);
+    // Unstable where the reference is stable: a divergence or a growing oscillation.
+    const bool unstable = c.model.real() > 0 && c.reference.real() <= 0;
+    c.pass = c.oscillatory_model == c.oscillatory_reference && !unstable && (!c.bounded || c.error <= kModeBound);
+  }
+  // A model mode left over that grows (or is not finite) is an instability the reference lacks.
+  for (size_t j = 0; j < candidates.size(); ++j) {
+    if (used_model[j] || candidates[j].real() <= 0) continue;
+    ModeComparison c;
+    c.mode = "unmatched model mode";
+    c.model = candidates[j];
+    c.reference = std::complex<double>(std::nan(""), std::nan(""));
+    c.error = std::numeric_limits<double>::infinity();
+    c.oscillatory_model = Oscillatory(c.model);
+    out.push_back(c);
   }
   return out;
 }
@@ -205,9 +222,9 @@ bool SpeedComparison::ModesPass() const {
 }
 
 bool SpeedComparison::DerivativesPass() const {
-  return std::all_of(derivatives.begin(), derivatives.end(), [](const DerivativeComparison& d) {
-    return !d.significant || d.within || !d.reason.empty();
-  });
+  return stale_reasons.empty() && std::all_of(derivatives.begin(), derivatives.end(), [](const DerivativeComparison& d) {
+           return !d.significant || d.within || d.explained;
+         });
 }
 
 bool Validation::Pass() const {
@@ -221,28 +238,42 @@ bool Validation::Pass() const {
 namespace {
 
 std::vector<DerivativeComparison> CompareDerivatives(const sim::LinearModel& model, const sim::PartShares& parts,
-                                                     const ReferenceSpeed& ref, const ReferenceData& data) {
+                                                     const ReferenceSpeed& ref) {
   std::vector<DerivativeComparison> out;
   for (int i = 0; i < 6; ++i) {
-    const int row = kLoadRows[i];
     for (int c = 0; c < 12; ++c) {
       const bool state = c < 8;
       DerivativeComparison d;
       d.name = DerivativeName(i, c);
-      d.model = state ? model.a(row, c) : model.b(row, c - 8);
-      d.reference = state ? ref.a(row, c) : ref.b(i, c - 8);
+      d.model = ModelDerivative(model.a, model.b, i, c);
+      d.reference = ReferenceDerivative(ref, i, c);
       d.error = d.reference != 0 ? std::abs(d.model - d.reference) / std::abs(d.reference)
                                  : std::numeric_limits<double>::infinity();
       d.significant = std::abs(d.reference) > (state ? kSignificantA : kSignificantB);
       d.within = d.error <= kDerivativeBound;
-      for (int k = 0; k < sim::kParts; ++k) d.parts[k] = state ? parts.a[k](row, c) : parts.b[k](row, c - 8);
-      d.parts[sim::kParts] = state ? parts.a_rest(row, c) : 0.0;
-      const auto reason = data.differences.find(d.name);
-      if (ref.speed_kt == 0 && reason != data.differences.end()) d.reason = reason->second;
+      for (int k = 0; k < sim::kParts; ++k) d.parts[k] = ModelDerivative(parts.a[k], parts.b[k], i, c);
+      d.parts[sim::kParts] = state ? parts.a_rest(kLoadRows[i], c) : 0.0;
       out.push_back(d);
     }
   }
   return out;
+}
+
+// Hover: each significant entry outside its bound takes its reason, which holds while the model
+// stays within the bound of the value it was given for; a reason for an entry inside its bound
+// (or not judged) is stale.
+void Explain(const std::map<std::string, Difference>& differences, SpeedComparison& s) {
+  for (const auto& [name, difference] : differences) {
+    const auto d = std::find_if(s.derivatives.begin(), s.derivatives.end(),
+                                [&](const DerivativeComparison& x) { return x.name == name; });
+    if (d == s.derivatives.end() || !d->significant || d->within) {
+      s.stale_reasons.push_back(name);
+      continue;
+    }
+    d->reason = difference.reason;
+    d->explained_model = difference.model;
+    d->explained = std::abs(d->model - difference.model) <= kDerivativeBound * std::abs(difference.model);
+  }
 }
 
 // The flight test's value at `speed_kt` (linear between its points; its first point below).
@@ -261,12 +292,13 @@ double FlightTestAt(const TrimCurve& c, double speed_kt) {
 
 Validation Validate(const sim::PlantParams& loaded, const ReferenceData& reference) {
   const sim::PlantParams params = sim::ReferredToCg(loaded);
-  const double rho = sim::IsaDensity(params.environment.ground_elevation_m);
+  // The reference's condition: ISA sea level, whatever the plant file's ground elevation.
+  const double rho = sim::IsaDensity(0.0);
   Validation v;
   for (const ReferenceSpeed& ref : reference.helisim) {
     SpeedComparison s;
     s.speed_kt = ref.speed_kt;
-    s.reference_eigenvalues = EigenvaluesOf(ref.a);
+    s.reference_eigenvalues = sim::SortedEigenvalues(ref.a);
     const bool hover = ref.speed_kt == 0;
     try {
       const sim::TrimResult trim = sim::TrimFlight(params, rho, ref.speed_kt * kMpsPerKt);
@@ -274,7 +306,8 @@ Validation Validate(const sim::PlantParams& loaded, const ReferenceData& referen
       s.trimmed = true;
       s.model_eigenvalues = model.eigenvalues;
       s.modes = CompareModes(model.eigenvalues, NameModes(s.reference_eigenvalues, hover), hover);
-      s.derivatives = CompareDerivatives(model, sim::LinearizeParts(params, trim, rho), ref, reference);
+      s.derivatives = CompareDerivatives(model, sim::LinearizeParts(params, trim, rho), ref);
+      if (hover) Explain(reference.differences, s);
       if (hover) {
         const sim::BladePitch pitch = sim::MixControls(params.mixing, trim.servo);
         const double hover_kt = 0.0;

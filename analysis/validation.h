@@ -28,16 +28,24 @@ struct TrimCurve {
   std::vector<double> speed_kt, value;
 };
 
+/// Why a hover derivative stays outside its bound, and the model's value the reason was given
+/// for: a model that moves more than the bound from it needs its reason looked at again.
+struct Difference {
+  double model{0};
+  std::string reason;
+};
+
 /// The reference data file.
 struct ReferenceData {
   std::vector<ReferenceSpeed> helisim;
   std::map<std::string, TrimCurve> flight_test;           ///< by TrimJson key (collective_deg, ...)
   std::map<std::string, double> second_reference_hover;   ///< CR-3144, unprimed, by derivative name
-  std::map<std::string, std::string> differences;         ///< reasons, by derivative name ("X_q")
+  std::map<std::string, Difference> differences;          ///< by derivative name ("X_q")
 };
 
 /// Reads analysis/reference/*.json from the data folder; throws config::ConfigError naming the
-/// file and key when one is missing or malformed.
+/// file and key when one is missing or malformed (the flight test's hover collective and pitch
+/// attitude, which the validation judges, included).
 ReferenceData LoadReferenceData();
 
 /// One mode, the model's eigenvalue matched to the reference's.
@@ -58,6 +66,9 @@ struct DerivativeComparison {
   bool significant{false};          ///< |reference| > 0.05 (A) or > 1 (B)
   bool within{false};               ///< error <= 15 %
   std::string reason;               ///< differences.json's, where the entry is outside its bound
+  double explained_model{0};        ///< the model's value the reason was given for
+  /// Outside the bound, with a reason given for a model value within the bound of this one.
+  bool explained{false};
   std::array<double, sim::kParts + 1> parts{};  ///< each part's share, then gravity and kinematics
 };
 
@@ -69,8 +80,10 @@ struct SpeedComparison {
   std::vector<std::complex<double>> model_eigenvalues, reference_eigenvalues;
   std::vector<ModeComparison> modes;
   std::vector<DerivativeComparison> derivatives;  ///< all 6x8 A and 6x4 B load-row entries
+  /// Hover: reasons given for entries that are now within their bound or not significant.
+  std::vector<std::string> stale_reasons;
   bool ModesPass() const;
-  /// Hover: every significant derivative within its bound or with a reason.
+  /// Hover: every significant derivative within its bound or explained, and no stale reason.
   bool DerivativesPass() const;
 };
 
@@ -96,8 +109,19 @@ inline constexpr double kSignificantA = 0.05;     ///< |A| above which an entry 
 inline constexpr double kSignificantB = 1.0;
 inline constexpr double kHoverTrimBoundDeg = 0.5;  ///< collective and pitch attitude at hover
 
-/// The derivatives' names: load rows X Z M Y L N, columns u w q theta v p phi r and the controls.
+/// The rows of A that hold loads, X Z M Y L N (the other two are the kinematics).
+inline constexpr std::array<int, 6> kLoadRows = {0, 1, 2, 4, 5, 7};
+
+/// The derivatives' names: load rows X Z M Y L N (0..5), columns u w q theta v p phi r and the
+/// controls theta0 theta1s theta1c theta0T (0..11).
 std::string DerivativeName(int load_row, int column);
+
+/// A model's derivative: A's entry in the load row for a state, B's for a control.
+double ModelDerivative(const Eigen::Matrix<double, 8, 8>& a, const Eigen::Matrix<double, 8, 4>& b, int load_row,
+                       int column);
+
+/// The reference's derivative (its B holds the six load rows only).
+double ReferenceDerivative(const ReferenceSpeed& reference, int load_row, int column);
 
 /// Names the modes of a reference eigenvalue set (level flight, Helisim-like): the two fastest
 /// subsidences roll and pitch, at speed the faster oscillation the Dutch roll and the slower the

@@ -28,7 +28,6 @@ namespace fs = std::filesystem;
 using hil::Chart;
 using hil::Series;
 
-constexpr double kMpsPerKt = 1852.0 / 3600.0;
 constexpr double kSweepStepKt = 5.0;
 constexpr double kSweepToKt = 140.0;
 // The derivatives shown over speed: the ones that set the modes.
@@ -57,7 +56,7 @@ struct SweepPoint {
 
 std::vector<SweepPoint> Sweep(const sim::PlantParams& loaded, std::vector<std::string>& notes) {
   const sim::PlantParams params = sim::ReferredToCg(loaded);
-  const double rho = sim::IsaDensity(params.environment.ground_elevation_m);
+  const double rho = sim::IsaDensity(0.0);  // the reference's condition, as Validate
   std::vector<SweepPoint> out;
   const int n = static_cast<int>(std::lround(kSweepToKt / kSweepStepKt));
   for (int i = 0; i <= n; ++i) {
@@ -72,11 +71,8 @@ std::vector<SweepPoint> Sweep(const sim::PlantParams& loaded, std::vector<std::s
                 {"power_kw", trim.loads.main_rotor.torque * params.main_rotor.omega / 1000.0}};
       const sim::LinearModel model = sim::LinearizeTrim(params, trim, rho);
       s.eigenvalues = model.eigenvalues;
-      const int rows[6] = {0, 1, 2, 4, 5, 7};
       for (int r = 0; r < 6; ++r) {
-        for (int c = 0; c < 12; ++c) {
-          s.derivatives[DerivativeName(r, c)] = c < 8 ? model.a(rows[r], c) : model.b(rows[r], c - 8);
-        }
+        for (int c = 0; c < 12; ++c) s.derivatives[DerivativeName(r, c)] = ModelDerivative(model.a, model.b, r, c);
       }
       out.push_back(std::move(s));
     } catch (const sim::TrimError& e) {
@@ -117,11 +113,10 @@ const ReferenceSpeed* ReferenceAt(const ReferenceData& ref, double kt) {
   return nullptr;
 }
 
-std::optional<double> ReferenceDerivative(const ReferenceSpeed& r, const std::string& name) {
-  const int rows[6] = {0, 1, 2, 4, 5, 7};
+std::optional<double> NamedReferenceDerivative(const ReferenceSpeed& r, const std::string& name) {
   for (int i = 0; i < 6; ++i) {
     for (int c = 0; c < 12; ++c) {
-      if (DerivativeName(i, c) == name) return c < 8 ? r.a(rows[i], c) : r.b(i, c - 8);
+      if (DerivativeName(i, c) == name) return ReferenceDerivative(r, i, c);
     }
   }
   return std::nullopt;
@@ -170,7 +165,7 @@ void WriteFigures(const fs::path& dir, const Validation& v, const std::vector<Sw
   for (const char* name : kMainDerivatives) {
     Series model{"model", {}, {}}, helisim{"Helisim", {}, {}, true};
     for (const SweepPoint& s : sweep) model.x.push_back(s.speed_kt), model.y.push_back(s.derivatives.at(name));
-    for (const ReferenceSpeed& r : ref.helisim) helisim.x.push_back(r.speed_kt), helisim.y.push_back(*ReferenceDerivative(r, name));
+    for (const ReferenceSpeed& r : ref.helisim) helisim.x.push_back(r.speed_kt), helisim.y.push_back(*NamedReferenceDerivative(r, name));
     derivatives.push_back({name, "true airspeed [kt]", "", {model, helisim}});
   }
   hil::WritePng(derivatives, (dir / "derivatives.png").string(), 4, 420, 300);
@@ -301,9 +296,18 @@ std::string HoverDerivativesHtml(const SpeedComparison& s, const ReferenceData& 
       << Num(d.reference) << "</td><td>" << Percent(d.error) << "</td>";
     for (double p : d.parts) h << "<td>" << Num(p, 3) << "</td>";
     h << "<td>" << (second != ref.second_reference_hover.end() ? Num(second->second) : "") << "</td><td>"
-      << (d.within ? "" : d.reason.empty() ? "<b class=fail>none given</b>" : hil::Escaped(d.reason)) << "</td></tr>";
+      << (d.within                 ? ""
+          : d.reason.empty()         ? "<b class=fail>none given</b>"
+          : d.explained              ? hil::Escaped(d.reason)
+                                     : "<b class=fail>given for " + Num(d.explained_model) + ", the model moved:</b> " +
+                                           hil::Escaped(d.reason))
+      << "</td></tr>";
   }
   h << "</table>";
+  for (const std::string& name : s.stale_reasons) {
+    h << "<p><b class=fail>stale reason</b>: differences.json explains " << name
+      << ", which is now within its bound or not judged: the reason no longer applies.</p>";
+  }
   return h.str();
 }
 
@@ -368,7 +372,7 @@ std::string ResponsesHtml(const std::vector<AxisResponse>& responses) {
 
 std::string IndexHtml(const Validation& v, const std::vector<SweepPoint>& sweep, const ReferenceData& ref,
                       const std::vector<AxisResponse>& responses, const std::vector<std::string>& sets,
-                      const std::vector<std::string>& notes) {
+                      double mass_kg, const std::vector<std::string>& notes) {
   std::ostringstream h;
   h << "<!doctype html><html><head><meta charset=utf-8><title>heli-hil validation</title><style>"
        "body{font-family:sans-serif;max-width:1400px;margin:auto}table{border-collapse:collapse;margin:8px 0}"
@@ -379,7 +383,7 @@ std::string IndexHtml(const Validation& v, const std::vector<SweepPoint>& sweep,
        "the flight-test trims of its chapter 4 (analysis/reference/helisim_bo105.json, whose provenance is "
        "docs/validation/helisim_reference.md). Plant: sim/bo105.yaml";
   for (const std::string& s : sets) h << " --set " << hil::Escaped(s);
-  h << ". Level flight, ISA sea level, 2200 kg.</p>";
+  h << ". Level flight, ISA sea level (the reference's condition), " << Num(mass_kg) << " kg (Helisim's: 2200 kg).</p>";
   for (const std::string& n : notes) h << "<p>" << hil::Escaped(n) << "</p>";
   h << "<img src=root_locus.png>" << ModesHtml(v);
   for (const SpeedComparison& s : v.speeds) {
@@ -430,7 +434,7 @@ int ValidateCommand(const ValidateOptions& o) {
     hil::WriteTextFile(partial / "modes.csv", ModesCsv(v));
     hil::WriteTextFile(partial / "derivatives.csv", DerivativesCsv(v));
     hil::WriteTextFile(partial / "responses.csv", ResponsesCsv(responses));
-    hil::WriteTextFile(partial / "index.html", IndexHtml(v, sweep, reference, responses, o.sets, notes));
+    hil::WriteTextFile(partial / "index.html", IndexHtml(v, sweep, reference, responses, o.sets, params.mass.mass, notes));
     fs::remove_all(out);
     fs::rename(partial, out);
   } catch (...) {

@@ -29,8 +29,8 @@ struct Axis {
 // Each control with the response it drives most: collective heave, cyclics pitch and roll, the
 // tail rotor's collective yaw. The doublets are small enough that the servos' rate limit (2 of
 // travel per s), which the linear models lack, is not reached: a servo of 40 rad/s and damping
-// 0.7 moves at up to ~24 x its step per s, so at most 0.08 of travel (0.5 deg of lateral
-// cyclic at 4.94 deg per unit; 0.5 deg there lags the plant 13 ms behind the linear models).
+// 0.7 moves at up to ~24 x its step per s, so at most 0.08 of travel (0.4 deg of lateral
+// cyclic at 4.94 deg per unit; a 0.5 deg doublet there lags the plant 13 ms behind them).
 constexpr Axis kAxes[] = {{"theta0", "w", 0, 1, 0.5},
                           {"theta1s", "q", 1, 2, 0.25},
                           {"theta1c", "p", 2, 5, 0.25},

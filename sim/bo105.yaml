@@ -147,7 +147,7 @@ empennage:
   # skewed wake carries the most (Coleman/Drees: inflow lambda0 (1 + tan(chi / 2)) at the
   # disc's rear edge, 1.5..1.7 lambda0 for chi 45..70 deg). The tailplane sits 4.40 m aft of the
   # hub axis in shaft axes (4.48 m with the tail arms from the CG), inside R = 4.91 m: in the wake
-  # from hover until the wash fades (rotor_wake below, 44..57 kt). The fin (above the boom, 5.4 m aft) is taken as out of
+  # from hover until the wash fades (rotor_wake below, 42..55 kt). The fin (above the boom, 5.4 m aft) is taken as out of
   # the wake: no wash on it.
   tailplane_wash_factor: 1.5
 rotor_wake:
@@ -159,7 +159,7 @@ rotor_wake:
   # nothing above the disc; no wake when the air goes up through the disc (lambda0 - mu_z <= 0).
   enabled: true             # false: no wash on any surface
   edge_width_ratio: 0.2     # the edge (shear layer) blends wash to free air over R +- 0.1 R, C1 (assumption)
-  # The wash fades out from mu 0.10 to 0.13 (44..57 kt; the fuselage's has faded by 30 kt): the
+  # The wash fades out from mu 0.10 to 0.13 (42..55 kt; the fuselage's has faded by 30 kt): the
   # speeds at which the skewed wake's front edge passes the tailplane (55 kt). A straight
   # cylinder stands for the wake while it is a tube, but its sharp edge, with tan(chi) ~ 4,
   # moves 0.6 m per m/s of w: the wash switching across the tailplane there gave M_w

@@ -27,7 +27,8 @@ Eigen::Vector3d EngineDerivative(const EngineParams& p, double nominal_speed, co
   const double limit = MaxTorque(p, x.rotor_speed);
   const double delivered = std::clamp(demand, 0.0, limit);
   // Anti-windup by back-calculation: where the demand is clipped, the integral tracks the clip at
-  // the PI's own rate Ki / Kp, so held at the power limit it settles on the limit. Continuous in
+  // the PI's own rate Ki / Kp, so held at the power limit it settles on the limit (without a
+  // proportional gain it tracks at 1 / tau_e and settles Ki e tau_e above it). Continuous in
   // the state (a switch that stops the integral chatters across the limit and stalls CVODE:
   // full collective in still air at the power limit, CV_TOO_MUCH_WORK at 1.9 s).
   const double tracking_per_s =

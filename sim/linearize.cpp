@@ -66,13 +66,16 @@ Eigen::Matrix<double, 8, 1> RigidBodyDynamics(const PlantParams& params, const R
   return d;
 }
 
-void SortEigenvalues(std::vector<std::complex<double>>& e) {
-  std::sort(e.begin(), e.end(), [](const auto& a, const auto& b) {
-    return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
-  });
-}
-
 }  // namespace
+
+std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXd& a) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(a, false);
+  std::vector<std::complex<double>> e(solver.eigenvalues().data(), solver.eigenvalues().data() + a.rows());
+  std::sort(e.begin(), e.end(), [](const auto& x, const auto& y) {
+    return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();
+  });
+  return e;
+}
 
 Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const RigidBodyState& x,
                                                 const BladePitch& pitch, double air_density,
@@ -86,13 +89,13 @@ LinearModel LinearizeHover(const PlantParams& params, const TrimResult& trim, do
 
 namespace {
 
-// Loads at the trim with state j (Padfield order, 0..7) or control j (8..11) stepped by
-// `sign` times its step.
+// A flight condition about the trim: the rigid-body state and the blade pitch.
 struct Perturbation {
   RigidBodyState x;
   BladePitch pitch;
 };
 
+// The trim with state j (Padfield order, 0..7) or control j (8..11) stepped by `sign` times its step.
 Perturbation Perturb(const RigidBodyState& x0, const BladePitch& u0, int j, double sign) {
   if (j < 8) {
     Eigen::Matrix<double, 8, 1> dx = Eigen::Matrix<double, 8, 1>::Zero();
@@ -135,9 +138,7 @@ LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, dou
   LinearModel model;
   model.a = ab.leftCols<8>();
   model.b = ab.rightCols<4>();
-  const Eigen::EigenSolver<Eigen::Matrix<double, 8, 8>> solver(model.a);
-  for (int i = 0; i < 8; ++i) model.eigenvalues.push_back(solver.eigenvalues()[i]);
-  SortEigenvalues(model.eigenvalues);
+  model.eigenvalues = SortedEigenvalues(model.a);
   return model;
 }
 
@@ -270,9 +271,7 @@ FullLinearModel LinearizeTrimFull(const PlantParams& params, const TrimResult& t
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
     model.b.col(j) = (full.Derivative(zero, du) - full.Derivative(zero, -du)) / (2.0 * kControlStep);
   }
-  const Eigen::EigenSolver<Eigen::MatrixXd> solver(model.a);
-  for (int i = 0; i < n; ++i) model.eigenvalues.push_back(solver.eigenvalues()[i]);
-  SortEigenvalues(model.eigenvalues);
+  model.eigenvalues = SortedEigenvalues(model.a);
   return model;
 }
 

@@ -29,6 +29,9 @@ Eigen::Matrix<double, 8, 1> RigidBodyDerivative(const PlantParams& params, const
                                                 const BladePitch& pitch, double air_density,
                                                 double cg_height_m = kOutOfGroundEffect);
 
+/// The eigenvalues of a square matrix, sorted by real then imaginary part.
+std::vector<std::complex<double>> SortedEigenvalues(const Eigen::MatrixXd& a);
+
 /// A linear model x' = A x + B u.
 struct LinearModel {
   Eigen::Matrix<double, 8, 8> a;  ///< Padfield order [u w q theta v p phi r]

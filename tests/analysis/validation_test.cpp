@@ -10,6 +10,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <map>
 
 #include "../hil/cli_support.h"
 #include "analysis/plant_tools.h"
@@ -84,11 +85,43 @@ TEST(ValidationModesTest, MatchingJudgesKindDivergenceAndTheBound) {
     else if (std::abs(e.imag()) > 0.1) model.push_back(e.imag() > 0 ? 0.5 : -0.2);
     else model.push_back(e);
   }
-  // THEN the phugoid fails its kind, the Dutch roll its bound, and the subsidences still pass
-  for (const ModeComparison& m : CompareModes(model, named, false)) {
-    if (m.mode == "phugoid" || m.mode == "Dutch roll") EXPECT_FALSE(m.pass) << m.mode;
-    if (m.mode == "roll subsidence" || m.mode == "pitch subsidence") EXPECT_TRUE(m.pass) << m.mode;
+  // THEN the phugoid fails its kind, the Dutch roll its bound, the subsidences still pass, and
+  // the divergent root left over fails as an instability the reference lacks
+  std::map<std::string, bool> pass;
+  for (const ModeComparison& m : CompareModes(model, named, false)) pass[m.mode] = m.pass;
+  const std::map<std::string, bool> expected = {{"roll subsidence", true},  {"pitch subsidence", true},
+                                                {"heave subsidence", true}, {"spiral", true},
+                                                {"Dutch roll", false},      {"phugoid", false},
+                                                {"unmatched model mode", false}};
+  EXPECT_EQ(pass, expected);
+  // AND a spiral turned divergent (+0.02 where Helisim's is -0.027) fails, though not bounded
+  std::vector<std::complex<double>> spiral = reference;
+  for (auto& e : spiral) {
+    if (std::abs(e.imag()) < 1e-9 && std::abs(e.real()) < 0.1) e = 0.02;
   }
+  for (const ModeComparison& m : CompareModes(spiral, named, false)) {
+    EXPECT_EQ(m.pass, m.mode != "spiral") << m.mode;
+  }
+}
+
+TEST(ValidationDerivativesTest, AReasonHoldsOnlyForTheValueItWasGivenForAndNeverGoesStale) {
+  // GIVEN the reference data, with X_q's reason given for a value twice the model's, and a
+  // reason for Z_w, which is within its bound
+  ReferenceData r = LoadReferenceData();
+  ASSERT_TRUE(r.differences.count("X_q"));
+  r.differences["X_q"].model *= 2.0;
+  r.differences["Z_w"] = {-0.33, "no longer needed"};
+  // WHEN the default plant is validated against it
+  const Validation v = Validate(LoadPlantFile({}), r);
+  const SpeedComparison& hover = v.speeds.front();
+  // THEN X_q is no longer explained, Z_w's reason is stale, and the hover derivatives fail
+  for (const DerivativeComparison& d : hover.derivatives) {
+    if (d.name == "X_q") EXPECT_FALSE(d.explained);
+    if (d.name == "X_theta1s") EXPECT_TRUE(d.explained);
+  }
+  EXPECT_EQ(hover.stale_reasons, std::vector<std::string>{"Z_w"});
+  EXPECT_FALSE(hover.DerivativesPass());
+  EXPECT_FALSE(v.Pass());
 }
 
 TEST(ValidationPartsTest, WhatNoPartCarriesIsGravityAndTheKinematicsInClosedForm) {
@@ -180,7 +213,7 @@ TEST(ValidateCommandTest, WritesTheReportAndFailsAConfigurationOutsideTheBounds)
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_THAT(ok.output, HasSubstr("validation PASS"));
   for (const char* f : {"index.html", "validation.json", "modes.csv", "derivatives.csv", "root_locus.png",
-                        "trim_curves.png", "derivatives.png", "responses.png"}) {
+                        "trim_curves.png", "derivatives.png", "responses.png", "responses.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "report" / f)) << f;
   }
   const auto j = nlohmann::json::parse(ReadText(dir / "report/validation.json"));

@@ -360,6 +360,28 @@ TEST(RotorWakeTest, LoadsAreContinuousFromHoverIntoForwardFlight) {
   EXPECT_EQ(WakeImmersion(wake, p.empennage.horizontal.p_in_body), 0.0);
 }
 
+TEST(RotorWakeTest, TheWashFadesOutOverItsAdvanceRatiosAsASmoothstep) {
+  // GIVEN the wake at advance ratios below, inside and above the fade (0.10..0.13), level flight
+  const PlantParams p;
+  const MainRotorParams& r = p.main_rotor;
+  const double omega_r = r.omega * r.radius, lambda0 = 0.03;
+  const auto induced = [&](double mu) {
+    AirRelativeMotion air = StillAir();
+    // Along the shaft's x axis: the in-plane advance ratio is mu, nothing through the disc.
+    const double tilt = Rad(r.shaft_tilt_deg);
+    air.v_air_body = mu * omega_r * Eigen::Vector3d(std::cos(tilt), 0.0, std::sin(tilt));
+    return BuildRotorWake(r, p.rotor_wake, air, lambda0).induced_velocity_mps;
+  };
+  // THEN below it the wake carries lambda0 Omega R, above it nothing, half way through half
+  // (smoothstep 3 x^2 - 2 x^3 at x = 0.5), and at a quarter 0.15625 of it faded
+  const double full = lambda0 * omega_r;
+  constexpr double kTol = 1e-9;  // [m/s] round-off
+  EXPECT_NEAR(induced(0.09), full, kTol);
+  EXPECT_NEAR(induced(0.115), 0.5 * full, kTol);
+  EXPECT_NEAR(induced(0.1075), (1.0 - 0.15625) * full, kTol);
+  EXPECT_NEAR(induced(0.14), 0.0, kTol);
+}
+
 TEST(RotorWakeTest, ValidateNamesTheBadKeys) {
   // GIVEN wash parameters out of range
   PlantParams p;
@@ -367,6 +389,7 @@ TEST(RotorWakeTest, ValidateNamesTheBadKeys) {
   p.fuselage.wash_stations = {{{0.0, 0.0, 0.0}, -0.1}, {{1.0, 0.0, 0.0}, 0.7}, {{2.0, 0.0, 0.0}, 0.7}};
   p.empennage.tailplane_wash_factor = -1.0;
   p.rotor_wake.edge_width_ratio = 0.0;
+  p.rotor_wake.fade_end_advance_ratio = 0.05;  // below the fade's start
   p.empennage.horizontal.post_stall_end_deg = 30.0;
   // THEN each is reported with its key
   const std::vector<std::string> problems = p.Validate();
@@ -378,6 +401,7 @@ TEST(RotorWakeTest, ValidateNamesTheBadKeys) {
   EXPECT_TRUE(names("fuselage.wash_stations: area fractions must sum"));
   EXPECT_TRUE(names("empennage.tailplane_wash_factor"));
   EXPECT_TRUE(names("rotor_wake.edge_width_ratio"));
+  EXPECT_TRUE(names("rotor_wake.fade_end_advance_ratio"));
   EXPECT_TRUE(names("empennage.horizontal.post_stall_end_deg"));
   EXPECT_TRUE(PlantParams{}.Validate().empty());
 }

@@ -477,5 +477,30 @@ TEST(RotorDynamicsTest, WakeSkewHarmonicsRelaxAsPittPetersAlongWindHarmonicInHov
   }
 }
 
+TEST(RotorDynamicsTest, AYawRateReachesTheTiltedDiscAsARollRateOnlyWithShaftAxisRates) {
+  // GIVEN the rotor in hover with its shaft tilted 3 deg forward, hub at the CG
+  MainRotorParams p = ShaftAtCg();
+  p.shaft_tilt_deg = 3.0;
+  BladePitch pitch;
+  pitch.theta0 = Rad(14.0);
+  AirRelativeMotion yawing;
+  yawing.omega_body = Eigen::Vector3d(0.0, 0.0, 0.3);
+  // WHEN it yaws at 0.3 rad/s, with the rates in shaft axes and as the body's
+  MainRotorParams shaft = p;
+  shaft.shaft_axis_rates = true;
+  const MainRotorState hover = QuasiSteadyMainRotor(p, pitch, AirRelativeMotion{}, p.omega);
+  const MainRotorState body_rates = QuasiSteadyMainRotor(p, pitch, yawing, p.omega);
+  const MainRotorState shaft_rates = QuasiSteadyMainRotor(shaft, pitch, yawing, p.omega);
+  // THEN with the body's rates the yaw leaves the flapping alone; in shaft axes it flaps the disc
+  // as a roll rate r sin(tilt) does about the shaft's x axis (x_shaft = (cos, 0, sin) in body)
+  EXPECT_NEAR((body_rates.beta - hover.beta).norm(), 0.0, kQuadratureTol);
+  AirRelativeMotion rolling;
+  const double tilt = Rad(3.0), roll = 0.3 * std::sin(tilt);
+  rolling.omega_body = roll * Eigen::Vector3d(std::cos(tilt), 0.0, std::sin(tilt));
+  const MainRotorState shaft_roll = QuasiSteadyMainRotor(shaft, pitch, rolling, p.omega);
+  EXPECT_GT((shaft_rates.beta - hover.beta).norm(), 1e-4);
+  EXPECT_NEAR((shaft_rates.beta - shaft_roll.beta).norm(), 0.0, kQuadratureTol);
+}
+
 }  // namespace
 }  // namespace heli::sim
