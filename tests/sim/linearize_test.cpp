@@ -41,19 +41,20 @@ TEST(LinearizeTest, CentralDifferencesHaveConverged) {
   x0.phi = trim.phi;
   // THEN a few entries agree to 1e-4 relative: the steps are in the flat part of the error curve
   constexpr double kRelativeTol = 1e-4;
-  auto derivative_wrt_w = [&](double h) {
+  // Evaluated into matrices: an `auto` would hold an Eigen expression of the dead temporaries.
+  auto derivative_wrt_w = [&](double h) -> Eigen::Matrix<double, 8, 1> {
     RigidBodyState plus = x0, minus = x0;
     plus.v_body.z() += h;
     minus.v_body.z() -= h;
     return (RigidBodyDerivative(params, plus, u0, kSeaLevelDensity) - RigidBodyDerivative(params, minus, u0, kSeaLevelDensity)) / (2 * h);
   };
-  const auto d_dw = derivative_wrt_w(0.005);
+  const Eigen::Matrix<double, 8, 1> d_dw = derivative_wrt_w(0.005);
   EXPECT_NEAR(d_dw[2] / model.a(kW, kW), 1.0, kRelativeTol);  // Zw
   EXPECT_NEAR(d_dw[4] / model.a(kQ, kW), 1.0, kRelativeTol);  // Mw
   BladePitch plus = u0, minus = u0;
   plus.theta1s += 1e-4;
   minus.theta1s -= 1e-4;
-  const auto d_dtheta1s = (RigidBodyDerivative(params, x0, plus, kSeaLevelDensity) -
+  const Eigen::Matrix<double, 8, 1> d_dtheta1s = (RigidBodyDerivative(params, x0, plus, kSeaLevelDensity) -
                            RigidBodyDerivative(params, x0, minus, kSeaLevelDensity)) / 2e-4;
   EXPECT_NEAR(d_dtheta1s[4] / model.b(kQ, 1), 1.0, kRelativeTol);  // M_theta1s
 }
