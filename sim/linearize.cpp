@@ -107,14 +107,15 @@ Perturbation Perturb(const RigidBodyState& x0, const BladePitch& u0, int j, doub
 
 double StepOf(int j) { return j < 8 ? kStateStep[j] : kControlStep; }
 
-// Central differences of f(perturbation) over the 8 states and 4 controls: columns of [A B].
-template <class F>
-Eigen::Matrix<double, 8, 12> CentralDifferences(const TrimResult& trim, const BladePitch& u0, const F& f) {
+// Central differences of f(perturbation), a column of `Rows`, over the 8 states and 4
+// controls: the columns of [A B].
+template <int Rows, class F>
+Eigen::Matrix<double, Rows, 12> CentralDifferences(const TrimResult& trim, const BladePitch& u0, const F& f) {
   RigidBodyState x0;
   x0.v_body = trim.v_body;
   x0.theta = trim.theta;
   x0.phi = trim.phi;
-  Eigen::Matrix<double, 8, 12> ab;
+  Eigen::Matrix<double, Rows, 12> ab;
   for (int j = 0; j < 12; ++j) ab.col(j) = (f(Perturb(x0, u0, j, 1.0)) - f(Perturb(x0, u0, j, -1.0))) / (2.0 * StepOf(j));
   return ab;
 }
@@ -132,7 +133,7 @@ Eigen::Matrix<double, 8, 1> PartAcceleration(const PlantParams& params, const Ai
 
 LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, double air_density) {
   const BladePitch u0 = MixControls(params.mixing, trim.servo);
-  const Eigen::Matrix<double, 8, 12> ab = CentralDifferences(trim, u0, [&](const Perturbation& d) {
+  const Eigen::Matrix<double, 8, 12> ab = CentralDifferences<8>(trim, u0, [&](const Perturbation& d) {
     return ToPadfield(RigidBodyDerivative(params, d.x, d.pitch, air_density, trim.cg_height_m));
   });
   LinearModel model;
@@ -144,20 +145,24 @@ LinearModel LinearizeTrim(const PlantParams& params, const TrimResult& trim, dou
 
 PartShares LinearizeParts(const PlantParams& params, const TrimResult& trim, double air_density) {
   const BladePitch u0 = MixControls(params.mixing, trim.servo);
+  // One pass: each perturbation's loads give every part's acceleration and, last, the whole
+  // rigid body's derivative (LinearizeTrim's, the same bits).
+  constexpr int kRows = 8 * (kParts + 1);
+  const Eigen::Matrix<double, kRows, 12> ab = CentralDifferences<kRows>(trim, u0, [&](const Perturbation& d) {
+    const Loads loads = ComputeLoads(params, d.pitch, AirMotion(params, d.x, air_density, trim.cg_height_m));
+    Eigen::Matrix<double, kRows, 1> out;
+    for (int k = 0; k < kParts; ++k) out.segment<8>(8 * k) = PartAcceleration(params, loads.parts[k]);
+    out.tail<8>() = ToPadfield(RigidBodyDynamics(params, d.x, loads));
+    return out;
+  });
   PartShares shares;
-  Eigen::Matrix<double, 8, 12> sum = Eigen::Matrix<double, 8, 12>::Zero();
+  Eigen::Matrix<double, 8, 8> sum = Eigen::Matrix<double, 8, 8>::Zero();
   for (int k = 0; k < kParts; ++k) {
-    const Eigen::Matrix<double, 8, 12> ab = CentralDifferences(trim, u0, [&](const Perturbation& d) {
-      const Loads loads =
-          ComputeLoads(params, d.pitch, AirMotion(params, d.x, air_density, trim.cg_height_m));
-      return PartAcceleration(params, loads.parts[k]);
-    });
-    shares.a[k] = ab.leftCols<8>();
-    shares.b[k] = ab.rightCols<4>();
-    sum += ab;
+    shares.a[k] = ab.block<8, 8>(8 * k, 0);
+    shares.b[k] = ab.block<8, 4>(8 * k, 8);
+    sum += shares.a[k];
   }
-  const LinearModel total = LinearizeTrim(params, trim, air_density);
-  shares.a_rest = total.a - sum.leftCols<8>();
+  shares.a_rest = ab.block<8, 8>(8 * kParts, 0) - sum;
   return shares;
 }
 
