@@ -21,7 +21,6 @@ using hil::DataDir;
 using hil::LoadRunConfig;
 using hil::Event;
 using hil::OutputFolder;
-using hil::PartialFolder;
 using hil::ReadCsvColumns;
 using hil::RunConfig;
 using hil::RunOutcome;
@@ -89,13 +88,8 @@ int StepCommand(const StepOptions& o) {
   config.events.push_back(step);
 
   const fs::path out = o.out.empty() ? fs::path("runs") / ("step_" + o.axis) : OutputFolder(o.out);
-  if (fs::exists(out) && !fs::exists(out / "step.json")) {
-    throw config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil step folder (left untouched)"});
-  }
-  const fs::path partial = PartialFolder(out);
-  fs::remove_all(partial);
-  fs::create_directories(partial);
-  try {
+  StepFigures f;
+  hil::WriteFolderWhole(out, "step.json", "step", [&](const fs::path& partial) {
     const RunOutcome outcome = RunClosedLoop(config, partial.string());
     if (outcome.diverged) throw std::runtime_error("the loop diverged: " + outcome.divergence);
     auto columns = ReadCsvColumns((partial / "telemetry.csv").string());
@@ -121,22 +115,17 @@ int StepCommand(const StepOptions& o) {
       command.x.push_back(t[i]), command.y.push_back(t[i] < kStepAtS ? ref0 : ref0 + size);
       if (t[i] >= kStepAtS) after_t.push_back(t[i] - kStepAtS), after_r.push_back(from_y0(y[i]) / size);
     }
-    const StepFigures f = StepFiguresOf(after_t, after_r);
+    f = StepFiguresOf(after_t, after_r);
     WritePng({{"step of the " + o.axis + " command", "t [s]", o.axis + " [" + axis.unit + "]", {command, truth, estimate}}},
              (partial / "step.png").string(), 1, 900, 420);
     nlohmann::ordered_json j = {{"axis", o.axis}, {"size", size}, {"unit", axis.unit},
                                 {"rise_time_s", f.rise_time_s}, {"overshoot_pct", f.overshoot_pct},
                                 {"settling_time_s", f.settling_time_s}};
     WriteTextFile(partial / "step.json", j.dump(2) + "\n");
-    fs::remove_all(out);
-    fs::rename(partial, out);
-    std::printf("%s step of %g %s: rise time (10-90 %%) %.2f s, overshoot %.1f %%, settling (5 %%) %.2f s\n",
-                o.axis.c_str(), size, axis.unit, f.rise_time_s, f.overshoot_pct, f.settling_time_s);
-    std::printf("plot and telemetry: %s\n", out.string().c_str());
-  } catch (...) {
-    fs::remove_all(partial);
-    throw;
-  }
+  });
+  std::printf("%s step of %g %s: rise time (10-90 %%) %.2f s, overshoot %.1f %%, settling (5 %%) %.2f s\n",
+              o.axis.c_str(), size, axis.unit, f.rise_time_s, f.overshoot_pct, f.settling_time_s);
+  std::printf("plot and telemetry: %s\n", out.string().c_str());
   return 0;
 }
 

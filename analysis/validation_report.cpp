@@ -418,29 +418,19 @@ int ValidateCommand(const ValidateOptions& o) {
   const sim::PlantParams params = LoadPlantFile(o.sets);
   const ReferenceData reference = LoadReferenceData();
   const fs::path out = hil::OutputFolder(o.out);
-  if (fs::exists(out) && !fs::exists(out / "validation.json")) {
-    throw config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil validation folder (left untouched)"});
-  }
-  const Validation v = Validate(params, reference);
-  std::vector<std::string> notes;
-  const std::vector<SweepPoint> sweep = Sweep(params, notes);
-  const std::vector<AxisResponse> responses = ControlResponses(params);
-  const fs::path partial = hil::PartialFolder(out);
-  fs::remove_all(partial);
-  fs::create_directories(partial);
-  try {
+  Validation v;
+  hil::WriteFolderWhole(out, "validation.json", "validation", [&](const fs::path& partial) {
+    v = Validate(params, reference);
+    std::vector<std::string> notes;
+    const std::vector<SweepPoint> sweep = Sweep(params, notes);
+    const std::vector<AxisResponse> responses = ControlResponses(params);
     WriteFigures(partial, v, sweep, reference, responses);
     hil::WriteTextFile(partial / "validation.json", ValidationJson(v).dump(1) + "\n");
     hil::WriteTextFile(partial / "modes.csv", ModesCsv(v));
     hil::WriteTextFile(partial / "derivatives.csv", DerivativesCsv(v));
     hil::WriteTextFile(partial / "responses.csv", ResponsesCsv(responses));
     hil::WriteTextFile(partial / "index.html", IndexHtml(v, sweep, reference, responses, o.sets, params.mass.mass, notes));
-    fs::remove_all(out);
-    fs::rename(partial, out);
-  } catch (...) {
-    fs::remove_all(partial);
-    throw;
-  }
+  });
   PrintSummary(v, out);
   return v.Pass() ? 0 : 1;
 }

@@ -247,4 +247,23 @@ std::filesystem::path PartialFolder(const std::filesystem::path& out) {
   return out.parent_path() / (out.filename().string() + ".partial");
 }
 
+void WriteFolderWhole(const std::filesystem::path& out, const std::string& marker, const std::string& kind,
+                      const std::function<void(const std::filesystem::path& partial)>& write) {
+  namespace fs = std::filesystem;
+  if (fs::exists(out) && !fs::exists(out / marker)) {
+    throw config::ConfigError({"--out " + out.string() + ": exists and is not a heli-hil " + kind + " folder (left untouched)"});
+  }
+  const fs::path partial = PartialFolder(out);
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  try {
+    write(partial);
+    fs::remove_all(out);
+    fs::rename(partial, out);
+  } catch (...) {
+    fs::remove_all(partial);
+    throw;
+  }
+}
+
 }  // namespace heli::hil

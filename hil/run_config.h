@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -177,6 +178,13 @@ std::string ResolvedYaml(const RunConfig& config);
 /// the folder beside it that is written first and renamed into place at the end.
 std::filesystem::path OutputFolder(const std::string& out);
 std::filesystem::path PartialFolder(const std::filesystem::path& out);
+
+/// Writes a tool's output folder whole or not at all. An existing `out` without `marker` (not
+/// one of this tool's folders) is refused and left untouched (config::ConfigError: "--out OUT:
+/// exists and is not a heli-hil KIND folder"); `write` fills a fresh partial folder, which then
+/// takes out's place; when `write` throws, the partial folder is removed and the error passed on.
+void WriteFolderWhole(const std::filesystem::path& out, const std::string& marker, const std::string& kind,
+                      const std::function<void(const std::filesystem::path& partial)>& write);
 
 /// Root of the data files (module parameter files): $HELI_DATA_DIR, else the source tree.
 std::string DataDir();
