@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <string>
 #include <vector>
 
 #include "core/rotation.h"
@@ -330,16 +331,32 @@ TEST(RotorDynamicsTest, HoverFlapModesMatchTheClosedForm) {
   }
 }
 
-TEST(RotorDynamicsTest, HoverInflowTimeConstantsMatchPittPeters) {
-  // GIVEN the rotor in hover with its flapping held
-  MainRotorParams p = ShaftAtCg();
-  p.inflow = "pitt_peters";
+// The rotor in hover at 14 deg of collective with its flapping held, `inflow` its model: its
+// equilibrium and its inflow equations linearized there.
+struct HoverInflow {
+  MainRotorParams p;
+  MainRotorState x0;
+  Eigen::MatrixXd j;
+};
+
+HoverInflow LinearizedHoverInflow(const std::string& inflow) {
+  HoverInflow h{ShaftAtCg(), {}, {}};
+  h.p.inflow = inflow;
   BladePitch pitch;
   pitch.theta0 = Rad(14.0);
   const AirRelativeMotion air;
-  const MainRotorState x0 = QuasiSteadyMainRotor(p, pitch, air, p.omega);
+  h.x0 = QuasiSteadyMainRotor(h.p, pitch, air, h.p.omega);
+  h.j = RotorJacobian(h.p, pitch, air, h.x0, true);
+  return h;
+}
+
+TEST(RotorDynamicsTest, HoverInflowTimeConstantsMatchPittPeters) {
+  // GIVEN the rotor in hover with its flapping held
   // WHEN the inflow equations are linearized
-  const Eigen::MatrixXd j = RotorJacobian(p, pitch, air, x0, true);
+  const HoverInflow h = LinearizedHoverInflow("pitt_peters");
+  const MainRotorParams& p = h.p;
+  const MainRotorState& x0 = h.x0;
+  const Eigen::MatrixXd& j = h.j;
   // THEN uniform: -Omega (sigma a / 4 + 4 nu0) / (8 / 3 pi) (the blade element's thrust falls by
   // sigma a / 4 per unit inflow, momentum's 2 nu0^2 rises by 4 nu0); harmonics: -Omega (sigma a / 16
   // + nu0) / (16 / 45 pi), decoupled in hover
@@ -456,14 +473,11 @@ TEST(RotorDynamicsTest, WakeSkewInflowIsColemansGradientWhateverTheDiscMoment) {
 TEST(RotorDynamicsTest, WakeSkewHarmonicsRelaxAsPittPetersAlongWindHarmonicInHover) {
   // GIVEN the rotor in hover with its flapping held, wake-skew and uniform inflow
   for (const char* model : {"wake_skew", "uniform"}) {
-    MainRotorParams p = ShaftAtCg();
-    p.inflow = model;
-    BladePitch pitch;
-    pitch.theta0 = Rad(14.0);
-    const AirRelativeMotion air;
-    const MainRotorState x0 = QuasiSteadyMainRotor(p, pitch, air, p.omega);
     // WHEN the inflow equations are linearized
-    const Eigen::MatrixXd j = RotorJacobian(p, pitch, air, x0, true);
+    const HoverInflow h = LinearizedHoverInflow(model);
+    const MainRotorParams& p = h.p;
+    const MainRotorState& x0 = h.x0;
+    const Eigen::MatrixXd& j = h.j;
     // THEN the harmonics decay at Omega V_m / (L_22 M_1) = Omega 2 nu0 / (2 x 16 / (45 pi)), the
     // disc's moments left out (Pitt-Peters's hover rate without its sigma a / 16), decoupled, and
     // their target in hover is zero
