@@ -31,16 +31,38 @@ stop_pid_file() {
   rm -f "$file"
 }
 
+# The machine has one munged, which clusters started at the same time (two test processes) share:
+# each counts itself a user of it, and the last one out stops it if a cluster started it (one
+# that was running before any cluster is left alone). Under a lock: starts and stops may overlap.
+munge_users=/run/heli-munge-users
+munge_user="$munge_users/$(printf %s "$dir" | md5sum | cut -c1-16)"
+
+lock_munge() { exec 9>/run/heli-munge.lock; flock 9; }
+
 start_munge() {
-  if munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then return 0; fi  # one is running already
+  lock_munge
+  mkdir -p "$munge_users"
+  touch "$munge_user"
+  if munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then flock -u 9; return 0; fi  # one is running already
   install -d -o munge -g munge -m 0755 /run/munge
   # Its pid file where it may write (it runs as munge).
   runuser -u munge -- /usr/sbin/munged --pid-file=/run/munge/heli-munged.pid 2>>"$dir/log/munged.log" ||
     { echo "$0: munged did not start (see $dir/log/munged.log)" >&2; exit 1; }
-  touch "$dir/munged.ours"  # stopped by us, not one that was running before
-  for _ in $(seq 50); do munge -n 2>/dev/null | unmunge >/dev/null 2>&1 && return 0; sleep 0.1; done
+  touch "$munge_users/started-by-a-cluster"
+  for _ in $(seq 50); do munge -n 2>/dev/null | unmunge >/dev/null 2>&1 && { flock -u 9; return 0; }; sleep 0.1; done
   echo "$0: munge does not authenticate (munge -n | unmunge)" >&2
   exit 1
+}
+
+stop_munge() {
+  lock_munge
+  rm -f "$munge_user"
+  if [[ -f $munge_users/started-by-a-cluster ]] &&
+     [[ -z $(find "$munge_users" -mindepth 1 ! -name started-by-a-cluster -print -quit) ]]; then
+    stop_pid_file /run/munge/heli-munged.pid
+    rm -f "$munge_users/started-by-a-cluster"
+  fi
+  flock -u 9
 }
 
 write_conf() {
@@ -98,7 +120,7 @@ case $action in
   stop)
     stop_pid_file "$dir/slurmd.pid"
     stop_pid_file "$dir/slurmctld.pid"
-    if [[ -f $dir/munged.ours ]]; then stop_pid_file /run/munge/heli-munged.pid; rm -f "$dir/munged.ours"; fi
+    stop_munge
     ;;
   *) usage ;;
 esac
