@@ -1,6 +1,7 @@
 #include "campaign/batch.h"
 
 #include <nlohmann/json.hpp>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "core/config.h"
 #include "hil/metrics.h"
 #include "hil/run_config.h"
+#include "hil/stop.h"
 
 namespace heli::campaign {
 namespace {
@@ -399,6 +401,11 @@ int RunBatch(const std::vector<PlannedRun>& plan, const BatchOptions& o, const s
   const int parallel = JobsOrCores(o.jobs);
   std::printf("%zu of %zu runs to do, %d at a time, in %s\n", missing.size(), plan.size(), parallel, out.c_str());
   RunHere(out, self, missing, parallel);
+  if (const int signal_number = hil::StopSignal()) {
+    std::printf("stopped by %s: %zu of %zu runs still to do; the same command again runs them (%s)\n",
+                hil::SignalName(signal_number).c_str(), Missing(out, plan).size(), plan.size(), out.c_str());
+    return hil::StoppedExitCode(signal_number);
+  }
   return CollectBatch(out.string());
 }
 
@@ -411,6 +418,7 @@ int RunBatchTask(const std::string& dir, const std::string& task_list, long task
     }
     const PlannedRun& r = plan[static_cast<size_t>(i)];
     if (ReadRunMetrics(fs::path(dir) / RunFolderName(r.index))) continue;  // done already: not run twice
+    if (const int signal_number = hil::StopSignal()) return hil::StoppedExitCode(signal_number);  // scancel
     RunHere(dir, self, {&r}, 1);
     const int run_exit = ReadExitCode(fs::path(dir) / (RunFolderName(r.index) + ".exit")).value_or(4);
     if (exit_code == 0) exit_code = run_exit;
@@ -444,17 +452,19 @@ int CollectBatch(const std::string& dir) {
 
 int BatchStatus(const std::string& dir) {
   const std::vector<PlannedRun> plan = ReadPlan(dir);
-  int done = 0, failed = 0, flying = 0, waiting = 0;
+  int done = 0, failed = 0, stopped = 0, flying = 0, waiting = 0;
   for (const PlannedRun& r : plan) {
     const fs::path run = fs::path(dir) / RunFolderName(r.index);
+    const std::optional<int> exit_code = ReadExitCode(run.string() + ".exit");
     if (ReadRunMetrics(run)) ++done;
-    else if (fs::exists(run.string() + ".exit")) ++failed;
+    else if (exit_code && (*exit_code == hil::StoppedExitCode(SIGINT) || *exit_code == hil::StoppedExitCode(SIGTERM))) ++stopped;
+    else if (exit_code) ++failed;
     else if (fs::exists(hil::PartialFolder(run))) ++flying;  // a run writes its folder beside it first
     else ++waiting;
   }
-  std::printf("%s: %zu runs: %d done, %d failed (no metrics: see run_NNNN.log), %d under way or killed mid-way, "
-              "%d not yet run\n",
-              dir.c_str(), plan.size(), done, failed, flying, waiting);
+  std::printf("%s: %zu runs: %d done, %d failed (no metrics: see run_NNNN.log), %d stopped by a signal, %d under way "
+              "or killed mid-way, %d not yet run\n",
+              dir.c_str(), plan.size(), done, failed, stopped, flying, waiting);
   if (fs::exists(fs::path(dir) / "slurm" / "jobs.txt")) {
     const std::string queued = QueuedJobs(dir);
     std::printf("slurm jobs: %s\n", queued.empty() ? "none queued or running" : "");

@@ -21,6 +21,8 @@ std::optional<nlohmann::json> ReadRunMetrics(const std::filesystem::path& run_di
   const bool readable = j.is_object() && j.contains("pass") && j["pass"].is_boolean() && j.contains("metrics") &&
                         j["metrics"].is_object();
   if (!readable) return std::nullopt;
+  // A run stopped by a signal is not a result: a resumed batch flies it again.
+  if (j.contains("ended") && j["ended"] == "stopped") return std::nullopt;
   return j;
 }
 

@@ -13,7 +13,7 @@ namespace heli::campaign {
 std::string CsvField(std::string s);
 
 /// A run folder's metrics.json where it holds a verdict and its metrics; none where it is
-/// missing or unreadable (the run's cells are left empty, not the batch lost).
+/// missing, unreadable or stopped by a signal (the run's cells are left empty, not the batch lost).
 std::optional<nlohmann::json> ReadRunMetrics(const std::filesystem::path& run_dir);
 
 /// A run's metrics read back, one per planned run (none where a run has none).

@@ -23,6 +23,7 @@
 #include "hil/run_tools.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
+#include "hil/stop.h"
 #include "analysis/step_tool.h"
 #include "analysis/validation_report.h"
 #include "hil/telemetry.h"
@@ -211,9 +212,11 @@ int Run(const RunOptions& options, const std::string& onboard_executable) {
     if (!options.external) {
       loop.remote.onboard_executable = options.onboard_program.empty() ? onboard_executable : options.onboard_program;
     }
+    loop.stop_signal = heli::hil::StopSignal;
     outcome = heli::hil::RunClosedLoop(config, partial.string(), loop);
     const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
-    heli::hil::WriteTextFile(partial / "metrics.json", heli::hil::MetricsJson(outcome.metrics, verdicts));
+    heli::hil::WriteTextFile(partial / "metrics.json",
+                             heli::hil::MetricsJson(outcome.metrics, verdicts, heli::hil::EndingOf(outcome)));
     heli::hil::WriteTextFile(partial / "timing.json", TimingJson(outcome, outcome.metrics.at("simulated_s")));
     try {
       heli::hil::WriteReport(partial);
@@ -231,6 +234,12 @@ int Run(const RunOptions& options, const std::string& onboard_executable) {
   fs::rename(partial, out);
   if (options.timing) PrintTiming(outcome, outcome.metrics.at("simulated_s"));
   std::printf("run folder: %s\n", out.string().c_str());
+  std::fflush(stdout);
+  if (outcome.stop_signal) {
+    std::fprintf(stderr, "heli-hil: %s: the metrics of the part flown are in %s (\"complete\": false)\n",
+                 heli::hil::EndingOf(outcome).reason.c_str(), (out / "metrics.json").c_str());
+    return heli::hil::StoppedExitCode(outcome.stop_signal);
+  }
   if (outcome.diverged) {
     std::fprintf(stderr, "heli-hil: %s (telemetry kept up to that point)\n", outcome.divergence.c_str());
     return kExitDiverged;
@@ -410,6 +419,10 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("run_b", compare.run_b, "run folder B")->required();
   compare_cmd->add_option("--format", compare.format, "text or csv");
   CLI11_PARSE(app, argc, argv);
+  // The long-running commands stop cleanly on SIGINT and SIGTERM (hil/stop.h); the others end.
+  for (const CLI::App* cmd : {run_cmd, scenario_sweep_cmd, campaign_cmd, montecarlo_cmd}) {
+    if (cmd->parsed()) heli::hil::InstallStopHandlers();
+  }
 
   try {
     if (run_cmd->parsed()) {

@@ -329,7 +329,7 @@ std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics
   return verdicts;
 }
 
-std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts) {
+std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts, const RunEnding& ending) {
   nlohmann::ordered_json j;
   j["metrics"] = nlohmann::ordered_json::object();
   for (const auto& [name, value] : metrics) j["metrics"][name] = value;
@@ -346,6 +346,11 @@ std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verd
     j["criteria"].push_back(c);
   }
   j["pass"] = all;
+  j["complete"] = ending.Complete();
+  if (!ending.Complete()) {
+    j["ended"] = ending.ended;
+    j["reason"] = ending.reason;
+  }
   return j.dump(2) + "\n";
 }
 

@@ -129,7 +129,15 @@ void CheckCriteriaNames(const std::vector<Criterion>& criteria, const std::strin
 /// Judges every criterion against the metrics.
 std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics& metrics);
 
-/// metrics.json: the metrics and the verdicts.
-std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts);
+/// How a run ended: its whole duration flown, or why not.
+struct RunEnding {
+  std::string ended;   ///< empty when complete; else "stopped", "diverged" or "link_lost"
+  std::string reason;  ///< in words, with the simulated time it ended at
+  bool Complete() const { return ended.empty(); }
+};
+
+/// metrics.json: the metrics, the verdicts, and whether the run is complete ("complete"; when
+/// not, "ended" and "reason": its metrics are those of the part flown).
+std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts, const RunEnding& ending = {});
 
 }  // namespace heli::hil

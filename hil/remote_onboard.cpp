@@ -1,7 +1,6 @@
 #include "hil/remote_onboard.h"
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,11 +13,10 @@
 #include <map>
 #include <thread>
 
+#include "hil/stop.h"
 #include "link/endpoints.h"
 #include "onboard/onboard_config.h"
 #include "onboard/wire_convert.h"
-
-extern char** environ;
 
 namespace heli::hil {
 namespace {
@@ -37,27 +35,28 @@ onboard::OnboardConfig OnboardConfigOf(const RunConfig& c) {
   return o;
 }
 
-// heli-hil-onboard as a child process; stopped, if it has not ended, when this goes.
+// heli-hil-onboard as a child process; stopped, if it has not ended, when this goes. A first
+// stop signal is not passed on: the run ends its link at the next tick; a second one is.
 class Child {
  public:
   Child(const std::string& executable, const std::string& connect) {
-    std::vector<std::string> args = {executable, "--connect", connect};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, executable.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-      throw link::LinkError("cannot start " + executable);
+    try {
+      pid_ = SpawnChild({executable, "--connect", connect}, Forward::kSecondOnly);
+    } catch (const std::runtime_error& e) {
+      throw link::LinkError(e.what());
     }
   }
   ~Child() {
     if (pid_ <= 0) return;
     kill(pid_, SIGTERM);
     waitpid(pid_, nullptr, 0);
+    ForgetChild(pid_);
   }
   /// LinkError if it has ended (it was to connect, and will not).
   void ThrowIfEnded(const std::string& executable) {
     int status = 0;
     if (pid_ <= 0 || waitpid(pid_, &status, WNOHANG) != pid_) return;
+    ForgetChild(pid_);
     pid_ = 0;
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     throw link::LinkError(executable + " ended (exit status " + std::to_string(code) +
@@ -71,6 +70,7 @@ class Child {
       if (std::chrono::steady_clock::now() > deadline) return -1;  // the destructor stops it
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    ForgetChild(pid_);
     pid_ = 0;
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }

@@ -240,6 +240,10 @@ std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
       "margin-bottom:1em}td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}.pass{color:#1a7f1a;"
       "font-weight:bold}.fail{color:#c0141c;font-weight:bold}img{max-width:100%}</style></head><body>\n";
   html += "<h1>" + name + ": <span class=\"" + (pass ? "pass\">PASS" : "fail\">FAIL") + "</span></h1>\n";
+  if (!metrics.value("complete", true)) {
+    html += "<p class=\"fail\">Incomplete: " + Escaped(metrics.value("reason", std::string("ended early"))) +
+            ". The metrics are those of the part flown.</p>\n";
+  }
   html += "<p>Files: <a href=\"config.yaml\">config.yaml</a> (the resolved configuration, itself a scenario), "
           "<a href=\"telemetry.csv\">telemetry.csv</a>, <a href=\"features.csv\">features.csv</a>, "
           "<a href=\"events.csv\">events.csv</a>, <a href=\"metrics.json\">metrics.json</a>";

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "hil/onboard_port.h"
 #include "hil/realtime.h"
 #include "hil/remote_onboard.h"
+#include "hil/stop.h"
 #include "hil/telemetry.h"
 #include "hil/video.h"
 #include "hil/vision_pipeline.h"
@@ -384,6 +386,7 @@ RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, co
   try {
     const long ticks_per_second = UsFromSeconds(1.0) / loop.TickUs();
     for (; k < loop.Ticks(); ++k) {
+      if (options.stop_signal && (outcome.stop_signal = options.stop_signal()) != 0) break;
       if (pacer) pacer->BeginTick(k);
       loop.Tick(k);
       if (pacer) pacer->EndTick();
@@ -405,6 +408,7 @@ RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, co
   loop.Flush();
   loop.AddVisionTimes();
   outcome.times.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  outcome.end_s = SecondsFromUs(k * loop.TickUs());
   outcome.metrics = loop.Finish(outcome.diverged, k * loop.TickUs());
   loop.EndLink(outcome.metrics);
   if (pacer) {
@@ -412,6 +416,15 @@ RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, co
     outcome.realtime_stages_json = pacer->StagesJson();
   }
   return outcome;
+}
+
+RunEnding EndingOf(const RunOutcome& outcome) {
+  char at[32];
+  std::snprintf(at, sizeof at, "%.3f", outcome.end_s);
+  if (outcome.diverged) return {"diverged", outcome.divergence};
+  if (outcome.link_lost) return {"link_lost", "link lost at t = " + std::string(at) + " s: " + outcome.link_error};
+  if (outcome.stop_signal) return {"stopped", "stopped by " + SignalName(outcome.stop_signal) + " at t = " + at + " s"};
+  return {};
 }
 
 CameraPose CameraPoseOf(const TruthState& truth, const CameraGeometry& camera) {

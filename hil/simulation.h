@@ -30,6 +30,8 @@ struct RunOutcome {
   std::string divergence;  ///< the reason, when diverged
   bool link_lost{false};   ///< the on-board computer stopped answering (or its link broke)
   std::string link_error;
+  int stop_signal{0};      ///< stopped at a tick by this signal (LoopOptions::stop_signal)
+  double end_s{0};         ///< the simulated time it ended at
   StageTimes times;
   std::string gl_renderer;
   std::string realtime_stages_json;  ///< paced to the wall clock: per stage jitter and misses
@@ -47,7 +49,12 @@ struct LoopOptions {
   bool single_thread{false};  ///< render and vision in line with the loop (the same bits, slower)
   bool realtime{false};       ///< paced to the wall clock (always so with the on-board computer in real time)
   RemoteOptions remote;       ///< where heli-hil-onboard is (config.onboard lockstep or realtime)
+  /// Asked before every tick: a signal number stops the run there (its part flown recorded).
+  std::function<int()> stop_signal;
 };
+
+/// complete, or why not (for metrics.json).
+RunEnding EndingOf(const RunOutcome& outcome);
 
 /// Runs the closed loop, streaming telemetry.csv into `run_dir` (which must exist).
 RunOutcome RunClosedLoop(const RunConfig& config, const std::string& run_dir, const LoopOptions& options = {});

@@ -132,7 +132,8 @@ void Plant::UpdateLoads(const AirRelativeMotion& air) {
 
 void Plant::CheckEnvelope() const {
   const bool finite = truth_.p_ned.allFinite() && truth_.v_ned.allFinite() &&
-                      truth_.omega_body.allFinite() && truth_.q_body_to_ned.coeffs().allFinite();
+                      truth_.omega_body.allFinite() && truth_.q_body_to_ned.coeffs().allFinite() &&
+                      std::isfinite(truth_.rotor_omega) && truth_.beta_mbc.allFinite() && std::isfinite(truth_.inflow);
   std::ostringstream why;
   if (!finite) {
     why << "state is not finite";

@@ -31,8 +31,8 @@ void CheckFlag(int flag, const char* what) {
 }
 
 // CVODE could not integrate the rotor, servo and engine states across a tick (its error test
-// or corrector failing at the smallest step, or too much work): they have blown up, which is
-// the simulation diverging, not an internal error.
+// or corrector failing at the smallest step, or too much work), or could not start again from
+// them: they have blown up, which is the simulation diverging, not an internal error.
 void CheckIntegration(int flag, double t_s) {
   if (flag >= 0) return;
   char* name = CVodeGetReturnFlagName(flag);
@@ -196,10 +196,10 @@ void RotorSystem::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4
     // The command steps here: the history before it would only fail the error test.
     s.steps += s.CvodeCount(CVodeGetNumSteps);
     s.evaluations += s.CvodeCount(CVodeGetNumRhsEvals);
-    CheckFlag(CVodeReInit(s.cvode, t0, s.y), "CVodeReInit");
+    CheckIntegration(CVodeReInit(s.cvode, t0, s.y), t0);
   }
   s.command = held;
-  CheckFlag(CVodeSetStopTime(s.cvode, t1), "CVodeSetStopTime");
+  CheckIntegration(CVodeSetStopTime(s.cvode, t1), t0);
   sunrealtype t_reached = t0;
   CheckIntegration(CVode(s.cvode, t1, s.y, &t_reached, CV_NORMAL), t_reached);
   state_ = RotorSystemState::FromVector(Eigen::Map<const RotorSystemState::Vector>(N_VGetArrayPointer(s.y)));

@@ -84,5 +84,37 @@ TEST(SweepTest, ABadVariantStopsTheSweepBeforeItRuns) {
   EXPECT_FALSE(std::filesystem::exists(out.string() + ".partial"));
 }
 
+TEST(SweepTest, ASweepStoppedWithSigtermStopsItsRunsAndLeavesNothingRunning) {
+  // GIVEN a sweep of two long hovers, two at once, both under way
+  const auto dir = TempDir("sweep_stop");
+  const auto scenario = dir / "scenario.yaml";
+  WriteText(scenario, ShortScenario(600));
+  const auto out = dir / "sweep";
+  const pid_t pid = StartCli({"sweep", scenario.string(), "--set", "seed=1,2", "--jobs", "2", "--out", out.string()},
+                             dir / "log");
+  ASSERT_GT(pid, 0);
+  std::vector<pid_t> runs;
+  for (int i = 0; i < 500 && runs.size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    runs = ChildrenOf(pid);
+  }
+  ASSERT_EQ(runs.size(), 2u) << ReadText(dir / "log");
+  std::this_thread::sleep_for(std::chrono::seconds(5));
+  // WHEN the sweep is sent SIGTERM
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  // THEN it passes it on, waits for both runs to stop cleanly and exits 143, saying what is left
+  ASSERT_EQ(WaitForExit(pid, 60), 143) << ReadText(dir / "log");
+  for (const pid_t run : runs) EXPECT_FALSE(Alive(run)) << run;
+  EXPECT_THAT(ReadText(dir / "log"), HasSubstr("stopped by SIGTERM: 2 of 2 runs still to do"));
+  for (const char* run : {"run_0000", "run_0001"}) {
+    EXPECT_EQ(ReadText(out / (std::string(run) + ".exit")), "143\n") << run;
+    const auto metrics = ReadText(out / run / "metrics.json");
+    EXPECT_THAT(metrics, HasSubstr("\"complete\": false")) << run;
+    EXPECT_THAT(metrics, HasSubstr("\"ended\": \"stopped\"")) << run;
+  }
+  // ... and the batch knows its runs are still to do
+  EXPECT_THAT(RunCli("campaign status " + out.string()).output, HasSubstr("2 runs: 0 done, 0 failed (no metrics: see run_NNNN.log), 2 stopped by a signal"));
+}
+
 }  // namespace
 }  // namespace heli::campaign

@@ -79,6 +79,10 @@ TEST(DivergenceTest, StopsWithMessageAndKeepsTelemetry) {
   EXPECT_EQ(metrics["metrics"]["diverged"].get<double>(), 1.0);
   EXPECT_GT(metrics["metrics"]["simulated_s"].get<double>(), 1.0);  // the gust, not the start, did it
   EXPECT_LT(metrics["metrics"]["simulated_s"].get<double>(), 5.0);
+  // ... its metrics those of the part flown, marked so, with the reason
+  EXPECT_EQ(metrics["complete"], false);
+  EXPECT_EQ(metrics["ended"], "diverged");
+  EXPECT_THAT(metrics["reason"].get<std::string>(), HasSubstr("beyond max_angle_deg"));
 }
 
 }  // namespace
