@@ -5,6 +5,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# __FILE__ (in check messages) relative to the tree: the programs hold no path of the machine
+# they were built on (the more specific prefix last: it wins).
+add_compile_options("-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=" "-fmacro-prefix-map=${CMAKE_BINARY_DIR}/include_roots/=")
 
 # Dependencies: Debian packages listed in debian-packages.txt.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -19,21 +22,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(GLES REQUIRED IMPORTED_TARGET glesv2)
-find_library(SUNDIALS_CVODE_LIB sundials_cvode REQUIRED)
-find_library(SUNDIALS_KINSOL_LIB sundials_kinsol REQUIRED)
-find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial REQUIRED)
-find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
-add_library(heli_sundials INTERFACE)
-target_include_directories(heli_sundials SYSTEM INTERFACE ${SUNDIALS_INCLUDE_DIR})
-target_link_libraries(heli_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_KINSOL_LIB}
-                      ${SUNDIALS_NVECSERIAL_LIB})
+# SUNDIALS' own CMake package (Debian's libsundials-dev ships it).
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode kinsol nvecserial)
 
 include(cmake/HeliModule.cmake)
 
 # The dependency rule of DESIGN.md, made true by the build: each module sees (includes and
 # links) only what the table allows. vision and control are the on-board half.
 heli_module(core    SEES core               LINKS Eigen3::Eigen)
-heli_module(sim     SEES core sim           LINKS heli_core PkgConfig::ODE heli_sundials)
+heli_module(sim     SEES core sim           LINKS heli_core PkgConfig::ODE SUNDIALS::cvode SUNDIALS::kinsol
+                                                  SUNDIALS::nvecserial)
 heli_module(scenes  SEES core scenes        LINKS heli_core PkgConfig::EGL PkgConfig::GLES
                                                   opencv_core opencv_imgproc opencv_imgcodecs)
 heli_module(vision  SEES core vision ONBOARD LINKS heli_core opencv_core opencv_imgproc)
@@ -58,14 +56,25 @@ target_link_libraries(heli_core PRIVATE yaml-cpp)
 add_executable(heli-hil hil/main.cpp)
 target_link_libraries(heli-hil PRIVATE heli_hil heli_campaign heli_analysis CLI11::CLI11)
 heli_sees(heli-hil core sim scenes vision control link onboard hil campaign analysis)
-target_compile_definitions(heli_hil PUBLIC HELI_DATA_DIR="${CMAKE_SOURCE_DIR}")
 # The on-board computer as a program of its own: it links no simulation (sim, scenes).
 add_executable(heli-hil-onboard onboard/main.cpp)
 target_link_libraries(heli-hil-onboard PRIVATE heli_onboard CLI11::CLI11)
 heli_sees(heli-hil-onboard core vision control link onboard)
 target_compile_definitions(heli-hil-onboard PRIVATE HELI_ONBOARD)
 
-add_subdirectory(bench)
+# The build tree is laid out as an install prefix is: the programs find their data files in
+# share/heli-hil beside or above their own folder (hil::DataDir), here a link to the sources.
+file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/share")
+if(NOT EXISTS "${CMAKE_BINARY_DIR}/share/heli-hil")
+  file(CREATE_LINK "${CMAKE_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/share/heli-hil" SYMBOLIC)
+endif()
+
+include(cmake/Install.cmake)
+
+option(HELI_BENCH "build the benchmarks (heli-bench)" ON)
+if(HELI_BENCH)
+  add_subdirectory(bench)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

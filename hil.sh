@@ -3,12 +3,13 @@
 # Release preset, builds incrementally, then runs what was asked.
 #
 #   ./hil.sh run SCENARIO [heli-hil run options]   run a scenario end to end
-#   ./hil.sh test [ctest options]                  the whole test suite
+#   ./hil.sh test [ctest options]                  the whole test suite (but the long tier: -L long)
+#   ./hil.sh sanitize [ctest options]              the unit tier built with ASan and UBSan
 #   ./hil.sh bench [benchmark options]             the microbenchmarks (heli-bench)
 set -euo pipefail
 cd "$(dirname "$0")"
 
-usage() { sed -n '2,7p' "$(basename "$0")" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,8p' "$(basename "$0")" | sed 's/^# \{0,1\}//'; }
 
 ensure_packages() {
   local missing=()
@@ -27,25 +28,36 @@ ensure_packages() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 }
 
+# build PRESET [TARGET...]: everything, or only the targets named (a run needs the two
+# programs, not the tests).
 build() {
-  [[ -f build/release/build.ninja ]] || cmake --preset release >&2
-  cmake --build --preset release -j "$(nproc)" >&2
+  local preset=$1
+  shift
+  [[ -f build/$preset/build.ninja ]] || cmake --preset "$preset" >&2
+  cmake --build --preset "$preset" -j "$(nproc)" ${1:+--target "$@"} >&2
 }
 
 case "${1:-}" in
   run)
     shift
-    ensure_packages && build
+    ensure_packages && build release heli-hil heli-hil-onboard
     exec build/release/heli-hil run "$@"
     ;;
   test)
     shift
-    ensure_packages && build
+    ensure_packages && build release
+    # Without options: every tier but the long one (the fuzzer's 10^6 inputs).
+    (($# > 0)) || set -- -LE long
     exec ctest --preset release -j "$(nproc)" "$@"
+    ;;
+  sanitize)
+    shift
+    ensure_packages && build sanitize
+    exec ctest --preset sanitize -j "$(nproc)" "$@"
     ;;
   bench)
     shift
-    ensure_packages && build
+    ensure_packages && build release heli-bench
     exec build/release/bench/heli-bench "$@"
     ;;
   *)

@@ -23,7 +23,7 @@ void BM_ClosedLoopHover(benchmark::State& state) {
   const double duration_s = static_cast<double>(state.range(0));
   const bool full = state.range(1) != 0;
   const heli::hil::RunConfig config =
-      heli::hil::LoadRunConfig(std::string(HELI_DATA_DIR) + "/scenarios/hover.yaml",
+      heli::hil::LoadRunConfig(heli::hil::DataDir() + "/scenarios/hover.yaml",
                                {"duration_s=" + std::to_string(duration_s), full ? "render=full" : "render=windowed"});
   const fs::path dir = fs::temp_directory_path() / ("heli_bench_loop_" + std::to_string(::getpid()));
   heli::hil::StageTimes sum;

@@ -14,6 +14,7 @@
 
 #include "core/camera_model.h"
 #include "core/config.h"
+#include "hil/run_config.h"
 #include "scenes/lazy_field.h"
 #include "scenes/renderer.h"
 
@@ -120,7 +121,7 @@ constexpr std::array<const char*, 5> kStyles = {"grass", "airfield", "sea", "urb
 
 void BM_RenderFieldStyle(benchmark::State& state) {
   const std::string style = kStyles.at(static_cast<size_t>(state.range(0)));
-  const std::filesystem::path path = std::filesystem::path(HELI_DATA_DIR) / "scenes" / (style + ".yaml");
+  const std::filesystem::path path = std::filesystem::path(heli::hil::DataDir()) / "scenes" / (style + ".yaml");
   SceneParams scene;
   config::Load(config::Document::Load(path.string()), scene);
   if (scene.ground.style == "image") {

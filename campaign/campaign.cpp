@@ -40,8 +40,19 @@ CampaignFile LoadCampaignFile(const std::string& path) {
         .lexically_normal()
         .string();
   };
-  for (std::string& s : file.scenarios) s = absolute(s);
-  if (!file.scenario.empty()) file.scenario = absolute(file.scenario);
+  // A scenario that is not there is named by the key that names it.
+  std::vector<std::string> problems;
+  const auto resolve = [&](std::string& scenario, const std::string& key) {
+    const std::string given = scenario;
+    scenario = absolute(scenario);
+    std::error_code ec;
+    if (!fs::is_regular_file(scenario, ec)) {
+      problems.push_back(key + ": '" + given + "' (" + scenario + "): file not found (expected a scenario file)");
+    }
+  };
+  for (size_t i = 0; i < file.scenarios.size(); ++i) resolve(file.scenarios[i], "scenarios." + std::to_string(i));
+  if (!file.scenario.empty()) resolve(file.scenario, "scenario");
+  config::ThrowIfAny(path, problems);
   return file;
 }
 

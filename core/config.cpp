@@ -70,7 +70,8 @@ bool IsText(const std::string& text) {
 }  // namespace
 
 Document Document::Load(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) {
+  std::error_code ec;  // a name too long, a folder without access: not found, not an exception
+  if (!std::filesystem::is_regular_file(path, ec)) {
     throw ConfigError({path + ": file not found (expected a YAML file)"});
   }
   std::ifstream in(path, std::ios::binary);
@@ -261,12 +262,13 @@ int Reader::EnterList(const char* key) {
   std::string path;
   const YAML::Node child = impl_->Child(key, &path);
   if (!child) return -1;
-  if (child.IsNull()) return 0;
-  if (!child.IsSequence()) {
+  if (!child.IsNull() && !child.IsSequence()) {
     impl_->Problem(path, "expected a list");
     return -1;
   }
+  // A key with nothing after it is an empty list, whose frame LeaveList pops like any other's.
   impl_->stack.push_back({child, path, {}, true});
+  if (child.IsNull()) return 0;
   return static_cast<int>(child.size());
 }
 

@@ -192,8 +192,21 @@ void ResolveGroundImage(const fs::path& scene_path, scenes::SceneParams& scene) 
 }  // namespace
 
 std::string DataDir() {
-  if (const char* env = std::getenv("HELI_DATA_DIR")) return env;
-  return HELI_DATA_DIR;
+  if (const char* env = std::getenv("HELI_DATA_DIR"); env && *env) return env;
+  // From the program's own place, whatever the working directory: an install prefix's bin/ has
+  // share/heli-hil beside it, the build tree's programs (and its tests' and benchmarks' in the
+  // folders below) have it in the build folder.
+  std::error_code ec;
+  const fs::path program = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<fs::path> looked;
+  for (const fs::path& dir : {program.parent_path().parent_path(), program.parent_path()}) {
+    const fs::path data = dir / "share" / "heli-hil";
+    if (!ec && fs::exists(data / "hil" / "defaults.yaml")) return data.string();
+    looked.push_back(data);
+  }
+  throw config::ConfigError({"heli-hil's data files (hil/defaults.yaml, sim/bo105.yaml, scenes/, ...) are in neither " +
+                             looked[0].string() + " nor " + looked[1].string() +
+                             ": set HELI_DATA_DIR to the folder that holds them"});
 }
 
 RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std::string>& overrides) {
@@ -215,7 +228,14 @@ RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_d
   // scene_params are keys, and those are read on top of it.
   const std::optional<std::string> scene_file = scenario.TopLevelScalar("scene");
   const fs::path scene_path = (fs::path(scenario_dir) / scene_file.value_or("")).lexically_normal();
-  if (scene_file && !scene_file->empty()) config::Load(config::Document::Load(scene_path.string()), rc.scene_params);
+  if (scene_file && !scene_file->empty()) {
+    std::error_code ec;
+    if (!fs::is_regular_file(scene_path, ec)) {  // named by the key that names it
+      throw config::ConfigError({scenario.name() + ": scene: '" + *scene_file + "' (" + scene_path.string() +
+                                 "): file not found (expected a YAML scene file)"});
+    }
+    config::Load(config::Document::Load(scene_path.string()), rc.scene_params);
+  }
   {
     config::Reader reader(scenario);
     reader.ReadRoot(rc);

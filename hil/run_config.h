@@ -186,7 +186,9 @@ std::filesystem::path PartialFolder(const std::filesystem::path& out);
 void WriteFolderWhole(const std::filesystem::path& out, const std::string& marker, const std::string& kind,
                       const std::function<void(const std::filesystem::path& partial)>& write);
 
-/// Root of the data files (module parameter files): $HELI_DATA_DIR, else the source tree.
+/// Root of the data files (parameter files, scenes, scenarios): $HELI_DATA_DIR, else
+/// share/heli-hil in the program's folder's parent or the folder itself (an install prefix, the
+/// build tree); ConfigError naming where it looked when neither holds them.
 std::string DataDir();
 
 }  // namespace heli::hil

@@ -137,3 +137,21 @@ target_link_libraries(heli_link_tests_sanitized PRIVATE Eigen3::Eigen yaml-cpp Z
 heli_sees(heli_link_tests_sanitized core link)
 gtest_discover_tests(heli_link_tests_sanitized TEST_PREFIX "sanitized." DISCOVERY_TIMEOUT 120
                      WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}" PROPERTIES LABELS unit)
+
+# The install: `cmake --install` into a prefix, the prefix moved, the installed hover run from
+# another working directory (the programs find their data from their own place).
+add_test(NAME install.prefix_moved_and_run
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK=${CMAKE_BINARY_DIR}/install_test -P ${CMAKE_SOURCE_DIR}/cmake/InstalledRun.cmake)
+set_tests_properties(install.prefix_moved_and_run PROPERTIES LABELS unit TIMEOUT 300)
+
+# The loaders' fuzzer (tests/fuzz/loader_fuzz.cpp): 10^5 inputs with every test run, 10^6 in
+# the long tier (label `long`: ./hil.sh test -L long).
+add_executable(heli-fuzz "${CMAKE_SOURCE_DIR}/tests/fuzz/loader_fuzz.cpp")
+target_link_libraries(heli-fuzz PRIVATE heli_campaign CLI11::CLI11)
+heli_sees(heli-fuzz core sim scenes vision control link onboard hil campaign)
+target_compile_definitions(heli-fuzz PRIVATE HELI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_test(NAME fuzz.loaders COMMAND heli-fuzz --inputs 100000 --seed 1 --work ${CMAKE_BINARY_DIR}/fuzz/loaders)
+set_tests_properties(fuzz.loaders PROPERTIES LABELS fuzz TIMEOUT 1800)
+add_test(NAME fuzz.loaders_long COMMAND heli-fuzz --inputs 1000000 --seed 2 --work ${CMAKE_BINARY_DIR}/fuzz/loaders_long)
+set_tests_properties(fuzz.loaders_long PROPERTIES LABELS long TIMEOUT 36000)

@@ -1,4 +1,4 @@
-# file: scenes/no_such_scene.yaml
+# expect: scene: 'scenes/no_such_scene.yaml'
 # expect: file not found
 seed: 1
 duration_s: 1

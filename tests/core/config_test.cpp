@@ -81,6 +81,19 @@ TEST(ConfigTest, WrongTypeNamesKeyAndExpectation) {
   EXPECT_THAT(ProblemsOf("inner: 5\n"), ::testing::ElementsAre(HasSubstr("inner: expected a map of keys")));
 }
 
+TEST(ConfigTest, AListKeyWithNothingAfterItIsAnEmptyListAndTheRestIsStillRead) {
+  // Found by the loaders' fuzzer: `items:` alone (a null) once popped the root's frame, and
+  // reading on crashed. A duplicate of it after is still reported, and keys after it are read.
+  EXPECT_THAT(ProblemsOf("items:\nitems:\n  - {metric: m}\nnme: x\n"),
+              ::testing::UnorderedElementsAre(HasSubstr("test.yaml: items: duplicate key"),
+                                              HasSubstr("test.yaml: nme: unknown key")));
+  Outer o;
+  o.items = {Item{}};
+  Load(Document::Parse("items:\nname: after\n", "t.yaml"), o);
+  EXPECT_TRUE(o.items.empty());
+  EXPECT_EQ(o.name, "after");
+}
+
 TEST(ConfigTest, OutOfRangeValueIsReportedByValidate) {
   EXPECT_THAT(ProblemsOf("inner: {gain: -1}\n"), ::testing::ElementsAre(HasSubstr("test.yaml: inner.gain: must be > 0")));
 }

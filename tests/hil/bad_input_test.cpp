@@ -103,7 +103,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"impossible_parameter", ShortScenario(1, "plant: {mass: {mass: -5}}\n"), "",
                  "scenario.yaml: plant.mass.mass: must be > 0"},
         BadInput{"missing_file", "", "", "scenario.yaml: file not found"},
-        BadInput{"missing_scene", "seed: 1\nscene: no_such_scene.yaml\n", "", "no_such_scene.yaml: file not found"},
+        BadInput{"missing_scene", "seed: 1\nscene: no_such_scene.yaml\n", "", "scenario.yaml: scene: 'no_such_scene.yaml'"},
         BadInput{"unknown_metric", ShortScenario(1, "criteria: [{metric: horizontal_eror, max: 1}]\n"), "",
                  "criteria.0.metric: unknown metric 'horizontal_eror'"},
         BadInput{"bad_set", ShortScenario(1), "vision.ncc.template_width_px=wide",
