@@ -19,7 +19,7 @@ install(DIRECTORY "${CMAKE_SOURCE_DIR}/scenes" DESTINATION ${heli_data_destinati
         FILES_MATCHING PATTERN "*.yaml" PATTERN "*.png")
 install(DIRECTORY "${CMAKE_SOURCE_DIR}/scenarios" "${CMAKE_SOURCE_DIR}/campaigns" DESTINATION ${heli_data_destination}
         FILES_MATCHING PATTERN "*.yaml")
-install(FILES "${CMAKE_SOURCE_DIR}/README.md" DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES "${CMAKE_SOURCE_DIR}/README.md" DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/heli-hil)
 
 set(CPACK_PACKAGE_NAME heli-hil)
 set(CPACK_PACKAGE_VENDOR "heli-hil")
@@ -31,6 +31,7 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # The shared libraries' packages, as dpkg-shlibdeps finds them from the programs' links.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# Mesa's software EGL is loaded through libglvnd at run time, not linked by name: named here.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl-mesa0, libgles2")
+# Mesa's software EGL and its llvmpipe driver are loaded through libglvnd at run time, not
+# linked by name: named here.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl-mesa0, libgl1-mesa-dri")
 include(CPack)
