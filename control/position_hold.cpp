@@ -141,7 +141,7 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
 // estimate's, above it the integrated accelerations': the vision estimate's noise (the seed
 // observer's velocity is a constant-velocity filter's, steps at 25 Hz) stays out of the sticks
 // and its latency out of the loop's fast part. tau = 0: the estimate's own.
-Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInputs& in, double dt,
+Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInputs& in, double psi, double dt,
                                  PositionHoldState& s) {
   if (k.velocity_smoothing_s <= 0 || !in.imu.valid || !in.ahrs.valid) {
     s.smoothing_running = false;  // resumes from the estimate
@@ -152,10 +152,19 @@ Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInput
     s.smoothing_running = true;
   }
   const Eigen::Vector3d a_ned =
-      QuatFromEuler321({in.ahrs.psi, in.ahrs.theta, in.ahrs.phi}) * in.imu.f_body + Eigen::Vector3d(0, 0, kG);
+      QuatFromEuler321({psi, in.ahrs.theta, in.ahrs.phi}) * in.imu.f_body + Eigen::Vector3d(0, 0, kG);
   const Eigen::Vector2d v = s.v_smoothed_ne;
   s.v_smoothed_ne += (a_ned.head<2>() + (in.nav.v_ne - v) / k.velocity_smoothing_s) * dt;
   return v;
+}
+
+// The heading the loops fly on: the AHRS's, unless the vision sensor has found it faulty (frozen,
+// or outside its gate again and again); then the estimate's own, the features', carried forward
+// to now. A pilot whose compass has failed flies on what the ground shows.
+double HeadingForControl(const ControlInputs& in) {
+  const bool faulty = in.nav.aided && (in.nav.sensor_faults & (kHeadingFrozen | kHeadingInconsistent));
+  if (!faulty) return in.ahrs.psi;
+  return WrapPi(in.nav.psi + in.nav.psi_rate * SecondsFromUs(in.t_us - in.nav.t_us));
 }
 
 bool Airborne(const PositionHoldState& s) {
@@ -166,8 +175,8 @@ bool Airborne(const PositionHoldState& s) {
 // Without a usable estimate only the integrals' last correction, which keeps the drift slow
 // (attitude hold at the trim attitude plus that).
 Eigen::Vector2d HorizontalAcceleration(const PositionHoldParams& k, const Reference& ref, const ControlInputs& in,
-                                       double dt, bool have_position, PositionHoldState& s) {
-  const double c = std::cos(in.ahrs.psi), sn = std::sin(in.ahrs.psi);
+                                       double psi, double dt, bool have_position, PositionHoldState& s) {
+  const double c = std::cos(psi), sn = std::sin(psi);
   const double max_tilt = Rad(k.max_tilt_deg);
   const double i_limit = Rad(k.max_integral_tilt_deg) * kG / std::max(k.velocity_integral_gain, 1e-9);
   double accel_fwd = k.velocity_integral_gain * s.velocity_integral_fwd;
@@ -178,7 +187,7 @@ Eigen::Vector2d HorizontalAcceleration(const PositionHoldParams& k, const Refere
     return {accel_fwd, accel_right};
   }
   const HorizontalDemand demand = Demand(k, ref, in.nav, in.t_us, dt, s);
-  const Eigen::Vector2d ev_ne = demand.v_ne - SmoothedVelocity(k, in, dt, s);
+  const Eigen::Vector2d ev_ne = demand.v_ne - SmoothedVelocity(k, in, psi, dt, s);
   const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
   const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
   accel_fwd = accel_fwd + k.velocity_gain * ev_fwd + c * demand.a_ne.x() + sn * demand.a_ne.y();
@@ -250,7 +259,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
                          const Reference& ref, const ControlInputs& in, PositionHoldState& s) {
   const double dt = s.last_t_us < 0 ? 0.0 : SecondsFromUs(in.t_us - s.last_t_us);
   s.last_t_us = in.t_us;
-  const double psi = in.ahrs.psi;
+  const double psi = HeadingForControl(in);
 
   // Height from the estimate (radio height fused; it stays aided when the features are lost),
   // carried forward to now.
@@ -265,7 +274,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   const bool have_position = airborne && UsableForPositionHold(k, in.nav);
   s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
 
-  const Eigen::Vector2d accel_fr = HorizontalAcceleration(k, ref, in, dt, have_position, s);
+  const Eigen::Vector2d accel_fr = HorizontalAcceleration(k, ref, in, psi, dt, have_position, s);
   const double max_tilt = Rad(k.max_tilt_deg);
   InnerCommand command;
   command.theta = design.trim_theta + Clamp(-accel_fr.x() / kG, max_tilt);

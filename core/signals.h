@@ -91,6 +91,21 @@ struct TargetEstimate {
   double score{0};  ///< the ternary mask's response where it was found (0: not seen this field)
 };
 
+/// Faults of its aiding sensors the vision sensor has found by itself (bits of
+/// NavEstimate::sensor_faults): it is never told of a fault, it notices it from the samples'
+/// plausibility and their consistency with the estimate, and stops using what is faulty.
+enum SensorFault : std::uint32_t {
+  kAltimeterSilent = 1u << 0,      ///< no valid radio height for a while (a dropout)
+  kAltimeterStuck = 1u << 1,       ///< the same range, to the bit, sample after sample
+  kHeadingFrozen = 1u << 2,        ///< the AHRS heading the same, to the bit, sample after sample
+  kHeadingInconsistent = 1u << 3,  ///< the AHRS heading outside the estimate's gate, again and again
+  kGyroBias = 1u << 4,             ///< the gyros' rates against the attitude's and heading's rates
+};
+/// The names of SensorFault's bits, lowest first ("altimeter_silent", ...).
+inline constexpr const char* kSensorFaultNames[] = {"altimeter_silent", "altimeter_stuck", "heading_frozen",
+                                                    "heading_inconsistent", "gyro_bias"};
+inline constexpr int kSensorFaultCount = 5;
+
 /// The vision sensor's output. State order of the covariance: north, east, height, heading,
 /// and their rates (the paper's 8-state observer).
 struct NavEstimate {
@@ -109,6 +124,7 @@ struct NavEstimate {
   /// The observer runs: height and heading, aided by the radio altimeter and the AHRS, hold
   /// even while the position is lost (false before the aiding sensors first report).
   bool aided{false};
+  std::uint32_t sensor_faults{0};  ///< SensorFault bits: what it has found faulty and left out
   TargetEstimate target;  ///< moving-target mode only (status kNone otherwise)
 };
 

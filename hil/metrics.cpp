@@ -40,7 +40,9 @@ const std::vector<std::string>& KnownMetrics() {
       "ads33_hover_judged_s",            "ads33_hover_position_max_m",
       "ads33_hover_height_max_m",        "ads33_hover_heading_max_deg",
       "vision_cycles",                   "simulated_s",
-      "diverged"};
+      "diverged",
+      "fault_detection_time_max_s",      "faults_undetected",
+      "fault_false_alarms"};
   // A run with heli-hil-onboard has the link's figures, one paced to the wall clock its deadlines'.
   static const std::vector<std::string> all = [] {
     std::vector<std::string> all = names;
@@ -63,7 +65,8 @@ MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
     : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz),
       control_cycle_s_(1.0 / config.rates.control_hz),
       occluders_(config.scene_params.image_occluders), field_width_px_(config.camera.geometry.frame_width_px),
-      field_height_px_(config.camera.geometry.frame_height_px / 2), ads33_(config.metrics.ads33_hover) {
+      field_height_px_(config.camera.geometry.frame_height_px / 2), ads33_(config.metrics.ads33_hover),
+      faults_(config.faults) {
   if (!config.vision.target.enabled) return;
   for (const scenes::FlatObjectParams& o : config.scene_params.objects) {
     if (o.name == "target") target_ = o;
@@ -95,6 +98,7 @@ void MetricsAccumulator::TrackOutage(double t_s, int used) {
 
 void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& truth) {
   ++cycles_;
+  faults_.OnEstimate(nav);
   if (capture_s_ < 0 && nav.features_used > 0) capture_s_ = SecondsFromUs(nav.t_us);
   if (capture_s_ >= 0) {
     min_tracked_ = std::min(min_tracked_, nav.features_tracked);
@@ -298,6 +302,7 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["vision_cycles"] = static_cast<double>(cycles_);
   m["simulated_s"] = SecondsFromUs(end_us);
   m["diverged"] = diverged ? 1.0 : 0.0;
+  faults_.AddTo(m, end_s);
   return m;
 }
 

@@ -11,6 +11,7 @@
 #include "core/truth.h"
 #include "control/position_hold.h"
 #include "hil/run_config.h"
+#include "hil/sensor_faults.h"
 #include "scenes/objects.h"
 #include "scenes/occluder.h"
 
@@ -113,6 +114,7 @@ class MetricsAccumulator {
   std::optional<control::Reference> held_;  ///< the reference being held, and since when (flying)
   double held_since_s_{0};
   bool was_flying_{false};
+  FaultDetectionTally faults_;  ///< the scheduled sensor faults found on board
 };
 
 /// A criterion's verdict.

@@ -61,6 +61,46 @@ std::vector<std::string> Event::Validate() const {
   return p.Take();
 }
 
+std::vector<std::string> SensorFaultEvent::Validate() const {
+  config::Problems p;
+  p.Require(std::isfinite(at_s) && at_s >= 0, "at_s", "must be >= 0");
+  p.Require(!until_s || (std::isfinite(*until_s) && *until_s > at_s), "until_s", "must be after at_s");
+  const int kinds = imu_gyro_bias_dps.has_value() + imu_accel_bias_mps2.has_value() + ahrs_heading_jump_deg.has_value() +
+                    ahrs_heading_freeze.has_value() + altimeter_dropout.has_value() + altimeter_stuck.has_value();
+  p.Require(kinds == 1, "(fault)",
+            "must set exactly one of imu_gyro_bias_dps, imu_accel_bias_mps2, ahrs_heading_jump_deg, "
+            "ahrs_heading_freeze, altimeter_dropout, altimeter_stuck");
+  p.Require(!imu_gyro_bias_dps || (imu_gyro_bias_dps->allFinite() && imu_gyro_bias_dps->cwiseAbs().maxCoeff() <= 100),
+            "imu_gyro_bias_dps", "must be within 100 deg/s on each axis");
+  p.Require(!imu_accel_bias_mps2 || (imu_accel_bias_mps2->allFinite() && imu_accel_bias_mps2->cwiseAbs().maxCoeff() <= 20),
+            "imu_accel_bias_mps2", "must be within 20 m/s^2 on each axis");
+  p.Require(!ahrs_heading_jump_deg || (std::isfinite(*ahrs_heading_jump_deg) && std::abs(*ahrs_heading_jump_deg) <= 180),
+            "ahrs_heading_jump_deg", "must be within 180 deg");
+  for (const auto& [flag, key] : {std::pair{&ahrs_heading_freeze, "ahrs_heading_freeze"},
+                                  {&altimeter_dropout, "altimeter_dropout"}, {&altimeter_stuck, "altimeter_stuck"}}) {
+    p.Require(!*flag || **flag, key, "must be true (a fault is scheduled by setting it)");
+  }
+  return p.Take();
+}
+
+std::string SensorFaultEvent::Kind() const {
+  if (imu_gyro_bias_dps) return "imu_gyro_bias_dps";
+  if (imu_accel_bias_mps2) return "imu_accel_bias_mps2";
+  if (ahrs_heading_jump_deg) return "ahrs_heading_jump_deg";
+  if (ahrs_heading_freeze) return "ahrs_heading_freeze";
+  if (altimeter_dropout) return "altimeter_dropout";
+  return "altimeter_stuck";
+}
+
+std::uint32_t SensorFaultEvent::DetectedBy() const {
+  if (imu_gyro_bias_dps) return kGyroBias;
+  if (ahrs_heading_jump_deg) return kHeadingInconsistent;
+  if (ahrs_heading_freeze) return kHeadingFrozen;
+  if (altimeter_dropout) return kAltimeterSilent;
+  if (altimeter_stuck) return kAltimeterStuck;
+  return 0;  // the accelerometers': the extended observer estimates their bias, no monitor flags it
+}
+
 std::vector<std::string> Criterion::Validate() const {
   config::Problems p;
   p.Require(!metric.empty(), "metric", "must name a metric of metrics.json");
@@ -163,6 +203,10 @@ std::vector<std::string> RunConfig::Validate() const {
   p.Nest("control", control.Validate());
   p.Nest("scene_params", scene_params.Validate());
   p.Nest("metrics", metrics.Validate());
+  for (size_t i = 0; i < faults.size(); ++i) {
+    p.Nest("faults." + std::to_string(i), faults[i].Validate());
+    p.Require(faults[i].at_s < duration_s, "faults." + std::to_string(i) + ".at_s", "is at or after the run's end");
+  }
   for (size_t i = 0; i < events.size(); ++i) {
     p.Nest("events." + std::to_string(i), events[i].Validate());
     p.Require(events[i].at_s <= duration_s, "events." + std::to_string(i) + ".at_s", "is after the run's end");

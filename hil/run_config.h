@@ -74,6 +74,33 @@ struct Event {
   std::vector<std::string> Validate() const;
 };
 
+/// A fault of the aircraft's own sensors the scenario schedules (`faults:`): one kind an entry,
+/// from at_s to until_s (absent: to the end). The on-board side is not told: it must find it.
+struct SensorFaultEvent {
+  double at_s{0};
+  std::optional<double> until_s;
+  std::optional<Eigen::Vector3d> imu_gyro_bias_dps;    ///< a step of the gyros' bias, body x, y, z
+  std::optional<Eigen::Vector3d> imu_accel_bias_mps2;  ///< a step of the accelerometers' bias
+  std::optional<double> ahrs_heading_jump_deg;         ///< the AHRS heading offset by this
+  std::optional<bool> ahrs_heading_freeze;             ///< its heading holds the value it had
+  std::optional<bool> altimeter_dropout;               ///< no valid radio height
+  std::optional<bool> altimeter_stuck;                 ///< the range it had, repeated to the bit
+
+  template <class V>
+  void Visit(V& v) {
+    v("at_s", at_s); v("until_s", until_s); v("imu_gyro_bias_dps", imu_gyro_bias_dps);
+    v("imu_accel_bias_mps2", imu_accel_bias_mps2); v("ahrs_heading_jump_deg", ahrs_heading_jump_deg);
+    v("ahrs_heading_freeze", ahrs_heading_freeze); v("altimeter_dropout", altimeter_dropout);
+    v("altimeter_stuck", altimeter_stuck);
+  }
+  std::vector<std::string> Validate() const;
+  /// Its kind: the key that is set ("altimeter_dropout", ...).
+  std::string Kind() const;
+  /// The SensorFault bits that find it (core/signals.h); 0 for a fault no monitor looks for.
+  std::uint32_t DetectedBy() const;
+  bool ActiveAt(double t_s) const { return t_s >= at_s && (!until_s || t_s < *until_s); }
+};
+
 /// A pass criterion on a metric of metrics.json.
 struct Criterion {
   std::string metric;
@@ -146,6 +173,7 @@ struct RunConfig {
   scenes::SceneParams scene_params;
   MetricsParams metrics;
   std::vector<Event> events;
+  std::vector<SensorFaultEvent> faults;
   std::vector<Criterion> criteria;
 
   template <class V>
@@ -154,7 +182,7 @@ struct RunConfig {
     v("render_backend", render_backend); v("render", render); v("onboard", onboard); v("link", link);
     v("initial", initial); v("rates", rates);
     v("plant", plant); v("camera", camera); v("vision", vision); v("control", control);
-    v("scene_params", scene_params); v("metrics", metrics); v("events", events);
+    v("scene_params", scene_params); v("metrics", metrics); v("events", events); v("faults", faults);
     v("criteria", criteria);
   }
   std::vector<std::string> Validate() const;

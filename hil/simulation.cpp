@@ -17,6 +17,7 @@
 #include "hil/onboard_port.h"
 #include "hil/realtime.h"
 #include "hil/remote_onboard.h"
+#include "hil/sensor_faults.h"
 #include "hil/stop.h"
 #include "hil/telemetry.h"
 #include "hil/video.h"
@@ -137,6 +138,7 @@ class ClosedLoop {
         imu_(plant_.params().imu, c.seed, rates_.imu_hz),  // its lever arm from the flown CG
         ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
+        injector_(c.faults),
         // The controller is designed around the model's trim at the start and its linearized
         // control response there.
         onboard_(MakeOnboard(c,
@@ -226,6 +228,7 @@ class ClosedLoop {
   }
 
   void ApplyEvents(TimeUs t_us) {
+    for (const auto& [at_s, what] : injector_.Transitions(t_us)) event_log_.WriteNote(t_us, at_s, what);
     control::Reference reference = onboard_->reference();
     bool changed = false;
     while (next_event_ < events_.size() && UsFromSeconds(events_[next_event_].at_s) <= t_us) {
@@ -239,9 +242,10 @@ class ClosedLoop {
   void Sense(long k) {
     StageTimer timer(times_.sensors, Jitter(RealtimePacer::kSensors));
     const TruthState& truth = plant_.truth();
-    if (Due(k, rates_.imu_hz)) onboard_->OnImu(imu_.Sample(truth));
-    if (Due(k, rates_.ahrs_hz)) onboard_->OnAhrs(last_ahrs_ = ahrs_.Sample(truth));
-    if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = altimeter_.Sample(truth));
+    // What the sensors deliver, with the scenario's faults (the on-board side is not told).
+    if (Due(k, rates_.imu_hz)) onboard_->OnImu(injector_.Apply(imu_.Sample(truth)));
+    if (Due(k, rates_.ahrs_hz)) onboard_->OnAhrs(last_ahrs_ = injector_.Apply(ahrs_.Sample(truth)));
+    if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = injector_.Apply(altimeter_.Sample(truth)));
   }
 
   // The field exposed over [t - exposure, t] while the camera moves from its pose at the start
@@ -304,8 +308,21 @@ class ClosedLoop {
     // cycle first.
     while (!control_records_.empty() && control_records_.front().t_us < r.cycle_us) ApplyControlRecord();
     metrics_.OnEstimate(r.nav, history_.At(r.nav.t_us));
+    LogFaultFindings(r.nav);
     feature_log_.Write(r.nav.t_us, r.reports);
     if (video_) video_->Write(r.field, r.nav, r.reports);
+  }
+
+  // What the on-board side reports finding faulty, as it changes (events.csv).
+  void LogFaultFindings(const NavEstimate& nav) {
+    const std::uint32_t changed = nav.sensor_faults ^ reported_faults_;
+    for (int b = 0; b < kSensorFaultCount; ++b) {
+      if (!(changed & (1u << b))) continue;
+      const bool found = nav.sensor_faults & (1u << b);
+      event_log_.WriteNote(nav.t_us, SecondsFromUs(nav.t_us),
+                           std::string(found ? "fault_detected=" : "fault_cleared=") + kSensorFaultNames[b]);
+    }
+    reported_faults_ = nav.sensor_faults;
   }
 
   // One controller cycle. Real time, its command comes later: the record has the one acting.
@@ -346,6 +363,8 @@ class ClosedLoop {
   sim::ImuModel imu_;
   sim::AhrsModel ahrs_;
   sim::AltimeterModel altimeter_;
+  SensorFaultInjector injector_;      ///< the scenario's sensor faults
+  std::uint32_t reported_faults_{0};  ///< the on-board side's findings as last logged
   // The view simulation, the vision sensor and the controller, here or behind the link.
   std::unique_ptr<OnboardPort> onboard_;
   // The organizer's records.

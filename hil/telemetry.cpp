@@ -20,7 +20,7 @@ constexpr const char* kHeader =
     "rotor_speed_true_rad_s,rotor_power_true_kw,"
     "target_status,x_from_target_est_m,y_from_target_est_m,vx_target_est_mps,vy_target_est_mps,"
     "control_mode,flight_phase,x_model_m,y_model_m,h_model_m,psi_model_deg,phi_model_deg,theta_model_deg,"
-    "x_true_at_image_m,y_true_at_image_m,h_true_at_image_m,psi_true_at_image_deg\n";
+    "x_true_at_image_m,y_true_at_image_m,h_true_at_image_m,psi_true_at_image_deg,sensor_faults\n";
 
 }  // namespace
 
@@ -40,7 +40,7 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       line, sizeof line,
       "%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.6f,%.6f,%.3f,%d,%d,%d,"
       "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,"
-      "%.6f,%.6f,%.6f,%.5f\n",
+      "%.6f,%.6f,%.6f,%.5f,%u\n",
       SecondsFromUs(r.t_us), r.truth.p_ned.x() - start_north_m_, r.truth.p_ned.y() - start_east_m_,
       -r.truth.p_ned.z(), Deg(e.psi), Deg(e.theta), Deg(e.phi), r.truth.v_ned.x(), r.truth.v_ned.y(),
       -r.truth.v_ned.z(), r.nav.p_ne.x() - start_north_m_, r.nav.p_ne.y() - start_east_m_, r.nav.height,
@@ -54,7 +54,7 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       c.model_p_ne.y() - start_east_m_, c.inner.model[control::kHeave], Deg(c.inner.model[control::kYaw]),
       Deg(c.inner.model[control::kRoll]), Deg(c.inner.model[control::kPitch]),
       r.truth_at_image.p_ned.x() - start_north_m_, r.truth_at_image.p_ned.y() - start_east_m_,
-      -r.truth_at_image.p_ned.z(), Deg(psi_at_image));
+      -r.truth_at_image.p_ned.z(), Deg(psi_at_image), static_cast<unsigned>(r.nav.sensor_faults));
   out_.write(line, n);
 }
 
@@ -78,6 +78,13 @@ void FeatureLogWriter::Write(TimeUs image_t_us, const std::vector<vision::Featur
 EventLogWriter::EventLogWriter(const std::string& path) : out_(path) {
   if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   out_ << "t_s,at_s,what\n";
+}
+
+void EventLogWriter::WriteNote(TimeUs t_us, double at_s, const std::string& what) {
+  char head[64];
+  const int n = std::snprintf(head, sizeof head, "%.3f,%.3f,", SecondsFromUs(t_us), at_s);
+  out_.write(head, n);
+  out_ << what << "\n";
 }
 
 void EventLogWriter::Write(TimeUs applied_us, const Event& e) {

@@ -52,11 +52,15 @@ class FeatureLogWriter {
   std::ofstream out_;
 };
 
-/// events.csv: one row per scenario event, at the tick it was applied, with what it set.
+/// events.csv: one row per scenario event, at the tick it was applied, with what it set; and the
+/// sensor faults' rows (see WriteNote).
 class EventLogWriter {
  public:
   explicit EventLogWriter(const std::string& path);
   void Write(TimeUs applied_us, const Event& event);
+  /// Any other row: a sensor fault's start or end (at its scheduled time), the on-board side's
+  /// finding of one ("fault_detected=NAME", at the estimate's image time).
+  void WriteNote(TimeUs t_us, double at_s, const std::string& what);
   void Flush() { out_.flush(); }
 
  private:

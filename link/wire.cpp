@@ -144,6 +144,7 @@ void PutNav(Out& o, const NavEstimate& n) {
   o.Put<std::int32_t>(n.features_used), o.Put<std::int32_t>(n.features_tracked);
   o.Put(static_cast<std::uint8_t>(n.status));
   o.Bool(n.aided);
+  o.Put<std::uint32_t>(n.sensor_faults);
   const TargetEstimate& t = n.target;
   o.Put(static_cast<std::uint8_t>(t.status));
   o.Vec<2>(t.p_ne_from_target), o.Vec<2>(t.v_ne_from_target), o.Vec<2>(t.v_target_ne);
@@ -161,6 +162,8 @@ NavEstimate GetNav(In& in) {
   in.Require(status <= static_cast<std::uint8_t>(NavStatus::kLost));
   n.status = static_cast<NavStatus>(status);
   n.aided = in.Bool();
+  n.sensor_faults = in.Get<std::uint32_t>();
+  in.Require(n.sensor_faults < (1u << kSensorFaultCount));
   const auto target = in.Get<std::uint8_t>();
   in.Require(target <= static_cast<std::uint8_t>(TargetStatus::kCoasting));
   n.target.status = static_cast<TargetStatus>(target);

@@ -21,7 +21,7 @@
 
 namespace heli::link {
 
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: NavEstimate carries sensor_faults
 inline constexpr std::size_t kHeaderBytes = 20;
 /// The largest datagram (sensor frames, commands): below a 9000-byte jumbo frame.
 inline constexpr std::size_t kMaxDatagramBytes = 8192;

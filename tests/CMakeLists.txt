@@ -76,17 +76,22 @@ set_tests_properties(boundary.source_rules PROPERTIES LABELS unit)
 # Closed-loop scenario runs: heli-hil judges the scenario's criteria against the truth and
 # exits non-zero when one fails. scenarios/*.yaml are the fast tier (label `scenario`),
 # scenarios/full/*.yaml the long runs (label `full`; `ctest -LE full` leaves them out).
-foreach(tier IN ITEMS scenario full)
+# The aircraft's own faults, scenarios/faults/*.yaml, are fast-tier runs too (`faults.*`).
+foreach(tier IN ITEMS scenario full faults)
   set(dir "${CMAKE_SOURCE_DIR}/scenarios")
+  set(label ${tier})
   if(tier STREQUAL "full")
     set(dir "${dir}/full")
+  elseif(tier STREQUAL "faults")
+    set(dir "${dir}/faults")
+    set(label scenario)
   endif()
   file(GLOB scenarios CONFIGURE_DEPENDS "${dir}/*.yaml")
   foreach(scenario IN LISTS scenarios)
     get_filename_component(name "${scenario}" NAME_WE)
     add_test(NAME ${tier}.${name}
-             COMMAND heli-hil run "${scenario}" --quiet --out "${CMAKE_BINARY_DIR}/scenario_runs/${name}")
-    set_tests_properties(${tier}.${name} PROPERTIES LABELS ${tier} TIMEOUT 1800)
+             COMMAND heli-hil run "${scenario}" --quiet --out "${CMAKE_BINARY_DIR}/scenario_runs/${tier}_${name}")
+    set_tests_properties(${tier}.${name} PROPERTIES LABELS ${label} TIMEOUT 1800)
   endforeach()
 endforeach()
 
@@ -152,6 +157,7 @@ target_link_libraries(heli-fuzz PRIVATE heli_campaign CLI11::CLI11)
 heli_sees(heli-fuzz core sim scenes vision control link onboard hil campaign)
 target_compile_definitions(heli-fuzz PRIVATE HELI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME fuzz.loaders COMMAND heli-fuzz --inputs 100000 --seed 1 --work ${CMAKE_BINARY_DIR}/fuzz/loaders)
-set_tests_properties(fuzz.loaders PROPERTIES LABELS fuzz TIMEOUT 1800)
+# Started first (a high cost): it runs alone on a core for minutes beside the rest.
+set_tests_properties(fuzz.loaders PROPERTIES LABELS fuzz TIMEOUT 1800 COST 10000)
 add_test(NAME fuzz.loaders_long COMMAND heli-fuzz --inputs 1000000 --seed 2 --work ${CMAKE_BINARY_DIR}/fuzz/loaders_long)
 set_tests_properties(fuzz.loaders_long PROPERTIES LABELS long TIMEOUT 36000)

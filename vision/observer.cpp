@@ -254,6 +254,11 @@ void Observer::UpdateHeading(double psi) {
   Update(h, innovation, r);
 }
 
+double Observer::HeadingNis(double psi) const {
+  const double innovation = WrapPi(psi - x_[kHeading]);
+  return innovation * innovation / (p_(kHeading, kHeading) + std::pow(Rad(params_.heading_noise_deg), 2));
+}
+
 Eigen::Matrix2d Observer::FeatureInnovationCovariance(const FeatureProjection& predicted) const {
   const double tilt_var = std::pow(Rad(params_.tilt_noise_deg), 2);
   const StateMatrix p = p_.topLeftCorner<8, 8>();

@@ -140,6 +140,8 @@ class Observer {
   void UpdateHeight(double height_m);
   /// AHRS heading as a direct measurement of the heading.
   void UpdateHeading(double psi);
+  /// Normalized innovation squared of an AHRS heading (for its gate).
+  double HeadingNis(double psi) const;
   /// Normalized innovation squared of a feature measurement (for gating), with the pixel
   /// noise and the AHRS tilt error in its covariance.
   double FeatureNis(const FeatureMeasurement& m) const;

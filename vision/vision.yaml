@@ -74,3 +74,11 @@ target:                      # moving-target mode (the paper's feasibility study
   lost_after_s: 1.0          # not found this long: acquired afresh over the whole field
   measurement_sigma_m: 0.04  # 1-sigma of one relative-position fix
   accel_noise: 1.5           # relative white-acceleration noise of the filter [m/s^2/sqrt(Hz)]
+monitor:                     # the aiding sensors' plausibility: never told of a fault, the sensor finds it
+  altimeter_timeout_s: 0.5   # no valid radio height this long: silent (the height coasts on the features)
+  stuck_samples: 8           # this many samples equal to the bit in a row: stuck (a live sensor's noise never repeats)
+  gate_chi2: 10.83           # an AHRS heading outside its innovation gate (1 dof, 99.9 %) is left out ...
+  inconsistent_samples: 5    # ... and this many in a row make the sensor inconsistent ...
+  consistent_samples: 25     # ... until this many in a row are inside again
+  gyro_window_s: 2.0         # the gyros' mean rates against the attitude's and the estimate's heading's change
+  gyro_bias_limit_dps: 1.0   # a difference beyond this on any axis: the gyros are biased

@@ -61,24 +61,27 @@ std::vector<std::string> VisionParams::Validate() const {
   p.Nest("observer", observer.Validate());
   p.Nest("tracking", tracking.Validate());
   p.Nest("target", target.Validate());
+  p.Nest("monitor", monitor.Validate());
   return p.Take();
 }
 
 VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& camera,
                            const Eigen::Vector2d& start_ne)
-    : params_(params), camera_(camera), start_ne_(start_ne),
+    : params_(params), camera_(camera), start_ne_(start_ne), monitor_(params.monitor),
       edge_threshold_(params.extraction.edge_threshold) {
   if (params.target.enabled) target_.emplace(params.target, camera);
 }
 
 
 void VisionSensor::OnAhrs(const AhrsSample& sample) {
+  monitor_.OnAhrs(sample);
   if (!sample.valid) return;
   ahrs_ = sample;
   ahrs_fresh_ = true;
 }
 
 void VisionSensor::OnImu(const ImuSample& sample) {
+  monitor_.OnImu(sample);
   if (!sample.valid || params_.observer.Mode() != ObserverMode::kExtended) return;
   imu_.push_back(sample);
   // Before the observer starts only the latest matters (its force is held from it).
@@ -108,6 +111,7 @@ void VisionSensor::PredictTo(TimeUs t_us, const TiltAngles& tilt) {
 }
 
 void VisionSensor::OnAltimeter(const AltimeterSample& sample) {
+  monitor_.OnAltimeter(sample);
   if (!sample.valid) return;
   altimeter_ = sample;
   altimeter_fresh_ = true;
@@ -128,13 +132,15 @@ bool VisionSensor::Initialize(TimeUs t_us) {
 
 void VisionSensor::ApplyAidingMeasurements() {
   // Radio height is a slant range along the body's down axis: the vertical height is its
-  // projection through roll and pitch.
+  // projection through roll and pitch. Each aiding sample passes its plausibility monitor (a
+  // stuck or inconsistent sensor is left out while it lasts).
   if (altimeter_fresh_) {
-    observer_->UpdateHeight(altimeter_.range * std::cos(ahrs_.theta) * std::cos(ahrs_.phi));
+    const double height_m = altimeter_.range * std::cos(ahrs_.theta) * std::cos(ahrs_.phi);
+    if (monitor_.AcceptHeight()) observer_->UpdateHeight(height_m);
     altimeter_fresh_ = false;
   }
   if (ahrs_fresh_) {
-    observer_->UpdateHeading(ahrs_.psi);
+    if (monitor_.AcceptHeading(observer_->HeadingNis(ahrs_.psi))) observer_->UpdateHeading(ahrs_.psi);
     ahrs_fresh_ = false;
   }
 }
@@ -448,7 +454,9 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   const bool coasting_with_map = CoastingWithAMap(used);
   if (!coasting_with_map) recall_wait_since_us_.reset();
   AddFeatures(field, image, k, tilt, t_us, coasting_with_map);
+  monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
   NavEstimate nav = MakeEstimate(t_us, used);
+  nav.sensor_faults = monitor_.Faults(t_us);
   if (target_) nav.target = target_->Process(field, k, observer_->x(), tilt, t_us);
   return nav;
 }

@@ -9,6 +9,7 @@
 #include "core/camera_model.h"
 #include "core/field_pixels.h"
 #include "core/signals.h"
+#include "vision/aiding_monitor.h"
 #include "vision/extraction.h"
 #include "vision/feature_patch.h"
 #include "vision/ncc.h"
@@ -78,11 +79,12 @@ struct VisionParams {
   ObserverParams observer;
   TrackingParams tracking;
   TargetParams target;
+  MonitorParams monitor;
 
   template <class V>
   void Visit(V& v) {
     v("ncc", ncc); v("extraction", extraction); v("observer", observer); v("tracking", tracking);
-    v("target", target);
+    v("target", target); v("monitor", monitor);
   }
   std::vector<std::string> Validate() const;
 };
@@ -191,6 +193,7 @@ class VisionSensor {
   std::vector<Track> tracks_;
   std::vector<Track> dormant_;  ///< lost features kept for recall, oldest first
   std::vector<FeatureReport> reports_;
+  AidingMonitor monitor_;  ///< the aiding sensors' plausibility
   AhrsSample ahrs_;
   AltimeterSample altimeter_;
   std::vector<ImuSample> imu_;  ///< received, not yet used by the prediction

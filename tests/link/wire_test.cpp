@@ -157,7 +157,9 @@ TEST(WireTest, EachDamageIsRefusedWithItsReason) {
   b[0] = 'X';
   EXPECT_EQ(refuse(b), DecodeError::kMagic);
   b = good;
-  b[4] = 2;  // version 2
+  b[4] = kProtocolVersion + 1;  // the next version (little-endian u16)
+  EXPECT_EQ(refuse(b), DecodeError::kVersion);
+  b[4] = kProtocolVersion - 1;  // the one before: a NavEstimate without its sensor faults
   EXPECT_EQ(refuse(b), DecodeError::kVersion);
   b = good;
   b[6] = 99;

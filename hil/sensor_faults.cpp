@@ -1,0 +1,126 @@
+#include "hil/sensor_faults.h"
+
+#include <algorithm>
+
+#include "core/rotation.h"
+
+namespace heli::hil {
+
+SensorFaultInjector::SensorFaultInjector(const std::vector<SensorFaultEvent>& faults)
+    : faults_(faults), held_(faults.size()), reported_(faults.size(), 0) {}
+
+ImuSample SensorFaultInjector::Apply(ImuSample s) const {
+  const double t_s = SecondsFromUs(s.t_us);
+  for (const SensorFaultEvent& f : faults_) {
+    if (!f.ActiveAt(t_s)) continue;
+    if (f.imu_gyro_bias_dps) s.omega_body += *f.imu_gyro_bias_dps / kDegPerRad;
+    if (f.imu_accel_bias_mps2) s.f_body += *f.imu_accel_bias_mps2;
+  }
+  return s;
+}
+
+AhrsSample SensorFaultInjector::Apply(AhrsSample s) {
+  const double t_s = SecondsFromUs(s.t_us);
+  for (size_t i = 0; i < faults_.size(); ++i) {
+    const SensorFaultEvent& f = faults_[i];
+    if (!f.ActiveAt(t_s)) {
+      if (f.ahrs_heading_freeze) held_[i].reset();
+      continue;
+    }
+    if (f.ahrs_heading_jump_deg) s.psi = WrapPi(s.psi + Rad(*f.ahrs_heading_jump_deg));
+    if (f.ahrs_heading_freeze) {
+      if (!held_[i]) held_[i] = s.psi;  // the value it had when it froze
+      s.psi = *held_[i];
+    }
+  }
+  return s;
+}
+
+AltimeterSample SensorFaultInjector::Apply(AltimeterSample s) {
+  const double t_s = SecondsFromUs(s.t_us);
+  for (size_t i = 0; i < faults_.size(); ++i) {
+    const SensorFaultEvent& f = faults_[i];
+    if (!f.ActiveAt(t_s)) {
+      if (f.altimeter_stuck) held_[i].reset();
+      continue;
+    }
+    if (f.altimeter_dropout) s.valid = false;
+    if (f.altimeter_stuck) {
+      if (!held_[i] && s.valid) held_[i] = s.range;
+      if (held_[i]) s.range = *held_[i], s.valid = true;
+    }
+  }
+  return s;
+}
+
+std::vector<std::pair<double, std::string>> SensorFaultInjector::Transitions(TimeUs t_us) {
+  const double t_s = SecondsFromUs(t_us);
+  std::vector<std::pair<double, std::string>> out;
+  for (size_t i = 0; i < faults_.size(); ++i) {
+    const SensorFaultEvent& f = faults_[i];
+    if (reported_[i] == 0 && f.at_s <= t_s) {
+      out.emplace_back(f.at_s, "fault_start=" + f.Kind());
+      reported_[i] = 1;
+    }
+    if (reported_[i] == 1 && f.until_s && *f.until_s <= t_s) {
+      out.emplace_back(*f.until_s, "fault_end=" + f.Kind());
+      reported_[i] = 2;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Which sensor a fault bit, or a scheduled fault, belongs to: a fault explains any finding of
+// its sensor (a dropout's return may well trip the altimeter's gate once).
+enum class Sensor { kAltimeter, kHeading, kImu };
+
+Sensor SensorOfBit(std::uint32_t bit) {
+  if (bit & (kAltimeterSilent | kAltimeterStuck)) return Sensor::kAltimeter;
+  if (bit & (kHeadingFrozen | kHeadingInconsistent)) return Sensor::kHeading;
+  return Sensor::kImu;
+}
+
+Sensor SensorOf(const SensorFaultEvent& f) {
+  if (f.altimeter_dropout || f.altimeter_stuck) return Sensor::kAltimeter;
+  if (f.ahrs_heading_jump_deg || f.ahrs_heading_freeze) return Sensor::kHeading;
+  return Sensor::kImu;
+}
+
+}  // namespace
+
+FaultDetectionTally::FaultDetectionTally(const std::vector<SensorFaultEvent>& faults)
+    : faults_(faults), found_s_(faults.size()) {}
+
+void FaultDetectionTally::OnEstimate(const NavEstimate& nav) {
+  const double t_s = SecondsFromUs(nav.t_us);
+  for (size_t i = 0; i < faults_.size(); ++i) {
+    if (!found_s_[i] && t_s >= faults_[i].at_s && (nav.sensor_faults & faults_[i].DetectedBy())) found_s_[i] = t_s;
+  }
+  const std::uint32_t risen = nav.sensor_faults & ~last_bits_;
+  last_bits_ = nav.sensor_faults;
+  for (int b = 0; b < kSensorFaultCount; ++b) {
+    const std::uint32_t bit = 1u << b;
+    if (!(risen & bit)) continue;
+    const bool explained = std::any_of(faults_.begin(), faults_.end(), [&](const SensorFaultEvent& f) {
+      return SensorOf(f) == SensorOfBit(bit) && t_s >= f.at_s && (!f.until_s || t_s < *f.until_s + kExplainedAfterS);
+    });
+    false_alarms_ += explained ? 0 : 1;
+  }
+}
+
+void FaultDetectionTally::AddTo(std::map<std::string, double>& metrics, double end_s) const {
+  double worst_s = 0;
+  int undetected = 0;
+  for (size_t i = 0; i < faults_.size(); ++i) {
+    if (!faults_[i].DetectedBy() || faults_[i].at_s >= end_s) continue;  // none looks for it; not yet begun
+    worst_s = std::max(worst_s, found_s_[i].value_or(end_s) - faults_[i].at_s);
+    undetected += found_s_[i] ? 0 : 1;
+  }
+  metrics["fault_detection_time_max_s"] = worst_s;
+  metrics["faults_undetected"] = undetected;
+  metrics["fault_false_alarms"] = false_alarms_;
+}
+
+}  // namespace heli::hil

@@ -1,0 +1,123 @@
+#include "vision/aiding_monitor.h"
+
+#include <cmath>
+
+#include "core/check.h"
+#include "core/config.h"
+#include "core/rotation.h"
+
+namespace heli::vision {
+namespace {
+
+// Drops what is older than `from_us` (the front is the oldest).
+template <class T>
+void TrimBefore(std::deque<T>& samples, TimeUs from_us) {
+  while (!samples.empty() && samples.front().t_us < from_us) samples.pop_front();
+}
+
+// The sample at or just after t_us (the deque is in time order, not empty).
+const AhrsSample& AtOrAfter(const std::deque<AhrsSample>& samples, TimeUs t_us) {
+  for (const AhrsSample& s : samples) {
+    if (s.t_us >= t_us) return s;
+  }
+  return samples.back();
+}
+
+}  // namespace
+
+std::vector<std::string> MonitorParams::Validate() const {
+  config::Problems p;
+  p.Require(altimeter_timeout_s > 0 && altimeter_timeout_s <= 10, "altimeter_timeout_s", "must be in (0, 10] s");
+  p.Require(stuck_samples >= 3 && stuck_samples <= 1000, "stuck_samples", "must be in 3..1000");
+  p.Require(gate_chi2 > 0, "gate_chi2", "must be > 0");
+  p.Require(inconsistent_samples >= 1 && inconsistent_samples <= 1000, "inconsistent_samples", "must be in 1..1000");
+  p.Require(consistent_samples >= 1 && consistent_samples <= 10000, "consistent_samples", "must be in 1..10000");
+  p.Require(gyro_window_s >= 0.2 && gyro_window_s <= 30, "gyro_window_s", "must be in 0.2..30 s");
+  p.Require(gyro_bias_limit_dps > 0, "gyro_bias_limit_dps", "must be > 0");
+  return p.Take();
+}
+
+bool GateRecord::Judge(bool inside, const MonitorParams& p) {
+  outside_ = inside ? 0 : outside_ + 1;
+  inside_ = inside ? inside_ + 1 : 0;
+  if (!inconsistent_ && outside_ >= p.inconsistent_samples) inconsistent_ = true;
+  if (inconsistent_ && inside_ >= p.consistent_samples) inconsistent_ = false;
+  return inside && !inconsistent_;
+}
+
+void RepeatRecord::Add(double value) {
+  repeats_ = any_ && value == last_ ? repeats_ + 1 : 0;
+  last_ = value;
+  any_ = true;
+}
+
+void AidingMonitor::OnAltimeter(const AltimeterSample& s) {
+  if (first_altimeter_us_ < 0) first_altimeter_us_ = s.t_us;
+  if (!s.valid) return;
+  last_valid_altimeter_us_ = s.t_us;
+  altimeter_repeats_.Add(s.range);
+}
+
+void AidingMonitor::OnAhrs(const AhrsSample& s) {
+  if (!s.valid) return;
+  heading_repeats_.Add(s.psi);
+  tilt_.push_back(s);
+  TrimBefore(tilt_, s.t_us - UsFromSeconds(2 * p_.gyro_window_s));
+}
+
+void AidingMonitor::OnImu(const ImuSample& s) {
+  if (!s.valid) return;
+  gyro_.push_back(s);
+  TrimBefore(gyro_, s.t_us - UsFromSeconds(2 * p_.gyro_window_s));
+}
+
+void AidingMonitor::OnHeadingEstimate(TimeUs t_us, double psi) {
+  heading_.push_back({t_us, psi});
+  TrimBefore(heading_, t_us - UsFromSeconds(p_.gyro_window_s));
+}
+
+bool AidingMonitor::AcceptHeight() const { return !altimeter_repeats_.Stuck(p_); }
+
+bool AidingMonitor::AcceptHeading(double nis) {
+  if (heading_repeats_.Stuck(p_)) return false;
+  return heading_gate_.Judge(nis <= p_.gate_chi2, p_);
+}
+
+bool AidingMonitor::GyroBiased() const {
+  if (heading_.size() < 2 || tilt_.empty() || gyro_.empty()) return false;
+  const TimeUs t0 = heading_.front().t_us, t1 = heading_.back().t_us;
+  const double span_s = SecondsFromUs(t1 - t0);
+  if (span_s < 0.9 * p_.gyro_window_s) return false;  // not a whole window yet
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (const ImuSample& s : gyro_) {
+    if (s.t_us <= t0 || s.t_us > t1) continue;
+    sum += s.omega_body;
+    ++n;
+  }
+  if (n == 0) return false;
+  const Eigen::Vector3d gyro_mean = sum / n;
+  // The body rates the attitude's change over the window gives (3-2-1 Euler kinematics at the
+  // mean attitude): the integral of the rates, so only a rate offset, not noise, survives.
+  const AhrsSample &a0 = AtOrAfter(tilt_, t0), &a1 = AtOrAfter(tilt_, t1);
+  const double phi = 0.5 * (a0.phi + a1.phi), theta = 0.5 * (a0.theta + a1.theta);
+  const double phi_dot = (a1.phi - a0.phi) / span_s, theta_dot = (a1.theta - a0.theta) / span_s;
+  const double psi_dot = WrapPi(heading_.back().psi - heading_.front().psi) / span_s;
+  const Eigen::Vector3d body(phi_dot - psi_dot * std::sin(theta),
+                             theta_dot * std::cos(phi) + psi_dot * std::sin(phi) * std::cos(theta),
+                             psi_dot * std::cos(phi) * std::cos(theta) - theta_dot * std::sin(phi));
+  return ((gyro_mean - body).cwiseAbs().array() > Rad(p_.gyro_bias_limit_dps)).any();
+}
+
+std::uint32_t AidingMonitor::Faults(TimeUs t_us) const {
+  std::uint32_t bits = 0;
+  const TimeUs since_us = last_valid_altimeter_us_ >= 0 ? last_valid_altimeter_us_ : first_altimeter_us_;
+  if (since_us >= 0 && SecondsFromUs(t_us - since_us) > p_.altimeter_timeout_s) bits |= kAltimeterSilent;
+  if (altimeter_repeats_.Stuck(p_)) bits |= kAltimeterStuck;
+  if (heading_repeats_.Stuck(p_)) bits |= kHeadingFrozen;
+  if (heading_gate_.inconsistent()) bits |= kHeadingInconsistent;
+  if (GyroBiased()) bits |= kGyroBias;
+  return bits;
+}
+
+}  // namespace heli::vision
