@@ -1,9 +1,10 @@
-# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK=... -P InstalledRun.cmake
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK=... [-DCHECK_PATHS=OFF] -P InstalledRun.cmake
 #
 # Installs the build into a prefix, moves the prefix elsewhere (an installed copy depends on no
 # path of the build, the sources or the prefix it was installed to), and runs the installed
 # hover from an unrelated working directory with HELI_DATA_DIR unset: it must pass its criteria.
-# The installed programs must not hold the source tree's path either.
+# The installed programs must not hold the source tree's path either (their debug information
+# aside).
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}/elsewhere")
 execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${WORK}/prefix"
@@ -17,7 +18,17 @@ foreach(program heli-hil heli-hil-onboard)
   if(NOT EXISTS "${prefix}/bin/${program}")
     message(FATAL_ERROR "${program} is not installed in bin/")
   endif()
-  file(STRINGS "${prefix}/bin/${program}" source_paths REGEX "${SOURCE_DIR}")
+  # What the program holds, its debug information aside (a RelWithDebInfo build names its
+  # sources there, for a debugger): strip's copy. A sanitized build's instrumentation names
+  # them too, for its reports (CHECK_PATHS OFF there).
+  set(source_paths "")
+  if(NOT CHECK_PATHS STREQUAL "OFF")
+    execute_process(COMMAND strip -o "${WORK}/${program}.stripped" "${prefix}/bin/${program}" RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "strip ${program} failed (${rc})")
+    endif()
+    file(STRINGS "${WORK}/${program}.stripped" source_paths REGEX "${SOURCE_DIR}")
+  endif()
   if(source_paths)
     message(FATAL_ERROR "${program} holds the source tree's path: ${source_paths}")
   endif()

@@ -13,8 +13,17 @@ function(heli_tests module)
                              HELI_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              HELI_CLI="$<TARGET_FILE:heli-hil>")
   gtest_discover_tests(heli_${module}_tests DISCOVERY_TIMEOUT 120
-                       WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}" PROPERTIES LABELS unit)
+                       WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}" PROPERTIES LABELS unit
+                       ENVIRONMENT "${heli_${module}_test_environment}")
 endfunction()
+
+# Built with the sanitizers (preset `sanitize`), the tests that draw (or run heli-hil, which
+# does) leave LeakSanitizer blind: Mesa's llvmpipe driver is unloaded at eglTerminate, and the
+# few hundred bytes it keeps are then in no module, not to be told from ours or suppressed by
+# name. There, and only there, leaks are not looked for; ASan's memory errors and UBSan stay on.
+foreach(module scenes hil campaign analysis)
+  set(heli_${module}_test_environment "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
+endforeach()
 
 heli_tests(core core)
 # The camera model is checked against OpenCV's projection (cv::projectPoints).
@@ -145,10 +154,17 @@ gtest_discover_tests(heli_link_tests_sanitized TEST_PREFIX "sanitized." DISCOVER
 
 # The install: `cmake --install` into a prefix, the prefix moved, the installed hover run from
 # another working directory (the programs find their data from their own place).
+string(FIND "${CMAKE_CXX_FLAGS}" "-fsanitize" sanitized)
+set(check_paths ON)
+if(sanitized GREATER -1)
+  set(check_paths OFF)  # the sanitizers' reports name the sources: strings the programs hold
+endif()
 add_test(NAME install.prefix_moved_and_run
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-                 -DWORK=${CMAKE_BINARY_DIR}/install_test -P ${CMAKE_SOURCE_DIR}/cmake/InstalledRun.cmake)
-set_tests_properties(install.prefix_moved_and_run PROPERTIES LABELS unit TIMEOUT 300)
+                 -DWORK=${CMAKE_BINARY_DIR}/install_test -DCHECK_PATHS=${check_paths}
+                 -P ${CMAKE_SOURCE_DIR}/cmake/InstalledRun.cmake)
+set_tests_properties(install.prefix_moved_and_run PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
 
 # The loaders' fuzzer (tests/fuzz/loader_fuzz.cpp): 10^5 inputs with every test run, 10^6 in
 # the long tier (label `long`: ./hil.sh test -L long).
