@@ -64,10 +64,11 @@ const char* DescribeExit(int exit_code) {
     case 0: return "pass";
     case 1: return "criteria failed";
     case 3: return "diverged";
-    case 130: return "stopped (SIGINT): run again to finish it";
-    case 143: return "stopped (SIGTERM): run again to finish it";
-    default: return "error (see its .log)";
+    default: break;
   }
+  if (exit_code == hil::StoppedExitCode(SIGINT)) return "stopped (SIGINT): run again to finish it";
+  if (exit_code == hil::StoppedExitCode(SIGTERM)) return "stopped (SIGTERM): run again to finish it";
+  return "error (see its .log)";
 }
 
 int JobsOrCores(int jobs) {

@@ -19,19 +19,21 @@ ImuSample SensorFaultInjector::Apply(ImuSample s) const {
   return s;
 }
 
+double SensorFaultInjector::Held(size_t i, double value) {
+  if (!held_[i]) held_[i] = value;  // the value it had when the fault began
+  return *held_[i];
+}
+
 AhrsSample SensorFaultInjector::Apply(AhrsSample s) {
   const double t_s = SecondsFromUs(s.t_us);
   for (size_t i = 0; i < faults_.size(); ++i) {
     const SensorFaultEvent& f = faults_[i];
     if (!f.ActiveAt(t_s)) {
-      if (f.ahrs_heading_freeze) held_[i].reset();
+      held_[i].reset();
       continue;
     }
     if (f.ahrs_heading_jump_deg) s.psi = WrapPi(s.psi + Rad(*f.ahrs_heading_jump_deg));
-    if (f.ahrs_heading_freeze) {
-      if (!held_[i]) held_[i] = s.psi;  // the value it had when it froze
-      s.psi = *held_[i];
-    }
+    if (f.ahrs_heading_freeze) s.psi = Held(i, s.psi);
   }
   return s;
 }
@@ -41,14 +43,11 @@ AltimeterSample SensorFaultInjector::Apply(AltimeterSample s) {
   for (size_t i = 0; i < faults_.size(); ++i) {
     const SensorFaultEvent& f = faults_[i];
     if (!f.ActiveAt(t_s)) {
-      if (f.altimeter_stuck) held_[i].reset();
+      held_[i].reset();
       continue;
     }
     if (f.altimeter_dropout) s.valid = false;
-    if (f.altimeter_stuck) {
-      if (!held_[i] && s.valid) held_[i] = s.range;
-      if (held_[i]) s.range = *held_[i], s.valid = true;
-    }
+    if (f.altimeter_stuck && (held_[i] || s.valid)) s.range = Held(i, s.range), s.valid = true;
   }
   return s;
 }

@@ -27,7 +27,11 @@ class SensorFaultInjector {
 
  private:
   std::vector<SensorFaultEvent> faults_;
-  std::vector<std::optional<double>> held_;  ///< a freeze's heading, a stuck altimeter's range
+  /// Fault i's held value (a freeze's heading, a stuck altimeter's range): the first one given
+  /// while it is active.
+  double Held(size_t i, double value);
+
+  std::vector<std::optional<double>> held_;  ///< reset while fault i is not active
   std::vector<int> reported_;                ///< 0 nothing, 1 its start, 2 its end too
 };
 
