@@ -100,11 +100,15 @@ enum SensorFault : std::uint32_t {
   kHeadingFrozen = 1u << 2,        ///< the AHRS heading the same, to the bit, sample after sample
   kHeadingInconsistent = 1u << 3,  ///< the AHRS heading outside the estimate's gate, again and again
   kGyroBias = 1u << 4,             ///< the gyros' rates against the attitude's and heading's rates
+  kCameraSilent = 1u << 5,         ///< vision cycles without a field, too many of late
+  kCameraFrozen = 1u << 6,         ///< a field no newer than the last one: the camera repeats itself
+  kCameraBrightness = 1u << 7,     ///< the features' brightness against their templates' stepped
 };
 /// The names of SensorFault's bits, lowest first ("altimeter_silent", ...).
 inline constexpr const char* kSensorFaultNames[] = {"altimeter_silent", "altimeter_stuck", "heading_frozen",
-                                                    "heading_inconsistent", "gyro_bias"};
-inline constexpr int kSensorFaultCount = 5;
+                                                    "heading_inconsistent", "gyro_bias", "camera_silent",
+                                                    "camera_frozen", "camera_brightness"};
+inline constexpr int kSensorFaultCount = 8;
 
 /// The vision sensor's output. State order of the covariance: north, east, height, heading,
 /// and their rates (the paper's 8-state observer).

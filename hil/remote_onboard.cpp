@@ -114,7 +114,7 @@ class RemoteOnboard final : public OnboardPort {
   void Submit(const FieldJob& job, TimeUs cycle_us) override {
     const std::uint32_t field_seq = next_field_++;
     renderer_.Submit(job, cycle_us);
-    submitted_.push_back({field_seq, job.exposure_start_us});
+    submitted_.push_back({field_seq, job.exposure_start_us, cycle_us});
     frame_.field_seq = field_seq;
     frame_.field_t_us = (job.exposure_start_us + job.tick_us) / 2;  // as Image::t_us()
     // Lockstep: the field goes before its frame (the on-board computer may need it to answer).
@@ -133,6 +133,9 @@ class RemoteOnboard final : public OnboardPort {
   VisionResult Collect() override {
     std::optional<link::VisionCycleMsg> cycle;
     if (lockstep_) {
+      // Collected at its own tick (a frozen camera's old field is due at once): its frame goes
+      // first, or the on-board computer would never be asked for it.
+      if (frame_.field_seq == submitted_.front().field_seq) SendFrame(submitted_.front().cycle_us);
       cycle = link_.WaitVisionCycle(static_cast<int>(give_up_ms_));
       if (!cycle) throw link::LinkError("no vision cycle for field " + std::to_string(submitted_.front().field_seq));
       if (cycle->field_seq != submitted_.front().field_seq) throw link::LinkError("vision cycles out of order");
@@ -181,6 +184,7 @@ class RemoteOnboard final : public OnboardPort {
   struct Submitted {
     std::uint32_t field_seq;
     TimeUs exposure_start_us;
+    TimeUs cycle_us;
   };
 
   // A frame holds so many samples of a kind: a full one goes ahead of its cycle.

@@ -61,35 +61,75 @@ std::vector<std::string> Event::Validate() const {
   return p.Take();
 }
 
+namespace {
+
+constexpr const char* kServoNames[] = {"collective", "lon_cyclic", "lat_cyclic", "pedal"};  // Command order
+
+// Each kind's key and whether an entry sets it.
+std::vector<std::pair<const char*, bool>> FaultKinds(const SensorFaultEvent& f) {
+  return {{"imu_gyro_bias_dps", f.imu_gyro_bias_dps.has_value()},
+          {"imu_accel_bias_mps2", f.imu_accel_bias_mps2.has_value()},
+          {"ahrs_heading_jump_deg", f.ahrs_heading_jump_deg.has_value()},
+          {"ahrs_heading_freeze", f.ahrs_heading_freeze.has_value()},
+          {"altimeter_dropout", f.altimeter_dropout.has_value()},
+          {"altimeter_stuck", f.altimeter_stuck.has_value()},
+          {"camera_fields_dropped", f.camera_fields_dropped.has_value()},
+          {"camera_frozen", f.camera_frozen.has_value()},
+          {"camera_brightness_step", f.camera_brightness_step.has_value()},
+          {"servo_rate_limit_share", f.servo_rate_limit_share.has_value()},
+          {"servo_stuck", f.servo_stuck.has_value()}};
+}
+
+}  // namespace
+
 std::vector<std::string> SensorFaultEvent::Validate() const {
   config::Problems p;
   p.Require(std::isfinite(at_s) && at_s >= 0, "at_s", "must be >= 0");
   p.Require(!until_s || (std::isfinite(*until_s) && *until_s > at_s), "until_s", "must be after at_s");
-  const int kinds = imu_gyro_bias_dps.has_value() + imu_accel_bias_mps2.has_value() + ahrs_heading_jump_deg.has_value() +
-                    ahrs_heading_freeze.has_value() + altimeter_dropout.has_value() + altimeter_stuck.has_value();
-  p.Require(kinds == 1, "(fault)",
-            "must set exactly one of imu_gyro_bias_dps, imu_accel_bias_mps2, ahrs_heading_jump_deg, "
-            "ahrs_heading_freeze, altimeter_dropout, altimeter_stuck");
+  std::string names;
+  int kinds = 0;
+  for (const auto& [key, set] : FaultKinds(*this)) {
+    names += (names.empty() ? "" : ", ") + std::string(key);
+    kinds += set ? 1 : 0;
+  }
+  p.Require(kinds == 1, "(fault)", "must set exactly one of " + names);
   p.Require(!imu_gyro_bias_dps || (imu_gyro_bias_dps->allFinite() && imu_gyro_bias_dps->cwiseAbs().maxCoeff() <= 100),
             "imu_gyro_bias_dps", "must be within 100 deg/s on each axis");
   p.Require(!imu_accel_bias_mps2 || (imu_accel_bias_mps2->allFinite() && imu_accel_bias_mps2->cwiseAbs().maxCoeff() <= 20),
             "imu_accel_bias_mps2", "must be within 20 m/s^2 on each axis");
   p.Require(!ahrs_heading_jump_deg || (std::isfinite(*ahrs_heading_jump_deg) && std::abs(*ahrs_heading_jump_deg) <= 180),
             "ahrs_heading_jump_deg", "must be within 180 deg");
+  p.Require(!camera_fields_dropped || (*camera_fields_dropped > 0 && *camera_fields_dropped <= 1), "camera_fields_dropped",
+            "must be a share in (0, 1]");
+  p.Require(!camera_brightness_step || (*camera_brightness_step >= 0.1 && *camera_brightness_step <= 10 &&
+                                        *camera_brightness_step != 1),
+            "camera_brightness_step", "must be a factor in 0.1..10 other than 1");
+  p.Require(!servo_rate_limit_share || (*servo_rate_limit_share > 0 && *servo_rate_limit_share < 1),
+            "servo_rate_limit_share", "must be a share in (0, 1)");
   for (const auto& [flag, key] : {std::pair{&ahrs_heading_freeze, "ahrs_heading_freeze"},
-                                  {&altimeter_dropout, "altimeter_dropout"}, {&altimeter_stuck, "altimeter_stuck"}}) {
+                                  {&altimeter_dropout, "altimeter_dropout"}, {&altimeter_stuck, "altimeter_stuck"},
+                                  {&camera_frozen, "camera_frozen"}, {&servo_stuck, "servo_stuck"}}) {
     p.Require(!*flag || **flag, key, "must be true (a fault is scheduled by setting it)");
   }
+  const bool servo_kind = servo_rate_limit_share || servo_stuck;
+  p.Require(servo_kind || !servo, "servo", "names the servo of servo_rate_limit_share or servo_stuck only");
+  p.Require(!servo_kind || (servo && ServoIndex() >= 0), "servo", "must be one of collective, lon_cyclic, lat_cyclic, pedal");
   return p.Take();
 }
 
 std::string SensorFaultEvent::Kind() const {
-  if (imu_gyro_bias_dps) return "imu_gyro_bias_dps";
-  if (imu_accel_bias_mps2) return "imu_accel_bias_mps2";
-  if (ahrs_heading_jump_deg) return "ahrs_heading_jump_deg";
-  if (ahrs_heading_freeze) return "ahrs_heading_freeze";
-  if (altimeter_dropout) return "altimeter_dropout";
-  return "altimeter_stuck";
+  for (const auto& [key, set] : FaultKinds(*this)) {
+    if (set) return key;
+  }
+  return "";
+}
+
+int SensorFaultEvent::ServoIndex() const {
+  if (!servo || !(servo_rate_limit_share || servo_stuck)) return -1;
+  for (int i = 0; i < 4; ++i) {
+    if (*servo == kServoNames[i]) return i;
+  }
+  return -1;
 }
 
 std::uint32_t SensorFaultEvent::DetectedBy() const {
@@ -98,6 +138,9 @@ std::uint32_t SensorFaultEvent::DetectedBy() const {
   if (ahrs_heading_freeze) return kHeadingFrozen;
   if (altimeter_dropout) return kAltimeterSilent;
   if (altimeter_stuck) return kAltimeterStuck;
+  if (camera_fields_dropped) return kCameraSilent;
+  if (camera_frozen) return kCameraFrozen;
+  if (camera_brightness_step) return kCameraBrightness;
   return 0;  // the accelerometers': the extended observer estimates their bias, no monitor flags it
 }
 

@@ -74,7 +74,7 @@ struct Event {
   std::vector<std::string> Validate() const;
 };
 
-/// A fault of the aircraft's own sensors the scenario schedules (`faults:`): one kind an entry,
+/// A fault of the aircraft's own sensors, camera or servos the scenario schedules (`faults:`): one kind an entry,
 /// from at_s to until_s (absent: to the end). The on-board side is not told: it must find it.
 struct SensorFaultEvent {
   double at_s{0};
@@ -85,17 +85,27 @@ struct SensorFaultEvent {
   std::optional<bool> ahrs_heading_freeze;             ///< its heading holds the value it had
   std::optional<bool> altimeter_dropout;               ///< no valid radio height
   std::optional<bool> altimeter_stuck;                 ///< the range it had, repeated to the bit
+  std::optional<double> camera_fields_dropped;  ///< this share of the fields never delivered (1: none is)
+  std::optional<bool> camera_frozen;            ///< the last field delivered again and again, its old time stamp too
+  std::optional<double> camera_brightness_step; ///< the video gain multiplied by this
+  std::optional<double> servo_rate_limit_share; ///< `servo`'s rate limit cut to this share of its own
+  std::optional<bool> servo_stuck;              ///< `servo` holds where it is
+  std::optional<std::string> servo;             ///< the servo of a servo fault: collective, lon_cyclic, lat_cyclic, pedal
 
   template <class V>
   void Visit(V& v) {
     v("at_s", at_s); v("until_s", until_s); v("imu_gyro_bias_dps", imu_gyro_bias_dps);
     v("imu_accel_bias_mps2", imu_accel_bias_mps2); v("ahrs_heading_jump_deg", ahrs_heading_jump_deg);
     v("ahrs_heading_freeze", ahrs_heading_freeze); v("altimeter_dropout", altimeter_dropout);
-    v("altimeter_stuck", altimeter_stuck);
+    v("altimeter_stuck", altimeter_stuck); v("camera_fields_dropped", camera_fields_dropped);
+    v("camera_frozen", camera_frozen); v("camera_brightness_step", camera_brightness_step);
+    v("servo_rate_limit_share", servo_rate_limit_share); v("servo_stuck", servo_stuck); v("servo", servo);
   }
   std::vector<std::string> Validate() const;
   /// Its kind: the key that is set ("altimeter_dropout", ...).
   std::string Kind() const;
+  /// A servo fault's servo, in Command order (0 collective .. 3 pedal); -1 for other kinds.
+  int ServoIndex() const;
   /// The SensorFault bits that find it (core/signals.h); 0 for a fault no monitor looks for.
   std::uint32_t DetectedBy() const;
   bool ActiveAt(double t_s) const { return t_s >= at_s && (!until_s || t_s < *until_s); }

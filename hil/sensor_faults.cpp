@@ -2,12 +2,13 @@
 
 #include <algorithm>
 
+#include "core/rng.h"
 #include "core/rotation.h"
 
 namespace heli::hil {
 
-SensorFaultInjector::SensorFaultInjector(const std::vector<SensorFaultEvent>& faults)
-    : faults_(faults), held_(faults.size()), reported_(faults.size(), 0) {}
+SensorFaultInjector::SensorFaultInjector(const std::vector<SensorFaultEvent>& faults, std::uint64_t seed)
+    : faults_(faults), drop_key_(SplitMix64(seed ^ 0x6669656c64732dULL)), held_(faults.size()), reported_(faults.size(), 0) {}
 
 ImuSample SensorFaultInjector::Apply(ImuSample s) const {
   const double t_s = SecondsFromUs(s.t_us);
@@ -17,6 +18,20 @@ ImuSample SensorFaultInjector::Apply(ImuSample s) const {
     if (f.imu_accel_bias_mps2) s.f_body += *f.imu_accel_bias_mps2;
   }
   return s;
+}
+
+CameraFaultState SensorFaultInjector::CameraAt(TimeUs t_us) const {
+  const double t_s = SecondsFromUs(t_us);
+  // A field's lot is keyed by its time: the same fields drop whatever else is drawn.
+  const double lot = static_cast<double>(SplitMix64(drop_key_ ^ static_cast<std::uint64_t>(t_us)) >> 11) * 0x1.0p-53;
+  CameraFaultState state;
+  for (const SensorFaultEvent& f : faults_) {
+    if (!f.ActiveAt(t_s)) continue;
+    if (f.camera_frozen) state.frozen = true;
+    if (f.camera_fields_dropped && lot < *f.camera_fields_dropped) state.dropped = true;
+    if (f.camera_brightness_step) state.gain_factor *= *f.camera_brightness_step;
+  }
+  return state;
 }
 
 double SensorFaultInjector::Held(size_t i, double value) {
@@ -73,17 +88,20 @@ namespace {
 
 // Which sensor a fault bit, or a scheduled fault, belongs to: a fault explains any finding of
 // its sensor (a dropout's return may well trip the altimeter's gate once).
-enum class Sensor { kAltimeter, kHeading, kImu };
+enum class Sensor { kAltimeter, kHeading, kImu, kCamera, kServo };
 
 Sensor SensorOfBit(std::uint32_t bit) {
   if (bit & (kAltimeterSilent | kAltimeterStuck)) return Sensor::kAltimeter;
   if (bit & (kHeadingFrozen | kHeadingInconsistent)) return Sensor::kHeading;
+  if (bit & (kCameraSilent | kCameraFrozen | kCameraBrightness)) return Sensor::kCamera;
   return Sensor::kImu;
 }
 
 Sensor SensorOf(const SensorFaultEvent& f) {
   if (f.altimeter_dropout || f.altimeter_stuck) return Sensor::kAltimeter;
   if (f.ahrs_heading_jump_deg || f.ahrs_heading_freeze) return Sensor::kHeading;
+  if (f.camera_fields_dropped || f.camera_frozen || f.camera_brightness_step) return Sensor::kCamera;
+  if (f.ServoIndex() >= 0) return Sensor::kServo;
   return Sensor::kImu;
 }
 

@@ -2,7 +2,8 @@
 // The scenario's faults of the aircraft's own sensors (`faults:`), applied to what the sensors
 // deliver on its way to the on-board side, which is not told of them: a bias step of the gyros or
 // the accelerometers, the AHRS heading jumping or freezing, the radar altimeter dropping out or
-// sticking. Each one's start and end go to events.csv (the truth of when it was there).
+// sticking, the camera dropping fields, freezing or stepping in brightness. Each one's start and
+// end go to events.csv (the truth of when it was there).
 #include <map>
 #include <optional>
 #include <string>
@@ -13,13 +14,23 @@
 
 namespace heli::hil {
 
+/// What the camera makes of the field exposed up to some time.
+struct CameraFaultState {
+  bool frozen{false};       ///< the last field delivered is delivered again, its time stamp too
+  bool dropped{false};      ///< none is delivered
+  double gain_factor{1.0};  ///< the video gain's multiple of its own
+};
+
 class SensorFaultInjector {
  public:
-  explicit SensorFaultInjector(const std::vector<SensorFaultEvent>& faults);
+  /// `seed`: which fields a share dropped are (a key of the seed and each field's time).
+  SensorFaultInjector(const std::vector<SensorFaultEvent>& faults, std::uint64_t seed);
 
   ImuSample Apply(ImuSample s) const;
   AhrsSample Apply(AhrsSample s);
   AltimeterSample Apply(AltimeterSample s);
+  /// The camera's faults for the field whose exposure ends at t_us.
+  CameraFaultState CameraAt(TimeUs t_us) const;
 
   /// The faults that start or end at or before t_us and have not been reported yet, in time
   /// order: "fault_start=KIND" or "fault_end=KIND" with the scheduled time.
@@ -27,6 +38,7 @@ class SensorFaultInjector {
 
  private:
   std::vector<SensorFaultEvent> faults_;
+  std::uint64_t drop_key_;
   /// Fault i's held value (a freeze's heading, a stuck altimeter's range): the first one given
   /// while it is active.
   double Held(size_t i, double value);

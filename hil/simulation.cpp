@@ -138,7 +138,7 @@ class ClosedLoop {
         imu_(plant_.params().imu, c.seed, rates_.imu_hz),  // its lever arm from the flown CG
         ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
-        injector_(c.faults),
+        injector_(c.faults, c.seed),
         // The controller is designed around the model's trim at the start and its linearized
         // control response there.
         onboard_(MakeOnboard(c,
@@ -173,7 +173,7 @@ class ClosedLoop {
     Sense(k);
     if (Due(k, rates_.camera_fields_hz)) {
       LogObjects(k, t_us);
-      if (FieldSeen(k)) field_ = FieldAt(k, t_us);
+      if (FieldSeen(k)) field_ = Delivered(k, t_us);
     }
     if (Due(k, rates_.vision_hz)) onboard_->Submit(field_, t_us);
     std::optional<Command> next;
@@ -257,6 +257,18 @@ class ClosedLoop {
             {CameraPoseOf(history_.At(start_us), c_.camera.geometry), CameraPoseOf(history_.At(t_us), c_.camera.geometry)},
             ParityOf(k),
             start_us};
+  }
+
+  // What the camera delivers of the field exposed up to tick k, with the scenario's faults: a
+  // frozen camera the last field again (the same job: the same pixels, its old time stamp).
+  FieldJob Delivered(long k, TimeUs t_us) {
+    const CameraFaultState fault = injector_.CameraAt(t_us);
+    if (fault.frozen && last_delivered_) return *last_delivered_;
+    FieldJob job = FieldAt(k, t_us);
+    job.delivered = !fault.dropped;
+    job.gain_factor = fault.gain_factor;
+    if (job.delivered) last_delivered_ = job;
+    return job;
   }
 
   // Where the scene's objects truly are in every field, drawn or not.
@@ -380,6 +392,7 @@ class ClosedLoop {
   size_t next_event_{0};
   Command command_;  ///< acting on the current tick
   FieldJob field_;  ///< the latest field (drawn when a vision cycle takes it)
+  std::optional<FieldJob> last_delivered_;  ///< the camera's last field delivered
   AltimeterSample last_altimeter_;
   AhrsSample last_ahrs_;
 };

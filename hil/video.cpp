@@ -38,7 +38,8 @@ const char* StatusName(NavStatus s) {
 CameraVideoWriter::CameraVideoWriter(const std::string& path, const RunConfig& config)
     : occluders_(config.scene_params.image_occluders),
       template_px_(config.vision.ncc.template_width_px, config.vision.ncc.template_height_px),
-      search_px_(config.vision.extraction.search_width_px, config.vision.extraction.search_height_px) {
+      search_px_(config.vision.extraction.search_width_px, config.vision.extraction.search_height_px),
+      field_px_(config.camera.geometry.frame_width_px, config.camera.geometry.frame_height_px / 2) {
   const cv::Size frame(config.camera.geometry.frame_width_px, config.camera.geometry.frame_height_px / 2 * kLineDoubling);
   for (const char* codec : {"avc1", "mp4v"}) {
     const int fourcc = cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
@@ -74,10 +75,12 @@ void CameraVideoWriter::TintShades(cv::Mat& frame, double t_s) const {
 
 cv::Mat CameraVideoWriter::Annotated(const Image& field, const NavEstimate& nav,
                                      const std::vector<vision::FeatureReport>& reports) const {
-  const cv::Mat gray(field.height, field.width, CV_8U, const_cast<std::uint8_t*>(field.pixels.data()),
-                     static_cast<size_t>(field.stride));
+  const cv::Mat gray = field.width > 0 ? cv::Mat(field.height, field.width, CV_8U,
+                                                 const_cast<std::uint8_t*>(field.pixels.data()),
+                                                 static_cast<size_t>(field.stride))
+                                       : cv::Mat(field_px_, CV_8U, cv::Scalar(0));
   cv::Mat doubled, frame;
-  cv::resize(gray, doubled, {field.width, field.height * kLineDoubling}, 0, 0, cv::INTER_NEAREST);
+  cv::resize(gray, doubled, {gray.cols, gray.rows * kLineDoubling}, 0, 0, cv::INTER_NEAREST);
   cv::cvtColor(doubled, frame, cv::COLOR_GRAY2BGR);
   const double t_s = SecondsFromUs(nav.t_us);
   TintShades(frame, t_s);

@@ -31,6 +31,7 @@ class CameraVideoWriter {
   cv::VideoWriter writer_;
   std::vector<scenes::ImageOccluderParams> occluders_;
   cv::Size template_px_, search_px_;  ///< in field pixels
+  cv::Size field_px_;                 ///< a field's size (a cycle with none delivered shows black)
   int frames_{0};
 };
 

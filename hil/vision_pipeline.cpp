@@ -119,10 +119,15 @@ std::optional<VisionResult> VisionPipeline::TryCollect() {
 VisionResult VisionPipeline::Process(const Work& w) {
   VisionResult r;
   r.cycle_us = w.cycle_us;
-  const scenes::FieldExposure exposure{w.job.motion, w.job.parity, w.job.exposure_start_us, w.job.tick_us};
-  ++fields_drawn_;
+  const scenes::FieldExposure exposure{w.job.motion, w.job.parity, w.job.exposure_start_us, w.job.tick_us,
+                                       w.job.gain_factor};
   std::optional<scenes::LazyField> lazy;
-  if (drawing_ == FieldDrawing::kWhole) {
+  if (!w.job.delivered) {
+    // No pixels, stamped with the time it was due (the frame grabber's timeout tells when).
+    r.field.parity = w.job.parity;
+    r.field.exposure_start_us = w.job.exposure_start_us, r.field.exposure_end_us = w.job.tick_us;
+  } else if (drawing_ == FieldDrawing::kWhole) {
+    ++fields_drawn_;
     const auto render_start = Clock::now();
     r.field = renderer_->RenderField(exposure);
     render_s_ += SecondsSince(render_start);
@@ -131,6 +136,7 @@ VisionResult VisionPipeline::Process(const Work& w) {
     ++fields_with_pixels_;
     sub_exposures_ += renderer_->last_sub_exposures();
   } else {
+    ++fields_drawn_;
     lazy.emplace(*renderer_, exposure);
   }
   if (!vision_) return r;

@@ -29,6 +29,10 @@ struct FieldJob {
   scenes::ExposureMotion motion;
   FieldParity parity{FieldParity::kEven};
   TimeUs exposure_start_us{0};
+  /// The camera's faults: a field not delivered reaches the vision sensor as an image with no
+  /// pixels (the frame grabber's timeout), drawn not at all; a brightness step's gain.
+  bool delivered{true};
+  double gain_factor{1.0};
 };
 
 /// How the fields are drawn: what the vision sensor asks for (scenes/lazy_field.h), or whole

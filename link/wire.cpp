@@ -299,7 +299,8 @@ FieldMsg GetField(In& in) {
   in.Require(parity <= 1 && m.image.exposure_start_us <= m.image.exposure_end_us);
   m.image.parity = static_cast<FieldParity>(parity);
   const int width = in.Get<std::uint16_t>(), height = in.Get<std::uint16_t>();
-  in.Require(width > 0 && height > 0 && width <= 2048 && height <= 2048);
+  // 0 x 0: the camera delivered nothing for this cycle (the vision sensor coasts).
+  in.Require((width > 0) == (height > 0) && width <= 2048 && height <= 2048);
   const std::size_t n = in.ok() ? static_cast<std::size_t>(width) * height : 0;
   const auto pixels = in.Bytes(n);
   if (!in.ok()) return m;

@@ -21,7 +21,8 @@
 
 namespace heli::link {
 
-inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: NavEstimate carries sensor_faults
+// 2: NavEstimate carries sensor_faults; 3: a field may be empty (0 x 0: none delivered), more fault bits
+inline constexpr std::uint16_t kProtocolVersion = 3;
 inline constexpr std::size_t kHeaderBytes = 20;
 /// The largest datagram (sensor frames, commands): below a 9000-byte jumbo frame.
 inline constexpr std::size_t kMaxDatagramBytes = 8192;

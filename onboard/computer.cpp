@@ -54,8 +54,8 @@ TimeUs OnboardComputer::AvailableUs(TimeUs image_t_us) const {
   return image_t_us + UsFromSeconds(config_.vision_latency_ms * 1e-3);  // as the simulation's own loop rounds it
 }
 
-VisionCycle OnboardComputer::ProcessField(const Image& field, std::optional<TimeUs> available_us) {
-  FeedVision(field.exposure_end_us);  // the field's tick: the samples taken with it
+VisionCycle OnboardComputer::ProcessField(const Image& field, TimeUs cycle_us, std::optional<TimeUs> available_us) {
+  FeedVision(cycle_us);  // the samples taken up to the cycle's tick, as in the simulation's own process
   VisionCycle cycle{vision_.ProcessField(field), vision_.reports()};
   cycle.nav.available_us = available_us.value_or(AvailableUs(cycle.nav.t_us));
   in_flight_.push_back(cycle.nav);

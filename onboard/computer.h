@@ -35,9 +35,10 @@ class OnboardComputer {
   void OnAltimeter(const AltimeterSample& s);
   void SetReference(const control::Reference& reference) { controller_.SetReference(reference); }
 
-  /// A vision cycle on `field`; its estimate reaches the controller from `available_us` on
-  /// (none: its image time plus the modelled latency).
-  VisionCycle ProcessField(const Image& field, std::optional<TimeUs> available_us = std::nullopt);
+  /// The vision cycle of tick `cycle_us` on `field` (the samples up to that tick are the vision
+  /// sensor's, whatever the field's own time stamp says); its estimate reaches the controller
+  /// from `available_us` on (none: its time plus the modelled latency).
+  VisionCycle ProcessField(const Image& field, TimeUs cycle_us, std::optional<TimeUs> available_us = std::nullopt);
   /// When the estimate of an image taken at `image_t_us` reaches the controller (modelled).
   TimeUs AvailableUs(TimeUs image_t_us) const;
   /// One controller cycle.

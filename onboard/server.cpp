@@ -78,7 +78,7 @@ class Server {
 
   void Vision(const link::FieldMsg& field) {
     // Real time: the estimate is the controller's as soon as it is done.
-    const VisionCycle cycle = computer_.ProcessField(field.image, lockstep_ ? std::nullopt : std::optional(now_us_));
+    const VisionCycle cycle = computer_.ProcessField(field.image, field.cycle_us, lockstep_ ? std::nullopt : std::optional(now_us_));
     ++link_.counters().vision_cycles;
     link_.SendVisionCycle({field.field_seq, field.cycle_us, cycle.nav, ToWire(cycle.reports)});
   }

@@ -250,7 +250,8 @@ void FieldPass::SetUniforms(GLuint program, const FieldDraw& draw) const {
   glUniform2f(loc("u_field_size"), f(k.width_px), f(k.height_px));
   if (effects_) {
     const CameraEffects& e = *effects_;
-    glUniform4f(loc("u_sensor"), f(e.gain), f(e.gain * e.gain / (e.full_well_electrons / 255.0)),
+    const double gain = e.gain * draw.gain_factor;
+    glUniform4f(loc("u_sensor"), f(gain), f(gain * gain / (e.full_well_electrons / 255.0)),
                 f(e.read_noise_dn * e.read_noise_dn), f(e.vignetting));
     glUniform2f(loc("u_gray_levels"), f(e.gray_levels / 256.0), f(255.0 / (e.gray_levels - 1)));
     const std::uint64_t key = SplitMix64(noise_base_ ^ SplitMix64(static_cast<std::uint64_t>(draw.exposure_start_us)));

@@ -31,6 +31,7 @@ struct FieldDraw {
   TimeUs t_us{0};              ///< the scene's time (waves, clouds, light, occluders)
   FieldOutput output{FieldOutput::kExposed};
   TimeUs exposure_start_us{0}; ///< keys the field's noise
+  double gain_factor{1.0};     ///< the video gain's multiple of CameraEffects::gain
   GLuint objects{0};           ///< the object layer (RGBA8) over these pixels; 0: no object reaches them
   GLuint radiance{0};          ///< kExposeTexture's input (R8)
 };

@@ -232,7 +232,7 @@ void Renderer::DrawRects(const FieldExposure& field, const std::vector<PixelRect
   if (rects.empty()) return;
   if (count == 1) {
     DrawField(Interpolate(motion, 0.5), field.parity, exposure_start_us + (exposure_end_us - exposure_start_us) / 2,
-              impl_->exposes, exposure_start_us, rects, image);
+              impl_->exposes, exposure_start_us, field.gain_factor, rects, image);
     return;
   }
   // Sub-exposure i at the middle of its 1/count of the exposure; the sum rounded once, then
@@ -251,15 +251,17 @@ void Renderer::DrawRects(const FieldExposure& field, const std::vector<PixelRect
     const double fraction = (i + 0.5) / count;
     const TimeUs t_us = exposure_start_us + static_cast<TimeUs>(std::llround(
                                                 fraction * static_cast<double>(exposure_end_us - exposure_start_us)));
-    DrawField(Interpolate(motion, fraction), field.parity, t_us, false, exposure_start_us, rects, image);
+    DrawField(Interpolate(motion, fraction), field.parity, t_us, false, exposure_start_us, field.gain_factor, rects,
+              image);
     each_pixel([&](size_t p) { sum[p] = static_cast<std::uint16_t>(sum[p] + image.pixels[p]); });
   }
   each_pixel([&](size_t p) { image.pixels[p] = static_cast<std::uint8_t>((sum[p] + count / 2) / count); });
-  if (impl_->exposes) ExposeRadiance(field.parity, exposure_start_us, rects, image);
+  if (impl_->exposes) ExposeRadiance(field.parity, exposure_start_us, field.gain_factor, rects, image);
 }
 
 void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, bool expose,
-                         TimeUs exposure_start_us, const std::vector<PixelRect>& rects, Image& image) {
+                         TimeUs exposure_start_us, double gain_factor, const std::vector<PixelRect>& rects,
+                         Image& image) {
   const double t_s = SecondsFromUs(t_us);
   impl_->context->MakeCurrent();
   glDisable(GL_DEPTH_TEST);
@@ -280,6 +282,7 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us
   draw.t_us = t_us;
   draw.output = expose ? FieldOutput::kExposed : FieldOutput::kRadiance;
   draw.exposure_start_us = exposure_start_us;
+  draw.gain_factor = gain_factor;
   impl_->target->Bind();
   if (!split.with_objects.empty()) {
     draw.objects = impl_->object_layer->color_texture();
@@ -291,8 +294,8 @@ void Renderer::DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us
   impl_->target->ReadRects(rects, image);
 }
 
-void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, const std::vector<PixelRect>& rects,
-                              Image& image) {
+void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, double gain_factor,
+                              const std::vector<PixelRect>& rects, Image& image) {
   impl_->context->MakeCurrent();
   if (impl_->blurred == 0) {
     glGenTextures(1, &impl_->blurred);
@@ -315,6 +318,7 @@ void Renderer::ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, cons
   draw.parity = parity;
   draw.output = FieldOutput::kExposeTexture;
   draw.exposure_start_us = exposure_start_us;
+  draw.gain_factor = gain_factor;
   draw.radiance = impl_->blurred;
   impl_->field->Draw(draw, rects);
   ThrowIfGlError("exposing the blurred field");

@@ -58,6 +58,7 @@ struct FieldExposure {
   FieldParity parity{FieldParity::kEven};
   TimeUs exposure_start_us{0};
   TimeUs exposure_end_us{0};
+  double gain_factor{1.0};  ///< the video gain's multiple of the camera's own (a brightness step)
 };
 
 /// Renders fields of the downward camera. Each instance owns its own EGL context and makes it
@@ -113,8 +114,9 @@ class Renderer {
   struct Impl;
   explicit Renderer(std::unique_ptr<Impl> impl);
   void DrawField(const CameraPose& pose, FieldParity parity, TimeUs t_us, bool expose, TimeUs exposure_start_us,
-                 const std::vector<PixelRect>& rects, Image& image);
-  void ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, const std::vector<PixelRect>& rects, Image& image);
+                 double gain_factor, const std::vector<PixelRect>& rects, Image& image);
+  void ExposeRadiance(FieldParity parity, TimeUs exposure_start_us, double gain_factor,
+                      const std::vector<PixelRect>& rects, Image& image);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,5 +1,6 @@
 #include "vision/aiding_monitor.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/check.h"
@@ -34,6 +35,11 @@ std::vector<std::string> MonitorParams::Validate() const {
   p.Require(consistent_samples >= 1 && consistent_samples <= 10000, "consistent_samples", "must be in 1..10000");
   p.Require(gyro_window_s >= 0.2 && gyro_window_s <= 30, "gyro_window_s", "must be in 0.2..30 s");
   p.Require(gyro_bias_limit_dps > 0, "gyro_bias_limit_dps", "must be > 0");
+  p.Require(camera_window_cycles >= 1 && camera_window_cycles <= 1000, "camera_window_cycles", "must be in 1..1000");
+  p.Require(camera_missing_cycles >= 1 && camera_missing_cycles <= camera_window_cycles, "camera_missing_cycles",
+            "must be in 1..camera_window_cycles");
+  p.Require(brightness_ratio_limit > 1 && brightness_ratio_limit <= 10, "brightness_ratio_limit", "must be in (1, 10]");
+  p.Require(brightness_cycles >= 1 && brightness_cycles <= 100, "brightness_cycles", "must be in 1..100");
   return p.Take();
 }
 
@@ -109,6 +115,24 @@ bool AidingMonitor::GyroBiased() const {
   return ((gyro_mean - body).cwiseAbs().array() > Rad(p_.gyro_bias_limit_dps)).any();
 }
 
+void AidingMonitor::OnField(FieldArrival arrival) {
+  fields_.push_back(arrival);
+  if (static_cast<int>(fields_.size()) > p_.camera_window_cycles) fields_.pop_front();
+  const auto missing = std::count(fields_.begin(), fields_.end(), FieldArrival::kMissing);
+  if (missing >= p_.camera_missing_cycles) camera_silent_ = true;
+  if (missing == 0) camera_silent_ = false;
+}
+
+void AidingMonitor::OnBrightnessRatio(double ratio) {
+  const bool beyond = std::abs(std::log(ratio)) > std::log(p_.brightness_ratio_limit);
+  brightness_run_ = beyond != brightness_step_ ? brightness_run_ + 1 : 0;
+  if (brightness_run_ >= p_.brightness_cycles) brightness_step_ = beyond, brightness_run_ = 0;
+}
+
+bool AidingMonitor::RecaptureTemplate(double ratio) const {
+  return brightness_step_ && std::abs(std::log(ratio)) > std::log(p_.brightness_ratio_limit);
+}
+
 std::uint32_t AidingMonitor::Faults(TimeUs t_us) const {
   std::uint32_t bits = 0;
   const TimeUs since_us = last_valid_altimeter_us_ >= 0 ? last_valid_altimeter_us_ : first_altimeter_us_;
@@ -117,6 +141,9 @@ std::uint32_t AidingMonitor::Faults(TimeUs t_us) const {
   if (heading_repeats_.Stuck(p_)) bits |= kHeadingFrozen;
   if (heading_gate_.inconsistent()) bits |= kHeadingInconsistent;
   if (GyroBiased()) bits |= kGyroBias;
+  if (camera_silent_) bits |= kCameraSilent;
+  if (std::count(fields_.begin(), fields_.end(), FieldArrival::kStale) > 0) bits |= kCameraFrozen;
+  if (brightness_step_) bits |= kCameraBrightness;
   return bits;
 }
 

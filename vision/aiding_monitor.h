@@ -1,9 +1,10 @@
 #pragma once
-// The aiding sensors' plausibility, judged on board from what they deliver: the vision sensor is
-// never told of a fault. A radio altimeter that falls silent or repeats itself to the bit, an
-// AHRS heading that freezes or leaves the estimate's gate sample after sample, gyros whose rates
-// disagree with the attitude's and the heading's rates: each is found, reported
-// (NavEstimate::sensor_faults) and left out of the estimate while it lasts.
+// The aiding sensors' and the camera's plausibility, judged on board from what they deliver: the
+// vision sensor is never told of a fault. A radio altimeter that falls silent or repeats itself
+// to the bit, an AHRS heading that freezes or leaves the estimate's gate sample after sample,
+// gyros whose rates disagree with the attitude's and the heading's rates, a camera that delivers
+// no field or an old one again, or whose image steps in brightness under the features: each is
+// found, reported (NavEstimate::sensor_faults) and left out of the estimate while it lasts.
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -23,12 +24,23 @@ struct MonitorParams {
   int consistent_samples{25};       ///< and this many inside in a row: usable again
   double gyro_window_s{2.0};        ///< the gyros' rates against the attitude's, over this window
   double gyro_bias_limit_dps{1.0};  ///< a mean difference beyond this on an axis: biased
+  /// Over the last `camera_window_cycles` vision cycles: this many without a field make the
+  /// camera silent (until the window holds none); one field no newer than the one before, frozen.
+  int camera_window_cycles{25};
+  int camera_missing_cycles{5};
+  /// The features' brightness against their templates' (the median ratio of their means) beyond
+  /// this factor either way `brightness_cycles` cycles in a row: a brightness step (the templates
+  /// are captured anew); within it as many in a row: steady again.
+  double brightness_ratio_limit{1.3};
+  int brightness_cycles{2};
 
   template <class V>
   void Visit(V& v) {
     v("altimeter_timeout_s", altimeter_timeout_s); v("stuck_samples", stuck_samples); v("gate_chi2", gate_chi2);
     v("inconsistent_samples", inconsistent_samples); v("consistent_samples", consistent_samples);
     v("gyro_window_s", gyro_window_s); v("gyro_bias_limit_dps", gyro_bias_limit_dps);
+    v("camera_window_cycles", camera_window_cycles); v("camera_missing_cycles", camera_missing_cycles);
+    v("brightness_ratio_limit", brightness_ratio_limit); v("brightness_cycles", brightness_cycles);
   }
   std::vector<std::string> Validate() const;
 };
@@ -58,7 +70,10 @@ class RepeatRecord {
   int repeats_{0};
 };
 
-/// The plausibility monitors of the altimeter, the AHRS heading and the gyros.
+/// How a vision cycle's field came.
+enum class FieldArrival : std::uint8_t { kNew, kMissing, kStale };
+
+/// The plausibility monitors of the altimeter, the AHRS heading, the gyros and the camera.
 class AidingMonitor {
  public:
   explicit AidingMonitor(const MonitorParams& params) : p_(params) {}
@@ -80,6 +95,13 @@ class AidingMonitor {
   /// Whether the latest AHRS heading may be used, given its normalized innovation.
   bool AcceptHeading(double nis);
 
+  /// Every vision cycle's field.
+  void OnField(FieldArrival arrival);
+  /// A cycle's median ratio of its matched features' mean brightness to their templates'.
+  void OnBrightnessRatio(double ratio);
+  /// Whether a template of this brightness ratio should be captured anew (a step found).
+  bool RecaptureTemplate(double ratio) const;
+
   /// SensorFault bits at t_us.
   std::uint32_t Faults(TimeUs t_us) const;
 
@@ -98,6 +120,10 @@ class AidingMonitor {
   std::deque<ImuSample> gyro_;     ///< over the window
   std::deque<AhrsSample> tilt_;    ///< roll and pitch over the window
   std::deque<Heading> heading_;    ///< the estimate's heading over the window
+  std::deque<FieldArrival> fields_;  ///< the last camera_window_cycles cycles'
+  bool camera_silent_{false};  ///< from camera_missing_cycles in the window until none is
+  int brightness_run_{0};          ///< cycles in a row on the other side of the limit
+  bool brightness_step_{false};
 };
 
 }  // namespace heli::vision

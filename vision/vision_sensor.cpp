@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/core.hpp>
+
 #include "core/check.h"
 #include "core/config.h"
 #include "core/rotation.h"
+
 #include "vision/vision_image.h"
 
 namespace heli::vision {
@@ -27,6 +30,20 @@ bool Inside(const cv::Rect& box, const cv::Size& image) {
 }
 
 PixelRect AsPixelRect(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
+
+constexpr size_t kMinBrightnessMatches = 3;  // a median of fewer is one feature's say
+constexpr double kDarkestTemplateDn = 10;    // too dark a template for its brightness to tell
+
+// A match's mean brightness over its template's: the window's pixels under the template at the
+// peak (its top-left `offset_px` rounded) against the template's own; 1 where it cannot tell.
+double BrightnessRatio(const cv::Mat1b& templ, const cv::Mat& window, const Eigen::Vector2d& offset_px) {
+  const cv::Rect under(static_cast<int>(std::lround(offset_px.x())), static_cast<int>(std::lround(offset_px.y())),
+                       templ.cols, templ.rows);
+  const cv::Rect inside = under & cv::Rect(0, 0, window.cols, window.rows);
+  const double templ_mean = cv::mean(templ)[0];
+  if (inside.area() == 0 || templ_mean < kDarkestTemplateDn) return 1.0;
+  return cv::mean(window(inside))[0] / templ_mean;
+}
 
 }  // namespace
 
@@ -74,6 +91,7 @@ VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& cam
 
 
 void VisionSensor::OnAhrs(const AhrsSample& sample) {
+  newest_sample_us_ = std::max(newest_sample_us_, sample.t_us);
   monitor_.OnAhrs(sample);
   if (!sample.valid) return;
   ahrs_ = sample;
@@ -81,6 +99,7 @@ void VisionSensor::OnAhrs(const AhrsSample& sample) {
 }
 
 void VisionSensor::OnImu(const ImuSample& sample) {
+  newest_sample_us_ = std::max(newest_sample_us_, sample.t_us);
   monitor_.OnImu(sample);
   if (!sample.valid || params_.observer.Mode() != ObserverMode::kExtended) return;
   imu_.push_back(sample);
@@ -111,6 +130,7 @@ void VisionSensor::PredictTo(TimeUs t_us, const TiltAngles& tilt) {
 }
 
 void VisionSensor::OnAltimeter(const AltimeterSample& sample) {
+  newest_sample_us_ = std::max(newest_sample_us_, sample.t_us);
   monitor_.OnAltimeter(sample);
   if (!sample.valid) return;
   altimeter_ = sample;
@@ -203,12 +223,13 @@ std::vector<VisionSensor::Search> VisionSensor::PlanSearches(const cv::Size& ima
 std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image, const std::vector<Search>& searches) {
   const NccParams& ncc = params_.ncc;
   std::vector<Match> matches;
+  std::vector<double> ratios;  // the matches' brightness against their templates
   for (const Search& search : searches) {
     Track& track = tracks_[search.track];
     FeatureReport& report = reports_[search.report];
-    const NccTemplate templ = MakeTemplate(
-        WarpTemplate(track.patch, search.patch_from_template, ncc.template_width_px, ncc.template_height_px),
-        ncc.Mode());
+    const cv::Mat1b templ_pixels =
+        WarpTemplate(track.patch, search.patch_from_template, ncc.template_width_px, ncc.template_height_px);
+    const NccTemplate templ = MakeTemplate(templ_pixels, ncc.Mode());
     const NccMatch m = MatchInWindow(templ, image(search.window), ncc.peak_exclusion_px);
     track.peak = m.peak;
     report.peak = m.peak;
@@ -219,7 +240,13 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
     const bool ambiguous = m.second_peak >= params_.tracking.max_second_peak_ratio * m.peak;
     if (m.valid && m.peak >= params_.tracking.min_peak && !ambiguous) {
       matches.push_back({search.track, {search.predicted, uv}});
+      track.brightness = BrightnessRatio(templ_pixels, image(search.window), m.offset_px);
+      ratios.push_back(track.brightness);
     }
+  }
+  if (ratios.size() >= kMinBrightnessMatches) {
+    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+    monitor_.OnBrightnessRatio(ratios[ratios.size() / 2]);
   }
   return matches;
 }
@@ -272,10 +299,14 @@ void VisionSensor::RefreshPatches(FieldPixels& field, const cv::Mat& image, cons
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& track = tracks_[i];
     if (!used[i] || track.peak < p.patch_refresh_min_peak) continue;
+    const auto predicted = ProjectFeature(x, tilt, camera_, k, track.p_ned);
+    if (predicted && monitor_.RecaptureTemplate(track.brightness)) {  // the image's brightness stepped
+      refresh.emplace_back(i, predicted->uv_px);
+      continue;
+    }
     const double turned = std::abs(WrapPi(x[kHeading] - track.patch.x[kHeading]));
     const double scale = x[kHeight] / track.patch.x[kHeight];
     if (turned < Rad(p.patch_refresh_rotation_deg) && std::abs(scale - 1.0) < p.patch_refresh_scale) continue;
-    const auto predicted = ProjectFeature(x, tilt, camera_, k, track.p_ned);
     if (predicted) refresh.emplace_back(i, predicted->uv_px);
   }
   if (refresh.empty()) return;
@@ -422,9 +453,32 @@ NavEstimate VisionSensor::ProcessField(const Image& field) {
   return ProcessField(whole);
 }
 
+FieldArrival VisionSensor::ArrivalOf(const Image& image) const {
+  if (image.width == 0) return FieldArrival::kMissing;
+  return last_image_us_ && image.t_us() <= *last_image_us_ ? FieldArrival::kStale : FieldArrival::kNew;
+}
+
+NavEstimate VisionSensor::Coast(TimeUs t_us) {
+  if (!Initialize(t_us)) return MakeEstimate(t_us, 0);
+  t_us = std::max(t_us, observer_->time());
+  PredictTo(t_us, TiltAngles{ahrs_.phi, ahrs_.theta});
+  ApplyAidingMeasurements();
+  monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
+  NavEstimate nav = MakeEstimate(t_us, 0);
+  nav.sensor_faults = monitor_.Faults(t_us);
+  return nav;
+}
+
 NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   const TimeUs t_us = field.image().t_us();
   reports_.clear();
+  const FieldArrival arrival = ArrivalOf(field.image());
+  monitor_.OnField(arrival);
+  // Nothing to place features on or to track in: a repeated field would hold the estimate
+  // where it was (its features found where they were) while the helicopter moves.
+  if (arrival == FieldArrival::kMissing) return Coast(t_us);
+  if (arrival == FieldArrival::kStale) return Coast(newest_sample_us_);
+  last_image_us_ = t_us;
   if (!Initialize(t_us)) return MakeEstimate(t_us, 0);
   const TiltAngles tilt{ahrs_.phi, ahrs_.theta};
   PredictTo(t_us, tilt);

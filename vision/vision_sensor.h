@@ -116,7 +116,10 @@ class VisionSensor {
   void OnImu(const ImuSample& sample);
   /// One vision cycle on a field; the estimate belongs to the field's exposure time. It asks
   /// for the pixels it reads, in batches: the search windows, the patches to refresh, and the
-  /// whole field only when it extracts new features (or acquires the moving target).
+  /// whole field only when it extracts new features (or acquires the moving target). A field
+  /// with no pixels (none was delivered) or no newer than the last one (the camera repeats
+  /// itself) is not looked at: the estimate coasts, to the field's time or, for a repeated one,
+  /// to the newest aiding sample's.
   NavEstimate ProcessField(FieldPixels& field);
   /// The same on a whole field.
   NavEstimate ProcessField(const Image& field);
@@ -136,6 +139,7 @@ class VisionSensor {
     bool dormant{false}; ///< lost, sought again this cycle (see TrackingParams::recall_s)
     bool gated_out{false};  ///< its last match failed the innovation gate
     TimeUs lost_us{0};   ///< when it was lost (dormant)
+    double brightness{1};  ///< its last match's mean over its template's (a brightness step)
   };
   struct Match {
     size_t track;
@@ -151,6 +155,10 @@ class VisionSensor {
   };
 
   bool Initialize(TimeUs t_us);
+  /// A cycle without a field to look at: predicted to t_us and aided, no feature sought.
+  NavEstimate Coast(TimeUs t_us);
+  /// How this cycle's field came (the camera monitor's input).
+  FieldArrival ArrivalOf(const Image& image) const;
   /// To the field's time: through the IMU samples up to it (extended) or at constant velocity.
   void PredictTo(TimeUs t_us, const TiltAngles& tilt);
   void ApplyAidingMeasurements();
@@ -198,6 +206,8 @@ class VisionSensor {
   AltimeterSample altimeter_;
   std::vector<ImuSample> imu_;  ///< received, not yet used by the prediction
   bool ahrs_fresh_{false}, altimeter_fresh_{false};
+  TimeUs newest_sample_us_{0};             ///< of any aiding sample received
+  std::optional<TimeUs> last_image_us_;    ///< the newest field looked at
   double edge_threshold_;
   ExtractionWorkspace extraction_workspace_;  ///< field-sized buffers kept between cycles
   int next_id_{0};

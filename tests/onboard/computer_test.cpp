@@ -115,7 +115,7 @@ class OnboardComputerTest : public ::testing::Test {
 
 TEST_F(OnboardComputerTest, AnEstimateReachesTheControllerAtItsImageTimePlusTheLatency) {
   Sense(40'000);
-  const VisionCycle cycle = computer_.ProcessField(Field(40'000));
+  const VisionCycle cycle = computer_.ProcessField(Field(40'000), 40'000);
   const TimeUs image_us = 39'000, latency_us = 40'000;
   EXPECT_EQ(cycle.nav.t_us, image_us);
   EXPECT_EQ(cycle.nav.available_us, image_us + latency_us);
@@ -129,7 +129,7 @@ TEST_F(OnboardComputerTest, AnEstimateReachesTheControllerAtItsImageTimePlusTheL
 
 TEST_F(OnboardComputerTest, AnEstimateTooOldGivesWayToAttitudeAndHeightOnTheAidingSensors) {
   Sense(40'000);
-  computer_.ProcessField(Field(40'000));
+  computer_.ProcessField(Field(40'000), 40'000);
   computer_.Control(100'000);
   // No field for a while (a camera outage); the aiding sensors go on, the radio height 22 m.
   const TimeUs late_us = 39'000 + UsFromSeconds(config_.estimate_timeout_ms * 1e-3) + 20'000;
@@ -165,8 +165,8 @@ TEST_F(OnboardComputerTest, TheVisionSensorTakesOnlyTheSamplesUpToItsFieldsTick)
     alt.t_us = 60'000, alt.range = 30.0;
     c->OnAltimeter(alt);
   }
-  const NavEstimate a = computer_.ProcessField(Field(40'000)).nav;
-  const NavEstimate b = other.ProcessField(Field(40'000)).nav;
+  const NavEstimate a = computer_.ProcessField(Field(40'000), 40'000).nav;
+  const NavEstimate b = other.ProcessField(Field(40'000), 40'000).nav;
   EXPECT_EQ(a.height, b.height);
   EXPECT_EQ(a.psi, b.psi);
   EXPECT_EQ(a.aided, b.aided);

@@ -146,14 +146,70 @@ TEST(AidingMonitorTest, AGyroBiasStepBeyondTheLimitIsFoundWithinTheWindowAndOneB
   EXPECT_EQ(below.Faults(10'000'000) & kGyroBias, 0u);
 }
 
+TEST(AidingMonitorTest, FiveCyclesWithoutAFieldInTheLast25MakeTheCameraSilentUntilTheWindowHoldsNone) {
+  AidingMonitor m{MonitorParams{}};
+  // Every fifth cycle missing: 5 in a window of 25 only once 21 cycles have passed.
+  for (int i = 0; i < 20; ++i) {
+    m.OnField(i % 5 == 4 ? FieldArrival::kMissing : FieldArrival::kNew);
+    EXPECT_EQ(m.Faults(i * kCycleUs) & kCameraSilent, 0u) << "cycle " << i;
+  }
+  for (int i = 20; i < 25; ++i) m.OnField(i % 5 == 4 ? FieldArrival::kMissing : FieldArrival::kNew);
+  EXPECT_NE(m.Faults(25 * kCycleUs) & kCameraSilent, 0u);
+  // Fields again: silent while a missing one is in the window (24 cycles after the last), then not.
+  for (int i = 0; i < 24; ++i) {
+    m.OnField(FieldArrival::kNew);
+    EXPECT_NE(m.Faults((26 + i) * kCycleUs) & kCameraSilent, 0u) << "cycle " << i;
+  }
+  m.OnField(FieldArrival::kNew);
+  EXPECT_EQ(m.Faults(51 * kCycleUs), 0u);
+}
+
+TEST(AidingMonitorTest, OneRepeatedFieldIsAFrozenCameraForAWindow) {
+  AidingMonitor m{MonitorParams{}};
+  for (int i = 0; i < 30; ++i) m.OnField(FieldArrival::kNew);
+  EXPECT_EQ(m.Faults(0), 0u);
+  m.OnField(FieldArrival::kStale);
+  EXPECT_EQ(m.Faults(0), kCameraFrozen);
+  for (int i = 0; i < 24; ++i) m.OnField(FieldArrival::kNew);
+  EXPECT_EQ(m.Faults(0), kCameraFrozen);
+  m.OnField(FieldArrival::kNew);
+  EXPECT_EQ(m.Faults(0), 0u);
+}
+
+TEST(AidingMonitorTest, ABrightnessStepIsFoundOnTheSecondCycleBeyondTheLimitAndItsTemplatesRecaptured) {
+  AidingMonitor m{MonitorParams{}};
+  for (double r : {1.0, 1.1, 0.9, 1.25, 0.8}) m.OnBrightnessRatio(r);  // within x1.3: light changes
+  EXPECT_EQ(m.Faults(0), 0u);
+  m.OnBrightnessRatio(0.5);
+  EXPECT_EQ(m.Faults(0), 0u);  // one cycle: not yet
+  EXPECT_FALSE(m.RecaptureTemplate(0.5));
+  m.OnBrightnessRatio(0.5);
+  EXPECT_EQ(m.Faults(0), kCameraBrightness);
+  EXPECT_TRUE(m.RecaptureTemplate(0.5));
+  EXPECT_FALSE(m.RecaptureTemplate(1.0));  // one captured anew already
+  // Recaptured, the ratios are 1 again: steady after two cycles.
+  m.OnBrightnessRatio(1.0);
+  EXPECT_EQ(m.Faults(0), kCameraBrightness);
+  m.OnBrightnessRatio(1.0);
+  EXPECT_EQ(m.Faults(0), 0u);
+  // A step up the same way.
+  m.OnBrightnessRatio(2.0);
+  m.OnBrightnessRatio(2.0);
+  EXPECT_EQ(m.Faults(0), kCameraBrightness);
+}
+
 TEST(MonitorParamsTest, ImpossibleValuesAreRefusedByName) {
   MonitorParams p;
   p.stuck_samples = 1;
   p.gyro_window_s = 0;
+  p.camera_missing_cycles = 26;
+  p.brightness_ratio_limit = 1.0;
   const auto problems = p.Validate();
-  ASSERT_EQ(problems.size(), 2u);
+  ASSERT_EQ(problems.size(), 4u);
   EXPECT_NE(problems[0].find("stuck_samples"), std::string::npos);
   EXPECT_NE(problems[1].find("gyro_window_s"), std::string::npos);
+  EXPECT_NE(problems[2].find("camera_missing_cycles"), std::string::npos);
+  EXPECT_NE(problems[3].find("brightness_ratio_limit"), std::string::npos);
 }
 
 }  // namespace

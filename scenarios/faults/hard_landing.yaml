@@ -1,0 +1,19 @@
+# A hard landing: from a hover at 10 m over the grass the helicopter is landed with no slow
+# final metres, commanded down at 1.8 m/s (the ground effect's cushion and the heave loop's lag
+# leave 1.5 m/s at the skids: three times the normal landing's touchdown, the edge of what skids
+# take undamaged). The skids' contact and the rotor system's integrator must carry the strike
+# without a solver failure; the controller finds the touchdown and lowers the collective.
+seed: 1
+duration_s: 30
+scene: ../../scenes/grass.yaml
+initial: {altitude_m: 10, heading_deg: 0, north_m: 0, east_m: 0}
+control: {landing_rate_mps: 1.8, final_descent_rate_mps: 1.8}
+metrics: {settle_s: 5}
+events:
+  - {at_s: 8, land: true}
+criteria:
+  - {metric: landed, min: 1}
+  - {metric: touchdown_speed_mps, min: 1.3, max: 1.7}   # true sink rate at the first skid contact
+  - {metric: touchdown_hold_error_m, max: 1.0}
+  - {metric: hold_horizontal_error_max_m, max: 1.0}
+  - {metric: diverged, max: 0}
