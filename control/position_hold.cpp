@@ -229,6 +229,7 @@ std::vector<std::string> PositionHoldParams::Validate() const {
   p.Require(touchdown_rate_mps < 0.5 * final_descent_rate_mps, "touchdown_rate_mps",
             "must be below half the final_descent_rate_mps (a descent under way is told from a stop)");
   p.Nest("inner", inner.Validate());
+  p.Nest("servo_monitor", servo_monitor.Validate());
   return p.Take();
 }
 

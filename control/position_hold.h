@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "control/model_following.h"
+#include "control/servo_monitor.h"
 #include "core/signals.h"
 
 namespace heli::control {
@@ -39,6 +40,7 @@ struct PositionHoldParams {
   /// b tau / position_gain: 1 mg gives 0.8 cm.
   double velocity_smoothing_s{0.5};
   ModelFollowingParams inner;           ///< attitude, heading and height loops
+  ServoMonitorParams servo_monitor;     ///< the servos' positions against the commands (onboard/controller.h)
   // Takeoff and landing.
   double collective_rate_per_s{0.8};    ///< the collective's ramp from flat pitch and back [1/s]
   double liftoff_height_m{0.5};         ///< airborne once this far above where it stood
@@ -63,6 +65,7 @@ struct PositionHoldParams {
     v("final_descent_rate_mps", final_descent_rate_mps);
     v("touchdown_rate_mps", touchdown_rate_mps); v("touchdown_confirm_s", touchdown_confirm_s);
     v("touchdown_stand_margin_m", touchdown_stand_margin_m);
+    v("servo_monitor", servo_monitor);
   }
   std::vector<std::string> Validate() const;
 };
@@ -125,6 +128,7 @@ struct PositionHoldState {
 
   TimeUs last_t_us{-1};
   std::optional<Eigen::Vector2d> followed_ne;  ///< following: the estimated position when last seen
+  std::uint32_t servo_faults{0};  ///< SensorFault bits the servo monitor found (kServoTracking)
 };
 
 /// The continuous states as one vector (for the tuning tools' linearization): the velocity

@@ -43,6 +43,13 @@ struct AhrsSample {
   bool valid{false};
 };
 
+/// The servos' position transducers (LVDTs): each piston where it is, normalized as Command.
+struct ServoSample {
+  TimeUs t_us{0};
+  Eigen::Vector4d position{Eigen::Vector4d::Zero()};  ///< [collective lon_cyclic lat_cyclic pedal], -1..1
+  bool valid{false};
+};
+
 /// Radar altimeter: slant range along the body's down axis to the ground.
 struct AltimeterSample {
   TimeUs t_us{0};
@@ -91,9 +98,10 @@ struct TargetEstimate {
   double score{0};  ///< the ternary mask's response where it was found (0: not seen this field)
 };
 
-/// Faults of its aiding sensors the vision sensor has found by itself (bits of
-/// NavEstimate::sensor_faults): it is never told of a fault, it notices it from the samples'
-/// plausibility and their consistency with the estimate, and stops using what is faulty.
+/// Faults the on-board side has found by itself (bits of NavEstimate::sensor_faults, the vision
+/// sensor's, and PositionHoldState::servo_faults, the controller's): it is never told of a
+/// fault, it notices it from the samples' plausibility and their consistency with the estimate
+/// or the commands, and stops using what is faulty.
 enum SensorFault : std::uint32_t {
   kAltimeterSilent = 1u << 0,      ///< no valid radio height for a while (a dropout)
   kAltimeterStuck = 1u << 1,       ///< the same range, to the bit, sample after sample
@@ -103,12 +111,20 @@ enum SensorFault : std::uint32_t {
   kCameraSilent = 1u << 5,         ///< vision cycles without a field, too many of late
   kCameraFrozen = 1u << 6,         ///< a field no newer than the last one: the camera repeats itself
   kCameraBrightness = 1u << 7,     ///< the features' brightness against their templates' stepped
+  /// A servo not where its commands put it (the controller's monitor: PositionHoldState), one
+  /// bit each, Command order.
+  kServoCollective = 1u << 8,
+  kServoLonCyclic = 1u << 9,
+  kServoLatCyclic = 1u << 10,
+  kServoPedal = 1u << 11,
+  kServoTracking = kServoCollective | kServoLonCyclic | kServoLatCyclic | kServoPedal,
 };
 /// The names of SensorFault's bits, lowest first ("altimeter_silent", ...).
 inline constexpr const char* kSensorFaultNames[] = {"altimeter_silent", "altimeter_stuck", "heading_frozen",
                                                     "heading_inconsistent", "gyro_bias", "camera_silent",
-                                                    "camera_frozen", "camera_brightness"};
-inline constexpr int kSensorFaultCount = 8;
+                                                    "camera_frozen", "camera_brightness", "servo_collective",
+                                                    "servo_lon_cyclic", "servo_lat_cyclic", "servo_pedal"};
+inline constexpr int kSensorFaultCount = 12;
 
 /// The vision sensor's output. State order of the covariance: north, east, height, heading,
 /// and their rates (the paper's 8-state observer).

@@ -43,6 +43,8 @@ class MetricsAccumulator {
 
   /// A vision cycle's estimate beside the truth at the estimate's image time.
   void OnEstimate(const NavEstimate& nav, const TruthState& truth_at_image);
+  /// The controller's servo monitor's findings at a control cycle.
+  void OnServoFindings(TimeUs t_us, std::uint32_t servo_faults) { faults_.OnFindings(t_us, servo_faults, kServoTracking); }
   /// A controller cycle: the truth beside the reference being held, the command it gave, the
   /// mode it was in and whether its command models have reached the reference (no manoeuvre
   /// commanded: the ADS-33E hover clock runs).

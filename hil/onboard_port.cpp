@@ -32,6 +32,7 @@ class InProcessOnboard final : public OnboardPort {
     vision_.OnAhrs(s);
   }
   void OnAltimeter(const AltimeterSample& s) override { vision_.OnAltimeter(s); }
+  void OnServo(const ServoSample& s) override { controller_.OnServo(s); }
   void SetReference(const control::Reference& r) override { controller_.SetReference(r); }
   const control::Reference& reference() const override { return controller_.reference(); }
 

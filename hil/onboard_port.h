@@ -24,6 +24,7 @@ class OnboardPort {
   virtual void OnImu(const ImuSample& s) = 0;
   virtual void OnAhrs(const AhrsSample& s) = 0;
   virtual void OnAltimeter(const AltimeterSample& s) = 0;
+  virtual void OnServo(const ServoSample& s) = 0;  ///< the servos' positions: the controller's monitor
   /// What to hold (the scenario's events).
   virtual void SetReference(const control::Reference& reference) = 0;
   virtual const control::Reference& reference() const = 0;

@@ -108,6 +108,7 @@ class RemoteOnboard final : public OnboardPort {
   void OnImu(const ImuSample& s) override { Add(frame_.imu, s); }
   void OnAhrs(const AhrsSample& s) override { Add(frame_.ahrs, s); }
   void OnAltimeter(const AltimeterSample& s) override { Add(frame_.altimeter, s); }
+  void OnServo(const ServoSample& s) override { Add(frame_.servo, s); }
   void SetReference(const control::Reference& r) override { reference_ = r; }
   const control::Reference& reference() const override { return reference_; }
 
@@ -216,6 +217,7 @@ class RemoteOnboard final : public OnboardPort {
     Prepend(repeat_.imu, frame_.imu);
     Prepend(repeat_.ahrs, frame_.ahrs);
     Prepend(repeat_.altimeter, frame_.altimeter);
+    Prepend(repeat_.servo, frame_.servo);
   }
   template <class S>
   static void Prepend(const std::vector<S>& before, std::vector<S>& samples) {
@@ -231,6 +233,7 @@ class RemoteOnboard final : public OnboardPort {
     repeat_.imu = newest(frame_.imu);
     repeat_.ahrs = newest(frame_.ahrs);
     repeat_.altimeter = newest(frame_.altimeter);
+    repeat_.servo = newest(frame_.servo);
     frame_ = {};
   }
   std::optional<Command> Apply(link::CommandMsg answer) {

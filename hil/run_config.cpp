@@ -141,6 +141,7 @@ std::uint32_t SensorFaultEvent::DetectedBy() const {
   if (camera_fields_dropped) return kCameraSilent;
   if (camera_frozen) return kCameraFrozen;
   if (camera_brightness_step) return kCameraBrightness;
+  if (ServoIndex() >= 0) return kServoCollective << ServoIndex();
   return 0;  // the accelerometers': the extended observer estimates their bias, no monitor flags it
 }
 

@@ -34,6 +34,19 @@ CameraFaultState SensorFaultInjector::CameraAt(TimeUs t_us) const {
   return state;
 }
 
+sim::ServoHealths SensorFaultInjector::ServosAt(TimeUs t_us) const {
+  const double t_s = SecondsFromUs(t_us);
+  sim::ServoHealths servos;
+  for (const SensorFaultEvent& f : faults_) {
+    const int i = f.ServoIndex();
+    if (i < 0 || !f.ActiveAt(t_s)) continue;
+    sim::ServoHealth& h = servos[static_cast<size_t>(i)];
+    if (f.servo_rate_limit_share) h.rate_limit_share = std::min(h.rate_limit_share, *f.servo_rate_limit_share);
+    if (f.servo_stuck) h.stuck = true;
+  }
+  return servos;
+}
+
 double SensorFaultInjector::Held(size_t i, double value) {
   if (!held_[i]) held_[i] = value;  // the value it had when the fault began
   return *held_[i];
@@ -94,6 +107,7 @@ Sensor SensorOfBit(std::uint32_t bit) {
   if (bit & (kAltimeterSilent | kAltimeterStuck)) return Sensor::kAltimeter;
   if (bit & (kHeadingFrozen | kHeadingInconsistent)) return Sensor::kHeading;
   if (bit & (kCameraSilent | kCameraFrozen | kCameraBrightness)) return Sensor::kCamera;
+  if (bit & kServoTracking) return Sensor::kServo;
   return Sensor::kImu;
 }
 
@@ -110,13 +124,14 @@ Sensor SensorOf(const SensorFaultEvent& f) {
 FaultDetectionTally::FaultDetectionTally(const std::vector<SensorFaultEvent>& faults)
     : faults_(faults), found_s_(faults.size()) {}
 
-void FaultDetectionTally::OnEstimate(const NavEstimate& nav) {
-  const double t_s = SecondsFromUs(nav.t_us);
+void FaultDetectionTally::OnFindings(TimeUs t_us, std::uint32_t bits, std::uint32_t mask) {
+  const double t_s = SecondsFromUs(t_us);
+  bits &= mask;
   for (size_t i = 0; i < faults_.size(); ++i) {
-    if (!found_s_[i] && t_s >= faults_[i].at_s && (nav.sensor_faults & faults_[i].DetectedBy())) found_s_[i] = t_s;
+    if (!found_s_[i] && t_s >= faults_[i].at_s && (bits & faults_[i].DetectedBy())) found_s_[i] = t_s;
   }
-  const std::uint32_t risen = nav.sensor_faults & ~last_bits_;
-  last_bits_ = nav.sensor_faults;
+  const std::uint32_t risen = bits & ~last_bits_;
+  last_bits_ = (last_bits_ & ~mask) | bits;
   for (int b = 0; b < kSensorFaultCount; ++b) {
     const std::uint32_t bit = 1u << b;
     if (!(risen & bit)) continue;

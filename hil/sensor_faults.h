@@ -11,6 +11,7 @@
 
 #include "core/signals.h"
 #include "hil/run_config.h"
+#include "sim/actuators.h"
 
 namespace heli::hil {
 
@@ -31,6 +32,8 @@ class SensorFaultInjector {
   AltimeterSample Apply(AltimeterSample s);
   /// The camera's faults for the field whose exposure ends at t_us.
   CameraFaultState CameraAt(TimeUs t_us) const;
+  /// The servos' faults at t_us.
+  sim::ServoHealths ServosAt(TimeUs t_us) const;
 
   /// The faults that start or end at or before t_us and have not been reported yet, in time
   /// order: "fault_start=KIND" or "fault_end=KIND" with the scheduled time.
@@ -54,7 +57,10 @@ class SensorFaultInjector {
 class FaultDetectionTally {
  public:
   explicit FaultDetectionTally(const std::vector<SensorFaultEvent>& faults);
-  void OnEstimate(const NavEstimate& nav);
+  /// What one finder reported at t_us: the bits of `mask` in `bits` (the vision sensor's in its
+  /// estimates, the servo monitor's in the controller's state).
+  void OnFindings(TimeUs t_us, std::uint32_t bits, std::uint32_t mask);
+  void OnEstimate(const NavEstimate& nav) { OnFindings(nav.t_us, nav.sensor_faults, ~kServoTracking); }
   /// fault_detection_time_max_s (a fault never found counts to the end), faults_undetected,
   /// fault_false_alarms.
   void AddTo(std::map<std::string, double>& metrics, double end_s) const;

@@ -138,6 +138,7 @@ class ClosedLoop {
         imu_(plant_.params().imu, c.seed, rates_.imu_hz),  // its lever arm from the flown CG
         ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
+        servo_sensor_(c.plant.actuators, c.seed),
         injector_(c.faults, c.seed),
         // The controller is designed around the model's trim at the start and its linearized
         // control response there.
@@ -229,6 +230,7 @@ class ClosedLoop {
 
   void ApplyEvents(TimeUs t_us) {
     for (const auto& [at_s, what] : injector_.Transitions(t_us)) event_log_.WriteNote(t_us, at_s, what);
+    plant_.SetServoHealth(injector_.ServosAt(t_us));
     control::Reference reference = onboard_->reference();
     bool changed = false;
     while (next_event_ < events_.size() && UsFromSeconds(events_[next_event_].at_s) <= t_us) {
@@ -246,6 +248,7 @@ class ClosedLoop {
     if (Due(k, rates_.imu_hz)) onboard_->OnImu(injector_.Apply(imu_.Sample(truth)));
     if (Due(k, rates_.ahrs_hz)) onboard_->OnAhrs(last_ahrs_ = injector_.Apply(ahrs_.Sample(truth)));
     if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = injector_.Apply(altimeter_.Sample(truth)));
+    if (Due(k, rates_.control_hz)) onboard_->OnServo(servo_sensor_.Sample(truth));
   }
 
   // The field exposed over [t - exposure, t] while the camera moves from its pose at the start
@@ -301,10 +304,12 @@ class ClosedLoop {
     control::ControlMode mode;
     control::FlightPhase phase;
     bool at_rest;
+    std::uint32_t servo_faults;
   };
   void ApplyControlRecord() {
     const ControlRecord& c = control_records_.front();
     metrics_.OnControl(c.t_us, c.truth, c.ref, c.command, c.mode, c.phase, c.at_rest);
+    metrics_.OnServoFindings(c.t_us, c.servo_faults);
     control_records_.pop_front();
   }
 
@@ -320,21 +325,21 @@ class ClosedLoop {
     // cycle first.
     while (!control_records_.empty() && control_records_.front().t_us < r.cycle_us) ApplyControlRecord();
     metrics_.OnEstimate(r.nav, history_.At(r.nav.t_us));
-    LogFaultFindings(r.nav);
+    LogFindings(r.nav.t_us, r.nav.sensor_faults, reported_faults_);
     feature_log_.Write(r.nav.t_us, r.reports);
     if (video_) video_->Write(r.field, r.nav, r.reports);
   }
 
-  // What the on-board side reports finding faulty, as it changes (events.csv).
-  void LogFaultFindings(const NavEstimate& nav) {
-    const std::uint32_t changed = nav.sensor_faults ^ reported_faults_;
+  // What one of the on-board side's finders reports faulty at t_us, as it changes (events.csv).
+  void LogFindings(TimeUs t_us, std::uint32_t bits, std::uint32_t& reported) {
+    const std::uint32_t changed = bits ^ reported;
     for (int b = 0; b < kSensorFaultCount; ++b) {
       if (!(changed & (1u << b))) continue;
-      const bool found = nav.sensor_faults & (1u << b);
-      event_log_.WriteNote(nav.t_us, SecondsFromUs(nav.t_us),
+      const bool found = bits & (1u << b);
+      event_log_.WriteNote(t_us, SecondsFromUs(t_us),
                            std::string(found ? "fault_detected=" : "fault_cleared=") + kSensorFaultNames[b]);
     }
-    reported_faults_ = nav.sensor_faults;
+    reported = bits;
   }
 
   // One controller cycle. Real time, its command comes later: the record has the one acting.
@@ -353,7 +358,8 @@ class ClosedLoop {
     const control::PositionHoldState& control_state = onboard_->control_state();
     control_records_.push_back({t_us, truth, ref, recorded, control_state.mode,
                                 control_state.phase.value_or(control::FlightPhase::kFlying),
-                                CommandAtRest(control_state, ref, c_.metrics.ads33_hover)});
+                                CommandAtRest(control_state, ref, c_.metrics.ads33_hover), control_state.servo_faults});
+    LogFindings(t_us, control_state.servo_faults, reported_servo_faults_);
     // Held while an earlier vision cycle is still on its way.
     while (!onboard_->Pending() && !control_records_.empty()) ApplyControlRecord();
     StageTimer timer(times_.telemetry, Jitter(RealtimePacer::kTelemetry));
@@ -375,8 +381,10 @@ class ClosedLoop {
   sim::ImuModel imu_;
   sim::AhrsModel ahrs_;
   sim::AltimeterModel altimeter_;
+  sim::ServoPositionModel servo_sensor_;
   SensorFaultInjector injector_;      ///< the scenario's sensor faults
-  std::uint32_t reported_faults_{0};  ///< the on-board side's findings as last logged
+  std::uint32_t reported_faults_{0};  ///< the vision sensor's findings as last logged
+  std::uint32_t reported_servo_faults_{0};  ///< the servo monitor's
   // The view simulation, the vision sensor and the controller, here or behind the link.
   std::unique_ptr<OnboardPort> onboard_;
   // The organizer's records.

@@ -120,7 +120,8 @@ class In {
 };
 
 // Sizes of the fixed records, for the count checks.
-constexpr std::size_t kImuBytes = 8 + 6 * 8 + 1, kAhrsBytes = 8 + 3 * 8 + 1, kAltimeterBytes = 8 + 8 + 1;
+constexpr std::size_t kImuBytes = 8 + 6 * 8 + 1, kAhrsBytes = 8 + 3 * 8 + 1, kAltimeterBytes = 8 + 8 + 1,
+                      kServoBytes = 8 + 4 * 8 + 1;
 constexpr std::size_t kFeatureBytes = 4 + 1 + 8 * 8;
 
 void PutReference(Out& o, const WireReference& r) {
@@ -199,6 +200,8 @@ void PutPayload(Out& o, const SensorFrame& m) {
   for (const AhrsSample& s : m.ahrs) o.Put(s.t_us), o.Put(s.phi), o.Put(s.theta), o.Put(s.psi), o.Bool(s.valid);
   o.Put(static_cast<std::uint8_t>(m.altimeter.size()));
   for (const AltimeterSample& s : m.altimeter) o.Put(s.t_us), o.Put(s.range), o.Bool(s.valid);
+  o.Put(static_cast<std::uint8_t>(m.servo.size()));
+  for (const ServoSample& s : m.servo) o.Put(s.t_us), o.Vec<4>(s.position), o.Bool(s.valid);
 }
 void PutPayload(Out& o, const FieldMsg& m) {
   o.Put(m.field_seq), o.Put(m.cycle_us), o.Put(m.image.exposure_start_us), o.Put(m.image.exposure_end_us);
@@ -219,6 +222,7 @@ void PutPayload(Out& o, const CommandMsg& m) {
   o.Put(s.mode), o.Put(s.phase), o.Bool(s.position_model_running);
   o.Put(s.model_north_m), o.Put(s.model_east_m);
   for (double x : s.inner_model) o.Put(x);
+  o.Put(s.servo_faults);
   const OnboardCounters& k = m.counters;
   for (std::uint32_t x : {k.frames, k.frames_lost, k.frames_stale, k.rejected, k.fields, k.fields_missed,
                           k.estimate_timeouts, k.vision_cycles}) {
@@ -289,6 +293,12 @@ SensorFrame GetSensorFrame(In& in) {
     s.t_us = in.Get<TimeUs>(), s.range = in.Finite(), s.valid = in.Bool();
     m.altimeter.push_back(s);
   }
+  const std::size_t n_servo = in.Count(in.Get<std::uint8_t>(), kMaxSamplesPerFrame, kServoBytes);
+  for (std::size_t i = 0; i < n_servo; ++i) {
+    ServoSample s;
+    s.t_us = in.Get<TimeUs>(), s.position = in.Vec<4>(), s.valid = in.Bool();
+    m.servo.push_back(s);
+  }
   return m;
 }
 FieldMsg GetField(In& in) {
@@ -324,6 +334,8 @@ CommandMsg GetCommand(In& in) {
   s.position_model_running = in.Bool();
   s.model_north_m = in.Finite(), s.model_east_m = in.Finite();
   for (double& x : s.inner_model) x = in.Finite();
+  s.servo_faults = in.Get<std::uint32_t>();
+  in.Require(s.servo_faults < (1u << kSensorFaultCount));
   OnboardCounters& k = m.counters;
   for (std::uint32_t* x : {&k.frames, &k.frames_lost, &k.frames_stale, &k.rejected, &k.fields, &k.fields_missed,
                            &k.estimate_timeouts, &k.vision_cycles}) {

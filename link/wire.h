@@ -21,7 +21,8 @@
 
 namespace heli::link {
 
-// 2: NavEstimate carries sensor_faults; 3: a field may be empty (0 x 0: none delivered), more fault bits
+// 2: NavEstimate carries sensor_faults; 3: a field may be empty (0 x 0: none delivered), more fault
+// bits, servo position samples and the controller's servo faults
 inline constexpr std::uint16_t kProtocolVersion = 3;
 inline constexpr std::size_t kHeaderBytes = 20;
 /// The largest datagram (sensor frames, commands): below a 9000-byte jumbo frame.
@@ -66,6 +67,7 @@ struct SensorFrame {
   std::vector<ImuSample> imu;
   std::vector<AhrsSample> ahrs;
   std::vector<AltimeterSample> altimeter;
+  std::vector<ServoSample> servo;
 };
 
 /// The controller's mode and command models (for telemetry and the metrics).
@@ -75,6 +77,7 @@ struct ControlStatus {
   bool position_model_running{false};
   double model_north_m{0}, model_east_m{0};
   std::array<double, 4> inner_model{};  ///< roll, pitch, yaw, heave models (control::Axis order)
+  std::uint32_t servo_faults{0};        ///< SensorFault bits the controller's servo monitor found
 };
 
 /// The on-board side's link counters, reported with every command.

@@ -33,6 +33,7 @@ class OnboardComputer {
   void OnImu(const ImuSample& s);
   void OnAhrs(const AhrsSample& s);
   void OnAltimeter(const AltimeterSample& s);
+  void OnServo(const ServoSample& s) { controller_.OnServo(s); }
   void SetReference(const control::Reference& reference) { controller_.SetReference(reference); }
 
   /// The vision cycle of tick `cycle_us` on `field` (the samples up to that tick are the vision

@@ -12,15 +12,28 @@ class Controller {
  public:
   Controller(const control::PositionHoldParams& control, const control::DesignPoint& design,
           const control::Reference& reference)
-      : control_(control), design_(design), reference_(reference) {}
+      : control_(control), design_(design), reference_(reference), servo_monitor_(control.servo_monitor) {}
 
   void OnImu(const ImuSample& s) { imu_ = s; }
   void OnAhrs(const AhrsSample& s) { ahrs_ = s; }
+  void OnServo(const ServoSample& s) { servo_monitor_.OnServo(s); }
   /// An estimate arriving after the processing latency.
   void OnEstimate(const NavEstimate& nav) { nav_ = nav; }
   /// One controller cycle.
   Command Control(TimeUs t_us) {
-    return control::StepPositionHold(control_, design_, reference_, {t_us, nav_, imu_, ahrs_}, control_state_);
+    const auto integrals = control_state_.inner.integral;
+    const Command command =
+        control::StepPositionHold(Flown(), design_, reference_, {t_us, nav_, imu_, ahrs_}, control_state_);
+    // A servo that does not follow its commands: its axis' integrator is held (it would wind up
+    // against a stuck servo and throw the helicopter about when it comes free).
+    for (int servo = 0; servo < 4; ++servo) {
+      if (!servo_monitor_.failed()[static_cast<size_t>(servo)]) continue;
+      const auto axis = static_cast<size_t>(kAxisOfServo[servo]);
+      control_state_.inner.integral[axis] = integrals[axis];
+    }
+    servo_monitor_.OnCommand(command);
+    control_state_.servo_faults = servo_monitor_.Faults();
+    return command;
   }
 
   void SetReference(const control::Reference& reference) { reference_ = reference; }
@@ -29,10 +42,28 @@ class Controller {
   const control::PositionHoldState& control_state() const { return control_state_; }
 
  private:
+  /// The gains flown: on the axis of a servo found not following, its loop's feedback and
+  /// command model slowed (a rate-limited servo saturates under the full gains and the loop
+  /// turns into a limit cycle).
+  control::PositionHoldParams Flown() const {
+    control::PositionHoldParams p = control_;
+    control::FollowingLoop* loops[4] = {&p.inner.height, &p.inner.pitch, &p.inner.roll, &p.inner.heading};
+    for (int servo = 0; servo < 4; ++servo) {
+      if (!servo_monitor_.failed()[static_cast<size_t>(servo)]) continue;
+      control::FollowingLoop& l = *loops[servo];
+      const double k = control_.servo_monitor.degraded_gain_share;
+      l.model_gain *= k, l.rate_gain *= k, l.gain *= k * k, l.integral_gain *= k * k * k;
+    }
+    return p;
+  }
+  /// The inner loop's axis each servo mostly acts on (Command order).
+  static constexpr control::Axis kAxisOfServo[4] = {control::kHeave, control::kPitch, control::kRoll, control::kYaw};
+
   control::PositionHoldParams control_;
   control::DesignPoint design_;
   control::Reference reference_;
   control::PositionHoldState control_state_;
+  control::ServoMonitor servo_monitor_;  ///< the servos against the commands sent
   ImuSample imu_;
   AhrsSample ahrs_;
   NavEstimate nav_;

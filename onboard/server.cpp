@@ -42,6 +42,7 @@ class Server {
     TakeNew(frame.imu, imu_us_, [this](const ImuSample& s) { computer_.OnImu(s); });
     TakeNew(frame.ahrs, ahrs_us_, [this](const AhrsSample& s) { computer_.OnAhrs(s); });
     TakeNew(frame.altimeter, altimeter_us_, [this](const AltimeterSample& s) { computer_.OnAltimeter(s); });
+    TakeNew(frame.servo, servo_us_, [this](const ServoSample& s) { computer_.OnServo(s); });
     if (!lockstep_) {
       if (frame.control) Answer(seq, frame);
       return;
@@ -99,7 +100,7 @@ class Server {
   OnboardComputer computer_;
   bool lockstep_;
   TimeUs now_us_{0};  ///< the latest frame's tick: the on-board computer's idea of the time
-  std::optional<TimeUs> imu_us_, ahrs_us_, altimeter_us_;  ///< the newest sample taken of each kind
+  std::optional<TimeUs> imu_us_, ahrs_us_, altimeter_us_, servo_us_;  ///< the newest sample taken of each kind
   std::optional<link::FieldMsg> waiting_;  ///< real time: a field waiting for its samples
   double waiting_since_s_{0};
 };

@@ -24,6 +24,7 @@ link::ControlStatus ToWire(const control::PositionHoldState& s) {
   out.position_model_running = s.position_model_running;
   out.model_north_m = s.model_p_ne.x(), out.model_east_m = s.model_p_ne.y();
   for (int i = 0; i < control::kAxes; ++i) out.inner_model[i] = s.inner.model[i];
+  out.servo_faults = s.servo_faults;
   return out;
 }
 
@@ -34,6 +35,7 @@ control::PositionHoldState FromWire(const link::ControlStatus& s) {
   out.position_model_running = s.position_model_running;
   out.model_p_ne = {s.model_north_m, s.model_east_m};
   for (int i = 0; i < control::kAxes; ++i) out.inner.model[i] = s.inner_model[i];
+  out.servo_faults = s.servo_faults;
   return out;
 }
 

@@ -190,6 +190,7 @@ actuators:
   natural_frequency_rad_s: 40.0
   damping_ratio: 0.7
   rate_limit_per_s: 2.0
+  position_noise: 0.002       # each piston's position transducer (LVDT), 1-sigma (0.1 % of travel)
 engine:
   # Two turboshafts (Allison 250-C20B, 2 x 313 kW take-off rating) through the main gearbox,
   # governed to the nominal rotor speed. No public governor data: assumptions.

@@ -153,6 +153,7 @@ std::vector<std::string> ActuatorParams::Validate() const {
             "must be in 1..1000 rad/s");
   p.Require(damping_ratio > 0 && damping_ratio < 5, "damping_ratio", "must be in (0, 5)");
   p.Require(rate_limit_per_s > 0, "rate_limit_per_s", "must be > 0");
+  p.Require(position_noise >= 0 && position_noise < 0.1, "position_noise", "must be in [0, 0.1)");
   return p.Take();
 }
 

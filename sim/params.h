@@ -247,11 +247,12 @@ struct ActuatorParams {
   double natural_frequency_rad_s{40.0};
   double damping_ratio{0.7};
   double rate_limit_per_s{2.0};  ///< normalized units per second (travel -1..1 is 2 units)
+  double position_noise{0.002};  ///< the position transducer's (LVDT) noise, 1-sigma, normalized
 
   template <class V>
   void Visit(V& v) {
     v("natural_frequency_rad_s", natural_frequency_rad_s); v("damping_ratio", damping_ratio);
-    v("rate_limit_per_s", rate_limit_per_s);
+    v("rate_limit_per_s", rate_limit_per_s); v("position_noise", position_noise);
   }
   std::vector<std::string> Validate() const;
 };

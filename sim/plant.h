@@ -49,6 +49,9 @@ class Plant {
   /// cycle). Throws DivergenceError when the state leaves the envelope.
   void Step(const Command& command);
 
+  /// The servos' faults from the next step on (the scenario's; the on-board side is not told).
+  void SetServoHealth(const ServoHealths& servos) { rotor_->SetServoHealth(servos); }
+
   const TruthState& truth() const { return truth_; }
   /// Servo, rotor and engine states.
   const RotorSystemState& rotor_state() const { return rotor_->state(); }

@@ -63,10 +63,13 @@ RotorSystemState RotorSystemState::FromVector(const Vector& x) {
 }
 
 RotorSystemState::Vector RotorSystemDerivative(const PlantParams& p, const RotorSystemState& x,
-                                               const Eigen::Vector4d& servo_command, const AirRelativeMotion& air) {
+                                               const Eigen::Vector4d& servo_command, const AirRelativeMotion& air,
+                                               const ServoHealths& servos) {
   RotorSystemState::Vector d;
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d s = ServoDerivative(p.actuators, servo_command[i], x.servo_piston[i], x.servo_rate[i]);
+    const auto n = static_cast<size_t>(i);
+    const Eigen::Vector2d s =
+        ServoDerivative(p.actuators, servo_command[i], x.servo_piston[i], x.servo_rate[i], servos[n]);
     d[i] = s[0];
     d[4 + i] = s[1];
   }
@@ -108,6 +111,8 @@ struct RotorSystem::Solver {
   bool started{false};
   const PlantParams* params{nullptr};
   Eigen::Vector4d command{Eigen::Vector4d::Zero()};  ///< held over the current interval
+  ServoHealths servos;                                ///< the servos' faults
+  bool restart{false};                                ///< the servos' faults changed: start afresh
   AirRelativeMotion air_from, air_to;                 ///< the body's motion at the interval's ends
   double t_from{0}, t_to{0};                          ///< the interval [s]
   long steps{0}, evaluations{0};                      ///< CVODE's counts before its last start
@@ -143,7 +148,8 @@ int Rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   const auto* solver = static_cast<const RotorSystem::Solver*>(user);
   const Eigen::Map<const RotorSystemState::Vector> x(N_VGetArrayPointer(y));
   const RotorSystemState::Vector d =
-      RotorSystemDerivative(*solver->params, RotorSystemState::FromVector(x), solver->command, solver->AirAt(t));
+      RotorSystemDerivative(*solver->params, RotorSystemState::FromVector(x), solver->command, solver->AirAt(t),
+                            solver->servos);
   if (!d.allFinite()) return 1;  // recoverable: CVODE retries with a smaller step
   Eigen::Map<RotorSystemState::Vector>(N_VGetArrayPointer(ydot)) = d;
   return 0;
@@ -192,17 +198,25 @@ void RotorSystem::Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4
     CheckFlag(CVodeSetMaxNumSteps(s.cvode, kMaxStepsPerTick), "CVodeSetMaxNumSteps");
     CheckFlag(CVodeSetUserData(s.cvode, solver_.get()), "CVodeSetUserData");
     s.started = true;
-  } else if (held != s.command) {
-    // The command steps here: the history before it would only fail the error test.
+  } else if (held != s.command || s.restart) {
+    // The command (or a servo's health) steps here: the history before it would only fail the
+    // error test.
     s.steps += s.CvodeCount(CVodeGetNumSteps);
     s.evaluations += s.CvodeCount(CVodeGetNumRhsEvals);
     CheckIntegration(CVodeReInit(s.cvode, t0, s.y), t0);
   }
   s.command = held;
+  s.restart = false;
   CheckIntegration(CVodeSetStopTime(s.cvode, t1), t0);
   sunrealtype t_reached = t0;
   CheckIntegration(CVode(s.cvode, t1, s.y, &t_reached, CV_NORMAL), t_reached);
   state_ = RotorSystemState::FromVector(Eigen::Map<const RotorSystemState::Vector>(N_VGetArrayPointer(s.y)));
+}
+
+void RotorSystem::SetServoHealth(const ServoHealths& servos) {
+  if (servos == solver_->servos) return;
+  solver_->servos = servos;
+  solver_->restart = true;
 }
 
 long RotorSystem::steps() const { return solver_->steps + solver_->CvodeCount(CVodeGetNumSteps); }

@@ -8,6 +8,7 @@
 #include "sim/engine.h"
 #include "sim/loads.h"
 #include "sim/main_rotor.h"
+#include "sim/actuators.h"
 #include "sim/params.h"
 
 namespace heli::sim {
@@ -29,7 +30,8 @@ struct RotorSystemState {
 
 /// Time derivative of the state under the servo command, with the body moving as `air` says.
 RotorSystemState::Vector RotorSystemDerivative(const PlantParams& p, const RotorSystemState& x,
-                                               const Eigen::Vector4d& servo_command, const AirRelativeMotion& air);
+                                               const Eigen::Vector4d& servo_command, const AirRelativeMotion& air,
+                                               const ServoHealths& servos = {});
 
 /// The equilibrium for servos at rest at `servo` (within -1..1) and the body moving as `air` says: the
 /// quasi-steady rotor at the nominal speed and the engines carrying its torque.
@@ -58,6 +60,8 @@ class RotorSystem {
   void Advance(TimeUs t_from_us, TimeUs t_to_us, const Eigen::Vector4d& command, const AirRelativeMotion& air) {
     Advance(t_from_us, t_to_us, command, air, air);
   }
+  /// The servos' faults from the next interval on (a true step, as a new command).
+  void SetServoHealth(const ServoHealths& servos);
   /// CVODE's work so far: steps taken and right-hand sides evaluated (for benchmarks).
   long steps() const;
   long evaluations() const;

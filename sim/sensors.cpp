@@ -98,6 +98,17 @@ AltimeterModel::AltimeterModel(const AltimeterParams& params, std::uint64_t seed
     : params_(params), rng_(Rng::ForStream(seed, "sim.altimeter")),
       dropout_rng_(Rng::ForStream(seed, "sim.altimeter.dropout")) {}
 
+ServoPositionModel::ServoPositionModel(const ActuatorParams& params, std::uint64_t seed)
+    : noise_(params.position_noise), rng_(Rng::ForStream(seed, "sim.servo_position")) {}
+
+ServoSample ServoPositionModel::Sample(const TruthState& truth) {
+  ServoSample s;
+  s.t_us = truth.t_us;
+  s.valid = true;
+  for (int i = 0; i < 4; ++i) s.position[i] = truth.servo[i] + noise_ * rng_.Gaussian();
+  return s;
+}
+
 double SlantRangeToGround(const TruthState& truth) {
   const Eigen::Vector3d down_axis_ned = truth.q_body_to_ned * Eigen::Vector3d::UnitZ();
   const double height = -truth.p_ned.z();

@@ -49,6 +49,17 @@ class AltimeterModel {
   Rng rng_, dropout_rng_;
 };
 
+/// The servos' position transducers: each piston's position with white noise.
+class ServoPositionModel {
+ public:
+  ServoPositionModel(const ActuatorParams& params, std::uint64_t seed);
+  ServoSample Sample(const TruthState& truth);
+
+ private:
+  double noise_;
+  Rng rng_;
+};
+
 /// Slant range along the body's down axis from the CG to the plane down = 0 (infinite when
 /// the axis does not point at the ground).
 double SlantRangeToGround(const TruthState& truth);

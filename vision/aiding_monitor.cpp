@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "core/check.h"
 #include "core/config.h"
@@ -80,6 +81,16 @@ void AidingMonitor::OnImu(const ImuSample& s) {
 void AidingMonitor::OnHeadingEstimate(TimeUs t_us, double psi) {
   heading_.push_back({t_us, psi});
   TrimBefore(heading_, t_us - UsFromSeconds(p_.gyro_window_s));
+  if (SteadyYaw()) gyro_biased_ = GyroBiased();
+}
+
+bool AidingMonitor::SteadyYaw() const {
+  if (heading_.size() < 3) return true;
+  const Heading &first = heading_.front(), &mid = heading_[heading_.size() / 2], &last = heading_.back();
+  if (mid.t_us <= first.t_us || last.t_us <= mid.t_us) return true;
+  const double first_half = WrapPi(mid.psi - first.psi) / SecondsFromUs(mid.t_us - first.t_us);
+  const double second_half = WrapPi(last.psi - mid.psi) / SecondsFromUs(last.t_us - mid.t_us);
+  return std::abs(second_half - first_half) <= Rad(p_.gyro_bias_limit_dps);
 }
 
 bool AidingMonitor::AcceptHeight() const { return !altimeter_repeats_.Stuck(p_); }
@@ -94,25 +105,28 @@ bool AidingMonitor::GyroBiased() const {
   const TimeUs t0 = heading_.front().t_us, t1 = heading_.back().t_us;
   const double span_s = SecondsFromUs(t1 - t0);
   if (span_s < 0.9 * p_.gyro_window_s) return false;  // not a whole window yet
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int n = 0;
+  // The gyros' rates turned into Euler angle rates (3-2-1 kinematics) at each sample's attitude
+  // and integrated over the window, against the change of the AHRS roll and pitch and of the
+  // estimate's heading: only a rate offset, not noise or a manoeuvre, survives.
+  Eigen::Vector3d euler_change = Eigen::Vector3d::Zero();
+  auto attitude = tilt_.begin();
+  TimeUs last_us = t0;
   for (const ImuSample& s : gyro_) {
     if (s.t_us <= t0 || s.t_us > t1) continue;
-    sum += s.omega_body;
-    ++n;
+    while (std::next(attitude) != tilt_.end() && attitude->t_us < s.t_us) ++attitude;
+    const double phi = attitude->phi, theta = attitude->theta;
+    const Eigen::Vector3d& w = s.omega_body;
+    const double turn = w.y() * std::sin(phi) + w.z() * std::cos(phi);
+    const Eigen::Vector3d euler_rate(w.x() + turn * std::tan(theta), w.y() * std::cos(phi) - w.z() * std::sin(phi),
+                                     turn / std::cos(theta));
+    euler_change += euler_rate * SecondsFromUs(s.t_us - last_us);
+    last_us = s.t_us;
   }
-  if (n == 0) return false;
-  const Eigen::Vector3d gyro_mean = sum / n;
-  // The body rates the attitude's change over the window gives (3-2-1 Euler kinematics at the
-  // mean attitude): the integral of the rates, so only a rate offset, not noise, survives.
+  if (last_us == t0) return false;
   const AhrsSample &a0 = AtOrAfter(tilt_, t0), &a1 = AtOrAfter(tilt_, t1);
-  const double phi = 0.5 * (a0.phi + a1.phi), theta = 0.5 * (a0.theta + a1.theta);
-  const double phi_dot = (a1.phi - a0.phi) / span_s, theta_dot = (a1.theta - a0.theta) / span_s;
-  const double psi_dot = WrapPi(heading_.back().psi - heading_.front().psi) / span_s;
-  const Eigen::Vector3d body(phi_dot - psi_dot * std::sin(theta),
-                             theta_dot * std::cos(phi) + psi_dot * std::sin(phi) * std::cos(theta),
-                             psi_dot * std::cos(phi) * std::cos(theta) - theta_dot * std::sin(phi));
-  return ((gyro_mean - body).cwiseAbs().array() > Rad(p_.gyro_bias_limit_dps)).any();
+  const Eigen::Vector3d measured(a1.phi - a0.phi, a1.theta - a0.theta, WrapPi(heading_.back().psi - heading_.front().psi));
+  const Eigen::Vector3d rate_difference = (euler_change - measured) / SecondsFromUs(last_us - t0);
+  return (rate_difference.cwiseAbs().array() > Rad(p_.gyro_bias_limit_dps)).any();
 }
 
 void AidingMonitor::OnField(FieldArrival arrival) {
@@ -140,7 +154,7 @@ std::uint32_t AidingMonitor::Faults(TimeUs t_us) const {
   if (altimeter_repeats_.Stuck(p_)) bits |= kAltimeterStuck;
   if (heading_repeats_.Stuck(p_)) bits |= kHeadingFrozen;
   if (heading_gate_.inconsistent()) bits |= kHeadingInconsistent;
-  if (GyroBiased()) bits |= kGyroBias;
+  if (gyro_biased_) bits |= kGyroBias;
   if (camera_silent_) bits |= kCameraSilent;
   if (std::count(fields_.begin(), fields_.end(), FieldArrival::kStale) > 0) bits |= kCameraFrozen;
   if (brightness_step_) bits |= kCameraBrightness;

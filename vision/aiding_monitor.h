@@ -108,6 +108,10 @@ class AidingMonitor {
  private:
   /// The gyros' mean rates against the body rates from the attitude's change over the window.
   bool GyroBiased() const;
+  /// Whether the estimate's heading turned at one rate through the window (its two halves'
+  /// rates within the bias limit): judged in a yaw acceleration, the estimate's lag behind the
+  /// turn, which changes through it, would read as a gyro bias.
+  bool SteadyYaw() const;
 
   MonitorParams p_;
   TimeUs last_valid_altimeter_us_{-1}, first_altimeter_us_{-1};
@@ -120,6 +124,7 @@ class AidingMonitor {
   std::deque<ImuSample> gyro_;     ///< over the window
   std::deque<AhrsSample> tilt_;    ///< roll and pitch over the window
   std::deque<Heading> heading_;    ///< the estimate's heading over the window
+  bool gyro_biased_{false};        ///< the last judgement (held while the yaw is not steady)
   std::deque<FieldArrival> fields_;  ///< the last camera_window_cycles cycles'
   bool camera_silent_{false};  ///< from camera_missing_cycles in the window until none is
   int brightness_run_{0};          ///< cycles in a row on the other side of the limit

@@ -46,6 +46,9 @@ SensorFrame SomeFrame() {
   AltimeterSample alt;
   alt.t_us = 40'000, alt.range = 20.1, alt.valid = false;
   f.altimeter = {alt};
+  ServoSample servo;
+  servo.t_us = 40'000, servo.position = {0.6, -0.48, -0.18, -0.1}, servo.valid = true;
+  f.servo = {servo};
   return f;
 }
 
@@ -94,6 +97,9 @@ TEST(WireTest, ASensorFrameComesBackBitForBit) {
   ASSERT_EQ(g.altimeter.size(), 1u);
   EXPECT_FALSE(g.altimeter[0].valid);
   EXPECT_EQ(g.altimeter[0].range, 20.1);
+  ASSERT_EQ(g.servo.size(), 1u);
+  EXPECT_EQ(g.servo[0].position, f.servo[0].position);
+  EXPECT_TRUE(g.servo[0].valid);
 }
 
 TEST(WireTest, ACommandAndAVisionCycleComeBackBitForBit) {
@@ -103,6 +109,7 @@ TEST(WireTest, ACommandAndAVisionCycleComeBackBitForBit) {
   c.nav = SomeNav();
   c.status.mode = 0, c.status.phase = 2, c.status.position_model_running = true;
   c.status.model_north_m = 0.5, c.status.inner_model = {1, 2, 3, 4};
+  c.status.servo_faults = kServoLatCyclic | kServoPedal;
   c.counters.frames_lost = 3, c.counters.vision_cycles = 8;
   const CommandMsg d = RoundTrip(c);
   EXPECT_EQ(d.ack_seq, 99u);
@@ -110,6 +117,7 @@ TEST(WireTest, ACommandAndAVisionCycleComeBackBitForBit) {
   EXPECT_EQ(d.command->Sticks(), c.command->Sticks());
   ExpectSameNav(d.nav, c.nav);
   EXPECT_EQ(d.status.inner_model, c.status.inner_model);
+  EXPECT_EQ(d.status.servo_faults, c.status.servo_faults);
   EXPECT_EQ(d.counters.frames_lost, 3u);
   EXPECT_EQ(d.counters.vision_cycles, 8u);
 
@@ -134,6 +142,17 @@ TEST(WireTest, AFieldComesBackPixelForPixelWithoutItsStridePadding) {
   EXPECT_EQ(g.image.t_us(), f.image.t_us());
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 5; ++c) EXPECT_EQ(g.image.at(r, c), f.image.at(r, c));
+}
+
+TEST(WireTest, AnEmptyFieldComesBackEmptyWithItsTimes) {
+  FieldMsg f;
+  f.field_seq = 4, f.cycle_us = 80'000;
+  f.image.exposure_start_us = 78'000, f.image.exposure_end_us = 80'000;  // none delivered, due then
+  const FieldMsg g = RoundTrip(f);
+  EXPECT_EQ(g.image.width, 0);
+  EXPECT_EQ(g.image.height, 0);
+  EXPECT_TRUE(g.image.pixels.empty());
+  EXPECT_EQ(g.image.t_us(), 79'000);
 }
 
 TEST(WireTest, TheHelloCarriesItsTextAndNumbersExactly) {

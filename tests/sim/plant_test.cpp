@@ -64,6 +64,31 @@ TEST(ServoTest, SecondStepFollowsTheSuperposedClosedForm) {
   }
 }
 
+TEST(ServoTest, ACutRateLimitRampsAtItsShareAndAStuckServoHoldsWhileTheOthersMove) {
+  // GIVEN servos at rest, the lateral cyclic's rate limit cut to a tenth (0.2 /s), the pedal
+  // stuck, and a step of 0.5 on all four
+  const PlantParams plant;
+  RotorSystem servos = ServosAt(plant, Eigen::Vector4d::Zero());
+  ServoHealths health;
+  health[2].rate_limit_share = 0.1;
+  health[3].stuck = true;
+  servos.SetServoHealth(health);
+  const Eigen::Vector4d step = Eigen::Vector4d::Constant(0.5);
+  for (int k = 0; k < 1000; ++k) servos.Advance(k * kDtUs, (k + 1) * kDtUs, step, AirRelativeMotion{});
+  // THEN after 1 s the healthy ones are there, the slow one has ramped at 0.2 /s (once its
+  // internal rate passed the limit, within the first ~10 ms), the stuck one has not moved
+  const Eigen::Vector4d x = servos.state().ServoPosition();
+  EXPECT_NEAR(x[0], 0.5, 1e-4);
+  EXPECT_NEAR(x[1], 0.5, 1e-4);
+  EXPECT_NEAR(x[2], 0.2, 2e-3);
+  EXPECT_EQ(x[3], 0.0);
+  // AND freed, the stuck one follows as a healthy servo from rest
+  servos.SetServoHealth({});
+  for (int k = 1000; k < 1500; ++k) servos.Advance(k * kDtUs, (k + 1) * kDtUs, step, AirRelativeMotion{});
+  EXPECT_NEAR(servos.state().ServoPosition()[3], 0.5, 1e-3);
+  EXPECT_NEAR(servos.state().ServoPosition()[2], 0.5, 1e-3);  // 0.2 left at the full rate: 0.15 s
+}
+
 TEST(RotorSystemTest, TheBodysMotionIsLinearOverTheInterval) {
   // GIVEN the rotor in a hover equilibrium and the body rolling up over 2 ms
   const PlantParams plant;

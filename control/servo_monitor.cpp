@@ -1,0 +1,60 @@
+#include "control/servo_monitor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/config.h"
+
+namespace heli::control {
+namespace {
+
+constexpr TimeUs kStepUs = 1000;
+
+}  // namespace
+
+std::vector<std::string> ServoMonitorParams::Validate() const {
+  config::Problems p;
+  p.Require(natural_frequency_rad_s > 1 && natural_frequency_rad_s < 1000, "natural_frequency_rad_s",
+            "must be in 1..1000 rad/s");
+  p.Require(damping_ratio > 0 && damping_ratio < 5, "damping_ratio", "must be in (0, 5)");
+  p.Require(rate_limit_per_s > 0, "rate_limit_per_s", "must be > 0");
+  p.Require(residual_limit > 0 && residual_limit < 1, "residual_limit", "must be in (0, 1)");
+  p.Require(samples >= 1 && samples <= 1000, "samples", "must be in 1..1000");
+  p.Require(degraded_gain_share > 0 && degraded_gain_share <= 1, "degraded_gain_share", "must be in (0, 1]");
+  return p.Take();
+}
+
+void ServoMonitor::OnServo(const ServoSample& s) {
+  if (!s.valid) return;
+  if (!started_) {  // the nominal servos start where the real ones are
+    nominal_ = s.position;
+    started_ = true;
+    last_us_ = s.t_us;
+    return;
+  }
+  if (s.t_us <= last_us_) return;  // a repeated or older sample says nothing new
+  // The nominal servos from the last sample to this one on the command held (semi-implicit
+  // Euler in steps of at most 1 ms: w dt <= 0.04 at 40 rad/s).
+  const int steps = static_cast<int>((s.t_us - last_us_ + kStepUs - 1) / kStepUs);
+  const double h = SecondsFromUs(s.t_us - last_us_) / steps, w = p_.natural_frequency_rad_s;
+  const Eigen::Vector4d target = command_.cwiseMax(-1.0).cwiseMin(1.0);
+  for (int k = 0; k < steps; ++k) {
+    nominal_rate_ += h * (w * w * (target - nominal_) - 2.0 * p_.damping_ratio * w * nominal_rate_);
+    nominal_ += h * nominal_rate_.cwiseMax(-p_.rate_limit_per_s).cwiseMin(p_.rate_limit_per_s);
+  }
+  last_us_ = s.t_us;
+  for (int i = 0; i < 4; ++i) {
+    const auto n = static_cast<size_t>(i);
+    const bool beyond = std::abs(s.position[i] - nominal_[i]) > p_.residual_limit;
+    run_[n] = beyond ? run_[n] + 1 : 0;
+    if (run_[n] >= p_.samples) failed_[n] = true;
+  }
+}
+
+std::uint32_t ServoMonitor::Faults() const {
+  std::uint32_t bits = 0;
+  for (int i = 0; i < 4; ++i) bits |= failed_[static_cast<size_t>(i)] ? kServoCollective << i : 0u;
+  return bits;
+}
+
+}  // namespace heli::control

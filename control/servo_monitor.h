@@ -1,0 +1,68 @@
+#pragma once
+// The servos' monitor, on board: each servo's measured position (its transducer) against where a
+// nominal servo would have taken it on the commands sent. A servo whose rate limit was cut, or
+// that is stuck, falls behind its commands; one that follows them never strays from the nominal
+// servo by more than the difference of the two models and the transducer's noise. A servo found
+// not following stays so (latched, as an actuator failure is until the crew resets it): flown
+// gently on it, the commands no longer ask what would show the fault, so their staying within
+// the limit would prove nothing.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/signals.h"
+
+namespace heli::control {
+
+/// control/control.yaml, `servo_monitor`.
+struct ServoMonitorParams {
+  /// The nominal servo (the actuator's design data): second order, its piston's rate limited
+  /// (the internal rate is not: it carries the servo on a moment when the command reverses).
+  double natural_frequency_rad_s{40.0};
+  double damping_ratio{0.7};
+  double rate_limit_per_s{2.0};
+  double residual_limit{0.03};    ///< a position this far from the nominal servo's (normalized) ...
+  int samples{5};                 ///< ... this many samples in a row: not tracking, for good
+  /// The loop of a servo found not following flies its gains scaled by this (the rate gain and
+  /// the command model's; the attitude gain by its square, the integral's by its cube: the
+  /// same loop, slower by this factor).
+  double degraded_gain_share{0.3};
+
+  template <class V>
+  void Visit(V& v) {
+    v("natural_frequency_rad_s", natural_frequency_rad_s); v("damping_ratio", damping_ratio);
+    v("rate_limit_per_s", rate_limit_per_s);
+    v("residual_limit", residual_limit); v("samples", samples);
+    v("degraded_gain_share", degraded_gain_share);
+  }
+  std::vector<std::string> Validate() const;
+};
+
+class ServoMonitor {
+ public:
+  explicit ServoMonitor(const ServoMonitorParams& params) : p_(params) {}
+
+  /// The command sent: the servos are driven by it from now on.
+  void OnCommand(const Command& command) { command_ = command.Sticks(); }
+  /// Every position sample.
+  void OnServo(const ServoSample& s);
+
+  /// The bit of each servo found not tracking (kServoCollective ... kServoPedal).
+  std::uint32_t Faults() const;
+  /// Each servo's finding, Command order.
+  const std::array<bool, 4>& failed() const { return failed_; }
+
+ private:
+  ServoMonitorParams p_;
+  Eigen::Vector4d command_{Eigen::Vector4d::Zero()};
+  Eigen::Vector4d nominal_{Eigen::Vector4d::Zero()};       ///< where the nominal servos are ...
+  Eigen::Vector4d nominal_rate_{Eigen::Vector4d::Zero()};  ///< ... and their internal rates
+  bool started_{false};
+  TimeUs last_us_{0};
+  std::array<int, 4> run_{};  ///< samples in a row beyond the limit
+  std::array<bool, 4> failed_{};
+};
+
+}  // namespace heli::control
