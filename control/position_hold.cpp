@@ -140,10 +140,12 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
 // specific force turned to NED by the AHRS attitude, gravity added). Below 1/tau it is the
 // estimate's, above it the integrated accelerations': the vision estimate's noise (the seed
 // observer's velocity is a constant-velocity filter's, steps at 25 Hz) stays out of the sticks
-// and its latency out of the loop's fast part. tau = 0: the estimate's own.
+// and its latency out of the loop's fast part. tau = 0, or the accelerometers found biased (a
+// bias would hold the helicopter off by tau times it over the velocity gain): the estimate's own.
 Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInputs& in, double psi, double dt,
                                  PositionHoldState& s) {
-  if (k.velocity_smoothing_s <= 0 || !in.imu.valid || !in.ahrs.valid) {
+  const bool accelerometers_biased = (in.nav.sensor_faults & kAccelBias) != 0;
+  if (k.velocity_smoothing_s <= 0 || !in.imu.valid || !in.ahrs.valid || accelerometers_biased) {
     s.smoothing_running = false;  // resumes from the estimate
     return in.nav.v_ne;
   }

@@ -33,11 +33,12 @@ void ServoMonitor::OnServo(const ServoSample& s) {
     return;
   }
   if (s.t_us <= last_us_) return;  // a repeated or older sample says nothing new
-  // The nominal servos from the last sample to this one on the command held (semi-implicit
-  // Euler in steps of at most 1 ms: w dt <= 0.04 at 40 rad/s).
+  // The nominal servos from the last sample to this one on the command it reports (held since
+  // the controller's cycle before; semi-implicit Euler in steps of at most 1 ms: w dt <= 0.04
+  // at 40 rad/s).
   const int steps = static_cast<int>((s.t_us - last_us_ + kStepUs - 1) / kStepUs);
   const double h = SecondsFromUs(s.t_us - last_us_) / steps, w = p_.natural_frequency_rad_s;
-  const Eigen::Vector4d target = command_.cwiseMax(-1.0).cwiseMin(1.0);
+  const Eigen::Vector4d target = s.command.cwiseMax(-1.0).cwiseMin(1.0);
   for (int k = 0; k < steps; ++k) {
     nominal_rate_ += h * (w * w * (target - nominal_) - 2.0 * p_.damping_ratio * w * nominal_rate_);
     nominal_ += h * nominal_rate_.cwiseMax(-p_.rate_limit_per_s).cwiseMin(p_.rate_limit_per_s);

@@ -1,6 +1,7 @@
 #pragma once
 // The servos' monitor, on board: each servo's measured position (its transducer) against where a
-// nominal servo would have taken it on the commands sent. A servo whose rate limit was cut, or
+// nominal servo would have taken it on the commands it received (both reported by the servos'
+// electronics: a command lost on the way is not the servo's fault). A servo whose rate limit was cut, or
 // that is stuck, falls behind its commands; one that follows them never strays from the nominal
 // servo by more than the difference of the two models and the transducer's noise. A servo found
 // not following stays so (latched, as an actuator failure is until the crew resets it): flown
@@ -44,9 +45,7 @@ class ServoMonitor {
  public:
   explicit ServoMonitor(const ServoMonitorParams& params) : p_(params) {}
 
-  /// The command sent: the servos are driven by it from now on.
-  void OnCommand(const Command& command) { command_ = command.Sticks(); }
-  /// Every position sample.
+  /// Every sample: the nominal servos are driven by its command since the sample before.
   void OnServo(const ServoSample& s);
 
   /// The bit of each servo found not tracking (kServoCollective ... kServoPedal).
@@ -56,7 +55,6 @@ class ServoMonitor {
 
  private:
   ServoMonitorParams p_;
-  Eigen::Vector4d command_{Eigen::Vector4d::Zero()};
   Eigen::Vector4d nominal_{Eigen::Vector4d::Zero()};       ///< where the nominal servos are ...
   Eigen::Vector4d nominal_rate_{Eigen::Vector4d::Zero()};  ///< ... and their internal rates
   bool started_{false};

@@ -43,10 +43,13 @@ struct AhrsSample {
   bool valid{false};
 };
 
-/// The servos' position transducers (LVDTs): each piston where it is, normalized as Command.
+/// The servos' electronics: each servo's command as it received it, and its piston's position
+/// (its transducer, an LVDT), normalized as Command. The command is the servo's, not the
+/// controller's: one lost on the way never reached it.
 struct ServoSample {
   TimeUs t_us{0};
-  Eigen::Vector4d position{Eigen::Vector4d::Zero()};  ///< [collective lon_cyclic lat_cyclic pedal], -1..1
+  Eigen::Vector4d command{Eigen::Vector4d::Zero()};   ///< [collective lon_cyclic lat_cyclic pedal], -1..1
+  Eigen::Vector4d position{Eigen::Vector4d::Zero()};  ///< the same order
   bool valid{false};
 };
 
@@ -118,13 +121,17 @@ enum SensorFault : std::uint32_t {
   kServoLatCyclic = 1u << 10,
   kServoPedal = 1u << 11,
   kServoTracking = kServoCollective | kServoLonCyclic | kServoLatCyclic | kServoPedal,
+  /// The accelerometers' specific force, turned to NED and integrated, against the estimate's
+  /// velocity change (the vision sensor's).
+  kAccelBias = 1u << 12,
 };
 /// The names of SensorFault's bits, lowest first ("altimeter_silent", ...).
 inline constexpr const char* kSensorFaultNames[] = {"altimeter_silent", "altimeter_stuck", "heading_frozen",
                                                     "heading_inconsistent", "gyro_bias", "camera_silent",
                                                     "camera_frozen", "camera_brightness", "servo_collective",
-                                                    "servo_lon_cyclic", "servo_lat_cyclic", "servo_pedal"};
-inline constexpr int kSensorFaultCount = 12;
+                                                    "servo_lon_cyclic", "servo_lat_cyclic", "servo_pedal",
+                                                    "accel_bias"};
+inline constexpr int kSensorFaultCount = 13;
 
 /// The vision sensor's output. State order of the covariance: north, east, height, heading,
 /// and their rates (the paper's 8-state observer).

@@ -142,7 +142,7 @@ std::uint32_t SensorFaultEvent::DetectedBy() const {
   if (camera_frozen) return kCameraFrozen;
   if (camera_brightness_step) return kCameraBrightness;
   if (ServoIndex() >= 0) return kServoCollective << ServoIndex();
-  return 0;  // the accelerometers': the extended observer estimates their bias, no monitor flags it
+  return kAccelBias;
 }
 
 std::vector<std::string> Criterion::Validate() const {

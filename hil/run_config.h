@@ -106,7 +106,7 @@ struct SensorFaultEvent {
   std::string Kind() const;
   /// A servo fault's servo, in Command order (0 collective .. 3 pedal); -1 for other kinds.
   int ServoIndex() const;
-  /// The SensorFault bits that find it (core/signals.h); 0 for a fault no monitor looks for.
+  /// The SensorFault bits that find it (core/signals.h).
   std::uint32_t DetectedBy() const;
   bool ActiveAt(double t_s) const { return t_s >= at_s && (!until_s || t_s < *until_s); }
 };

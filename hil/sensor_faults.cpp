@@ -107,7 +107,7 @@ Sensor SensorOfBit(std::uint32_t bit) {
   if (bit & (kAltimeterSilent | kAltimeterStuck)) return Sensor::kAltimeter;
   if (bit & (kHeadingFrozen | kHeadingInconsistent)) return Sensor::kHeading;
   if (bit & (kCameraSilent | kCameraFrozen | kCameraBrightness)) return Sensor::kCamera;
-  if (bit & kServoTracking) return Sensor::kServo;
+  if (bit & kServoTracking) return Sensor::kServo;  // the gyros' and accelerometers' bits: the IMU
   return Sensor::kImu;
 }
 

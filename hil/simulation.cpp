@@ -248,7 +248,7 @@ class ClosedLoop {
     if (Due(k, rates_.imu_hz)) onboard_->OnImu(injector_.Apply(imu_.Sample(truth)));
     if (Due(k, rates_.ahrs_hz)) onboard_->OnAhrs(last_ahrs_ = injector_.Apply(ahrs_.Sample(truth)));
     if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = injector_.Apply(altimeter_.Sample(truth)));
-    if (Due(k, rates_.control_hz)) onboard_->OnServo(servo_sensor_.Sample(truth));
+    if (Due(k, rates_.control_hz)) onboard_->OnServo(servo_sensor_.Sample(truth, command_));
   }
 
   // The field exposed over [t - exposure, t] while the camera moves from its pose at the start

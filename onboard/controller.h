@@ -31,7 +31,6 @@ class Controller {
       const auto axis = static_cast<size_t>(kAxisOfServo[servo]);
       control_state_.inner.integral[axis] = integrals[axis];
     }
-    servo_monitor_.OnCommand(command);
     control_state_.servo_faults = servo_monitor_.Faults();
     return command;
   }

@@ -49,11 +49,12 @@ class AltimeterModel {
   Rng rng_, dropout_rng_;
 };
 
-/// The servos' position transducers: each piston's position with white noise.
+/// The servos' electronics: the command acting on them, and each piston's position (its
+/// transducer) with white noise.
 class ServoPositionModel {
  public:
   ServoPositionModel(const ActuatorParams& params, std::uint64_t seed);
-  ServoSample Sample(const TruthState& truth);
+  ServoSample Sample(const TruthState& truth, const Command& acting);
 
  private:
   double noise_;

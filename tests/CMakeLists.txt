@@ -139,22 +139,25 @@ endforeach()
 
 # The link's tests again, the fuzz among them, built with AddressSanitizer and UBSan (the
 # link's and core's own sources compiled in, instrumented): hostile packets must not crash,
-# overrun or leak, with the checks on (ctest runs both builds).
-file(GLOB link_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/link/*.cpp")
-file(GLOB link_test_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/link/*_test.cpp")
-add_executable(heli_link_tests_sanitized ${link_sources} ${link_test_sources}
-               "${CMAKE_SOURCE_DIR}/core/rng.cpp" "${CMAKE_SOURCE_DIR}/core/config.cpp")
-set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-target_compile_options(heli_link_tests_sanitized PRIVATE ${sanitize} -O1)
-target_link_options(heli_link_tests_sanitized PRIVATE ${sanitize})
-target_link_libraries(heli_link_tests_sanitized PRIVATE Eigen3::Eigen yaml-cpp ZLIB::ZLIB GTest::gtest_main)
-heli_sees(heli_link_tests_sanitized core link)
-gtest_discover_tests(heli_link_tests_sanitized TEST_PREFIX "sanitized." DISCOVERY_TIMEOUT 120
-                     WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}" PROPERTIES LABELS unit)
+# overrun or leak, with the checks on (ctest runs both builds). Not in a sanitized build (the
+# sanitize preset): there the link's own tests are these already.
+string(FIND "${CMAKE_CXX_FLAGS}" "-fsanitize" sanitized)
+if(sanitized EQUAL -1)
+  file(GLOB link_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/link/*.cpp")
+  file(GLOB link_test_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/link/*_test.cpp")
+  add_executable(heli_link_tests_sanitized ${link_sources} ${link_test_sources}
+                 "${CMAKE_SOURCE_DIR}/core/rng.cpp" "${CMAKE_SOURCE_DIR}/core/config.cpp")
+  set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(heli_link_tests_sanitized PRIVATE ${sanitize} -O1)
+  target_link_options(heli_link_tests_sanitized PRIVATE ${sanitize})
+  target_link_libraries(heli_link_tests_sanitized PRIVATE Eigen3::Eigen yaml-cpp ZLIB::ZLIB GTest::gtest_main)
+  heli_sees(heli_link_tests_sanitized core link)
+  gtest_discover_tests(heli_link_tests_sanitized TEST_PREFIX "sanitized." DISCOVERY_TIMEOUT 120
+                       WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}" PROPERTIES LABELS unit)
+endif()
 
 # The install: `cmake --install` into a prefix, the prefix moved, the installed hover run from
 # another working directory (the programs find their data from their own place).
-string(FIND "${CMAKE_CXX_FLAGS}" "-fsanitize" sanitized)
 set(check_paths ON)
 if(sanitized GREATER -1)
   set(check_paths OFF)  # the sanitizers' reports name the sources: strings the programs hold

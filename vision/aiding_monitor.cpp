@@ -11,6 +11,9 @@
 namespace heli::vision {
 namespace {
 
+// The IMU's samples further apart than this (lost on the link) break an integral of them.
+constexpr TimeUs kMaxImuGapUs = 20'000;
+
 // Drops what is older than `from_us` (the front is the oldest).
 template <class T>
 void TrimBefore(std::deque<T>& samples, TimeUs from_us) {
@@ -36,6 +39,8 @@ std::vector<std::string> MonitorParams::Validate() const {
   p.Require(consistent_samples >= 1 && consistent_samples <= 10000, "consistent_samples", "must be in 1..10000");
   p.Require(gyro_window_s >= 0.2 && gyro_window_s <= 30, "gyro_window_s", "must be in 0.2..30 s");
   p.Require(gyro_bias_limit_dps > 0, "gyro_bias_limit_dps", "must be > 0");
+  p.Require(accel_window_s >= 1 && accel_window_s <= 60, "accel_window_s", "must be in 1..60 s");
+  p.Require(accel_bias_limit_mps2 > 0, "accel_bias_limit_mps2", "must be > 0");
   p.Require(camera_window_cycles >= 1 && camera_window_cycles <= 1000, "camera_window_cycles", "must be in 1..1000");
   p.Require(camera_missing_cycles >= 1 && camera_missing_cycles <= camera_window_cycles, "camera_missing_cycles",
             "must be in 1..camera_window_cycles");
@@ -69,19 +74,61 @@ void AidingMonitor::OnAhrs(const AhrsSample& s) {
   if (!s.valid) return;
   heading_repeats_.Add(s.psi);
   tilt_.push_back(s);
-  TrimBefore(tilt_, s.t_us - UsFromSeconds(2 * p_.gyro_window_s));
+  TrimBefore(tilt_, s.t_us - UsFromSeconds(std::max(2 * p_.gyro_window_s, p_.accel_window_s + 1.0)));
 }
 
 void AidingMonitor::OnImu(const ImuSample& s) {
   if (!s.valid) return;
   gyro_.push_back(s);
-  TrimBefore(gyro_, s.t_us - UsFromSeconds(2 * p_.gyro_window_s));
+  TrimBefore(gyro_, s.t_us - UsFromSeconds(std::max(2 * p_.gyro_window_s, p_.accel_window_s + 1.0)));
 }
 
 void AidingMonitor::OnHeadingEstimate(TimeUs t_us, double psi) {
   heading_.push_back({t_us, psi});
   TrimBefore(heading_, t_us - UsFromSeconds(p_.gyro_window_s));
-  if (SteadyYaw()) gyro_biased_ = GyroBiased();
+  if (!SteadyYaw()) return;
+  if (const auto biased = GyroBiased()) gyro_biased_ = *biased;
+}
+
+void AidingMonitor::OnVelocityEstimate(TimeUs t_us, const Eigen::Vector3d& v_ned, double psi, bool tracking) {
+  if (!tracking) {  // the window starts again with the next tracked estimate; the finding holds
+    velocity_.clear();
+    return;
+  }
+  velocity_.push_back({t_us, v_ned, psi});
+  TrimBefore(velocity_, t_us - UsFromSeconds(p_.accel_window_s));
+  if (SecondsFromUs(t_us - velocity_.front().t_us) < 0.9 * p_.accel_window_s) return;
+  if (const auto biased = AccelBiased()) accel_biased_ = *biased;
+}
+
+std::optional<bool> AidingMonitor::AccelBiased() const {
+  // The accelerometers' velocity (specific force turned to NED by the AHRS roll and pitch and
+  // the estimate's heading, gravity added) integrated from the window's start; its difference
+  // from the estimate's velocity at each estimate: a bias makes it a ramp, noise and the
+  // estimate's lag do not. Its slope by least squares.
+  constexpr double kGravity = 9.80665;
+  Eigen::Vector3d v_imu = Eigen::Vector3d::Zero();
+  auto imu = std::find_if(gyro_.begin(), gyro_.end(), [&](const ImuSample& s) { return s.t_us > velocity_.front().t_us; });
+  auto attitude = tilt_.begin();
+  TimeUs last_us = velocity_.front().t_us;
+  double st = 0, stt = 0;
+  Eigen::Vector3d se = Eigen::Vector3d::Zero(), ste = Eigen::Vector3d::Zero();
+  for (const Velocity& v : velocity_) {
+    for (; imu != gyro_.end() && imu->t_us <= v.t_us; ++imu) {
+      if (imu->t_us - last_us > kMaxImuGapUs) return std::nullopt;
+      while (std::next(attitude) != tilt_.end() && attitude->t_us < imu->t_us) ++attitude;
+      const Eigen::Quaterniond q = QuatFromEuler321({v.psi, attitude->theta, attitude->phi});
+      v_imu += (q * imu->f_body + Eigen::Vector3d(0, 0, kGravity)) * SecondsFromUs(imu->t_us - last_us);
+      last_us = imu->t_us;
+    }
+    const double t = SecondsFromUs(v.t_us - velocity_.front().t_us);
+    const Eigen::Vector3d e = v_imu - (v.v_ned - velocity_.front().v_ned);
+    st += t, stt += t * t, se += e, ste += t * e;
+  }
+  const double n = static_cast<double>(velocity_.size()), denominator = n * stt - st * st;
+  if (velocity_.size() < 3 || denominator <= 0 || velocity_.back().t_us - last_us > kMaxImuGapUs) return std::nullopt;
+  const Eigen::Vector3d slope = (n * ste - st * se) / denominator;
+  return (slope.cwiseAbs().array() > p_.accel_bias_limit_mps2).any();
 }
 
 bool AidingMonitor::SteadyYaw() const {
@@ -100,11 +147,11 @@ bool AidingMonitor::AcceptHeading(double nis) {
   return heading_gate_.Judge(nis <= p_.gate_chi2, p_);
 }
 
-bool AidingMonitor::GyroBiased() const {
-  if (heading_.size() < 2 || tilt_.empty() || gyro_.empty()) return false;
+std::optional<bool> AidingMonitor::GyroBiased() const {
+  if (heading_.size() < 2 || tilt_.empty() || gyro_.empty()) return std::nullopt;
   const TimeUs t0 = heading_.front().t_us, t1 = heading_.back().t_us;
   const double span_s = SecondsFromUs(t1 - t0);
-  if (span_s < 0.9 * p_.gyro_window_s) return false;  // not a whole window yet
+  if (span_s < 0.9 * p_.gyro_window_s) return std::nullopt;  // not a whole window yet
   // The gyros' rates turned into Euler angle rates (3-2-1 kinematics) at each sample's attitude
   // and integrated over the window, against the change of the AHRS roll and pitch and of the
   // estimate's heading: only a rate offset, not noise or a manoeuvre, survives.
@@ -113,6 +160,7 @@ bool AidingMonitor::GyroBiased() const {
   TimeUs last_us = t0;
   for (const ImuSample& s : gyro_) {
     if (s.t_us <= t0 || s.t_us > t1) continue;
+    if (s.t_us - last_us > kMaxImuGapUs) return std::nullopt;
     while (std::next(attitude) != tilt_.end() && attitude->t_us < s.t_us) ++attitude;
     const double phi = attitude->phi, theta = attitude->theta;
     const Eigen::Vector3d& w = s.omega_body;
@@ -122,7 +170,7 @@ bool AidingMonitor::GyroBiased() const {
     euler_change += euler_rate * SecondsFromUs(s.t_us - last_us);
     last_us = s.t_us;
   }
-  if (last_us == t0) return false;
+  if (t1 - last_us > kMaxImuGapUs) return std::nullopt;
   const AhrsSample &a0 = AtOrAfter(tilt_, t0), &a1 = AtOrAfter(tilt_, t1);
   const Eigen::Vector3d measured(a1.phi - a0.phi, a1.theta - a0.theta, WrapPi(heading_.back().psi - heading_.front().psi));
   const Eigen::Vector3d rate_difference = (euler_change - measured) / SecondsFromUs(last_us - t0);
@@ -155,6 +203,7 @@ std::uint32_t AidingMonitor::Faults(TimeUs t_us) const {
   if (heading_repeats_.Stuck(p_)) bits |= kHeadingFrozen;
   if (heading_gate_.inconsistent()) bits |= kHeadingInconsistent;
   if (gyro_biased_) bits |= kGyroBias;
+  if (accel_biased_) bits |= kAccelBias;
   if (camera_silent_) bits |= kCameraSilent;
   if (std::count(fields_.begin(), fields_.end(), FieldArrival::kStale) > 0) bits |= kCameraFrozen;
   if (brightness_step_) bits |= kCameraBrightness;

@@ -7,6 +7,7 @@
 // found, reported (NavEstimate::sensor_faults) and left out of the estimate while it lasts.
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct MonitorParams {
   int consistent_samples{25};       ///< and this many inside in a row: usable again
   double gyro_window_s{2.0};        ///< the gyros' rates against the attitude's, over this window
   double gyro_bias_limit_dps{1.0};  ///< a mean difference beyond this on an axis: biased
+  /// The accelerometers against the estimate's velocity over this window, while it tracks: the
+  /// slope of their difference (a least-squares fit) beyond this on an axis: biased.
+  double accel_window_s{5.0};
+  double accel_bias_limit_mps2{0.15};
   /// Over the last `camera_window_cycles` vision cycles: this many without a field make the
   /// camera silent (until the window holds none); one field no newer than the one before, frozen.
   int camera_window_cycles{25};
@@ -39,6 +44,7 @@ struct MonitorParams {
     v("altimeter_timeout_s", altimeter_timeout_s); v("stuck_samples", stuck_samples); v("gate_chi2", gate_chi2);
     v("inconsistent_samples", inconsistent_samples); v("consistent_samples", consistent_samples);
     v("gyro_window_s", gyro_window_s); v("gyro_bias_limit_dps", gyro_bias_limit_dps);
+    v("accel_window_s", accel_window_s); v("accel_bias_limit_mps2", accel_bias_limit_mps2);
     v("camera_window_cycles", camera_window_cycles); v("camera_missing_cycles", camera_missing_cycles);
     v("brightness_ratio_limit", brightness_ratio_limit); v("brightness_cycles", brightness_cycles);
   }
@@ -87,6 +93,9 @@ class AidingMonitor {
   /// The estimate's heading at a vision cycle (the gyros' yaw is judged against it, not the
   /// AHRS's, which may be the faulty one).
   void OnHeadingEstimate(TimeUs t_us, double psi);
+  /// The estimate's velocity (NED) and heading at a vision cycle whose features updated it
+  /// (`tracking`; a coasted velocity is the accelerometers' own or a held one).
+  void OnVelocityEstimate(TimeUs t_us, const Eigen::Vector3d& v_ned, double psi, bool tracking);
 
   /// Whether the latest radio height may be used (not stuck). Its innovation is not gated: the
   /// seed observer's height lags a climb by more than its own sigma (0.6 m at 2 m/s in the
@@ -106,12 +115,16 @@ class AidingMonitor {
   std::uint32_t Faults(TimeUs t_us) const;
 
  private:
-  /// The gyros' mean rates against the body rates from the attitude's change over the window.
-  bool GyroBiased() const;
+  /// The gyros' mean rates against the body rates from the attitude's change over the window;
+  /// none where it cannot tell (not a whole window yet, or the IMU's samples have a gap in it:
+  /// samples lost on the link).
+  std::optional<bool> GyroBiased() const;
   /// Whether the estimate's heading turned at one rate through the window (its two halves'
   /// rates within the bias limit): judged in a yaw acceleration, the estimate's lag behind the
   /// turn, which changes through it, would read as a gyro bias.
   bool SteadyYaw() const;
+  /// The slope of the estimate's velocity less the accelerometers' integral, over the window.
+  std::optional<bool> AccelBiased() const;
 
   MonitorParams p_;
   TimeUs last_valid_altimeter_us_{-1}, first_altimeter_us_{-1};
@@ -121,7 +134,14 @@ class AidingMonitor {
     TimeUs t_us;
     double psi;
   };
-  std::deque<ImuSample> gyro_;     ///< over the window
+  struct Velocity {
+    TimeUs t_us;
+    Eigen::Vector3d v_ned;
+    double psi;
+  };
+  std::deque<Velocity> velocity_;  ///< the estimate's while tracking, over the accelerometers' window
+  bool accel_biased_{false};       ///< the last judgement (held while the estimate does not track)
+  std::deque<ImuSample> gyro_;     ///< over the windows
   std::deque<AhrsSample> tilt_;    ///< roll and pitch over the window
   std::deque<Heading> heading_;    ///< the estimate's heading over the window
   bool gyro_biased_{false};        ///< the last judgement (held while the yaw is not steady)

@@ -83,6 +83,8 @@ monitor:                     # the aiding sensors' plausibility: never told of a
   gyro_window_s: 2.0         # the gyros' mean rates against the attitude's and the estimate's heading's change
   gyro_bias_limit_dps: 1.0   # a difference beyond this on any axis: the gyros are biased (judged while the
                              # estimate's heading turns at one rate through the window: its two halves within this)
+  accel_window_s: 5.0        # the accelerometers (turned to NED, integrated) against the estimate's velocity while it
+  accel_bias_limit_mps2: 0.15  # tracks, over 5 s: their difference's slope beyond this on any axis: biased
   camera_window_cycles: 25   # over the last 25 vision cycles (1 s): ...
   camera_missing_cycles: 5   # ... this many without a field: the camera is silent (until none is); one no newer than the last: frozen
   brightness_ratio_limit: 1.3  # the features' mean brightness against their templates' beyond x1.3 either way ...

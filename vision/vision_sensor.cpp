@@ -427,6 +427,11 @@ void VisionSensor::AddFeatures(FieldPixels& field, const cv::Mat& image, const F
   }
 }
 
+Eigen::Vector3d VisionSensor::VelocityNed() const {
+  const StateVector& x = observer_->x();
+  return {x[kNorthRate], x[kEastRate], -x[kHeightRate]};
+}
+
 NavEstimate VisionSensor::MakeEstimate(TimeUs t_us, int used) const {
   NavEstimate nav;
   nav.t_us = t_us;
@@ -464,6 +469,7 @@ NavEstimate VisionSensor::Coast(TimeUs t_us) {
   PredictTo(t_us, TiltAngles{ahrs_.phi, ahrs_.theta});
   ApplyAidingMeasurements();
   monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
+  monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], false);
   NavEstimate nav = MakeEstimate(t_us, 0);
   nav.sensor_faults = monitor_.Faults(t_us);
   return nav;
@@ -509,6 +515,7 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   if (!coasting_with_map) recall_wait_since_us_.reset();
   AddFeatures(field, image, k, tilt, t_us, coasting_with_map);
   monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
+  monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0);
   NavEstimate nav = MakeEstimate(t_us, used);
   nav.sensor_faults = monitor_.Faults(t_us);
   if (target_) nav.target = target_->Process(field, k, observer_->x(), tilt, t_us);

@@ -16,4 +16,8 @@ criteria:
   - {metric: touchdown_speed_mps, min: 1.3, max: 1.7}   # true sink rate at the first skid contact
   - {metric: touchdown_hold_error_m, max: 1.0}
   - {metric: hold_horizontal_error_max_m, max: 1.0}
+  # In the fast last metres the features are lost higher up than in a slow landing, and the
+  # estimate coasts from there (0.41 m here, against
+  # 0.07 m in the 0.25 m/s landing of takeoff_landing).
+  - {metric: horizontal_estimate_error_max_not_lost_m, max: 0.5}
   - {metric: diverged, max: 0}

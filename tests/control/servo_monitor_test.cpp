@@ -41,13 +41,13 @@ void Fly(ServoMonitor& m, std::array<SecondOrderServo, 4>& servos, double t0_s, 
     c.t_us = UsFromSeconds(t_s);
     double* sticks[4] = {&c.collective, &c.lon_cyclic, &c.lat_cyclic, &c.pedal};
     *sticks[servo] = command(t_s);
-    m.OnCommand(c);
     for (int j = 0; j < 20; ++j) {
       for (int i = 0; i < 4; ++i) servos[static_cast<size_t>(i)].Step(*sticks[i]);
     }
     ServoSample s;
     s.t_us = UsFromSeconds(t_s) + kSampleUs;
     s.valid = true;
+    s.command = c.Sticks();  // as the servos received it
     for (int i = 0; i < 4; ++i) s.position[i] = servos[static_cast<size_t>(i)].piston + noise * rng.Gaussian();
     m.OnServo(s);
   }

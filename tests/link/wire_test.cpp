@@ -47,7 +47,8 @@ SensorFrame SomeFrame() {
   alt.t_us = 40'000, alt.range = 20.1, alt.valid = false;
   f.altimeter = {alt};
   ServoSample servo;
-  servo.t_us = 40'000, servo.position = {0.6, -0.48, -0.18, -0.1}, servo.valid = true;
+  servo.t_us = 40'000, servo.command = {0.61, -0.5, -0.2, -0.1}, servo.position = {0.6, -0.48, -0.18, -0.1};
+  servo.valid = true;
   f.servo = {servo};
   return f;
 }
@@ -98,6 +99,7 @@ TEST(WireTest, ASensorFrameComesBackBitForBit) {
   EXPECT_FALSE(g.altimeter[0].valid);
   EXPECT_EQ(g.altimeter[0].range, 20.1);
   ASSERT_EQ(g.servo.size(), 1u);
+  EXPECT_EQ(g.servo[0].command, f.servo[0].command);
   EXPECT_EQ(g.servo[0].position, f.servo[0].position);
   EXPECT_TRUE(g.servo[0].valid);
 }

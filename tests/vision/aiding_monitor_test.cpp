@@ -24,6 +24,7 @@ AhrsSample Ahrs(TimeUs t_us, double phi, double theta, double psi) { return {t_u
 struct SteadyTurn {
   double phi{Rad(3.0)}, theta{Rad(2.0)}, psi_rate{Rad(10.0)};
   Eigen::Vector3d gyro_bias{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d accel_bias{Eigen::Vector3d::Zero()};
   double noise{0};  ///< 1: the default sensors' noise (gyro 4.4e-5 rad/s/sqrt(Hz), AHRS 0.05/0.2 deg)
 
   Eigen::Vector3d BodyRates() const {
@@ -38,6 +39,10 @@ struct SteadyTurn {
       imu.t_us = t;
       imu.valid = true;
       imu.omega_body = BodyRates() + gyro_bias + noise * 4.4e-5 * std::sqrt(200.0) * Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
+      // Turning on the spot: the specific force is gravity's reaction, in body axes.
+      const Eigen::Quaterniond q = QuatFromEuler321({psi, theta, phi});
+      imu.f_body = q.conjugate() * Eigen::Vector3d(0, 0, -9.80665) + accel_bias +
+                   noise * 1e-3 * Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
       m.OnImu(imu);
       if (t % kAhrsPeriodUs == 0) {
         m.OnAhrs(Ahrs(t, phi + noise * Rad(0.05) * rng.Gaussian(), theta + noise * Rad(0.05) * rng.Gaussian(),
@@ -46,7 +51,12 @@ struct SteadyTurn {
       // Its range follows the helicopter's small heave (never the same twice), with its noise.
       const double heave_m = 0.01 * std::sin(SecondsFromUs(t));
       if (t % kAltimeterPeriodUs == 0) m.OnAltimeter(Altimeter(t, 20.0 + heave_m + noise * 0.03 * rng.Gaussian()));
-      if (t % kCycleUs == 0) m.OnHeadingEstimate(t, WrapPi(psi + noise * Rad(0.05) * rng.Gaussian()));
+      if (t % kCycleUs == 0) {
+        m.OnHeadingEstimate(t, WrapPi(psi + noise * Rad(0.05) * rng.Gaussian()));
+        // The seed observer's velocity noise in hover (0.1 m/s).
+        const Eigen::Vector3d v = noise * Eigen::Vector3d(0.1 * rng.Gaussian(), 0.1 * rng.Gaussian(), 0.03 * rng.Gaussian());
+        m.OnVelocityEstimate(t, v, psi, true);
+      }
     }
   }
 };
@@ -144,6 +154,31 @@ TEST(AidingMonitorTest, AGyroBiasStepBeyondTheLimitIsFoundWithinTheWindowAndOneB
   turn.gyro_bias = Eigen::Vector3d(0, 0, Rad(0.5));
   turn.Fly(below, 0, 10'000'000, rng);
   EXPECT_EQ(below.Faults(10'000'000) & kGyroBias, 0u);
+}
+
+TEST(AidingMonitorTest, AnAccelerometerBiasStepBeyondTheLimitIsFoundWithinItsWindowAndOneBelowIsNot) {
+  // GIVEN the turn flown 6 s clean, then 0.3 m/s^2 on the x accelerometer, with noise
+  const MonitorParams p;  // 5 s window, 0.15 m/s^2
+  Rng rng(4);
+  SteadyTurn turn;
+  turn.noise = 1;
+  AidingMonitor m(p);
+  turn.Fly(m, 0, 6'000'000, rng);
+  ASSERT_EQ(m.Faults(6'000'000), 0u);
+  turn.accel_bias = Eigen::Vector3d(0.3, 0, 0);
+  TimeUs found_us = -1;
+  for (TimeUs t = 6'000'000; t < 12'000'000 && found_us < 0; t += kCycleUs) {
+    turn.Fly(m, t, t + kCycleUs, rng);
+    if (m.Faults(t + kCycleUs) & kAccelBias) found_us = t + kCycleUs;
+  }
+  // THEN it is found within the window (the least-squares slope of a ramp begun inside it)
+  ASSERT_GT(found_us, 0) << "never found";
+  EXPECT_LT(SecondsFromUs(found_us) - 6.0, 5.0);
+  // AND 0.1 m/s^2 down is not, over 20 s
+  AidingMonitor below(p);
+  turn.accel_bias = Eigen::Vector3d(0, 0, 0.1);
+  turn.Fly(below, 0, 20'000'000, rng);
+  EXPECT_EQ(below.Faults(20'000'000) & kAccelBias, 0u);
 }
 
 TEST(AidingMonitorTest, FiveCyclesWithoutAFieldInTheLast25MakeTheCameraSilentUntilTheWindowHoldsNone) {
