@@ -28,27 +28,36 @@ void ServoMonitor::OnServo(const ServoSample& s) {
   if (!s.valid) return;
   if (!started_) {  // the nominal servos start where the real ones are
     nominal_ = s.position;
+    command_ = s.command;
     started_ = true;
     last_us_ = s.t_us;
     return;
   }
   if (s.t_us <= last_us_) return;  // a repeated or older sample says nothing new
-  // The nominal servos from the last sample to this one on the command it reports (held since
-  // the controller's cycle before; semi-implicit Euler in steps of at most 1 ms: w dt <= 0.04
-  // at 40 rad/s).
-  const int steps = static_cast<int>((s.t_us - last_us_ + kStepUs - 1) / kStepUs);
-  const double h = SecondsFromUs(s.t_us - last_us_) / steps, w = p_.natural_frequency_rad_s;
-  const Eigen::Vector4d target = s.command.cwiseMax(-1.0).cwiseMin(1.0);
-  for (int k = 0; k < steps; ++k) {
-    nominal_rate_ += h * (w * w * (target - nominal_) - 2.0 * p_.damping_ratio * w * nominal_rate_);
-    nominal_ += h * nominal_rate_.cwiseMax(-p_.rate_limit_per_s).cwiseMin(p_.rate_limit_per_s);
-  }
+  // The nominal servos from the last sample to this one: on the command before until the
+  // sample's took over, then on the sample's (a command arrives at any tick in real time).
+  const TimeUs switch_us = std::clamp(s.command_since_us, last_us_, s.t_us);
+  Advance(switch_us - last_us_, command_);
+  Advance(s.t_us - switch_us, s.command);
+  command_ = s.command;
   last_us_ = s.t_us;
   for (int i = 0; i < 4; ++i) {
     const auto n = static_cast<size_t>(i);
     const bool beyond = std::abs(s.position[i] - nominal_[i]) > p_.residual_limit;
     run_[n] = beyond ? run_[n] + 1 : 0;
     if (run_[n] >= p_.samples) failed_[n] = true;
+  }
+}
+
+void ServoMonitor::Advance(TimeUs span_us, const Eigen::Vector4d& command) {
+  // Semi-implicit Euler in steps of at most 1 ms (w dt <= 0.04 at 40 rad/s).
+  if (span_us <= 0) return;
+  const int steps = static_cast<int>((span_us + kStepUs - 1) / kStepUs);
+  const double h = SecondsFromUs(span_us) / steps, w = p_.natural_frequency_rad_s;
+  const Eigen::Vector4d target = command.cwiseMax(-1.0).cwiseMin(1.0);
+  for (int k = 0; k < steps; ++k) {
+    nominal_rate_ += h * (w * w * (target - nominal_) - 2.0 * p_.damping_ratio * w * nominal_rate_);
+    nominal_ += h * nominal_rate_.cwiseMax(-p_.rate_limit_per_s).cwiseMin(p_.rate_limit_per_s);
   }
 }
 

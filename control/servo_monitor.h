@@ -45,7 +45,8 @@ class ServoMonitor {
  public:
   explicit ServoMonitor(const ServoMonitorParams& params) : p_(params) {}
 
-  /// Every sample: the nominal servos are driven by its command since the sample before.
+  /// Every sample: the nominal servos are driven by the command before until its command took
+  /// over, then by its command.
   void OnServo(const ServoSample& s);
 
   /// The bit of each servo found not tracking (kServoCollective ... kServoPedal).
@@ -55,6 +56,10 @@ class ServoMonitor {
 
  private:
   ServoMonitorParams p_;
+  /// The nominal servos through span_us on `command`.
+  void Advance(TimeUs span_us, const Eigen::Vector4d& command);
+
+  Eigen::Vector4d command_{Eigen::Vector4d::Zero()};       ///< the last sample's
   Eigen::Vector4d nominal_{Eigen::Vector4d::Zero()};       ///< where the nominal servos are ...
   Eigen::Vector4d nominal_rate_{Eigen::Vector4d::Zero()};  ///< ... and their internal rates
   bool started_{false};

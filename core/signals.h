@@ -49,6 +49,7 @@ struct AhrsSample {
 struct ServoSample {
   TimeUs t_us{0};
   Eigen::Vector4d command{Eigen::Vector4d::Zero()};   ///< [collective lon_cyclic lat_cyclic pedal], -1..1
+  TimeUs command_since_us{0};                         ///< since when it has acted (the one before, until then)
   Eigen::Vector4d position{Eigen::Vector4d::Zero()};  ///< the same order
   bool valid{false};
 };

@@ -187,7 +187,10 @@ class ClosedLoop {
       StageTimer timer(times_.dynamics, Jitter(RealtimePacer::kDynamics));
       plant_.Step(command_);
     }
-    if (next) command_ = *next;  // computed (or arrived) at tick k, acts from tick k + 1
+    if (next) {  // computed (or arrived) at tick k, acts from tick k + 1
+      if (next->Sticks() != command_.Sticks()) command_since_us_ = t_us + tick_us_;
+      command_ = *next;
+    }
   }
 
   /// The vision cycles still on their way: recorded as they would have been in line.
@@ -248,7 +251,7 @@ class ClosedLoop {
     if (Due(k, rates_.imu_hz)) onboard_->OnImu(injector_.Apply(imu_.Sample(truth)));
     if (Due(k, rates_.ahrs_hz)) onboard_->OnAhrs(last_ahrs_ = injector_.Apply(ahrs_.Sample(truth)));
     if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = injector_.Apply(altimeter_.Sample(truth)));
-    if (Due(k, rates_.control_hz)) onboard_->OnServo(servo_sensor_.Sample(truth, command_));
+    if (Due(k, rates_.control_hz)) onboard_->OnServo(servo_sensor_.Sample(truth, command_, command_since_us_));
   }
 
   // The field exposed over [t - exposure, t] while the camera moves from its pose at the start
@@ -398,7 +401,8 @@ class ClosedLoop {
   TruthHistory history_;
   std::vector<Event> events_;
   size_t next_event_{0};
-  Command command_;  ///< acting on the current tick
+  Command command_;  ///< acting on the current tick ...
+  TimeUs command_since_us_{0};  ///< ... since this tick
   FieldJob field_;  ///< the latest field (drawn when a vision cycle takes it)
   std::optional<FieldJob> last_delivered_;  ///< the camera's last field delivered
   AltimeterSample last_altimeter_;

@@ -121,7 +121,7 @@ class In {
 
 // Sizes of the fixed records, for the count checks.
 constexpr std::size_t kImuBytes = 8 + 6 * 8 + 1, kAhrsBytes = 8 + 3 * 8 + 1, kAltimeterBytes = 8 + 8 + 1,
-                      kServoBytes = 8 + 8 * 8 + 1;
+                      kServoBytes = 8 + 8 + 8 * 8 + 1;
 constexpr std::size_t kFeatureBytes = 4 + 1 + 8 * 8;
 
 void PutReference(Out& o, const WireReference& r) {
@@ -201,7 +201,9 @@ void PutPayload(Out& o, const SensorFrame& m) {
   o.Put(static_cast<std::uint8_t>(m.altimeter.size()));
   for (const AltimeterSample& s : m.altimeter) o.Put(s.t_us), o.Put(s.range), o.Bool(s.valid);
   o.Put(static_cast<std::uint8_t>(m.servo.size()));
-  for (const ServoSample& s : m.servo) o.Put(s.t_us), o.Vec<4>(s.command), o.Vec<4>(s.position), o.Bool(s.valid);
+  for (const ServoSample& s : m.servo) {
+    o.Put(s.t_us), o.Vec<4>(s.command), o.Put(s.command_since_us), o.Vec<4>(s.position), o.Bool(s.valid);
+  }
 }
 void PutPayload(Out& o, const FieldMsg& m) {
   o.Put(m.field_seq), o.Put(m.cycle_us), o.Put(m.image.exposure_start_us), o.Put(m.image.exposure_end_us);
@@ -296,7 +298,8 @@ SensorFrame GetSensorFrame(In& in) {
   const std::size_t n_servo = in.Count(in.Get<std::uint8_t>(), kMaxSamplesPerFrame, kServoBytes);
   for (std::size_t i = 0; i < n_servo; ++i) {
     ServoSample s;
-    s.t_us = in.Get<TimeUs>(), s.command = in.Vec<4>(), s.position = in.Vec<4>(), s.valid = in.Bool();
+    s.t_us = in.Get<TimeUs>(), s.command = in.Vec<4>(), s.command_since_us = in.Get<TimeUs>();
+    s.position = in.Vec<4>(), s.valid = in.Bool();
     m.servo.push_back(s);
   }
   return m;

@@ -101,11 +101,12 @@ AltimeterModel::AltimeterModel(const AltimeterParams& params, std::uint64_t seed
 ServoPositionModel::ServoPositionModel(const ActuatorParams& params, std::uint64_t seed)
     : noise_(params.position_noise), rng_(Rng::ForStream(seed, "sim.servo_position")) {}
 
-ServoSample ServoPositionModel::Sample(const TruthState& truth, const Command& acting) {
+ServoSample ServoPositionModel::Sample(const TruthState& truth, const Command& acting, TimeUs since_us) {
   ServoSample s;
   s.t_us = truth.t_us;
   s.valid = true;
   s.command = acting.Sticks().cwiseMax(-1.0).cwiseMin(1.0);
+  s.command_since_us = since_us;
   for (int i = 0; i < 4; ++i) s.position[i] = truth.servo[i] + noise_ * rng_.Gaussian();
   return s;
 }

@@ -54,7 +54,8 @@ class AltimeterModel {
 class ServoPositionModel {
  public:
   ServoPositionModel(const ActuatorParams& params, std::uint64_t seed);
-  ServoSample Sample(const TruthState& truth, const Command& acting);
+  /// `acting` has acted since `since_us`.
+  ServoSample Sample(const TruthState& truth, const Command& acting, TimeUs since_us);
 
  private:
   double noise_;

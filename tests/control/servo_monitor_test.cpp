@@ -47,7 +47,8 @@ void Fly(ServoMonitor& m, std::array<SecondOrderServo, 4>& servos, double t0_s, 
     ServoSample s;
     s.t_us = UsFromSeconds(t_s) + kSampleUs;
     s.valid = true;
-    s.command = c.Sticks();  // as the servos received it
+    s.command = c.Sticks();  // as the servos received it, at the interval's start
+    s.command_since_us = UsFromSeconds(t_s);
     for (int i = 0; i < 4; ++i) s.position[i] = servos[static_cast<size_t>(i)].piston + noise * rng.Gaussian();
     m.OnServo(s);
   }

@@ -48,7 +48,7 @@ SensorFrame SomeFrame() {
   f.altimeter = {alt};
   ServoSample servo;
   servo.t_us = 40'000, servo.command = {0.61, -0.5, -0.2, -0.1}, servo.position = {0.6, -0.48, -0.18, -0.1};
-  servo.valid = true;
+  servo.command_since_us = 21'000, servo.valid = true;
   f.servo = {servo};
   return f;
 }
@@ -100,6 +100,7 @@ TEST(WireTest, ASensorFrameComesBackBitForBit) {
   EXPECT_EQ(g.altimeter[0].range, 20.1);
   ASSERT_EQ(g.servo.size(), 1u);
   EXPECT_EQ(g.servo[0].command, f.servo[0].command);
+  EXPECT_EQ(g.servo[0].command_since_us, 21'000);
   EXPECT_EQ(g.servo[0].position, f.servo[0].position);
   EXPECT_TRUE(g.servo[0].valid);
 }
