@@ -54,7 +54,8 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       c.model_p_ne.y() - start_east_m_, c.inner.model[control::kHeave], Deg(c.inner.model[control::kYaw]),
       Deg(c.inner.model[control::kRoll]), Deg(c.inner.model[control::kPitch]),
       r.truth_at_image.p_ned.x() - start_north_m_, r.truth_at_image.p_ned.y() - start_east_m_,
-      -r.truth_at_image.p_ned.z(), Deg(psi_at_image), static_cast<unsigned>(r.nav.sensor_faults));
+      -r.truth_at_image.p_ned.z(), Deg(psi_at_image),
+      static_cast<unsigned>(r.nav.sensor_faults | c.servo_faults));  // the vision sensor's and the servo monitor's
   out_.write(line, n);
 }
 
