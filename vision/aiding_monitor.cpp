@@ -7,6 +7,7 @@
 #include "core/check.h"
 #include "core/config.h"
 #include "core/rotation.h"
+#include "vision/observer.h"
 
 namespace heli::vision {
 namespace {
@@ -106,7 +107,6 @@ std::optional<bool> AidingMonitor::AccelBiased() const {
   // the estimate's heading, gravity added) integrated from the window's start; its difference
   // from the estimate's velocity at each estimate: a bias makes it a ramp, noise and the
   // estimate's lag do not. Its slope by least squares.
-  constexpr double kGravity = 9.80665;
   Eigen::Vector3d v_imu = Eigen::Vector3d::Zero();
   auto imu = std::find_if(gyro_.begin(), gyro_.end(), [&](const ImuSample& s) { return s.t_us > velocity_.front().t_us; });
   auto attitude = tilt_.begin();
@@ -118,7 +118,7 @@ std::optional<bool> AidingMonitor::AccelBiased() const {
       if (imu->t_us - last_us > kMaxImuGapUs) return std::nullopt;
       while (std::next(attitude) != tilt_.end() && attitude->t_us < imu->t_us) ++attitude;
       const Eigen::Quaterniond q = QuatFromEuler321({v.psi, attitude->theta, attitude->phi});
-      v_imu += (q * imu->f_body + Eigen::Vector3d(0, 0, kGravity)) * SecondsFromUs(imu->t_us - last_us);
+      v_imu += (q * imu->f_body + Eigen::Vector3d(0, 0, kStandardGravity)) * SecondsFromUs(imu->t_us - last_us);
       last_us = imu->t_us;
     }
     const double t = SecondsFromUs(v.t_us - velocity_.front().t_us);
@@ -164,9 +164,9 @@ std::optional<bool> AidingMonitor::GyroBiased() const {
     while (std::next(attitude) != tilt_.end() && attitude->t_us < s.t_us) ++attitude;
     const double phi = attitude->phi, theta = attitude->theta;
     const Eigen::Vector3d& w = s.omega_body;
-    const double turn = w.y() * std::sin(phi) + w.z() * std::cos(phi);
-    const Eigen::Vector3d euler_rate(w.x() + turn * std::tan(theta), w.y() * std::cos(phi) - w.z() * std::sin(phi),
-                                     turn / std::cos(theta));
+    const double psi_rate = HeadingRateOfBodyRates(w, {phi, theta});
+    const Eigen::Vector3d euler_rate(w.x() + psi_rate * std::sin(theta), w.y() * std::cos(phi) - w.z() * std::sin(phi),
+                                     psi_rate);
     euler_change += euler_rate * SecondsFromUs(s.t_us - last_us);
     last_us = s.t_us;
   }

@@ -468,9 +468,13 @@ NavEstimate VisionSensor::Coast(TimeUs t_us) {
   t_us = std::max(t_us, observer_->time());
   PredictTo(t_us, TiltAngles{ahrs_.phi, ahrs_.theta});
   ApplyAidingMeasurements();
+  return MonitoredEstimate(t_us, 0);
+}
+
+NavEstimate VisionSensor::MonitoredEstimate(TimeUs t_us, int used) {
   monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
-  monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], false);
-  NavEstimate nav = MakeEstimate(t_us, 0);
+  monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0);
+  NavEstimate nav = MakeEstimate(t_us, used);
   nav.sensor_faults = monitor_.Faults(t_us);
   return nav;
 }
@@ -514,10 +518,7 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   const bool coasting_with_map = CoastingWithAMap(used);
   if (!coasting_with_map) recall_wait_since_us_.reset();
   AddFeatures(field, image, k, tilt, t_us, coasting_with_map);
-  monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
-  monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0);
-  NavEstimate nav = MakeEstimate(t_us, used);
-  nav.sensor_faults = monitor_.Faults(t_us);
+  NavEstimate nav = MonitoredEstimate(t_us, used);
   if (target_) nav.target = target_->Process(field, k, observer_->x(), tilt, t_us);
   return nav;
 }

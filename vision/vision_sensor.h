@@ -192,6 +192,8 @@ class VisionSensor {
   /// Drops the youngest tracks beyond target_features (recall can bring back more).
   void RetireBeyondTarget();
   NavEstimate MakeEstimate(TimeUs t_us, int used) const;
+  /// The cycle's estimate judged by the monitor (its heading and velocity), with its findings.
+  NavEstimate MonitoredEstimate(TimeUs t_us, int used);
   /// The estimate's velocity, north east down [m/s].
   Eigen::Vector3d VelocityNed() const;
 
