@@ -12,9 +12,6 @@
 namespace heli::vision {
 namespace {
 
-// The IMU's samples further apart than this (lost on the link) break an integral of them.
-constexpr TimeUs kMaxImuGapUs = 20'000;
-
 // Drops what is older than `from_us` (the front is the oldest).
 template <class T>
 void TrimBefore(std::deque<T>& samples, TimeUs from_us) {
@@ -42,6 +39,11 @@ std::vector<std::string> MonitorParams::Validate() const {
   p.Require(gyro_bias_limit_dps > 0, "gyro_bias_limit_dps", "must be > 0");
   p.Require(accel_window_s >= 1 && accel_window_s <= 60, "accel_window_s", "must be in 1..60 s");
   p.Require(accel_bias_limit_mps2 > 0, "accel_bias_limit_mps2", "must be > 0");
+  p.Require(imu_gap_ms > 0 && imu_gap_ms <= 1000, "imu_gap_ms", "must be in (0, 1000] ms");
+  p.Require(brightness_min_matches >= 1 && brightness_min_matches <= 100, "brightness_min_matches",
+            "must be in 1..100");
+  p.Require(brightness_darkest_template_dn >= 0 && brightness_darkest_template_dn < 255,
+            "brightness_darkest_template_dn", "must be in [0, 255)");
   p.Require(camera_window_cycles >= 1 && camera_window_cycles <= 1000, "camera_window_cycles", "must be in 1..1000");
   p.Require(camera_missing_cycles >= 1 && camera_missing_cycles <= camera_window_cycles, "camera_missing_cycles",
             "must be in 1..camera_window_cycles");
@@ -115,7 +117,7 @@ std::optional<bool> AidingMonitor::AccelBiased() const {
   Eigen::Vector3d se = Eigen::Vector3d::Zero(), ste = Eigen::Vector3d::Zero();
   for (const Velocity& v : velocity_) {
     for (; imu != gyro_.end() && imu->t_us <= v.t_us; ++imu) {
-      if (imu->t_us - last_us > kMaxImuGapUs) return std::nullopt;
+      if (imu->t_us - last_us > MaxImuGapUs()) return std::nullopt;
       while (std::next(attitude) != tilt_.end() && attitude->t_us < imu->t_us) ++attitude;
       const Eigen::Quaterniond q = QuatFromEuler321({v.psi, attitude->theta, attitude->phi});
       v_imu += (q * imu->f_body + Eigen::Vector3d(0, 0, kStandardGravity)) * SecondsFromUs(imu->t_us - last_us);
@@ -126,7 +128,7 @@ std::optional<bool> AidingMonitor::AccelBiased() const {
     st += t, stt += t * t, se += e, ste += t * e;
   }
   const double n = static_cast<double>(velocity_.size()), denominator = n * stt - st * st;
-  if (velocity_.size() < 3 || denominator <= 0 || velocity_.back().t_us - last_us > kMaxImuGapUs) return std::nullopt;
+  if (velocity_.size() < 3 || denominator <= 0 || velocity_.back().t_us - last_us > MaxImuGapUs()) return std::nullopt;
   const Eigen::Vector3d slope = (n * ste - st * se) / denominator;
   return (slope.cwiseAbs().array() > p_.accel_bias_limit_mps2).any();
 }
@@ -160,7 +162,7 @@ std::optional<bool> AidingMonitor::GyroBiased() const {
   TimeUs last_us = t0;
   for (const ImuSample& s : gyro_) {
     if (s.t_us <= t0 || s.t_us > t1) continue;
-    if (s.t_us - last_us > kMaxImuGapUs) return std::nullopt;
+    if (s.t_us - last_us > MaxImuGapUs()) return std::nullopt;
     while (std::next(attitude) != tilt_.end() && attitude->t_us < s.t_us) ++attitude;
     const double phi = attitude->phi, theta = attitude->theta;
     const Eigen::Vector3d& w = s.omega_body;
@@ -170,7 +172,7 @@ std::optional<bool> AidingMonitor::GyroBiased() const {
     euler_change += euler_rate * SecondsFromUs(s.t_us - last_us);
     last_us = s.t_us;
   }
-  if (t1 - last_us > kMaxImuGapUs) return std::nullopt;
+  if (t1 - last_us > MaxImuGapUs()) return std::nullopt;
   const AhrsSample &a0 = AtOrAfter(tilt_, t0), &a1 = AtOrAfter(tilt_, t1);
   const Eigen::Vector3d measured(a1.phi - a0.phi, a1.theta - a0.theta, WrapPi(heading_.back().psi - heading_.front().psi));
   const Eigen::Vector3d rate_difference = (euler_change - measured) / SecondsFromUs(last_us - t0);

@@ -29,6 +29,9 @@ struct MonitorParams {
   /// slope of their difference (a least-squares fit) beyond this on an axis: biased.
   double accel_window_s{5.0};
   double accel_bias_limit_mps2{0.15};
+  /// IMU samples further apart than this (lost on the link) break the gyros' and the
+  /// accelerometers' integrals: that window is not judged.
+  double imu_gap_ms{20.0};
   /// Over the last `camera_window_cycles` vision cycles: this many without a field make the
   /// camera silent (until the window holds none); one field no newer than the one before, frozen.
   int camera_window_cycles{25};
@@ -38,6 +41,8 @@ struct MonitorParams {
   /// are captured anew); within it as many in a row: steady again.
   double brightness_ratio_limit{1.3};
   int brightness_cycles{2};
+  int brightness_min_matches{3};          ///< fewer matches in a cycle: no ratio (one feature's say)
+  double brightness_darkest_template_dn{10};  ///< a darker template's ratio is not counted
 
   template <class V>
   void Visit(V& v) {
@@ -45,8 +50,11 @@ struct MonitorParams {
     v("inconsistent_samples", inconsistent_samples); v("consistent_samples", consistent_samples);
     v("gyro_window_s", gyro_window_s); v("gyro_bias_limit_dps", gyro_bias_limit_dps);
     v("accel_window_s", accel_window_s); v("accel_bias_limit_mps2", accel_bias_limit_mps2);
+    v("imu_gap_ms", imu_gap_ms);
     v("camera_window_cycles", camera_window_cycles); v("camera_missing_cycles", camera_missing_cycles);
     v("brightness_ratio_limit", brightness_ratio_limit); v("brightness_cycles", brightness_cycles);
+    v("brightness_min_matches", brightness_min_matches);
+    v("brightness_darkest_template_dn", brightness_darkest_template_dn);
   }
   std::vector<std::string> Validate() const;
 };
@@ -125,6 +133,7 @@ class AidingMonitor {
   bool SteadyYaw() const;
   /// The slope of the estimate's velocity less the accelerometers' integral, over the window.
   std::optional<bool> AccelBiased() const;
+  TimeUs MaxImuGapUs() const { return UsFromSeconds(p_.imu_gap_ms * 1e-3); }
 
   MonitorParams p_;
   TimeUs last_valid_altimeter_us_{-1}, first_altimeter_us_{-1};

@@ -85,7 +85,10 @@ monitor:                     # the aiding sensors' plausibility: never told of a
                              # estimate's heading turns at one rate through the window: its two halves within this)
   accel_window_s: 5.0        # the accelerometers (turned to NED, integrated) against the estimate's velocity while it
   accel_bias_limit_mps2: 0.15  # tracks, over 5 s: their difference's slope beyond this on any axis: biased
+  imu_gap_ms: 20.0           # IMU samples further apart (lost on the link): that window of the gyros or accelerometers not judged
   camera_window_cycles: 25   # over the last 25 vision cycles (1 s): ...
   camera_missing_cycles: 5   # ... this many without a field: the camera is silent (until none is); one no newer than the last: frozen
   brightness_ratio_limit: 1.3  # the features' mean brightness against their templates' beyond x1.3 either way ...
   brightness_cycles: 2       # ... this many cycles in a row: a brightness step (templates captured anew)
+  brightness_min_matches: 3  # a cycle with fewer matches gives no ratio
+  brightness_darkest_template_dn: 10  # a darker template's ratio is not counted

@@ -31,17 +31,16 @@ bool Inside(const cv::Rect& box, const cv::Size& image) {
 
 PixelRect AsPixelRect(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
 
-constexpr size_t kMinBrightnessMatches = 3;  // a median of fewer is one feature's say
-constexpr double kDarkestTemplateDn = 10;    // too dark a template for its brightness to tell
-
 // A match's mean brightness over its template's: the window's pixels under the template at the
-// peak (its top-left `offset_px` rounded) against the template's own; 1 where it cannot tell.
-double BrightnessRatio(const cv::Mat1b& templ, const cv::Mat& window, const Eigen::Vector2d& offset_px) {
+// peak (its top-left `offset_px` rounded) against the template's own; 1 where it cannot tell
+// (the template darker than `darkest_dn`).
+double BrightnessRatio(const cv::Mat1b& templ, const cv::Mat& window, const Eigen::Vector2d& offset_px,
+                       double darkest_dn) {
   const cv::Rect under(static_cast<int>(std::lround(offset_px.x())), static_cast<int>(std::lround(offset_px.y())),
                        templ.cols, templ.rows);
   const cv::Rect inside = under & cv::Rect(0, 0, window.cols, window.rows);
   const double templ_mean = cv::mean(templ)[0];
-  if (inside.area() == 0 || templ_mean < kDarkestTemplateDn) return 1.0;
+  if (inside.area() == 0 || templ_mean < darkest_dn) return 1.0;
   return cv::mean(window(inside))[0] / templ_mean;
 }
 
@@ -240,11 +239,12 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
     const bool ambiguous = m.second_peak >= params_.tracking.max_second_peak_ratio * m.peak;
     if (m.valid && m.peak >= params_.tracking.min_peak && !ambiguous) {
       matches.push_back({search.track, {search.predicted, uv}});
-      track.brightness = BrightnessRatio(templ_pixels, image(search.window), m.offset_px);
+      track.brightness = BrightnessRatio(templ_pixels, image(search.window), m.offset_px,
+                                         params_.monitor.brightness_darkest_template_dn);
       ratios.push_back(track.brightness);
     }
   }
-  if (ratios.size() >= kMinBrightnessMatches) {
+  if (static_cast<int>(ratios.size()) >= params_.monitor.brightness_min_matches) {
     std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
     monitor_.OnBrightnessRatio(ratios[ratios.size() / 2]);
   }
