@@ -5,10 +5,12 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "campaign/results.h"
 #include "campaign/statistics.h"
+#include "hil/integrity_report.h"
 #include "hil/metrics.h"
 #include "hil/plot.h"
 #include "hil/report.h"
@@ -109,6 +111,39 @@ std::vector<hil::Criterion> DistinctCriteria(const std::vector<const std::vector
   return distinct;
 }
 
+// Every run's estimates on one Stanford diagram (integrity.png), and the shares of misleading
+// and hazardously misleading estimates with their 95 % intervals; empty when no run folder
+// has them (a run that failed to start).
+std::string IntegritySection(const fs::path& out, const std::vector<PlannedRun>& plan) {
+  std::vector<hil::IntegrityPoint> points;
+  double alert_limit_m = 0;
+  for (const PlannedRun& r : plan) {
+    try {
+      hil::RunIntegrity run = hil::ReadRunIntegrity(out / RunFolderName(r.index));
+      points.insert(points.end(), run.points.begin(), run.points.end());
+      alert_limit_m = std::max(alert_limit_m, run.alert_limit_m);
+    } catch (const std::runtime_error&) {
+      continue;  // no telemetry: the run did not fly
+    }
+  }
+  if (points.empty()) return "";
+  hil::WritePng({hil::StanfordDiagram(points, alert_limit_m, "Stanford diagram: every run's estimates")},
+                (out / "integrity.png").string(), 1, 720, 540);
+  const hil::StanfordCounts c = hil::CountRegions(points, alert_limit_m);
+  const long n = static_cast<long>(points.size());
+  const long misleading = c.misleading + c.hazardous;
+  const Interval mi = ClopperPearson(misleading, n), hmi = ClopperPearson(c.hazardous, n);
+  char line[600];
+  std::snprintf(line, sizeof line,
+                "<h2>Integrity</h2>\n<p>%ld estimates from capture on; available (usable or degraded) %.4f. "
+                "Misleading (error beyond the HPL while available) %ld: %.2e, 95 %% interval [%.2e, %.2e]; "
+                "hazardously misleading (beyond the %.2f m alert limit while available) %ld: %.2e, [%.2e, %.2e] "
+                "(Clopper-Pearson).</p>\n<img src=\"integrity.png\" alt=\"Stanford diagram\">\n",
+                n, static_cast<double>(n - c.unavailable) / n, misleading, static_cast<double>(misleading) / n,
+                mi.low, mi.high, alert_limit_m, c.hazardous, static_cast<double>(c.hazardous) / n, hmi.low, hmi.high);
+  return line;
+}
+
 }  // namespace
 
 std::optional<double> RelativeMargin(const hil::Criterion& c, double value) {
@@ -156,6 +191,8 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
   }
   if (!sensitivity.empty()) hil::WritePng(sensitivity, (out / "sensitivity.png").string(), 3, 420, 280);
 
+  const std::string integrity = IntegritySection(out, plan);
+
   // index.html: the verdicts, the figures, the worst runs.
   long passed_all = 0, judged = static_cast<long>(plan.size());
   for (const auto& m : metrics) passed_all += m && (*m)["pass"].get<bool>() ? 1 : 0;
@@ -177,6 +214,7 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
     html << "<h2>What drives the failures</h2>\n<p>Each run's worst margin to a criterion (a share of its bound; "
             "below 0 it failed) against each drawn value.</p>\n<img src=\"sensitivity.png\" alt=\"sensitivity\">\n";
   }
+  html << integrity;
   std::vector<size_t> order;
   for (size_t i = 0; i < plan.size(); ++i) {
     if (std::isfinite(worst[i])) order.push_back(i);

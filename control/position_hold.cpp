@@ -70,11 +70,14 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
 }
 
 // The estimate's horizontal velocity is good enough to hold position on (covariance order:
-// north, east, height, heading, then their rates).
+// north, east, height, heading, then their rates), and its integrity monitor does not call it
+// unusable (a fault found, or its protection level beyond the alert limit): then attitude and
+// height hold, as in a total occlusion.
 bool UsableForPositionHold(const PositionHoldParams& k, const NavEstimate& nav) {
   constexpr int kNorthRate = 4, kEastRate = 5;
   const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
-  return nav.status != NavStatus::kLost && variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
+  return nav.status != NavStatus::kLost && nav.integrity != Integrity::kUnusable &&
+         variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
 }
 
 // Takeoff and landing: on the ground the collective sits at flat pitch; asked to fly, it is

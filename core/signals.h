@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/time.h"
@@ -134,6 +135,28 @@ inline constexpr const char* kSensorFaultNames[] = {"altimeter_silent", "altimet
                                                     "accel_bias"};
 inline constexpr int kSensorFaultCount = 13;
 
+/// Whether the estimate's horizontal position may be flown on (the vision sensor's integrity
+/// monitor, vision/integrity.h): usable; degraded (usable, less assured: coasting, a feature
+/// left out, no inertial check); unusable (a fault found, the protection level beyond the
+/// alert limit, or lost).
+enum class Integrity : std::uint8_t { kUsable = 0, kDegraded = 1, kUnusable = 2 };
+
+/// Why the estimate is degraded or unusable (bits of NavEstimate::integrity_reasons).
+enum IntegrityReason : std::uint32_t {
+  kIntegrityFeatureExcluded = 1u << 0,  ///< a feature's separation beyond its test: left out (a wrong match)
+  kIntegrityRegionExcluded = 1u << 1,   ///< an image half's features, moving together, left out
+  kIntegritySceneMoves = 1u << 2,       ///< the position against the inertial solution: the ground moves (water)
+  kIntegrityAboveAlertLimit = 1u << 3,  ///< the protection level beyond the alert limit
+  kIntegrityCoasting = 1u << 4,         ///< no feature updated this estimate
+  kIntegrityLost = 1u << 5,             ///< no position (lost, or not yet started)
+  kIntegrityNoInertialCheck = 1u << 6,  ///< no inertial solution to check against (IMU gap, biased, none yet)
+};
+/// The names of IntegrityReason's bits, lowest first.
+inline constexpr const char* kIntegrityReasonNames[] = {"feature_excluded", "region_excluded", "scene_moves",
+                                                        "above_alert_limit", "coasting", "lost",
+                                                        "no_inertial_check"};
+inline constexpr int kIntegrityReasonCount = 7;
+
 /// The vision sensor's output. State order of the covariance: north, east, height, heading,
 /// and their rates (the paper's 8-state observer).
 struct NavEstimate {
@@ -153,6 +176,11 @@ struct NavEstimate {
   /// even while the position is lost (false before the aiding sensors first report).
   bool aided{false};
   std::uint32_t sensor_faults{0};  ///< SensorFault bits: what it has found faulty and left out
+  /// Horizontal protection level [m]: the true horizontal error exceeds it, undetected, with at
+  /// most the integrity risk per estimate (vision/vision.yaml, `integrity`). Infinite: no position.
+  double hpl_m{std::numeric_limits<double>::infinity()};
+  Integrity integrity{Integrity::kUnusable};
+  std::uint32_t integrity_reasons{kIntegrityLost};  ///< IntegrityReason bits
   TargetEstimate target;  ///< moving-target mode only (status kNone otherwise)
 };
 

@@ -48,6 +48,7 @@ const std::vector<std::string>& KnownMetrics() {
     std::vector<std::string> all = names;
     for (const auto& [name, value] : LinkMetricsOf({}, {}, 0)) all.push_back(name);
     for (const std::string& name : RealtimePacer::MetricNames()) all.push_back(name);
+    for (const std::string& name : IntegrityTally::MetricNames()) all.push_back(name);
     return all;
   }();
   return all;
@@ -66,7 +67,7 @@ MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
       control_cycle_s_(1.0 / config.rates.control_hz),
       occluders_(config.scene_params.image_occluders), field_width_px_(config.camera.geometry.frame_width_px),
       field_height_px_(config.camera.geometry.frame_height_px / 2), ads33_(config.metrics.ads33_hover),
-      faults_(config.faults) {
+      faults_(config.faults), integrity_(config.vision.integrity.alert_limit_m) {
   if (!config.vision.target.enabled) return;
   for (const scenes::FlatObjectParams& o : config.scene_params.objects) {
     if (o.name == "target") target_ = o;
@@ -109,6 +110,7 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   const double horizontal_error_m = (nav.p_ne - truth.p_ned.head<2>()).norm();
   est_horizontal_.Add(horizontal_error_m);
+  integrity_.OnEstimate(nav, horizontal_error_m);
   if (nav.status != NavStatus::kLost) est_horizontal_not_lost_.Add(horizontal_error_m);
   horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
   if (target_ && nav.target.status == TargetStatus::kTracking) {
@@ -303,6 +305,7 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["simulated_s"] = SecondsFromUs(end_us);
   m["diverged"] = diverged ? 1.0 : 0.0;
   faults_.AddTo(m, end_s);
+  integrity_.AddTo(m, end_s);
   return m;
 }
 

@@ -11,6 +11,7 @@
 #include "core/truth.h"
 #include "control/position_hold.h"
 #include "hil/run_config.h"
+#include "hil/integrity_tally.h"
 #include "hil/sensor_faults.h"
 #include "scenes/objects.h"
 #include "scenes/occluder.h"
@@ -117,6 +118,7 @@ class MetricsAccumulator {
   double held_since_s_{0};
   bool was_flying_{false};
   FaultDetectionTally faults_;  ///< the scheduled sensor faults found on board
+  IntegrityTally integrity_;    ///< the estimates' protection levels against the truth
 };
 
 /// A criterion's verdict.

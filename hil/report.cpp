@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hil/integrity_report.h"
 #include "hil/metrics.h"
 #include "hil/plot.h"
 #include "hil/run_config.h"
@@ -40,19 +41,39 @@ std::vector<double> Unwrapped(std::vector<double> deg) {
   return deg;
 }
 
-// The rows that carry a new estimate from the first one that used features on: the telemetry
-// repeats an estimate until the next arrives, and before capture it is the seed, not a
-// measurement.
-std::vector<size_t> EstimateRows(const Telemetry& t) {
-  const std::vector<double>& image_t = t["est_image_t_s"];
-  const std::vector<double>& used = t["features_used"];
-  std::vector<size_t> rows;
-  bool captured = false;
-  for (size_t i = 0; i < image_t.size(); ++i) {
-    captured = captured || used[i] > 0;
-    if (captured && (rows.empty() || image_t[i] != image_t[rows.back()])) rows.push_back(i);
+std::vector<size_t> EstimateRows(const Telemetry& t) { return EstimateRowsOf(t["est_image_t_s"], t["features_used"]); }
+
+// The Stanford diagram, and the HPL beside the true error in time (an unusable estimate's HPL
+// is not drawn: it offered none).
+std::vector<Chart> IntegrityCharts(const fs::path& run_dir) {
+  const RunIntegrity run = ReadRunIntegrity(run_dir);
+  const Telemetry t(run_dir / "telemetry.csv");
+  const std::vector<size_t> rows = EstimateRows(t);
+  Series error{"true horizontal error", {}, {}}, hpl{"HPL (usable or degraded)", {}, {}, true};
+  for (size_t k = 0; k < rows.size() && k < run.points.size(); ++k) {
+    const double t_s = t["est_image_t_s"][rows[k]];
+    error.x.push_back(t_s), error.y.push_back(run.points[k].error_m);
+    if (run.points[k].available) hpl.x.push_back(t_s), hpl.y.push_back(run.points[k].hpl_m);
   }
-  return rows;
+  const double al = run.alert_limit_m;
+  const double end_s = rows.empty() ? 0.0 : t["est_image_t_s"][rows.back()];
+  Chart in_time{"Protection level and error", "t [s]", "m",
+                {std::move(error), std::move(hpl), {"alert limit", {0, end_s}, {al, al}, false}}};
+  return {StanfordDiagram(run.points, al, "Stanford diagram"), std::move(in_time)};
+}
+
+// The integrity metrics in a sentence.
+std::string IntegrityLine(const nlohmann::json& m) {
+  if (!m.contains("integrity_availability")) return "";
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "<p>Available (usable or degraded) %.2f %% of %ld estimates; misleading %ld, hazardously misleading "
+                "%ld; longest time to alert %.2f s; median HPL %.3f m.</p>\n",
+                100.0 * m.value("integrity_availability", 0.0), static_cast<long>(m.value("integrity_estimates", 0.0)),
+                static_cast<long>(m.value("integrity_misleading", 0.0)),
+                static_cast<long>(m.value("integrity_hazardous", 0.0)), m.value("integrity_time_to_alert_max_s", 0.0),
+                m.value("integrity_hpl_median_m", 0.0));
+  return b;
 }
 
 std::vector<double> Pick(const std::vector<double>& column, const std::vector<size_t>& rows) {
@@ -254,6 +275,8 @@ std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
   html += "<h2>Time histories (the paper's Figure 5)</h2>\n<img src=\"figure5.png\" alt=\"figure 5\">\n";
   html += "<h2>Estimate errors against the truth at each image's time, and features</h2>\n"
           "<img src=\"estimate_errors.png\" alt=\"estimate errors\">\n";
+  html += "<h2>Integrity: the protection level against the true error (Stanford diagram), and in time</h2>\n" +
+          IntegrityLine(m) + "<img src=\"integrity.png\" alt=\"integrity\">\n";
   if (fs::exists(run_dir / "camera.mp4")) {
     html += "<h2>Camera (the fields vision took: search windows, templates, predictions, shades)</h2>\n"
             "<video controls src=\"camera.mp4\" width=\"756\"></video>\n";
@@ -277,6 +300,7 @@ void WriteReport(const fs::path& run_dir) {
   const nlohmann::json metrics = ReadMetricsJson(run_dir);
   WritePng(Figure5(telemetry), (run_dir / "figure5.png").string(), 2, 640, 300);
   WritePng(EstimateErrors(telemetry), (run_dir / "estimate_errors.png").string(), 2, 640, 300);
+  WritePng(IntegrityCharts(run_dir), (run_dir / "integrity.png").string(), 2, 640, 480);
   WriteTextFile(run_dir / "index.html", IndexHtml(run_dir, metrics));
 }
 

@@ -329,6 +329,7 @@ class ClosedLoop {
     while (!control_records_.empty() && control_records_.front().t_us < r.cycle_us) ApplyControlRecord();
     metrics_.OnEstimate(r.nav, history_.At(r.nav.t_us));
     LogFindings(r.nav.t_us, r.nav.sensor_faults, reported_faults_);
+    LogIntegrity(r.nav);
     feature_log_.Write(r.nav.t_us, r.reports);
     if (video_) video_->Write(r.field, r.nav, r.reports);
   }
@@ -343,6 +344,20 @@ class ClosedLoop {
                            std::string(found ? "fault_detected=" : "fault_cleared=") + kSensorFaultNames[b]);
     }
     reported = bits;
+  }
+
+  // The estimate's integrity status as it changes, with its reasons then (events.csv).
+  void LogIntegrity(const NavEstimate& nav) {
+    if (reported_integrity_ && *reported_integrity_ == nav.integrity) return;
+    static constexpr const char* kStatus[] = {"usable", "degraded", "unusable"};
+    std::string what = std::string("integrity=") + kStatus[static_cast<int>(nav.integrity)];
+    std::string reasons;
+    for (int b = 0; b < kIntegrityReasonCount; ++b) {
+      if (nav.integrity_reasons & (1u << b)) reasons += (reasons.empty() ? "" : " ") + std::string(kIntegrityReasonNames[b]);
+    }
+    if (!reasons.empty()) what += " (" + reasons + ")";
+    event_log_.WriteNote(nav.t_us, SecondsFromUs(nav.t_us), what);
+    reported_integrity_ = nav.integrity;
   }
 
   // One controller cycle. Real time, its command comes later: the record has the one acting.
@@ -388,6 +403,7 @@ class ClosedLoop {
   SensorFaultInjector injector_;      ///< the scenario's sensor faults
   std::uint32_t reported_faults_{0};  ///< the vision sensor's findings as last logged
   std::uint32_t reported_servo_faults_{0};  ///< the servo monitor's
+  std::optional<Integrity> reported_integrity_;  ///< the estimate's integrity status as last logged
   // The view simulation, the vision sensor and the controller, here or behind the link.
   std::unique_ptr<OnboardPort> onboard_;
   // The organizer's records.

@@ -20,7 +20,8 @@ constexpr const char* kHeader =
     "rotor_speed_true_rad_s,rotor_power_true_kw,"
     "target_status,x_from_target_est_m,y_from_target_est_m,vx_target_est_mps,vy_target_est_mps,"
     "control_mode,flight_phase,x_model_m,y_model_m,h_model_m,psi_model_deg,phi_model_deg,theta_model_deg,"
-    "x_true_at_image_m,y_true_at_image_m,h_true_at_image_m,psi_true_at_image_deg,sensor_faults\n";
+    "x_true_at_image_m,y_true_at_image_m,h_true_at_image_m,psi_true_at_image_deg,sensor_faults,"
+    "hpl_m,integrity\n";
 
 }  // namespace
 
@@ -40,7 +41,7 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       line, sizeof line,
       "%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.6f,%.6f,%.3f,%d,%d,%d,"
       "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,"
-      "%.6f,%.6f,%.6f,%.5f,%u\n",
+      "%.6f,%.6f,%.6f,%.5f,%u,%.4f,%d\n",
       SecondsFromUs(r.t_us), r.truth.p_ned.x() - start_north_m_, r.truth.p_ned.y() - start_east_m_,
       -r.truth.p_ned.z(), Deg(e.psi), Deg(e.theta), Deg(e.phi), r.truth.v_ned.x(), r.truth.v_ned.y(),
       -r.truth.v_ned.z(), r.nav.p_ne.x() - start_north_m_, r.nav.p_ne.y() - start_east_m_, r.nav.height,
@@ -55,7 +56,8 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       Deg(c.inner.model[control::kRoll]), Deg(c.inner.model[control::kPitch]),
       r.truth_at_image.p_ned.x() - start_north_m_, r.truth_at_image.p_ned.y() - start_east_m_,
       -r.truth_at_image.p_ned.z(), Deg(psi_at_image),
-      static_cast<unsigned>(r.nav.sensor_faults | c.servo_faults));  // the vision sensor's and the servo monitor's
+      static_cast<unsigned>(r.nav.sensor_faults | c.servo_faults),  // the vision sensor's and the servo monitor's
+      r.nav.hpl_m, static_cast<int>(r.nav.integrity));
   out_.write(line, n);
 }
 
@@ -154,6 +156,16 @@ std::map<std::string, std::vector<double>> ReadCsvColumns(const std::string& pat
     }
   }
   return columns;
+}
+
+std::vector<size_t> EstimateRowsOf(const std::vector<double>& image_t, const std::vector<double>& used) {
+  std::vector<size_t> rows;
+  bool captured = false;
+  for (size_t i = 0; i < image_t.size() && i < used.size(); ++i) {
+    captured = captured || used[i] > 0;
+    if (captured && (rows.empty() || image_t[i] != image_t[rows.back()])) rows.push_back(i);
+  }
+  return rows;
 }
 
 }  // namespace heli::hil

@@ -86,4 +86,9 @@ void WriteTextFile(const std::filesystem::path& path, const std::string& text);
 /// Throws std::runtime_error when the file cannot be read or has no header.
 std::map<std::string, std::vector<double>> ReadCsvColumns(const std::string& path);
 
+/// The telemetry's rows that carry a new estimate, from the first that used features on: the
+/// telemetry repeats an estimate until the next arrives, and before capture it is the seed, not
+/// a measurement.
+std::vector<size_t> EstimateRowsOf(const std::vector<double>& est_image_t_s, const std::vector<double>& features_used);
+
 }  // namespace heli::hil

@@ -146,6 +146,9 @@ void PutNav(Out& o, const NavEstimate& n) {
   o.Put(static_cast<std::uint8_t>(n.status));
   o.Bool(n.aided);
   o.Put<std::uint32_t>(n.sensor_faults);
+  o.Put(n.hpl_m);  // infinite when there is no position
+  o.Put(static_cast<std::uint8_t>(n.integrity));
+  o.Put<std::uint32_t>(n.integrity_reasons);
   const TargetEstimate& t = n.target;
   o.Put(static_cast<std::uint8_t>(t.status));
   o.Vec<2>(t.p_ne_from_target), o.Vec<2>(t.v_ne_from_target), o.Vec<2>(t.v_target_ne);
@@ -165,6 +168,13 @@ NavEstimate GetNav(In& in) {
   n.aided = in.Bool();
   n.sensor_faults = in.Get<std::uint32_t>();
   in.Require(n.sensor_faults < (1u << kSensorFaultCount));
+  n.hpl_m = in.Get<double>();
+  in.Require(n.hpl_m >= 0);  // not NaN; infinite when there is no position
+  const auto integrity = in.Get<std::uint8_t>();
+  in.Require(integrity <= static_cast<std::uint8_t>(Integrity::kUnusable));
+  n.integrity = static_cast<Integrity>(integrity);
+  n.integrity_reasons = in.Get<std::uint32_t>();
+  in.Require(n.integrity_reasons < (1u << kIntegrityReasonCount));
   const auto target = in.Get<std::uint8_t>();
   in.Require(target <= static_cast<std::uint8_t>(TargetStatus::kCoasting));
   n.target.status = static_cast<TargetStatus>(target);

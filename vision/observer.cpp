@@ -271,20 +271,41 @@ double Observer::FeatureNis(const FeatureMeasurement& m) const {
   return nu.dot(FeatureInnovationCovariance(m.predicted).ldlt().solve(nu));
 }
 
-void Observer::UpdateFeatures(const std::vector<FeatureMeasurement>& measurements) {
+Observer::FeatureRows Observer::StackFeatures(const std::vector<FeatureMeasurement>& measurements) const {
   const int n = static_cast<int>(measurements.size());
-  if (n == 0) return;
-  Eigen::MatrixXd h(2 * n, 8), h_tilt(2 * n, 2);
-  Eigen::VectorXd nu(2 * n);
+  FeatureRows rows{Eigen::MatrixXd(2 * n, 8), Eigen::VectorXd(2 * n), Eigen::MatrixXd()};
+  Eigen::MatrixXd h_tilt(2 * n, 2);
   for (int i = 0; i < n; ++i) {
-    h.block<2, 8>(2 * i, 0) = measurements[i].predicted.h;
+    rows.h.block<2, 8>(2 * i, 0) = measurements[i].predicted.h;
     h_tilt.block<2, 2>(2 * i, 0) = measurements[i].predicted.h_tilt;
-    nu.segment<2>(2 * i) = measurements[i].uv_px - measurements[i].predicted.uv_px;
+    rows.nu.segment<2>(2 * i) = measurements[i].uv_px - measurements[i].predicted.uv_px;
   }
   const double tilt_var = std::pow(Rad(params_.tilt_noise_deg), 2);
-  const Eigen::MatrixXd r = Eigen::MatrixXd::Identity(2 * n, 2 * n) * std::pow(params_.pixel_noise_px, 2) +
-                            tilt_var * h_tilt * h_tilt.transpose();
-  Update(h, nu, r);
+  rows.r = Eigen::MatrixXd::Identity(2 * n, 2 * n) * std::pow(params_.pixel_noise_px, 2) +
+           tilt_var * h_tilt * h_tilt.transpose();
+  return rows;
+}
+
+void Observer::UpdateFeatures(const std::vector<FeatureMeasurement>& measurements) {
+  if (measurements.empty()) return;
+  const FeatureRows rows = StackFeatures(measurements);
+  Update(rows.h, rows.nu, rows.r);
+}
+
+HorizontalSolution Observer::SolveFeatures(const std::vector<FeatureMeasurement>& measurements) const {
+  const StateMatrix p = p_.topLeftCorner<8, 8>();
+  HorizontalSolution solution{Eigen::Vector2d::Zero(), p.topLeftCorner<2, 2>()};
+  if (measurements.empty()) return solution;
+  // The horizontal rows of the gain and of the covariance after. The features' Jacobian is zero
+  // over the extended mode's bias states, so the 8-state block is all they need: exactly the
+  // update UpdateFeatures makes, there in Joseph form.
+  const FeatureRows rows = StackFeatures(measurements);
+  const Eigen::MatrixXd ph = p.topRows<2>() * rows.h.transpose();
+  const Eigen::MatrixXd s = rows.h * p * rows.h.transpose() + rows.r;
+  const Eigen::LDLT<Eigen::MatrixXd> s_ldlt(s);
+  solution.dp_ne = ph * s_ldlt.solve(rows.nu);
+  solution.p_ne -= ph * s_ldlt.solve(ph.transpose());
+  return solution;
 }
 
 }  // namespace heli::vision

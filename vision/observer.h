@@ -123,6 +123,12 @@ FilterMatrix PropagateImuJacobian(const FilterVector& x, const Eigen::Vector3d& 
 /// The heading rate the body rates give at a tilt: (q sin phi + r cos phi) / cos theta.
 double HeadingRateOfBodyRates(const Eigen::Vector3d& omega_body, const TiltAngles& tilt);
 
+/// A horizontal position solution: its change from the prediction and its covariance [m, m^2].
+struct HorizontalSolution {
+  Eigen::Vector2d dp_ne{Eigen::Vector2d::Zero()};
+  Eigen::Matrix2d p_ne{Eigen::Matrix2d::Zero()};
+};
+
 /// Extended Kalman filter over the 8 states (and, extended, the accelerometer bias).
 class Observer {
  public:
@@ -150,6 +156,10 @@ class Observer {
   /// Applies the features of one image together. The AHRS tilt error is common to all of
   /// them, so their innovations are correlated: one batch update with the full covariance.
   void UpdateFeatures(const std::vector<FeatureMeasurement>& measurements);
+  /// What UpdateFeatures would make of these measurements, without making it: the horizontal
+  /// position's change and its covariance after (the integrity monitor's sub-solutions, each
+  /// from the same prediction). None: the prediction itself.
+  HorizontalSolution SolveFeatures(const std::vector<FeatureMeasurement>& measurements) const;
 
   StateVector x() const { return x_.head<8>(); }
   StateMatrix p() const { return p_.topLeftCorner<8, 8>(); }
@@ -163,6 +173,13 @@ class Observer {
   /// h: rows over the 8 states (padded with zeros for the bias), or over all of them.
   void Update(const Eigen::Ref<const Eigen::MatrixXd>& h, const Eigen::Ref<const Eigen::VectorXd>& innovation,
               const Eigen::Ref<const Eigen::MatrixXd>& r);
+  /// The features' stacked Jacobian (over the 8 states), innovations and their covariance.
+  struct FeatureRows {
+    Eigen::MatrixXd h;
+    Eigen::VectorXd nu;
+    Eigen::MatrixXd r;
+  };
+  FeatureRows StackFeatures(const std::vector<FeatureMeasurement>& measurements) const;
 
   ObserverParams params_;
   ObserverMode mode_;

@@ -92,3 +92,16 @@ monitor:                     # the aiding sensors' plausibility: never told of a
   brightness_cycles: 2       # ... this many cycles in a row: a brightness step (templates captured anew)
   brightness_min_matches: 3  # a cycle with fewer matches gives no ratio
   brightness_darkest_template_dn: 10  # a darker template's ratio is not counted
+integrity:                   # the estimate's horizontal protection level and status (vision/integrity.h: solution separation)
+  alert_limit_m: 0.91        # horizontal alert limit: ADS-33E's desired hover box; an HPL beyond it makes the estimate unusable
+  integrity_risk: 1.0e-7     # per estimate: the error beyond the HPL, undetected; shared by the fault-free case and 3 kinds of fault
+  false_alarm_probability: 1.0e-5  # of each separation test per estimate
+  feature_fault_probability: 1.0e-4  # prior per estimate: one feature wrongly matched, past the gate and the correlation tests
+  region_fault_probability: 1.0e-4   # ... an image half's features moving together (a vehicle, a shadow)
+  scene_fault_probability: 1.0e-3    # ... the whole scene moving (water)
+  region_min_features: 2     # an image half with fewer features is left to the single-feature tests
+  inertial_window_s: 1.0     # the accelerometers' solution starts from the newest tracked estimate this old ...
+  inertial_reference_max_s: 3.0  # ... and none older (after a long outage the check starts again)
+  engage_velocity_sigma_mps: 0.05  # the hover the hold is engaged in (a scenario's trimmed hover, at rest): its velocity known this well
+  accel_bias_sigma_mps2: 0.03     # the accelerometers' horizontal error, constant over a window: bias and AHRS tilt bias x g (1-sigma)
+  accel_noise: 0.01          # ... and white [m/s^2/sqrt(Hz)]

@@ -78,12 +78,14 @@ std::vector<std::string> VisionParams::Validate() const {
   p.Nest("tracking", tracking.Validate());
   p.Nest("target", target.Validate());
   p.Nest("monitor", monitor.Validate());
+  p.Nest("integrity", integrity.Validate());
   return p.Take();
 }
 
 VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& camera,
                            const Eigen::Vector2d& start_ne)
     : params_(params), camera_(camera), start_ne_(start_ne), monitor_(params.monitor),
+      integrity_(params.integrity, params.monitor.imu_gap_ms),
       edge_threshold_(params.extraction.edge_threshold) {
   if (params.target.enabled) target_.emplace(params.target, camera);
 }
@@ -92,6 +94,7 @@ VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& cam
 void VisionSensor::OnAhrs(const AhrsSample& sample) {
   newest_sample_us_ = std::max(newest_sample_us_, sample.t_us);
   monitor_.OnAhrs(sample);
+  integrity_.OnAhrs(sample);
   if (!sample.valid) return;
   ahrs_ = sample;
   ahrs_fresh_ = true;
@@ -100,6 +103,7 @@ void VisionSensor::OnAhrs(const AhrsSample& sample) {
 void VisionSensor::OnImu(const ImuSample& sample) {
   newest_sample_us_ = std::max(newest_sample_us_, sample.t_us);
   monitor_.OnImu(sample);
+  integrity_.OnImu(sample);
   if (!sample.valid || params_.observer.Mode() != ObserverMode::kExtended) return;
   imu_.push_back(sample);
   // Before the observer starts only the latest matters (its force is held from it).
@@ -251,9 +255,12 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
   return matches;
 }
 
-std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matches) {
-  // Gate each match against the prediction, then update with the accepted ones together.
+std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matches,
+                                                  const Eigen::Vector2d& image_centre_px) {
+  // Gate each match against the prediction, check the accepted ones' integrity together, then
+  // update with those it keeps.
   std::vector<FeatureMeasurement> accepted;
+  std::vector<size_t> accepted_tracks;
   std::vector<bool> used(tracks_.size(), false);
   for (const Match& match : matches) {
     Track& track = tracks_[match.track];
@@ -266,8 +273,21 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
     report.status = track.dormant ? FeatureStatus::kRecalled : FeatureStatus::kTracked;
     used[match.track] = true;
     accepted.push_back(m);
+    accepted_tracks.push_back(match.track);
   }
-  observer_->UpdateFeatures(accepted);
+  snapshot_ = CheckSnapshot(*observer_, accepted, image_centre_px, params_.integrity);
+  for (const size_t i : snapshot_.excluded) {
+    // Found faulty: a miss, as one outside the gate (it does not count towards its quality).
+    Track& track = tracks_[accepted_tracks[i]];
+    used[accepted_tracks[i]] = false;
+    track.gated_out = true;
+    ReportOf(track.id).status = FeatureStatus::kMissed;
+  }
+  std::vector<FeatureMeasurement> kept;
+  for (size_t i = 0; i < accepted.size(); ++i) {
+    if (used[accepted_tracks[i]]) kept.push_back(accepted[i]);
+  }
+  observer_->UpdateFeatures(kept);
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& track = tracks_[i];
     track.misses = used[i] ? 0 : track.misses + 1;
@@ -476,6 +496,12 @@ NavEstimate VisionSensor::MonitoredEstimate(TimeUs t_us, int used) {
   monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0);
   NavEstimate nav = MakeEstimate(t_us, used);
   nav.sensor_faults = monitor_.Faults(t_us);
+  const IntegrityFinding integrity = integrity_.Judge(t_us, observer_->x(), observer_->p(), nav.status,
+                                                      used > 0 ? snapshot_ : SnapshotCheck{},
+                                                      (nav.sensor_faults & kAccelBias) == 0);
+  nav.hpl_m = integrity.hpl_m;
+  nav.integrity = integrity.status;
+  nav.integrity_reasons = integrity.reasons;
   return nav;
 }
 
@@ -509,7 +535,8 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   }
   field.Ask(windows);
   const std::vector<Match> matches = MatchTracks(image, searches);
-  const std::vector<bool> used_tracks = UpdateWithMatches(matches);
+  const Eigen::Vector2d image_centre_px(0.5 * (image.cols - 1), 0.5 * (image.rows - 1));
+  const std::vector<bool> used_tracks = UpdateWithMatches(matches, image_centre_px);
   const int used = static_cast<int>(std::count(used_tracks.begin(), used_tracks.end(), true));
   if (used > 0) last_used_us_ = t_us;
   RefreshPatches(field, image, k, tilt, used_tracks);

@@ -12,6 +12,7 @@
 #include "vision/aiding_monitor.h"
 #include "vision/extraction.h"
 #include "vision/feature_patch.h"
+#include "vision/integrity.h"
 #include "vision/ncc.h"
 #include "vision/observer.h"
 #include "vision/target_tracker.h"
@@ -80,11 +81,12 @@ struct VisionParams {
   TrackingParams tracking;
   TargetParams target;
   MonitorParams monitor;
+  IntegrityParams integrity;
 
   template <class V>
   void Visit(V& v) {
     v("ncc", ncc); v("extraction", extraction); v("observer", observer); v("tracking", tracking);
-    v("target", target); v("monitor", monitor);
+    v("target", target); v("monitor", monitor); v("integrity", integrity);
   }
   std::vector<std::string> Validate() const;
 };
@@ -169,7 +171,9 @@ class VisionSensor {
   /// Where a track is sought; none when that is not wholly in the image.
   std::optional<cv::Rect> SearchWindow(const Track& track, const FeatureProjection& predicted,
                                        const cv::Size& image_size) const;
-  std::vector<bool> UpdateWithMatches(const std::vector<Match>& matches);
+  /// Gated, checked for integrity (what it finds faulty is left out), then the update.
+  /// `image_centre_px`: where the integrity check's image halves meet.
+  std::vector<bool> UpdateWithMatches(const std::vector<Match>& matches, const Eigen::Vector2d& image_centre_px);
   /// Each used track's mean NIS, from this cycle's (in its report).
   void UpdateQuality(const std::vector<bool>& used);
   /// Inconsistent with the estimate over its recent matches (its quality).
@@ -206,6 +210,8 @@ class VisionSensor {
   std::vector<Track> dormant_;  ///< lost features kept for recall, oldest first
   std::vector<FeatureReport> reports_;
   AidingMonitor monitor_;  ///< the aiding sensors' plausibility
+  IntegrityMonitor integrity_;
+  SnapshotCheck snapshot_;  ///< this cycle's (none when no feature updated it)
   AhrsSample ahrs_;
   AltimeterSample altimeter_;
   std::vector<ImuSample> imu_;  ///< received, not yet used by the prediction

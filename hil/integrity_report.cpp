@@ -1,0 +1,88 @@
+#include "hil/integrity_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/signals.h"
+#include "hil/telemetry.h"
+
+namespace heli::hil {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<double>& Column(const std::map<std::string, std::vector<double>>& columns, const std::string& name,
+                                  const fs::path& path) {
+  const auto it = columns.find(name);
+  if (it == columns.end()) throw std::runtime_error(path.string() + ": no column " + name);
+  return it->second;
+}
+
+double AlertLimitOf(const fs::path& config_path) {
+  try {
+    const YAML::Node config = YAML::LoadFile(config_path.string());
+    return config["vision"]["integrity"]["alert_limit_m"].as<double>();
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(config_path.string() + ": vision.integrity.alert_limit_m cannot be read (" +
+                             std::string(e.what()) + ")");
+  }
+}
+
+}  // namespace
+
+RunIntegrity ReadRunIntegrity(const fs::path& run_dir) {
+  const fs::path path = run_dir / "telemetry.csv";
+  const auto columns = ReadCsvColumns(path.string());
+  const auto& image_t = Column(columns, "est_image_t_s", path);
+  const auto& x_est = Column(columns, "x_est_m", path);
+  const auto& y_est = Column(columns, "y_est_m", path);
+  const auto& x_true = Column(columns, "x_true_at_image_m", path);
+  const auto& y_true = Column(columns, "y_true_at_image_m", path);
+  const auto& hpl = Column(columns, "hpl_m", path);
+  const auto& integrity = Column(columns, "integrity", path);
+  RunIntegrity run;
+  run.alert_limit_m = AlertLimitOf(run_dir / "config.yaml");
+  for (const size_t i : EstimateRowsOf(image_t, Column(columns, "features_used", path))) {
+    run.points.push_back({std::hypot(x_est[i] - x_true[i], y_est[i] - y_true[i]), hpl[i],
+                          integrity[i] != static_cast<double>(Integrity::kUnusable)});
+  }
+  return run;
+}
+
+StanfordCounts CountRegions(const std::vector<IntegrityPoint>& points, double alert_limit_m) {
+  StanfordCounts c;
+  for (const IntegrityPoint& p : points) {
+    if (!p.available) ++c.unavailable;
+    else if (p.error_m > alert_limit_m) ++c.hazardous;
+    else if (p.error_m > p.hpl_m) ++c.misleading;
+    else ++c.normal;
+  }
+  return c;
+}
+
+Chart StanfordDiagram(const std::vector<IntegrityPoint>& points, double alert_limit_m, const std::string& title) {
+  const double edge = 2.5 * alert_limit_m;
+  const StanfordCounts counts = CountRegions(points, alert_limit_m);
+  Series normal{"HPL covers the error: " + std::to_string(counts.normal), {}, {}, true};
+  Series misleading{"misleading: " + std::to_string(counts.misleading), {}, {}, true};
+  Series hazardous{"hazardously misleading: " + std::to_string(counts.hazardous), {}, {}, true};
+  Series unavailable{"unusable (alerted): " + std::to_string(counts.unavailable), {}, {}, true};
+  for (const IntegrityPoint& p : points) {
+    Series& s = !p.available                ? unavailable
+                : p.error_m > alert_limit_m ? hazardous
+                : p.error_m > p.hpl_m       ? misleading
+                                            : normal;
+    s.x.push_back(std::min(p.error_m, edge));
+    s.y.push_back(std::min(p.hpl_m, edge));  // an infinite HPL at the top
+  }
+  Chart chart{title, "true horizontal error [m]", "horizontal protection level [m]", {}};
+  chart.series.push_back({"HPL = error", {0, edge}, {0, edge}, false});
+  chart.series.push_back({"alert limit", {alert_limit_m, alert_limit_m, edge}, {edge, alert_limit_m, alert_limit_m}, false});
+  for (Series* s : {&normal, &misleading, &hazardous, &unavailable}) chart.series.push_back(std::move(*s));
+  return chart;
+}
+
+}  // namespace heli::hil

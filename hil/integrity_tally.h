@@ -1,0 +1,40 @@
+#pragma once
+// The vision sensor's integrity judged against the truth, per run: availability, misleading
+// and hazardously misleading estimates, and how long an alert took (the metrics of a
+// satellite navigation system's integrity, RTCA DO-229 / ICAO Annex 10, for an optical one).
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/signals.h"
+
+namespace heli::hil {
+
+/// Counts each vision cycle's estimate from the first that used features (capture) on.
+///  - available: not unusable (usable or degraded: the controller holds position on it);
+///  - misleading (MI): available, and the true horizontal error beyond the HPL;
+///  - hazardously misleading (HMI): available, and the error beyond the alert limit;
+///  - time to alert: from an estimate whose error is beyond the alert limit to the first one
+///    marked unusable from then on (0 when it already was); the longest over the run, to its
+///    end when none came.
+class IntegrityTally {
+ public:
+  explicit IntegrityTally(double alert_limit_m) : alert_limit_m_(alert_limit_m) {}
+
+  void OnEstimate(const NavEstimate& nav, double horizontal_error_m);
+  /// Adds its metrics (names in MetricNames()); `end_s`: the run's end.
+  void AddTo(std::map<std::string, double>& metrics, double end_s) const;
+  static const std::vector<std::string>& MetricNames();
+
+ private:
+  double alert_limit_m_;
+  bool captured_{false};
+  long estimates_{0}, available_{0}, misleading_{0}, hazardous_{0};
+  double misleading_error_max_m_{0};
+  std::vector<double> hpl_available_m_;
+  std::optional<double> alert_pending_since_s_;  ///< an error beyond the limit, not yet alerted
+  double time_to_alert_max_s_{0};
+};
+
+}  // namespace heli::hil
