@@ -128,6 +128,9 @@ ControllerModel MakeController(const control::PositionHoldParams& k, const contr
     in.nav.status = NavStatus::kTracking;
     in.nav.aided = true;
     in.nav.covariance *= 1e-4;  // a tracking estimate's (1 cm, 1 cm/s)
+    in.nav.integrity = Integrity::kUsable;  // its protection level within the alert limit
+    in.nav.hpl_m = 0.1;
+    in.nav.integrity_reasons = 0;
     in.nav.p_ne = Eigen::Vector2d(y[kN], y[kE]);
     in.nav.v_ne = Eigen::Vector2d(y[kVn], y[kVe]);
     in.nav.height = ref.height_m + y[kH];

@@ -71,13 +71,16 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
 
 // The estimate's horizontal velocity is good enough to hold position on (covariance order:
 // north, east, height, heading, then their rates), and its integrity monitor does not call it
-// unusable (a fault found, or its protection level beyond the alert limit): then attitude and
-// height hold, as in a total occlusion.
-bool UsableForPositionHold(const PositionHoldParams& k, const NavEstimate& nav) {
+// unusable: then attitude and height hold, as in a total occlusion. Following a target in
+// view the position over the ground is not flown on (the target's relative one is), so only a
+// moving scene, which makes the velocity wrong too, stops it.
+bool UsableForPositionHold(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav) {
   constexpr int kNorthRate = 4, kEastRate = 5;
   const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
-  return nav.status != NavStatus::kLost && nav.integrity != Integrity::kUnusable &&
-         variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
+  const bool following = ref.follow_target && nav.target.status != TargetStatus::kNone;
+  const bool integrity = nav.integrity != Integrity::kUnusable ||
+                         (following && !(nav.integrity_reasons & kIntegritySceneMoves));
+  return nav.status != NavStatus::kLost && integrity && variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
 }
 
 // Takeoff and landing: on the ground the collective sits at flat pitch; asked to fly, it is
@@ -277,7 +280,7 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   measured.height_rate = in.nav.height_rate;
   AdvancePhase(k, ref, measured, dt, s.last_collective, s);
   const bool airborne = Airborne(s);
-  const bool have_position = airborne && UsableForPositionHold(k, in.nav);
+  const bool have_position = airborne && UsableForPositionHold(k, ref, in.nav);
   s.mode = have_position ? ControlMode::kPositionHold : ControlMode::kAttitudeHold;
 
   const Eigen::Vector2d accel_fr = HorizontalAcceleration(k, ref, in, psi, dt, have_position, s);

@@ -14,14 +14,15 @@ const std::vector<std::string>& IntegrityTally::MetricNames() {
   return names;
 }
 
-void IntegrityTally::OnEstimate(const NavEstimate& nav, double horizontal_error_m) {
+void IntegrityTally::OnEstimate(const NavEstimate& nav, double horizontal_error_m, bool airborne) {
   captured_ = captured_ || nav.features_used > 0;
   if (!captured_) return;
   const double t_s = SecondsFromUs(nav.t_us);
   ++estimates_;
   const bool available = nav.integrity != Integrity::kUnusable;
+  in_flight_ += airborne;
+  available_in_flight_ += airborne && available;
   if (available) {
-    ++available_;
     hpl_available_m_.push_back(nav.hpl_m);
     if (horizontal_error_m > nav.hpl_m) {
       ++misleading_;
@@ -42,7 +43,8 @@ void IntegrityTally::AddTo(std::map<std::string, double>& m, double end_s) const
   std::vector<double> hpl = hpl_available_m_;
   std::sort(hpl.begin(), hpl.end());
   const double pending_s = alert_pending_since_s_ ? end_s - *alert_pending_since_s_ : 0.0;
-  m["integrity_availability"] = estimates_ ? available_ / n : 0.0;
+  m["integrity_availability"] =
+      in_flight_ ? static_cast<double>(available_in_flight_) / static_cast<double>(in_flight_) : 0.0;
   m["integrity_misleading"] = static_cast<double>(misleading_);
   m["integrity_misleading_share"] = misleading_ / n;
   m["integrity_hazardous"] = static_cast<double>(hazardous_);

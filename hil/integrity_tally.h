@@ -12,7 +12,9 @@
 namespace heli::hil {
 
 /// Counts each vision cycle's estimate from the first that used features (capture) on.
-///  - available: not unusable (usable or degraded: the controller holds position on it);
+///  - available: not unusable (usable or degraded: the controller holds position on it); its
+///    share is of the estimates taken in flight (on the skids, 1.5 m up, the features are out
+///    of focus and too near: a sensor that says so there is right);
 ///  - misleading (MI): available, and the true horizontal error beyond the HPL;
 ///  - hazardously misleading (HMI): available, and the error beyond the alert limit;
 ///  - time to alert: from an estimate whose error is beyond the alert limit to the first one
@@ -22,7 +24,8 @@ class IntegrityTally {
  public:
   explicit IntegrityTally(double alert_limit_m) : alert_limit_m_(alert_limit_m) {}
 
-  void OnEstimate(const NavEstimate& nav, double horizontal_error_m);
+  /// `airborne`: the helicopter's skids clear of the ground at the estimate's image time.
+  void OnEstimate(const NavEstimate& nav, double horizontal_error_m, bool airborne);
   /// Adds its metrics (names in MetricNames()); `end_s`: the run's end.
   void AddTo(std::map<std::string, double>& metrics, double end_s) const;
   static const std::vector<std::string>& MetricNames();
@@ -30,7 +33,8 @@ class IntegrityTally {
  private:
   double alert_limit_m_;
   bool captured_{false};
-  long estimates_{0}, available_{0}, misleading_{0}, hazardous_{0};
+  long estimates_{0}, misleading_{0}, hazardous_{0};
+  long in_flight_{0}, available_in_flight_{0};
   double misleading_error_max_m_{0};
   std::vector<double> hpl_available_m_;
   std::optional<double> alert_pending_since_s_;  ///< an error beyond the limit, not yet alerted

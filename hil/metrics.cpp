@@ -110,7 +110,7 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   const double horizontal_error_m = (nav.p_ne - truth.p_ned.head<2>()).norm();
   est_horizontal_.Add(horizontal_error_m);
-  integrity_.OnEstimate(nav, horizontal_error_m);
+  integrity_.OnEstimate(nav, horizontal_error_m, truth.skid_contacts == 0);
   if (nav.status != NavStatus::kLost) est_horizontal_not_lost_.Add(horizontal_error_m);
   horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
   if (target_ && nav.target.status == TargetStatus::kTracking) {

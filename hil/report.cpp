@@ -67,7 +67,7 @@ std::string IntegrityLine(const nlohmann::json& m) {
   if (!m.contains("integrity_availability")) return "";
   char b[400];
   std::snprintf(b, sizeof b,
-                "<p>Available (usable or degraded) %.2f %% of %ld estimates; misleading %ld, hazardously misleading "
+                "<p>Available (usable or degraded) %.2f %% of the estimates in flight (%ld from capture on); misleading %ld, hazardously misleading "
                 "%ld; longest time to alert %.2f s; median HPL %.3f m.</p>\n",
                 100.0 * m.value("integrity_availability", 0.0), static_cast<long>(m.value("integrity_estimates", 0.0)),
                 static_cast<long>(m.value("integrity_misleading", 0.0)),

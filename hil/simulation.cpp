@@ -346,8 +346,10 @@ class ClosedLoop {
     reported = bits;
   }
 
-  // The estimate's integrity status as it changes, with its reasons then (events.csv).
+  // The estimate's integrity status as it changes from capture on, with its reasons then
+  // (events.csv).
   void LogIntegrity(const NavEstimate& nav) {
+    if (!reported_integrity_ && nav.features_used == 0) return;  // not captured yet
     if (reported_integrity_ && *reported_integrity_ == nav.integrity) return;
     static constexpr const char* kStatus[] = {"usable", "degraded", "unusable"};
     std::string what = std::string("integrity=") + kStatus[static_cast<int>(nav.integrity)];

@@ -85,14 +85,15 @@ set_tests_properties(boundary.source_rules PROPERTIES LABELS unit)
 # Closed-loop scenario runs: heli-hil judges the scenario's criteria against the truth and
 # exits non-zero when one fails. scenarios/*.yaml are the fast tier (label `scenario`),
 # scenarios/full/*.yaml the long runs (label `full`; `ctest -LE full` leaves them out).
-# The aircraft's own faults, scenarios/faults/*.yaml, are fast-tier runs too (`faults.*`).
-foreach(tier IN ITEMS scenario full faults)
+# The aircraft's own faults, scenarios/faults/*.yaml, are fast-tier runs too (`faults.*`), and
+# so are the integrity monitor's, scenarios/integrity/*.yaml (`integrity.*`).
+foreach(tier IN ITEMS scenario full faults integrity)
   set(dir "${CMAKE_SOURCE_DIR}/scenarios")
   set(label ${tier})
   if(tier STREQUAL "full")
     set(dir "${dir}/full")
-  elseif(tier STREQUAL "faults")
-    set(dir "${dir}/faults")
+  elseif(tier STREQUAL "faults" OR tier STREQUAL "integrity")
+    set(dir "${dir}/${tier}")
     set(label scenario)
   endif()
   file(GLOB scenarios CONFIGURE_DEPENDS "${dir}/*.yaml")

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <functional>
 #include <limits>
 
@@ -57,8 +55,8 @@ struct Tested {
 };
 
 std::vector<Tested> TestAll(const Observer& observer, const std::vector<FeatureMeasurement>& m,
-                            const std::vector<Candidate>& candidates, const IntegrityParams& p,
-                            const std::function<double(Hypothesis, int)>& k_md) {
+                            const std::vector<Candidate>& candidates, const Eigen::Matrix2d& map_cov,
+                            const IntegrityParams& p, const std::function<double(Hypothesis, int)>& k_md) {
   const HorizontalSolution full = observer.SolveFeatures(m);
   int features = 0, regions = 0;
   for (const Candidate& c : candidates) (c.kind == Hypothesis::kFeature ? features : regions) += 1;
@@ -68,7 +66,8 @@ std::vector<Tested> TestAll(const Observer& observer, const std::vector<FeatureM
     // For a sub-solution from the same prediction on a subset of the measurements, the
     // separation's covariance is the difference of the two solutions' (Brenner 1996).
     const double k = k_md(c.kind, c.kind == Hypothesis::kFeature ? features : regions);
-    out.push_back({Separate(full.dp_ne - sub.dp_ne, sub.p_ne - full.p_ne, sub.p_ne, p.false_alarm_probability, k), &c});
+    out.push_back(
+        {Separate(full.dp_ne - sub.dp_ne, sub.p_ne - full.p_ne, sub.p_ne + map_cov, p.false_alarm_probability, k), &c});
   }
   return out;
 }
@@ -119,7 +118,8 @@ Separation Separate(const Eigen::Vector2d& s, const Eigen::Matrix2d& s_cov, cons
 }
 
 SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureMeasurement>& measurements,
-                            const Eigen::Vector2d& image_centre_px, const IntegrityParams& p) {
+                            const Eigen::Vector2d& image_centre_px, const Eigen::Matrix2d& map_cov,
+                            const IntegrityParams& p) {
   SnapshotCheck check;
   if (measurements.empty()) return check;
   const auto k_md = [&p](Hypothesis kind, int n) {
@@ -127,10 +127,9 @@ SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureM
     return AxisMultiple(std::min(1.0, p.integrity_risk / kRiskShares / n / prior));
   };
   const std::vector<Candidate> candidates = Hypotheses(measurements, image_centre_px, p.region_min_features);
-  std::vector<Tested> tested = TestAll(observer, measurements, candidates, p, k_md);
+  std::vector<Tested> tested = TestAll(observer, measurements, candidates, map_cov, p, k_md);
   // One round of exclusion: the hypothesis furthest beyond its test is taken as the fault.
   const Tested* worst = nullptr;
-  if (std::getenv("HELI_INTEGRITY_DEBUG")) for (const Tested& t : tested) std::fprintf(stderr, "hyp %d n %zu stat %.2f bound %.3f\n", int(t.candidate->kind), t.candidate->removed.size(), t.separation.statistic, t.separation.bound_m);
   for (const Tested& t : tested) {
     if (t.separation.found && (!worst || t.separation.statistic > worst->separation.statistic)) worst = &t;
   }
@@ -139,7 +138,7 @@ SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureM
     check.reasons = worst->candidate->kind == Hypothesis::kFeature ? kIntegrityFeatureExcluded : kIntegrityRegionExcluded;
     const std::vector<FeatureMeasurement> kept = Without(measurements, check.excluded);
     const std::vector<Candidate> rest = Hypotheses(kept, image_centre_px, p.region_min_features);
-    tested = TestAll(observer, kept, rest, p, k_md);
+    tested = TestAll(observer, kept, rest, map_cov, p, k_md);
   }
   for (const Tested& t : tested) check.hpl_m = std::max(check.hpl_m, t.separation.bound_m);
   return check;
@@ -227,7 +226,7 @@ std::optional<IntegrityMonitor::Reference> IntegrityMonitor::ReferenceFor(TimeUs
   if (engaged_ && b->t_us - engaged_->t_us <= UsFromSeconds(p_.inertial_reference_max_s)) {
     if (const auto since = Integrate(engaged_->t_us, b->t_us)) {
       const double span = SecondsFromUs(b->t_us - engaged_->t_us);
-      Reference r{b->t_us, Eigen::Vector4d::Zero(), Eigen::Matrix4d::Zero(), span};
+      Reference r{b->t_us, Eigen::Vector4d::Zero(), Eigen::Matrix4d::Zero(), span, b->map_cov};
       r.x << b->p_ne, since->dv_ne;
       r.p.topLeftCorner<2, 2>() = b->p;
       r.p.bottomRightCorner<2, 2>() = (std::pow(p_.engage_velocity_sigma_mps, 2) +
@@ -242,7 +241,8 @@ std::optional<IntegrityMonitor::Reference> IntegrityMonitor::ReferenceFor(TimeUs
   if (a && a->t_us <= b->t_us - window_us && b->t_us - a->t_us <= 2 * window_us) {
     if (const auto between = Integrate(a->t_us, b->t_us)) {
       const double span = SecondsFromUs(b->t_us - a->t_us);
-      Reference r{b->t_us, Eigen::Vector4d::Zero(), Eigen::Matrix4d::Zero(), 0.5 * span};
+      // The two fixes stand on one map: its error leaves their difference.
+      Reference r{b->t_us, Eigen::Vector4d::Zero(), Eigen::Matrix4d::Zero(), 0.5 * span, b->map_cov};
       r.x << b->p_ne, (b->p_ne - a->p_ne - between->dp_ne) / span + between->dv_ne;
       // [p_b; v_b] = J [p_b; p_a], the two fixes' errors taken as independent.
       Eigen::Matrix4d j = Eigen::Matrix4d::Zero();
@@ -259,8 +259,9 @@ std::optional<IntegrityMonitor::Reference> IntegrityMonitor::ReferenceFor(TimeUs
   return best;
 }
 
-void IntegrityMonitor::Record(TimeUs t_us, const StateVector& x, const StateMatrix& p) {
-  const Fix fix{t_us, x.head<2>(), p.topLeftCorner<2, 2>()};
+void IntegrityMonitor::Record(TimeUs t_us, const StateVector& x, const StateMatrix& p,
+                              const Eigen::Matrix2d& map_cov) {
+  const Fix fix{t_us, x.head<2>(), p.topLeftCorner<2, 2>(), map_cov};
   if (!engaged_) engaged_ = fix;
   fixes_.push_back(fix);
   // Two windows back from the oldest reference still usable.
@@ -269,15 +270,18 @@ void IntegrityMonitor::Record(TimeUs t_us, const StateVector& x, const StateMatr
   while (fixes_.size() >= 2 && fixes_[1].t_us <= keep_from) fixes_.pop_front();
 }
 
-IntegrityFinding IntegrityMonitor::Judge(TimeUs t_us, const StateVector& x, const StateMatrix& p, NavStatus status,
+IntegrityFinding IntegrityMonitor::Judge(TimeUs t_us, const StateVector& x, const StateMatrix& p,
+                                         const Eigen::Matrix2d& map_cov, NavStatus status,
                                          const SnapshotCheck& snapshot, bool accelerometers_trusted) {
   psi_ = x[kHeading];
-  if (!engaged_) Record(t_us, x, p);  // the hover the hold is engaged in
   const bool tracking = status == NavStatus::kTracking;
+  // Engaged at capture: the helicopter in the hover (or on the spot) it started in.
+  const bool engaging = !engaged_ && tracking;
+  if (engaging) Record(t_us, x, p, map_cov);
   const Eigen::Matrix2d p_ne = p.topLeftCorner<2, 2>();
   IntegrityFinding f;
   f.reasons = snapshot.reasons;
-  f.hpl_m = AxisMultiple(p_.integrity_risk / kRiskShares) * MajorSigma(p_ne);  // fault-free
+  f.hpl_m = AxisMultiple(p_.integrity_risk / kRiskShares) * MajorSigma(p_ne + map_cov);  // fault-free
   if (tracking) f.hpl_m = std::max(f.hpl_m, snapshot.hpl_m);
   if (!accelerometers_trusted) {
     latched_.reset();  // what it found may have been theirs
@@ -289,27 +293,25 @@ IntegrityFinding IntegrityMonitor::Judge(TimeUs t_us, const StateVector& x, cons
       const auto& [p_inertial, cov_inertial] = *coasted;
       // The two solutions' errors are taken as independent (they share the reference's, which
       // only makes the separation's true spread smaller).
-      const Separation s = Separate(x.head<2>() - p_inertial, cov_inertial + p_ne, cov_inertial,
+      const Separation s = Separate(x.head<2>() - p_inertial, cov_inertial + p_ne, cov_inertial + reference->map_cov,
                                     p_.false_alarm_probability, KMissed(p_.scene_fault_probability, 1));
       f.hpl_m = std::max(f.hpl_m, s.bound_m);
-      if (std::getenv("HELI_INTEGRITY_DEBUG")) std::fprintf(stderr, "%.3f ff %.3f snap %.3f inert %.3f stat %.1f sigI %.3f sigS %.3f pne %.3f pv %.3f tau %.2f\n", SecondsFromUs(t_us), AxisMultiple(p_.integrity_risk / kRiskShares) * MajorSigma(p_ne), snapshot.hpl_m, s.bound_m, s.statistic, MajorSigma(cov_inertial), MajorSigma(cov_inertial + p_ne), MajorSigma(p_ne), std::sqrt(reference->p(2,2)), SecondsFromUs(t_us - reference->t_us));
       if (s.found) {
         latched_ = *reference;
       } else if (latched_ && s.bound_m <= p_.alert_limit_m) {
         latched_.reset();  // agrees again with the solution from before, while that is still tight
       }
     } else {
-      if (std::getenv("HELI_INTEGRITY_DEBUG")) std::fprintf(stderr, "%.3f nocheck ref %d fixes %zu front %.3f engaged %.3f accel %zu %.3f\n", SecondsFromUs(t_us), reference ? 1 : 0, fixes_.size(), fixes_.empty() ? -1.0 : SecondsFromUs(fixes_.front().t_us), engaged_ ? SecondsFromUs(engaged_->t_us) : -1.0, accel_.size(), accel_.empty() ? -1.0 : SecondsFromUs(accel_.front().t_us));
       f.reasons |= kIntegrityNoInertialCheck;
       // The scene found moving, and the solution from before it can no longer be coasted to
       // now: nothing bounds the error.
       if (latched_) f.hpl_m = std::numeric_limits<double>::infinity();
     }
-    Record(t_us, x, p);
+    if (!engaging) Record(t_us, x, p, map_cov);
   }
   if (latched_) f.reasons |= kIntegritySceneMoves;
   if (status == NavStatus::kCoasting) f.reasons |= kIntegrityCoasting;
-  if (status == NavStatus::kLost) f.reasons |= kIntegrityLost;
+  if (status == NavStatus::kLost || !engaged_) f.reasons |= kIntegrityLost;  // lost, or not yet captured
   if (f.hpl_m > p_.alert_limit_m) f.reasons |= kIntegrityAboveAlertLimit;
   constexpr std::uint32_t kUnusable = kIntegritySceneMoves | kIntegrityLost | kIntegrityAboveAlertLimit;
   f.status = (f.reasons & kUnusable) ? Integrity::kUnusable

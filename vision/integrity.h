@@ -104,9 +104,12 @@ struct SnapshotCheck {
 };
 
 /// Solution separation over one feature at a time and over each image half, with one round of
-/// exclusion (the hypothesis most beyond its test); `image_centre_px`: where the halves meet.
+/// exclusion (the hypothesis most beyond its test); `image_centre_px`: where the halves meet;
+/// `map_cov`: the estimate's error from its map, common to every sub-solution (it widens their
+/// bounds, not their separations).
 SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureMeasurement>& measurements,
-                            const Eigen::Vector2d& image_centre_px, const IntegrityParams& params);
+                            const Eigen::Vector2d& image_centre_px, const Eigen::Matrix2d& map_cov,
+                            const IntegrityParams& params);
 
 /// The estimate's integrity at a vision cycle.
 struct IntegrityFinding {
@@ -139,17 +142,19 @@ class IntegrityMonitor {
 
   void OnImu(const ImuSample& s);
   void OnAhrs(const AhrsSample& s);
-  /// A cycle's estimate after its update (`x`, `p`, `status`), its snapshot check, and whether
-  /// the accelerometers may be trusted (not found biased).
-  IntegrityFinding Judge(TimeUs t_us, const StateVector& x, const StateMatrix& p, NavStatus status,
-                         const SnapshotCheck& snapshot, bool accelerometers_trusted);
+  /// A cycle's estimate after its update (`x`, `p`: the filter's, relative to its map;
+  /// `map_cov`: the map's own error; `status`), its snapshot check, and whether the
+  /// accelerometers may be trusted (not found biased).
+  IntegrityFinding Judge(TimeUs t_us, const StateVector& x, const StateMatrix& p, const Eigen::Matrix2d& map_cov,
+                         NavStatus status, const SnapshotCheck& snapshot, bool accelerometers_trusted);
 
  private:
-  /// A tracked estimate's horizontal position.
+  /// A tracked estimate's horizontal position, its filter's covariance and its map's.
   struct Fix {
     TimeUs t_us;
     Eigen::Vector2d p_ne;
     Eigen::Matrix2d p;
+    Eigen::Matrix2d map_cov;
   };
   /// Where the inertial solution starts: position and velocity at t_us, their joint covariance
   /// (north, east, their rates), and the velocity's error per unit of a constant acceleration
@@ -159,6 +164,9 @@ class IntegrityMonitor {
     Eigen::Vector4d x;
     Eigen::Matrix4d p;
     double velocity_bias_s{0};
+    /// The map's error at t_us: the inertial solution carries it (the separation does not: the
+    /// estimate stands on the same map).
+    Eigen::Matrix2d map_cov{Eigen::Matrix2d::Zero()};
   };
   struct Acceleration {
     TimeUs t_us;
@@ -172,7 +180,7 @@ class IntegrityMonitor {
   std::optional<Reference> ReferenceFor(TimeUs t_us) const;
   /// The newest fix at or before t_us (the oldest if none is).
   const Fix* FixAtOrBefore(TimeUs t_us) const;
-  void Record(TimeUs t_us, const StateVector& x, const StateMatrix& p);
+  void Record(TimeUs t_us, const StateVector& x, const StateMatrix& p, const Eigen::Matrix2d& map_cov);
   double KMissed(double prior, int hypotheses) const;
 
   IntegrityParams p_;

@@ -275,7 +275,7 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
     accepted.push_back(m);
     accepted_tracks.push_back(match.track);
   }
-  snapshot_ = CheckSnapshot(*observer_, accepted, image_centre_px, params_.integrity);
+  snapshot_ = CheckSnapshot(*observer_, accepted, image_centre_px, map_cov_, params_.integrity);
   for (const size_t i : snapshot_.excluded) {
     // Found faulty: a miss, as one outside the gate (it does not count towards its quality).
     Track& track = tracks_[accepted_tracks[i]];
@@ -436,6 +436,7 @@ void VisionSensor::AddFeatures(FieldPixels& field, const cv::Mat& image, const F
     auto patch = CapturePatch(image, centre, params_.extraction.patch_size_px, observer_->x(), tilt);
     if (!p_ned || !patch) continue;
     Track track{next_id_++, *p_ned, std::move(*patch), 0};
+    track.map_cov = PlacementCovariance(k, tilt, centre);
     FeatureReport report;
     report.id = track.id;
     report.status = FeatureStatus::kNew;
@@ -445,6 +446,55 @@ void VisionSensor::AddFeatures(FieldPixels& field, const cv::Mat& image, const F
     tracks_.push_back(std::move(track));
     ++added;
   }
+}
+
+Eigen::Matrix2d VisionSensor::PlacementCovariance(const FieldIntrinsics& k, const TiltAngles& tilt,
+                                                  const Eigen::Vector2d& uv) const {
+  // The ground point's Jacobian by central differences over the state and the tilt; the
+  // state's error through the filter's covariance, the tilt's through its noise, and the map's
+  // error the estimate already carries.
+  const StateVector x = observer_->x();
+  const auto point = [&](const StateVector& xs, const TiltAngles& ts) {
+    const auto p = GroundPointOfPixel(xs, ts, camera_, k, uv);
+    return p ? Eigen::Vector2d(p->head<2>()) : Eigen::Vector2d(x[kNorth], x[kEast]);
+  };
+  constexpr double kStep = 1e-6;
+  Eigen::Matrix<double, 2, 8> j_x;
+  for (int i = 0; i < 8; ++i) {
+    StateVector plus = x, minus = x;
+    plus[i] += kStep, minus[i] -= kStep;
+    j_x.col(i) = (point(plus, tilt) - point(minus, tilt)) / (2 * kStep);
+  }
+  Eigen::Matrix2d j_tilt;
+  for (int i = 0; i < 2; ++i) {
+    TiltAngles plus = tilt, minus = tilt;
+    (i == 0 ? plus.phi : plus.theta) += kStep;
+    (i == 0 ? minus.phi : minus.theta) -= kStep;
+    j_tilt.col(i) = (point(x, plus) - point(x, minus)) / (2 * kStep);
+  }
+  // Before the first capture the map is anchored at the start point, where the estimate began
+  // (the helicopter in its start hover or on its spot there, as the observer's start assumes):
+  // its position known as at the start, not as far as the filter has coasted since, unseeing.
+  StateMatrix p = observer_->p();
+  if (!captured_) {
+    p.topRows<2>().setZero();
+    p.leftCols<2>().setZero();
+    p.topLeftCorner<2, 2>() = std::pow(params_.observer.initial_position_sigma_m, 2) * Eigen::Matrix2d::Identity();
+  }
+  const double tilt_var = std::pow(Rad(params_.observer.tilt_noise_deg), 2);
+  return j_x * p * j_x.transpose() + tilt_var * j_tilt * j_tilt.transpose() + map_cov_;
+}
+
+void VisionSensor::UpdateMapCovariance(const std::vector<bool>& used) {
+  Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+  int n = 0;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (!used[i]) continue;
+    sum += tracks_[i].map_cov;
+    ++n;
+  }
+  if (n > 0) map_cov_ = sum / n;  // coasting: the map the estimate last stood on
+  captured_ = captured_ || n > 0;
 }
 
 Eigen::Vector3d VisionSensor::VelocityNed() const {
@@ -496,7 +546,7 @@ NavEstimate VisionSensor::MonitoredEstimate(TimeUs t_us, int used) {
   monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0);
   NavEstimate nav = MakeEstimate(t_us, used);
   nav.sensor_faults = monitor_.Faults(t_us);
-  const IntegrityFinding integrity = integrity_.Judge(t_us, observer_->x(), observer_->p(), nav.status,
+  const IntegrityFinding integrity = integrity_.Judge(t_us, observer_->x(), observer_->p(), map_cov_, nav.status,
                                                       used > 0 ? snapshot_ : SnapshotCheck{},
                                                       (nav.sensor_faults & kAccelBias) == 0);
   nav.hpl_m = integrity.hpl_m;
@@ -539,6 +589,7 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   const std::vector<bool> used_tracks = UpdateWithMatches(matches, image_centre_px);
   const int used = static_cast<int>(std::count(used_tracks.begin(), used_tracks.end(), true));
   if (used > 0) last_used_us_ = t_us;
+  UpdateMapCovariance(used_tracks);
   RefreshPatches(field, image, k, tilt, used_tracks);
   DropRejectedTracks(t_us);
   // The wait for the map's features is timed from the first candidates of one coasting spell.

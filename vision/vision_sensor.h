@@ -142,6 +142,10 @@ class VisionSensor {
     bool gated_out{false};  ///< its last match failed the innovation gate
     TimeUs lost_us{0};   ///< when it was lost (dormant)
     double brightness{1};  ///< its last match's mean over its template's (a brightness step)
+    /// Its world position's horizontal error covariance: the estimate's whole error when it was
+    /// placed (the filter's and the map's), and the placement's own through the height, heading
+    /// and tilt [m^2]. The filter takes the position as exact; the integrity monitor does not.
+    Eigen::Matrix2d map_cov{Eigen::Matrix2d::Zero()};
   };
   struct Match {
     size_t track;
@@ -196,6 +200,10 @@ class VisionSensor {
   /// Drops the youngest tracks beyond target_features (recall can bring back more).
   void RetireBeyondTarget();
   NavEstimate MakeEstimate(TimeUs t_us, int used) const;
+  /// A new feature's map_cov, placed at pixel uv from the state and the tilt.
+  Eigen::Matrix2d PlacementCovariance(const FieldIntrinsics& k, const TiltAngles& tilt, const Eigen::Vector2d& uv) const;
+  /// The estimate's map_cov_ from this cycle's used features.
+  void UpdateMapCovariance(const std::vector<bool>& used);
   /// The cycle's estimate judged by the monitor (its heading and velocity), with its findings.
   NavEstimate MonitoredEstimate(TimeUs t_us, int used);
   /// The estimate's velocity, north east down [m/s].
@@ -212,6 +220,10 @@ class VisionSensor {
   AidingMonitor monitor_;  ///< the aiding sensors' plausibility
   IntegrityMonitor integrity_;
   SnapshotCheck snapshot_;  ///< this cycle's (none when no feature updated it)
+  /// The estimate's error from its map: the mean of its used features' map_cov (their errors
+  /// taken as one: features placed together share the estimate's error then) [m^2].
+  Eigen::Matrix2d map_cov_{Eigen::Matrix2d::Zero()};
+  bool captured_{false};  ///< a feature has updated the estimate
   AhrsSample ahrs_;
   AltimeterSample altimeter_;
   std::vector<ImuSample> imu_;  ///< received, not yet used by the prediction

@@ -17,6 +17,9 @@ ControlInputs Hovering(double north_m, double east_m, double height_m, double ps
   in.nav.status = NavStatus::kTracking;
   in.nav.aided = true;
   in.nav.covariance *= 1e-4;
+  in.nav.integrity = Integrity::kUsable;  // its protection level within the alert limit
+  in.nav.hpl_m = 0.1;
+  in.nav.integrity_reasons = 0;
   in.nav.p_ne = Eigen::Vector2d(north_m, east_m);
   in.nav.height = height_m;
   in.nav.psi = psi;

@@ -33,7 +33,7 @@ class RunToolsTest : public ::testing::Test {
 };
 
 TEST_F(RunToolsTest, RunFolderHasThePlotsTheIndexTheEventsAndTheTiming) {
-  for (const char* file : {"figure5.png", "estimate_errors.png", "index.html", "events.csv", "timing.json"}) {
+  for (const char* file : {"figure5.png", "estimate_errors.png", "integrity.png", "index.html", "events.csv", "timing.json"}) {
     EXPECT_TRUE(std::filesystem::exists(run_ / file)) << file;
   }
   const std::string html = ReadText(run_ / "index.html");
@@ -42,7 +42,9 @@ TEST_F(RunToolsTest, RunFolderHasThePlotsTheIndexTheEventsAndTheTiming) {
   EXPECT_THAT(html, HasSubstr("horizontal_estimate_error_rms_m"));
   EXPECT_THAT(html, HasSubstr("figure5.png"));
   EXPECT_THAT(html, HasSubstr("real-time factor"));
-  EXPECT_EQ(ReadText(run_ / "events.csv"), "t_s,at_s,what\n1.000,1.000,heading_deg=5\n");
+  EXPECT_THAT(html, HasSubstr("integrity.png"));
+  // The scenario's event, and the estimate's integrity from capture on.
+  EXPECT_EQ(ReadText(run_ / "events.csv"), "t_s,at_s,what\n0.119,0.119,integrity=usable\n1.000,1.000,heading_deg=5\n");
   const auto timing = nlohmann::json::parse(ReadText(run_ / "timing.json"));
   EXPECT_GT(timing["real_time_factor"].get<double>(), 0.0);
   EXPECT_GT(timing["vision_thread_s"]["render"].get<double>(), 0.0);

@@ -106,7 +106,7 @@ TEST(IntegrityTest, NominalMeasurementsAreNotExcluded) {
   std::mt19937 rng(11);
   for (int i = 0; i < 300; ++i) {
     const Observer observer = SettledObserver();
-    const SnapshotCheck check = CheckSnapshot(observer, Measure(observer, observer.x(), rng, 0.35), kCentre, params);
+    const SnapshotCheck check = CheckSnapshot(observer, Measure(observer, observer.x(), rng, 0.35), kCentre, Eigen::Matrix2d::Zero(), params);
     // THEN nothing is found, and the HPL is finite and within the alert limit
     ASSERT_TRUE(check.excluded.empty()) << "cycle " << i;
     EXPECT_GT(check.hpl_m, 0.0);
@@ -121,7 +121,7 @@ TEST(IntegrityTest, ASingleWrongMatchIsExcluded) {
   const Observer observer = SettledObserver();
   auto m = Measure(observer, observer.x(), rng, 0.35);
   m[5].uv_px += Eigen::Vector2d(3.0, -2.5);
-  const SnapshotCheck check = CheckSnapshot(observer, m, kCentre, params);
+  const SnapshotCheck check = CheckSnapshot(observer, m, kCentre, Eigen::Matrix2d::Zero(), params);
   // THEN it alone is left out
   ASSERT_EQ(check.excluded.size(), 1u);
   EXPECT_EQ(check.excluded[0], 5u);
@@ -144,7 +144,7 @@ TEST(IntegrityTest, AnImageHalfMovingTogetherIsExcluded) {
     }
   }
   ASSERT_GE(left.size(), 2u);
-  const SnapshotCheck check = CheckSnapshot(observer, m, kCentre, params);
+  const SnapshotCheck check = CheckSnapshot(observer, m, kCentre, Eigen::Matrix2d::Zero(), params);
   // THEN that half is left out
   EXPECT_EQ(check.reasons, kIntegrityRegionExcluded);
   EXPECT_EQ(check.excluded, left);
@@ -185,7 +185,7 @@ void Fly(HoverRun& run) {
     x[kNorth] = error + noise(rng);
     x[kEast] = noise(rng);
     x[kHeight] = 20;
-    run.findings.push_back(monitor.Judge(t, x, p, NavStatus::kTracking, {}, true));
+    run.findings.push_back(monitor.Judge(t, x, p, Eigen::Matrix2d::Zero(), NavStatus::kTracking, {}, true));
     run.errors_m.push_back(std::hypot(x[kNorth], x[kEast]));
   }
 }
@@ -235,12 +235,12 @@ TEST(IntegrityMonitorTest, WithoutTrustedAccelerometersThereIsNoInertialCheck) {
   const IntegrityParams params;
   IntegrityMonitor monitor(params, 20.0);
   StateMatrix p = StateMatrix::Identity() * 1e-4;
-  const IntegrityFinding f = monitor.Judge(0, StateVector::Zero(), p, NavStatus::kTracking, {}, false);
+  const IntegrityFinding f = monitor.Judge(0, StateVector::Zero(), p, Eigen::Matrix2d::Zero(), NavStatus::kTracking, {}, false);
   EXPECT_EQ(f.status, Integrity::kDegraded);
   EXPECT_EQ(f.reasons, kIntegrityNoInertialCheck);
   // ... a lost estimate is unusable, a coasted one degraded
-  EXPECT_EQ(monitor.Judge(40000, StateVector::Zero(), p, NavStatus::kLost, {}, true).status, Integrity::kUnusable);
-  EXPECT_TRUE(monitor.Judge(80000, StateVector::Zero(), p, NavStatus::kCoasting, {}, true).reasons & kIntegrityCoasting);
+  EXPECT_EQ(monitor.Judge(40000, StateVector::Zero(), p, Eigen::Matrix2d::Zero(), NavStatus::kLost, {}, true).status, Integrity::kUnusable);
+  EXPECT_TRUE(monitor.Judge(80000, StateVector::Zero(), p, Eigen::Matrix2d::Zero(), NavStatus::kCoasting, {}, true).reasons & kIntegrityCoasting);
 }
 
 TEST(IntegrityParamsTest, ValidatesItsRanges) {
