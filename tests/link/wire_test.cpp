@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <zlib.h>
 
 #include <cstring>
@@ -23,6 +25,10 @@ NavEstimate SomeNav() {
   n.features_used = 7, n.features_tracked = 11;
   n.status = NavStatus::kCoasting;
   n.aided = true;
+  n.sensor_faults = kAltimeterStuck | kAccelBias;
+  n.hpl_m = 0.4321;
+  n.integrity = Integrity::kDegraded;
+  n.integrity_reasons = kIntegrityCoasting | kIntegrityNoInertialCheck;
   n.target.status = TargetStatus::kTracking;
   n.target.p_ne_from_target = {0.7, 0.8};
   n.target.covariance(2, 3) = 0.25;
@@ -75,9 +81,24 @@ void ExpectSameNav(const NavEstimate& a, const NavEstimate& b) {
   EXPECT_EQ(a.features_used, b.features_used);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.aided, b.aided);
+  EXPECT_EQ(a.sensor_faults, b.sensor_faults);
+  EXPECT_EQ(a.hpl_m, b.hpl_m);
+  EXPECT_EQ(a.integrity, b.integrity);
+  EXPECT_EQ(a.integrity_reasons, b.integrity_reasons);
   EXPECT_EQ(a.target.status, b.target.status);
   EXPECT_EQ(a.target.covariance, b.target.covariance);
   EXPECT_EQ(a.target.score, b.target.score);
+}
+
+TEST(WireTest, AnEstimateWithoutAPositionKeepsItsInfiniteProtectionLevel) {
+  // GIVEN an estimate before the observer starts (no position: HPL infinite, unusable, lost)
+  CommandMsg m;
+  m.nav = NavEstimate{};
+  ASSERT_TRUE(std::isinf(m.nav.hpl_m));
+  const CommandMsg back = RoundTrip(m);
+  EXPECT_TRUE(std::isinf(back.nav.hpl_m));
+  EXPECT_EQ(back.nav.integrity, Integrity::kUnusable);
+  EXPECT_EQ(back.nav.integrity_reasons, kIntegrityLost);
 }
 
 TEST(WireTest, ASensorFrameComesBackBitForBit) {
