@@ -127,7 +127,7 @@ std::string IntegritySection(const fs::path& out, const std::vector<PlannedRun>&
     }
   }
   if (points.empty()) return "";
-  hil::WritePng({hil::StanfordDiagram(points, alert_limit_m, "Stanford diagram: every run's estimates")},
+  hil::WritePng({hil::StanfordDiagram(points, alert_limit_m, "")},  // untitled: the legend is its top
                 (out / "integrity.png").string(), 1, 720, 540);
   const hil::StanfordCounts c = hil::CountRegions(points, alert_limit_m);
   const long n = static_cast<long>(points.size());
@@ -135,7 +135,7 @@ std::string IntegritySection(const fs::path& out, const std::vector<PlannedRun>&
   const Interval mi = ClopperPearson(misleading, n), hmi = ClopperPearson(c.hazardous, n);
   char line[600];
   std::snprintf(line, sizeof line,
-                "<h2>Integrity</h2>\n<p>%ld estimates from capture on; available (usable or degraded) %.4f. "
+                "<h2>Integrity (the Stanford diagram of all runs)</h2>\n<p>%ld estimates from capture on; available (usable or degraded) %.4f. "
                 "Misleading (error beyond the HPL while available) %ld: %.2e, 95 %% interval [%.2e, %.2e]; "
                 "hazardously misleading (beyond the %.2f m alert limit while available) %ld: %.2e, [%.2e, %.2e] "
                 "(Clopper-Pearson).</p>\n<img src=\"integrity.png\" alt=\"Stanford diagram\">\n",

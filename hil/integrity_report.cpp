@@ -66,10 +66,11 @@ StanfordCounts CountRegions(const std::vector<IntegrityPoint>& points, double al
 Chart StanfordDiagram(const std::vector<IntegrityPoint>& points, double alert_limit_m, const std::string& title) {
   const double edge = 2.5 * alert_limit_m;
   const StanfordCounts counts = CountRegions(points, alert_limit_m);
-  Series normal{"HPL covers the error: " + std::to_string(counts.normal), {}, {}, true};
-  Series misleading{"misleading: " + std::to_string(counts.misleading), {}, {}, true};
-  Series hazardous{"hazardously misleading: " + std::to_string(counts.hazardous), {}, {}, true};
-  Series unavailable{"unusable (alerted): " + std::to_string(counts.unavailable), {}, {}, true};
+  // Short labels: the legend shares the panel's top with its title.
+  Series normal{"covered " + std::to_string(counts.normal), {}, {}, true};
+  Series misleading{"MI " + std::to_string(counts.misleading), {}, {}, true};
+  Series hazardous{"HMI " + std::to_string(counts.hazardous), {}, {}, true};
+  Series unavailable{"unusable " + std::to_string(counts.unavailable), {}, {}, true};
   for (const IntegrityPoint& p : points) {
     Series& s = !p.available                ? unavailable
                 : p.error_m > alert_limit_m ? hazardous
@@ -79,8 +80,8 @@ Chart StanfordDiagram(const std::vector<IntegrityPoint>& points, double alert_li
     s.y.push_back(std::min(p.hpl_m, edge));  // an infinite HPL at the top
   }
   Chart chart{title, "true horizontal error [m]", "horizontal protection level [m]", {}};
-  chart.series.push_back({"HPL = error", {0, edge}, {0, edge}, false});
-  chart.series.push_back({"alert limit", {alert_limit_m, alert_limit_m, edge}, {edge, alert_limit_m, alert_limit_m}, false});
+  chart.series.push_back({"HPL=error", {0, edge}, {0, edge}, false});
+  chart.series.push_back({"AL", {alert_limit_m, alert_limit_m, edge}, {edge, alert_limit_m, alert_limit_m}, false});
   for (Series* s : {&normal, &misleading, &hazardous, &unavailable}) chart.series.push_back(std::move(*s));
   return chart;
 }

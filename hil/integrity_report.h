@@ -36,7 +36,8 @@ struct StanfordCounts {
 StanfordCounts CountRegions(const std::vector<IntegrityPoint>& points, double alert_limit_m);
 
 /// The diagram as a chart: errors and HPLs beyond 2.5 times the alert limit are drawn at the
-/// edge; each region's count in its legend.
+/// edge; each region's count in its legend (covered, MI: misleading, HMI: hazardously
+/// misleading, unusable), with the diagonal and the alert limit (AL).
 Chart StanfordDiagram(const std::vector<IntegrityPoint>& points, double alert_limit_m, const std::string& title);
 
 }  // namespace heli::hil

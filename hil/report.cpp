@@ -1,5 +1,6 @@
 #include "hil/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -49,17 +50,17 @@ std::vector<Chart> IntegrityCharts(const fs::path& run_dir) {
   const RunIntegrity run = ReadRunIntegrity(run_dir);
   const Telemetry t(run_dir / "telemetry.csv");
   const std::vector<size_t> rows = EstimateRows(t);
-  Series error{"true horizontal error", {}, {}}, hpl{"HPL (usable or degraded)", {}, {}, true};
+  // Untitled (the legend shares the top with a title); the error clipped as the diagram's.
+  const double al = run.alert_limit_m, edge = 2.5 * al;
+  Series error{"true error", {}, {}}, hpl{"HPL (available)", {}, {}, true};
   for (size_t k = 0; k < rows.size() && k < run.points.size(); ++k) {
     const double t_s = t["est_image_t_s"][rows[k]];
-    error.x.push_back(t_s), error.y.push_back(run.points[k].error_m);
+    error.x.push_back(t_s), error.y.push_back(std::min(run.points[k].error_m, edge));
     if (run.points[k].available) hpl.x.push_back(t_s), hpl.y.push_back(run.points[k].hpl_m);
   }
-  const double al = run.alert_limit_m;
   const double end_s = rows.empty() ? 0.0 : t["est_image_t_s"][rows.back()];
-  Chart in_time{"Protection level and error", "t [s]", "m",
-                {std::move(error), std::move(hpl), {"alert limit", {0, end_s}, {al, al}, false}}};
-  return {StanfordDiagram(run.points, al, "Stanford diagram"), std::move(in_time)};
+  Chart in_time{"", "t [s]", "horizontal [m]", {std::move(error), std::move(hpl), {"AL", {0, end_s}, {al, al}, false}}};
+  return {StanfordDiagram(run.points, al, ""), std::move(in_time)};
 }
 
 // The integrity metrics in a sentence.
@@ -275,7 +276,8 @@ std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
   html += "<h2>Time histories (the paper's Figure 5)</h2>\n<img src=\"figure5.png\" alt=\"figure 5\">\n";
   html += "<h2>Estimate errors against the truth at each image's time, and features</h2>\n"
           "<img src=\"estimate_errors.png\" alt=\"estimate errors\">\n";
-  html += "<h2>Integrity: the protection level against the true error (Stanford diagram), and in time</h2>\n" +
+  html += "<h2>Integrity: the protection level against the true error (left: the Stanford diagram), and in "
+          "time</h2>\n" +
           IntegrityLine(m) + "<img src=\"integrity.png\" alt=\"integrity\">\n";
   if (fs::exists(run_dir / "camera.mp4")) {
     html += "<h2>Camera (the fields vision took: search windows, templates, predictions, shades)</h2>\n"

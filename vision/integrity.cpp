@@ -17,6 +17,12 @@ namespace {
 // The fault-free case and the three kinds of fault share the integrity risk equally.
 constexpr int kRiskShares = 4;
 
+// The missed detection's axis multiple of one of `hypotheses` of a kind of fault with this prior:
+// its share of the risk over the prior (none needed when the prior is below it).
+double KMissed(const IntegrityParams& p, double prior, int hypotheses) {
+  return AxisMultiple(std::min(1.0, p.integrity_risk / kRiskShares / hypotheses / prior));
+}
+
 enum class Hypothesis : std::uint8_t { kFeature, kRegion };
 
 struct Candidate {
@@ -51,7 +57,7 @@ std::vector<FeatureMeasurement> Without(const std::vector<FeatureMeasurement>& m
 
 struct Tested {
   Separation separation;
-  const Candidate* candidate;
+  Candidate candidate;
 };
 
 std::vector<Tested> TestAll(const Observer& observer, const std::vector<FeatureMeasurement>& m,
@@ -67,7 +73,7 @@ std::vector<Tested> TestAll(const Observer& observer, const std::vector<FeatureM
     // separation's covariance is the difference of the two solutions' (Brenner 1996).
     const double k = k_md(c.kind, c.kind == Hypothesis::kFeature ? features : regions);
     out.push_back(
-        {Separate(full.dp_ne - sub.dp_ne, sub.p_ne - full.p_ne, sub.p_ne + map_cov, p.false_alarm_probability, k), &c});
+        {Separate(full.dp_ne - sub.dp_ne, sub.p_ne - full.p_ne, sub.p_ne + map_cov, p.false_alarm_probability, k), c});
   }
   return out;
 }
@@ -123,8 +129,7 @@ SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureM
   SnapshotCheck check;
   if (measurements.empty()) return check;
   const auto k_md = [&p](Hypothesis kind, int n) {
-    const double prior = kind == Hypothesis::kFeature ? p.feature_fault_probability : p.region_fault_probability;
-    return AxisMultiple(std::min(1.0, p.integrity_risk / kRiskShares / n / prior));
+    return KMissed(p, kind == Hypothesis::kFeature ? p.feature_fault_probability : p.region_fault_probability, n);
   };
   const std::vector<Candidate> candidates = Hypotheses(measurements, image_centre_px, p.region_min_features);
   std::vector<Tested> tested = TestAll(observer, measurements, candidates, map_cov, p, k_md);
@@ -134,11 +139,10 @@ SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureM
     if (t.separation.found && (!worst || t.separation.statistic > worst->separation.statistic)) worst = &t;
   }
   if (worst) {
-    check.excluded = worst->candidate->removed;
-    check.reasons = worst->candidate->kind == Hypothesis::kFeature ? kIntegrityFeatureExcluded : kIntegrityRegionExcluded;
+    check.excluded = worst->candidate.removed;
+    check.reasons = worst->candidate.kind == Hypothesis::kFeature ? kIntegrityFeatureExcluded : kIntegrityRegionExcluded;
     const std::vector<FeatureMeasurement> kept = Without(measurements, check.excluded);
-    const std::vector<Candidate> rest = Hypotheses(kept, image_centre_px, p.region_min_features);
-    tested = TestAll(observer, kept, rest, map_cov, p, k_md);
+    tested = TestAll(observer, kept, Hypotheses(kept, image_centre_px, p.region_min_features), map_cov, p, k_md);
   }
   for (const Tested& t : tested) check.hpl_m = std::max(check.hpl_m, t.separation.bound_m);
   return check;
@@ -158,10 +162,6 @@ void IntegrityMonitor::OnImu(const ImuSample& s) {
   accel_.push_back({s.t_us, a_ned.head<2>()});
   const TimeUs keep_from = s.t_us - UsFromSeconds(2 * p_.inertial_reference_max_s + 1.0);
   while (!accel_.empty() && accel_.front().t_us < keep_from) accel_.pop_front();
-}
-
-double IntegrityMonitor::KMissed(double prior, int hypotheses) const {
-  return AxisMultiple(std::min(1.0, p_.integrity_risk / kRiskShares / hypotheses / prior));
 }
 
 std::optional<InertialIntegral> IntegrityMonitor::Integrate(TimeUs t0_us, TimeUs t1_us) const {
@@ -294,7 +294,7 @@ IntegrityFinding IntegrityMonitor::Judge(TimeUs t_us, const StateVector& x, cons
       // The two solutions' errors are taken as independent (they share the reference's, which
       // only makes the separation's true spread smaller).
       const Separation s = Separate(x.head<2>() - p_inertial, cov_inertial + p_ne, cov_inertial + reference->map_cov,
-                                    p_.false_alarm_probability, KMissed(p_.scene_fault_probability, 1));
+                                    p_.false_alarm_probability, KMissed(p_, p_.scene_fault_probability, 1));
       f.hpl_m = std::max(f.hpl_m, s.bound_m);
       if (s.found) {
         latched_ = *reference;

@@ -181,7 +181,6 @@ class IntegrityMonitor {
   /// The newest fix at or before t_us (the oldest if none is).
   const Fix* FixAtOrBefore(TimeUs t_us) const;
   void Record(TimeUs t_us, const StateVector& x, const StateMatrix& p, const Eigen::Matrix2d& map_cov);
-  double KMissed(double prior, int hypotheses) const;
 
   IntegrityParams p_;
   TimeUs max_gap_us_;

@@ -61,7 +61,7 @@ TEST(StanfordDiagramTest, EachPointInItsRegion) {
   const Chart chart = StanfordDiagram(points, 0.91, "run");
   ASSERT_EQ(chart.series.size(), 6u);
   EXPECT_EQ(chart.series[5].y, std::vector<double>{2.5 * 0.91});
-  EXPECT_EQ(chart.series[2].label, "HPL covers the error: 2");
+  EXPECT_EQ(chart.series[2].label, "covered 2");
 }
 
 }  // namespace
