@@ -213,8 +213,52 @@ const IntegrityMonitor::Fix* IntegrityMonitor::FixAtOrBefore(TimeUs t_us) const 
   return &*f;
 }
 
-std::optional<IntegrityMonitor::Reference> IntegrityMonitor::ReferenceFor(TimeUs t_us) const {
-  if (latched_) return latched_;
+std::optional<Separation> IntegrityMonitor::SeparationFrom(const Reference& r, TimeUs t_us,
+                                                           const Eigen::Vector2d& p_ne,
+                                                           const Eigen::Matrix2d& p_cov) const {
+  const auto coasted = Coast(r, t_us);
+  if (!coasted) return std::nullopt;
+  const auto& [p_inertial, cov_inertial] = *coasted;
+  // The two solutions' errors taken as independent (they share the reference's, which only
+  // makes the separation's true spread smaller); the inertial one carries the map's error.
+  return Separate(p_ne - p_inertial, cov_inertial + p_cov, cov_inertial + r.map_cov, p_.false_alarm_probability,
+                  KMissed(p_, p_.scene_fault_probability, 1));
+}
+
+void IntegrityMonitor::JudgeScene(TimeUs t_us, const Eigen::Vector2d& p_ne, const Eigen::Matrix2d& p_cov,
+                                  bool accelerometers_trusted, IntegrityFinding& f) {
+  const auto window = WindowReference(t_us);
+  const auto fresh = window ? SeparationFrom(*window, t_us, p_ne, p_cov) : std::nullopt;
+  // The accelerometers found biased (their monitor: their velocity against the estimate's over
+  // 5 s) while the scene is found moving: one of the two is wrong. If a solution from a window
+  // ago no longer sees a difference, the difference was a step, the scene's (their monitor
+  // took the step for a ramp). If it still does, it lasts: theirs if the scene has stood still
+  // among itself (no feature or image half excluded of late), the scene's if it has not (a
+  // boat rocking on the water).
+  const bool rigid = !last_exclusion_us_ || t_us - *last_exclusion_us_ > UsFromSeconds(p_.inertial_reference_max_s);
+  if (!accelerometers_trusted && latched_ && (!fresh || fresh->found) && rigid) latched_.reset();
+  if (!accelerometers_trusted && !latched_) {
+    f.reasons |= kIntegrityNoInertialCheck;
+    return;
+  }
+  const std::optional<Reference> reference = latched_ ? latched_ : window;
+  const auto s = latched_ ? SeparationFrom(*latched_, t_us, p_ne, p_cov) : fresh;
+  if (!s) {
+    f.reasons |= kIntegrityNoInertialCheck;
+    // The scene found moving, and the solution from before it can no longer be coasted to
+    // now: nothing bounds the error.
+    if (latched_) f.hpl_m = std::numeric_limits<double>::infinity();
+    return;
+  }
+  f.hpl_m = std::max(f.hpl_m, s->bound_m);
+  if (s->found && !latched_) {
+    latched_ = *reference;
+  } else if (latched_ && !s->found && s->bound_m <= p_.alert_limit_m) {
+    latched_.reset();  // agrees again with the solution from before, while that is still tight
+  }
+}
+
+std::optional<IntegrityMonitor::Reference> IntegrityMonitor::WindowReference(TimeUs t_us) const {
   const TimeUs window_us = UsFromSeconds(p_.inertial_window_s);
   const Fix* b = FixAtOrBefore(t_us - window_us);
   if (!b || t_us - b->t_us > UsFromSeconds(p_.inertial_reference_max_s)) return std::nullopt;
@@ -283,31 +327,12 @@ IntegrityFinding IntegrityMonitor::Judge(TimeUs t_us, const StateVector& x, cons
   f.reasons = snapshot.reasons;
   f.hpl_m = AxisMultiple(p_.integrity_risk / kRiskShares) * MajorSigma(p_ne + map_cov);  // fault-free
   if (tracking) f.hpl_m = std::max(f.hpl_m, snapshot.hpl_m);
-  if (!accelerometers_trusted) {
-    latched_.reset();  // what it found may have been theirs
-    f.reasons |= kIntegrityNoInertialCheck;
-  } else if (tracking) {
-    const auto reference = ReferenceFor(t_us);
-    const auto coasted = reference ? Coast(*reference, t_us) : std::nullopt;
-    if (coasted) {
-      const auto& [p_inertial, cov_inertial] = *coasted;
-      // The two solutions' errors are taken as independent (they share the reference's, which
-      // only makes the separation's true spread smaller).
-      const Separation s = Separate(x.head<2>() - p_inertial, cov_inertial + p_ne, cov_inertial + reference->map_cov,
-                                    p_.false_alarm_probability, KMissed(p_, p_.scene_fault_probability, 1));
-      f.hpl_m = std::max(f.hpl_m, s.bound_m);
-      if (s.found) {
-        latched_ = *reference;
-      } else if (latched_ && s.bound_m <= p_.alert_limit_m) {
-        latched_.reset();  // agrees again with the solution from before, while that is still tight
-      }
-    } else {
-      f.reasons |= kIntegrityNoInertialCheck;
-      // The scene found moving, and the solution from before it can no longer be coasted to
-      // now: nothing bounds the error.
-      if (latched_) f.hpl_m = std::numeric_limits<double>::infinity();
-    }
+  if (snapshot.reasons != 0) last_exclusion_us_ = t_us;
+  if (tracking) {
+    JudgeScene(t_us, x.head<2>(), p_ne, accelerometers_trusted, f);
     if (!engaging) Record(t_us, x, p, map_cov);
+  } else if (!accelerometers_trusted && !latched_) {
+    f.reasons |= kIntegrityNoInertialCheck;
   }
   if (latched_) f.reasons |= kIntegritySceneMoves;
   if (status == NavStatus::kCoasting) f.reasons |= kIntegrityCoasting;

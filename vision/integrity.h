@@ -176,8 +176,15 @@ class IntegrityMonitor {
   std::optional<InertialIntegral> Integrate(TimeUs t0_us, TimeUs t1_us) const;
   /// The inertial solution's position at t_us from `r` and its covariance; none across a gap.
   std::optional<std::pair<Eigen::Vector2d, Eigen::Matrix2d>> Coast(const Reference& r, TimeUs t_us) const;
-  /// The reference for t_us: the latched one, or built from the fixes (none: too old, a gap).
-  std::optional<Reference> ReferenceFor(TimeUs t_us) const;
+  /// The reference a window back from t_us, built from the fixes (none: too old, a gap).
+  std::optional<Reference> WindowReference(TimeUs t_us) const;
+  /// The estimate's separation from the inertial solution from `r`; none across a gap.
+  std::optional<Separation> SeparationFrom(const Reference& r, TimeUs t_us, const Eigen::Vector2d& p_ne,
+                                           const Eigen::Matrix2d& p_cov) const;
+  /// The scene-moving hypothesis at a tracked estimate: its bound into f.hpl_m, the latch kept
+  /// or cleared, and whether the check could be made into f.reasons.
+  void JudgeScene(TimeUs t_us, const Eigen::Vector2d& p_ne, const Eigen::Matrix2d& p_cov, bool accelerometers_trusted,
+                  IntegrityFinding& f);
   /// The newest fix at or before t_us (the oldest if none is).
   const Fix* FixAtOrBefore(TimeUs t_us) const;
   void Record(TimeUs t_us, const StateVector& x, const StateMatrix& p, const Eigen::Matrix2d& map_cov);
@@ -187,6 +194,7 @@ class IntegrityMonitor {
   std::optional<Fix> engaged_;  ///< the first estimate's: the hover the hold is engaged in
   std::deque<Fix> fixes_;       ///< tracked estimates', over the references' span
   std::optional<Reference> latched_;  ///< the reference from before the scene was found moving
+  std::optional<TimeUs> last_exclusion_us_;  ///< the snapshot check's last (the scene not rigid)
   std::deque<Acceleration> accel_;
   AhrsSample tilt_;
   double psi_{0};  ///< the estimate's heading, turning the specific force

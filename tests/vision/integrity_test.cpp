@@ -156,6 +156,7 @@ TEST(IntegrityTest, AnImageHalfMovingTogetherIsExcluded) {
 struct HoverRun {
   double drift_mps{0}, drift_from_s{1e9};
   double bias_mps2{0}, bias_from_s{1e9};
+  double untrusted_from_s{1e9};  ///< the accelerometers' monitor finds them biased from then on
   double duration_s{30};
   std::vector<IntegrityFinding> findings;
   std::vector<double> errors_m;  ///< the estimate's true error at each
@@ -185,7 +186,8 @@ void Fly(HoverRun& run) {
     x[kNorth] = error + noise(rng);
     x[kEast] = noise(rng);
     x[kHeight] = 20;
-    run.findings.push_back(monitor.Judge(t, x, p, Eigen::Matrix2d::Zero(), NavStatus::kTracking, {}, true));
+    const bool trusted = t_s < run.untrusted_from_s;
+    run.findings.push_back(monitor.Judge(t, x, p, Eigen::Matrix2d::Zero(), NavStatus::kTracking, {}, trusted));
     run.errors_m.push_back(std::hypot(x[kNorth], x[kEast]));
   }
 }
@@ -229,6 +231,36 @@ TEST(IntegrityMonitorTest, AnAccelerometerBiasStepIsNotTakenForTheScene) {
   Fly(run);
   // THEN the estimate stays usable
   for (const IntegrityFinding& f : run.findings) ASSERT_EQ(f.status, Integrity::kUsable) << f.reasons;
+}
+
+TEST(IntegrityMonitorTest, AStepOfTheSceneIsNotBlamedOnTheAccelerometersAfterwards) {
+  // GIVEN the scene found moving at 10 s, and 5 s later the accelerometers' own monitor, which
+  // judges their velocity against the estimate's, takes the step for their bias
+  HoverRun run;
+  run.drift_mps = 1.25, run.drift_from_s = 10.0, run.untrusted_from_s = 15.0;
+  Fly(run);
+  // THEN the estimate stays unusable for the scene: a solution from a window ago sees no
+  // lasting difference, so the step was the scene's
+  for (size_t i = 15 * 25 + 1; i < run.findings.size(); ++i) {
+    ASSERT_EQ(run.findings[i].status, Integrity::kUnusable) << "estimate " << i;
+    EXPECT_TRUE(run.findings[i].reasons & kIntegritySceneMoves);
+  }
+}
+
+TEST(IntegrityMonitorTest, AnAccelerometerBiasFoundByItsMonitorClearsTheSceneFinding) {
+  // GIVEN a 0.5 m/s^2 bias step at 10 s over a still scene: taken first for the scene moving,
+  // then found by the accelerometers' monitor at 12.5 s
+  HoverRun run;
+  run.bias_mps2 = 0.5, run.bias_from_s = 10.0, run.untrusted_from_s = 12.5;
+  Fly(run);
+  bool found = false;
+  for (size_t i = 10 * 25; i < 12 * 25; ++i) found = found || (run.findings[i].reasons & kIntegritySceneMoves);
+  EXPECT_TRUE(found);
+  // THEN once they are found, the still, rigid scene is not blamed: no inertial check, degraded
+  for (size_t i = 13 * 25; i < run.findings.size(); ++i) {
+    ASSERT_EQ(run.findings[i].status, Integrity::kDegraded) << "estimate " << i;
+    EXPECT_EQ(run.findings[i].reasons, kIntegrityNoInertialCheck);
+  }
 }
 
 TEST(IntegrityMonitorTest, WithoutTrustedAccelerometersThereIsNoInertialCheck) {
