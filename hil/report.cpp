@@ -30,6 +30,7 @@ class Telemetry {
     if (it == columns_.end()) throw std::runtime_error(path_.string() + ": no column " + name);
     return it->second;
   }
+  bool Has(const std::string& name) const { return columns_.count(name) > 0; }
 
  private:
   fs::path path_;
@@ -276,9 +277,11 @@ std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
   html += "<h2>Time histories (the paper's Figure 5)</h2>\n<img src=\"figure5.png\" alt=\"figure 5\">\n";
   html += "<h2>Estimate errors against the truth at each image's time, and features</h2>\n"
           "<img src=\"estimate_errors.png\" alt=\"estimate errors\">\n";
-  html += "<h2>Integrity: the protection level against the true error (left: the Stanford diagram), and in "
-          "time</h2>\n" +
-          IntegrityLine(m) + "<img src=\"integrity.png\" alt=\"integrity\">\n";
+  if (fs::exists(run_dir / "integrity.png")) {
+    html += "<h2>Integrity: the protection level against the true error (left: the Stanford diagram), and in "
+            "time</h2>\n" +
+            IntegrityLine(m) + "<img src=\"integrity.png\" alt=\"integrity\">\n";
+  }
   if (fs::exists(run_dir / "camera.mp4")) {
     html += "<h2>Camera (the fields vision took: search windows, templates, predictions, shades)</h2>\n"
             "<video controls src=\"camera.mp4\" width=\"756\"></video>\n";
@@ -302,7 +305,8 @@ void WriteReport(const fs::path& run_dir) {
   const nlohmann::json metrics = ReadMetricsJson(run_dir);
   WritePng(Figure5(telemetry), (run_dir / "figure5.png").string(), 2, 640, 300);
   WritePng(EstimateErrors(telemetry), (run_dir / "estimate_errors.png").string(), 2, 640, 300);
-  WritePng(IntegrityCharts(run_dir), (run_dir / "integrity.png").string(), 2, 640, 480);
+  // A folder from before the estimates carried their integrity has no Stanford diagram.
+  if (telemetry.Has("hpl_m")) WritePng(IntegrityCharts(run_dir), (run_dir / "integrity.png").string(), 2, 640, 480);
   WriteTextFile(run_dir / "index.html", IndexHtml(run_dir, metrics));
 }
 
