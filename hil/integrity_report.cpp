@@ -21,7 +21,10 @@ const std::vector<double>& Column(const std::map<std::string, std::vector<double
   return it->second;
 }
 
-double AlertLimitOf(const fs::path& config_path) {
+}  // namespace
+
+double AlertLimitOf(const fs::path& run_dir) {
+  const fs::path config_path = run_dir / "config.yaml";
   try {
     const YAML::Node config = YAML::LoadFile(config_path.string());
     return config["vision"]["integrity"]["alert_limit_m"].as<double>();
@@ -31,11 +34,13 @@ double AlertLimitOf(const fs::path& config_path) {
   }
 }
 
-}  // namespace
-
 RunIntegrity ReadRunIntegrity(const fs::path& run_dir) {
   const fs::path path = run_dir / "telemetry.csv";
-  const auto columns = ReadCsvColumns(path.string());
+  return {IntegrityPointsOf(ReadCsvColumns(path.string()), path), AlertLimitOf(run_dir)};
+}
+
+std::vector<IntegrityPoint> IntegrityPointsOf(const std::map<std::string, std::vector<double>>& columns,
+                                              const fs::path& path) {
   const auto& image_t = Column(columns, "est_image_t_s", path);
   const auto& x_est = Column(columns, "x_est_m", path);
   const auto& y_est = Column(columns, "y_est_m", path);
@@ -43,13 +48,12 @@ RunIntegrity ReadRunIntegrity(const fs::path& run_dir) {
   const auto& y_true = Column(columns, "y_true_at_image_m", path);
   const auto& hpl = Column(columns, "hpl_m", path);
   const auto& integrity = Column(columns, "integrity", path);
-  RunIntegrity run;
-  run.alert_limit_m = AlertLimitOf(run_dir / "config.yaml");
+  std::vector<IntegrityPoint> points;
   for (const size_t i : EstimateRowsOf(image_t, Column(columns, "features_used", path))) {
-    run.points.push_back({std::hypot(x_est[i] - x_true[i], y_est[i] - y_true[i]), hpl[i],
-                          integrity[i] != static_cast<double>(Integrity::kUnusable)});
+    points.push_back({image_t[i], std::hypot(x_est[i] - x_true[i], y_est[i] - y_true[i]), hpl[i],
+                      integrity[i] != static_cast<double>(Integrity::kUnusable)});
   }
-  return run;
+  return points;
 }
 
 StanfordCounts CountRegions(const std::vector<IntegrityPoint>& points, double alert_limit_m) {

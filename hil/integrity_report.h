@@ -5,6 +5,7 @@
 // misleading, and beyond the alert limit hazardously so, unless the sensor had called it
 // unusable. A run's, from its folder; a campaign's, from all of its runs' folders.
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ namespace heli::hil {
 /// One estimate: its true horizontal error, its HPL, and whether it was offered as usable
 /// (usable or degraded).
 struct IntegrityPoint {
+  double t_s{0};  ///< its image's time
   double error_m{0};
   double hpl_m{0};
   bool available{false};
@@ -28,6 +30,10 @@ struct RunIntegrity {
   double alert_limit_m{0};
 };
 RunIntegrity ReadRunIntegrity(const std::filesystem::path& run_dir);
+/// The same from telemetry already read (`columns`, from `path`), and the alert limit alone.
+std::vector<IntegrityPoint> IntegrityPointsOf(const std::map<std::string, std::vector<double>>& columns,
+                                              const std::filesystem::path& path);
+double AlertLimitOf(const std::filesystem::path& run_dir);
 
 /// The points counted by region (normal, misleading, hazardously misleading, unavailable).
 struct StanfordCounts {

@@ -31,6 +31,7 @@ class Telemetry {
     return it->second;
   }
   bool Has(const std::string& name) const { return columns_.count(name) > 0; }
+  const Columns& columns() const { return columns_; }
 
  private:
   fs::path path_;
@@ -47,21 +48,18 @@ std::vector<size_t> EstimateRows(const Telemetry& t) { return EstimateRowsOf(t["
 
 // The Stanford diagram, and the HPL beside the true error in time (an unusable estimate's HPL
 // is not drawn: it offered none).
-std::vector<Chart> IntegrityCharts(const fs::path& run_dir) {
-  const RunIntegrity run = ReadRunIntegrity(run_dir);
-  const Telemetry t(run_dir / "telemetry.csv");
-  const std::vector<size_t> rows = EstimateRows(t);
+std::vector<Chart> IntegrityCharts(const Telemetry& t, const fs::path& run_dir) {
+  const std::vector<IntegrityPoint> points = IntegrityPointsOf(t.columns(), run_dir / "telemetry.csv");
+  const double al = AlertLimitOf(run_dir), edge = 2.5 * al;
   // Untitled (the legend shares the top with a title); the error clipped as the diagram's.
-  const double al = run.alert_limit_m, edge = 2.5 * al;
   Series error{"true error", {}, {}}, hpl{"HPL (available)", {}, {}, true};
-  for (size_t k = 0; k < rows.size() && k < run.points.size(); ++k) {
-    const double t_s = t["est_image_t_s"][rows[k]];
-    error.x.push_back(t_s), error.y.push_back(std::min(run.points[k].error_m, edge));
-    if (run.points[k].available) hpl.x.push_back(t_s), hpl.y.push_back(run.points[k].hpl_m);
+  for (const IntegrityPoint& p : points) {
+    error.x.push_back(p.t_s), error.y.push_back(std::min(p.error_m, edge));
+    if (p.available) hpl.x.push_back(p.t_s), hpl.y.push_back(p.hpl_m);
   }
-  const double end_s = rows.empty() ? 0.0 : t["est_image_t_s"][rows.back()];
+  const double end_s = points.empty() ? 0.0 : points.back().t_s;
   Chart in_time{"", "t [s]", "horizontal [m]", {std::move(error), std::move(hpl), {"AL", {0, end_s}, {al, al}, false}}};
-  return {StanfordDiagram(run.points, al, ""), std::move(in_time)};
+  return {StanfordDiagram(points, al, ""), std::move(in_time)};
 }
 
 // The integrity metrics in a sentence.
@@ -306,7 +304,9 @@ void WriteReport(const fs::path& run_dir) {
   WritePng(Figure5(telemetry), (run_dir / "figure5.png").string(), 2, 640, 300);
   WritePng(EstimateErrors(telemetry), (run_dir / "estimate_errors.png").string(), 2, 640, 300);
   // A folder from before the estimates carried their integrity has no Stanford diagram.
-  if (telemetry.Has("hpl_m")) WritePng(IntegrityCharts(run_dir), (run_dir / "integrity.png").string(), 2, 640, 480);
+  if (telemetry.Has("hpl_m")) {
+    WritePng(IntegrityCharts(telemetry, run_dir), (run_dir / "integrity.png").string(), 2, 640, 480);
+  }
   WriteTextFile(run_dir / "index.html", IndexHtml(run_dir, metrics));
 }
 

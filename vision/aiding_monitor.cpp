@@ -119,8 +119,8 @@ std::optional<bool> AidingMonitor::AccelBiased() const {
     for (; imu != gyro_.end() && imu->t_us <= v.t_us; ++imu) {
       if (imu->t_us - last_us > MaxImuGapUs()) return std::nullopt;
       while (std::next(attitude) != tilt_.end() && attitude->t_us < imu->t_us) ++attitude;
-      const Eigen::Quaterniond q = QuatFromEuler321({v.psi, attitude->theta, attitude->phi});
-      v_imu += (q * imu->f_body + Eigen::Vector3d(0, 0, kStandardGravity)) * SecondsFromUs(imu->t_us - last_us);
+      v_imu += NedAcceleration(imu->f_body, v.psi, {attitude->phi, attitude->theta}) *
+               SecondsFromUs(imu->t_us - last_us);
       last_us = imu->t_us;
     }
     const double t = SecondsFromUs(v.t_us - velocity_.front().t_us);

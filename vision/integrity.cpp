@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 
 #include "core/config.h"
-#include "core/rotation.h"
 
 namespace heli::vision {
 namespace {
@@ -96,6 +95,7 @@ std::vector<std::string> IntegrityParams::Validate() const {
   p.Require(inertial_window_s > 0 && inertial_window_s <= 30, "inertial_window_s", "must be in (0, 30] s");
   p.Require(inertial_reference_max_s >= inertial_window_s && inertial_reference_max_s <= 60,
             "inertial_reference_max_s", "must be in inertial_window_s..60 s");
+  p.Require(rigid_window_s > 0, "rigid_window_s", "must be > 0");
   p.Require(engage_velocity_sigma_mps > 0, "engage_velocity_sigma_mps", "must be > 0");
   p.Require(accel_bias_sigma_mps2 >= 0, "accel_bias_sigma_mps2", "must be >= 0");
   p.Require(accel_noise >= 0, "accel_noise", "must be >= 0");
@@ -157,9 +157,7 @@ void IntegrityMonitor::OnAhrs(const AhrsSample& s) {
 
 void IntegrityMonitor::OnImu(const ImuSample& s) {
   if (!s.valid) return;
-  const Eigen::Vector3d a_ned =
-      QuatFromEuler321({psi_, tilt_.theta, tilt_.phi}) * s.f_body + Eigen::Vector3d(0, 0, kStandardGravity);
-  accel_.push_back({s.t_us, a_ned.head<2>()});
+  accel_.push_back({s.t_us, NedAcceleration(s.f_body, psi_, {tilt_.phi, tilt_.theta}).head<2>()});
   const TimeUs keep_from = s.t_us - UsFromSeconds(2 * p_.inertial_reference_max_s + 1.0);
   while (!accel_.empty() && accel_.front().t_us < keep_from) accel_.pop_front();
 }
@@ -235,7 +233,7 @@ void IntegrityMonitor::JudgeScene(TimeUs t_us, const Eigen::Vector2d& p_ne, cons
   // took the step for a ramp). If it still does, it lasts: theirs if the scene has stood still
   // among itself (no feature or image half excluded of late), the scene's if it has not (a
   // boat rocking on the water).
-  const bool rigid = !last_exclusion_us_ || t_us - *last_exclusion_us_ > UsFromSeconds(p_.inertial_reference_max_s);
+  const bool rigid = !last_exclusion_us_ || t_us - *last_exclusion_us_ > UsFromSeconds(p_.rigid_window_s);
   if (!accelerometers_trusted && latched_ && (!fresh || fresh->found) && rigid) latched_.reset();
   if (!accelerometers_trusted && !latched_) {
     f.reasons |= kIntegrityNoInertialCheck;
@@ -309,8 +307,7 @@ void IntegrityMonitor::Record(TimeUs t_us, const StateVector& x, const StateMatr
   if (!engaged_) engaged_ = fix;
   fixes_.push_back(fix);
   // Two windows back from the oldest reference still usable.
-  const TimeUs keep_from = t_us - UsFromSeconds(p_.inertial_reference_max_s + p_.inertial_window_s) -
-                           UsFromSeconds(p_.inertial_window_s);
+  const TimeUs keep_from = t_us - UsFromSeconds(p_.inertial_reference_max_s + 2 * p_.inertial_window_s);
   while (fixes_.size() >= 2 && fixes_[1].t_us <= keep_from) fixes_.pop_front();
 }
 

@@ -57,6 +57,9 @@ struct IntegrityParams {
   /// The inertial solution starts from the newest tracked estimate at least this old.
   double inertial_window_s{1.0};
   double inertial_reference_max_s{3.0};  ///< a reference older than this (a long outage) is not used
+  /// The scene counts as rigid when no feature or image half was excluded for this long (the
+  /// accelerometers' and the scene's findings arbitrated on it).
+  double rigid_window_s{3.0};
   /// The hover the hold is engaged in: its velocity known this well (the first reference's;
   /// a scenario starts in a trimmed hover, at rest).
   double engage_velocity_sigma_mps{0.05};
@@ -73,7 +76,7 @@ struct IntegrityParams {
     v("region_fault_probability", region_fault_probability);
     v("scene_fault_probability", scene_fault_probability); v("region_min_features", region_min_features);
     v("inertial_window_s", inertial_window_s); v("inertial_reference_max_s", inertial_reference_max_s);
-    v("engage_velocity_sigma_mps", engage_velocity_sigma_mps);
+    v("rigid_window_s", rigid_window_s); v("engage_velocity_sigma_mps", engage_velocity_sigma_mps);
     v("accel_bias_sigma_mps2", accel_bias_sigma_mps2); v("accel_noise", accel_noise);
   }
   std::vector<std::string> Validate() const;

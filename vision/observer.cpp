@@ -20,6 +20,10 @@ Eigen::Matrix3d BodyToNed(double psi, const TiltAngles& tilt) {
 
 }  // namespace
 
+Eigen::Vector3d NedAcceleration(const Eigen::Vector3d& f_body, double psi, const TiltAngles& tilt) {
+  return QuatFromEuler321({psi, tilt.theta, tilt.phi}) * f_body + Eigen::Vector3d(0, 0, kStandardGravity);
+}
+
 std::vector<std::string> ObserverParams::Validate() const {
   config::Problems p;
   p.Require(horizontal_accel_noise > 0, "horizontal_accel_noise", "must be > 0");

@@ -120,6 +120,10 @@ FilterVector PropagateImu(const FilterVector& x, const Eigen::Vector3d& f_body, 
 FilterMatrix PropagateImuJacobian(const FilterVector& x, const Eigen::Vector3d& f_body, const TiltAngles& tilt,
                                   double dt);
 
+/// The NED acceleration a specific force implies at the heading and tilt: R f + g (down
+/// positive), the monitors' view of the accelerometers.
+Eigen::Vector3d NedAcceleration(const Eigen::Vector3d& f_body, double psi, const TiltAngles& tilt);
+
 /// The heading rate the body rates give at a tilt: (q sin phi + r cos phi) / cos theta.
 double HeadingRateOfBodyRates(const Eigen::Vector3d& omega_body, const TiltAngles& tilt);
 

@@ -102,6 +102,7 @@ integrity:                   # the estimate's horizontal protection level and st
   region_min_features: 2     # an image half with fewer features is left to the single-feature tests
   inertial_window_s: 1.0     # the accelerometers' solution starts from the newest tracked estimate this old ...
   inertial_reference_max_s: 3.0  # ... and none older (after a long outage the check starts again)
+  rigid_window_s: 3.0        # no feature or image half excluded for this long: the scene is rigid (a lasting disagreement with the accelerometers is theirs)
   engage_velocity_sigma_mps: 0.05  # the hover the hold is engaged in (a scenario's trimmed hover, at rest): its velocity known this well
   accel_bias_sigma_mps2: 0.03     # the accelerometers' horizontal error, constant over a window: bias and AHRS tilt bias x g (1-sigma)
   accel_noise: 0.01          # ... and white [m/s^2/sqrt(Hz)]

@@ -51,7 +51,8 @@ TEST(IntegrityTallyTest, AnErrorNeverAlertedCountsToTheEnd) {
 
 TEST(StanfordDiagramTest, EachPointInItsRegion) {
   const std::vector<IntegrityPoint> points = {
-      {0.1, 0.5, true}, {0.6, 0.5, true}, {1.0, 0.8, true}, {3.0, 1e300, false}, {0.2, 0.3, true}};
+      {0.0, 0.1, 0.5, true}, {0.1, 0.6, 0.5, true}, {0.2, 1.0, 0.8, true}, {0.3, 3.0, 1e300, false},
+      {0.4, 0.2, 0.3, true}};
   const StanfordCounts c = CountRegions(points, 0.91);
   EXPECT_EQ(c.normal, 2);
   EXPECT_EQ(c.misleading, 1);
