@@ -75,8 +75,8 @@ void BM_TargetAcquire(benchmark::State& state) {
   TargetBench b(state);
   if (!b.f) return;
   for (auto _ : state) {
-    TargetTracker tracker(b.params, b.camera);  // nothing known: the whole field is searched
-    const TargetEstimate e = tracker.Process(b.image, b.f->k, b.f->x, {}, 40000);
+    TargetTracker tracker(b.params, IntegrityParams{}, b.camera);  // nothing known: the whole field is searched
+    const TargetEstimate e = tracker.Process(b.image, b.f->k, b.f->x, StateMatrix::Zero(), {}, 40000);
     if (e.status != TargetStatus::kTracking) return state.SkipWithError("the square was not found");
     benchmark::DoNotOptimize(e);
   }
@@ -86,12 +86,12 @@ BENCHMARK(BM_TargetAcquire)->Unit(benchmark::kMillisecond);
 void BM_TargetTrack(benchmark::State& state) {
   TargetBench b(state);
   if (!b.f) return;
-  TargetTracker tracker(b.params, b.camera);
+  TargetTracker tracker(b.params, IntegrityParams{}, b.camera);
   TimeUs t_us = 40000;
-  tracker.Process(b.image, b.f->k, b.f->x, {}, t_us);
+  tracker.Process(b.image, b.f->k, b.f->x, StateMatrix::Zero(), {}, t_us);
   for (auto _ : state) {
     t_us += 40000;
-    const TargetEstimate e = tracker.Process(b.image, b.f->k, b.f->x, {}, t_us);
+    const TargetEstimate e = tracker.Process(b.image, b.f->k, b.f->x, StateMatrix::Zero(), {}, t_us);
     if (e.status != TargetStatus::kTracking) return state.SkipWithError("the square was lost");
     benchmark::DoNotOptimize(e);
   }

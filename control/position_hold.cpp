@@ -36,11 +36,16 @@ struct HorizontalDemand {
 // overshoots). Following a target (its velocity fed forward, the correction towards the offset
 // limited, not the feedforward: the helicopter keeps up whatever its error), the model waits
 // where the helicopter is, so that holding resumes from there.
+// Following a target: asked to, and its relative estimate (tracking, or coasting through a
+// field without it, until it is lost) not called unusable by its integrity check.
+bool Following(const Reference& ref, const NavEstimate& nav) {
+  return ref.follow_target && nav.target.status != TargetStatus::kNone && nav.target.integrity != Integrity::kUnusable;
+}
+
 HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav, TimeUs t_us,
                         double dt, PositionHoldState& s) {
   const Eigen::Vector2d p_ne = CurrentPosition(nav, t_us);
-  // A field without the target leaves its estimate coasting: still followed, until it is lost.
-  const bool following = ref.follow_target && nav.target.status != TargetStatus::kNone;
+  const bool following = Following(ref, nav);
   if (!ref.follow_target) s.followed_ne.reset();
   if (following) {
     const Eigen::Vector2d from_target =
@@ -77,9 +82,8 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
 bool UsableForPositionHold(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav) {
   constexpr int kNorthRate = 4, kEastRate = 5;
   const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
-  const bool following = ref.follow_target && nav.target.status != TargetStatus::kNone;
   const bool integrity = nav.integrity != Integrity::kUnusable ||
-                         (following && !(nav.integrity_reasons & kIntegritySceneMoves));
+                         (Following(ref, nav) && !(nav.integrity_reasons & kIntegritySceneMoves));
   return nav.status != NavStatus::kLost && integrity && variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
 }
 

@@ -91,18 +91,6 @@ struct Image {
 /// Status of the vision sensor's estimate.
 enum class NavStatus : std::uint8_t { kTracking = 0, kCoasting = 1, kLost = 2 };
 
-/// Moving-target mode: where the tracked target (the dark square) is.
-enum class TargetStatus : std::uint8_t { kNone = 0, kTracking = 1, kCoasting = 2 };
-
-struct TargetEstimate {
-  TargetStatus status{TargetStatus::kNone};
-  Eigen::Vector2d p_ne_from_target{Eigen::Vector2d::Zero()};  ///< the helicopter's position relative to it [m]
-  Eigen::Vector2d v_ne_from_target{Eigen::Vector2d::Zero()};  ///< its rate [m/s]
-  Eigen::Vector2d v_target_ne{Eigen::Vector2d::Zero()};       ///< the target's ground velocity [m/s]
-  Eigen::Matrix4d covariance{Eigen::Matrix4d::Identity()};    ///< of position and rate
-  double score{0};  ///< the ternary mask's response where it was found (0: not seen this field)
-};
-
 /// Faults the on-board side has found by itself (bits of NavEstimate::sensor_faults, the vision
 /// sensor's, and PositionHoldState::servo_faults, the controller's): it is never told of a
 /// fault, it notices it from the samples' plausibility and their consistency with the estimate
@@ -143,7 +131,7 @@ enum class Integrity : std::uint8_t { kUsable = 0, kDegraded = 1, kUnusable = 2 
 
 /// Why the estimate is degraded or unusable (bits of NavEstimate::integrity_reasons).
 enum IntegrityReason : std::uint32_t {
-  kIntegrityFeatureExcluded = 1u << 0,  ///< a feature's separation beyond its test: left out (a wrong match)
+  kIntegrityFeatureExcluded = 1u << 0,  ///< a feature's (or the target's fix's) separation beyond its test: left out (a wrong match)
   kIntegrityRegionExcluded = 1u << 1,   ///< an image half's features, moving together, left out
   kIntegritySceneMoves = 1u << 2,       ///< the position against the inertial solution: the ground moves (water)
   kIntegrityAboveAlertLimit = 1u << 3,  ///< the protection level beyond the alert limit
@@ -156,6 +144,23 @@ inline constexpr const char* kIntegrityReasonNames[] = {"feature_excluded", "reg
                                                         "above_alert_limit", "coasting", "lost",
                                                         "no_inertial_check"};
 inline constexpr int kIntegrityReasonCount = 7;
+
+/// Moving-target mode: where the tracked target (the dark square) is.
+enum class TargetStatus : std::uint8_t { kNone = 0, kTracking = 1, kCoasting = 2 };
+
+struct TargetEstimate {
+  TargetStatus status{TargetStatus::kNone};
+  Eigen::Vector2d p_ne_from_target{Eigen::Vector2d::Zero()};  ///< the helicopter's position relative to it [m]
+  Eigen::Vector2d v_ne_from_target{Eigen::Vector2d::Zero()};  ///< its rate [m/s]
+  Eigen::Vector2d v_target_ne{Eigen::Vector2d::Zero()};       ///< the target's ground velocity [m/s]
+  Eigen::Matrix4d covariance{Eigen::Matrix4d::Identity()};    ///< of position and rate
+  double score{0};  ///< the ternary mask's response where it was found (0: not seen this field)
+  /// Protection level of p_ne_from_target [m], as NavEstimate::hpl_m for the ground position
+  /// (a wrong detection the hypothesis; infinite: no target), and its status and reasons.
+  double hpl_m{std::numeric_limits<double>::infinity()};
+  Integrity integrity{Integrity::kUnusable};
+  std::uint32_t integrity_reasons{kIntegrityLost};  ///< IntegrityReason bits
+};
 
 /// The vision sensor's output. State order of the covariance: north, east, height, heading,
 /// and their rates (the paper's 8-state observer).

@@ -6,25 +6,30 @@
 
 namespace heli::hil {
 
-const std::vector<std::string>& IntegrityTally::MetricNames() {
-  static const std::vector<std::string> names = {
-      "integrity_availability",     "integrity_misleading",         "integrity_misleading_share",
-      "integrity_hazardous",        "integrity_misleading_error_max_m", "integrity_time_to_alert_max_s",
-      "integrity_hpl_median_m",     "integrity_hpl_max_m",          "integrity_estimates"};
+namespace {
+constexpr const char* kMetrics[] = {"availability",         "misleading", "misleading_share",
+                                    "hazardous",            "misleading_error_max_m",
+                                    "time_to_alert_max_s",  "hpl_median_m", "hpl_max_m", "estimates"};
+}  // namespace
+
+std::vector<std::string> IntegrityTally::MetricNames(const std::string& prefix) {
+  std::vector<std::string> names;
+  for (const char* name : kMetrics) names.push_back(prefix + name);
   return names;
 }
 
-void IntegrityTally::OnEstimate(const NavEstimate& nav, double horizontal_error_m, bool airborne) {
-  captured_ = captured_ || nav.features_used > 0;
+void IntegrityTally::OnEstimate(TimeUs t_us, double hpl_m, Integrity integrity, bool measured,
+                                double horizontal_error_m, bool airborne) {
+  captured_ = captured_ || measured;
   if (!captured_) return;
-  const double t_s = SecondsFromUs(nav.t_us);
+  const double t_s = SecondsFromUs(t_us);
   ++estimates_;
-  const bool available = nav.integrity != Integrity::kUnusable;
+  const bool available = integrity != Integrity::kUnusable;
   in_flight_ += airborne;
   available_in_flight_ += airborne && available;
   if (available) {
-    hpl_available_m_.push_back(nav.hpl_m);
-    if (horizontal_error_m > nav.hpl_m) {
+    hpl_available_m_.push_back(hpl_m);
+    if (horizontal_error_m > hpl_m) {
       ++misleading_;
       misleading_error_max_m_ = std::max(misleading_error_max_m_, horizontal_error_m);
     }
@@ -43,16 +48,16 @@ void IntegrityTally::AddTo(std::map<std::string, double>& m, double end_s) const
   std::vector<double> hpl = hpl_available_m_;
   std::sort(hpl.begin(), hpl.end());
   const double pending_s = alert_pending_since_s_ ? end_s - *alert_pending_since_s_ : 0.0;
-  m["integrity_availability"] =
+  m[prefix_ + "availability"] =
       in_flight_ ? static_cast<double>(available_in_flight_) / static_cast<double>(in_flight_) : 0.0;
-  m["integrity_misleading"] = static_cast<double>(misleading_);
-  m["integrity_misleading_share"] = misleading_ / n;
-  m["integrity_hazardous"] = static_cast<double>(hazardous_);
-  m["integrity_misleading_error_max_m"] = misleading_error_max_m_;
-  m["integrity_time_to_alert_max_s"] = std::max(time_to_alert_max_s_, pending_s);
-  m["integrity_hpl_median_m"] = hpl.empty() ? 0.0 : hpl[hpl.size() / 2];
-  m["integrity_hpl_max_m"] = hpl.empty() ? 0.0 : hpl.back();
-  m["integrity_estimates"] = static_cast<double>(estimates_);
+  m[prefix_ + "misleading"] = static_cast<double>(misleading_);
+  m[prefix_ + "misleading_share"] = misleading_ / n;
+  m[prefix_ + "hazardous"] = static_cast<double>(hazardous_);
+  m[prefix_ + "misleading_error_max_m"] = misleading_error_max_m_;
+  m[prefix_ + "time_to_alert_max_s"] = std::max(time_to_alert_max_s_, pending_s);
+  m[prefix_ + "hpl_median_m"] = hpl.empty() ? 0.0 : hpl[hpl.size() / 2];
+  m[prefix_ + "hpl_max_m"] = hpl.empty() ? 0.0 : hpl.back();
+  m[prefix_ + "estimates"] = static_cast<double>(estimates_);
 }
 
 }  // namespace heli::hil

@@ -49,6 +49,7 @@ const std::vector<std::string>& KnownMetrics() {
     for (const auto& [name, value] : LinkMetricsOf({}, {}, 0)) all.push_back(name);
     for (const std::string& name : RealtimePacer::MetricNames()) all.push_back(name);
     for (const std::string& name : IntegrityTally::MetricNames()) all.push_back(name);
+    for (const std::string& name : IntegrityTally::MetricNames(IntegrityTally::kTarget)) all.push_back(name);
     return all;
   }();
   return all;
@@ -67,7 +68,8 @@ MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
       control_cycle_s_(1.0 / config.rates.control_hz),
       occluders_(config.scene_params.image_occluders), field_width_px_(config.camera.geometry.frame_width_px),
       field_height_px_(config.camera.geometry.frame_height_px / 2), ads33_(config.metrics.ads33_hover),
-      faults_(config.faults), integrity_(config.vision.integrity.alert_limit_m) {
+      faults_(config.faults), integrity_(config.vision.integrity.alert_limit_m),
+      target_integrity_(config.vision.integrity.alert_limit_m, IntegrityTally::kTarget) {
   if (!config.vision.target.enabled) return;
   for (const scenes::FlatObjectParams& o : config.scene_params.objects) {
     if (o.name == "target") target_ = o;
@@ -113,11 +115,17 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   integrity_.OnEstimate(nav, horizontal_error_m, truth.skid_contacts == 0);
   if (nav.status != NavStatus::kLost) est_horizontal_not_lost_.Add(horizontal_error_m);
   horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
-  if (target_ && nav.target.status == TargetStatus::kTracking) {
+  if (target_) {
     // The helicopter's position relative to the target, estimated and true, at the image time.
     const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, SecondsFromUs(nav.t_us)).p_ned;
-    target_relative_.Add((nav.target.p_ne_from_target - (truth.p_ned - target_ned).head<2>()).norm());
-    ++target_fixes_;
+    const double error_m = (nav.target.p_ne_from_target - (truth.p_ned - target_ned).head<2>()).norm();
+    const bool fix = nav.target.status == TargetStatus::kTracking;
+    target_integrity_.OnEstimate(nav.t_us, nav.target.hpl_m, nav.target.integrity, fix, error_m,
+                                 truth.skid_contacts == 0);
+    if (fix) {
+      target_relative_.Add(error_m);
+      ++target_fixes_;
+    }
   }
   last_horizontal_m_ = horizontal_error_m;
   last_height_m_ = nav.height - (-truth.p_ned.z());
@@ -306,6 +314,11 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["diverged"] = diverged ? 1.0 : 0.0;
   faults_.AddTo(m, end_s);
   integrity_.AddTo(m, end_s);
+  if (target_) {
+    target_integrity_.AddTo(m, end_s);
+  } else {
+    for (const std::string& name : IntegrityTally::MetricNames(IntegrityTally::kTarget)) m[name] = kUnmeasured;
+  }
   return m;
 }
 

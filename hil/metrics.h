@@ -119,6 +119,7 @@ class MetricsAccumulator {
   bool was_flying_{false};
   FaultDetectionTally faults_;  ///< the scheduled sensor faults found on board
   IntegrityTally integrity_;    ///< the estimates' protection levels against the truth
+  IntegrityTally target_integrity_;  ///< moving-target mode: the relative position's
 };
 
 /// A criterion's verdict.

@@ -62,18 +62,24 @@ std::vector<Chart> IntegrityCharts(const Telemetry& t, const fs::path& run_dir) 
   return {StanfordDiagram(points, al, ""), std::move(in_time)};
 }
 
-// The integrity metrics in a sentence.
-std::string IntegrityLine(const nlohmann::json& m) {
-  if (!m.contains("integrity_availability")) return "";
-  char b[400];
+// The integrity metrics in a sentence: the ground position's, and in moving-target mode the
+// relative position's (metrics under `prefix`).
+std::string IntegrityLine(const nlohmann::json& m, const std::string& prefix, const char* what) {
+  if (!m.contains(prefix + "availability") || m.value(prefix + "availability", 0.0) >= kUnmeasured) return "";
+  const auto value = [&](const char* name) { return m.value(prefix + name, 0.0); };
+  char b[480];
   std::snprintf(b, sizeof b,
-                "<p>Available (usable or degraded) %.2f %% of the estimates in flight (%ld from capture on); misleading %ld, hazardously misleading "
-                "%ld; longest time to alert %.2f s; median HPL %.3f m.</p>\n",
-                100.0 * m.value("integrity_availability", 0.0), static_cast<long>(m.value("integrity_estimates", 0.0)),
-                static_cast<long>(m.value("integrity_misleading", 0.0)),
-                static_cast<long>(m.value("integrity_hazardous", 0.0)), m.value("integrity_time_to_alert_max_s", 0.0),
-                m.value("integrity_hpl_median_m", 0.0));
+                "<p>%s: available (usable or degraded) %.2f %% of the estimates in flight (%ld from capture on); "
+                "misleading %ld, hazardously misleading %ld; longest time to alert %.2f s; median HPL %.3f m.</p>\n",
+                what, 100.0 * value("availability"), static_cast<long>(value("estimates")),
+                static_cast<long>(value("misleading")), static_cast<long>(value("hazardous")),
+                value("time_to_alert_max_s"), value("hpl_median_m"));
   return b;
+}
+
+std::string IntegrityLine(const nlohmann::json& m) {
+  return IntegrityLine(m, "integrity_", "Position over the ground") +
+         IntegrityLine(m, "target_integrity_", "Position relative to the moving target");
 }
 
 std::vector<double> Pick(const std::vector<double>& column, const std::vector<size_t>& rows) {

@@ -347,19 +347,27 @@ class ClosedLoop {
   }
 
   // The estimate's integrity status as it changes from capture on, with its reasons then
-  // (events.csv).
+  // (events.csv); the moving target's relative position's too, from its first fix on (none without
+  // the mode).
   void LogIntegrity(const NavEstimate& nav) {
-    if (!reported_integrity_ && nav.features_used == 0) return;  // not captured yet
-    if (reported_integrity_ && *reported_integrity_ == nav.integrity) return;
+    LogIntegrityOf("integrity=", nav.t_us, nav.integrity, nav.integrity_reasons, nav.features_used > 0,
+                   reported_integrity_);
+    LogIntegrityOf("target_integrity=", nav.t_us, nav.target.integrity, nav.target.integrity_reasons,
+                   nav.target.status == TargetStatus::kTracking, reported_target_integrity_);
+  }
+  void LogIntegrityOf(const char* key, TimeUs t_us, Integrity integrity, std::uint32_t bits, bool measured,
+                      std::optional<Integrity>& reported) {
+    if (!reported && !measured) return;  // not captured yet
+    if (reported && *reported == integrity) return;
     static constexpr const char* kStatus[] = {"usable", "degraded", "unusable"};
-    std::string what = std::string("integrity=") + kStatus[static_cast<int>(nav.integrity)];
+    std::string what = key + std::string(kStatus[static_cast<int>(integrity)]);
     std::string reasons;
     for (int b = 0; b < kIntegrityReasonCount; ++b) {
-      if (nav.integrity_reasons & (1u << b)) reasons += (reasons.empty() ? "" : " ") + std::string(kIntegrityReasonNames[b]);
+      if (bits & (1u << b)) reasons += (reasons.empty() ? "" : " ") + std::string(kIntegrityReasonNames[b]);
     }
     if (!reasons.empty()) what += " (" + reasons + ")";
-    event_log_.WriteNote(nav.t_us, SecondsFromUs(nav.t_us), what);
-    reported_integrity_ = nav.integrity;
+    event_log_.WriteNote(t_us, SecondsFromUs(t_us), what);
+    reported = integrity;
   }
 
   // One controller cycle. Real time, its command comes later: the record has the one acting.
@@ -406,6 +414,7 @@ class ClosedLoop {
   std::uint32_t reported_faults_{0};  ///< the vision sensor's findings as last logged
   std::uint32_t reported_servo_faults_{0};  ///< the servo monitor's
   std::optional<Integrity> reported_integrity_;  ///< the estimate's integrity status as last logged
+  std::optional<Integrity> reported_target_integrity_;  ///< the relative position's
   // The view simulation, the vision sensor and the controller, here or behind the link.
   std::unique_ptr<OnboardPort> onboard_;
   // The organizer's records.

@@ -21,7 +21,7 @@ constexpr const char* kHeader =
     "target_status,x_from_target_est_m,y_from_target_est_m,vx_target_est_mps,vy_target_est_mps,"
     "control_mode,flight_phase,x_model_m,y_model_m,h_model_m,psi_model_deg,phi_model_deg,theta_model_deg,"
     "x_true_at_image_m,y_true_at_image_m,h_true_at_image_m,psi_true_at_image_deg,sensor_faults,"
-    "hpl_m,integrity\n";
+    "hpl_m,integrity,target_hpl_m,target_integrity\n";
 
 }  // namespace
 
@@ -41,7 +41,7 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       line, sizeof line,
       "%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.5f,%.6f,%.6f,%.3f,%d,%d,%d,"
       "%.6f,%.6f,%.6f,%.6f,%.4f,%.5f,%.5f,%.5f,%.4f,%.3f,%d,%.6f,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,"
-      "%.6f,%.6f,%.6f,%.5f,%u,%.4f,%d\n",
+      "%.6f,%.6f,%.6f,%.5f,%u,%.4f,%d,%.4f,%d\n",
       SecondsFromUs(r.t_us), r.truth.p_ned.x() - start_north_m_, r.truth.p_ned.y() - start_east_m_,
       -r.truth.p_ned.z(), Deg(e.psi), Deg(e.theta), Deg(e.phi), r.truth.v_ned.x(), r.truth.v_ned.y(),
       -r.truth.v_ned.z(), r.nav.p_ne.x() - start_north_m_, r.nav.p_ne.y() - start_east_m_, r.nav.height,
@@ -57,7 +57,7 @@ void TelemetryWriter::Write(const TelemetryRow& r) {
       r.truth_at_image.p_ned.x() - start_north_m_, r.truth_at_image.p_ned.y() - start_east_m_,
       -r.truth_at_image.p_ned.z(), Deg(psi_at_image),
       static_cast<unsigned>(r.nav.sensor_faults | c.servo_faults),  // the vision sensor's and the servo monitor's
-      r.nav.hpl_m, static_cast<int>(r.nav.integrity));
+      r.nav.hpl_m, static_cast<int>(r.nav.integrity), r.nav.target.hpl_m, static_cast<int>(r.nav.target.integrity));
   out_.write(line, n);
 }
 

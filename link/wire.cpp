@@ -154,6 +154,9 @@ void PutNav(Out& o, const NavEstimate& n) {
   o.Vec<2>(t.p_ne_from_target), o.Vec<2>(t.v_ne_from_target), o.Vec<2>(t.v_target_ne);
   o.Mat<4, 4>(t.covariance);
   o.Put(t.score);
+  o.Put(t.hpl_m);
+  o.Put(static_cast<std::uint8_t>(t.integrity));
+  o.Put<std::uint32_t>(t.integrity_reasons);
 }
 NavEstimate GetNav(In& in) {
   NavEstimate n;
@@ -181,6 +184,13 @@ NavEstimate GetNav(In& in) {
   n.target.p_ne_from_target = in.Vec<2>(), n.target.v_ne_from_target = in.Vec<2>(), n.target.v_target_ne = in.Vec<2>();
   n.target.covariance = in.Mat<4, 4>();
   n.target.score = in.Finite();
+  n.target.hpl_m = in.Get<double>();
+  in.Require(n.target.hpl_m >= 0);
+  const auto target_integrity = in.Get<std::uint8_t>();
+  in.Require(target_integrity <= static_cast<std::uint8_t>(Integrity::kUnusable));
+  n.target.integrity = static_cast<Integrity>(target_integrity);
+  n.target.integrity_reasons = in.Get<std::uint32_t>();
+  in.Require(n.target.integrity_reasons < (1u << kIntegrityReasonCount));
   return n;
 }
 

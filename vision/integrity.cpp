@@ -334,12 +334,37 @@ IntegrityFinding IntegrityMonitor::Judge(TimeUs t_us, const StateVector& x, cons
   if (latched_) f.reasons |= kIntegritySceneMoves;
   if (status == NavStatus::kCoasting) f.reasons |= kIntegrityCoasting;
   if (status == NavStatus::kLost || !engaged_) f.reasons |= kIntegrityLost;  // lost, or not yet captured
-  if (f.hpl_m > p_.alert_limit_m) f.reasons |= kIntegrityAboveAlertLimit;
-  constexpr std::uint32_t kUnusable = kIntegritySceneMoves | kIntegrityLost | kIntegrityAboveAlertLimit;
-  f.status = (f.reasons & kUnusable) ? Integrity::kUnusable
-             : f.reasons != 0      ? Integrity::kDegraded
-                                   : Integrity::kUsable;
+  f.status = StatusOf(f.reasons, f.hpl_m, p_.alert_limit_m);
   return f;
+}
+
+Integrity StatusOf(std::uint32_t& reasons, double hpl_m, double alert_limit_m) {
+  if (hpl_m > alert_limit_m) reasons |= kIntegrityAboveAlertLimit;
+  constexpr std::uint32_t kUnusable = kIntegritySceneMoves | kIntegrityLost | kIntegrityAboveAlertLimit;
+  return (reasons & kUnusable) ? Integrity::kUnusable : reasons != 0 ? Integrity::kDegraded : Integrity::kUsable;
+}
+
+namespace {
+constexpr int kTargetRiskShares = 2;  // fault-free; a wrong detection
+}  // namespace
+
+double TargetFaultFreeHpl(const Eigen::Matrix2d& p_position, const Eigen::Matrix2d& systematic,
+                          const IntegrityParams& params) {
+  return AxisMultiple(params.integrity_risk / kTargetRiskShares) * MajorSigma(p_position + systematic);
+}
+
+TargetFixCheck CheckTargetFix(const Eigen::Vector2d& shift_ne, const Eigen::Matrix2d& p_predicted,
+                              const Eigen::Matrix2d& p_updated, const Eigen::Matrix2d& systematic,
+                              double fault_probability, const IntegrityParams& params) {
+  const double k_md =
+      AxisMultiple(std::min(1.0, params.integrity_risk / kTargetRiskShares / fault_probability));
+  TargetFixCheck c;
+  // The update's shift against the prediction it leaves: the separation's covariance is
+  // P_pred - P_upd (the update and its innovation are correlated with the prediction).
+  c.wrong_detection = Separate(shift_ne, p_predicted - p_updated, p_predicted + systematic,
+                               params.false_alarm_probability, k_md);
+  c.hpl_m = std::max(TargetFaultFreeHpl(p_updated, systematic, params), c.wrong_detection.bound_m);
+  return c;
 }
 
 }  // namespace heli::vision

@@ -121,6 +121,27 @@ struct IntegrityFinding {
   std::uint32_t reasons{0};  ///< IntegrityReason bits
 };
 
+/// The status the reasons and the HPL give (an HPL beyond the alert limit adds its reason):
+/// unusable on a moving scene, no position, or the alert limit; degraded on any other reason.
+Integrity StatusOf(std::uint32_t& reasons, double hpl_m, double alert_limit_m);
+
+/// The moving target's relative fix (vision/target_tracker.h), checked before it updates the
+/// relative filter. Two hypotheses share the risk: fault-free, and the fix a wrong detection
+/// (another dark spot in the search window, past the mask's score and contrast tests), whose
+/// sub-solution is the prediction the fix would update. `systematic`: the fix's error common
+/// to every fix (the attitude reference's tilt bias, the height, the heading), which the
+/// filter does not average down.
+struct TargetFixCheck {
+  Separation wrong_detection;
+  double hpl_m{0};  ///< the larger of the fault-free bound and the hypothesis's
+};
+TargetFixCheck CheckTargetFix(const Eigen::Vector2d& shift_ne, const Eigen::Matrix2d& p_predicted,
+                              const Eigen::Matrix2d& p_updated, const Eigen::Matrix2d& systematic,
+                              double fault_probability, const IntegrityParams& params);
+/// The fault-free bound of the relative position alone (a field without a fix: coasting).
+double TargetFaultFreeHpl(const Eigen::Matrix2d& p_position, const Eigen::Matrix2d& systematic,
+                          const IntegrityParams& params);
+
 /// The accelerometers' integrals over an interval: the velocity change and the position change
 /// from rest [m/s, m].
 struct InertialIntegral {

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "core/config.h"
+#include "core/rotation.h"
 #include "vision/vision_image.h"
 
 namespace heli::vision {
@@ -90,6 +91,9 @@ std::vector<std::string> TargetParams::Validate() const {
   p.Require(lost_after_s > 0, "lost_after_s", "must be > 0");
   p.Require(measurement_sigma_m > 0, "measurement_sigma_m", "must be > 0");
   p.Require(accel_noise > 0, "accel_noise", "must be > 0");
+  p.Require(fault_probability > 0 && fault_probability <= 1, "fault_probability", "must be in (0, 1]");
+  p.Require(tilt_bias_sigma_deg >= 0 && tilt_bias_sigma_deg < 10, "tilt_bias_sigma_deg", "must be in [0, 10)");
+  p.Require(height_sigma_m >= 0, "height_sigma_m", "must be >= 0");
   return p.Take();
 }
 
@@ -170,8 +174,9 @@ Eigen::Vector2d DarknessCentroid(const cv::Mat1b& image, const TernaryMask& mask
   return Eigen::Vector2d(centre.x, centre.y) + offset;
 }
 
-TargetTracker::TargetTracker(const TargetParams& params, const CameraGeometry& camera)
-    : params_(params), camera_(camera) {}
+TargetTracker::TargetTracker(const TargetParams& params, const IntegrityParams& integrity,
+                             const CameraGeometry& camera)
+    : params_(params), integrity_(integrity), camera_(camera) {}
 
 std::vector<cv::Point> TargetTracker::DarkSpots(const cv::Mat1b& image, double mu, double mv) const {
   // The mean over the square inscribed in the target at any orientation: darkest where it is.
@@ -272,18 +277,48 @@ void TargetTracker::Predict(TimeUs t_us) {
   p_ = f * p_ * f.transpose() + qm;
 }
 
-void TargetTracker::Update(const Eigen::Vector2d& p_ne_from_target) {
+std::pair<Eigen::Vector4d, Eigen::Matrix4d> TargetTracker::Updated(const Eigen::Vector2d& p_ne_from_target) const {
   Eigen::Matrix<double, 2, 4> h = Eigen::Matrix<double, 2, 4>::Zero();
   h.leftCols<2>().setIdentity();
   const Eigen::Matrix2d r = std::pow(params_.measurement_sigma_m, 2) * Eigen::Matrix2d::Identity();
   const Eigen::Matrix2d s = h * p_ * h.transpose() + r;
   const Eigen::Matrix<double, 4, 2> k = p_ * h.transpose() * s.inverse();
-  r_ += k * (p_ne_from_target - h * r_);
   const Eigen::Matrix4d i_kh = Eigen::Matrix4d::Identity() - k * h;
-  p_ = i_kh * p_ * i_kh.transpose() + k * r * k.transpose();
+  return {r_ + k * (p_ne_from_target - h * r_), i_kh * p_ * i_kh.transpose() + k * r * k.transpose()};
 }
 
-TargetEstimate TargetTracker::Estimate(const StateVector& x, bool measured) const {
+Eigen::Matrix2d TargetFixSystematicCovariance(const TargetParams& params, const CameraGeometry& camera,
+                                              const FieldIntrinsics& k, const StateVector& x, const StateMatrix& p,
+                                              const TiltAngles& tilt, const Eigen::Vector2d& uv_px) {
+  // The fix's Jacobian by central differences over the tilt, the height and the heading; the
+  // tilt's offset and the square's height from the parameters, the height's and heading's
+  // errors from the observer's covariance (their cross term included).
+  const auto fix = [&](const StateVector& xs, const TiltAngles& ts) {
+    const auto point = GroundPointOfPixel(OnTargetPlane(xs, params.height_m), ts, camera, k, uv_px);
+    return point ? Eigen::Vector2d(-point->head<2>()) : Eigen::Vector2d::Zero();
+  };
+  constexpr double kStep = 1e-6;
+  Eigen::Matrix<double, 2, 4> j;  // roll, pitch, height, heading
+  for (int i = 0; i < 4; ++i) {
+    StateVector xp = x, xm = x;
+    TiltAngles tp = tilt, tm = tilt;
+    if (i == 0) tp.phi += kStep, tm.phi -= kStep;
+    if (i == 1) tp.theta += kStep, tm.theta -= kStep;
+    if (i >= 2) {
+      const int state = i == 2 ? kHeight : kHeading;
+      xp[state] += kStep, xm[state] -= kStep;
+    }
+    j.col(i) = (fix(xp, tp) - fix(xm, tm)) / (2 * kStep);
+  }
+  Eigen::Matrix4d c = Eigen::Matrix4d::Zero();
+  c(0, 0) = c(1, 1) = std::pow(Rad(params.tilt_bias_sigma_deg), 2);
+  c(2, 2) = p(kHeight, kHeight) + params.height_sigma_m * params.height_sigma_m;
+  c(3, 3) = p(kHeading, kHeading);
+  c(2, 3) = c(3, 2) = p(kHeight, kHeading);
+  return j * c * j.transpose();
+}
+
+TargetEstimate TargetTracker::Estimate(const StateVector& x, bool measured, bool excluded) const {
   TargetEstimate e;
   if (!started_) return e;
   e.status = measured ? TargetStatus::kTracking : TargetStatus::kCoasting;
@@ -293,17 +328,20 @@ TargetEstimate TargetTracker::Estimate(const StateVector& x, bool measured) cons
   e.v_target_ne = Eigen::Vector2d(x[kNorthRate], x[kEastRate]) - r_.tail<2>();
   e.covariance = p_;
   e.score = measured && detection_ ? detection_->response.score : 0.0;
+  e.integrity_reasons = (measured ? 0u : kIntegrityCoasting) | (excluded ? kIntegrityFeatureExcluded : 0u);
+  e.hpl_m = std::max(TargetFaultFreeHpl(p_.topLeftCorner<2, 2>(), systematic_, integrity_), measured ? fix_hpl_m_ : 0.0);
+  e.integrity = StatusOf(e.integrity_reasons, e.hpl_m, integrity_.alert_limit_m);
   return e;
 }
 
 TargetEstimate TargetTracker::Process(const cv::Mat1b& image, const FieldIntrinsics& k, const StateVector& x,
-                                      const TiltAngles& tilt, TimeUs t_us) {
-  return Run(image, nullptr, k, x, tilt, t_us);
+                                      const StateMatrix& p, const TiltAngles& tilt, TimeUs t_us) {
+  return Run(image, nullptr, k, x, p, tilt, t_us);
 }
 
 TargetEstimate TargetTracker::Process(FieldPixels& field, const FieldIntrinsics& k, const StateVector& x,
-                                      const TiltAngles& tilt, TimeUs t_us) {
-  return Run(AsMat(field.image()), &field, k, x, tilt, t_us);
+                                      const StateMatrix& p, const TiltAngles& tilt, TimeUs t_us) {
+  return Run(AsMat(field.image()), &field, k, x, p, tilt, t_us);
 }
 
 std::optional<TargetTracker::TrackedSearch> TargetTracker::Around(const Eigen::Vector2d& from_target_ne,
@@ -337,7 +375,7 @@ std::optional<PixelRect> TargetTracker::ExpectedRegion(const FieldIntrinsics& k,
 }
 
 TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k,
-                                  const StateVector& x, const TiltAngles& tilt, TimeUs t_us) {
+                                  const StateVector& x, const StateMatrix& p, const TiltAngles& tilt, TimeUs t_us) {
   if (started_ && SecondsFromUs(t_us - last_fix_us_) > params_.lost_after_s) started_ = false;
   if (started_) Predict(t_us);
   const StateVector on_plane = OnTargetPlane(x, params_.height_m);
@@ -367,22 +405,34 @@ TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, co
   const auto point = found ? GroundPointOfPixel(on_plane, tilt, camera_, k, detection_->uv_px) : std::nullopt;
   if (!point) {
     detection_.reset();
-    return Estimate(x, false);
+    return Estimate(x, false, false);
   }
   const Eigen::Vector2d fix = -point->head<2>();  // the helicopter from the target
+  systematic_ = TargetFixSystematicCovariance(params_, camera_, k, x, p, tilt, detection_->uv_px);
   if (!started_) {
+    // Acquired: a square past the score and contrast tests, with nothing to check it against.
     started_ = true;
     t_us_ = t_us;
     r_ << fix, 0.0, 0.0;
     p_.setZero();
     p_.topLeftCorner<2, 2>() = std::pow(params_.measurement_sigma_m, 2) * Eigen::Matrix2d::Identity();
     p_.bottomRightCorner<2, 2>() = 16.0 * Eigen::Matrix2d::Identity();  // a car's speed: unknown
+    fix_hpl_m_ = 0;
   } else {
-    Update(fix);
+    const auto [r, pu] = Updated(fix);
+    const TargetFixCheck check = CheckTargetFix(r.head<2>() - r_.head<2>(), p_.topLeftCorner<2, 2>(),
+                                                pu.topLeftCorner<2, 2>(), systematic_, params_.fault_probability,
+                                                integrity_);
+    if (check.wrong_detection.found) {  // left out: the filter coasts on its prediction
+      detection_.reset();
+      return Estimate(x, false, true);
+    }
+    r_ = r, p_ = pu;
+    fix_hpl_m_ = check.hpl_m;
   }
   last_fix_us_ = t_us;
   orientation_rad_ = detection_->orientation_rad;
-  return Estimate(x, true);
+  return Estimate(x, true, false);
 }
 
 }  // namespace heli::vision

@@ -15,6 +15,7 @@
 #include "core/camera_model.h"
 #include "core/field_pixels.h"
 #include "core/signals.h"
+#include "vision/integrity.h"
 #include "vision/observer.h"
 
 namespace heli::vision {
@@ -34,6 +35,13 @@ struct TargetParams {
   double lost_after_s{1.0};     ///< coasting longer than this: acquired afresh over the whole field
   double measurement_sigma_m{0.04};  ///< 1-sigma of one relative-position fix
   double accel_noise{1.5};      ///< relative white-acceleration noise [m/s^2/sqrt(Hz)]
+  /// The fix's integrity (the protection level of the relative position): the prior of a wrong
+  /// detection per fix, and the errors common to every fix, which the filter does not average
+  /// down: the attitude reference's roll and pitch offset, and the square's height above the
+  /// ground as far as it is known a priori.
+  double fault_probability{1e-4};
+  double tilt_bias_sigma_deg{0.1};
+  double height_sigma_m{0.05};
 
   template <class V>
   void Visit(V& v) {
@@ -41,6 +49,8 @@ struct TargetParams {
     v("surround_m", surround_m); v("orientations", orientations); v("candidates", candidates);
     v("min_score", min_score); v("min_contrast_dn", min_contrast_dn); v("track_search_m", track_search_m);
     v("lost_after_s", lost_after_s); v("measurement_sigma_m", measurement_sigma_m); v("accel_noise", accel_noise);
+    v("fault_probability", fault_probability); v("tilt_bias_sigma_deg", tilt_bias_sigma_deg);
+    v("height_sigma_m", height_sigma_m);
   }
   std::vector<std::string> Validate() const;
 };
@@ -99,18 +109,28 @@ struct SquareDetection {
   MaskResponse response;
 };
 
+/// The covariance of the error common to every relative fix (the helicopter from the square,
+/// north and east) at the detection's pixel `uv_px`: the attitude reference's tilt offset, the
+/// square's height above the ground and the observer's height and heading errors (`x`, `p`),
+/// through the fix's Jacobian.
+Eigen::Matrix2d TargetFixSystematicCovariance(const TargetParams& params, const CameraGeometry& camera,
+                                              const FieldIntrinsics& k, const StateVector& x, const StateMatrix& p,
+                                              const TiltAngles& tilt, const Eigen::Vector2d& uv_px);
+
 class TargetTracker {
  public:
-  TargetTracker(const TargetParams& params, const CameraGeometry& camera);
+  /// `integrity`: the risk, false-alarm probability and alert limit its fixes are judged by.
+  TargetTracker(const TargetParams& params, const IntegrityParams& integrity, const CameraGeometry& camera);
 
-  /// One field: seek the square (around its prediction while tracked, else everywhere), update
-  /// the relative filter; `x` is the 4D observer's state at the field's time.
-  TargetEstimate Process(const cv::Mat1b& image, const FieldIntrinsics& k, const StateVector& x,
+  /// One field: seek the square (around its prediction while tracked, else everywhere), check
+  /// the fix (a wrong detection is left out: coasting) and update the relative filter; `x`, `p`
+  /// are the 4D observer's state and covariance at the field's time.
+  TargetEstimate Process(const cv::Mat1b& image, const FieldIntrinsics& k, const StateVector& x, const StateMatrix& p,
                          const TiltAngles& tilt, TimeUs t_us);
   /// The same on a field drawn on request: it asks for the region around the prediction while
   /// tracked, the whole field while acquiring.
-  TargetEstimate Process(FieldPixels& field, const FieldIntrinsics& k, const StateVector& x, const TiltAngles& tilt,
-                         TimeUs t_us);
+  TargetEstimate Process(FieldPixels& field, const FieldIntrinsics& k, const StateVector& x, const StateMatrix& p,
+                         const TiltAngles& tilt, TimeUs t_us);
 
   const std::optional<SquareDetection>& last_detection() const { return detection_; }
 
@@ -133,7 +153,7 @@ class TargetTracker {
                                       const StateVector& on_plane, const TiltAngles& tilt) const;
   /// `field`: asked for what is read (none: `image` is whole).
   TargetEstimate Run(const cv::Mat1b& image, FieldPixels* field, const FieldIntrinsics& k, const StateVector& x,
-                     const TiltAngles& tilt, TimeUs t_us);
+                     const StateMatrix& p, const TiltAngles& tilt, TimeUs t_us);
   /// The best mask response over `range_u`, `range_v` around each start. What that reads must be
   /// in `image` already; `field` (when not null) is asked for the one mask's footprint the
   /// centroid is taken again around, which lies up to a mask's extent beyond it.
@@ -142,10 +162,13 @@ class TargetTracker {
                                       double mv) const;
   std::vector<cv::Point> DarkSpots(const cv::Mat1b& image, double mu, double mv) const;
   void Predict(TimeUs t_us);
-  void Update(const Eigen::Vector2d& p_ne_from_target);
-  TargetEstimate Estimate(const StateVector& x, bool measured) const;
+  /// The filter updated with a fix (not applied).
+  std::pair<Eigen::Vector4d, Eigen::Matrix4d> Updated(const Eigen::Vector2d& p_ne_from_target) const;
+  /// `measured`: a fix updated the filter this field; `excluded`: one was found and left out.
+  TargetEstimate Estimate(const StateVector& x, bool measured, bool excluded) const;
 
   TargetParams params_;
+  IntegrityParams integrity_;
   CameraGeometry camera_;
   bool started_{false};
   Eigen::Vector4d r_{Eigen::Vector4d::Zero()};  ///< helicopter from target: north, east, their rates
@@ -153,6 +176,8 @@ class TargetTracker {
   TimeUs t_us_{0}, last_fix_us_{0};
   double orientation_rad_{0};
   std::optional<SquareDetection> detection_;
+  Eigen::Matrix2d systematic_{Eigen::Matrix2d::Zero()};  ///< at the last fix
+  double fix_hpl_m_{0};  ///< the last fix's check
 };
 
 }  // namespace heli::vision

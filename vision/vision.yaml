@@ -74,6 +74,9 @@ target:                      # moving-target mode (the paper's feasibility study
   lost_after_s: 1.0          # not found this long: acquired afresh over the whole field
   measurement_sigma_m: 0.04  # 1-sigma of one relative-position fix
   accel_noise: 1.5           # relative white-acceleration noise of the filter [m/s^2/sqrt(Hz)]
+  fault_probability: 1.0e-4  # the fix's integrity: prior per fix of a wrong detection (another dark spot in the search window)
+  tilt_bias_sigma_deg: 0.1   # ... errors common to every fix, not averaged down: the AHRS's roll and pitch offset (1-sigma) ...
+  height_sigma_m: 0.05       # ... and the square's height above the ground, as known a priori
 monitor:                     # the aiding sensors' plausibility: never told of a fault, the sensor finds it
   altimeter_timeout_s: 0.5   # no valid radio height this long: silent (the height coasts on the features)
   stuck_samples: 8           # this many samples equal to the bit in a row: stuck (a live sensor's noise never repeats)

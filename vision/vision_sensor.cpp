@@ -87,7 +87,7 @@ VisionSensor::VisionSensor(const VisionParams& params, const CameraGeometry& cam
     : params_(params), camera_(camera), start_ne_(start_ne), monitor_(params.monitor),
       integrity_(params.integrity, params.monitor.imu_gap_ms),
       edge_threshold_(params.extraction.edge_threshold) {
-  if (params.target.enabled) target_.emplace(params.target, camera);
+  if (params.target.enabled) target_.emplace(params.target, params.integrity, camera);
 }
 
 
@@ -597,7 +597,7 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   if (!coasting_with_map) recall_wait_since_us_.reset();
   AddFeatures(field, image, k, tilt, t_us, coasting_with_map);
   NavEstimate nav = MonitoredEstimate(t_us, used);
-  if (target_) nav.target = target_->Process(field, k, observer_->x(), tilt, t_us);
+  if (target_) nav.target = target_->Process(field, k, observer_->x(), observer_->p(), tilt, t_us);
   return nav;
 }
 

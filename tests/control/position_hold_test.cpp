@@ -125,6 +125,9 @@ ControlInputs AboveATargetMovingEast(double east_of_target_m) {
   in.nav.target.p_ne_from_target = Eigen::Vector2d(0, east_of_target_m);
   in.nav.target.v_target_ne = Eigen::Vector2d(0, 4.0);
   in.nav.target.v_ne_from_target = Eigen::Vector2d(0, -4.0);  // the helicopter still at rest
+  in.nav.target.hpl_m = 0.2;
+  in.nav.target.integrity = Integrity::kUsable;
+  in.nav.target.integrity_reasons = 0;
   return in;
 }
 
@@ -168,6 +171,27 @@ TEST(PositionHoldTest, ATargetOutOfSightLeavesTheHelicopterWhereItLastFollowedIt
   const Command c = StepPositionHold(params, kDesign, follow, lost, state);
   // THEN it flies back to that point (south: stick aft), not to the scenario's hold point
   EXPECT_LT(c.lon_cyclic, kDesign.trim.lon_cyclic);
+}
+
+TEST(PositionHoldTest, ATargetWhoseFixCannotBeTrustedIsNotFollowed) {
+  const PositionHoldParams params;
+  Reference follow{0, 0, 20, 0};
+  follow.follow_target = true;
+  PositionHoldState state;
+  StepPositionHold(params, kDesign, follow, AboveATargetMovingEast(0.0), state);
+  ASSERT_TRUE(state.followed_ne);
+  // GIVEN the target in view but its relative estimate unusable (its protection level beyond
+  // the alert limit), the helicopter 3 m north of where it last followed it, at rest
+  ControlInputs in = AboveATargetMovingEast(0.0);
+  in.nav.p_ne = Eigen::Vector2d(3, 0);
+  in.t_us += 20'000;
+  in.nav.target.hpl_m = 2.0;
+  in.nav.target.integrity = Integrity::kUnusable;
+  in.nav.target.integrity_reasons = kIntegrityAboveAlertLimit;
+  const Command c = StepPositionHold(params, kDesign, follow, in, state);
+  // THEN its velocity is not fed forward (no roll to the east): it holds the last followed point
+  EXPECT_LT(c.lon_cyclic, kDesign.trim.lon_cyclic);
+  EXPECT_LE(ModelAccel(state, kRoll, 0.02), 1e-9);
 }
 
 // Cycles of 20 ms at a given height and climb rate (the helicopter's, as measured).

@@ -33,6 +33,9 @@ NavEstimate SomeNav() {
   n.target.p_ne_from_target = {0.7, 0.8};
   n.target.covariance(2, 3) = 0.25;
   n.target.score = 0.93;
+  n.target.hpl_m = 0.25;
+  n.target.integrity = Integrity::kDegraded;
+  n.target.integrity_reasons = kIntegrityFeatureExcluded | kIntegrityCoasting;
   return n;
 }
 
@@ -88,6 +91,9 @@ void ExpectSameNav(const NavEstimate& a, const NavEstimate& b) {
   EXPECT_EQ(a.target.status, b.target.status);
   EXPECT_EQ(a.target.covariance, b.target.covariance);
   EXPECT_EQ(a.target.score, b.target.score);
+  EXPECT_EQ(a.target.hpl_m, b.target.hpl_m);
+  EXPECT_EQ(a.target.integrity, b.target.integrity);
+  EXPECT_EQ(a.target.integrity_reasons, b.target.integrity_reasons);
 }
 
 TEST(WireTest, AnEstimateWithoutAPositionKeepsItsInfiniteProtectionLevel) {
@@ -97,6 +103,7 @@ TEST(WireTest, AnEstimateWithoutAPositionKeepsItsInfiniteProtectionLevel) {
   ASSERT_TRUE(std::isinf(m.nav.hpl_m));
   const CommandMsg back = RoundTrip(m);
   EXPECT_TRUE(std::isinf(back.nav.hpl_m));
+  EXPECT_TRUE(std::isinf(back.nav.target.hpl_m));
   EXPECT_EQ(back.nav.integrity, Integrity::kUnusable);
   EXPECT_EQ(back.nav.integrity_reasons, kIntegrityLost);
 }

@@ -105,9 +105,9 @@ TEST(TargetTrackerTest, FindsASquareAnywhereAtAnyOrientation) {
   for (const auto& [centre, turn_deg] : {std::pair{Eigen::Vector2d(200.3, 90.6), 0.0},
                                          std::pair{Eigen::Vector2d(512.8, 201.2), 23.0},
                                          std::pair{Eigen::Vector2d(377.5, 143.5), 61.5}}) {
-    TargetTracker tracker(p, camera);
+    TargetTracker tracker(p, IntegrityParams{}, camera);
     const cv::Mat1b image = DrawSquare(k, p, centre, Rad(turn_deg));
-    const TargetEstimate e = tracker.Process(image, k, Hovering(), {}, 40000);
+    const TargetEstimate e = tracker.Process(image, k, Hovering(), StateMatrix::Zero(), {}, 40000);
     ASSERT_EQ(e.status, TargetStatus::kTracking) << turn_deg;
     const SquareDetection& d = *tracker.last_detection();
     EXPECT_LT((d.uv_px - centre).norm(), 0.3) << turn_deg;
@@ -122,9 +122,105 @@ TEST(TargetTrackerTest, APaleSquareIsNoTarget) {
   const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
   TargetParams p;
   p.enabled = true;
-  TargetTracker tracker(p, camera);
+  TargetTracker tracker(p, IntegrityParams{}, camera);
   const cv::Mat1b image = DrawSquare(k, p, {300.0, 150.0}, 0.2, 30);
-  EXPECT_EQ(tracker.Process(image, k, Hovering(), {}, 40000).status, TargetStatus::kNone);
+  EXPECT_EQ(tracker.Process(image, k, Hovering(), StateMatrix::Zero(), {}, 40000).status, TargetStatus::kNone);
+}
+
+// The fix's common error against closed forms: over the square, a tilt offset moves the
+// ray's foot by the depth times the angle; away from it, a height error moves the fix along
+// its ground offset from the camera by its share of the camera's height.
+TEST(TargetIntegrityTest, TheFixesCommonErrorIsTheTiltTimesTheDepthAndTheHeightAlongTheOffset) {
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
+  const StateVector x = Hovering();
+  TargetParams p;
+  p.tilt_bias_sigma_deg = 0.1, p.height_sigma_m = 0.0;
+  const StateMatrix none = StateMatrix::Zero();
+  const double depth = kHeightM - p.height_m;
+  // The principal point: the ray straight down (the camera looks along the body's down axis).
+  const auto nadir = GroundPointOfPixel(x, {}, camera, k, Eigen::Vector2d(k.cx_px, k.cy_px));
+  ASSERT_TRUE(nadir);
+  ASSERT_LT(nadir->head<2>().norm(), 1e-9);
+  const Eigen::Matrix2d tilt = TargetFixSystematicCovariance(p, camera, k, x, none, {}, {k.cx_px, k.cy_px});
+  const double expected = std::pow(depth * Rad(0.1), 2);
+  EXPECT_NEAR(tilt(0, 0), expected, 1e-3 * expected);
+  EXPECT_NEAR(tilt(1, 1), expected, 1e-3 * expected);
+  EXPECT_NEAR(tilt(0, 1), 0.0, 1e-3 * expected);
+
+  p.tilt_bias_sigma_deg = 0.0, p.height_sigma_m = 0.1;
+  const Eigen::Vector2d uv(k.cx_px + 150.0, k.cy_px - 60.0);
+  StateVector on_plane = x;
+  on_plane[kHeight] = depth;
+  const auto foot = GroundPointOfPixel(on_plane, {}, camera, k, uv);
+  ASSERT_TRUE(foot);
+  // The foot's offset from the camera scales with the camera's height over the plane (level,
+  // heading north: body axes are north, east, down).
+  const Eigen::Vector2d g = foot->head<2>() - camera.p_cam_in_body.head<2>();
+  const double camera_height = depth - camera.p_cam_in_body.z();
+  const Eigen::Matrix2d height = TargetFixSystematicCovariance(p, camera, k, x, none, {}, uv);
+  const Eigen::Matrix2d closed = std::pow(0.1 / camera_height, 2) * g * g.transpose();
+  EXPECT_LT((height - closed).norm(), 1e-4 * closed.norm()) << height << "\n" << closed;
+}
+
+// A square tracked field after field: usable, its protection level below the alert limit and
+// over the fix's true error; a square moving steadily (a car) is followed, never taken for a
+// wrong detection; a square that jumps within the search window (another dark spot, the true
+// one hidden) is: the fix is left out and the estimate coasts on its prediction.
+class TargetFixCheckTest : public ::testing::Test {
+ protected:
+  TargetFixCheckTest() : k_(MakeFieldIntrinsics(camera_, FieldParity::kEven)) { p_.enabled = true; }
+
+  // The field with the square `metres_u` right of the principal point (at the square's depth).
+  TargetEstimate Field(double metres_u) {
+    const double mu = (kHeightM - p_.height_m) / k_.fx_px;
+    t_us_ += 20000;
+    return tracker_.Process(DrawSquare(k_, p_, {k_.cx_px + metres_u / mu, k_.cy_px}, 0.3), k_, Hovering(), kHovering(),
+                            {}, t_us_);
+  }
+  static StateMatrix kHovering() {
+    StateMatrix p = StateMatrix::Zero();
+    p(kHeight, kHeight) = 0.05 * 0.05;
+    p(kHeading, kHeading) = std::pow(Rad(0.3), 2);
+    return p;
+  }
+
+  const CameraGeometry camera_;
+  const FieldIntrinsics k_;
+  TargetParams p_;
+  TargetTracker tracker_{p_, IntegrityParams{}, camera_};
+  TimeUs t_us_{0};
+};
+
+TEST_F(TargetFixCheckTest, ASteadySquareIsUsableAndCovered) {
+  TargetEstimate e;
+  for (int i = 0; i < 100; ++i) e = Field(0.0);
+  ASSERT_EQ(e.status, TargetStatus::kTracking);
+  EXPECT_EQ(e.integrity, Integrity::kUsable);
+  EXPECT_EQ(e.integrity_reasons, 0u);
+  // The square straight below: the helicopter is over it.
+  EXPECT_LT(e.p_ne_from_target.norm(), e.hpl_m);
+  EXPECT_LT(e.hpl_m, IntegrityParams{}.alert_limit_m);
+  EXPECT_GT(e.hpl_m, 5.0 * (kHeightM - p_.height_m) * Rad(0.1));  // the tilt offset's share at least
+}
+
+TEST_F(TargetFixCheckTest, ACarDrivingByIsFollowedNotExcluded) {
+  for (int i = 0; i < 150; ++i) {
+    const TargetEstimate e = Field(-1.5 + 0.02 * i);  // 1 m/s across the image
+    ASSERT_EQ(e.status, TargetStatus::kTracking) << i;
+    ASSERT_EQ(e.integrity_reasons & kIntegrityFeatureExcluded, 0u) << i;
+  }
+}
+
+TEST_F(TargetFixCheckTest, ASquareThatJumpsIsLeftOut) {
+  TargetEstimate before;
+  for (int i = 0; i < 100; ++i) before = Field(0.0);
+  const TargetEstimate e = Field(0.3);  // within the 0.4 m search
+  EXPECT_EQ(e.status, TargetStatus::kCoasting);
+  EXPECT_NE(e.integrity_reasons & kIntegrityFeatureExcluded, 0u);
+  EXPECT_EQ(e.integrity, Integrity::kDegraded);
+  EXPECT_LT((e.p_ne_from_target - before.p_ne_from_target).norm(), 0.01);
+  EXPECT_EQ(Field(0.0).status, TargetStatus::kTracking);  // the square back where it was: found again
 }
 
 }  // namespace
