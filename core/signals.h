@@ -138,12 +138,15 @@ enum IntegrityReason : std::uint32_t {
   kIntegrityCoasting = 1u << 4,         ///< no feature updated this estimate
   kIntegrityLost = 1u << 5,             ///< no position (lost, or not yet started)
   kIntegrityNoInertialCheck = 1u << 6,  ///< no inertial solution to check against (IMU gap, biased, none yet)
+  /// A match's correlation peak, or its margin over the second peak, fell far below its
+  /// feature's own history (partly covered, a shadow, a glint): left out (vision/photometric.h).
+  kIntegrityPhotometric = 1u << 7,
 };
 /// The names of IntegrityReason's bits, lowest first.
 inline constexpr const char* kIntegrityReasonNames[] = {"feature_excluded", "region_excluded", "scene_moves",
                                                         "above_alert_limit", "coasting", "lost",
-                                                        "no_inertial_check"};
-inline constexpr int kIntegrityReasonCount = 7;
+                                                        "no_inertial_check", "photometric"};
+inline constexpr int kIntegrityReasonCount = 8;
 
 /// Moving-target mode: where the tracked target (the dark square) is.
 enum class TargetStatus : std::uint8_t { kNone = 0, kTracking = 1, kCoasting = 2 };

@@ -46,8 +46,9 @@ std::vector<Candidate> Hypotheses(const std::vector<FeatureMeasurement>& m, cons
   return out;
 }
 
-std::vector<FeatureMeasurement> Without(const std::vector<FeatureMeasurement>& m, const std::vector<size_t>& removed) {
-  std::vector<FeatureMeasurement> kept;
+template <class T>
+std::vector<T> Without(const std::vector<T>& m, const std::vector<size_t>& removed) {
+  std::vector<T> kept;
   for (size_t i = 0; i < m.size(); ++i) {
     if (std::find(removed.begin(), removed.end(), i) == removed.end()) kept.push_back(m[i]);
   }
@@ -61,7 +62,7 @@ struct Tested {
 
 std::vector<Tested> TestAll(const Observer& observer, const std::vector<FeatureMeasurement>& m,
                             const std::vector<Candidate>& candidates, const Eigen::Matrix2d& map_cov,
-                            const IntegrityParams& p, const std::function<double(Hypothesis, int)>& k_md) {
+                            const IntegrityParams& p, const std::function<double(const Candidate&, int)>& k_md) {
   const HorizontalSolution full = observer.SolveFeatures(m);
   int features = 0, regions = 0;
   for (const Candidate& c : candidates) (c.kind == Hypothesis::kFeature ? features : regions) += 1;
@@ -70,7 +71,7 @@ std::vector<Tested> TestAll(const Observer& observer, const std::vector<FeatureM
     const HorizontalSolution sub = observer.SolveFeatures(Without(m, c.removed));
     // For a sub-solution from the same prediction on a subset of the measurements, the
     // separation's covariance is the difference of the two solutions' (Brenner 1996).
-    const double k = k_md(c.kind, c.kind == Hypothesis::kFeature ? features : regions);
+    const double k = k_md(c, c.kind == Hypothesis::kFeature ? features : regions);
     out.push_back(
         {Separate(full.dp_ne - sub.dp_ne, sub.p_ne - full.p_ne, sub.p_ne + map_cov, p.false_alarm_probability, k), c});
   }
@@ -89,6 +90,8 @@ std::vector<std::string> IntegrityParams::Validate() const {
             "must be in (0, 1]");
   p.Require(region_fault_probability > 0 && region_fault_probability <= 1, "region_fault_probability",
             "must be in (0, 1]");
+  p.Require(unstable_feature_fault_probability >= feature_fault_probability && unstable_feature_fault_probability <= 1,
+            "unstable_feature_fault_probability", "must be in feature_fault_probability..1");
   p.Require(scene_fault_probability > 0 && scene_fault_probability <= 1, "scene_fault_probability",
             "must be in (0, 1]");
   p.Require(region_min_features >= 1, "region_min_features", "must be >= 1");
@@ -124,12 +127,16 @@ Separation Separate(const Eigen::Vector2d& s, const Eigen::Matrix2d& s_cov, cons
 }
 
 SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureMeasurement>& measurements,
-                            const Eigen::Vector2d& image_centre_px, const Eigen::Matrix2d& map_cov,
-                            const IntegrityParams& p) {
+                            const std::vector<bool>& unstable, const Eigen::Vector2d& image_centre_px,
+                            const Eigen::Matrix2d& map_cov, const IntegrityParams& p) {
   SnapshotCheck check;
   if (measurements.empty()) return check;
-  const auto k_md = [&p](Hypothesis kind, int n) {
-    return KMissed(p, kind == Hypothesis::kFeature ? p.feature_fault_probability : p.region_fault_probability, n);
+  std::vector<bool> flagged = unstable;
+  flagged.resize(measurements.size(), false);
+  // A feature's prior: higher where its match was photometrically unstable.
+  const auto k_md = [&p, &flagged](const Candidate& c, int n) {
+    if (c.kind == Hypothesis::kRegion) return KMissed(p, p.region_fault_probability, n);
+    return KMissed(p, flagged[c.removed.front()] ? p.unstable_feature_fault_probability : p.feature_fault_probability, n);
   };
   const std::vector<Candidate> candidates = Hypotheses(measurements, image_centre_px, p.region_min_features);
   std::vector<Tested> tested = TestAll(observer, measurements, candidates, map_cov, p, k_md);
@@ -142,6 +149,7 @@ SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureM
     check.excluded = worst->candidate.removed;
     check.reasons = worst->candidate.kind == Hypothesis::kFeature ? kIntegrityFeatureExcluded : kIntegrityRegionExcluded;
     const std::vector<FeatureMeasurement> kept = Without(measurements, check.excluded);
+    flagged = Without(flagged, check.excluded);
     tested = TestAll(observer, kept, Hypotheses(kept, image_centre_px, p.region_min_features), map_cov, p, k_md);
   }
   for (const Tested& t : tested) check.hpl_m = std::max(check.hpl_m, t.separation.bound_m);
@@ -324,7 +332,8 @@ IntegrityFinding IntegrityMonitor::Judge(TimeUs t_us, const StateVector& x, cons
   f.reasons = snapshot.reasons;
   f.hpl_m = AxisMultiple(p_.integrity_risk / kRiskShares) * MajorSigma(p_ne + map_cov);  // fault-free
   if (tracking) f.hpl_m = std::max(f.hpl_m, snapshot.hpl_m);
-  if (snapshot.reasons != 0) last_exclusion_us_ = t_us;
+  // A feature or a half excluded: the scene not rigid (a photometric miss is the image's, not its motion).
+  if (snapshot.reasons & (kIntegrityFeatureExcluded | kIntegrityRegionExcluded)) last_exclusion_us_ = t_us;
   if (tracking) {
     JudgeScene(t_us, x.head<2>(), p_ne, accelerometers_trusted, f);
     if (!engaging) Record(t_us, x, p, map_cov);

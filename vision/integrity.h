@@ -52,6 +52,9 @@ struct IntegrityParams {
   /// the correlation tests); an image half's features moving together; the scene moving.
   double feature_fault_probability{1e-4};
   double region_fault_probability{1e-4};
+  /// ... a feature wrongly matched whose match the photometric monitor found unstable
+  /// (vision/photometric.h): it is used, its hypothesis bounded as the more likely one.
+  double unstable_feature_fault_probability{1e-2};
   double scene_fault_probability{1e-3};
   int region_min_features{2};  ///< an image half with fewer is covered by the single-feature tests
   /// The inertial solution starts from the newest tracked estimate at least this old.
@@ -75,6 +78,7 @@ struct IntegrityParams {
     v("feature_fault_probability", feature_fault_probability);
     v("region_fault_probability", region_fault_probability);
     v("scene_fault_probability", scene_fault_probability); v("region_min_features", region_min_features);
+    v("unstable_feature_fault_probability", unstable_feature_fault_probability);
     v("inertial_window_s", inertial_window_s); v("inertial_reference_max_s", inertial_reference_max_s);
     v("rigid_window_s", rigid_window_s); v("engage_velocity_sigma_mps", engage_velocity_sigma_mps);
     v("accel_bias_sigma_mps2", accel_bias_sigma_mps2); v("accel_noise", accel_noise);
@@ -107,12 +111,13 @@ struct SnapshotCheck {
 };
 
 /// Solution separation over one feature at a time and over each image half, with one round of
-/// exclusion (the hypothesis most beyond its test); `image_centre_px`: where the halves meet;
+/// exclusion (the hypothesis most beyond its test); `unstable`: per measurement, its match
+/// photometrically unstable (its prior the higher; empty: none); `image_centre_px`: where the halves meet;
 /// `map_cov`: the estimate's error from its map, common to every sub-solution (it widens their
 /// bounds, not their separations).
 SnapshotCheck CheckSnapshot(const Observer& observer, const std::vector<FeatureMeasurement>& measurements,
-                            const Eigen::Vector2d& image_centre_px, const Eigen::Matrix2d& map_cov,
-                            const IntegrityParams& params);
+                            const std::vector<bool>& unstable, const Eigen::Vector2d& image_centre_px,
+                            const Eigen::Matrix2d& map_cov, const IntegrityParams& params);
 
 /// The estimate's integrity at a vision cycle.
 struct IntegrityFinding {

@@ -60,6 +60,13 @@ tracking:
   recall_max_search_px: 60   # ... over its prediction's 3-sigma ellipse (at least the paper's window), at most this far each way
   placement_position_sigma_m: 0.1  # while coasting worse than this (1-sigma) with lost features in the map, no new ones are placed ...
   recall_wait_s: 0.5               # ... for up to this long once the image offers candidates again (they would inherit the coasted error)
+photometric:                 # each match's correlation against its feature's own history (vision/photometric.h): unlike it, a miss
+  memory_cycles: 20          # the history's memory (exponentially weighted) [matches] ...
+  min_matches: 5             # ... judged once it holds this many
+  peak_drop_sigmas: 5.0      # a peak below the history's mean by this many of its standard deviations ...
+  peak_drop_min: 0.04        # ... and by at least this much (partly covered, a shadow, a glint)
+  margin_drop_sigmas: 8.0    # the margin over the second peak below its mean by this many ...
+  margin_drop_min: 0.08      # ... and this much (a repeated texture coming into the window)
 target:                      # moving-target mode (the paper's feasibility study): a dark square found by ternary masks
   enabled: false             # on: every field is searched for it, the helicopter's position relative to it estimated
   side_m: 1.0                # the square's side, known a priori
@@ -101,6 +108,7 @@ integrity:                   # the estimate's horizontal protection level and st
   false_alarm_probability: 1.0e-5  # of each separation test per estimate
   feature_fault_probability: 1.0e-4  # prior per estimate: one feature wrongly matched, past the gate and the correlation tests
   region_fault_probability: 1.0e-4   # ... an image half's features moving together (a vehicle, a shadow)
+  unstable_feature_fault_probability: 1.0e-2  # ... one wrongly matched whose match the photometric monitor found unstable (used, bounded as likelier)
   scene_fault_probability: 1.0e-3    # ... the whole scene moving (water)
   region_min_features: 2     # an image half with fewer features is left to the single-feature tests
   inertial_window_s: 1.0     # the accelerometers' solution starts from the newest tracked estimate this old ...

@@ -76,6 +76,7 @@ std::vector<std::string> VisionParams::Validate() const {
   p.Nest("extraction", extraction.Validate());
   p.Nest("observer", observer.Validate());
   p.Nest("tracking", tracking.Validate());
+  p.Nest("photometric", photometric.Validate());
   p.Nest("target", target.Validate());
   p.Nest("monitor", monitor.Validate());
   p.Nest("integrity", integrity.Validate());
@@ -241,12 +242,14 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
                                Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
     report.measured_uv_px = uv;
     const bool ambiguous = m.second_peak >= params_.tracking.max_second_peak_ratio * m.peak;
-    if (m.valid && m.peak >= params_.tracking.min_peak && !ambiguous) {
-      matches.push_back({search.track, {search.predicted, uv}});
-      track.brightness = BrightnessRatio(templ_pixels, image(search.window), m.offset_px,
-                                         params_.monitor.brightness_darkest_template_dn);
-      ratios.push_back(track.brightness);
-    }
+    if (!m.valid || m.peak < params_.tracking.min_peak || ambiguous) continue;
+    // An unstable match is used, its wrong-match hypothesis the likelier; a stable one joins the history.
+    const bool unstable = track.photometry.Unstable(params_.photometric, m.peak, m.second_peak);
+    if (!unstable) track.photometry.Add(params_.photometric, m.peak, m.second_peak);
+    matches.push_back({search.track, {search.predicted, uv}, unstable});
+    track.brightness = BrightnessRatio(templ_pixels, image(search.window), m.offset_px,
+                                       params_.monitor.brightness_darkest_template_dn);
+    ratios.push_back(track.brightness);
   }
   if (static_cast<int>(ratios.size()) >= params_.monitor.brightness_min_matches) {
     std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
@@ -260,6 +263,7 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
   // Gate each match against the prediction, check the accepted ones' integrity together, then
   // update with those it keeps.
   std::vector<FeatureMeasurement> accepted;
+  std::vector<bool> unstable;
   std::vector<size_t> accepted_tracks;
   std::vector<bool> used(tracks_.size(), false);
   for (const Match& match : matches) {
@@ -273,9 +277,14 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
     report.status = track.dormant ? FeatureStatus::kRecalled : FeatureStatus::kTracked;
     used[match.track] = true;
     accepted.push_back(m);
+    unstable.push_back(match.photometric_unstable);
     accepted_tracks.push_back(match.track);
   }
-  snapshot_ = CheckSnapshot(*observer_, accepted, image_centre_px, map_cov_, params_.integrity);
+  snapshot_ = CheckSnapshot(*observer_, accepted, unstable, image_centre_px, map_cov_, params_.integrity);
+  for (size_t i = 0; i < accepted.size(); ++i) {
+    const bool excluded = std::find(snapshot_.excluded.begin(), snapshot_.excluded.end(), i) != snapshot_.excluded.end();
+    if (unstable[i] && !excluded) snapshot_.reasons |= kIntegrityPhotometric;
+  }
   for (const size_t i : snapshot_.excluded) {
     // Found faulty: a miss, as one outside the gate (it does not count towards its quality).
     Track& track = tracks_[accepted_tracks[i]];

@@ -15,6 +15,7 @@
 #include "vision/integrity.h"
 #include "vision/ncc.h"
 #include "vision/observer.h"
+#include "vision/photometric.h"
 #include "vision/target_tracker.h"
 
 namespace heli::vision {
@@ -79,6 +80,7 @@ struct VisionParams {
   ExtractionParams extraction;
   ObserverParams observer;
   TrackingParams tracking;
+  PhotometricParams photometric;
   TargetParams target;
   MonitorParams monitor;
   IntegrityParams integrity;
@@ -86,7 +88,7 @@ struct VisionParams {
   template <class V>
   void Visit(V& v) {
     v("ncc", ncc); v("extraction", extraction); v("observer", observer); v("tracking", tracking);
-    v("target", target); v("monitor", monitor); v("integrity", integrity);
+    v("photometric", photometric); v("target", target); v("monitor", monitor); v("integrity", integrity);
   }
   std::vector<std::string> Validate() const;
 };
@@ -142,6 +144,7 @@ class VisionSensor {
     bool gated_out{false};  ///< its last match failed the innovation gate
     TimeUs lost_us{0};   ///< when it was lost (dormant)
     double brightness{1};  ///< its last match's mean over its template's (a brightness step)
+    PeakHistory photometry;  ///< its stable matches' correlation peaks
     /// Its world position's horizontal error covariance: the estimate's whole error when it was
     /// placed (the filter's and the map's), and the placement's own through the height, heading
     /// and tilt [m^2]. The filter takes the position as exact; the integrity monitor does not.
@@ -150,6 +153,7 @@ class VisionSensor {
   struct Match {
     size_t track;
     FeatureMeasurement measurement;  ///< the prediction it was searched at, and where it was found
+    bool photometric_unstable{false};  ///< its correlation unlike its feature's history
   };
   /// Where and with what a track is sought this cycle.
   struct Search {

@@ -106,12 +106,34 @@ TEST(IntegrityTest, NominalMeasurementsAreNotExcluded) {
   std::mt19937 rng(11);
   for (int i = 0; i < 300; ++i) {
     const Observer observer = SettledObserver();
-    const SnapshotCheck check = CheckSnapshot(observer, Measure(observer, observer.x(), rng, 0.35), kCentre, Eigen::Matrix2d::Zero(), params);
+    const SnapshotCheck check = CheckSnapshot(observer, Measure(observer, observer.x(), rng, 0.35), {}, kCentre, Eigen::Matrix2d::Zero(), params);
     // THEN nothing is found, and the HPL is finite and within the alert limit
     ASSERT_TRUE(check.excluded.empty()) << "cycle " << i;
     EXPECT_GT(check.hpl_m, 0.0);
     EXPECT_LT(check.hpl_m, params.alert_limit_m);
   }
+}
+
+TEST(IntegrityTest, APhotometricallyUnstableMatchWidensTheProtectionLevelByItsPrior) {
+  // GIVEN noise-only measurements, all flagged unstable by the photometric monitor (the
+  // single-feature hypotheses alone: no image halves)
+  IntegrityParams params;
+  params.region_min_features = 1000;
+  std::mt19937 rng(5);
+  const Observer observer = SettledObserver();
+  const auto m = Measure(observer, observer.x(), rng, 0.35);
+  std::vector<bool> unstable(m.size(), false);
+  const SnapshotCheck plain = CheckSnapshot(observer, m, unstable, kCentre, Eigen::Matrix2d::Zero(), params);
+  unstable.assign(m.size(), true);
+  const SnapshotCheck flagged = CheckSnapshot(observer, m, unstable, kCentre, Eigen::Matrix2d::Zero(), params);
+  // THEN they are still used (nothing excluded), and the bound grows, but no more than the
+  // missed-detection multiple does (1e-2 against 1e-4: sqrt(-2 ln(p / prior)), p the risk per feature)
+  EXPECT_TRUE(flagged.excluded.empty());
+  EXPECT_GT(flagged.hpl_m, plain.hpl_m);
+  const double risk = params.integrity_risk / 4 / static_cast<double>(m.size());
+  const double ratio = AxisMultiple(risk / params.unstable_feature_fault_probability) /
+                       AxisMultiple(risk / params.feature_fault_probability);
+  EXPECT_LT(flagged.hpl_m, ratio * plain.hpl_m);
 }
 
 TEST(IntegrityTest, ASingleWrongMatchIsExcluded) {
@@ -121,7 +143,7 @@ TEST(IntegrityTest, ASingleWrongMatchIsExcluded) {
   const Observer observer = SettledObserver();
   auto m = Measure(observer, observer.x(), rng, 0.35);
   m[5].uv_px += Eigen::Vector2d(3.0, -2.5);
-  const SnapshotCheck check = CheckSnapshot(observer, m, kCentre, Eigen::Matrix2d::Zero(), params);
+  const SnapshotCheck check = CheckSnapshot(observer, m, {}, kCentre, Eigen::Matrix2d::Zero(), params);
   // THEN it alone is left out
   ASSERT_EQ(check.excluded.size(), 1u);
   EXPECT_EQ(check.excluded[0], 5u);
@@ -144,7 +166,7 @@ TEST(IntegrityTest, AnImageHalfMovingTogetherIsExcluded) {
     }
   }
   ASSERT_GE(left.size(), 2u);
-  const SnapshotCheck check = CheckSnapshot(observer, m, kCentre, Eigen::Matrix2d::Zero(), params);
+  const SnapshotCheck check = CheckSnapshot(observer, m, {}, kCentre, Eigen::Matrix2d::Zero(), params);
   // THEN that half is left out
   EXPECT_EQ(check.reasons, kIntegrityRegionExcluded);
   EXPECT_EQ(check.excluded, left);
