@@ -15,11 +15,14 @@ namespace {
 
 // The fault-free case and the three kinds of fault share the integrity risk equally.
 constexpr int kRiskShares = 4;
+// The moving target's fix: fault-free, and a wrong detection.
+constexpr int kTargetRiskShares = 2;
 
 // The missed detection's axis multiple of one of `hypotheses` of a kind of fault with this prior:
-// its share of the risk over the prior (none needed when the prior is below it).
-double KMissed(const IntegrityParams& p, double prior, int hypotheses) {
-  return AxisMultiple(std::min(1.0, p.integrity_risk / kRiskShares / hypotheses / prior));
+// its share of the risk (split `shares` ways between the kinds and the fault-free case) over the
+// prior (none needed when the prior is below it).
+double KMissed(const IntegrityParams& p, double prior, int hypotheses, int shares = kRiskShares) {
+  return AxisMultiple(std::min(1.0, p.integrity_risk / shares / hypotheses / prior));
 }
 
 enum class Hypothesis : std::uint8_t { kFeature, kRegion };
@@ -353,10 +356,6 @@ Integrity StatusOf(std::uint32_t& reasons, double hpl_m, double alert_limit_m) {
   return (reasons & kUnusable) ? Integrity::kUnusable : reasons != 0 ? Integrity::kDegraded : Integrity::kUsable;
 }
 
-namespace {
-constexpr int kTargetRiskShares = 2;  // fault-free; a wrong detection
-}  // namespace
-
 double TargetFaultFreeHpl(const Eigen::Matrix2d& p_position, const Eigen::Matrix2d& systematic,
                           const IntegrityParams& params) {
   return AxisMultiple(params.integrity_risk / kTargetRiskShares) * MajorSigma(p_position + systematic);
@@ -365,8 +364,7 @@ double TargetFaultFreeHpl(const Eigen::Matrix2d& p_position, const Eigen::Matrix
 TargetFixCheck CheckTargetFix(const Eigen::Vector2d& shift_ne, const Eigen::Matrix2d& p_predicted,
                               const Eigen::Matrix2d& p_updated, const Eigen::Matrix2d& systematic,
                               double fault_probability, const IntegrityParams& params) {
-  const double k_md =
-      AxisMultiple(std::min(1.0, params.integrity_risk / kTargetRiskShares / fault_probability));
+  const double k_md = KMissed(params, fault_probability, 1, kTargetRiskShares);
   TargetFixCheck c;
   // The update's shift against the prediction it leaves: the separation's covariance is
   // P_pred - P_upd (the update and its innovation are correlated with the prediction).

@@ -40,8 +40,8 @@ struct PhotometricParams {
   std::vector<std::string> Validate() const;
 };
 
-/// One feature's correlation history (of its stable matches only: a lasting change stays
-/// found, and the feature is dropped by its misses).
+/// One feature's correlation history, of its stable matches only: a lasting change stays
+/// found (its matches bounded as the likelier wrong ones) until the feature is dropped.
 class PeakHistory {
  public:
   /// Whether a match (`second_peak` < -0.5: none in the window) is unlike the history.
