@@ -42,6 +42,10 @@ struct CameraGeometry {
   double mount_roll_deg{0};   ///< mount angles from the default mounting, 3-2-1 in body axes
   double mount_pitch_deg{0};  ///< tilt of the optical axis forward of straight down
   double mount_yaw_deg{0};
+  /// The nearest range along the optical axis at which the image is sharp (the lens's depth of
+  /// field, see scenes/camera.yaml). The renderer draws sharp at any range; the vision sensor
+  /// does not look at a field taken nearer the ground than this.
+  double near_limit_m{0.7};
 
   template <class V>
   void Visit(V& v) {
@@ -61,6 +65,7 @@ struct CameraGeometry {
     v("mount_roll_deg", mount_roll_deg);
     v("mount_pitch_deg", mount_pitch_deg);
     v("mount_yaw_deg", mount_yaw_deg);
+    v("near_limit_m", near_limit_m);
   }
   std::vector<std::string> Validate() const;
 };

@@ -141,12 +141,15 @@ enum IntegrityReason : std::uint32_t {
   /// A match's correlation peak, or its margin over the second peak, fell far below its
   /// feature's own history (partly covered, a shadow, a glint): left out (vision/photometric.h).
   kIntegrityPhotometric = 1u << 7,
+  /// The ground nearer the camera than its lens's near limit (CameraGeometry::near_limit_m): the
+  /// field is not looked at, the estimate coasts.
+  kIntegrityOutOfRange = 1u << 8,
 };
 /// The names of IntegrityReason's bits, lowest first.
 inline constexpr const char* kIntegrityReasonNames[] = {"feature_excluded", "region_excluded", "scene_moves",
                                                         "above_alert_limit", "coasting", "lost",
-                                                        "no_inertial_check", "photometric"};
-inline constexpr int kIntegrityReasonCount = 8;
+                                                        "no_inertial_check", "photometric", "out_of_range"};
+inline constexpr int kIntegrityReasonCount = 9;
 
 /// Moving-target mode: where the tracked target (the dark square) is.
 enum class TargetStatus : std::uint8_t { kNone = 0, kTracking = 1, kCoasting = 2 };

@@ -15,5 +15,5 @@ criteria:
   - {metric: touchdown_speed_mps, max: 0.6}        # a gentle touchdown (the descent is 0.5 m/s)
   - {metric: touchdown_hold_error_m, max: 1.0}     # back on the spot it took off from
   - {metric: hold_horizontal_error_max_m, max: 1.0}
-  - {metric: horizontal_estimate_error_max_not_lost_m, max: 0.3}   # on the skids the features are lost (1.5 m up)
+  - {metric: horizontal_estimate_error_max_not_lost_m, max: 0.3}   # on the skids the camera is nearer than its lens is sharp: not looked at
   - {metric: diverged, max: 0}

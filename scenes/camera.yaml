@@ -22,6 +22,12 @@ geometry:
   mount_roll_deg: 0.0         # mount angles from straight down, image top to the nose
   mount_pitch_deg: 0.0
   mount_yaw_deg: 0.0
+  # Depth of field: a fixed-focus lens set at its hyperfocal distance H = f^2 / (N c) + f is
+  # sharp from H / 2 to infinity. Assumption (no public data for the paper's lens): f/4 and a
+  # circle of confusion of one pixel (8.8 mm / 756 = 11.6 um) give H = 1.39 m, sharp from 0.7 m.
+  # The renderer does not blur; the vision sensor does not look at fields taken nearer than this
+  # (on the skids the camera is 0.49 m over the ground: it looks once the skids are 0.2 m up).
+  near_limit_m: 0.7
 # What the CCD and frame grabber do to the rendered radiance, in this order: vignetting,
 # gain, shot + read noise, rounding to 8 bits, the gray-level lookup table.
 effects:

@@ -576,10 +576,27 @@ float RangeMax(const float* row, int from, int to) {
 struct Peaks {
   cv::Point at;  // the maximum, first in raster order on ties (as cv::minMaxLoc)
   double peak{0};
-  double second{-1};  // the best farther than the radius (Chebyshev), -1 when none is
+  double second{-1};  // the best local maximum farther than the radius (Chebyshev), -1 when none is
 };
 
-// Row maxima once; the rows near the peak again without its square.
+// Whether (x, y) is at least as high as each of its neighbours on the surface.
+bool LocalMaximum(const cv::Mat& s, int x, int y) {
+  const float v = s.at<float>(y, x);
+  for (int j = std::max(0, y - 1); j <= std::min(s.rows - 1, y + 1); ++j) {
+    const float* row = s.ptr<float>(j);
+    for (int i = std::max(0, x - 1); i <= std::min(s.cols - 1, x + 1); ++i) {
+      if (row[i] > v) return false;
+    }
+  }
+  return true;
+}
+
+// The maximum from row maxima; then the second peak: the best *local maximum* outside the
+// peak's square, another place the template fits. Not the best value there: where the peak is
+// broad (magnified texture close to the ground) that is the peak's own flank, falling
+// monotonically away from it, and would call a unique match ambiguous. A flank has no local
+// maximum, the window's border included. Rows and positions that cannot beat the best so far
+// are skipped before the neighbours are looked at.
 Peaks FindPeaks(const cv::Mat& s, int radius_px) {
   std::vector<float> row_max(s.rows);
   Peaks p;
@@ -592,13 +609,14 @@ Peaks FindPeaks(const cv::Mat& s, int radius_px) {
   }
   const float* peak_row = s.ptr<float>(p.at.y);
   p.at.x = static_cast<int>(std::find(peak_row, peak_row + s.cols, row_max[p.at.y]) - peak_row);
-  const int x0 = std::max(0, p.at.x - radius_px), x1 = std::min(s.cols, p.at.x + radius_px + 1);
   for (int y = 0; y < s.rows; ++y) {
-    const float best =
-        std::abs(y - p.at.y) > radius_px
-            ? row_max[y]
-            : std::max(RangeMax(s.ptr<float>(y), 0, x0), RangeMax(s.ptr<float>(y), x1, s.cols));
-    p.second = std::max(p.second, static_cast<double>(best));
+    if (row_max[y] <= p.second) continue;
+    const float* row = s.ptr<float>(y);
+    const bool near_row = std::abs(y - p.at.y) <= radius_px;
+    for (int x = 0; x < s.cols; ++x) {
+      if (row[x] <= p.second || (near_row && std::abs(x - p.at.x) <= radius_px)) continue;
+      if (LocalMaximum(s, x, y)) p.second = row[x];
+    }
   }
   return p;
 }

@@ -31,7 +31,7 @@ struct NccParams {
   int window_width_px{80};  ///< the paper's 80 x 52 search window
   int window_height_px{52};
   std::string standardization{"euclidean"};  ///< "euclidean" or "linear"
-  int peak_exclusion_px{3};  ///< second_peak is sought farther than this from the peak
+  int peak_exclusion_px{3};  ///< second_peak is a local maximum farther than this from the peak
 
   template <class V>
   void Visit(V& v) {
@@ -67,7 +67,9 @@ struct NccMatch {
   /// Sub-pixel position of the template's top-left pixel in the window (u right, v down).
   Eigen::Vector2d offset_px{Eigen::Vector2d::Zero()};
   double peak{0};          ///< correlation at the best integer position
-  double second_peak{-1};  ///< best correlation farther than the exclusion radius (-1: none)
+  /// Best local maximum of the correlation farther than the exclusion radius: another place the
+  /// template fits, not the flank of a broad peak (-1: none).
+  double second_peak{-1};
   double sharpness{0};     ///< peak minus the mean of its (up to 8) neighbours
   bool valid{false};       ///< peak > 0 and not on the surface's border (the maximum is bracketed)
 };

@@ -31,6 +31,15 @@ bool Inside(const cv::Rect& box, const cv::Size& image) {
 
 PixelRect AsPixelRect(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
 
+// Whether the ground along the optical axis is nearer than the lens's near limit (flat ground at
+// the estimated height): the field is out of focus there.
+bool NearerThanFocus(const StateVector& x, const TiltAngles& tilt, const CameraGeometry& camera) {
+  const CameraPoseEstimate pose = CameraPoseFromState(x, tilt, camera);
+  const double axis_down = pose.r_cam_to_ned.col(2).z();
+  const double height_m = -pose.p_cam_ned.z();
+  return axis_down > 0 && height_m < camera.near_limit_m * axis_down;
+}
+
 // A match's mean brightness over its template's: the window's pixels under the template at the
 // peak (its top-left `offset_px` rounded) against the template's own; 1 where it cannot tell
 // (the template darker than `darkest_dn`).
@@ -550,13 +559,13 @@ NavEstimate VisionSensor::Coast(TimeUs t_us) {
   return MonitoredEstimate(t_us, 0);
 }
 
-NavEstimate VisionSensor::MonitoredEstimate(TimeUs t_us, int used) {
+NavEstimate VisionSensor::MonitoredEstimate(TimeUs t_us, int used, std::uint32_t unseen_reasons) {
   monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
   monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0);
   NavEstimate nav = MakeEstimate(t_us, used);
   nav.sensor_faults = monitor_.Faults(t_us);
   const IntegrityFinding integrity = integrity_.Judge(t_us, observer_->x(), observer_->p(), map_cov_, nav.status,
-                                                      used > 0 ? snapshot_ : SnapshotCheck{},
+                                                      used > 0 ? snapshot_ : SnapshotCheck{{}, unseen_reasons, 0},
                                                       (nav.sensor_faults & kAccelBias) == 0);
   nav.hpl_m = integrity.hpl_m;
   nav.integrity = integrity.status;
@@ -578,6 +587,8 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   const TiltAngles tilt{ahrs_.phi, ahrs_.theta};
   PredictTo(t_us, tilt);
   ApplyAidingMeasurements();
+  // Too near the ground to be sharp: not looked at, the features kept for when it is again.
+  if (NearerThanFocus(observer_->x(), tilt, camera_)) return MonitoredEstimate(t_us, 0, kIntegrityOutOfRange);
   const FieldIntrinsics k = MakeFieldIntrinsics(camera_, field.image().parity);
   const cv::Mat image = AsMat(field.image());  // its pixels read only where asked for
   // The map's lost features are sought with the tracked ones (and before new ones are placed).

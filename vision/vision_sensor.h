@@ -209,7 +209,8 @@ class VisionSensor {
   /// The estimate's map_cov_ from this cycle's used features.
   void UpdateMapCovariance(const std::vector<bool>& used);
   /// The cycle's estimate judged by the monitor (its heading and velocity), with its findings.
-  NavEstimate MonitoredEstimate(TimeUs t_us, int used);
+  /// `unseen_reasons`: why a field was not looked at (integrity reason bits; none: 0).
+  NavEstimate MonitoredEstimate(TimeUs t_us, int used, std::uint32_t unseen_reasons = 0);
   /// The estimate's velocity, north east down [m/s].
   Eigen::Vector3d VelocityNed() const;
 

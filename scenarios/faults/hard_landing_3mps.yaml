@@ -16,8 +16,8 @@ criteria:
   - {metric: touchdown_speed_mps, min: 2.6, max: 3.4}   # true sink rate at the first skid contact
   - {metric: touchdown_hold_error_m, max: 1.0}
   - {metric: hold_horizontal_error_max_m, max: 1.0}
-  # In the fast last metres the features are lost higher up than in a slow landing, and the
-  # estimate coasts from there (0.73 m here, against
-  # 0.07 m in the 0.25 m/s landing of takeoff_landing).
+  # The features are followed down to the lens's near limit (the camera 0.7 m over the grass)
+  # and the estimate coasts from there through the strike and its rebound (0.50 m here,
+  # against 0.09 m in the slow landing of takeoff_landing).
   - {metric: horizontal_estimate_error_max_not_lost_m, max: 1.0}
   - {metric: diverged, max: 0}

@@ -297,11 +297,35 @@ TEST(VisionOpenLoopTest, FeatureQualityAndAmbiguityRejectOnlyBadFeatures) {
   strict.tracking.quality_max_mean_nis = 1.1;
   const OpenLoopRun dropped = RunOpenLoop({At20m}, 6.0, {}, strict);
   EXPECT_GT(dropped.placed, 8) << "dropped features are replaced";
-  // A match whose second peak comes close to its peak is ambiguous: on grass the second peak is
-  // ~0.62 of the peak (median; 0.82 at most), so a bound at 0.6 turns half the matches into misses
+  // A match whose second peak comes close to its peak is ambiguous: on grass at 20 m the second
+  // peak (the best other local maximum) is ~0.31 of the peak (median; 0.60 at most, hover's
+  // features.csv), so a bound at 0.31 turns half the matches into misses
   vision::VisionParams unambiguous;
-  unambiguous.tracking.max_second_peak_ratio = 0.6;
+  unambiguous.tracking.max_second_peak_ratio = 0.31;
   EXPECT_GT(RunOpenLoop({At20m}, 6.0, {}, unambiguous).placed, 8);
+}
+
+// Down from 3 m (the camera 2 m over the grass, 1 m below the CG) at 0.5 m/s to 1.5 m, held
+// for 1 s, and back up: the camera from 2 m to 0.5 m, nearer than its lens is sharp (0.7 m).
+double HeightOfDipToTheSkids(double t) {
+  return 3.0 - 0.5 * std::clamp(t - 1.0, 0.0, 3.0) + 0.5 * std::clamp(t - 5.0, 0.0, 3.0);
+}
+
+TEST(VisionOpenLoopTest, TracksDownToTheLensNearLimitAndNotNearer) {
+  const OpenLoopRun run = RunOpenLoop({[](double t) { return Eigen::Vector3d(2.0, -1.0, -HeightOfDipToTheSkids(t)); }}, 9.0);
+  // Down to 0.8 m the magnified grass's correlation peaks are broad, not ambiguous: tracked
+  // (before the second peak was a local maximum, its flank tripped the ambiguity test below 0.95 m)
+  EXPECT_GE(run.MinUsed(1.0, 3.4), 4);
+  EXPECT_LT(run.ErrorMax(0.0, 3.4), 0.05);
+  // Nearer than 0.6 m (the height estimate 0.1 m to spare): not looked at, and said why
+  EXPECT_EQ(run.MinUsed(3.8, 5.2), 0);
+  for (size_t i = run.IndexAt(3.8); i < run.IndexAt(5.2); ++i) {
+    EXPECT_TRUE(run.navs[i].integrity_reasons & kIntegrityOutOfRange) << "at " << run.t_s[i] << " s";
+    EXPECT_TRUE(run.reports[i].empty()) << "at " << run.t_s[i] << " s";
+  }
+  // Back up through it, the features are found again
+  EXPECT_LT(run.FirstUsedAfter(5.2), 6.8);
+  EXPECT_GE(run.MinUsed(7.5, 9.0), 4);
 }
 
 // The moving-target scene with the car and its square driving straight at `speed_mps` on

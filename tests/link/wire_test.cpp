@@ -209,7 +209,7 @@ TEST(WireTest, EachDamageIsRefusedWithItsReason) {
   b = good;
   b[4] = kProtocolVersion + 1;  // the next version (little-endian u16)
   EXPECT_EQ(refuse(b), DecodeError::kVersion);
-  b[4] = kProtocolVersion - 1;  // the one before: a NavEstimate without its sensor faults
+  b[4] = kProtocolVersion - 1;  // the one before
   EXPECT_EQ(refuse(b), DecodeError::kVersion);
   b = good;
   b[6] = 99;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
@@ -279,6 +280,47 @@ TEST(NccTest, SecondPeakCloseToPeakOnPeriodicPattern) {
   const NccMatch m = MatchInWindow(MakeTemplate(patch), window);
   // THEN another period matches as well as the true position
   EXPECT_GT(m.second_peak, m.peak - kPeriodicPeakGap);
+}
+
+// A window of coarse texture (a blur of 5 px: the grass seen from under a metre), whose
+// correlation peak is broad: 4 px from the peak it is still above the ambiguity test's 0.95.
+cv::Mat CoarseTexture() {
+  cv::Mat window;
+  cv::GaussianBlur(RandomImage(kWindowH, kWindowW, 23), window, cv::Size(0, 0), 5.0);
+  cv::normalize(window, window, 0, 255, cv::NORM_MINMAX);
+  return window;
+}
+
+TEST(NccTest, BroadPeakFlankIsNotASecondPeak) {
+  // GIVEN coarse texture and a template cut from it, whose peak's flank beyond the exclusion
+  // radius is as high as the ambiguity test
+  const cv::Mat window = CoarseTexture();
+  const cv::Rect at(25, 12, kTemplateW, kTemplateH);
+  const NccTemplate tmpl = MakeTemplate(window(at).clone());
+  cv::Mat surface;
+  CorrelationSurface(tmpl, window, surface);
+  constexpr int kBeyondRadiusPx = 4;
+  const double flank = std::max(surface.at<float>(at.y, at.x + kBeyondRadiusPx),
+                                surface.at<float>(at.y + kBeyondRadiusPx, at.x));
+  ASSERT_GT(flank, 0.95);
+  // WHEN it is searched for
+  const NccMatch m = MatchInWindow(tmpl, window);
+  // THEN the second peak is another place, not the flank: the match is not ambiguous
+  EXPECT_NEAR(m.peak, 1.0, kExactCopyTolerance);
+  EXPECT_LT(m.second_peak, flank);
+  EXPECT_LT(m.second_peak, 0.95 * m.peak);
+}
+
+TEST(NccTest, CopyBesideBroadPeakIsTheSecondPeak) {
+  // GIVEN the same coarse texture with a second copy of the template elsewhere in the window
+  cv::Mat window = CoarseTexture();
+  const cv::Mat patch = window(cv::Rect(5, 12, kTemplateW, kTemplateH)).clone();
+  patch.copyTo(window(cv::Rect(45, 12, kTemplateW, kTemplateH)));
+  // WHEN it is searched for
+  const NccMatch m = MatchInWindow(MakeTemplate(patch), window);
+  // THEN both copies score 1: the second peak is the other copy
+  EXPECT_NEAR(m.peak, 1.0, kExactCopyTolerance);
+  EXPECT_NEAR(m.second_peak, 1.0, kExactCopyTolerance);
 }
 
 TEST(NccTest, LinearStandardizationScoresGainOffsetCopyOne) {
