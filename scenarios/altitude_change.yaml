@@ -11,7 +11,9 @@ events:
   - {at_s: 25, altitude_m: 15}
 metrics: {settle_s: 5}
 criteria:
-  - {metric: horizontal_estimate_error_max_m, max: 0.3}   # measured vs. true, through both changes
+  # measured vs. true, through both changes: 0.062 m (0.128 m when refreshed patches were
+  # centred on the predicted pixel, taking on the height's error)
+  - {metric: horizontal_estimate_error_max_m, max: 0.1}
   - {metric: height_estimate_error_max_m, max: 0.6}
   - {metric: hold_horizontal_error_max_m, max: 1.0}       # true position within 1 m of the hold point
   - {metric: min_features_tracked, min: 4}

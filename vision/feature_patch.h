@@ -4,8 +4,8 @@
 // that view and the predicted one (the ground plane's image Jacobians at the feature), so a
 // template follows a yaw turn (rotated by the heading change, in the field's 1:2 pixels) and
 // a height change (scaled) instead of decorrelating within ~15 deg. The patch is refreshed
-// now and then, centred on the feature's predicted pixel: tied to its world point, so the
-// matches' noise does not walk the template off it.
+// now and then, centred where the feature's first patch is found (VisionSensor): tied to its
+// ground point, so neither the matches' noise nor the estimate's error walks the template off it.
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 #include <optional>

@@ -31,6 +31,12 @@ bool Inside(const cv::Rect& box, const cv::Size& image) {
 
 PixelRect AsPixelRect(const cv::Rect& r) { return {r.x, r.y, r.width, r.height}; }
 
+// The image pixel of the matched template's centre.
+Eigen::Vector2d MatchedCentre(const cv::Rect& window, const NccMatch& m, const NccParams& ncc) {
+  return Eigen::Vector2d(window.x, window.y) + m.offset_px +
+         Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
+}
+
 // Whether the ground along the optical axis is nearer than the lens's near limit (flat ground at
 // the estimated height): the field is out of focus there.
 bool NearerThanFocus(const StateVector& x, const TiltAngles& tilt, const CameraGeometry& camera) {
@@ -55,6 +61,11 @@ double BrightnessRatio(const cv::Mat1b& templ, const cv::Mat& window, const Eige
 
 }  // namespace
 
+bool TrackingParams::Takes(const NccMatch& m) const {
+  const bool ambiguous = m.second_peak >= max_second_peak_ratio * m.peak;
+  return m.valid && m.peak >= min_peak && !ambiguous;
+}
+
 std::vector<std::string> TrackingParams::Validate() const {
   config::Problems p;
   p.Require(target_features >= 1 && target_features <= 256, "target_features", "must be in 1..256");
@@ -76,6 +87,7 @@ std::vector<std::string> TrackingParams::Validate() const {
   p.Require(patch_refresh_scale > 0 && patch_refresh_scale <= 0.5, "patch_refresh_scale", "must be in (0, 0.5]");
   p.Require(patch_refresh_min_peak > 0 && patch_refresh_min_peak < 1, "patch_refresh_min_peak",
             "must be in (0, 1)");
+  p.Require(reference_check_s > 0, "reference_check_s", "must be > 0");
   return p.Take();
 }
 
@@ -247,13 +259,11 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
     track.peak = m.peak;
     report.peak = m.peak;
     report.second_peak = m.second_peak;
-    const Eigen::Vector2d uv = Eigen::Vector2d(search.window.x, search.window.y) + m.offset_px +
-                               Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
+    const Eigen::Vector2d uv = MatchedCentre(search.window, m, ncc);
     report.measured_uv_px = uv;
-    const bool ambiguous = m.second_peak >= params_.tracking.max_second_peak_ratio * m.peak;
-    if (!m.valid || m.peak < params_.tracking.min_peak || ambiguous) continue;
+    if (!params_.tracking.Takes(m)) continue;
     // An unstable match is used, its wrong-match hypothesis the likelier; a stable one joins the history.
-    const bool unstable = track.photometry.Unstable(params_.photometric, m.peak, m.second_peak);
+    const bool unstable = track.template_changed || track.photometry.Unstable(params_.photometric, m.peak, m.second_peak);
     if (!unstable) track.photometry.Add(params_.photometric, m.peak, m.second_peak);
     matches.push_back({search.track, {search.predicted, uv}, unstable});
     track.brightness = BrightnessRatio(templ_pixels, image(search.window), m.offset_px,
@@ -329,32 +339,96 @@ void VisionSensor::UpdateQuality(const std::vector<bool>& used) {
   }
 }
 
-void VisionSensor::RefreshPatches(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k,
-                                  const TiltAngles& tilt, const std::vector<bool>& used) {
+void VisionSensor::CheckAndRefreshPatches(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k,
+                                          const TiltAngles& tilt, TimeUs t_us, const std::vector<bool>& used) {
   const TrackingParams& p = params_.tracking;
   const StateVector& x = observer_->x();
-  std::vector<std::pair<size_t, Eigen::Vector2d>> refresh;  // track, where its patch is captured
+  struct Check {
+    size_t track;
+    ReferenceSearch search;
+    bool refresh;  // its patch is due to be captured anew
+  };
+  std::vector<Check> refresh;
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& track = tracks_[i];
-    if (!used[i] || track.peak < p.patch_refresh_min_peak) continue;
-    const auto predicted = ProjectFeature(x, tilt, camera_, k, track.p_ned);
-    if (predicted && monitor_.RecaptureTemplate(track.brightness)) {  // the image's brightness stepped
-      refresh.emplace_back(i, predicted->uv_px);
-      continue;
-    }
+    if (!used[i]) continue;
+    const bool recapture = monitor_.RecaptureTemplate(track.brightness);  // the image's brightness stepped
     const double turned = std::abs(WrapPi(x[kHeading] - track.patch.x[kHeading]));
     const double scale = x[kHeight] / track.patch.x[kHeight];
-    if (turned < Rad(p.patch_refresh_rotation_deg) && std::abs(scale - 1.0) < p.patch_refresh_scale) continue;
-    if (predicted) refresh.emplace_back(i, predicted->uv_px);
+    const bool refresh_due = track.peak >= p.patch_refresh_min_peak &&
+                             (recapture || turned >= Rad(p.patch_refresh_rotation_deg) ||
+                              std::abs(scale - 1.0) >= p.patch_refresh_scale);
+    const bool check_due = refresh_due || t_us - track.reference_checked_us >= UsFromSeconds(p.reference_check_s);
+    if (!check_due) continue;
+    const auto search = PlanReferenceSearch(track, k, tilt, image.size());
+    if (search) refresh.push_back({i, *search, refresh_due});
   }
   if (refresh.empty()) return;
+  std::vector<PixelRect> windows;
+  for (const Check& c : refresh) windows.push_back(AsPixelRect(c.search.window));
+  field.Ask(windows);
+  std::vector<std::pair<size_t, Eigen::Vector2d>> captures;  // track, where its patch is taken
+  for (const Check& c : refresh) {
+    Track& track = tracks_[c.track];
+    const auto found = FindReference(image, track, c.search);
+    // Not found, or found where the feature is not predicted: the feature's matches have left
+    // its first appearance (drifted off it, or the ground itself changes). Suspect until a
+    // check finds it again; a patch due is not taken from other ground than the feature's.
+    track.template_changed = !found || found->nis > params_.observer.gate_chi2;
+    track.reference_checked_us = t_us;
+    if (found && c.refresh) captures.emplace_back(c.track, found->uv_px);
+  }
   std::vector<PixelRect> footprints;
-  for (const auto& [i, uv] : refresh) footprints.push_back(PatchFootprint(uv, params_.extraction.patch_size_px));
+  for (const auto& [i, uv] : captures) footprints.push_back(PatchFootprint(uv, params_.extraction.patch_size_px));
   field.Ask(footprints);
-  for (const auto& [i, uv] : refresh) {
+  for (const auto& [i, uv] : captures) {
     auto patch = CapturePatch(image, uv, params_.extraction.patch_size_px, x, tilt);
     if (patch) tracks_[i].patch = std::move(*patch);
   }
+}
+
+std::optional<VisionSensor::ReferenceSearch> VisionSensor::PlanReferenceSearch(Track& track, const FieldIntrinsics& k,
+                                                                               const TiltAngles& tilt,
+                                                                               const cv::Size& image_size) const {
+  const NccParams& ncc = params_.ncc;
+  const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
+  if (!predicted) return std::nullopt;
+  const cv::Rect window(TopLeftOf(predicted->uv_px, ncc.window_width_px, ncc.window_height_px),
+                        cv::Size(ncc.window_width_px, ncc.window_height_px));
+  if (!Inside(window, image_size)) return std::nullopt;
+  // A patch serves while the template fits in it and is seen at no more than twice or half its
+  // scale: beyond, the warped patch lacks the view's detail (or shows detail it has lost) and
+  // correlates poorly and ambiguously.
+  constexpr double kMaxReferenceScale = 2.0;
+  const auto fits = [&](const FeaturePatch& patch) -> std::optional<Eigen::Matrix2d> {
+    const auto warp = PatchFromTemplate(patch, *predicted, camera_, k, track.p_ned);
+    if (!warp || !TemplateFitsPatch(patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
+      return std::nullopt;
+    }
+    const double scale = std::sqrt(std::abs(warp->determinant()));  // patch pixels per template pixel
+    if (scale > kMaxReferenceScale || scale < 1.0 / kMaxReferenceScale) return std::nullopt;
+    return warp;
+  };
+  auto warp = fits(track.reference);
+  if (!warp) {
+    // The view has turned or scaled past what the placement's patch serves for: the reference
+    // passes to the patch in use, the last appearance that passed (it just matched).
+    track.reference = track.patch;
+    warp = fits(track.reference);
+  }
+  if (!warp) return std::nullopt;
+  return ReferenceSearch{*predicted, window, *warp};
+}
+
+std::optional<VisionSensor::ReferenceMatch> VisionSensor::FindReference(const cv::Mat& image, const Track& track,
+                                                                         const ReferenceSearch& search) const {
+  const NccParams& ncc = params_.ncc;
+  const cv::Mat1b templ =
+      WarpTemplate(track.reference, search.patch_from_template, ncc.template_width_px, ncc.template_height_px);
+  const NccMatch m = MatchInWindow(MakeTemplate(templ, ncc.Mode()), image(search.window), ncc.peak_exclusion_px);
+  if (!params_.tracking.Takes(m)) return std::nullopt;
+  const Eigen::Vector2d uv = MatchedCentre(search.window, m, ncc);
+  return ReferenceMatch{uv, observer_->FeatureNis({search.predicted, uv})};
 }
 
 FeatureReport& VisionSensor::ReportOf(int id) {
@@ -453,7 +527,7 @@ void VisionSensor::AddFeatures(FieldPixels& field, const cv::Mat& image, const F
     const auto p_ned = GroundPointOfPixel(observer_->x(), tilt, camera_, k, centre);
     auto patch = CapturePatch(image, centre, params_.extraction.patch_size_px, observer_->x(), tilt);
     if (!p_ned || !patch) continue;
-    Track track{next_id_++, *p_ned, std::move(*patch), 0};
+    Track track{next_id_++, *p_ned, *patch, *patch, t_us, false, 0};
     track.map_cov = PlacementCovariance(k, tilt, centre);
     FeatureReport report;
     report.id = track.id;
@@ -610,7 +684,7 @@ NavEstimate VisionSensor::ProcessField(FieldPixels& field) {
   const int used = static_cast<int>(std::count(used_tracks.begin(), used_tracks.end(), true));
   if (used > 0) last_used_us_ = t_us;
   UpdateMapCovariance(used_tracks);
-  RefreshPatches(field, image, k, tilt, used_tracks);
+  CheckAndRefreshPatches(field, image, k, tilt, t_us, used_tracks);
   DropRejectedTracks(t_us);
   // The wait for the map's features is timed from the first candidates of one coasting spell.
   const bool coasting_with_map = CoastingWithAMap(used);

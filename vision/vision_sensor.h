@@ -38,6 +38,9 @@ struct TrackingParams {
   double patch_refresh_rotation_deg{15.0};
   double patch_refresh_scale{0.1};
   double patch_refresh_min_peak{0.9};
+  /// A used feature's reference (its first appearance) is sought this often, and at each
+  /// refresh: the template-change check (see VisionSensor::CheckAndRefreshPatches).
+  double reference_check_s{1.0};
   /// Feature quality from its innovation history: the mean NIS of its used matches, weighting
   /// the last `quality_memory_cycles` most (exponential). A feature whose mean exceeds
   /// `quality_max_mean_nis` (2 dof: 2 when consistent) after `quality_min_matches` matches
@@ -64,7 +67,7 @@ struct TrackingParams {
     v("new_feature_spacing_px", new_feature_spacing_px); v("lost_after_s", lost_after_s);
     v("placement_height_sigma_m", placement_height_sigma_m);
     v("patch_refresh_rotation_deg", patch_refresh_rotation_deg); v("patch_refresh_scale", patch_refresh_scale);
-    v("patch_refresh_min_peak", patch_refresh_min_peak);
+    v("patch_refresh_min_peak", patch_refresh_min_peak); v("reference_check_s", reference_check_s);
     v("max_second_peak_ratio", max_second_peak_ratio);
     v("quality_memory_cycles", quality_memory_cycles); v("quality_max_mean_nis", quality_max_mean_nis);
     v("quality_min_matches", quality_min_matches);
@@ -72,6 +75,8 @@ struct TrackingParams {
     v("placement_position_sigma_m", placement_position_sigma_m); v("recall_wait_s", recall_wait_s);
   }
   std::vector<std::string> Validate() const;
+  /// Whether a match is one the tracker takes: valid, at least min_peak, not ambiguous.
+  bool Takes(const NccMatch& m) const;
 };
 
 /// All vision parameters.
@@ -136,6 +141,13 @@ class VisionSensor {
     int id;
     Eigen::Vector3d p_ned;
     FeaturePatch patch;  ///< its appearance; each cycle's template is warped from it
+    /// Its appearance when placed: the template-change check's reference while it fits the
+    /// view, then the last patch that passed the check (see RefreshPatches).
+    FeaturePatch reference;
+    TimeUs reference_checked_us{0};  ///< when the reference was last sought
+    /// The last check found the reference outside the feature's innovation gate, or not at all:
+    /// its matches are bounded as the likelier wrong ones until a check finds it again.
+    bool template_changed{false};
     int misses{0};
     double peak{0};      ///< of the last match
     double mean_nis{0};  ///< exponentially weighted over its used matches
@@ -191,8 +203,32 @@ class VisionSensor {
   /// Rejected tracks leave; those lost to misses, and dormant ones not found again, wait in
   /// the map until recall_s has passed.
   void DropRejectedTracks(TimeUs t_us);
-  void RefreshPatches(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,
-                      const std::vector<bool>& used);
+  /// Each used feature's reference sought (the template-change check) at least every
+  /// tracking.reference_check_s, and its patch captured anew where its view has turned or
+  /// scaled (or the image's brightness stepped): centred where its reference is found, not where
+  /// it is predicted, so that it neither walks with the matches' noise nor takes on the
+  /// estimate's error; not at all where the reference is not found.
+  void CheckAndRefreshPatches(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k,
+                              const TiltAngles& tilt, TimeUs t_us, const std::vector<bool>& used);
+  /// Where a refresh checks the track's reference, and through which warp: the paper's window
+  /// around its prediction; none when that is not in the image or the feature not in view.
+  struct ReferenceSearch {
+    FeatureProjection predicted;
+    cv::Rect window;
+    Eigen::Matrix2d patch_from_template;
+  };
+  std::optional<ReferenceSearch> PlanReferenceSearch(Track& track, const FieldIntrinsics& k, const TiltAngles& tilt,
+                                                     const cv::Size& image_size) const;
+  /// The template-change check (the drift-corrected template update of Matthews, Ishikawa and
+  /// Baker, 2004): the track's reference, warped into this view, sought in its window; found
+  /// where the tracker would take a match (peak, ambiguity), with its innovation against the
+  /// feature's prediction.
+  struct ReferenceMatch {
+    Eigen::Vector2d uv_px;
+    double nis;
+  };
+  std::optional<ReferenceMatch> FindReference(const cv::Mat& image, const Track& track,
+                                              const ReferenceSearch& search) const;
   FeatureReport& ReportOf(int id);
   /// `coasting_with_map`: CoastingWithAMap this cycle (placing may wait for recall).
   void AddFeatures(FieldPixels& field, const cv::Mat& image, const FieldIntrinsics& k, const TiltAngles& tilt,

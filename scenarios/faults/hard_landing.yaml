@@ -1,13 +1,13 @@
 # A hard landing: from a hover at 10 m over the grass the helicopter is landed with no slow
-# final metres, commanded down at 1.8 m/s (the ground effect's cushion and the heave loop's lag
-# leave 1.5 m/s at the skids: three times the normal landing's touchdown, the edge of what skids
-# take undamaged). The skids' contact and the rotor system's integrator must carry the strike
+# final metres, commanded down at 2 m/s (the inner loop's climb-rate limit; the ground effect's
+# cushion and the heave loop's lag leave 1.34 m/s at the skids: 2.7 times the normal landing's
+# touchdown, near the edge of what skids take undamaged). The skids' contact and the rotor system's integrator must carry the strike
 # without a solver failure; the controller finds the touchdown and lowers the collective.
 seed: 1
 duration_s: 30
 scene: ../../scenes/grass.yaml
 initial: {altitude_m: 10, heading_deg: 0, north_m: 0, east_m: 0}
-control: {landing_rate_mps: 1.8, final_descent_rate_mps: 1.8}
+control: {landing_rate_mps: 2.0, final_descent_rate_mps: 2.0}
 metrics: {settle_s: 5}
 events:
   - {at_s: 8, land: true}
@@ -16,8 +16,8 @@ criteria:
   - {metric: touchdown_speed_mps, min: 1.3, max: 1.7}   # true sink rate at the first skid contact
   - {metric: touchdown_hold_error_m, max: 1.0}
   - {metric: hold_horizontal_error_max_m, max: 1.0}
-  # In the fast last metres the features are lost higher up than in a slow landing, and the
-  # estimate coasts from there (0.41 m here, against
-  # 0.07 m in the 0.25 m/s landing of takeoff_landing).
+  # The features are followed down to the lens's near limit (the camera 0.7 m over the grass)
+  # and the estimate coasts from there through the strike (0.25 m here, against 0.08 m in the
+  # slow landing of takeoff_landing).
   - {metric: horizontal_estimate_error_max_not_lost_m, max: 0.5}
   - {metric: diverged, max: 0}

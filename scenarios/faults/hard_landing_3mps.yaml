@@ -17,7 +17,7 @@ criteria:
   - {metric: touchdown_hold_error_m, max: 1.0}
   - {metric: hold_horizontal_error_max_m, max: 1.0}
   # The features are followed down to the lens's near limit (the camera 0.7 m over the grass)
-  # and the estimate coasts from there through the strike and its rebound (0.50 m here,
-  # against 0.09 m in the slow landing of takeoff_landing).
+  # and the estimate coasts from there through the strike and its rebound (0.49 m here,
+  # against 0.08 m in the slow landing of takeoff_landing).
   - {metric: horizontal_estimate_error_max_not_lost_m, max: 1.0}
   - {metric: diverged, max: 0}

@@ -214,6 +214,45 @@ TEST(VisionOpenLoopTest, ClimbOf10mAt1mPerSecond) {
   EXPECT_GE(run.MinUsed(1.0, 12.0), 4);
 }
 
+// The photometric monitor's peak and margin tests switched off: what flags a match unstable is
+// then the template-change check alone.
+vision::VisionParams TemplateCheckOnly() {
+  vision::VisionParams p;
+  p.photometric.peak_drop_min = 0.99;
+  p.photometric.margin_drop_min = 1.99;
+  return p;
+}
+
+bool AnyPhotometricFlag(const OpenLoopRun& run) {
+  return std::any_of(run.navs.begin(), run.navs.end(),
+                     [](const NavEstimate& n) { return (n.integrity_reasons & kIntegrityPhotometric) != 0; });
+}
+
+// Up from 20 to 30 m and down to 15 m at 2 m/s: patches refreshed at every 10 % of scale.
+double HeightOfClimbAndDescent(double t) {
+  return 20.0 + 2.0 * std::clamp(t - 1.0, 0.0, 5.0) - 2.0 * std::clamp(t - 7.0, 0.0, 7.5);
+}
+
+TEST(VisionOpenLoopTest, RefreshedPatchesStayOnTheirGroundThroughHeightChanges) {
+  // GIVEN a climb and a descent, each feature's patch captured anew where its first patch is
+  // found (not where the estimate predicts it: there it would take on the height's error)
+  const OpenLoopRun run = RunOpenLoop(
+      {[](double t) { return Eigen::Vector3d(2.0, -1.0, -HeightOfClimbAndDescent(t)); }}, 16.0, {}, TemplateCheckOnly());
+  // THEN the estimate stays on the truth (measured 0.077 m max; 0.079 refreshed at the predicted
+  // pixel: in this short climb the height's error stays small. Over the closed-loop
+  // altitude_change scenario it is not: there the error was 0.128 m max, 0.080 m RMS, and is
+  // 0.062 and 0.024 m now, which its criterion holds)
+  EXPECT_LT(run.ErrorMax(), 0.1);
+  EXPECT_GE(run.MinUsed(1.0, 16.0), 4);
+  // AND on rigid ground every first patch is found where its feature is predicted: no match flagged
+  EXPECT_FALSE(AnyPhotometricFlag(run));
+}
+
+TEST(VisionOpenLoopTest, TemplateChangeCheckDoesNotFlagRigidGroundInAYawTurn) {
+  Motion m{At20m, [](double t) { return Rad(15.0) * std::clamp(t - 1.0, 0.0, 6.0); }};
+  EXPECT_FALSE(AnyPhotometricFlag(RunOpenLoop(m, 9.0, {}, TemplateCheckOnly())));
+}
+
 // North at 2 m/s from 3 s, reached at 1 m/s^2 from 1 s: 20 m of ground pass under the camera.
 double NorthOfTranslation(double t) {
   const double accelerating = std::clamp(t - 1.0, 0.0, 2.0), cruising = std::clamp(t - 3.0, 0.0, 8.0);
