@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -150,6 +151,7 @@ inline constexpr const char* kIntegrityReasonNames[] = {"feature_excluded", "reg
                                                         "above_alert_limit", "coasting", "lost",
                                                         "no_inertial_check", "photometric", "out_of_range"};
 inline constexpr int kIntegrityReasonCount = 9;
+static_assert(std::size(kIntegrityReasonNames) == kIntegrityReasonCount, "a name for every reason bit");
 
 /// Moving-target mode: where the tracked target (the dark square) is.
 enum class TargetStatus : std::uint8_t { kNone = 0, kTracking = 1, kCoasting = 2 };

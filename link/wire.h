@@ -23,7 +23,8 @@ namespace heli::link {
 
 // 2: NavEstimate carries sensor_faults; 3: a field may be empty (0 x 0: none delivered), more fault
 // bits, servo position samples and the controller's servo faults; 4: NavEstimate carries its
-// integrity (protection level, status, reasons)
+// integrity (protection level, status, reasons); 5: the moving target's integrity, the photometric
+// reason bit; 6: the out-of-range reason bit
 inline constexpr std::uint16_t kProtocolVersion = 6;
 inline constexpr std::size_t kHeaderBytes = 20;
 /// The largest datagram (sensor frames, commands): below a 9000-byte jumbo frame.

@@ -24,7 +24,7 @@ geometry:
   mount_yaw_deg: 0.0
   # Depth of field: a fixed-focus lens set at its hyperfocal distance H = f^2 / (N c) + f is
   # sharp from H / 2 to infinity. Assumption (no public data for the paper's lens): f/4 and a
-  # circle of confusion of one pixel (8.8 mm / 756 = 11.6 um) give H = 1.39 m, sharp from 0.7 m.
+  # circle of confusion of one pixel (8.8 mm / 756 = 11.6 um) give H = 1.38 m, sharp from 0.7 m.
   # The renderer does not blur; the vision sensor does not look at fields taken nearer than this
   # (on the skids the camera is 0.49 m over the ground: it looks once the skids are 0.2 m up).
   near_limit_m: 0.7

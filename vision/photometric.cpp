@@ -7,7 +7,8 @@
 
 namespace heli::vision {
 namespace {
-// Without a second peak in the window (a small one) the margin is not judged.
+// Without a second peak (no other local maximum in the window: a small window, or a broad peak
+// filling it) the margin is not judged.
 constexpr double kNoSecondPeak = -0.5;
 }  // namespace
 

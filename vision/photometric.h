@@ -44,7 +44,7 @@ struct PhotometricParams {
 /// found (its matches bounded as the likelier wrong ones) until the feature is dropped.
 class PeakHistory {
  public:
-  /// Whether a match (`second_peak` < -0.5: none in the window) is unlike the history.
+  /// Whether a match (`second_peak` < -0.5: no other local maximum) is unlike the history.
   bool Unstable(const PhotometricParams& p, double peak, double second_peak) const;
   /// A stable match joins the history.
   void Add(const PhotometricParams& p, double peak, double second_peak);

@@ -5,7 +5,7 @@ ncc:
   window_width_px: 80        # over 80 x 52 search windows at the predicted position
   window_height_px: 52
   standardization: euclidean # Pearson correlation; "linear" divides by the gray range instead
-  peak_exclusion_px: 3       # second peak sought farther than this from the best
+  peak_exclusion_px: 3       # second peak: the best other local maximum farther than this from the best
 extraction:
   median_ksize: 3            # median filter before Sobel
   edge_threshold: 100        # initial threshold on the 3x3 Sobel magnitude (a d-gray step gives 4 d)
@@ -50,7 +50,7 @@ tracking:
   new_feature_spacing_px: 60 # new features keep this far from tracked ones
   lost_after_s: 1.0          # status "lost" after this long without a used feature
   placement_height_sigma_m: 0.08  # features are placed only while the height is known this well (1-sigma)
-  patch_refresh_rotation_deg: 15.0  # a feature's 48x48 patch is captured anew (at its predicted pixel) once the view turned this much ...
+  patch_refresh_rotation_deg: 15.0  # a feature's 48x48 patch is captured anew once the view turned this much ...
   patch_refresh_scale: 0.1          # ... or its scale changed this share (templates are warped from the patch in between)
   patch_refresh_min_peak: 0.9       # ... on a match at least this good, centred where its first patch is found (drift-corrected)
   reference_check_s: 1.0            # a used feature's first patch is sought this often (and at each refresh): not found where predicted, its matches are suspect

@@ -370,13 +370,14 @@ void VisionSensor::CheckAndRefreshPatches(FieldPixels& field, const cv::Mat& ima
   std::vector<std::pair<size_t, Eigen::Vector2d>> captures;  // track, where its patch is taken
   for (const Check& c : refresh) {
     Track& track = tracks_[c.track];
+    if (c.search.reference_from_patch) track.reference = track.patch;
     const auto found = FindReference(image, track, c.search);
     // Not found, or found where the feature is not predicted: the feature's matches have left
     // its first appearance (drifted off it, or the ground itself changes). Suspect until a
     // check finds it again; a patch due is not taken from other ground than the feature's.
     track.template_changed = !found || found->nis > params_.observer.gate_chi2;
     track.reference_checked_us = t_us;
-    if (found && c.refresh) captures.emplace_back(c.track, found->uv_px);
+    if (c.refresh && !track.template_changed) captures.emplace_back(c.track, found->uv_px);
   }
   std::vector<PixelRect> footprints;
   for (const auto& [i, uv] : captures) footprints.push_back(PatchFootprint(uv, params_.extraction.patch_size_px));
@@ -387,7 +388,7 @@ void VisionSensor::CheckAndRefreshPatches(FieldPixels& field, const cv::Mat& ima
   }
 }
 
-std::optional<VisionSensor::ReferenceSearch> VisionSensor::PlanReferenceSearch(Track& track, const FieldIntrinsics& k,
+std::optional<VisionSensor::ReferenceSearch> VisionSensor::PlanReferenceSearch(const Track& track, const FieldIntrinsics& k,
                                                                                const TiltAngles& tilt,
                                                                                const cv::Size& image_size) const {
   const NccParams& ncc = params_.ncc;
@@ -396,28 +397,27 @@ std::optional<VisionSensor::ReferenceSearch> VisionSensor::PlanReferenceSearch(T
   const cv::Rect window(TopLeftOf(predicted->uv_px, ncc.window_width_px, ncc.window_height_px),
                         cv::Size(ncc.window_width_px, ncc.window_height_px));
   if (!Inside(window, image_size)) return std::nullopt;
-  // A patch serves while the template fits in it and is seen at no more than twice or half its
-  // scale: beyond, the warped patch lacks the view's detail (or shows detail it has lost) and
-  // correlates poorly and ambiguously.
-  constexpr double kMaxReferenceScale = 2.0;
-  const auto fits = [&](const FeaturePatch& patch) -> std::optional<Eigen::Matrix2d> {
+  // The reference serves while the template fits in it and the view does not magnify it more
+  // than twice: beyond, the warped patch lacks the view's detail, and correlates poorly and
+  // ambiguously (in a climb the template stops fitting first, at 1.1-1.5 times).
+  constexpr double kMaxReferenceMagnification = 2.0;
+  const auto warp_of = [&](const FeaturePatch& patch) -> std::optional<Eigen::Matrix2d> {
     const auto warp = PatchFromTemplate(patch, *predicted, camera_, k, track.p_ned);
     if (!warp || !TemplateFitsPatch(patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
       return std::nullopt;
     }
-    const double scale = std::sqrt(std::abs(warp->determinant()));  // patch pixels per template pixel
-    if (scale > kMaxReferenceScale || scale < 1.0 / kMaxReferenceScale) return std::nullopt;
     return warp;
   };
-  auto warp = fits(track.reference);
-  if (!warp) {
-    // The view has turned or scaled past what the placement's patch serves for: the reference
-    // passes to the patch in use, the last appearance that passed (it just matched).
-    track.reference = track.patch;
-    warp = fits(track.reference);
+  const auto reference = warp_of(track.reference);
+  const double patch_px_per_template_px = reference ? std::sqrt(std::abs(reference->determinant())) : 0.0;
+  if (reference && patch_px_per_template_px >= 1.0 / kMaxReferenceMagnification) {
+    return ReferenceSearch{*predicted, window, *reference, false};
   }
-  if (!warp) return std::nullopt;
-  return ReferenceSearch{*predicted, window, *warp};
+  // Past what the reference serves for, the patch in use takes its place: the last appearance
+  // that passed (it just matched).
+  const auto current = warp_of(track.patch);
+  if (!current) return std::nullopt;
+  return ReferenceSearch{*predicted, window, *current, true};
 }
 
 std::optional<VisionSensor::ReferenceMatch> VisionSensor::FindReference(const cv::Mat& image, const Track& track,

@@ -24,8 +24,10 @@ namespace heli::vision {
 struct TrackingParams {
   int target_features{8};        ///< new features are placed while fewer are tracked
   double min_peak{0.8};          ///< a match below this correlation peak is a miss
-  /// A match whose second peak (beyond ncc.peak_exclusion_px) reaches this share of its peak is
-  /// ambiguous (repeated texture, a stripe along its length): a miss.
+  /// A match whose second peak (the best other local maximum beyond ncc.peak_exclusion_px)
+  /// reaches this share of its peak is ambiguous (repeated texture): a miss. A stripe's ridge
+  /// falls away from the peak without another maximum; extraction's corner score keeps
+  /// straight edges out.
   double max_second_peak_ratio{0.95};
   int max_misses{2};             ///< consecutive misses (low peak or gated out) before dropping
   double new_feature_spacing_px{60};  ///< new features keep this far from tracked ones
@@ -33,8 +35,8 @@ struct TrackingParams {
   /// New features are placed only while the height is known this well: a feature's world
   /// position inherits the height error at its placement (the map's scale).
   double placement_height_sigma_m{0.08};
-  /// A used feature's patch is captured anew (at its predicted pixel) once the view has turned
-  /// this much since, or its scale changed by this share, on a match at least this good.
+  /// A used feature's patch is captured anew (where its reference is found) once the view has
+  /// turned this much since, or its scale changed by this share, on a match at least this good.
   double patch_refresh_rotation_deg{15.0};
   double patch_refresh_scale{0.1};
   double patch_refresh_min_peak{0.9};
@@ -108,7 +110,7 @@ struct FeatureReport {
   Eigen::Vector2d predicted_uv_px{Eigen::Vector2d::Zero()};
   Eigen::Vector2d measured_uv_px{Eigen::Vector2d::Zero()};
   double peak{0};
-  double second_peak{-1};  ///< best correlation away from the peak (-1: none)
+  double second_peak{-1};  ///< best other local maximum of the correlation (-1: none)
   double nis{0};           ///< normalized innovation squared (0 when not matched)
   double mean_nis{0};      ///< the feature's quality: its innovation history (see TrackingParams)
 };
@@ -124,11 +126,12 @@ class VisionSensor {
   /// The IMU's samples (the extended mode's prediction; the seed mode ignores them).
   void OnImu(const ImuSample& sample);
   /// One vision cycle on a field; the estimate belongs to the field's exposure time. It asks
-  /// for the pixels it reads, in batches: the search windows, the patches to refresh, and the
-  /// whole field only when it extracts new features (or acquires the moving target). A field
-  /// with no pixels (none was delivered) or no newer than the last one (the camera repeats
-  /// itself) is not looked at: the estimate coasts, to the field's time or, for a repeated one,
-  /// to the newest aiding sample's.
+  /// for the pixels it reads, in batches: the search windows, the references' windows and the
+  /// patches to refresh, and the whole field only when it extracts new features (or acquires
+  /// the moving target). A field with no pixels (none was delivered), no newer than the last
+  /// one (the camera repeats itself) or taken nearer the ground than the lens is sharp is not
+  /// looked at: the estimate coasts, to the field's time or, for a repeated one, to the newest
+  /// aiding sample's (nor is the moving target sought).
   NavEstimate ProcessField(FieldPixels& field);
   /// The same on a whole field.
   NavEstimate ProcessField(const Image& field);
@@ -142,7 +145,7 @@ class VisionSensor {
     Eigen::Vector3d p_ned;
     FeaturePatch patch;  ///< its appearance; each cycle's template is warped from it
     /// Its appearance when placed: the template-change check's reference while it fits the
-    /// view, then the last patch that passed the check (see RefreshPatches).
+    /// view, then the last patch that passed the check (see CheckAndRefreshPatches).
     FeaturePatch reference;
     TimeUs reference_checked_us{0};  ///< when the reference was last sought
     /// The last check found the reference outside the feature's innovation gate, or not at all:
@@ -216,8 +219,9 @@ class VisionSensor {
     FeatureProjection predicted;
     cv::Rect window;
     Eigen::Matrix2d patch_from_template;
+    bool reference_from_patch;  ///< the reference no longer serves: the patch in use takes its place
   };
-  std::optional<ReferenceSearch> PlanReferenceSearch(Track& track, const FieldIntrinsics& k, const TiltAngles& tilt,
+  std::optional<ReferenceSearch> PlanReferenceSearch(const Track& track, const FieldIntrinsics& k, const TiltAngles& tilt,
                                                      const cv::Size& image_size) const;
   /// The template-change check (the drift-corrected template update of Matthews, Ishikawa and
   /// Baker, 2004): the track's reference, warped into this view, sought in its window; found

@@ -436,6 +436,9 @@ void ExpectSameOutputs(const OpenLoopRun& a, const OpenLoopRun& b) {
     EXPECT_EQ(x.features_used, y.features_used);
     EXPECT_EQ(x.features_tracked, y.features_tracked);
     EXPECT_EQ(x.status, y.status);
+    EXPECT_EQ(x.hpl_m, y.hpl_m);
+    EXPECT_EQ(x.integrity, y.integrity);
+    EXPECT_EQ(x.integrity_reasons, y.integrity_reasons);
     EXPECT_EQ(x.target.status, y.target.status);
     EXPECT_EQ(x.target.p_ne_from_target, y.target.p_ne_from_target);
     EXPECT_EQ(x.target.score, y.target.score);

@@ -108,6 +108,16 @@ TEST(WireTest, AnEstimateWithoutAPositionKeepsItsInfiniteProtectionLevel) {
   EXPECT_EQ(back.nav.integrity_reasons, kIntegrityLost);
 }
 
+TEST(WireTest, TheHighestReasonBitComesBackAndABitAboveItIsRefused) {
+  // GIVEN an estimate out of range (the highest reason bit) and one with the bit above it
+  CommandMsg m;
+  m.nav.integrity_reasons = kIntegrityOutOfRange | kIntegrityCoasting;
+  m.nav.integrity = Integrity::kDegraded;
+  EXPECT_EQ(RoundTrip(m).nav.integrity_reasons, kIntegrityOutOfRange | kIntegrityCoasting);
+  m.nav.integrity_reasons = 1u << kIntegrityReasonCount;
+  EXPECT_EQ(Decode(Encode(1, m), kMaxStreamPayloadBytes).error, DecodeError::kPayload);
+}
+
 TEST(WireTest, ASensorFrameComesBackBitForBit) {
   const SensorFrame f = SomeFrame();
   const SensorFrame g = RoundTrip(f);
