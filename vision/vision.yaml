@@ -54,6 +54,7 @@ tracking:
   patch_refresh_scale: 0.1          # ... or its scale changed this share (templates are warped from the patch in between)
   patch_refresh_min_peak: 0.9       # ... on a match at least this good, centred where its first patch is found (drift-corrected)
   reference_check_s: 1.0            # a used feature's first patch is sought this often (and at each refresh): not found where predicted, its matches are suspect
+  reference_max_magnification: 2.0  # ... until the view magnifies it more than this: then the patch in use takes its place
   quality_memory_cycles: 10  # a feature's quality: mean NIS of its used matches, exponential over about this many cycles
   quality_max_mean_nis: 6.0  # dropped above this (2 dof: 2 when consistent): it moves, or was placed wrong (on a raised object)
   quality_min_matches: 5     # ... once it has been matched this often

@@ -88,6 +88,7 @@ std::vector<std::string> TrackingParams::Validate() const {
   p.Require(patch_refresh_min_peak > 0 && patch_refresh_min_peak < 1, "patch_refresh_min_peak",
             "must be in (0, 1)");
   p.Require(reference_check_s > 0, "reference_check_s", "must be > 0");
+  p.Require(reference_max_magnification >= 1, "reference_max_magnification", "must be >= 1");
   return p.Take();
 }
 
@@ -217,7 +218,6 @@ std::optional<cv::Rect> VisionSensor::SearchWindow(const Track& track, const Fea
 
 std::vector<VisionSensor::Search> VisionSensor::PlanSearches(const cv::Size& image_size, const FieldIntrinsics& k,
                                                              const TiltAngles& tilt) {
-  const NccParams& ncc = params_.ncc;
   std::vector<Search> searches;
   int dormant_searched = 0;
   for (size_t i = 0; i < tracks_.size(); ++i) {
@@ -229,8 +229,8 @@ std::vector<VisionSensor::Search> VisionSensor::PlanSearches(const cv::Size& ima
     const bool over_budget = track.dormant && dormant_searched >= params_.tracking.target_features;
     const auto window = predicted && !over_budget ? SearchWindow(track, *predicted, image_size) : std::nullopt;
     dormant_searched += track.dormant && window;
-    const auto warp = window ? PatchFromTemplate(track.patch, *predicted, camera_, k, track.p_ned) : std::nullopt;
-    if (!warp || !TemplateFitsPatch(track.patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
+    const auto warp = window ? FittingWarp(track.patch, *predicted, k, track.p_ned) : std::nullopt;
+    if (!warp) {
       // Left the view, or seen too differently from its patch: drop now (a dormant one waits).
       track.misses = params_.tracking.max_misses + 1;
       report.status = FeatureStatus::kDropped;
@@ -391,33 +391,32 @@ void VisionSensor::CheckAndRefreshPatches(FieldPixels& field, const cv::Mat& ima
 std::optional<VisionSensor::ReferenceSearch> VisionSensor::PlanReferenceSearch(const Track& track, const FieldIntrinsics& k,
                                                                                const TiltAngles& tilt,
                                                                                const cv::Size& image_size) const {
-  const NccParams& ncc = params_.ncc;
   const auto predicted = ProjectFeature(observer_->x(), tilt, camera_, k, track.p_ned);
   if (!predicted) return std::nullopt;
-  const cv::Rect window(TopLeftOf(predicted->uv_px, ncc.window_width_px, ncc.window_height_px),
-                        cv::Size(ncc.window_width_px, ncc.window_height_px));
-  if (!Inside(window, image_size)) return std::nullopt;
-  // The reference serves while the template fits in it and the view does not magnify it more
-  // than twice: beyond, the warped patch lacks the view's detail, and correlates poorly and
-  // ambiguously (in a climb the template stops fitting first, at 1.1-1.5 times).
-  constexpr double kMaxReferenceMagnification = 2.0;
-  const auto warp_of = [&](const FeaturePatch& patch) -> std::optional<Eigen::Matrix2d> {
-    const auto warp = PatchFromTemplate(patch, *predicted, camera_, k, track.p_ned);
-    if (!warp || !TemplateFitsPatch(patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
-      return std::nullopt;
-    }
-    return warp;
-  };
-  const auto reference = warp_of(track.reference);
+  const auto window = SearchWindow(track, *predicted, image_size);  // the paper's: the track is in use
+  if (!window) return std::nullopt;
+  // The reference serves while the template fits in it and the view does not magnify it past
+  // tracking.reference_max_magnification (in a climb the template stops fitting first).
+  const auto reference = FittingWarp(track.reference, *predicted, k, track.p_ned);
   const double patch_px_per_template_px = reference ? std::sqrt(std::abs(reference->determinant())) : 0.0;
-  if (reference && patch_px_per_template_px >= 1.0 / kMaxReferenceMagnification) {
-    return ReferenceSearch{*predicted, window, *reference, false};
+  if (reference && patch_px_per_template_px >= 1.0 / params_.tracking.reference_max_magnification) {
+    return ReferenceSearch{*predicted, *window, *reference, false};
   }
   // Past what the reference serves for, the patch in use takes its place: the last appearance
   // that passed (it just matched).
-  const auto current = warp_of(track.patch);
+  const auto current = FittingWarp(track.patch, *predicted, k, track.p_ned);
   if (!current) return std::nullopt;
-  return ReferenceSearch{*predicted, window, *current, true};
+  return ReferenceSearch{*predicted, *window, *current, true};
+}
+
+std::optional<Eigen::Matrix2d> VisionSensor::FittingWarp(const FeaturePatch& patch, const FeatureProjection& predicted,
+                                                         const FieldIntrinsics& k, const Eigen::Vector3d& p_ned) const {
+  const NccParams& ncc = params_.ncc;
+  const auto warp = PatchFromTemplate(patch, predicted, camera_, k, p_ned);
+  if (!warp || !TemplateFitsPatch(patch, *warp, ncc.template_width_px, ncc.template_height_px, 1.0)) {
+    return std::nullopt;
+  }
+  return warp;
 }
 
 std::optional<VisionSensor::ReferenceMatch> VisionSensor::FindReference(const cv::Mat& image, const Track& track,

@@ -43,6 +43,10 @@ struct TrackingParams {
   /// A used feature's reference (its first appearance) is sought this often, and at each
   /// refresh: the template-change check (see VisionSensor::CheckAndRefreshPatches).
   double reference_check_s{1.0};
+  /// The reference passes to the patch in use once the view magnifies it more than this: the
+  /// warped patch then lacks the view's detail and correlates poorly and ambiguously (at 2.4 m,
+  /// an 18 m reference peaked at 0.93 with a second peak of 0.93).
+  double reference_max_magnification{2.0};
   /// Feature quality from its innovation history: the mean NIS of its used matches, weighting
   /// the last `quality_memory_cycles` most (exponential). A feature whose mean exceeds
   /// `quality_max_mean_nis` (2 dof: 2 when consistent) after `quality_min_matches` matches
@@ -70,6 +74,7 @@ struct TrackingParams {
     v("placement_height_sigma_m", placement_height_sigma_m);
     v("patch_refresh_rotation_deg", patch_refresh_rotation_deg); v("patch_refresh_scale", patch_refresh_scale);
     v("patch_refresh_min_peak", patch_refresh_min_peak); v("reference_check_s", reference_check_s);
+    v("reference_max_magnification", reference_max_magnification);
     v("max_second_peak_ratio", max_second_peak_ratio);
     v("quality_memory_cycles", quality_memory_cycles); v("quality_max_mean_nis", quality_max_mean_nis);
     v("quality_min_matches", quality_min_matches);
@@ -223,6 +228,10 @@ class VisionSensor {
   };
   std::optional<ReferenceSearch> PlanReferenceSearch(const Track& track, const FieldIntrinsics& k, const TiltAngles& tilt,
                                                      const cv::Size& image_size) const;
+  /// d(patch pixel) / d(template pixel) where the template fits inside `patch` with a pixel to
+  /// spare; none otherwise (the feature seen too differently from the patch, or out of view).
+  std::optional<Eigen::Matrix2d> FittingWarp(const FeaturePatch& patch, const FeatureProjection& predicted,
+                                             const FieldIntrinsics& k, const Eigen::Vector3d& p_ned) const;
   /// The template-change check (the drift-corrected template update of Matthews, Ishikawa and
   /// Baker, 2004): the track's reference, warped into this view, sought in its window; found
   /// where the tracker would take a match (peak, ambiguity), with its innovation against the
