@@ -10,7 +10,8 @@ velocity_gain: 1.5            # acceleration demand per m/s [1/s]
 velocity_integral_gain: 0.6   # [1/s^2]
 max_tilt_deg: 12.0            # attitude command about the trim attitude
 max_integral_tilt_deg: 8.0    # the velocity integrals' authority, as a tilt
-max_velocity_sigma_mps: 0.3   # position hold needs the estimate's velocity this good (1-sigma); else attitude hold
+max_velocity_sigma_mps: 0.3   # coasting, position hold needs the estimate's velocity this good (1-sigma); else attitude hold
+hold_alert_limit_m: 1.83      # position hold flies on an estimate whose HPL is within this (ADS-33E's adequate box); else attitude hold
 velocity_smoothing_s: 0.5     # the estimate's velocity below 1/tau, the accelerometers' above (0: the estimate's alone)
 inner:
   # Each axis: a command model x'' = (min(max rate, model_gain (x_c - x)) - x') / model_time_constant_s

@@ -74,17 +74,22 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
   return d;
 }
 
-// The estimate's horizontal velocity is good enough to hold position on (covariance order:
-// north, east, height, heading, then their rates), and its integrity monitor does not call it
-// unusable: then attitude and height hold, as in a total occlusion. Following a target in
-// view the position over the ground is not flown on (the target's relative one is), so only a
-// moving scene, which makes the velocity wrong too, stops it.
+// The estimate may be flown on: not lost, the scene it stands on not found moving, and its
+// protection level within the hold's alert limit, then attitude and height hold, as in a total
+// occlusion. The limit is the hold's, not the integrity monitor's (the desired box): its
+// `unusable` for an HPL past that says desired is not assured, which at 120 m it is not, while
+// holding on it still keeps the helicopter within the adequate box where attitude hold drifts
+// away. Coasting, the constant-velocity prediction's velocity only grows worse, and chasing it
+// would too: held while it is still known. Following a target in view the position over the
+// ground is not flown on (the target's relative one is), so only a moving scene, which makes
+// the velocity wrong too, stops it.
 bool UsableForPositionHold(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav) {
   constexpr int kNorthRate = 4, kEastRate = 5;
+  if (nav.status == NavStatus::kLost || (nav.integrity_reasons & kIntegritySceneMoves)) return false;
   const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
-  const bool integrity = nav.integrity != Integrity::kUnusable ||
-                         (Following(ref, nav) && !(nav.integrity_reasons & kIntegritySceneMoves));
-  return nav.status != NavStatus::kLost && integrity && variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
+  if (nav.status == NavStatus::kCoasting && variance > k.max_velocity_sigma_mps * k.max_velocity_sigma_mps) return false;
+  if (Following(ref, nav)) return true;
+  return !(nav.integrity_reasons & kIntegrityLost) && nav.hpl_m <= k.hold_alert_limit_m;
 }
 
 // Takeoff and landing: on the ground the collective sits at flat pitch; asked to fly, it is
@@ -221,7 +226,8 @@ std::vector<std::string> PositionHoldParams::Validate() const {
   const std::pair<const char*, double> positive[] = {
       {"position_gain", position_gain}, {"max_speed_mps", max_speed_mps},
       {"velocity_gain", velocity_gain}, {"max_tilt_deg", max_tilt_deg},
-      {"max_velocity_sigma_mps", max_velocity_sigma_mps}, {"position_model_gain", position_model_gain},
+      {"max_velocity_sigma_mps", max_velocity_sigma_mps}, {"hold_alert_limit_m", hold_alert_limit_m},
+      {"position_model_gain", position_model_gain},
       {"position_model_time_constant_s", position_model_time_constant_s},
       {"collective_rate_per_s", collective_rate_per_s}, {"liftoff_height_m", liftoff_height_m},
       {"landing_rate_mps", landing_rate_mps}, {"touchdown_height_m", touchdown_height_m},

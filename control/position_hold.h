@@ -35,6 +35,11 @@ struct PositionHoldParams {
   /// accelerate the helicopter away from where it thinks it is. (The seed observer tracks at
   /// 0.19 m/s and passes 0.3 m/s two cycles into a coast; the extended one coasts below it.)
   double max_velocity_sigma_mps{0.3};
+  /// The hold's alert limit [m]: it flies on an estimate whose protection level (NavEstimate::
+  /// hpl_m) is within it. ADS-33E's adequate hover box: the integrity monitor's own alert limit
+  /// (the desired box) says whether desired is assured; beyond this not even adequate is, and
+  /// attitude hold is no worse.
+  double hold_alert_limit_m{1.83};
   /// The estimate's velocity complemented by the accelerometers above 1/this [s] (0: not). A
   /// bias b in the sensed acceleration (accelerometer, attitude) holds the position off by
   /// b tau / position_gain: 1 mg gives 0.8 cm.
@@ -58,7 +63,8 @@ struct PositionHoldParams {
     v("position_gain", position_gain); v("max_speed_mps", max_speed_mps);
     v("velocity_gain", velocity_gain); v("velocity_integral_gain", velocity_integral_gain);
     v("max_tilt_deg", max_tilt_deg); v("max_integral_tilt_deg", max_integral_tilt_deg);
-    v("max_velocity_sigma_mps", max_velocity_sigma_mps); v("velocity_smoothing_s", velocity_smoothing_s);
+    v("max_velocity_sigma_mps", max_velocity_sigma_mps); v("hold_alert_limit_m", hold_alert_limit_m);
+    v("velocity_smoothing_s", velocity_smoothing_s);
     v("inner", inner);
     v("collective_rate_per_s", collective_rate_per_s); v("liftoff_height_m", liftoff_height_m);
     v("landing_rate_mps", landing_rate_mps); v("touchdown_height_m", touchdown_height_m);

@@ -18,6 +18,7 @@ std::vector<std::string> CameraGeometry::Validate() const {
             "frame_height_px", "must be an even number in 64..8192 (two fields)");
   p.Require(std::abs(mount_pitch_deg) < 80, "mount_pitch_deg", "must be within +-80 deg");
   p.Require(near_limit_m >= 0, "near_limit_m", "must be >= 0");
+  p.Require(far_limit_m > near_limit_m, "far_limit_m", "must be above near_limit_m");
   // The lens must map the image's radius one to one (radial factor increasing out to the
   // corners' distorted radius, with margin), or rays through pixels are not unique.
   const bool optics_valid = focal_length_mm > 0 && sensor_width_mm > 0 && sensor_height_mm > 0;

@@ -46,6 +46,10 @@ struct CameraGeometry {
   /// field, see scenes/camera.yaml). The renderer draws sharp at any range; the vision sensor
   /// does not look at a field taken nearer the ground than this.
   double near_limit_m{0.7};
+  /// The highest the camera may hover over the ground for the vision-aided hold (see
+  /// scenes/camera.yaml): a pixel's footprint grows with the height, and with it the estimate's
+  /// protection level. A scenario asking for more is refused before it runs.
+  double far_limit_m{120.0};
 
   template <class V>
   void Visit(V& v) {
@@ -66,6 +70,7 @@ struct CameraGeometry {
     v("mount_pitch_deg", mount_pitch_deg);
     v("mount_yaw_deg", mount_yaw_deg);
     v("near_limit_m", near_limit_m);
+    v("far_limit_m", far_limit_m);
   }
   std::vector<std::string> Validate() const;
 };

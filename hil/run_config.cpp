@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -54,7 +55,7 @@ std::vector<std::string> Event::Validate() const {
   p.Require(!(takeoff && land), "land", "cannot be in the same event as takeoff");
   p.Require(!offset_from_target_ne_m || offset_from_target_ne_m->norm() < 50, "offset_from_target_ne_m",
             "must be within 50 m of the target");
-  p.Require(!altitude_m || (*altitude_m > 2 && *altitude_m < 500), "altitude_m", "must be in 2..500 m");
+  p.Require(!altitude_m || (*altitude_m >= 2 && *altitude_m <= 500), "altitude_m", "must be in 2..500 m");
   p.Require(!north_m || std::isfinite(*north_m), "north_m", "must be finite");
   p.Require(!east_m || std::isfinite(*east_m), "east_m", "must be finite");
   p.Require(!heading_deg || std::isfinite(*heading_deg), "heading_deg", "must be finite");
@@ -78,6 +79,27 @@ std::vector<std::pair<const char*, bool>> FaultKinds(const SensorFaultEvent& f) 
           {"camera_brightness_step", f.camera_brightness_step.has_value()},
           {"servo_rate_limit_share", f.servo_rate_limit_share.has_value()},
           {"servo_stuck", f.servo_stuck.has_value()}};
+}
+
+// A hover height the sensors cannot hold at: the camera above its far limit (its pixels' footprint
+// there, and where the limit comes from), or the radio altimeter past its range.
+void CheckHoverHeight(const RunConfig& c, const std::string& key, double altitude_m, config::Problems& p) {
+  const CameraGeometry& g = c.camera.geometry;
+  const double camera_height_m = altitude_m - g.p_cam_in_body.z();
+  if (camera_height_m > g.far_limit_m) {
+    const double across_m = camera_height_m * g.sensor_width_mm / g.frame_width_px / g.focal_length_mm;
+    const double along_m = camera_height_m * g.sensor_height_mm / (g.frame_height_px / 2) / g.focal_length_mm;
+    char what[320];
+    std::snprintf(what, sizeof what,
+                  "%.0f m puts the camera %.0f m over the ground, above its far limit (scenes/camera.yaml "
+                  "geometry.far_limit_m: %.0f m): a field pixel covers %.2f x %.2f m there, and the vision "
+                  "estimate's protection level passes the hold's alert limit",
+                  altitude_m, camera_height_m, g.far_limit_m, across_m, along_m);
+    p.Require(false, key, what);
+  }
+  p.Require(altitude_m <= c.plant.altimeter.max_range_m, key,
+            "is beyond the radio altimeter's range (sim/bo105.yaml altimeter.max_range_m: " +
+                std::to_string(static_cast<int>(c.plant.altimeter.max_range_m)) + " m)");
 }
 
 }  // namespace
@@ -256,6 +278,10 @@ std::vector<std::string> RunConfig::Validate() const {
     p.Require(events[i].at_s <= duration_s, "events." + std::to_string(i) + ".at_s", "is after the run's end");
   }
   CheckEventSequence(*this, p);
+  if (!initial.on_ground) CheckHoverHeight(*this, "initial.altitude_m", initial.altitude_m, p);
+  for (size_t i = 0; i < events.size(); ++i) {
+    if (events[i].altitude_m) CheckHoverHeight(*this, "events." + std::to_string(i) + ".altitude_m", *events[i].altitude_m, p);
+  }
   for (size_t i = 0; i < criteria.size(); ++i) p.Nest("criteria." + std::to_string(i), criteria[i].Validate());
   return p.Take();
 }

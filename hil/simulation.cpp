@@ -370,6 +370,19 @@ class ClosedLoop {
     reported = integrity;
   }
 
+  // The hold's mode as it changes, once it has first held position (events.csv): a drop to
+  // attitude hold is never silent; the integrity rows before it say why.
+  void LogControlMode(TimeUs t_us, control::ControlMode mode) {
+    const bool holding = mode == control::ControlMode::kPositionHold;
+    if (!mode_seen_) {
+      if (holding) mode_seen_ = mode;  // the first hold is the run's start, not a change
+      return;
+    }
+    if (*mode_seen_ == mode) return;
+    mode_seen_ = mode;
+    event_log_.WriteNote(t_us, SecondsFromUs(t_us), holding ? "control_mode=position_hold" : "control_mode=attitude_hold");
+  }
+
   // One controller cycle. Real time, its command comes later: the record has the one acting.
   std::optional<Command> Control(TimeUs t_us) {
     // A vision cycle is collected once its estimate could be due: it cannot be before its
@@ -388,6 +401,7 @@ class ClosedLoop {
                                 control_state.phase.value_or(control::FlightPhase::kFlying),
                                 CommandAtRest(control_state, ref, c_.metrics.ads33_hover), control_state.servo_faults});
     LogFindings(t_us, control_state.servo_faults, reported_servo_faults_);
+    LogControlMode(t_us, control_state.mode);
     // Held while an earlier vision cycle is still on its way.
     while (!onboard_->Pending() && !control_records_.empty()) ApplyControlRecord();
     StageTimer timer(times_.telemetry, Jitter(RealtimePacer::kTelemetry));
@@ -414,6 +428,7 @@ class ClosedLoop {
   std::uint32_t reported_faults_{0};  ///< the vision sensor's findings as last logged
   std::uint32_t reported_servo_faults_{0};  ///< the servo monitor's
   std::optional<Integrity> reported_integrity_;  ///< the estimate's integrity status as last logged
+  std::optional<control::ControlMode> mode_seen_;  ///< the controller's, as last logged, once it first held position
   std::optional<Integrity> reported_target_integrity_;  ///< the relative position's
   // The view simulation, the vision sensor and the controller, here or behind the link.
   std::unique_ptr<OnboardPort> onboard_;

@@ -28,6 +28,14 @@ geometry:
   # The renderer does not blur; the vision sensor does not look at fields taken nearer than this
   # (on the skids the camera is 0.49 m over the ground: it looks once the skids are 0.2 m up).
   near_limit_m: 0.7
+  # The highest the camera may hover for the vision-aided hold; a scenario asking for more is
+  # refused before it runs. A pixel's footprint grows with the height (at 120 m a field pixel
+  # covers 0.17 x 0.34 m), and with it every error the estimate's protection level (HPL) bounds:
+  # the AHRS's tilt noise on the map, the features' pixel noise, the velocity the inertial check
+  # starts from. Calm over grass the HPL is 0.55 m at 20 m, 1.68 m at 120 m (at most 1.72 m),
+  # 1.74 m at 130 m (at most 1.82 m) and 1.91 m at 150 m: past the hold's 1.83 m alert limit
+  # (control/control.yaml hold_alert_limit_m), where the hold would give up to attitude hold.
+  far_limit_m: 120.0
 # What the CCD and frame grabber do to the rendered radiance, in this order: vignetting,
 # gain, shot + read noise, rounding to 8 bits, the gray-level lookup table.
 effects:

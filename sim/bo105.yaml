@@ -238,7 +238,7 @@ ahrs:
 altimeter:
   noise_floor_m: 0.03         # 1-sigma
   noise_fraction: 0.005       # 1-sigma per metre of range (0.5 %)
-  max_range_m: 750            # beyond: invalid
+  max_range_m: 750            # beyond: invalid (a scenario hovering higher is refused)
   dropout_probability: 0.0    # chance per sample of a lost return (invalid sample)
   bias_m: 0.0                 # constant range offset (a zero not calibrated out)
 skids:

@@ -14,7 +14,7 @@ namespace heli::sim {
 
 std::vector<std::string> InitialCondition::Validate() const {
   config::Problems p;
-  p.Require(on_ground || (altitude_m > 2 && altitude_m < 500), "altitude_m", "must be in 2..500 m (hover)");
+  p.Require(on_ground || (altitude_m >= 2 && altitude_m <= 500), "altitude_m", "must be in 2..500 m (hover)");
   p.Require(std::abs(heading_deg) <= 360, "heading_deg", "must be within +-360 deg");
   p.Require(std::isfinite(north_m), "north_m", "must be finite");
   p.Require(std::isfinite(east_m), "east_m", "must be finite");

@@ -103,6 +103,41 @@ TEST(PositionHoldTest, ACoastThatOnlyExtrapolatesHoldsAttitude) {
   EXPECT_EQ(state.mode, ControlMode::kPositionHold);
 }
 
+// One cycle's mode, for an estimate far from the hold point (a hold would correct).
+ControlMode ModeFor(const NavEstimate& nav, const PositionHoldParams& params = {}) {
+  PositionHoldState state;
+  ControlInputs in = Hovering(-5, 3, 120, 0);
+  in.nav = nav;
+  StepPositionHold(params, kDesign, Reference{0, 0, 120, 0}, in, state);
+  return state.mode;
+}
+
+TEST(PositionHoldTest, AnEstimateBoundWithinTheHoldsAlertLimitIsHeldOnPastTheDesiredBox) {
+  // GIVEN a tracking estimate whose protection level is past the integrity monitor's alert limit
+  // (the desired box: unusable for it) but within the hold's, its velocity noisy (high up)
+  const PositionHoldParams params;
+  NavEstimate nav = Hovering(-5, 3, 120, 0).nav;
+  nav.covariance(4, 4) = nav.covariance(5, 5) = 0.5 * 0.5;
+  nav.integrity = Integrity::kUnusable;
+  nav.integrity_reasons = kIntegrityAboveAlertLimit;
+  nav.hpl_m = params.hold_alert_limit_m - 0.01;
+  // THEN it holds position on it; past the hold's limit it gives up to attitude hold
+  EXPECT_EQ(ModeFor(nav, params), ControlMode::kPositionHold);
+  nav.hpl_m = params.hold_alert_limit_m + 0.01;
+  EXPECT_EQ(ModeFor(nav, params), ControlMode::kAttitudeHold);
+}
+
+TEST(PositionHoldTest, AMovingSceneOrAnEstimateNeverCapturedIsNotHeldOn) {
+  // GIVEN a tight protection level, but the scene found moving, or the estimate not yet captured
+  NavEstimate nav = Hovering(-5, 3, 120, 0).nav;
+  nav.integrity = Integrity::kUnusable;
+  nav.integrity_reasons = kIntegritySceneMoves;
+  // THEN it holds attitude
+  EXPECT_EQ(ModeFor(nav), ControlMode::kAttitudeHold);
+  nav.integrity_reasons = kIntegrityLost;
+  EXPECT_EQ(ModeFor(nav), ControlMode::kAttitudeHold);
+}
+
 TEST(PositionHoldTest, LostEstimateHoldsTrimAttitude) {
   const PositionHoldParams params;
   PositionHoldState state;

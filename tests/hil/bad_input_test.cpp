@@ -90,6 +90,15 @@ INSTANTIATE_TEST_SUITE_P(
                  "scenario.yaml: rates.imu_hz: expected an integer, got 'fast'"},
         BadInput{"out_of_range_altitude", ShortScenario(1, "events: [{at_s: 0.5, altitude_m: 900}]\n"), "",
                  "scenario.yaml: events.0.altitude_m: must be in 2..500 m"},
+        BadInput{"above_camera_far_limit", ShortScenario(1), "initial.altitude_m=300",
+                 "scenario.yaml (with --set): initial.altitude_m: 300 m puts the camera 299 m over the ground, above "
+                 "its far limit (scenes/camera.yaml geometry.far_limit_m: 120 m): a field pixel covers 0.44 x 0.86 m"},
+        BadInput{"climb_above_camera_far_limit", ShortScenario(1, "events: [{at_s: 0.5, altitude_m: 150}]\n"), "",
+                 "scenario.yaml: events.0.altitude_m: 150 m puts the camera 149 m over the ground"},
+        BadInput{"beyond_altimeter_range", ShortScenario(1, "camera: {geometry: {far_limit_m: 1000}}\n"
+                                                           "plant: {altimeter: {max_range_m: 100}}\n"),
+                 "initial.altitude_m=110",
+                 "initial.altitude_m: is beyond the radio altimeter's range (sim/bo105.yaml altimeter.max_range_m: 100 m)"},
         BadInput{"follow_not_a_flag", ShortScenario(1, "events: [{at_s: 0, follow_target: maybe}]\n"), "",
                  "scenario.yaml: events.0.follow_target: expected true or false, got 'maybe'"},
         BadInput{"offset_wrong_size", ShortScenario(1, "events: [{at_s: 0, offset_from_target_ne_m: [1, 2, 3]}]\n"), "",
