@@ -298,6 +298,68 @@ std::complex<double> BrokenLoopReturnRatio(const Eigen::MatrixXcd& h, int i) {
   return -(h(i, i) + through_others);
 }
 
+namespace {
+
+// One set of gains' margins and closed-loop eigenvalues.
+struct MarginsResult {
+  double height_m{0};
+  std::vector<LoopMargins> loops;
+  std::vector<Complex> eigenvalues;
+  bool stable{false};
+};
+
+MarginsResult MarginsFor(const control::PositionHoldParams& gains, double height_m, const PlantModel& plant,
+                         const control::DesignPoint& design, const Rates& rates, double nav_delay_s,
+                         double control_delay_s) {
+  MarginsResult r;
+  r.height_m = height_m;
+  const ControllerModel ctrl = MakeController(gains, design, rates);
+  r.eigenvalues = ClosedLoopEigenvalues(ClosedLoopMatrix(plant, ctrl, nav_delay_s, control_delay_s));
+  // A numerical zero is a state the loop never reads (an integral with zero gain): neutral.
+  r.stable = std::all_of(r.eigenvalues.begin(), r.eigenvalues.end(), [](Complex l) { return l.real() < 1e-9; });
+  for (int i = 0; i < 4; ++i) {
+    LoopMargins m = MarginsOf(
+        [&](double w) { return BrokenLoopReturnRatio(LoopResponse(plant, ctrl, w, nav_delay_s, control_delay_s), i); },
+        0.01, 100.0);
+    m.loop = kLoops[i];
+    r.loops.push_back(m);
+  }
+  return r;
+}
+
+nlohmann::ordered_json LoopsJson(const std::vector<LoopMargins>& loops) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  const auto finite = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
+  for (const LoopMargins& m : loops) {
+    j.push_back({{"loop", m.loop}, {"gain_margin_db", finite(m.gain_margin_db)},
+                 {"gain_reduction_margin_db", finite(m.gain_reduction_margin_db)},
+                 {"phase_margin_deg", finite(m.phase_margin_deg)}, {"crossover_rad_s", m.crossover_rad_s},
+                 {"phase_crossover_rad_s", m.phase_crossover_rad_s}});
+  }
+  return j;
+}
+
+void PrintLoops(const std::vector<LoopMargins>& loops) {
+  std::printf("  %-11s %8s %12s %9s %12s %14s\n", "loop", "GM [dB]", "GM down [dB]", "PM [deg]", "w_c [rad/s]",
+              "w_180 [rad/s]");
+  for (const LoopMargins& m : loops) {
+    std::printf("  %-11s %8.1f %12.1f %9.1f %12.3f %14.3f\n", m.loop.c_str(), m.gain_margin_db,
+                m.gain_reduction_margin_db, m.phase_margin_deg, m.crossover_rad_s, m.phase_crossover_rad_s);
+  }
+}
+
+void PrintEigenvalues(const MarginsResult& r) {
+  std::printf("closed loop (delays as first-order Pade): %s; least damped of %zu eigenvalues:\n",
+              r.stable ? "stable" : "UNSTABLE", r.eigenvalues.size());
+  std::printf("  %12s %12s %10s %14s\n", "real [1/s]", "imag [rad/s]", "damping", "freq [rad/s]");
+  for (size_t i = 0; i < std::min<size_t>(8, r.eigenvalues.size()); ++i) {
+    const Complex l = r.eigenvalues[i];
+    std::printf("  %12.4f %12.4f %10.3f %14.3f\n", l.real(), l.imag(), -l.real() / std::abs(l), std::abs(l));
+  }
+}
+
+}  // namespace
+
 int MarginsCommand(const MarginsOptions& o) {
   // Plant and controller parameters as a run has them, with the command line's overrides.
   std::vector<std::string> plant_sets, control_sets;
@@ -318,6 +380,9 @@ int MarginsCommand(const MarginsOptions& o) {
   if (!(o.speed_kt >= 0 && o.speed_kt <= 40)) {
     throw config::ConfigError({"--speed-kt " + std::to_string(o.speed_kt) + ": expected 0..40 kt (hover in a wind)"});
   }
+  if (!(o.height_m >= 0 && o.height_m <= 1000)) {
+    throw config::ConfigError({"--height-m " + std::to_string(o.height_m) + ": expected 0..1000 m (the gain schedule's height)"});
+  }
   if (o.format != "text" && o.format != "json") throw config::ConfigError({"--format " + o.format + ": expected text or json"});
   const double rho = sim::IsaDensity(params.environment.ground_elevation_m);
   sim::FlightCondition condition;
@@ -328,53 +393,47 @@ int MarginsCommand(const MarginsOptions& o) {
   RunConfig defaults;
   config::Load(config::Document::Load((std::filesystem::path(DataDir()) / "hil/defaults.yaml").string()), defaults);
   const Rates& rates = defaults.rates;
-  const ControllerModel ctrl = MakeController(gains, DesignPointAt(params, trim, rho), rates);
+  const control::DesignPoint design = DesignPointAt(params, trim, rho);
   // The estimate: processing latency, half a vision cycle (held), half the exposure; the
   // command: half a control cycle (held) and the tick before it acts.
   const double nav_delay_s = 1e-3 * rates.vision_latency_ms + 0.5 / rates.vision_hz + 0.5e-3 * rates.exposure_ms;
   const double control_delay_s = 0.5 / rates.control_hz + 1.0 / rates.dynamics_hz;
 
-  const std::vector<Complex> eigenvalues =
-      ClosedLoopEigenvalues(ClosedLoopMatrix(plant, ctrl, nav_delay_s, control_delay_s));
-  // A numerical zero is a state the loop never reads (an integral with zero gain): neutral.
-  const bool stable = std::all_of(eigenvalues.begin(), eigenvalues.end(), [](Complex l) { return l.real() < 1e-9; });
-  std::vector<LoopMargins> loops;
-  for (int i = 0; i < 4; ++i) {
-    LoopMargins m = MarginsOf(
-        [&](double w) { return BrokenLoopReturnRatio(LoopResponse(plant, ctrl, w, nav_delay_s, control_delay_s), i); },
-        0.01, 100.0);
-    m.loop = kLoops[i];
-    loops.push_back(m);
+  // The gains as flown at the height asked, or at each of the schedule's points.
+  std::vector<double> heights{o.height_m};
+  if (o.schedule) {
+    heights.clear();
+    for (const control::GainPoint& point : gains.schedule) heights.push_back(point.height_m);
+    if (heights.empty()) throw config::ConfigError({"--schedule: control/control.yaml has no schedule"});
   }
+  std::vector<MarginsResult> results;
+  for (const double h : heights) {
+    results.push_back(MarginsFor(gains.At(h), h, plant, design, rates, nav_delay_s, control_delay_s));
+  }
+  const bool stable = std::all_of(results.begin(), results.end(), [](const MarginsResult& r) { return r.stable; });
   if (o.format == "json") {
-    nlohmann::ordered_json j = nlohmann::ordered_json::array();
-    for (const LoopMargins& m : loops) {
-      const auto finite = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
-      j.push_back({{"loop", m.loop}, {"gain_margin_db", finite(m.gain_margin_db)},
-                   {"gain_reduction_margin_db", finite(m.gain_reduction_margin_db)},
-                   {"phase_margin_deg", finite(m.phase_margin_deg)}, {"crossover_rad_s", m.crossover_rad_s},
-                   {"phase_crossover_rad_s", m.phase_crossover_rad_s}});
+    nlohmann::ordered_json j;
+    if (!o.schedule) {
+      j = LoopsJson(results.front().loops);
+    } else {
+      j = nlohmann::ordered_json::array();
+      for (const MarginsResult& r : results) {
+        j.push_back({{"height_m", r.height_m}, {"stable", r.stable}, {"loops", LoopsJson(r.loops)}});
+      }
     }
     std::printf("%s\n", j.dump(2).c_str());
     return stable ? 0 : 1;
   }
   std::printf("loop margins at hover in %.0f kt (broken at each actuator, the others closed; delays: estimate %.0f ms, command %.0f ms)\n",
               o.speed_kt, 1e3 * nav_delay_s, 1e3 * control_delay_s);
-  std::printf("  %-11s %8s %12s %9s %12s %14s\n", "loop", "GM [dB]", "GM down [dB]", "PM [deg]", "w_c [rad/s]",
-              "w_180 [rad/s]");
-  for (const LoopMargins& m : loops) {
-    std::printf("  %-11s %8.1f %12.1f %9.1f %12.3f %14.3f\n", m.loop.c_str(), m.gain_margin_db,
-                m.gain_reduction_margin_db, m.phase_margin_deg, m.crossover_rad_s, m.phase_crossover_rad_s);
+  for (const MarginsResult& r : results) {
+    std::printf("gains as scheduled at %.0f m over the ground:\n", r.height_m);
+    PrintLoops(r.loops);
+    if (o.schedule) std::printf("  closed loop: %s\n", r.stable ? "stable" : "UNSTABLE");
   }
   std::printf("(GM: gain increase to instability; GM down: gain reduction to instability, where integral action\n"
               " makes the loop conditionally stable; inf: never reached)\n");
-  std::printf("closed loop (delays as first-order Pade): %s; least damped of %zu eigenvalues:\n",
-              stable ? "stable" : "UNSTABLE", eigenvalues.size());
-  std::printf("  %12s %12s %10s %14s\n", "real [1/s]", "imag [rad/s]", "damping", "freq [rad/s]");
-  for (size_t i = 0; i < std::min<size_t>(8, eigenvalues.size()); ++i) {
-    const Complex l = eigenvalues[i];
-    std::printf("  %12.4f %12.4f %10.3f %14.3f\n", l.real(), l.imag(), -l.real() / std::abs(l), std::abs(l));
-  }
+  if (!o.schedule) PrintEigenvalues(results.front());
   return stable ? 0 : 1;
 }
 

@@ -40,6 +40,8 @@ std::complex<double> BrokenLoopReturnRatio(const Eigen::MatrixXcd& h, int i);
 /// Options of `heli-hil tune margins`.
 struct MarginsOptions {
   double speed_kt{0};              ///< hover in a wind of this speed (the air's speed past it)
+  double height_m{20};             ///< the gains as scheduled at this height over the ground
+  bool schedule{false};            ///< at each of the schedule's points instead
   std::string format{"text"};      ///< text or json
   std::vector<std::string> sets;   ///< plant (path=value) and `control.` overrides
 };

@@ -21,15 +21,29 @@ inner:
   roll: {model_gain: 4.0, model_time_constant_s: 0.08, rate_gain: 6.0, gain: 60.0, integral_gain: 30.0}
   pitch: {model_gain: 3.0, model_time_constant_s: 0.12, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
   heading: {model_gain: 1.5, model_time_constant_s: 0.3, rate_gain: 4.0, gain: 10.0, integral_gain: 4.0}
-  # Height rate_gain 2.5 (3.0 before the plant's validation, issue 19): over seeds 3..10 of a
-  # takeoff called off at 2 m, touchdown at 0.13..0.51 m/s against 0.24..0.77 with 3.0. Below
-  # ~2 m the camera loses its features and the estimate's height rate, which this gain feeds
-  # back, turns rough; collective loop 12.9 dB / 64 deg.
-  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 2.5, gain: 3.0, integral_gain: 1.0}
+  # Height: the design point's (20 m), stiff against the gusts (35 kt with its Dryden turbulence
+  # at 20 m: 0.38 m of height error, against 0.66 m with the soft gains the schedule flies near
+  # the ground and high up); collective loop 7.4 dB / 57 deg.
+  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 4.5, gain: 8.0, integral_gain: 3.0}
   max_tilt_rate_deg_s: 30.0
   max_yaw_rate_deg_s: 15.0    # the pedal turn's rate
   max_climb_rate_mps: 2.0
   integrator_limit: 0.3       # each integral's authority on its own stick [stick units]
+# Gains that follow the height over the ground (the estimate's): linear between points, held
+# below the first and above the last; a point names only what it changes, the rest is the
+# gains above. `heli-hil tune margins --schedule` gives the margins at each point.
+schedule:
+  # Near the ground the height loop is soft: below ~2 m the camera loses its features and the
+  # estimate's height rate, which rate_gain feeds back, turns rough (over seeds 3..10 of a
+  # takeoff called off at 2 m, touchdown at 0.13..0.51 m/s with rate_gain 2.5, 0.24..0.77 with
+  # 3.0); collective loop 12.9 dB / 64 deg.
+  - {height_m: 3, height_rate_gain: 2.5, height_gain: 3.0, height_integral_gain: 1.0}
+  - {height_m: 6}
+  - {height_m: 30}
+  # High up the radio height's noise (0.5 % of the range: 0.6 m at 120 m) is what a stiff loop
+  # would follow: at 120 m in calm air the design point's gains give 2.8 m of height error, the
+  # touchdown's 0.28 m, these 0.17 m, with half the collective's activity.
+  - {height_m: 100, height_rate_gain: 1.5, height_gain: 1.0, height_integral_gain: 0.3}
 # Takeoff and landing (events takeoff / land).
 collective_rate_per_s: 0.8    # the collective's ramp from flat pitch for the pick-up, and back after touchdown
 liftoff_height_m: 0.5         # airborne once this far above where it stood

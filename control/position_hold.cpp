@@ -219,7 +219,57 @@ Eigen::Vector2d HorizontalAcceleration(const PositionHoldParams& k, const Refere
   return {accel_fwd, accel_right};
 }
 
+// A scheduled gain: its key, where a schedule point names it, where the parameters hold it.
+struct ScheduledGain {
+  const char* key;
+  std::optional<double> GainPoint::*point;
+  double& (*of)(PositionHoldParams&);
+  bool positive;  ///< > 0, or else >= 0
+};
+const ScheduledGain kScheduledGains[] = {
+    {"position_gain", &GainPoint::position_gain, [](PositionHoldParams& k) -> double& { return k.position_gain; }, true},
+    {"velocity_gain", &GainPoint::velocity_gain, [](PositionHoldParams& k) -> double& { return k.velocity_gain; }, true},
+    {"velocity_integral_gain", &GainPoint::velocity_integral_gain,
+     [](PositionHoldParams& k) -> double& { return k.velocity_integral_gain; }, false},
+    {"velocity_smoothing_s", &GainPoint::velocity_smoothing_s,
+     [](PositionHoldParams& k) -> double& { return k.velocity_smoothing_s; }, false},
+    {"height_rate_gain", &GainPoint::height_rate_gain,
+     [](PositionHoldParams& k) -> double& { return k.inner.height.rate_gain; }, false},
+    {"height_gain", &GainPoint::height_gain, [](PositionHoldParams& k) -> double& { return k.inner.height.gain; }, false},
+    {"height_integral_gain", &GainPoint::height_integral_gain,
+     [](PositionHoldParams& k) -> double& { return k.inner.height.integral_gain; }, false},
+};
+
 }  // namespace
+
+std::vector<std::string> GainPoint::Validate() const {
+  config::Problems p;
+  p.Require(height_m >= 0 && height_m <= 1000, "height_m", "must be in 0..1000 m");
+  for (const ScheduledGain& g : kScheduledGains) {
+    const std::optional<double>& value = this->*g.point;
+    if (value) p.Require(g.positive ? *value > 0 : *value >= 0, g.key, g.positive ? "must be > 0" : "must be >= 0");
+  }
+  return p.Take();
+}
+
+PositionHoldParams PositionHoldParams::At(double height_m) const {
+  PositionHoldParams k = *this;
+  k.schedule.clear();
+  if (schedule.empty()) return k;
+  // The points either side (beyond the ends the end one, twice) and the upper one's weight.
+  size_t hi = 0;
+  while (hi < schedule.size() && schedule[hi].height_m < height_m) ++hi;
+  const size_t lo = hi == 0 ? 0 : hi - 1;
+  hi = std::min(hi, schedule.size() - 1);
+  const double span = schedule[hi].height_m - schedule[lo].height_m;
+  const double w = span > 0 ? (height_m - schedule[lo].height_m) / span : 0.0;
+  for (const ScheduledGain& g : kScheduledGains) {
+    double& value = g.of(k);
+    const double a = (schedule[lo].*g.point).value_or(value), b = (schedule[hi].*g.point).value_or(value);
+    value = a + w * (b - a);
+  }
+  return k;
+}
 
 std::vector<std::string> PositionHoldParams::Validate() const {
   config::Problems p;
@@ -247,6 +297,12 @@ std::vector<std::string> PositionHoldParams::Validate() const {
   p.Require(touchdown_rate_mps < 0.5 * final_descent_rate_mps, "touchdown_rate_mps",
             "must be below half the final_descent_rate_mps (a descent under way is told from a stop)");
   p.Nest("inner", inner.Validate());
+  for (size_t i = 0; i < schedule.size(); ++i) {
+    const std::string key = "schedule." + std::to_string(i);
+    p.Nest(key, schedule[i].Validate());
+    p.Require(i == 0 || schedule[i].height_m > schedule[i - 1].height_m, key + ".height_m",
+              "must be above the point before's (points in increasing height)");
+  }
   p.Nest("servo_monitor", servo_monitor.Validate());
   return p.Take();
 }
@@ -274,7 +330,7 @@ void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& s) {
   s.inner.started = s.position_model_running = s.smoothing_running = true;
 }
 
-Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
+Command StepPositionHold(const PositionHoldParams& params, const DesignPoint& design,
                          const Reference& ref, const ControlInputs& in, PositionHoldState& s) {
   const double dt = s.last_t_us < 0 ? 0.0 : SecondsFromUs(in.t_us - s.last_t_us);
   s.last_t_us = in.t_us;
@@ -288,6 +344,8 @@ Command StepPositionHold(const PositionHoldParams& k, const DesignPoint& design,
   measured.height_known = in.nav.aided;
   measured.height = in.nav.height + in.nav.height_rate * SecondsFromUs(in.t_us - in.nav.t_us);
   measured.height_rate = in.nav.height_rate;
+  // The gains for the height flown (the commanded one until the height is known).
+  const PositionHoldParams k = params.At(measured.height_known ? measured.height : ref.height_m);
   AdvancePhase(k, ref, measured, dt, s.last_collective, s);
   const bool airborne = Airborne(s);
   const bool have_position = airborne && UsableForPositionHold(k, ref, in.nav);

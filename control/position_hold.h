@@ -20,6 +20,24 @@ namespace heli::control {
 /// acceleration) [m/s^2].
 constexpr double kStandardGravity = 9.80665;
 
+/// A point of the gain schedule: the gains it names at this height over the ground; the
+/// others are the unscheduled ones (PositionHoldParams's own) there.
+struct GainPoint {
+  double height_m{0};
+  std::optional<double> position_gain, velocity_gain, velocity_integral_gain, velocity_smoothing_s;
+  std::optional<double> height_rate_gain, height_gain, height_integral_gain;  ///< inner.height's
+
+  template <class V>
+  void Visit(V& v) {
+    v("height_m", height_m);
+    v("position_gain", position_gain); v("velocity_gain", velocity_gain);
+    v("velocity_integral_gain", velocity_integral_gain); v("velocity_smoothing_s", velocity_smoothing_s);
+    v("height_rate_gain", height_rate_gain); v("height_gain", height_gain);
+    v("height_integral_gain", height_integral_gain);
+  }
+  std::vector<std::string> Validate() const;
+};
+
 /// Gains and limits (control/control.yaml). Control units: normalized stick (-1..1).
 struct PositionHoldParams {
   double position_model_gain{0.8};      ///< the hold point's command model: speed per metre [1/s]
@@ -46,6 +64,10 @@ struct PositionHoldParams {
   double velocity_smoothing_s{0.5};
   ModelFollowingParams inner;           ///< attitude, heading and height loops
   ServoMonitorParams servo_monitor;     ///< the servos' positions against the commands (onboard/controller.h)
+  /// Gains that follow the height over the ground, points in increasing height: a gain is
+  /// linear between two points (at a point that does not name it, the unscheduled one), and
+  /// below the first and above the last held. Empty: the same gains everywhere.
+  std::vector<GainPoint> schedule;
   // Takeoff and landing.
   double collective_rate_per_s{0.8};    ///< the collective's ramp from flat pitch and back [1/s]
   double liftoff_height_m{0.5};         ///< airborne once this far above where it stood
@@ -72,8 +94,12 @@ struct PositionHoldParams {
     v("touchdown_rate_mps", touchdown_rate_mps); v("touchdown_confirm_s", touchdown_confirm_s);
     v("touchdown_stand_margin_m", touchdown_stand_margin_m);
     v("servo_monitor", servo_monitor);
+    v("schedule", schedule);
   }
   std::vector<std::string> Validate() const;
+  /// The gains flown at this height over the ground: the schedule's there (no schedule left in
+  /// the result).
+  PositionHoldParams At(double height_m) const;
 };
 
 /// The design point the controller is built around: the model's trim and its linearized

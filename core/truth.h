@@ -31,6 +31,9 @@ struct TruthState {
   Eigen::Vector3d beta_mbc{Eigen::Vector3d::Zero()};  ///< coning, beta_1c, beta_1s [rad]
   Eigen::Vector4d servo{Eigen::Vector4d::Zero()};     ///< actuator positions, Command order [-]
   int skid_contacts{0};        ///< skid points touching the ground (0: airborne)
+  /// The sink rate (down positive) at the first step of the latest contact, before the ground
+  /// acts: a touchdown's strike, which a sample taken later in the contact understates [m/s].
+  double contact_sink_rate_mps{0};
 };
 
 }  // namespace heli

@@ -178,11 +178,13 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
                                    bool commanded_at_rest) {
   const double t_s = SecondsFromUs(t_us);
   // Touchdown: the first skid contact after being airborne, clear of the ground for a second
-  // (not a skid's bounce at liftoff); seen a cycle's 20 ms after it at most.
+  // (not a skid's bounce at liftoff), seen a cycle's 20 ms after it at most; its strike as the
+  // plant had it at the contact's first step (20 ms into a 3 m/s strike the skids have taken
+  // a third of it off).
   clear_s_ = truth.skid_contacts == 0 ? clear_s_ + control_cycle_s_ : 0.0;
   if (clear_s_ >= 1.0) airborne_seen_ = true;
   if (airborne_seen_ && truth.skid_contacts > 0 && !touchdown_speed_mps_) {
-    touchdown_speed_mps_ = truth.v_ned.z();
+    touchdown_speed_mps_ = truth.contact_sink_rate_mps;
     touchdown_hold_error_m_ = std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m);
   }
   landed_ = truth.skid_contacts > 0 && phase == control::FlightPhase::kOnGround;

@@ -74,7 +74,10 @@ Command Plant::InitialCommand() const {
 void Plant::Step(const Command& command) {
   body_->rigid->AddLoads(loads_.f_body, loads_.tau_body);
   const double dt = SecondsFromUs(dt_us_);
+  const int contacts_before = contacts_;
   contacts_ = body_->skids->Collide(dt);
+  // A contact's first step: the sink rate it meets the ground with, before the ground acts.
+  if (contacts_before == 0 && contacts_ > 0) truth_.contact_sink_rate_mps = truth_.v_ned.z();
   body_->rigid->Step(dt);
   f_contact_ned_ = body_->skids->TotalForceNed();
   tau_contact_ned_ = body_->skids->TotalTorqueNed();

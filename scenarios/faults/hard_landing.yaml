@@ -1,7 +1,8 @@
 # A hard landing: from a hover at 10 m over the grass the helicopter is landed with no slow
 # final metres, commanded down at 2 m/s (the inner loop's climb-rate limit; the ground effect's
-# cushion and the heave loop's lag leave 1.34 m/s at the skids: 2.7 times the normal landing's
-# touchdown, near the edge of what skids take undamaged). The skids' contact and the rotor system's integrator must carry the strike
+# cushion and the heave loop's lag leave 1.77 m/s at the skids, the strike at the contact's first
+# step: nearly six times the normal landing's 0.31 m/s, near the edge of what skids take
+# undamaged). The skids' contact and the rotor system's integrator must carry the strike
 # without a solver failure; the controller finds the touchdown and lowers the collective.
 seed: 1
 duration_s: 30
@@ -13,7 +14,7 @@ events:
   - {at_s: 8, land: true}
 criteria:
   - {metric: landed, min: 1}
-  - {metric: touchdown_speed_mps, min: 1.3, max: 1.7}   # true sink rate at the first skid contact
+  - {metric: touchdown_speed_mps, min: 1.5, max: 2.0}   # true sink rate at the first skid contact
   - {metric: touchdown_hold_error_m, max: 1.0}
   - {metric: hold_horizontal_error_max_m, max: 1.0}
   # The features are followed down to the lens's near limit (the camera 0.7 m over the grass)

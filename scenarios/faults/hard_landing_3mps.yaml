@@ -1,13 +1,14 @@
 # A harder landing: from a hover at 10 m over the grass the helicopter is landed with no slow
-# final metres, commanded down at 4 m/s (3.1 m/s at the skids: six times the normal landing's
-# touchdown, a strike beyond what real skids take undamaged, flown for the plant's sake). The
+# final metres, commanded down at 3.3 m/s (3.0 m/s at the skids, the strike at the contact's
+# first step: ten times the normal landing's touchdown, beyond what real skids take undamaged,
+# flown for the plant's sake). The
 # skids' contact and the rotor system's integrator must carry it without a solver failure; the
 # controller finds the touchdown and lowers the collective.
 seed: 1
 duration_s: 30
 scene: ../../scenes/grass.yaml
 initial: {altitude_m: 10, heading_deg: 0, north_m: 0, east_m: 0}
-control: {landing_rate_mps: 4.0, final_descent_rate_mps: 4.0, inner: {max_climb_rate_mps: 4.0}}
+control: {landing_rate_mps: 3.3, final_descent_rate_mps: 3.3, inner: {max_climb_rate_mps: 3.3}}
 metrics: {settle_s: 5}
 events:
   - {at_s: 6, land: true}

@@ -80,6 +80,30 @@ TEST(MarginsTest, DefaultGainsHave6dBAnd45DegOnEveryLoopAtHover) {
   }
 }
 
+TEST(MarginsTest, EveryPointOfTheGainScheduleHas6dBAnd45DegUpTo30Kt) {
+  for (const char* speed : {"0", "30"}) {
+    const CliResult r = RunCli(std::string("tune margins --schedule --format json --speed-kt ") + speed);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json points = nlohmann::json::parse(r.output);
+    ASSERT_GE(points.size(), 2u) << "control/control.yaml schedules its gains";
+    double last_height_m = -1;
+    for (const auto& point : points) {
+      const double height_m = point.at("height_m");
+      EXPECT_GT(height_m, last_height_m);
+      last_height_m = height_m;
+      EXPECT_TRUE(point.at("stable").get<bool>()) << height_m;
+      for (const auto& loop : point.at("loops")) {
+        const std::string where = std::string(loop.at("loop")) + " at " + std::to_string(height_m) + " m, " + speed + " kt";
+        for (const char* margin : {"gain_margin_db", "gain_reduction_margin_db"}) {
+          if (!loop.at(margin).is_null()) EXPECT_GE(loop.at(margin).get<double>(), 6.0) << where;
+        }
+        ASSERT_FALSE(loop.at("phase_margin_deg").is_null()) << where;
+        EXPECT_GE(loop.at("phase_margin_deg").get<double>(), 45.0) << where;
+      }
+    }
+  }
+}
+
 TEST(MarginsTest, ClosedLoopEigenvaluesJudgeStability) {
   // Default gains: every closed-loop eigenvalue in the left half-plane, exit 0 ...
   const CliResult nominal = RunCli("tune margins");

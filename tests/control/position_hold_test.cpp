@@ -347,6 +347,40 @@ TEST(PositionHoldTest, TheEstimatesVelocityNoiseIsFilteredOut) {
   EXPECT_GT(rms, 0.1 * 0.01);
 }
 
+TEST(GainScheduleTest, AGainIsLinearBetweenPointsHeldBeyondAndUnscheduledWhereAPointDoesNotNameIt) {
+  // GIVEN a schedule whose first point names the height gain and the velocity gain, the
+  // second nothing, the third the velocity gain only
+  PositionHoldParams k;
+  k.inner.height.gain = 8.0;
+  k.velocity_gain = 1.5;
+  k.schedule = {{3.0, {}, 1.0, {}, {}, {}, 3.0, {}}, {8.0}, {60.0, {}, 0.9, {}, {}, {}, {}, {}}};
+  ASSERT_TRUE(k.Validate().empty());
+  // THEN below the first point it holds the first's, between two points it is linear (a point
+  // that does not name a gain has the unscheduled one there), above the last it holds the last's
+  EXPECT_DOUBLE_EQ(k.At(1.0).inner.height.gain, 3.0);
+  EXPECT_DOUBLE_EQ(k.At(3.0).inner.height.gain, 3.0);
+  EXPECT_DOUBLE_EQ(k.At(5.5).inner.height.gain, 5.5);
+  EXPECT_DOUBLE_EQ(k.At(20.0).inner.height.gain, 8.0);
+  EXPECT_DOUBLE_EQ(k.At(500.0).inner.height.gain, 8.0);
+  EXPECT_DOUBLE_EQ(k.At(5.5).velocity_gain, 1.25);
+  EXPECT_DOUBLE_EQ(k.At(34.0).velocity_gain, 1.2);
+  EXPECT_DOUBLE_EQ(k.At(500.0).velocity_gain, 0.9);
+  // what no point names is the same everywhere, and the result has no schedule of its own
+  EXPECT_DOUBLE_EQ(k.At(34.0).position_gain, k.position_gain);
+  EXPECT_TRUE(k.At(34.0).schedule.empty());
+  PositionHoldParams flat;
+  EXPECT_DOUBLE_EQ(flat.At(100.0).velocity_gain, flat.velocity_gain);
+}
+
+TEST(GainScheduleTest, PointsOutOfOrderOrAGainOutOfRangeAreNamed) {
+  PositionHoldParams k;
+  k.schedule = {{10.0}, {10.0}, {20.0, 0.0}};
+  const std::vector<std::string> problems = k.Validate();
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_EQ(problems[0], "schedule.1.height_m: must be above the point before's (points in increasing height)");
+  EXPECT_EQ(problems[1], "schedule.2.position_gain: must be > 0");
+}
+
 TEST(PositionHoldTest, ALandingAskedForWhileClimbingLowDownIsNotATouchdown) {
   // GIVEN a takeoff just clear of the ground, climbing at 1.5 m/s, when a landing is asked for
   const PositionHoldParams params;

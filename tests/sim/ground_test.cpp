@@ -76,6 +76,8 @@ TEST(GroundTest, LiftsOffAndLandsGently) {
     if (!touched && plant.contacts() > 0) {
       touched = true;
       touchdown_speed = sink;
+      // the plant's own record of the strike: the sink rate the step that touched began with
+      EXPECT_DOUBLE_EQ(plant.truth().contact_sink_rate_mps, sink);
     }
     if (touched && plant.contacts() == 0) ++airborne_ms_after_touchdown;
   }
