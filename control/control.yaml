@@ -21,10 +21,13 @@ inner:
   roll: {model_gain: 4.0, model_time_constant_s: 0.08, rate_gain: 6.0, gain: 60.0, integral_gain: 30.0}
   pitch: {model_gain: 3.0, model_time_constant_s: 0.12, rate_gain: 5.0, gain: 20.0, integral_gain: 10.0}
   heading: {model_gain: 1.5, model_time_constant_s: 0.3, rate_gain: 4.0, gain: 10.0, integral_gain: 4.0}
-  # Height: the design point's (20 m), stiff against the gusts (35 kt with its Dryden turbulence
-  # at 20 m: 0.38 m of height error, against 0.66 m with the soft gains the schedule flies near
-  # the ground and high up); collective loop 7.4 dB / 57 deg.
-  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 4.5, gain: 8.0, integral_gain: 3.0}
+  # Height: the design point's (20 m), stiffer against the gusts than the soft gains the schedule
+  # flies near the ground and high up (35 kt crosswind with its Dryden turbulence at 20 m: 0.42 m
+  # of height error, against 0.66 m). Stiffer still (rate 4.5, gain 8, integral 3: 0.38 m) the
+  # loop hammers the collective on the estimate's height transients when the features come back
+  # after a total cover (figure5's heading then leaves its 2 deg for 44 s; camera_frozen: 0.89 m).
+  # Collective loop 8.6 dB / 63 deg.
+  height: {model_gain: 0.6, model_time_constant_s: 0.5, rate_gain: 4.0, gain: 6.0, integral_gain: 2.0}
   max_tilt_rate_deg_s: 30.0
   max_yaw_rate_deg_s: 15.0    # the pedal turn's rate
   max_climb_rate_mps: 2.0

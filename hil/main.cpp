@@ -12,6 +12,7 @@
 
 #include "campaign/campaign.h"
 #include "campaign/montecarlo.h"
+#include "campaign/envelope.h"
 #include "campaign/sweep.h"
 #include "core/config.h"
 #include "analysis/margins.h"
@@ -315,6 +316,19 @@ int main(int argc, char** argv) {
   scenario_sweep_cmd->add_option("--seed", sweep.seed, "scenario seed for every variant (overrides the file's)");
   AddBatchOptions(scenario_sweep_cmd, sweep.batch, "runs/<scenario>_sweep");
 
+  heli::campaign::EnvelopeOptions envelope;
+  CLI::App* envelope_cmd = app.add_subcommand(
+      "envelope", "fly a scenario over heights x wind speeds x wind directions (a batch: here or on Slurm, "
+                  "resumable) and chart where it holds ADS-33E's hover boxes");
+  envelope_cmd->add_option("scenario", envelope.scenario, "scenario file (YAML)")->required();
+  envelope_cmd->add_option("--altitudes", envelope.altitudes_m, "hover heights [m], e.g. 2,20,60,120")
+      ->delimiter(',')->required();
+  envelope_cmd->add_option("--winds", envelope.winds_kt, "steady wind speeds [kt], each with Dryden turbulence of that W20")
+      ->delimiter(',')->required();
+  envelope_cmd->add_option("--directions", envelope.directions, "wind directions, evenly round from the nose (default 8)");
+  envelope_cmd->add_option("--seed", envelope.seed, "scenario seed for every run (overrides the file's)");
+  AddBatchOptions(envelope_cmd, envelope.batch, "runs/<scenario>_envelope");
+
   heli::campaign::CampaignOptions campaign;
   CLI::App* campaign_cmd = app.add_subcommand(
       "campaign", "run a campaign file: a scenario with its parameters dispersed, resumable; pass rates with intervals");
@@ -422,7 +436,7 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("--format", compare.format, "text or csv");
   CLI11_PARSE(app, argc, argv);
   // The long-running commands stop cleanly on SIGINT and SIGTERM (hil/stop.h); the others end.
-  for (const CLI::App* cmd : {run_cmd, scenario_sweep_cmd, campaign_cmd, montecarlo_cmd}) {
+  for (const CLI::App* cmd : {run_cmd, scenario_sweep_cmd, envelope_cmd, campaign_cmd, montecarlo_cmd}) {
     if (cmd->parsed()) heli::hil::InstallStopHandlers();
   }
 
@@ -434,6 +448,9 @@ int main(int argc, char** argv) {
     if (validate_cmd->parsed()) return heli::analysis::ValidateCommand(validate);
     if (step_cmd->parsed()) return heli::analysis::StepCommand(step);
     if (scenario_sweep_cmd->parsed()) return heli::campaign::SweepCommand(sweep, SelfExecutable(argv[0]), ValidateVariant);
+    if (envelope_cmd->parsed()) {
+      return heli::campaign::EnvelopeCommand(envelope, SelfExecutable(argv[0]), ValidateVariant);
+    }
     if (trim_cmd->parsed()) return heli::analysis::TrimCommand(plant_options);
     if (linearize_cmd->parsed()) return heli::analysis::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::analysis::TrimSweepCommand(plant_options);

@@ -143,4 +143,49 @@ void WritePng(const std::vector<Chart>& charts, const std::string& path, int col
   if (!cv::imwrite(path, canvas)) throw std::runtime_error(path + ": cannot write the PNG");
 }
 
+void WriteCellPng(const CellChart& chart, const std::string& path) {
+  constexpr int kCellW = 112, kCellH = 46, kLeft = 110, kTop = 56, kBottom = 92, kRight = 20, kLine = 16;
+  const int columns = static_cast<int>(chart.columns.size()), rows = static_cast<int>(chart.rows.size());
+  const auto width_of = [](const std::string& text, double scale = kFontScale) {
+    return cv::getTextSize(text, kFont, scale, 1, nullptr).width;
+  };
+  int legend_px = 0;
+  for (const CellChart::Class& k : chart.classes) legend_px += 24 + width_of(k.label) + 22;
+  // Wide enough for the cells, and for the title, the axis's label and the legend under them.
+  const int width_px = std::max({kLeft + columns * kCellW + kRight, width_of(chart.title, 0.55) + 40,
+                                 kLeft + width_of(chart.x_label) + kRight, kLeft + legend_px + kRight});
+  cv::Mat canvas(kTop + rows * kCellH + kBottom, width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto colour = [](unsigned rgb) { return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff); };
+  const auto centred = [&](const std::string& text, cv::Point centre, double scale = kFontScale) {
+    const cv::Size size = cv::getTextSize(text, kFont, scale, 1, nullptr);
+    cv::putText(canvas, text, {centre.x - size.width / 2, centre.y + size.height / 2}, kFont, scale, kInk, 1, cv::LINE_AA);
+  };
+  centred(chart.title, {canvas.cols / 2, 18}, 0.55);
+  for (int r = 0; r < rows; ++r) {
+    const int y = kTop + (rows - 1 - r) * kCellH;  // the first row at the bottom
+    centred(chart.rows[r], {kLeft - 40, y + kCellH / 2});
+    for (int c = 0; c < columns; ++c) {
+      const cv::Rect cell(kLeft + c * kCellW, y, kCellW, kCellH);
+      const int k = chart.class_of[r][c];
+      cv::rectangle(canvas, cell, k >= 0 ? colour(chart.classes[k].rgb) : cv::Scalar(255, 255, 255), cv::FILLED);
+      cv::rectangle(canvas, cell, cv::Scalar(255, 255, 255), 2);
+      const std::vector<std::string>& lines = chart.text[r][c];
+      const int first = cell.y + kCellH / 2 - (static_cast<int>(lines.size()) - 1) * kLine / 2;
+      for (size_t i = 0; i < lines.size(); ++i) centred(lines[i], {cell.x + kCellW / 2, first + static_cast<int>(i) * kLine});
+    }
+  }
+  const int axis_y = kTop + rows * kCellH;
+  for (int c = 0; c < columns; ++c) centred(chart.columns[c], {kLeft + c * kCellW + kCellW / 2, axis_y + 14});
+  cv::putText(canvas, chart.x_label, {kLeft, axis_y + 40}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
+  cv::putText(canvas, chart.y_label, {6, kTop - 10}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
+  // The legend: a swatch and a name per class, in one row under the axis.
+  int x = kLeft;
+  for (const CellChart::Class& k : chart.classes) {
+    cv::rectangle(canvas, cv::Rect(x, axis_y + 58, 18, 14), colour(k.rgb), cv::FILLED);
+    cv::putText(canvas, k.label, {x + 24, axis_y + 70}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
+    x += 24 + width_of(k.label) + 22;
+  }
+  if (!cv::imwrite(path, canvas)) throw std::runtime_error(path + ": cannot write the PNG");
+}
+
 }  // namespace heli::hil
