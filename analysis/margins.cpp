@@ -13,6 +13,7 @@
 #include "control/position_hold.h"
 #include "core/config.h"
 #include "core/rotation.h"
+#include "core/units.h"
 #include "hil/design_point.h"
 #include "hil/run_config.h"
 #include "sim/atmosphere.h"
@@ -386,7 +387,7 @@ int MarginsCommand(const MarginsOptions& o) {
   if (o.format != "text" && o.format != "json") throw config::ConfigError({"--format " + o.format + ": expected text or json"});
   const double rho = sim::IsaDensity(params.environment.ground_elevation_m);
   sim::FlightCondition condition;
-  condition.speed_mps = o.speed_kt * 1852.0 / 3600.0;
+  condition.speed_mps = o.speed_kt * kMpsPerKt;
   const sim::TrimResult trim = sim::TrimFlight(params, rho, condition);
   const PlantModel plant = MakePlant(params, trim, rho);
   // The loop's rates as a run has them (hil/defaults.yaml).

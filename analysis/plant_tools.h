@@ -3,11 +3,10 @@
 #include <string>
 #include <vector>
 
+#include "core/units.h"
 #include "sim/params.h"
 
 namespace heli::analysis {
-
-inline constexpr double kMpsPerKt = 1852.0 / 3600.0;
 
 /// Options shared by `heli-hil trim` and `heli-hil linearize`.
 struct PlantToolOptions {

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 
 #include "core/config.h"
+#include "core/units.h"
+#include "hil/metrics.h"
 #include "hil/plot.h"
+#include "hil/telemetry.h"
 #include "hil/run_config.h"
 
 namespace heli::campaign {
@@ -16,16 +18,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kMpsPerKt = 1852.0 / 3600.0;
 constexpr const char* kAltitudeKey = "initial.altitude_m";
-constexpr const char* kVerdictNames[] = {"desired", "adequate", "beyond adequate", "not judged", "refused"};
+constexpr const char* kVerdictNames[] = {"desired", "adequate", "not judged", "beyond adequate", "diverged", "refused"};
+// A run's drawn values: the height, the wind speed, the direction it blows from.
+enum DrawnIndex { kAltitudeValue, kWindValue, kFromValue };
 
 // A height the loader refuses for the hover alone (the camera's far limit, the altimeter's
 // range): the reason. Any other problem is the scenario's and stops the command.
-std::optional<std::string> RefusalAt(const std::string& scenario, double altitude_m) {
+std::optional<std::string> RefusalAt(const std::string& scenario, std::vector<std::string> sets, double altitude_m) {
   const std::string key = std::string(kAltitudeKey) + ": ";
+  sets.push_back(std::string(kAltitudeKey) + "=" + config::ExactText(altitude_m));
   try {
-    hil::LoadRunConfig(scenario, {std::string(kAltitudeKey) + "=" + config::ExactText(altitude_m)});
+    hil::LoadRunConfig(scenario, sets);
     return std::nullopt;
   } catch (const config::ConfigError& e) {
     for (const std::string& p : e.problems()) {
@@ -43,39 +47,24 @@ struct Cell {
   std::optional<std::string> refused;
 };
 
-// A run's errors against the desired box, the worst axis's share of it (for the worst direction).
+// A deviation metric of a run, where it was measured.
+std::optional<double> Measured(const std::optional<nlohmann::json>& m, const char* metric) {
+  const std::optional<double> v = MetricValue(m, metric);
+  return v && *v < hil::kUnmeasured ? v : std::nullopt;
+}
+
+// A run's largest deviation's share of the desired box (0 where none was measured).
 double ShareOfDesired(const std::optional<nlohmann::json>& m, const hil::Ads33Box& desired) {
-  const auto at = [&](const char* metric, double box) {
-    const std::optional<double> v = MetricValue(m, metric);
-    return v && *v >= 0 ? *v / box : 0.0;
-  };
+  const auto at = [&](const char* metric, double box) { return Measured(m, metric).value_or(0.0) / box; };
   return std::max({at("ads33_hover_position_max_m", desired.position_m), at("ads33_hover_height_max_m", desired.height_m),
                    at("ads33_hover_heading_max_deg", desired.heading_deg)});
 }
 
-std::string Fixed(double v, int decimals) {
+std::string Fixed(std::optional<double> v, int decimals) {
+  if (!v) return "-";
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, *v);
   return buffer;
-}
-
-struct Judged {
-  Verdict verdict{Verdict::kRefused};
-  long worst_run{-1};  ///< the direction with the worst verdict (and, among those, the largest share)
-};
-
-Judged JudgeCell(const Cell& cell, const RunMetrics& metrics, const hil::Ads33Box& desired) {
-  Judged j;
-  if (cell.refused) return j;
-  double worst_share = -1;
-  for (const long i : cell.runs) {
-    const Verdict v = VerdictOf(metrics[i]);
-    const double share = ShareOfDesired(metrics[i], desired);
-    if (j.worst_run < 0 || v > j.verdict || (v == j.verdict && share > worst_share)) {
-      j.verdict = v, j.worst_run = i, worst_share = share;
-    }
-  }
-  return j;
 }
 
 void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const std::vector<PlannedRun>& plan,
@@ -91,42 +80,45 @@ void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const st
   chart.y_label = "height [m]";
   for (const double w : winds) chart.columns.push_back(Fixed(w, 0) + " kt");
   for (const double a : altitudes) chart.rows.push_back(Fixed(a, 0) + " m");
-  chart.classes = {{"desired", 0x7fc97f}, {"adequate", 0xfdd835}, {"beyond adequate", 0xe57373},
-                   {"not judged", 0xbdbdbd}, {"refused before the run", 0xe0e0e0}};
+  chart.classes = {{"desired", 0x7fc97f}, {"adequate", 0xfdd835}, {"not judged", 0xbdbdbd},
+                   {"beyond adequate", 0xe57373}, {"diverged", 0x8e24aa}, {"refused before the run", 0xe0e0e0}};
   chart.class_of.assign(altitudes.size(), std::vector<int>(winds.size(), -1));
   chart.text.assign(altitudes.size(), std::vector<std::vector<std::string>>(winds.size()));
-  std::ofstream csv(out / "envelope.csv");
-  csv << "altitude_m,wind_kt,verdict,worst_from_deg,position_max_m,height_max_m,heading_max_deg,runs,refused\n";
-  std::printf("%8s %8s  %-16s %9s %8s %8s %8s\n", "height", "wind", "verdict", "from", "pos [m]", "hgt [m]", "hdg [deg]");
+  std::string csv = "altitude_m,wind_kt,verdict,worst_from_deg,position_max_m,height_max_m,heading_max_deg,runs,refused\n";
+  const auto cell_csv = [](std::optional<double> v) { return v ? config::ExactText(*v) : std::string(); };
+  std::printf("%8s %8s  %-16s %9s %8s %8s %9s\n", "height", "wind", "verdict", "from", "pos [m]", "hgt [m]", "hdg [deg]");
   for (const Cell& c : cells) {
     const size_t row = std::find(altitudes.begin(), altitudes.end(), c.altitude_m) - altitudes.begin();
     const size_t col = std::find(winds.begin(), winds.end(), c.wind_kt) - winds.begin();
-    const Judged j = JudgeCell(c, metrics, desired);
+    CellVerdict j;
+    if (!c.refused) {
+      RunMetrics runs;
+      for (const long i : c.runs) runs.push_back(metrics[i]);
+      j = JudgeDirections(runs, desired);
+    }
     chart.class_of[row][col] = static_cast<int>(j.verdict);
     const char* verdict = kVerdictNames[static_cast<int>(j.verdict)];
+    const std::string head = config::ExactText(c.altitude_m) + "," + config::ExactText(c.wind_kt) + "," + verdict + ",";
     if (c.refused) {
       chart.text[row][col] = {"refused"};
-      csv << config::ExactText(c.altitude_m) << ',' << config::ExactText(c.wind_kt) << ',' << verdict << ",,,,,0,"
-          << CsvField(*c.refused) << '\n';
+      csv += head + ",,,,0," + CsvField(*c.refused) + "\n";
       std::printf("%6.0f m %5.0f kt  %-16s (%s)\n", c.altitude_m, c.wind_kt, verdict, c.refused->c_str());
       continue;
     }
-    const auto metric = [&](const char* name) {
-      const std::optional<double> v = MetricValue(metrics[j.worst_run], name);
-      return v && *v >= 0 ? *v : std::nan("");
-    };
-    const double position = metric("ads33_hover_position_max_m"), height = metric("ads33_hover_height_max_m"),
-                 heading = metric("ads33_hover_heading_max_deg");
-    const std::string from = c.wind_kt > 0 ? plan[j.worst_run].drawn[2].text : "";
+    const long run = c.runs[j.worst];
+    const std::optional<double> position = Measured(metrics[run], "ads33_hover_position_max_m"),
+                                height = Measured(metrics[run], "ads33_hover_height_max_m"),
+                                heading = Measured(metrics[run], "ads33_hover_heading_max_deg");
+    const std::string from = c.wind_kt > 0 ? plan[run].drawn[kFromValue].text : "";
     chart.text[row][col] = {Fixed(position, 2) + " | " + Fixed(height, 2) + " m",
                             c.wind_kt > 0 ? "from " + from + " deg" : "calm"};
-    csv << config::ExactText(c.altitude_m) << ',' << config::ExactText(c.wind_kt) << ',' << verdict << ',' << from << ','
-        << config::ExactText(position) << ',' << config::ExactText(height) << ',' << config::ExactText(heading) << ','
-        << c.runs.size() << ",\n";
-    std::printf("%6.0f m %5.0f kt  %-16s %9s %8.2f %8.2f %8.1f\n", c.altitude_m, c.wind_kt, verdict,
-                from.empty() ? "-" : from.c_str(), position, height, heading);
+    csv += head + from + "," + cell_csv(position) + "," + cell_csv(height) + "," + cell_csv(heading) + "," +
+           std::to_string(c.runs.size()) + ",\n";
+    std::printf("%6.0f m %5.0f kt  %-16s %9s %8s %8s %9s\n", c.altitude_m, c.wind_kt, verdict,
+                from.empty() ? "-" : from.c_str(), Fixed(position, 2).c_str(), Fixed(height, 2).c_str(),
+                Fixed(heading, 1).c_str());
   }
-  if (!csv) throw std::runtime_error((out / "envelope.csv").string() + ": cannot write");
+  hil::WriteTextFile(out / "envelope.csv", csv);
   hil::WriteCellPng(chart, (out / "envelope.png").string());
   std::printf("(each cell: the worst direction's largest true deviations in the judged hover, horizontal | height)\n"
               "table: %s\nchart: %s\n",
@@ -136,6 +128,7 @@ void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const st
 std::vector<std::string> OptionProblems(const EnvelopeOptions& o) {
   config::Problems p;
   p.Require(!o.altitudes_m.empty(), "--altitudes", "give at least one height [m]");
+  for (const double a : o.altitudes_m) p.Require(std::isfinite(a), "--altitudes", "each must be a number of metres");
   p.Require(!o.winds_kt.empty(), "--winds", "give at least one wind speed [kt]");
   for (const double w : o.winds_kt) p.Require(std::isfinite(w) && w >= 0 && w <= 60, "--winds", "each must be in 0..60 kt");
   p.Require(o.directions >= 1 && o.directions <= 36, "--directions", "must be in 1..36");
@@ -148,9 +141,24 @@ Verdict VerdictOf(const std::optional<nlohmann::json>& metrics) {
   const std::optional<double> desired = MetricValue(metrics, "ads33_hover_desired");
   const std::optional<double> adequate = MetricValue(metrics, "ads33_hover_adequate");
   const std::optional<double> diverged = MetricValue(metrics, "diverged");
-  if (!desired || !adequate || (diverged && *diverged > 0) || *desired < 0) return Verdict::kNotJudged;
+  if (diverged && *diverged > 0) return Verdict::kDiverged;
+  // -1: that box's hover was too short to judge (the adequate box stabilizes later).
+  if (!desired || !adequate || *desired < 0 || *adequate < 0) return Verdict::kNotJudged;
   if (*desired > 0) return Verdict::kDesired;
   return *adequate > 0 ? Verdict::kAdequate : Verdict::kBeyond;
+}
+
+CellVerdict JudgeDirections(const RunMetrics& runs, const hil::Ads33Box& desired) {
+  CellVerdict j;
+  double worst_share = -1;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Verdict v = VerdictOf(runs[i]);
+    const double share = ShareOfDesired(runs[i], desired);
+    if (j.worst < 0 || v > j.verdict || (v == j.verdict && share > worst_share)) {
+      j.verdict = v, j.worst = static_cast<long>(i), worst_share = share;
+    }
+  }
+  return j;
 }
 
 std::vector<double> WindNed(double speed_kt, double from_deg, double heading_deg) {
@@ -162,7 +170,7 @@ std::vector<double> WindNed(double speed_kt, double from_deg, double heading_deg
 int EnvelopeCommand(const EnvelopeOptions& o, const std::string& self, ValidateFn validate) {
   config::ThrowIfAny("heli-hil envelope", OptionProblems(o));
   const std::string scenario = fs::absolute(o.scenario).lexically_normal().string();
-  const hil::RunConfig base = hil::LoadRunConfig(scenario, {});
+  const hil::RunConfig base = hil::LoadRunConfig(scenario, o.sets);
   std::vector<double> altitudes = o.altitudes_m, winds = o.winds_kt;
   std::sort(altitudes.begin(), altitudes.end());
   std::sort(winds.begin(), winds.end());
@@ -172,7 +180,7 @@ int EnvelopeCommand(const EnvelopeOptions& o, const std::string& self, ValidateF
   std::vector<PlannedRun> plan;
   std::vector<Cell> cells;
   for (const double a : altitudes) {
-    const std::optional<std::string> refused = RefusalAt(scenario, a);
+    const std::optional<std::string> refused = RefusalAt(scenario, o.sets, a);
     for (const double w : winds) {
       Cell cell{a, w, {}, refused};
       // Calm air has no direction: one run.
@@ -184,9 +192,11 @@ int EnvelopeCommand(const EnvelopeOptions& o, const std::string& self, ValidateF
         r.scenario = scenario;
         r.drawn = {{"altitude_m", config::ExactText(a)}, {"wind_kt", config::ExactText(w)},
                    {"wind_from_deg", config::ExactText(from_deg)}};
-        r.sets = {std::string(kAltitudeKey) + "=" + config::ExactText(a),
-                  "plant.environment.wind_ned=[" + config::ExactText(wind[0]) + ", " + config::ExactText(wind[1]) + ", 0]",
-                  "plant.environment.turbulence.w20_kt=" + config::ExactText(w)};
+        r.sets = o.sets;
+        r.sets.insert(r.sets.end(),
+                      {std::string(kAltitudeKey) + "=" + config::ExactText(a),
+                       "plant.environment.wind_ned=[" + config::ExactText(wind[0]) + ", " + config::ExactText(wind[1]) + ", 0]",
+                       "plant.environment.turbulence.w20_kt=" + config::ExactText(w)});
         r.seed = o.seed.value_or(base.seed);
         cell.runs.push_back(r.index);
         plan.push_back(std::move(r));
@@ -200,11 +210,19 @@ int EnvelopeCommand(const EnvelopeOptions& o, const std::string& self, ValidateF
   BatchOptions batch = o.batch;
   batch.origin = o.scenario + " (envelope)";
   if (batch.out.empty()) batch.out = (fs::path("runs") / (fs::path(o.scenario).stem().string() + "_envelope")).string();
-  const int code = RunBatch(plan, batch, self, validate);
   const fs::path out(batch.out);
-  RunMetrics metrics;
-  for (const PlannedRun& r : plan) metrics.push_back(ReadRunMetrics(out / RunFolderName(r.index)));
-  if (std::any_of(metrics.begin(), metrics.end(), [](const auto& m) { return !m.has_value(); })) {
+  const auto read_metrics = [&] {
+    RunMetrics metrics;
+    for (const PlannedRun& r : plan) metrics.push_back(ReadRunMetrics(out / RunFolderName(r.index)));
+    return metrics;
+  };
+  const auto measured = [](const RunMetrics& m) { return std::all_of(m.begin(), m.end(), [](const auto& r) { return r.has_value(); }); };
+  // Every run done (on Slurm, the command again after its jobs): nothing to submit, only to
+  // collect here (the batch still checks that the folder holds this plan).
+  if (measured(read_metrics())) batch.backend = "local";
+  const int code = RunBatch(plan, batch, self, validate);
+  const RunMetrics metrics = read_metrics();
+  if (!measured(metrics)) {
     std::printf("the envelope chart is drawn once every run has its metrics: run the same command again when they "
                 "have (heli-hil campaign status %s)\n", batch.out.c_str());
     return code == 1 ? 4 : code;

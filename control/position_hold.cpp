@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include "core/config.h"
 #include "core/rotation.h"
@@ -240,6 +241,19 @@ const ScheduledGain kScheduledGains[] = {
      [](PositionHoldParams& k) -> double& { return k.inner.height.integral_gain; }, false},
 };
 
+// Bumpless through the schedule: an integral keeps what it adds (its gain times its state)
+// when its gain changes with the height.
+void RescaleIntegrals(const PositionHoldParams& k, PositionHoldState& s) {
+  const auto rescale = [](std::optional<double>& last_gain, double gain, std::initializer_list<double*> states) {
+    if (last_gain && *last_gain != gain && gain > 0) {
+      for (double* x : states) *x *= *last_gain / gain;
+    }
+    last_gain = gain;
+  };
+  rescale(s.height_integral_gain, k.inner.height.integral_gain, {&s.inner.integral[kHeave]});
+  rescale(s.velocity_integral_gain, k.velocity_integral_gain, {&s.velocity_integral_fwd, &s.velocity_integral_right});
+}
+
 }  // namespace
 
 std::vector<std::string> GainPoint::Validate() const {
@@ -346,6 +360,7 @@ Command StepPositionHold(const PositionHoldParams& params, const DesignPoint& de
   measured.height_rate = in.nav.height_rate;
   // The gains for the height flown (the commanded one until the height is known).
   const PositionHoldParams k = params.At(measured.height_known ? measured.height : ref.height_m);
+  RescaleIntegrals(k, s);
   AdvancePhase(k, ref, measured, dt, s.last_collective, s);
   const bool airborne = Airborne(s);
   const bool have_position = airborne && UsableForPositionHold(k, ref, in.nav);

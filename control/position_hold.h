@@ -161,6 +161,9 @@ struct PositionHoldState {
   TimeUs last_t_us{-1};
   std::optional<Eigen::Vector2d> followed_ne;  ///< following: the estimated position when last seen
   std::uint32_t servo_faults{0};  ///< SensorFault bits the servo monitor found (kServoTracking)
+  /// The integral gains of the last cycle (none before the first): a scheduled gain that
+  /// changes rescales its integral, so that what the integral adds does not jump.
+  std::optional<double> height_integral_gain, velocity_integral_gain;
 };
 
 /// The continuous states as one vector (for the tuning tools' linearization): the velocity

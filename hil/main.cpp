@@ -327,6 +327,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')->required();
   envelope_cmd->add_option("--directions", envelope.directions, "wind directions, evenly round from the nose (default 8)");
   envelope_cmd->add_option("--seed", envelope.seed, "scenario seed for every run (overrides the file's)");
+  envelope_cmd->add_option("--set", envelope.sets, "override a parameter for every run: path=value");
   AddBatchOptions(envelope_cmd, envelope.batch, "runs/<scenario>_envelope");
 
   heli::campaign::CampaignOptions campaign;
@@ -366,8 +367,10 @@ int main(int argc, char** argv) {
   CLI::App* margins_cmd = tune_cmd->add_subcommand(
       "margins", "gain and phase margins of the linearized loop, broken at each actuator in turn");
   margins_cmd->add_option("--speed-kt", margins.speed_kt, "hover in a wind of this speed, 0..40 [kt]");
-  margins_cmd->add_option("--height-m", margins.height_m, "the gains as scheduled at this height over the ground [m]");
-  margins_cmd->add_flag("--schedule", margins.schedule, "the margins at each of the gain schedule's points");
+  CLI::Option* height_opt =
+      margins_cmd->add_option("--height-m", margins.height_m, "the gains as scheduled at this height over the ground [m]");
+  margins_cmd->add_flag("--schedule", margins.schedule, "the margins at each of the gain schedule's points")
+      ->excludes(height_opt);
   margins_cmd->add_option("--format", margins.format, "text or json");
   margins_cmd->add_option("--set", margins.sets, "override: plant path=value, or control.path=value");
 

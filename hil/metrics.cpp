@@ -179,8 +179,7 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   const double t_s = SecondsFromUs(t_us);
   // Touchdown: the first skid contact after being airborne, clear of the ground for a second
   // (not a skid's bounce at liftoff), seen a cycle's 20 ms after it at most; its strike as the
-  // plant had it at the contact's first step (20 ms into a 3 m/s strike the skids have taken
-  // a third of it off).
+  // plant had it at the contact's first step (read a cycle later, a 1.78 m/s strike read 1.34).
   clear_s_ = truth.skid_contacts == 0 ? clear_s_ + control_cycle_s_ : 0.0;
   if (clear_s_ >= 1.0) airborne_seen_ = true;
   if (airborne_seen_ && truth.skid_contacts > 0 && !touchdown_speed_mps_) {

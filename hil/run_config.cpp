@@ -278,7 +278,8 @@ std::vector<std::string> RunConfig::Validate() const {
     p.Require(events[i].at_s <= duration_s, "events." + std::to_string(i) + ".at_s", "is after the run's end");
   }
   CheckEventSequence(*this, p);
-  if (!initial.on_ground) CheckHoverHeight(*this, "initial.altitude_m", initial.altitude_m, p);
+  // On the ground it is the height a takeoff climbs to.
+  CheckHoverHeight(*this, "initial.altitude_m", initial.altitude_m, p);
   for (size_t i = 0; i < events.size(); ++i) {
     if (events[i].altitude_m) CheckHoverHeight(*this, "events." + std::to_string(i) + ".altitude_m", *events[i].altitude_m, p);
   }

@@ -52,6 +52,13 @@ class Controller {
       control::FollowingLoop& l = *loops[servo];
       const double k = control_.servo_monitor.degraded_gain_share;
       l.model_gain *= k, l.rate_gain *= k, l.gain *= k * k, l.integral_gain *= k * k * k;
+      if (&l != &p.inner.height) continue;
+      // The height loop's scheduled gains alike, or the schedule would fly them in full.
+      for (control::GainPoint& g : p.schedule) {
+        if (g.height_rate_gain) *g.height_rate_gain *= k;
+        if (g.height_gain) *g.height_gain *= k * k;
+        if (g.height_integral_gain) *g.height_integral_gain *= k * k * k;
+      }
     }
     return p;
   }

@@ -5,12 +5,12 @@
 
 #include "core/config.h"
 #include "core/rotation.h"
+#include "core/units.h"
 
 namespace heli::sim {
 namespace {
 
 constexpr double kFeetPerMetre = 1.0 / 0.3048;
-constexpr double kMpsPerKt = 1852.0 / 3600.0;
 
 // Second-order Dryden filter (1 + sqrt(3) T s) / (1 + T s)^2, T = L / V, driven by unit white
 // noise over one tick and scaled so its output has unit variance in steady state. States are

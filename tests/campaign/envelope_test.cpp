@@ -40,20 +40,41 @@ TEST(EnvelopeTest, TheWindBlowsFromItsDirectionOffTheNose) {
   EXPECT_EQ(head[2], 0.0);
 }
 
+// A run's metrics as metrics.json has them (1e9: not measured).
+std::optional<nlohmann::json> RunWith(double desired, double adequate, double diverged = 0, double position_m = 1e9,
+                                  double height_m = 1e9) {
+  nlohmann::json j;
+  j["metrics"]["ads33_hover_desired"] = desired;
+  j["metrics"]["ads33_hover_adequate"] = adequate;
+  j["metrics"]["diverged"] = diverged;
+  j["metrics"]["ads33_hover_position_max_m"] = position_m;
+  j["metrics"]["ads33_hover_height_max_m"] = height_m;
+  j["metrics"]["ads33_hover_heading_max_deg"] = 1e9;
+  return j;
+}
+
 TEST(EnvelopeTest, TheVerdictIsTheBestBoxMet) {
-  const auto run = [](double desired, double adequate, double diverged = 0) {
-    nlohmann::json j;
-    j["metrics"]["ads33_hover_desired"] = desired;
-    j["metrics"]["ads33_hover_adequate"] = adequate;
-    j["metrics"]["diverged"] = diverged;
-    return std::optional<nlohmann::json>(j);
-  };
-  EXPECT_EQ(VerdictOf(run(1, 1)), Verdict::kDesired);
-  EXPECT_EQ(VerdictOf(run(0, 1)), Verdict::kAdequate);
-  EXPECT_EQ(VerdictOf(run(0, 0)), Verdict::kBeyond);
-  EXPECT_EQ(VerdictOf(run(-1, -1)), Verdict::kNotJudged);  // a hover too short to judge
-  EXPECT_EQ(VerdictOf(run(1, 1, 1)), Verdict::kNotJudged);  // diverged
+  EXPECT_EQ(VerdictOf(RunWith(1, 1)), Verdict::kDesired);
+  EXPECT_EQ(VerdictOf(RunWith(0, 1)), Verdict::kAdequate);
+  EXPECT_EQ(VerdictOf(RunWith(0, 0)), Verdict::kBeyond);
+  EXPECT_EQ(VerdictOf(RunWith(-1, -1)), Verdict::kNotJudged);  // a hover too short to judge
+  EXPECT_EQ(VerdictOf(RunWith(0, -1)), Verdict::kNotJudged);   // desired missed, adequate's box not yet stabilized
+  EXPECT_EQ(VerdictOf(RunWith(1, 1, 1)), Verdict::kDiverged);
   EXPECT_EQ(VerdictOf(std::nullopt), Verdict::kNotJudged);
+}
+
+TEST(EnvelopeTest, ACellIsItsWorstDirectionAndAmongEqualsTheFurthestOut) {
+  const hil::Ads33Box desired;  // 0.9144 m, 0.6096 m, 5 deg
+  // the worst verdict wins, whatever the deviations ...
+  EXPECT_EQ(JudgeDirections({RunWith(1, 1, 0, 0.8, 0.1), RunWith(0, 1, 0, 0.95, 0.1), RunWith(1, 1, 0, 0.2, 0.5)}, desired).worst, 1);
+  // ... a crash above all, a hover too short to judge above adequate ...
+  EXPECT_EQ(JudgeDirections({RunWith(0, 0, 0, 3.0, 2.0), RunWith(1, 1, 1)}, desired).verdict, Verdict::kDiverged);
+  EXPECT_EQ(JudgeDirections({RunWith(0, 1, 0, 1.2, 0.1), RunWith(-1, -1)}, desired).verdict, Verdict::kNotJudged);
+  // ... and among equal verdicts the largest share of its box (0.5 of 0.61 m over 0.8 of 0.91 m);
+  // one not measured (1e9) counts as none
+  const CellVerdict j = JudgeDirections({RunWith(1, 1, 0, 0.8, 0.1), RunWith(1, 1, 0, 0.2, 0.58), RunWith(1, 1, 0, 1e9, 1e9)}, desired);
+  EXPECT_EQ(j.verdict, Verdict::kDesired);
+  EXPECT_EQ(j.worst, 1);
 }
 
 TEST(EnvelopeTest, AGridOfHeightsAndWindsIsFlownChartedAndAHeightRefusedSaysWhy) {
@@ -61,7 +82,7 @@ TEST(EnvelopeTest, AGridOfHeightsAndWindsIsFlownChartedAndAHeightRefusedSaysWhy)
   // far limit) and two winds in two directions
   const auto dir = TempDir("envelope");
   const auto scenario = dir / "scenario.yaml";
-  WriteText(scenario, ShortScenario(12, "metrics: {settle_s: 1, ads33_hover: {min_hover_s: 5}}\n"));
+  WriteText(scenario, ShortScenario(12, "metrics: {settle_s: 1, ads33_hover: {min_hover_s: 5, adequate: {stabilize_s: 3}}}\n"));
   const auto out = dir / "envelope";
   const CliResult r = RunCli("envelope " + scenario.string() + " --altitudes 20,300 --winds 0,20 --directions 2 --out " +
                              out.string());

@@ -372,6 +372,26 @@ TEST(GainScheduleTest, AGainIsLinearBetweenPointsHeldBeyondAndUnscheduledWhereAP
   EXPECT_DOUBLE_EQ(flat.At(100.0).velocity_gain, flat.velocity_gain);
 }
 
+TEST(GainScheduleTest, AnIntegralKeepsWhatItAddsWhenTheScheduleChangesItsGain) {
+  // GIVEN a velocity integral gain halved above 60 m, and a hold at rest on its point (no
+  // velocity error to integrate) whose integral has built up at 20 m
+  PositionHoldParams params;
+  params.velocity_integral_gain = 0.6;
+  params.schedule = {{20.0}, {60.0, {}, {}, 0.3, {}, {}, {}, {}}};
+  PositionHoldState state;
+  ControlInputs in = Hovering(0, 0, 20, 0);
+  StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  state.velocity_integral_fwd = 0.5;
+  StepPositionHold(params, kDesign, Reference{0, 0, 20, 0}, in, state);
+  const double added = 0.6 * state.velocity_integral_fwd;
+  // WHEN the next cycle is flown at 100 m
+  in = Hovering(0, 0, 100, 0);
+  in.t_us += 20'000;
+  StepPositionHold(params, kDesign, Reference{0, 0, 100, 0}, in, state);
+  // THEN the integral is doubled: it adds what it added
+  EXPECT_NEAR(0.3 * state.velocity_integral_fwd, added, 1e-9);
+}
+
 TEST(GainScheduleTest, PointsOutOfOrderOrAGainOutOfRangeAreNamed) {
   PositionHoldParams k;
   k.schedule = {{10.0}, {10.0}, {20.0, 0.0}};
