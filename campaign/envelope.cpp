@@ -1,9 +1,11 @@
 #include "campaign/envelope.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numbers>
 
 #include "core/config.h"
@@ -60,6 +62,43 @@ double ShareOfDesired(const std::optional<nlohmann::json>& m, const hil::Ads33Bo
                    at("ads33_hover_heading_max_deg", desired.heading_deg)});
 }
 
+// What a run had left of each stick's travel and of the engines' power after settling: the
+// tightest is why a box is missed where the hold runs out of authority.
+struct Margins {
+  std::string tightest;   ///< the stick or "power" with the least left (several joined by '+')
+  double left{1.0};       ///< its share left (negative: the power asked beyond the rating)
+  double power_max_kw{0};
+  std::array<double, 4> stick_max{};  ///< |stick| at most, Command order
+};
+
+constexpr const char* kSticks[] = {"collective", "lon_cyclic", "lat_cyclic", "pedal"};
+
+std::optional<Margins> MarginsOf(const fs::path& run_dir, double settle_s, double max_power_kw) {
+  std::map<std::string, std::vector<double>> t;
+  try {
+    t = hil::ReadCsvColumns((run_dir / "telemetry.csv").string());
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+  const std::vector<double>& time = t["t_s"];
+  Margins m;
+  for (size_t i = 0; i < time.size(); ++i) {
+    if (time[i] < settle_s) continue;
+    for (size_t s = 0; s < 4; ++s) m.stick_max[s] = std::max(m.stick_max[s], std::abs(t[kSticks[s]][i]));
+    m.power_max_kw = std::max(m.power_max_kw, t["rotor_power_true_kw"][i]);
+  }
+  std::array<std::pair<const char*, double>, 5> left;
+  for (size_t s = 0; s < 4; ++s) left[s] = {kSticks[s], 1.0 - m.stick_max[s]};
+  left[4] = {"power", 1.0 - m.power_max_kw / max_power_kw};
+  for (const auto& [name, share] : left) m.left = std::min(m.left, share);
+  // Every one at the least (two sticks at their stops are both named).
+  constexpr double kTie = 0.005;
+  for (const auto& [name, share] : left) {
+    if (share <= m.left + kTie) m.tightest += (m.tightest.empty() ? "" : "+") + std::string(name);
+  }
+  return m;
+}
+
 std::string Fixed(std::optional<double> v, int decimals) {
   if (!v) return "-";
   char buffer[32];
@@ -68,7 +107,8 @@ std::string Fixed(std::optional<double> v, int decimals) {
 }
 
 void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const std::vector<PlannedRun>& plan,
-                   const RunMetrics& metrics, const hil::Ads33Box& desired, const std::string& title) {
+                   const RunMetrics& metrics, const hil::RunConfig& base, const std::string& title) {
+  const hil::Ads33Box& desired = base.metrics.ads33_hover.desired;
   std::vector<double> altitudes, winds;
   for (const Cell& c : cells) {
     if (std::find(altitudes.begin(), altitudes.end(), c.altitude_m) == altitudes.end()) altitudes.push_back(c.altitude_m);
@@ -84,9 +124,12 @@ void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const st
                    {"beyond adequate", 0xe57373}, {"diverged", 0x8e24aa}, {"refused before the run", 0xe0e0e0}};
   chart.class_of.assign(altitudes.size(), std::vector<int>(winds.size(), -1));
   chart.text.assign(altitudes.size(), std::vector<std::vector<std::string>>(winds.size()));
-  std::string csv = "altitude_m,wind_kt,verdict,worst_from_deg,position_max_m,height_max_m,heading_max_deg,runs,refused\n";
+  std::string csv =
+      "altitude_m,wind_kt,verdict,worst_from_deg,position_max_m,height_max_m,heading_max_deg,collective_max,"
+      "lon_cyclic_max,lat_cyclic_max,pedal_max,power_max_kw,tightest,tightest_left,attitude_hold_s,runs,refused\n";
   const auto cell_csv = [](std::optional<double> v) { return v ? config::ExactText(*v) : std::string(); };
-  std::printf("%8s %8s  %-16s %9s %8s %8s %9s\n", "height", "wind", "verdict", "from", "pos [m]", "hgt [m]", "hdg [deg]");
+  std::printf("%8s %8s  %-16s %9s %8s %8s %9s  %s\n", "height", "wind", "verdict", "from", "pos [m]", "hgt [m]",
+              "hdg [deg]", "why a box is missed: attitude hold, or the least left of a stick or the power");
   for (const Cell& c : cells) {
     const size_t row = std::find(altitudes.begin(), altitudes.end(), c.altitude_m) - altitudes.begin();
     const size_t col = std::find(winds.begin(), winds.end(), c.wind_kt) - winds.begin();
@@ -101,7 +144,7 @@ void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const st
     const std::string head = config::ExactText(c.altitude_m) + "," + config::ExactText(c.wind_kt) + "," + verdict + ",";
     if (c.refused) {
       chart.text[row][col] = {"refused"};
-      csv += head + ",,,,0," + CsvField(*c.refused) + "\n";
+      csv += head + ",,,,,,,,,,,,0," + CsvField(*c.refused) + "\n";
       std::printf("%6.0f m %5.0f kt  %-16s (%s)\n", c.altitude_m, c.wind_kt, verdict, c.refused->c_str());
       continue;
     }
@@ -110,17 +153,30 @@ void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const st
                                 height = Measured(metrics[run], "ads33_hover_height_max_m"),
                                 heading = Measured(metrics[run], "ads33_hover_heading_max_deg");
     const std::string from = c.wind_kt > 0 ? plan[run].drawn[kFromValue].text : "";
+    const std::optional<Margins> margins =
+        MarginsOf(out / RunFolderName(plan[run].index), base.metrics.settle_s, base.plant.engine.max_power_kw);
+    // Why a box is missed: the estimate given up (attitude hold), or the authority run short.
+    const double attitude_hold_s = Measured(metrics[run], "attitude_hold_s").value_or(0.0);
+    const std::string least = attitude_hold_s > 0 ? "attitude hold " + Fixed(attitude_hold_s, 0) + " s"
+                              : margins           ? margins->tightest + " " + Fixed(100 * margins->left, 0) + " %"
+                                                  : "-";
     chart.text[row][col] = {Fixed(position, 2) + " | " + Fixed(height, 2) + " m",
-                            c.wind_kt > 0 ? "from " + from + " deg" : "calm"};
-    csv += head + from + "," + cell_csv(position) + "," + cell_csv(height) + "," + cell_csv(heading) + "," +
-           std::to_string(c.runs.size()) + ",\n";
-    std::printf("%6.0f m %5.0f kt  %-16s %9s %8s %8s %9s\n", c.altitude_m, c.wind_kt, verdict,
+                            c.wind_kt > 0 ? "from " + from + " deg" : "calm", least};
+    csv += head + from + "," + cell_csv(position) + "," + cell_csv(height) + "," + cell_csv(heading) + ",";
+    for (size_t s = 0; s < 4; ++s) csv += (margins ? config::ExactText(margins->stick_max[s]) : "") + ",";
+    csv += (margins ? config::ExactText(margins->power_max_kw) + "," + margins->tightest + "," +
+                          config::ExactText(margins->left)
+                    : ",,") +
+           "," + config::ExactText(attitude_hold_s) + "," + std::to_string(c.runs.size()) + ",\n";
+    std::printf("%6.0f m %5.0f kt  %-16s %9s %8s %8s %9s  %s\n", c.altitude_m, c.wind_kt, verdict,
                 from.empty() ? "-" : from.c_str(), Fixed(position, 2).c_str(), Fixed(height, 2).c_str(),
-                Fixed(heading, 1).c_str());
+                Fixed(heading, 1).c_str(), least.c_str());
   }
   hil::WriteTextFile(out / "envelope.csv", csv);
   hil::WriteCellPng(chart, (out / "envelope.png").string());
-  std::printf("(each cell: the worst direction's largest true deviations in the judged hover, horizontal | height)\n"
+  std::printf("(each cell: the worst direction's largest true deviations in the judged hover, horizontal | height,\n"
+              " and why it missed a box: the time it held attitude for want of a usable estimate, or else what\n"
+              " it had least left after settling of a stick's travel or of the engines' power rating)\n"
               "table: %s\nchart: %s\n",
               (out / "envelope.csv").c_str(), (out / "envelope.png").c_str());
 }
@@ -227,7 +283,7 @@ int EnvelopeCommand(const EnvelopeOptions& o, const std::string& self, ValidateF
                 "have (heli-hil campaign status %s)\n", batch.out.c_str());
     return code == 1 ? 4 : code;
   }
-  WriteEnvelope(out, cells, plan, metrics, base.metrics.ads33_hover.desired,
+  WriteEnvelope(out, cells, plan, metrics, base,
                 "ADS-33E hover: " + fs::path(o.scenario).stem().string() + ", " + std::to_string(o.directions) +
                     " wind directions");
   return 0;

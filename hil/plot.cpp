@@ -144,7 +144,7 @@ void WritePng(const std::vector<Chart>& charts, const std::string& path, int col
 }
 
 void WriteCellPng(const CellChart& chart, const std::string& path) {
-  constexpr int kCellW = 112, kCellH = 46, kLeft = 110, kTop = 56, kBottom = 92, kRight = 20, kLine = 16;
+  constexpr int kCellW = 140, kCellH = 60, kLeft = 110, kTop = 56, kBottom = 92, kRight = 20, kLine = 16;
   const int columns = static_cast<int>(chart.columns.size()), rows = static_cast<int>(chart.rows.size());
   const auto width_of = [](const std::string& text, double scale = kFontScale) {
     return cv::getTextSize(text, kFont, scale, 1, nullptr).width;

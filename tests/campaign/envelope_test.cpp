@@ -18,13 +18,6 @@ using namespace heli::hil::testing;
 
 constexpr double kMpsPer35Kt = 35 * 1852.0 / 3600.0;
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 TEST(EnvelopeTest, TheWindBlowsFromItsDirectionOffTheNose) {
   // Heading north: from the nose the air moves south, from the right (90 deg) west.
   const std::vector<double> head = WindNed(35, 0, 0), right = WindNed(35, 90, 0), tail = WindNed(35, 180, 0);
@@ -100,11 +93,15 @@ TEST(EnvelopeTest, AGridOfHeightsAndWindsIsFlownChartedAndAHeightRefusedSaysWhy)
   // AND the table has a row per cell, the refused ones with the loader's reason, and the chart is drawn
   const auto table = Lines(ReadText(out / "envelope.csv"));
   ASSERT_EQ(table.size(), 5u);
-  EXPECT_EQ(table[0], "altitude_m,wind_kt,verdict,worst_from_deg,position_max_m,height_max_m,heading_max_deg,runs,refused");
+  EXPECT_EQ(table[0],
+            "altitude_m,wind_kt,verdict,worst_from_deg,position_max_m,height_max_m,heading_max_deg,collective_max,"
+            "lon_cyclic_max,lat_cyclic_max,pedal_max,power_max_kw,tightest,tightest_left,attitude_hold_s,runs,refused");
   EXPECT_THAT(table[1], StartsWith("20,0,desired,,"));
   EXPECT_THAT(table[2], StartsWith("20,20,"));
   EXPECT_THAT(table[2], HasSubstr(",2,"));
-  EXPECT_THAT(table[3], StartsWith("300,0,refused,,,,,0,"));
+  EXPECT_THAT(table[3], StartsWith("300,0,refused,,,,,,,,,,,,,0,"));
+  // a flown cell says what its worst run had least left: a stick's travel or the power rating
+  EXPECT_THAT(table[2], ::testing::ContainsRegex(",(collective|lon_cyclic|lat_cyclic|pedal|power),0\\.[0-9]"));
   EXPECT_THAT(table[3], HasSubstr("above its far limit (scenes/camera.yaml geometry.far_limit_m: 120 m)"));
   EXPECT_TRUE(std::filesystem::exists(out / "envelope.png"));
 }

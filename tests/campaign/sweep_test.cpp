@@ -18,13 +18,6 @@ using namespace heli::hil::testing;
 
 constexpr int kExitBadInput = 2;
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 TEST(SweepTest, EveryCombinationIsAVariantTheFirstAxisSlowest) {
   const auto axes = ParseSweepAxes({"a.x=1,2", "b=p,q,r"});
   EXPECT_THAT(SweepVariants(axes)[0], ElementsAre("a.x=1", "b=p"));

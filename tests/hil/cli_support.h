@@ -124,6 +124,14 @@ inline std::string ReadText(const std::filesystem::path& path) {
   return ss.str();
 }
 
+/// A text's lines, without their line breaks.
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
 /// A short scenario over the default scene: `extra` YAML lines appended.
 inline std::string ShortScenario(double duration_s, const std::string& extra = "") {
   return "seed: 3\nduration_s: " + std::to_string(duration_s) + "\nscene: " + std::string(HELI_SOURCE_DIR) +
