@@ -44,8 +44,8 @@ schedule:
   - {height_m: 6}
   - {height_m: 30}
   # High up the radio height's noise (0.5 % of the range: 0.6 m at 120 m) is what a stiff loop
-  # would follow: at 120 m in calm air the design point's gains give 2.8 m of height error, the
-  # touchdown's 0.28 m, these 0.17 m, with half the collective's activity.
+  # would follow: at 120 m in calm air stiff gains (rate 4.5, gain 8, integral 3) gave 2.8 m of
+  # height error, the touchdown's 0.28 m, these 0.17 m, with half the collective's activity.
   - {height_m: 100, height_rate_gain: 1.5, height_gain: 1.0, height_integral_gain: 0.3}
 # Takeoff and landing (events takeoff / land).
 collective_rate_per_s: 0.8    # the collective's ramp from flat pitch for the pick-up, and back after touchdown
