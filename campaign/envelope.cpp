@@ -73,7 +73,7 @@ struct Margins {
 
 constexpr const char* kSticks[] = {"collective", "lon_cyclic", "lat_cyclic", "pedal"};
 
-std::optional<Margins> MarginsOf(const fs::path& run_dir, double settle_s, double max_power_kw) {
+std::optional<Margins> AuthorityLeft(const fs::path& run_dir, double settle_s, double max_power_kw) {
   std::map<std::string, std::vector<double>> t;
   try {
     t = hil::ReadCsvColumns((run_dir / "telemetry.csv").string());
@@ -106,14 +106,11 @@ std::string Fixed(std::optional<double> v, int decimals) {
   return buffer;
 }
 
-void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const std::vector<PlannedRun>& plan,
+// `cells`: a row per height, each a cell per wind speed, in the order of `altitudes` and `winds`.
+void WriteEnvelope(const fs::path& out, const std::vector<double>& altitudes, const std::vector<double>& winds,
+                   const std::vector<Cell>& cells, const std::vector<PlannedRun>& plan,
                    const RunMetrics& metrics, const hil::RunConfig& base, const std::string& title) {
   const hil::Ads33Box& desired = base.metrics.ads33_hover.desired;
-  std::vector<double> altitudes, winds;
-  for (const Cell& c : cells) {
-    if (std::find(altitudes.begin(), altitudes.end(), c.altitude_m) == altitudes.end()) altitudes.push_back(c.altitude_m);
-    if (std::find(winds.begin(), winds.end(), c.wind_kt) == winds.end()) winds.push_back(c.wind_kt);
-  }
   hil::CellChart chart;
   chart.title = title;
   chart.x_label = "steady wind [kt] (with Dryden turbulence of that W20), the worst direction";
@@ -130,9 +127,9 @@ void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const st
   const auto cell_csv = [](std::optional<double> v) { return v ? config::ExactText(*v) : std::string(); };
   std::printf("%8s %8s  %-16s %9s %8s %8s %9s  %s\n", "height", "wind", "verdict", "from", "pos [m]", "hgt [m]",
               "hdg [deg]", "why a box is missed: attitude hold, or the least left of a stick or the power");
-  for (const Cell& c : cells) {
-    const size_t row = std::find(altitudes.begin(), altitudes.end(), c.altitude_m) - altitudes.begin();
-    const size_t col = std::find(winds.begin(), winds.end(), c.wind_kt) - winds.begin();
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const Cell& c = cells[i];
+    const size_t row = i / winds.size(), col = i % winds.size();
     CellVerdict j;
     if (!c.refused) {
       RunMetrics runs;
@@ -154,7 +151,7 @@ void WriteEnvelope(const fs::path& out, const std::vector<Cell>& cells, const st
                                 heading = Measured(metrics[run], "ads33_hover_heading_max_deg");
     const std::string from = c.wind_kt > 0 ? plan[run].drawn[kFromValue].text : "";
     const std::optional<Margins> margins =
-        MarginsOf(out / RunFolderName(plan[run].index), base.metrics.settle_s, base.plant.engine.max_power_kw);
+        AuthorityLeft(out / RunFolderName(plan[run].index), base.metrics.settle_s, base.plant.engine.max_power_kw);
     // Why a box is missed: the estimate given up (attitude hold), or the authority run short.
     const double attitude_hold_s = Measured(metrics[run], "attitude_hold_s").value_or(0.0);
     const std::string least = attitude_hold_s > 0 ? "attitude hold " + Fixed(attitude_hold_s, 0) + " s"
@@ -283,7 +280,7 @@ int EnvelopeCommand(const EnvelopeOptions& o, const std::string& self, ValidateF
                 "have (heli-hil campaign status %s)\n", batch.out.c_str());
     return code == 1 ? 4 : code;
   }
-  WriteEnvelope(out, cells, plan, metrics, base,
+  WriteEnvelope(out, altitudes, winds, cells, plan, metrics, base,
                 "ADS-33E hover: " + fs::path(o.scenario).stem().string() + ", " + std::to_string(o.directions) +
                     " wind directions");
   return 0;

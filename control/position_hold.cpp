@@ -241,6 +241,9 @@ const ScheduledGain kScheduledGains[] = {
      [](PositionHoldParams& k) -> double& { return k.inner.height.integral_gain; }, false},
 };
 
+// The estimate's height carried forward to now.
+double HeightNow(const NavEstimate& nav, TimeUs t_us) { return nav.height + nav.height_rate * SecondsFromUs(t_us - nav.t_us); }
+
 // Bumpless through the schedule: an integral keeps what it adds (its gain times its state)
 // when its gain changes with the height.
 void RescaleIntegrals(const PositionHoldParams& k, PositionHoldState& s) {
@@ -344,6 +347,10 @@ void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& s) {
   s.inner.started = s.position_model_running = s.smoothing_running = true;
 }
 
+double ScheduleHeight(const Reference& ref, const ControlInputs& in) {
+  return in.nav.aided ? HeightNow(in.nav, in.t_us) : ref.height_m;
+}
+
 Command StepPositionHold(const PositionHoldParams& params, const DesignPoint& design,
                          const Reference& ref, const ControlInputs& in, PositionHoldState& s) {
   const double dt = s.last_t_us < 0 ? 0.0 : SecondsFromUs(in.t_us - s.last_t_us);
@@ -356,10 +363,10 @@ Command StepPositionHold(const PositionHoldParams& params, const DesignPoint& de
   measured.phi = in.ahrs.phi, measured.theta = in.ahrs.theta, measured.psi = psi;
   measured.omega_body = in.imu.omega_body;
   measured.height_known = in.nav.aided;
-  measured.height = in.nav.height + in.nav.height_rate * SecondsFromUs(in.t_us - in.nav.t_us);
+  measured.height = HeightNow(in.nav, in.t_us);
   measured.height_rate = in.nav.height_rate;
-  // The gains for the height flown (the commanded one until the height is known).
-  const PositionHoldParams k = params.At(measured.height_known ? measured.height : ref.height_m);
+  PositionHoldParams scheduled;
+  const PositionHoldParams& k = params.schedule.empty() ? params : (scheduled = params.At(ScheduleHeight(ref, in)));
   RescaleIntegrals(k, s);
   AdvancePhase(k, ref, measured, dt, s.last_collective, s);
   const bool airborne = Airborne(s);

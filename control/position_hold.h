@@ -173,7 +173,12 @@ constexpr int kStateSize = 2 + 3 * kAxes + 4 + 2;
 Eigen::VectorXd StateVector(const PositionHoldState& state);
 void SetStateVector(const Eigen::VectorXd& x, PositionHoldState& state);
 
-/// One controller cycle: the command to apply from the next tick on.
+/// The height over the ground the gain schedule is read at: the estimate's (radio height
+/// fused), carried forward to now; the commanded one until the height is known.
+double ScheduleHeight(const Reference& reference, const ControlInputs& inputs);
+
+/// One controller cycle: the command to apply from the next tick on. `params` with a schedule
+/// are flown as scheduled at ScheduleHeight; without one, as they are.
 Command StepPositionHold(const PositionHoldParams& params, const DesignPoint& design,
                          const Reference& reference, const ControlInputs& inputs,
                          PositionHoldState& state);

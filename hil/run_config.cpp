@@ -87,8 +87,8 @@ void CheckHoverHeight(const RunConfig& c, const std::string& key, double altitud
   const CameraGeometry& g = c.camera.geometry;
   const double camera_height_m = altitude_m - g.p_cam_in_body.z();
   if (camera_height_m > g.far_limit_m) {
-    const double across_m = camera_height_m * g.sensor_width_mm / g.frame_width_px / g.focal_length_mm;
-    const double along_m = camera_height_m * g.sensor_height_mm / (g.frame_height_px / 2) / g.focal_length_mm;
+    const FieldIntrinsics k = MakeFieldIntrinsics(g, FieldParity::kEven);
+    const double across_m = camera_height_m / k.fx_px, along_m = camera_height_m / k.fy_px;
     char what[320];
     std::snprintf(what, sizeof what,
                   "%.0f m puts the camera %.0f m over the ground, above its far limit (scenes/camera.yaml "

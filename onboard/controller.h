@@ -22,8 +22,8 @@ class Controller {
   /// One controller cycle.
   Command Control(TimeUs t_us) {
     const auto integrals = control_state_.inner.integral;
-    const Command command =
-        control::StepPositionHold(Flown(), design_, reference_, {t_us, nav_, imu_, ahrs_}, control_state_);
+    const control::ControlInputs inputs{t_us, nav_, imu_, ahrs_};
+    const Command command = control::StepPositionHold(Flown(inputs), design_, reference_, inputs, control_state_);
     // A servo that does not follow its commands: its axis' integrator is held (it would wind up
     // against a stuck servo and throw the helicopter about when it comes free).
     for (int servo = 0; servo < 4; ++servo) {
@@ -41,24 +41,17 @@ class Controller {
   const control::PositionHoldState& control_state() const { return control_state_; }
 
  private:
-  /// The gains flown: on the axis of a servo found not following, its loop's feedback and
-  /// command model slowed (a rate-limited servo saturates under the full gains and the loop
-  /// turns into a limit cycle).
-  control::PositionHoldParams Flown() const {
-    control::PositionHoldParams p = control_;
+  /// The gains flown: as scheduled for this cycle's height, and on the axis of a servo found
+  /// not following, its loop's feedback and command model slowed (a rate-limited servo
+  /// saturates under the full gains and the loop turns into a limit cycle).
+  control::PositionHoldParams Flown(const control::ControlInputs& inputs) const {
+    control::PositionHoldParams p = control_.At(control::ScheduleHeight(reference_, inputs));
     control::FollowingLoop* loops[4] = {&p.inner.height, &p.inner.pitch, &p.inner.roll, &p.inner.heading};
     for (int servo = 0; servo < 4; ++servo) {
       if (!servo_monitor_.failed()[static_cast<size_t>(servo)]) continue;
       control::FollowingLoop& l = *loops[servo];
       const double k = control_.servo_monitor.degraded_gain_share;
       l.model_gain *= k, l.rate_gain *= k, l.gain *= k * k, l.integral_gain *= k * k * k;
-      if (&l != &p.inner.height) continue;
-      // The height loop's scheduled gains alike, or the schedule would fly them in full.
-      for (control::GainPoint& g : p.schedule) {
-        if (g.height_rate_gain) *g.height_rate_gain *= k;
-        if (g.height_gain) *g.height_gain *= k * k;
-        if (g.height_integral_gain) *g.height_integral_gain *= k * k * k;
-      }
     }
     return p;
   }
