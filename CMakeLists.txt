@@ -28,7 +28,10 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode kinsol nvecserial)
 include(cmake/HeliModule.cmake)
 
 # The dependency rule of DESIGN.md, made true by the build: each module sees (includes and
-# links) only what the table allows. vision and control are the on-board half.
+# links) only what the table allows. vision and control are the on-board half. The modules are
+# declared in the order of the dependency graph (HELI_MODULE_ORDER): a module sees only those
+# before it, and a test (boundary.module_order) fails on a source that includes one after it.
+set(HELI_MODULE_ORDER core sim scenes vision control link onboard hil report analysis campaign app)
 heli_module(core    SEES core               LINKS Eigen3::Eigen)
 heli_module(sim     SEES core sim           LINKS heli_core PkgConfig::ODE SUNDIALS::cvode SUNDIALS::kinsol
                                                   SUNDIALS::nvecserial)
@@ -42,24 +45,33 @@ heli_module(link    SEES core link ONBOARD LINKS heli_core ZLIB::ZLIB)
 # heli-hil-onboard's computer: the vision sensor and the controller behind the link.
 heli_module(onboard SEES core vision control link onboard ONBOARD
                     LINKS heli_vision heli_control heli_link)
+# The loop and its run folder (scenario loading, telemetry, metrics, video).
 heli_module(hil     SEES core sim scenes vision control link onboard hil
                     LINKS heli_sim heli_scenes heli_onboard nlohmann_json::nlohmann_json
                           opencv_videoio opencv_imgcodecs)
-# Many runs, each a `heli-hil run` process: sweeps, Monte Carlo and dispersed campaigns.
-heli_module(campaign SEES core sim scenes vision control link onboard hil campaign  # hil's headers name them
+# Plots and reports of what the loop wrote: a run folder's report, the Stanford diagram.
+heli_module(report  SEES core sim scenes vision control link onboard hil report  # hil's headers name them
                     LINKS heli_hil)
 # The tools that analyse the plant and the control laws: trim, linearize, margins, step.
-heli_module(analysis SEES core sim scenes vision control link onboard hil analysis  # hil's headers name them
-                    LINKS heli_hil)
+heli_module(analysis SEES core sim scenes vision control link onboard hil report analysis
+                    LINKS heli_report)
+# Many runs, each a `heli-hil run` process: sweeps, Monte Carlo and dispersed campaigns.
+heli_module(campaign SEES core sim scenes vision control link onboard hil report campaign
+                    LINKS heli_report)
+# The command line and the front ends of its commands: it includes every module, and none includes it.
+heli_module(app     SEES core sim scenes vision control link onboard hil report analysis campaign app
+                    LINKS heli_analysis heli_campaign)
 target_link_libraries(heli_core PRIVATE yaml-cpp)
 
-add_executable(heli-hil hil/main.cpp)
-target_link_libraries(heli-hil PRIVATE heli_hil heli_campaign heli_analysis CLI11::CLI11)
-heli_sees(heli-hil core sim scenes vision control link onboard hil campaign analysis)
+add_executable(heli-hil app/main.cpp)
+target_link_libraries(heli-hil PRIVATE heli_app CLI11::CLI11)
+heli_sees(heli-hil ${HELI_MODULE_ORDER})
+heli_warnings(heli-hil)
 # The on-board computer as a program of its own: it links no simulation (sim, scenes).
 add_executable(heli-hil-onboard onboard/main.cpp)
 target_link_libraries(heli-hil-onboard PRIVATE heli_onboard CLI11::CLI11)
 heli_sees(heli-hil-onboard core vision control link onboard)
+heli_warnings(heli-hil-onboard)
 target_compile_definitions(heli-hil-onboard PRIVATE HELI_ONBOARD)
 
 # The build tree is laid out as an install prefix is: the programs find their data files in

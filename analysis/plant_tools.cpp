@@ -11,7 +11,7 @@
 #include "analysis/validation.h"
 #include "core/config.h"
 #include "core/rotation.h"
-#include "hil/plot.h"
+#include "report/plot.h"
 #include "hil/run_config.h"
 #include "hil/telemetry.h"
 #include "sim/atmosphere.h"
@@ -21,8 +21,8 @@
 namespace heli::analysis {
 
 using hil::DataDir;
-using hil::Series;
-using hil::WritePng;
+using report::Series;
+using report::WritePng;
 using hil::WriteTextFile;
 namespace {
 

@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "core/config.h"
-#include "hil/plot.h"
+#include "report/plot.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
 #include "hil/telemetry.h"
@@ -24,8 +24,8 @@ using hil::OutputFolder;
 using hil::ReadCsvColumns;
 using hil::RunConfig;
 using hil::RunOutcome;
-using hil::Series;
-using hil::WritePng;
+using report::Series;
+using report::WritePng;
 using hil::WriteTextFile;
 namespace {
 

@@ -14,8 +14,8 @@
 #include "analysis/validation_responses.h"
 #include "core/config.h"
 #include "core/rotation.h"
-#include "hil/plot.h"
-#include "hil/report.h"
+#include "report/plot.h"
+#include "report/run_report.h"
 #include "hil/run_config.h"
 #include "hil/telemetry.h"
 #include "sim/atmosphere.h"
@@ -25,8 +25,8 @@ namespace heli::analysis {
 namespace {
 
 namespace fs = std::filesystem;
-using hil::Chart;
-using hil::Series;
+using report::Chart;
+using report::Series;
 
 constexpr double kSweepStepKt = 5.0;
 constexpr double kSweepToKt = 140.0;
@@ -138,7 +138,7 @@ void WriteFigures(const fs::path& dir, const Validation& v, const std::vector<Sw
   for (const SpeedComparison& s : v.speeds) {
     for (const auto& e : s.reference_eigenvalues) add(ref_all, ref_slow, e);
   }
-  hil::WritePng({{"Modes over speed", "real part [1/s]", "imaginary part [rad/s]", {model_all, ref_all}},
+  report::WritePng({{"Modes over speed", "real part [1/s]", "imaginary part [rad/s]", {model_all, ref_all}},
                  {"Slow modes (real part above -1.2): Dutch roll, phugoids, heave, spiral", "real part [1/s]",
                   "imaginary part [rad/s]", {model_slow, ref_slow}}},
                 (dir / "root_locus.png").string(), 2, 640, 420);
@@ -158,7 +158,7 @@ void WriteFigures(const fs::path& dir, const Validation& v, const std::vector<Sw
     }
     trims.push_back(c);
   }
-  hil::WritePng(trims, (dir / "trim_curves.png").string(), 3, 520, 340);
+  report::WritePng(trims, (dir / "trim_curves.png").string(), 3, 520, 340);
 
   // The main derivatives over speed.
   std::vector<Chart> derivatives;
@@ -168,7 +168,7 @@ void WriteFigures(const fs::path& dir, const Validation& v, const std::vector<Sw
     for (const ReferenceSpeed& r : ref.helisim) helisim.x.push_back(r.speed_kt), helisim.y.push_back(*NamedReferenceDerivative(r, name));
     derivatives.push_back({name, "true airspeed [kt]", "", {model, helisim}});
   }
-  hil::WritePng(derivatives, (dir / "derivatives.png").string(), 4, 420, 300);
+  report::WritePng(derivatives, (dir / "derivatives.png").string(), 4, 420, 300);
 
   std::vector<Chart> charts;
   for (const AxisResponse& r : responses) {
@@ -178,7 +178,7 @@ void WriteFigures(const fs::path& dir, const Validation& v, const std::vector<Sw
                        {"full linear model", r.t_s, r.full_linear},
                        {"8-state model (rotor quasi-steady)", r.t_s, r.rigid_linear}}});
   }
-  hil::WritePng(charts, (dir / "responses.png").string(), 2, 640, 360);
+  report::WritePng(charts, (dir / "responses.png").string(), 2, 640, 360);
 }
 
 nlohmann::ordered_json ValidationJson(const Validation& v) {
@@ -235,7 +235,7 @@ std::string DerivativesCsv(const Validation& v) {
       std::snprintf(line, sizeof line, "%g,%s,%.6g,%.6g,%.4g,%d,%d", sp.speed_kt, d.name.c_str(), d.model, d.reference,
                     d.error, d.significant, d.within);
       s += line;
-      for (double p : d.parts) s += "," + Num(p, 6);
+      for (double p : d.parts) s.append(",").append(Num(p, 6));
       s += "\n";
     }
   }
@@ -245,13 +245,13 @@ std::string DerivativesCsv(const Validation& v) {
 std::string ResponsesCsv(const std::vector<AxisResponse>& responses) {
   std::string s = "t_s";
   for (const AxisResponse& r : responses) {
-    for (const char* model : {"nonlinear", "full_linear", "rigid_linear"}) s += "," + r.control + "_" + r.output + "_" + model;
+    for (const char* model : {"nonlinear", "full_linear", "rigid_linear"}) s.append(",").append(r.control).append("_").append(r.output).append("_").append(model);
   }
   s += "\n";
   for (size_t i = 0; !responses.empty() && i < responses.front().t_s.size(); ++i) {
     s += Num(responses.front().t_s[i], 6);
     for (const AxisResponse& r : responses) {
-      s += "," + Num(r.nonlinear[i], 8) + "," + Num(r.full_linear[i], 8) + "," + Num(r.rigid_linear[i], 8);
+      s.append(",").append(Num(r.nonlinear[i], 8)).append(",").append(Num(r.full_linear[i], 8)).append(",").append(Num(r.rigid_linear[i], 8));
     }
     s += "\n";
   }
@@ -267,7 +267,7 @@ std::string ModesHtml(const Validation& v) {
   for (const SpeedComparison& s : v.speeds) {
     h << "<h3>" << Num(s.speed_kt) << " kt " << Verdict(s.ModesPass()) << "</h3>";
     if (!s.trimmed) {
-      h << "<p>" << hil::Escaped(s.trim_error) << "</p>";
+      h << "<p>" << report::Escaped(s.trim_error) << "</p>";
       continue;
     }
     h << "<table><tr><th>mode</th><th>model</th><th>Helisim</th><th>error</th><th>bounded</th><th></th></tr>";
@@ -298,9 +298,9 @@ std::string HoverDerivativesHtml(const SpeedComparison& s, const ReferenceData& 
     h << "<td>" << (second != ref.second_reference_hover.end() ? Num(second->second) : "") << "</td><td>"
       << (d.within                 ? ""
           : d.reason.empty()         ? "<b class=fail>none given</b>"
-          : d.explained              ? hil::Escaped(d.reason)
+          : d.explained              ? report::Escaped(d.reason)
                                      : "<b class=fail>given for " + Num(d.explained_model) + ", the model moved:</b> " +
-                                           hil::Escaped(d.reason))
+                                           report::Escaped(d.reason))
       << "</td></tr>";
   }
   h << "</table>";
@@ -382,9 +382,9 @@ std::string IndexHtml(const Validation& v, const std::vector<SweepPoint>& sweep,
   h << "<p>Reference: Padfield, Helicopter Flight Dynamics (2nd ed.), Appendix 4B, Helisim BO 105 at 0-140 kt, and "
        "the flight-test trims of its chapter 4 (analysis/reference/helisim_bo105.json, whose provenance is "
        "docs/validation/helisim_reference.md). Plant: sim/bo105.yaml";
-  for (const std::string& s : sets) h << " --set " << hil::Escaped(s);
+  for (const std::string& s : sets) h << " --set " << report::Escaped(s);
   h << ". Level flight, ISA sea level (the reference's condition), " << Num(mass_kg) << " kg (Helisim's: 2200 kg).</p>";
-  for (const std::string& n : notes) h << "<p>" << hil::Escaped(n) << "</p>";
+  for (const std::string& n : notes) h << "<p>" << report::Escaped(n) << "</p>";
   h << "<img src=root_locus.png>" << ModesHtml(v);
   for (const SpeedComparison& s : v.speeds) {
     if (s.speed_kt == 0 && s.trimmed) h << HoverDerivativesHtml(s, ref);

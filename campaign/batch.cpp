@@ -329,7 +329,7 @@ int Submit(const fs::path& out, const BatchOptions& o, const std::string& self,
   WriteScript(slurm / "task.sh", "exec " + ShellWord(self) + " campaign task " + dir + " \"$1\" \"$SLURM_ARRAY_TASK_ID\"");
   WriteScript(slurm / "collect.sh", "exec " + ShellWord(self) + " campaign collect " + dir);
   std::string options;
-  for (const std::string& s : o.slurm_options) options += " " + ShellWord(s);
+  for (const std::string& s : o.slurm_options) options.append(" ").append(ShellWord(s));
   std::string array_id;
   const long tasks = (static_cast<long>(runs.size()) + per_task - 1) / per_task;
   if (!runs.empty()) {

@@ -10,10 +10,10 @@
 
 #include "campaign/results.h"
 #include "campaign/statistics.h"
-#include "hil/integrity_report.h"
+#include "report/integrity_report.h"
 #include "hil/metrics.h"
-#include "hil/plot.h"
-#include "hil/report.h"
+#include "report/plot.h"
+#include "report/run_report.h"
 #include "hil/telemetry.h"
 
 namespace heli::campaign {
@@ -46,10 +46,10 @@ std::vector<double> Finite(const std::vector<double>& x) {
 double BoundOf(const hil::Criterion& c) { return c.max ? *c.max : *c.min; }
 
 // A vertical line at `x` spanning [lo, hi].
-hil::Series Vertical(const std::string& label, double x, double lo, double hi) { return {label, {x, x}, {lo, hi}}; }
+report::Series Vertical(const std::string& label, double x, double lo, double hi) { return {label, {x, x}, {lo, hi}}; }
 
 // The histogram as a step outline, and the empirical CDF, each with the bound.
-std::vector<hil::Chart> CriterionCharts(const hil::Criterion& c, const std::vector<double>& values) {
+std::vector<report::Chart> CriterionCharts(const hil::Criterion& c, const std::vector<double>& values) {
   const double bound = BoundOf(c);
   double lo = std::min(*std::min_element(values.begin(), values.end()), bound);
   double hi = std::max(*std::max_element(values.begin(), values.end()), bound);
@@ -57,7 +57,7 @@ std::vector<hil::Chart> CriterionCharts(const hil::Criterion& c, const std::vect
   const double width = (hi - lo) / kHistogramBins;
   std::vector<int> counts(kHistogramBins, 0);
   for (const double v : values) ++counts[std::min(kHistogramBins - 1, static_cast<int>((v - lo) / width))];
-  hil::Series outline{"runs", {}, {}};
+  report::Series outline{"runs", {}, {}};
   for (int b = 0; b < kHistogramBins; ++b) {
     outline.x.insert(outline.x.end(), {lo + b * width, lo + (b + 1) * width});
     outline.y.insert(outline.y.end(), {static_cast<double>(counts[b]), static_cast<double>(counts[b])});
@@ -65,7 +65,7 @@ std::vector<hil::Chart> CriterionCharts(const hil::Criterion& c, const std::vect
   const double top = *std::max_element(counts.begin(), counts.end());
   std::vector<double> sorted = values;
   std::sort(sorted.begin(), sorted.end());
-  hil::Series cdf{"empirical CDF", {}, {}};
+  report::Series cdf{"empirical CDF", {}, {}};
   for (size_t i = 0; i < sorted.size(); ++i) {
     cdf.x.insert(cdf.x.end(), {sorted[i], sorted[i]});
     cdf.y.insert(cdf.y.end(), {static_cast<double>(i) / sorted.size(), static_cast<double>(i + 1) / sorted.size()});
@@ -115,11 +115,11 @@ std::vector<hil::Criterion> DistinctCriteria(const std::vector<const std::vector
 // and hazardously misleading estimates with their 95 % intervals; empty when no run folder
 // has them (a run that failed to start).
 std::string IntegritySection(const fs::path& out, const std::vector<PlannedRun>& plan) {
-  std::vector<hil::IntegrityPoint> points;
+  std::vector<report::IntegrityPoint> points;
   double alert_limit_m = 0;
   for (const PlannedRun& r : plan) {
     try {
-      hil::RunIntegrity run = hil::ReadRunIntegrity(out / RunFolderName(r.index));
+      report::RunIntegrity run = report::ReadRunIntegrity(out / RunFolderName(r.index));
       points.insert(points.end(), run.points.begin(), run.points.end());
       alert_limit_m = std::max(alert_limit_m, run.alert_limit_m);
     } catch (const std::runtime_error&) {
@@ -127,9 +127,9 @@ std::string IntegritySection(const fs::path& out, const std::vector<PlannedRun>&
     }
   }
   if (points.empty()) return "";
-  hil::WritePng({hil::StanfordDiagram(points, alert_limit_m, "")},  // untitled: the legend is its top
+  report::WritePng({report::StanfordDiagram(points, alert_limit_m, "")},  // untitled: the legend is its top
                 (out / "integrity.png").string(), 1, 720, 540);
-  const hil::StanfordCounts c = hil::CountRegions(points, alert_limit_m);
+  const report::StanfordCounts c = report::CountRegions(points, alert_limit_m);
   const long n = static_cast<long>(points.size());
   const long misleading = c.misleading + c.hazardous;
   const Interval mi = ClopperPearson(misleading, n), hmi = ClopperPearson(c.hazardous, n);
@@ -157,7 +157,7 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
   // Each run's worst margin over the criteria it can be judged on; a chart pair per criterion
   // (scenarios with the same one share it) over the runs it judges.
   std::vector<double> worst(plan.size(), kNone);
-  std::vector<hil::Chart> criterion_charts;
+  std::vector<report::Chart> criterion_charts;
   for (const hil::Criterion& c : DistinctCriteria(criteria)) {
     std::vector<double> column = Column(metrics, c.metric);
     for (size_t i = 0; i < plan.size(); ++i) {
@@ -165,18 +165,18 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
     }
     const std::vector<double> measured = Finite(column);
     if (!measured.empty()) {
-      for (hil::Chart& chart : CriterionCharts(c, measured)) criterion_charts.push_back(std::move(chart));
+      for (report::Chart& chart : CriterionCharts(c, measured)) criterion_charts.push_back(std::move(chart));
     }
     for (size_t i = 0; i < plan.size(); ++i) {
       const std::optional<double> m = RelativeMargin(c, column[i]);
       if (m) worst[i] = std::isfinite(worst[i]) ? std::min(worst[i], *m) : *m;
     }
   }
-  if (!criterion_charts.empty()) hil::WritePng(criterion_charts, (out / "criteria.png").string(), 2, 520, 300);
-  std::vector<hil::Chart> sensitivity;
+  if (!criterion_charts.empty()) report::WritePng(criterion_charts, (out / "criteria.png").string(), 2, 520, 300);
+  std::vector<report::Chart> sensitivity;
   for (size_t d = 0; !plan.empty() && d < plan.front().drawn.size(); ++d) {
     std::vector<std::string> seen;
-    hil::Series runs{"runs", {}, {}, true};
+    report::Series runs{"runs", {}, {}, true};
     for (size_t i = 0; i < plan.size(); ++i) {
       if (!std::isfinite(worst[i])) continue;
       runs.x.push_back(AsNumber(plan[i].drawn[d].text, seen));
@@ -189,7 +189,7 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
     // Untitled: the x label names the key, and a long key would run into the legend.
     sensitivity.push_back({"", x_label, "worst margin", {runs, {"failed below", {*lo, *hi}, {0.0, 0.0}}}});
   }
-  if (!sensitivity.empty()) hil::WritePng(sensitivity, (out / "sensitivity.png").string(), 3, 420, 280);
+  if (!sensitivity.empty()) report::WritePng(sensitivity, (out / "sensitivity.png").string(), 3, 420, 280);
 
   const std::string integrity = IntegritySection(out, plan);
 
@@ -222,7 +222,7 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return worst[a] < worst[b]; });
   html << "<h2>The worst runs</h2>\n<table>\n<tr><th>run</th><th>worst margin</th>";
   if (!plan.empty()) {
-    for (const DrawnValue& d : plan.front().drawn) html << "<th>" << hil::Escaped(d.key) << "</th>";
+    for (const DrawnValue& d : plan.front().drawn) html << "<th>" << report::Escaped(d.key) << "</th>";
   }
   html << "</tr>\n";
   for (size_t n = 0; n < std::min(order.size(), kWorstRunsListed); ++n) {
@@ -231,7 +231,7 @@ void WriteCampaignReport(const fs::path& out, const std::vector<PlannedRun>& pla
     char margin[32];
     std::snprintf(margin, sizeof margin, "%+.3f", worst[order[n]]);
     html << "<tr><td><a href=\"" << name << "/index.html\">" << name << "</a></td><td>" << margin << "</td>";
-    for (const DrawnValue& d : r.drawn) html << "<td>" << hil::Escaped(d.text) << "</td>";
+    for (const DrawnValue& d : r.drawn) html << "<td>" << report::Escaped(d.text) << "</td>";
     html << "</tr>\n";
   }
   html << "</table>\n</body></html>\n";

@@ -11,7 +11,7 @@
 #include "core/config.h"
 #include "core/units.h"
 #include "hil/metrics.h"
-#include "hil/plot.h"
+#include "report/plot.h"
 #include "hil/telemetry.h"
 #include "hil/run_config.h"
 
@@ -111,7 +111,7 @@ void WriteEnvelope(const fs::path& out, const std::vector<double>& altitudes, co
                    const std::vector<Cell>& cells, const std::vector<PlannedRun>& plan,
                    const RunMetrics& metrics, const hil::RunConfig& base, const std::string& title) {
   const hil::Ads33Box& desired = base.metrics.ads33_hover.desired;
-  hil::CellChart chart;
+  report::CellChart chart;
   chart.title = title;
   chart.x_label = "steady wind [kt] (with Dryden turbulence of that W20), the worst direction";
   chart.y_label = "height [m]";
@@ -170,7 +170,7 @@ void WriteEnvelope(const fs::path& out, const std::vector<double>& altitudes, co
                 Fixed(heading, 1).c_str(), least.c_str());
   }
   hil::WriteTextFile(out / "envelope.csv", csv);
-  hil::WriteCellPng(chart, (out / "envelope.png").string());
+  report::WriteCellPng(chart, (out / "envelope.png").string());
   std::printf("(each cell: the worst direction's largest true deviations in the judged hover, horizontal | height,\n"
               " and why it missed a box: the time it held attitude for want of a usable estimate, or else what\n"
               " it had least left after settling of a stick's travel or of the engines' power rating)\n"

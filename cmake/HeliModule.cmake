@@ -16,6 +16,12 @@ function(heli_sees target)
   target_include_directories(${target} PRIVATE "${root}")
 endfunction()
 
+# The warnings every target of the project is built with (CI makes them errors:
+# CMAKE_COMPILE_WARNING_AS_ERROR in the presets).
+function(heli_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
 function(heli_module name)
   cmake_parse_arguments(ARG "ONBOARD" "" "SEES;LINKS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${name}/*.cpp")
@@ -27,7 +33,7 @@ function(heli_module name)
   add_library(heli_${name} STATIC ${sources})
   target_link_libraries(heli_${name} PUBLIC ${ARG_LINKS})
   heli_sees(heli_${name} ${ARG_SEES})
-  target_compile_options(heli_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  heli_warnings(heli_${name})
   if(ARG_ONBOARD)
     target_compile_definitions(heli_${name} PRIVATE HELI_ONBOARD)
   endif()

@@ -71,7 +71,7 @@ struct ModelFollowingParams {
 /// What the inner loops are asked to hold: attitude [rad], heading [rad], height [m].
 struct InnerCommand {
   double phi{0}, theta{0}, psi{0}, height{0};
-  std::optional<double> climb_rate_mps;  ///< instead of the height: a climb rate (landing)
+  std::optional<double> climb_rate_mps{};  ///< instead of the height: a climb rate (landing)
   double max_collective{1.0};  ///< the collective's upper limit (ramped at takeoff and touchdown)
   /// Standing or lifting off: the skids hold attitude and heading, so nothing is integrated
   /// and a limited collective is not made up for on the other sticks.

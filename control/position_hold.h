@@ -24,8 +24,8 @@ constexpr double kStandardGravity = 9.80665;
 /// others are the unscheduled ones (PositionHoldParams's own) there.
 struct GainPoint {
   double height_m{0};
-  std::optional<double> position_gain, velocity_gain, velocity_integral_gain, velocity_smoothing_s;
-  std::optional<double> height_rate_gain, height_gain, height_integral_gain;  ///< inner.height's
+  std::optional<double> position_gain{}, velocity_gain{}, velocity_integral_gain{}, velocity_smoothing_s{};
+  std::optional<double> height_rate_gain{}, height_gain{}, height_integral_gain{};  ///< inner.height's
 
   template <class V>
   void Visit(V& v) {

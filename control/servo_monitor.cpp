@@ -14,10 +14,7 @@ constexpr TimeUs kStepUs = 1000;
 
 std::vector<std::string> ServoMonitorParams::Validate() const {
   config::Problems p;
-  p.Require(natural_frequency_rad_s > 1 && natural_frequency_rad_s < 1000, "natural_frequency_rad_s",
-            "must be in 1..1000 rad/s");
-  p.Require(damping_ratio > 0 && damping_ratio < 5, "damping_ratio", "must be in (0, 5)");
-  p.Require(rate_limit_per_s > 0, "rate_limit_per_s", "must be > 0");
+  p.Include(ServoModel::Validate());
   p.Require(residual_limit > 0 && residual_limit < 1, "residual_limit", "must be in (0, 1)");
   p.Require(samples >= 1 && samples <= 1000, "samples", "must be in 1..1000");
   p.Require(degraded_gain_share > 0 && degraded_gain_share <= 1, "degraded_gain_share", "must be in (0, 1]");
@@ -50,14 +47,15 @@ void ServoMonitor::OnServo(const ServoSample& s) {
 }
 
 void ServoMonitor::Advance(TimeUs span_us, const Eigen::Vector4d& command) {
-  // Semi-implicit Euler in steps of at most 1 ms (w dt <= 0.04 at 40 rad/s).
+  // The servo model, semi-implicit Euler in steps of at most 1 ms (w dt <= 0.04 at 40 rad/s).
   if (span_us <= 0) return;
   const int steps = static_cast<int>((span_us + kStepUs - 1) / kStepUs);
-  const double h = SecondsFromUs(span_us) / steps, w = p_.natural_frequency_rad_s;
-  const Eigen::Vector4d target = command.cwiseMax(-1.0).cwiseMin(1.0);
+  const double h = SecondsFromUs(span_us) / steps;
   for (int k = 0; k < steps; ++k) {
-    nominal_rate_ += h * (w * w * (target - nominal_) - 2.0 * p_.damping_ratio * w * nominal_rate_);
-    nominal_ += h * nominal_rate_.cwiseMax(-p_.rate_limit_per_s).cwiseMin(p_.rate_limit_per_s);
+    for (int i = 0; i < 4; ++i) {
+      nominal_rate_[i] += h * ServoRateDerivative(p_, command[i], nominal_[i], nominal_rate_[i]);
+      nominal_[i] += h * ServoPistonRate(p_, nominal_rate_[i]);
+    }
   }
 }
 

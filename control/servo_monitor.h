@@ -13,17 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "core/servo_model.h"
 #include "core/signals.h"
 
 namespace heli::control {
 
-/// control/control.yaml, `servo_monitor`.
-struct ServoMonitorParams {
-  /// The nominal servo (the actuator's design data): second order, its piston's rate limited
-  /// (the internal rate is not: it carries the servo on a moment when the command reverses).
-  double natural_frequency_rad_s{40.0};
-  double damping_ratio{0.7};
-  double rate_limit_per_s{2.0};
+/// control/control.yaml, `servo_monitor`: the nominal servo (the actuator's design data, the
+/// servo model's keys at this level: core/servo_model.h) and the test against it.
+struct ServoMonitorParams : ServoModel {
   double residual_limit{0.03};    ///< a position this far from the nominal servo's (normalized) ...
   int samples{5};                 ///< ... this many samples in a row: not tracking, for good
   /// The loop of a servo found not following flies its gains scaled by this (the rate gain and
@@ -33,8 +30,7 @@ struct ServoMonitorParams {
 
   template <class V>
   void Visit(V& v) {
-    v("natural_frequency_rad_s", natural_frequency_rad_s); v("damping_ratio", damping_ratio);
-    v("rate_limit_per_s", rate_limit_per_s);
+    ServoModel::Visit(v);
     v("residual_limit", residual_limit); v("samples", samples);
     v("degraded_gain_share", degraded_gain_share);
   }

@@ -216,6 +216,8 @@ class Problems {
   void Require(bool ok, const std::string& key, const std::string& message);
   /// Adds a sub-struct's problems under `prefix`.
   void Nest(const std::string& prefix, const std::vector<std::string>& sub);
+  /// Adds the problems of what is visited at this level (a base struct's keys) as they are.
+  void Include(const std::vector<std::string>& same_level) { list_.insert(list_.end(), same_level.begin(), same_level.end()); }
   std::vector<std::string> Take() { return std::move(list_); }
 
  private:

@@ -363,9 +363,9 @@ class ClosedLoop {
     std::string what = key + std::string(kStatus[static_cast<int>(integrity)]);
     std::string reasons;
     for (int b = 0; b < kIntegrityReasonCount; ++b) {
-      if (bits & (1u << b)) reasons += (reasons.empty() ? "" : " ") + std::string(kIntegrityReasonNames[b]);
+      if (bits & (1u << b)) reasons.append(reasons.empty() ? "" : " ").append(kIntegrityReasonNames[b]);
     }
-    if (!reasons.empty()) what += " (" + reasons + ")";
+    if (!reasons.empty()) what.append(" (").append(reasons).append(")");
     event_log_.WriteNote(t_us, SecondsFromUs(t_us), what);
     reported = integrity;
   }

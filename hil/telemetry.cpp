@@ -93,7 +93,7 @@ void EventLogWriter::WriteNote(TimeUs t_us, double at_s, const std::string& what
 void EventLogWriter::Write(TimeUs applied_us, const Event& e) {
   std::string what;
   auto add = [&what](const char* key, const std::string& value) {
-    what += (what.empty() ? "" : " ") + std::string(key) + "=" + value;
+    what.append(what.empty() ? "" : " ").append(key).append("=").append(value);
   };
   auto number = [](double v) {
     char b[32];
@@ -106,8 +106,8 @@ void EventLogWriter::Write(TimeUs applied_us, const Event& e) {
   if (e.heading_deg) add("heading_deg", number(*e.heading_deg));
   if (e.follow_target) add("follow_target", *e.follow_target ? "true" : "false");
   if (e.offset_from_target_ne_m) {
-    add("offset_from_target_ne_m", "[" + number(e.offset_from_target_ne_m->x()) + " " +
-                                       number(e.offset_from_target_ne_m->y()) + "]");
+    add("offset_from_target_ne_m", std::string("[").append(number(e.offset_from_target_ne_m->x())).append(" ")
+                                       .append(number(e.offset_from_target_ne_m->y())).append("]"));
   }
   if (e.takeoff) add("takeoff", "true");
   if (e.land) add("land", "true");

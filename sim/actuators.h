@@ -1,6 +1,6 @@
 #pragma once
-// Servo actuators: one second-order servo per channel with rate and position limits (the
-// plant integrates them with the rotor states, sim/rotor_system.h).
+// Servo actuators: one servo per channel (core/servo_model.h) with its faults and the travel's
+// stops (the plant integrates them with the rotor states, sim/rotor_system.h).
 #include <Eigen/Core>
 #include <array>
 
@@ -18,11 +18,11 @@ struct ServoHealth {
 /// The four servos', Command order.
 using ServoHealths = std::array<ServoHealth, 4>;
 
-/// d/dt of one servo's (piston, internal rate) toward `command`, normalized (the command
-/// clamped to -1..1): the piston moves at the internal rate clipped to the rate limit. Stuck,
-/// the piston stays and its internal rate dies away (it moves again from rest when freed).
+/// d/dt of one servo's (piston, internal rate) toward `command`: the servo model's
+/// (core/servo_model.h) with its health. Stuck, the piston stays and its internal rate dies
+/// away (it moves again from rest when freed).
 Eigen::Vector2d ServoDerivative(const ActuatorParams& p, double command, double piston, double rate,
-                                const ServoHealth& health = {});
+                                const ServoHealth& health);
 
 /// The servo's output: the piston held at the travel stops (-1..1). The piston state itself
 /// may pass a stop by the response's overshoot (under 5 % at damping 0.7) and comes back on

@@ -149,10 +149,7 @@ std::vector<std::string> MixingParams::Validate() const {
 
 std::vector<std::string> ActuatorParams::Validate() const {
   config::Problems p;
-  p.Require(natural_frequency_rad_s > 1 && natural_frequency_rad_s < 1000, "natural_frequency_rad_s",
-            "must be in 1..1000 rad/s");
-  p.Require(damping_ratio > 0 && damping_ratio < 5, "damping_ratio", "must be in (0, 5)");
-  p.Require(rate_limit_per_s > 0, "rate_limit_per_s", "must be > 0");
+  p.Include(ServoModel::Validate());
   p.Require(position_noise >= 0 && position_noise < 0.1, "position_noise", "must be in [0, 0.1)");
   return p.Take();
 }

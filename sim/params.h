@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/servo_model.h"
 #include "sim/skids.h"
 #include "sim/wind.h"
 
@@ -240,19 +241,15 @@ struct MixingParams {
   std::vector<std::string> Validate() const;
 };
 
-/// Servo actuators, one per channel: second order with rate and position limits. Assumption
-/// (no public BO 105 servo data): 6.4 Hz natural frequency, damping 0.7 (about 35 ms
-/// equivalent delay, a hydraulic booster's), full travel in 1 s at the rate limit.
-struct ActuatorParams {
-  double natural_frequency_rad_s{40.0};
-  double damping_ratio{0.7};
-  double rate_limit_per_s{2.0};  ///< normalized units per second (travel -1..1 is 2 units)
+/// Servo actuators, one per channel: the servo model (core/servo_model.h, its keys at this
+/// level) with the position transducer's noise.
+struct ActuatorParams : ServoModel {
   double position_noise{0.002};  ///< the position transducer's (LVDT) noise, 1-sigma, normalized
 
   template <class V>
   void Visit(V& v) {
-    v("natural_frequency_rad_s", natural_frequency_rad_s); v("damping_ratio", damping_ratio);
-    v("rate_limit_per_s", rate_limit_per_s); v("position_noise", position_noise);
+    ServoModel::Visit(v);
+    v("position_noise", position_noise);
   }
   std::vector<std::string> Validate() const;
 };

@@ -9,6 +9,7 @@ function(heli_tests module)
   add_executable(heli_${module}_tests ${sources})
   target_link_libraries(heli_${module}_tests PRIVATE heli_${module} GTest::gtest_main GTest::gmock)
   heli_sees(heli_${module}_tests ${ARGN})
+  heli_warnings(heli_${module}_tests)
   target_compile_definitions(heli_${module}_tests PRIVATE
                              HELI_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                              HELI_CLI="$<TARGET_FILE:heli-hil>")
@@ -21,7 +22,7 @@ endfunction()
 # does) leave LeakSanitizer blind: Mesa's llvmpipe driver is unloaded at eglTerminate, and the
 # few hundred bytes it keeps are then in no module, not to be told from ours or suppressed by
 # name. There, and only there, leaks are not looked for; ASan's memory errors and UBSan stay on.
-foreach(module scenes hil campaign analysis)
+foreach(module scenes hil report campaign analysis app)
   set(heli_${module}_test_environment "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
 endforeach()
 
@@ -35,10 +36,15 @@ heli_tests(control core control)
 heli_tests(link core link)
 heli_tests(onboard core vision control link onboard)
 heli_tests(hil core sim scenes vision control link onboard hil)
-heli_tests(campaign core sim scenes vision control link onboard hil campaign)
-heli_tests(analysis core sim scenes vision control link onboard hil analysis)
+heli_tests(report core sim scenes vision control link onboard hil report)
+heli_tests(analysis core sim scenes vision control link onboard hil report analysis)
+heli_tests(campaign core sim scenes vision control link onboard hil report campaign)
+heli_tests(app ${HELI_MODULE_ORDER})
 if(TARGET heli_campaign_tests)
   add_dependencies(heli_campaign_tests heli-hil)  # the campaigns' runs are its processes
+endif()
+if(TARGET heli_report_tests)
+  add_dependencies(heli_report_tests heli-hil)  # its plots are also drawn by the command line
 endif()
 if(TARGET heli_analysis_tests)
   add_dependencies(heli_analysis_tests heli-hil)  # the tools are tested through its command line too
@@ -77,6 +83,18 @@ foreach(stage vision control)
     set_tests_properties(boundary.${stage}_${what} PROPERTIES LABELS unit RESOURCE_LOCK build)
   endforeach()
 endforeach()
+
+# No module includes one above it in the dependency graph's order; and the scan does catch one
+# (a fixture tree whose core includes sim).
+add_test(NAME boundary.module_order
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} "-DORDER=${HELI_MODULE_ORDER}"
+                 -P ${CMAKE_SOURCE_DIR}/cmake/ModuleOrder.cmake)
+add_test(NAME boundary.module_order_catches_an_upward_include
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${probe_dir}/module_order_fixture "-DORDER=core;sim"
+                 -P ${CMAKE_SOURCE_DIR}/cmake/ModuleOrder.cmake)
+set_tests_properties(boundary.module_order PROPERTIES LABELS unit)
+set_tests_properties(boundary.module_order_catches_an_upward_include PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "core/upward.h: module core includes sim, which is above it")
 
 add_test(NAME boundary.source_rules
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/ScanSources.cmake)
@@ -154,6 +172,7 @@ if(sanitized EQUAL -1)
   target_link_options(heli_link_tests_sanitized PRIVATE ${sanitize})
   target_link_libraries(heli_link_tests_sanitized PRIVATE Eigen3::Eigen yaml-cpp ZLIB::ZLIB GTest::gtest_main)
   heli_sees(heli_link_tests_sanitized core link)
+  heli_warnings(heli_link_tests_sanitized)
   gtest_discover_tests(heli_link_tests_sanitized TEST_PREFIX "sanitized." DISCOVERY_TIMEOUT 120
                        WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}" PROPERTIES LABELS unit)
 endif()
@@ -175,7 +194,8 @@ set_tests_properties(install.prefix_moved_and_run PROPERTIES LABELS unit TIMEOUT
 # the long tier (label `long`: ./hil.sh test -L long).
 add_executable(heli-fuzz "${CMAKE_SOURCE_DIR}/tests/fuzz/loader_fuzz.cpp")
 target_link_libraries(heli-fuzz PRIVATE heli_campaign CLI11::CLI11)
-heli_sees(heli-fuzz core sim scenes vision control link onboard hil campaign)
+heli_sees(heli-fuzz core sim scenes vision control link onboard hil report campaign)
+heli_warnings(heli-fuzz)
 target_compile_definitions(heli-fuzz PRIVATE HELI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_test(NAME fuzz.loaders COMMAND heli-fuzz --inputs 100000 --seed 1 --work ${CMAKE_BINARY_DIR}/fuzz/loaders)
 # Started first (a high cost): it runs alone on a core for minutes beside the rest.

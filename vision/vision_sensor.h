@@ -164,7 +164,7 @@ class VisionSensor {
     bool gated_out{false};  ///< its last match failed the innovation gate
     TimeUs lost_us{0};   ///< when it was lost (dormant)
     double brightness{1};  ///< its last match's mean over its template's (a brightness step)
-    PeakHistory photometry;  ///< its stable matches' correlation peaks
+    PeakHistory photometry{};  ///< its stable matches' correlation peaks
     /// Its world position's horizontal error covariance: the estimate's whole error when it was
     /// placed (the filter's and the map's), and the placement's own through the height, heading
     /// and tilt [m^2]. The filter takes the position as exact; the integrity monitor does not.

@@ -70,7 +70,7 @@ TEST(MarginsTest, DefaultGainsHave6dBAnd45DegOnEveryLoopAtHover) {
   for (const auto& loop : loops) {
     const std::string name = loop.at("loop");
     // null: never reached (no crossing of that kind)
-    if (!loop.at("gain_margin_db").is_null()) EXPECT_GE(loop.at("gain_margin_db").get<double>(), 6.0) << name;
+    if (!loop.at("gain_margin_db").is_null()) { EXPECT_GE(loop.at("gain_margin_db").get<double>(), 6.0) << name; }
     if (!loop.at("gain_reduction_margin_db").is_null()) {
       EXPECT_GE(loop.at("gain_reduction_margin_db").get<double>(), 6.0) << name;
     }
@@ -95,7 +95,7 @@ TEST(MarginsTest, EveryPointOfTheGainScheduleHas6dBAnd45DegUpTo30Kt) {
       for (const auto& loop : point.at("loops")) {
         const std::string where = std::string(loop.at("loop")) + " at " + std::to_string(height_m) + " m, " + speed + " kt";
         for (const char* margin : {"gain_margin_db", "gain_reduction_margin_db"}) {
-          if (!loop.at(margin).is_null()) EXPECT_GE(loop.at(margin).get<double>(), 6.0) << where;
+          if (!loop.at(margin).is_null()) { EXPECT_GE(loop.at(margin).get<double>(), 6.0) << where; }
         }
         ASSERT_FALSE(loop.at("phase_margin_deg").is_null()) << where;
         EXPECT_GE(loop.at("phase_margin_deg").get<double>(), 45.0) << where;

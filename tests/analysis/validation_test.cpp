@@ -116,8 +116,8 @@ TEST(ValidationDerivativesTest, AReasonHoldsOnlyForTheValueItWasGivenForAndNever
   const SpeedComparison& hover = v.speeds.front();
   // THEN X_q is no longer explained, Z_w's reason is stale, and the hover derivatives fail
   for (const DerivativeComparison& d : hover.derivatives) {
-    if (d.name == "X_q") EXPECT_FALSE(d.explained);
-    if (d.name == "X_theta1s") EXPECT_TRUE(d.explained);
+    if (d.name == "X_q") { EXPECT_FALSE(d.explained); }
+    if (d.name == "X_theta1s") { EXPECT_TRUE(d.explained); }
   }
   EXPECT_EQ(hover.stale_reasons, std::vector<std::string>{"Z_w"});
   EXPECT_FALSE(hover.DerivativesPass());
@@ -156,7 +156,7 @@ TEST(ValidationPartsTest, WhatNoPartCarriesIsGravityAndTheKinematicsInClosedForm
   EXPECT_NEAR(tail(5, 3), expected.x(), 1e-9 * std::abs(expected.x()));
   EXPECT_NEAR(tail(7, 3), expected.z(), 1e-9 * std::abs(expected.z()));
   for (int k = 0; k < sim::kParts; ++k) {
-    if (k != static_cast<int>(sim::Part::kTailRotor)) EXPECT_EQ(shares.b[k].col(3).norm(), 0.0) << sim::kPartNames[k];
+    if (k != static_cast<int>(sim::Part::kTailRotor)) { EXPECT_EQ(shares.b[k].col(3).norm(), 0.0) << sim::kPartNames[k]; }
   }
 }
 

@@ -85,7 +85,7 @@ TEST(CameraModelTest, RayUndoesTheDistortionAndTheJacobianIncludesIt) {
   // GIVEN the distorting lens
   const FieldIntrinsics k = MakeFieldIntrinsics(DistortedGeometry(), FieldParity::kOdd);
   // THEN a pixel's ray projects back onto the pixel, at the corners too
-  for (const Eigen::Vector2d uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(755, 287), Eigen::Vector2d(378, 10),
+  for (const Eigen::Vector2d& uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(755, 287), Eigen::Vector2d(378, 10),
                                    Eigen::Vector2d(12, 200)}) {
     const auto back = k.Project(7.0 * k.Ray(uv));
     ASSERT_TRUE(back.has_value());

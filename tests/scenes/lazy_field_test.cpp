@@ -111,7 +111,7 @@ TEST_P(LazyFieldTest, AskedPixelsAreTheWholeFieldsAndNothingElseIsDrawn) {
   lazy.Ask(kSecondBatch);
   lazy.Ask(kFirstBatch);  // already drawn: nothing more
   EXPECT_EQ(renderer->last_sub_exposures(), sub_exposures);
-  if (c.name.starts_with("motion_blur")) EXPECT_GT(sub_exposures, 1) << "the case must blur";
+  if (c.name.starts_with("motion_blur")) { EXPECT_GT(sub_exposures, 1) << "the case must blur"; }
   // THEN inside the tiles asked for every pixel is the whole field's, outside them every pixel
   // is still the poison, and what was drawn is those tiles
   const Image& drawn = lazy.image();

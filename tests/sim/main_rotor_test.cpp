@@ -160,7 +160,7 @@ TEST(MainRotorTest, ForwardFlightFlappingMatchesClassicalFirstHarmonics) {
       EXPECT_NEAR(loads.beta1c, beta1c, kQuadratureTol);
       EXPECT_NEAR(loads.beta1s, beta1s, kQuadratureTol);
       // AND without cyclic the disc blows back: -(8/3) mu (theta0 + 3/4 theta_tw - ...) ~ -1.8 deg here
-      if (theta1s == 0.0) EXPECT_LT(loads.beta1c, -Rad(1.0));
+      if (theta1s == 0.0) { EXPECT_LT(loads.beta1c, -Rad(1.0)); }
     }
   }
 }

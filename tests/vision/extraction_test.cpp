@@ -180,7 +180,7 @@ TEST(ExtractionTest, CandidatesAreRankedSeparatedAndFitTheirWindows) {
   const double half_w = (std::max(params.search_width_px, params.patch_size_px) - 1) / 2.0;
   const double half_h = (std::max(params.search_height_px, params.patch_size_px) - 1) / 2.0;
   for (size_t i = 0; i < c.size(); ++i) {
-    if (i > 0) EXPECT_GE(c[i - 1].score, c[i].score);
+    if (i > 0) { EXPECT_GE(c[i - 1].score, c[i].score); }
     EXPECT_GE(c[i].score, params.min_score);
     EXPECT_GE(c[i].uv_px.x() - half_w, 0.0);
     EXPECT_LE(c[i].uv_px.x() + half_w, kFieldW - 1.0);
@@ -264,9 +264,9 @@ TEST(ExtractionTest, ThresholdAdaptationIsMonotoneAndBounded) {
       EXPECT_GE(next, p.edge_threshold_min);
       EXPECT_LE(next, p.edge_threshold_max);
       EXPECT_GE(next, previous) << "t " << t << " n " << n;
-      if (n < p.features_few) EXPECT_TRUE(next < t || next == p.edge_threshold_min);
-      if (n > p.features_many) EXPECT_TRUE(next > t || next == p.edge_threshold_max);
-      if (n >= p.features_few && n <= p.features_many) EXPECT_EQ(next, t);
+      if (n < p.features_few) { EXPECT_TRUE(next < t || next == p.edge_threshold_min); }
+      if (n > p.features_many) { EXPECT_TRUE(next > t || next == p.edge_threshold_max); }
+      if (n >= p.features_few && n <= p.features_many) { EXPECT_EQ(next, t); }
       previous = next;
     }
   }

@@ -235,7 +235,7 @@ TEST(IntegrityMonitorTest, TheSceneMovingIsFoundBeforeTheErrorReachesTheAlertLim
   std::optional<size_t> found;
   for (size_t i = 0; i < run.findings.size(); ++i) {
     const IntegrityFinding& f = run.findings[i];
-    if (f.status != Integrity::kUnusable) EXPECT_GT(f.hpl_m, run.errors_m[i]) << "estimate " << i;
+    if (f.status != Integrity::kUnusable) { EXPECT_GT(f.hpl_m, run.errors_m[i]) << "estimate " << i; }
     if (!found && f.status == Integrity::kUnusable) found = i;
     if (found) {
       ASSERT_EQ(f.status, Integrity::kUnusable) << "estimate " << i;

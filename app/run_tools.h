@@ -6,7 +6,7 @@
 
 #include "hil/metrics.h"
 
-namespace heli::hil {
+namespace heli::app {
 
 struct CheckOptions {
   std::string run_dir;
@@ -16,7 +16,7 @@ struct CheckOptions {
 };
 
 /// Prints each verdict (PASS/FAIL, the value, the bound); only the failed ones when quiet.
-void PrintVerdicts(const std::vector<Verdict>& verdicts, bool quiet);
+void PrintVerdicts(const std::vector<hil::Verdict>& verdicts, bool quiet);
 
 /// `heli-hil check RUN_DIR`: the criteria (the run's config.yaml's, or another scenario's)
 /// judged again on the run's metrics.json. Returns 0 when all pass, 1 when one fails; the run
@@ -35,4 +35,4 @@ struct CompareOptions {
 /// each criterion's verdict in both, and the real-time factor. Returns 0.
 int CompareCommand(const CompareOptions& options);
 
-}  // namespace heli::hil
+}  // namespace heli::app

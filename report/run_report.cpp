@@ -1,4 +1,4 @@
-#include "hil/report.h"
+#include "report/run_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,13 +9,19 @@
 #include <stdexcept>
 #include <vector>
 
-#include "hil/integrity_report.h"
+#include "report/integrity_report.h"
 #include "hil/metrics.h"
-#include "hil/plot.h"
+#include "report/plot.h"
 #include "hil/run_config.h"
 #include "hil/telemetry.h"
 
-namespace heli::hil {
+namespace heli::report {
+
+using hil::ReadCsvColumns;
+using hil::EstimateRowsOf;
+using hil::WriteTextFile;
+using hil::PartialFolder;
+using hil::kUnmeasured;
 namespace {
 
 namespace fs = std::filesystem;
@@ -316,4 +322,4 @@ void WriteReport(const fs::path& run_dir) {
   WriteTextFile(run_dir / "index.html", IndexHtml(run_dir, metrics));
 }
 
-}  // namespace heli::hil
+}  // namespace heli::report

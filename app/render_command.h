@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace heli::hil {
+namespace heli::app {
 
 struct RenderToolOptions {
   std::string scene;               ///< scene file (scenes/*.yaml)
@@ -19,4 +19,4 @@ struct RenderToolOptions {
 /// Renders and writes the PNG; returns the exit code (2 on bad input).
 int RenderCommand(const RenderToolOptions& options);
 
-}  // namespace heli::hil
+}  // namespace heli::app

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace heli::hil {
+namespace heli::report {
 
 /// Writes figure5.png, estimate_errors.png and index.html into `run_dir`. Throws
 /// std::runtime_error naming the file when one cannot be read or written.
@@ -20,4 +20,4 @@ nlohmann::json ReadMetricsJson(const std::filesystem::path& run_dir);
 /// `text` safe inside HTML: <, > and & escaped.
 std::string Escaped(const std::string& text);
 
-}  // namespace heli::hil
+}  // namespace heli::report

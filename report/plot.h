@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace heli::hil {
+namespace heli::report {
 
 /// One line of a chart (or, with `markers`, its points alone: a scatter).
 struct Series {
@@ -50,4 +50,4 @@ void WriteCellPng(const CellChart& chart, const std::string& path);
 /// Tick positions for [lo, hi]: a 1-2-5 step giving about `target` ticks.
 std::vector<double> NiceTicks(double lo, double hi, int target = 6);
 
-}  // namespace heli::hil
+}  // namespace heli::report

@@ -1,4 +1,4 @@
-#include "hil/plot.h"
+#include "report/plot.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,7 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace heli::hil {
+namespace heli::report {
 namespace {
 
 const cv::Scalar kColors[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148}, {75, 86, 140}};
@@ -188,4 +188,4 @@ void WriteCellPng(const CellChart& chart, const std::string& path) {
   if (!cv::imwrite(path, canvas)) throw std::runtime_error(path + ": cannot write the PNG");
 }
 
-}  // namespace heli::hil
+}  // namespace heli::report

@@ -1,4 +1,4 @@
-#include "hil/render_tool.h"
+#include "app/render_command.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -16,7 +16,11 @@
 #include "scenes/camera_sensor.h"
 #include "scenes/renderer.h"
 
-namespace heli::hil {
+namespace heli::app {
+
+using hil::RunConfig;
+using hil::CameraPoseOf;
+using hil::LoadRunConfig;
 namespace {
 
 namespace fs = std::filesystem;
@@ -86,4 +90,4 @@ int RenderCommand(const RenderToolOptions& o) {
   return 0;
 }
 
-}  // namespace heli::hil
+}  // namespace heli::app

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "hil/plot.h"
+#include "report/plot.h"
 
-namespace heli::hil {
+namespace heli::report {
 
 /// One estimate: its true horizontal error, its HPL, and whether it was offered as usable
 /// (usable or degraded).
@@ -46,4 +46,4 @@ StanfordCounts CountRegions(const std::vector<IntegrityPoint>& points, double al
 /// misleading, unusable), with the diagonal and the alert limit (AL).
 Chart StanfordDiagram(const std::vector<IntegrityPoint>& points, double alert_limit_m, const std::string& title);
 
-}  // namespace heli::hil
+}  // namespace heli::report

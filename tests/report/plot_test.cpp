@@ -1,12 +1,12 @@
-#include "hil/plot.h"
+#include "report/plot.h"
 
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli_support.h"
+#include "../hil/cli_support.h"
 
-namespace heli::hil {
+namespace heli::report {
 namespace {
 
 using namespace heli::hil::testing;
@@ -72,4 +72,4 @@ TEST(TrimSweepTest, CurvesShowThePowerBucketAndCollectiveMinimum) {
 }
 
 }  // namespace
-}  // namespace heli::hil
+}  // namespace heli::report

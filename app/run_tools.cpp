@@ -1,4 +1,4 @@
-#include "hil/run_tools.h"
+#include "app/run_tools.h"
 
 #include <nlohmann/json.hpp>
 
@@ -9,10 +9,21 @@
 #include <set>
 
 #include "core/config.h"
-#include "hil/report.h"
+#include "report/run_report.h"
 #include "hil/run_config.h"
 
-namespace heli::hil {
+namespace heli::app {
+
+using hil::Verdict;
+using hil::Metrics;
+using hil::Judge;
+using hil::kUnmeasured;
+using hil::Criterion;
+using hil::CheckCriteriaNames;
+using hil::LoadRunConfig;
+using hil::OutputFolder;
+using report::ReadMetricsJson;
+using report::WriteReport;
 namespace {
 
 namespace fs = std::filesystem;
@@ -154,4 +165,4 @@ int CompareCommand(const CompareOptions& o) {
   return 0;
 }
 
-}  // namespace heli::hil
+}  // namespace heli::app

@@ -1,4 +1,4 @@
-#include "hil/integrity_report.h"
+#include "report/integrity_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,10 @@
 #include "core/signals.h"
 #include "hil/telemetry.h"
 
-namespace heli::hil {
+namespace heli::report {
+
+using hil::ReadCsvColumns;
+using hil::EstimateRowsOf;
 namespace {
 
 namespace fs = std::filesystem;
@@ -90,4 +93,4 @@ Chart StanfordDiagram(const std::vector<IntegrityPoint>& points, double alert_li
   return chart;
 }
 
-}  // namespace heli::hil
+}  // namespace heli::report

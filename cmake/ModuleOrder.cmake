@@ -1,0 +1,27 @@
+# cmake -DSOURCE_DIR=... "-DORDER=core;sim;..." -P ModuleOrder.cmake
+# The dependency graph's order (CMakeLists.txt, HELI_MODULE_ORDER; DESIGN.md's table): a module's
+# sources include only modules before it in the order, and itself. The include roots already
+# keep out what a module may not see; this catches a module that was let see one above it.
+set(problems "")
+set(rank 0)
+foreach(module IN LISTS ORDER)
+  set(rank_${module} ${rank})
+  math(EXPR rank "${rank} + 1")
+endforeach()
+foreach(module IN LISTS ORDER)
+  file(GLOB_RECURSE sources "${SOURCE_DIR}/${module}/*.h" "${SOURCE_DIR}/${module}/*.cpp")
+  foreach(f IN LISTS sources)
+    file(STRINGS "${f}" includes REGEX "^[ \t]*#[ \t]*include[ \t]*\"[a-z_]+/")
+    foreach(line IN LISTS includes)
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([a-z_]+)/.*$" "\\1" included "${line}")
+      if(DEFINED rank_${included} AND rank_${included} GREATER rank_${module})
+        file(RELATIVE_PATH shown "${SOURCE_DIR}" "${f}")
+        string(APPEND problems "${shown}: module ${module} includes ${included}, which is above it: '${line}'\n")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(problems)
+  message(FATAL_ERROR "${problems}")
+endif()
+message(STATUS "every module includes only modules below it: ${ORDER}")

@@ -1,0 +1,2 @@
+// Including a module below is allowed.
+#include "core/upward.h"
