@@ -202,3 +202,12 @@ add_test(NAME fuzz.loaders COMMAND heli-fuzz --inputs 100000 --seed 1 --work ${C
 set_tests_properties(fuzz.loaders PROPERTIES LABELS fuzz TIMEOUT 1800 COST 10000)
 add_test(NAME fuzz.loaders_long COMMAND heli-fuzz --inputs 1000000 --seed 2 --work ${CMAKE_BINARY_DIR}/fuzz/loaders_long)
 set_tests_properties(fuzz.loaders_long PROPERTIES LABELS long TIMEOUT 36000)
+
+# An on-board computer written from docs/protocol.md alone (examples/python_onboard/): Python,
+# attitude, heading and height hold, flown in lockstep over a link that loses 10 % of its
+# datagrams, nothing refused either way.
+add_test(NAME example.python_onboard
+         COMMAND heli-hil run "${CMAKE_SOURCE_DIR}/examples/python_onboard/hover.yaml" --quiet
+                 --onboard-program "${CMAKE_SOURCE_DIR}/examples/python_onboard/onboard.py"
+                 --out "${CMAKE_BINARY_DIR}/scenario_runs/example_python_onboard")
+set_tests_properties(example.python_onboard PROPERTIES LABELS scenario TIMEOUT 300)
