@@ -116,8 +116,8 @@ void PrintTiming(const heli::hil::RunOutcome& outcome, double simulated_s) {
   const heli::hil::Metrics& m = outcome.metrics;
   std::printf("paced to the wall clock (loop thread %s): %.0f ticks, %.0f past their deadline (%.2f %%); start "
               "late by %.3f ms at the 99th percentile, %.3f ms at most\n",
-              outcome.realtime_scheduling.c_str(), m.at("realtime_ticks"), m.at("realtime_deadline_misses"), m.at("realtime_deadline_miss_percent"),
-              m.at("realtime_lateness_p99_ms"), m.at("realtime_lateness_max_ms"));
+              outcome.realtime_scheduling.c_str(), m.at("realtime_ticks").value_or(0.0), m.at("realtime_deadline_misses").value_or(0.0), m.at("realtime_deadline_miss_percent").value_or(0.0),
+              m.at("realtime_lateness_p99_ms").value_or(0.0), m.at("realtime_lateness_max_ms").value_or(0.0));
   std::printf("  %-12s %8s %9s %9s %9s %8s\n", "stage", "calls", "mean ms", "p99 ms", "max ms", "misses");
   const nlohmann::ordered_json stages = nlohmann::ordered_json::parse(outcome.realtime_stages_json);
   for (const auto& [name, s] : stages.items()) {
@@ -184,7 +184,7 @@ int RunCommand(const RunOptions& options, const std::string& onboard_executable)
     const auto verdicts = heli::hil::Judge(config.criteria, outcome.metrics);
     heli::hil::WriteTextFile(partial / "metrics.json",
                              heli::hil::MetricsJson(outcome.metrics, verdicts, heli::hil::EndingOf(outcome)));
-    heli::hil::WriteTextFile(partial / "timing.json", TimingJson(outcome, outcome.metrics.at("simulated_s")));
+    heli::hil::WriteTextFile(partial / "timing.json", TimingJson(outcome, outcome.metrics.at("simulated_s").value_or(0.0)));
     try {
       heli::report::WriteReport(partial);
     } catch (const std::runtime_error& e) {  // the run's records stand without their plots
@@ -199,7 +199,7 @@ int RunCommand(const RunOptions& options, const std::string& onboard_executable)
   }
   fs::remove_all(out);
   fs::rename(partial, out);
-  if (options.timing) PrintTiming(outcome, outcome.metrics.at("simulated_s"));
+  if (options.timing) PrintTiming(outcome, outcome.metrics.at("simulated_s").value_or(0.0));
   std::printf("run folder: %s\n", out.string().c_str());
   std::fflush(stdout);
   if (outcome.stop_signal) {

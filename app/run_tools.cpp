@@ -17,12 +17,11 @@ namespace heli::app {
 using hil::Verdict;
 using hil::Metrics;
 using hil::Judge;
-using hil::kUnmeasured;
 using hil::Criterion;
 using hil::CheckCriteriaNames;
 using hil::LoadRunConfig;
 using hil::OutputFolder;
-using report::ReadMetricsJson;
+using hil::ReadMetricsJson;
 using report::WriteReport;
 namespace {
 
@@ -43,7 +42,7 @@ Metrics MetricsOf(const fs::path& run_dir) {
   Metrics m;
   try {
     const nlohmann::json j = ReadMetricsJson(run_dir);
-    for (const auto& [name, value] : j["metrics"].items()) m[name] = value.get<double>();
+    m = hil::MetricsFromJson(j["metrics"]);
   } catch (const std::exception& e) {
     throw config::ConfigError({(run_dir / "metrics.json").string() + ": " + e.what()});
   }
@@ -53,20 +52,20 @@ Metrics MetricsOf(const fs::path& run_dir) {
 std::string Cell(const Metrics& m, const std::string& name) {
   const auto it = m.find(name);
   if (it == m.end()) return "-";
-  if (it->second >= kUnmeasured) return "unmeasured";
+  if (!it->second) return "not measured";
   char b[32];
-  std::snprintf(b, sizeof b, "%.6g", it->second);
+  std::snprintf(b, sizeof b, "%.6g", *it->second);
   return b;
 }
 
 std::string Difference(const Metrics& a, const Metrics& b, const std::string& name) {
   const auto ia = a.find(name), ib = b.find(name);
-  if (ia == a.end() || ib == b.end() || ia->second >= kUnmeasured || ib->second >= kUnmeasured) return "";
-  const double d = ib->second - ia->second;
+  if (ia == a.end() || ib == b.end() || !ia->second || !ib->second) return "";
+  const double before = *ia->second, d = *ib->second - before;
   if (d == 0) return "=";
   char out[64];
-  if (ia->second != 0) {
-    std::snprintf(out, sizeof out, "%+.4g (%+.1f %%)", d, 100.0 * d / std::abs(ia->second));
+  if (before != 0) {
+    std::snprintf(out, sizeof out, "%+.4g (%+.1f %%)", d, 100.0 * d / std::abs(before));
   } else {
     std::snprintf(out, sizeof out, "%+.4g", d);
   }
@@ -103,8 +102,9 @@ void PrintVerdicts(const std::vector<Verdict>& verdicts, bool quiet) {
     std::string bound;
     if (v.criterion.max) bound += "max " + std::to_string(*v.criterion.max);
     if (v.criterion.min) bound += std::string(bound.empty() ? "" : " ") + "min " + std::to_string(*v.criterion.min);
-    std::printf("%s %-40s %12.4f  (%s)\n", v.pass ? "PASS" : "FAIL", v.criterion.metric.c_str(), v.value,
-                bound.c_str());
+    char value[32] = "not measured";
+    if (v.value) std::snprintf(value, sizeof value, "%12.4f", *v.value);
+    std::printf("%s %-40s %12s  (%s)\n", v.pass ? "PASS" : "FAIL", v.criterion.metric.c_str(), value, bound.c_str());
   }
 }
 

@@ -196,8 +196,8 @@ void WriteStatistics(const fs::path& out, const RunMetrics& metrics, const std::
       for (const hil::Criterion& c : g.criteria) {
         if (c.metric == m) criterion = c;
       }
-      std::vector<double> values;
-      for (const size_t i : g.runs) values.push_back(MetricValue(metrics[i], m).value_or(hil::kUnmeasured));
+      std::vector<std::optional<double>> values;
+      for (const size_t i : g.runs) values.push_back(MetricValue(metrics[i], m));
       const MetricStatistics s = Summarize(m, values, criterion);
       csv += StatisticsLine(g.name, s);
       if (criterion) judged.push_back(s);

@@ -29,8 +29,7 @@ constexpr size_t kWorstRunsListed = 5;
 std::vector<double> Column(const RunMetrics& metrics, const std::string& metric) {
   std::vector<double> out;
   for (const auto& m : metrics) {
-    const double v = MetricValue(m, metric).value_or(kNone);
-    out.push_back(v < hil::kUnmeasured ? v : kNone);
+    out.push_back(MetricValue(m, metric).value_or(kNone));
   }
   return out;
 }

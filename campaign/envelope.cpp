@@ -49,15 +49,9 @@ struct Cell {
   std::optional<std::string> refused;
 };
 
-// A deviation metric of a run, where it was measured.
-std::optional<double> Measured(const std::optional<nlohmann::json>& m, const char* metric) {
-  const std::optional<double> v = MetricValue(m, metric);
-  return v && *v < hil::kUnmeasured ? v : std::nullopt;
-}
-
 // A run's largest deviation's share of the desired box (0 where none was measured).
 double ShareOfDesired(const std::optional<nlohmann::json>& m, const hil::Ads33Box& desired) {
-  const auto at = [&](const char* metric, double box) { return Measured(m, metric).value_or(0.0) / box; };
+  const auto at = [&](const char* metric, double box) { return MetricValue(m, metric).value_or(0.0) / box; };
   return std::max({at("ads33_hover_position_max_m", desired.position_m), at("ads33_hover_height_max_m", desired.height_m),
                    at("ads33_hover_heading_max_deg", desired.heading_deg)});
 }
@@ -146,14 +140,14 @@ void WriteEnvelope(const fs::path& out, const std::vector<double>& altitudes, co
       continue;
     }
     const long run = c.runs[j.worst];
-    const std::optional<double> position = Measured(metrics[run], "ads33_hover_position_max_m"),
-                                height = Measured(metrics[run], "ads33_hover_height_max_m"),
-                                heading = Measured(metrics[run], "ads33_hover_heading_max_deg");
+    const std::optional<double> position = MetricValue(metrics[run], "ads33_hover_position_max_m"),
+                                height = MetricValue(metrics[run], "ads33_hover_height_max_m"),
+                                heading = MetricValue(metrics[run], "ads33_hover_heading_max_deg");
     const std::string from = c.wind_kt > 0 ? plan[run].drawn[kFromValue].text : "";
     const std::optional<Margins> margins =
         AuthorityLeft(out / RunFolderName(plan[run].index), base.metrics.settle_s, base.plant.engine.max_power_kw);
     // Why a box is missed: the estimate given up (attitude hold), or the authority run short.
-    const double attitude_hold_s = Measured(metrics[run], "attitude_hold_s").value_or(0.0);
+    const double attitude_hold_s = MetricValue(metrics[run], "attitude_hold_s").value_or(0.0);
     const std::string least = attitude_hold_s > 0 ? "attitude hold " + Fixed(attitude_hold_s, 0) + " s"
                               : margins           ? margins->tightest + " " + Fixed(100 * margins->left, 0) + " %"
                                                   : "-";

@@ -19,7 +19,7 @@ std::optional<nlohmann::json> ReadRunMetrics(const std::filesystem::path& run_di
 /// A run's metrics read back, one per planned run (none where a run has none).
 using RunMetrics = std::vector<std::optional<nlohmann::json>>;
 
-/// `metric` in a run's metrics.json as written (kUnmeasured included); none where absent.
+/// `metric` in a run's metrics.json; none where absent or not measured (null).
 std::optional<double> MetricValue(const std::optional<nlohmann::json>& metrics, const std::string& metric);
 
 /// The header cells after a run's own: ",exit_code,pass" and a column per known metric.

@@ -55,18 +55,19 @@ Interval ClopperPearson(long successes, long trials, double confidence) {
   return out;
 }
 
-MetricStatistics Summarize(const std::string& metric, const std::vector<double>& values,
+MetricStatistics Summarize(const std::string& metric, const std::vector<std::optional<double>>& values,
                            const std::optional<hil::Criterion>& criterion) {
   MetricStatistics s;
   s.metric = metric;
   s.criterion = criterion;
   s.low_side = criterion && criterion->min && !criterion->max;
   std::vector<double> measured;
-  for (const double v : values) {
-    if (v >= hil::kUnmeasured) {
+  for (const std::optional<double>& value : values) {
+    if (!value) {
       ++s.unmeasured;
       continue;
     }
+    const double v = *value;
     measured.push_back(v);
     if (criterion) s.passed += (!criterion->max || v <= *criterion->max) && (!criterion->min || v >= *criterion->min) ? 1 : 0;
   }

@@ -26,8 +26,8 @@ double BinomialCdf(long k, long n, double p);
 
 /// One metric over a batch's runs. The percentiles (nearest rank) and the worst are taken on
 /// the side its criterion bounds: the low side for a `min` bound, else the high side, so p95
-/// is the value 95 % of the runs are better than. Runs that could not measure it (kUnmeasured)
-/// are counted apart; under a criterion they did not pass.
+/// is the value 95 % of the runs are better than. Runs that could not measure it (null in their
+/// metrics.json, or no metrics) are counted apart; under a criterion they did not pass.
 struct MetricStatistics {
   std::string metric;
   long runs{0}, unmeasured{0};
@@ -39,8 +39,8 @@ struct MetricStatistics {
   Interval PassInterval() const { return ClopperPearson(passed, Judged()); }  ///< Judged() >= 1
 };
 
-/// The statistics of `metric` from each run's value (kUnmeasured where it has none).
-MetricStatistics Summarize(const std::string& metric, const std::vector<double>& values,
+/// The statistics of `metric` from each run's value (none where it has none).
+MetricStatistics Summarize(const std::string& metric, const std::vector<std::optional<double>>& values,
                            const std::optional<hil::Criterion>& criterion);
 
 }  // namespace heli::campaign

@@ -43,20 +43,22 @@ void IntegrityTally::OnEstimate(TimeUs t_us, double hpl_m, Integrity integrity, 
   if (alert_pending_since_s_ && horizontal_error_m <= alert_limit_m_) alert_pending_since_s_.reset();
 }
 
-void IntegrityTally::AddTo(std::map<std::string, double>& m, double end_s) const {
-  const double n = static_cast<double>(std::max(estimates_, 1L));
+void IntegrityTally::AddTo(std::map<std::string, std::optional<double>>& m, double end_s) const {
+
   std::vector<double> hpl = hpl_available_m_;
   std::sort(hpl.begin(), hpl.end());
   const double pending_s = alert_pending_since_s_ ? end_s - *alert_pending_since_s_ : 0.0;
-  m[prefix_ + "availability"] =
-      in_flight_ ? static_cast<double>(available_in_flight_) / static_cast<double>(in_flight_) : 0.0;
+  const auto share = [](long part, long whole) {
+    return whole ? std::optional(static_cast<double>(part) / static_cast<double>(whole)) : std::nullopt;
+  };
+  m[prefix_ + "availability"] = share(available_in_flight_, in_flight_);
   m[prefix_ + "misleading"] = static_cast<double>(misleading_);
-  m[prefix_ + "misleading_share"] = misleading_ / n;
+  m[prefix_ + "misleading_share"] = share(misleading_, estimates_);
   m[prefix_ + "hazardous"] = static_cast<double>(hazardous_);
   m[prefix_ + "misleading_error_max_m"] = misleading_error_max_m_;
   m[prefix_ + "time_to_alert_max_s"] = std::max(time_to_alert_max_s_, pending_s);
-  m[prefix_ + "hpl_median_m"] = hpl.empty() ? 0.0 : hpl[hpl.size() / 2];
-  m[prefix_ + "hpl_max_m"] = hpl.empty() ? 0.0 : hpl.back();
+  m[prefix_ + "hpl_median_m"] = hpl.empty() ? std::nullopt : std::optional(hpl[hpl.size() / 2]);
+  m[prefix_ + "hpl_max_m"] = hpl.empty() ? std::nullopt : std::optional(hpl.back());
   m[prefix_ + "estimates"] = static_cast<double>(estimates_);
 }
 

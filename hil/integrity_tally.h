@@ -40,7 +40,7 @@ class IntegrityTally {
     OnEstimate(nav.t_us, nav.hpl_m, nav.integrity, nav.features_used > 0, horizontal_error_m, airborne);
   }
   /// Adds its metrics (names in MetricNames(prefix)); `end_s`: the run's end.
-  void AddTo(std::map<std::string, double>& metrics, double end_s) const;
+  void AddTo(std::map<std::string, std::optional<double>>& metrics, double end_s) const;  ///< hil::Metrics
   static std::vector<std::string> MetricNames(const std::string& prefix = kGround);
 
  private:

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <stdexcept>
 
 #include "core/config.h"
 #include "core/rotation.h"
@@ -18,6 +20,14 @@ const std::vector<std::string>& KnownMetrics() {
       "horizontal_estimate_error_max_not_lost_m",
       "height_estimate_error_rms_m",     "height_estimate_error_max_m",
       "heading_estimate_error_rms_deg",  "heading_estimate_error_max_deg",
+      "horizontal_estimate_error_coasting_rms_m", "horizontal_estimate_error_coasting_max_m",
+      "height_estimate_error_coasting_rms_m", "height_estimate_error_coasting_max_m",
+      "heading_estimate_error_coasting_rms_deg", "heading_estimate_error_coasting_max_deg",
+      "horizontal_estimate_error_lost_rms_m", "horizontal_estimate_error_lost_max_m",
+      "height_estimate_error_lost_rms_m", "height_estimate_error_lost_max_m",
+      "heading_estimate_error_lost_rms_deg", "heading_estimate_error_lost_max_deg",
+      "estimate_tracking_share",         "estimate_coasting_share",
+      "estimate_lost_share",
       "hold_horizontal_error_rms_m",     "hold_horizontal_error_max_m",
       "hold_height_error_max_m",         "hold_heading_error_max_deg",
       "capture_time_s",                  "min_features_tracked",
@@ -57,11 +67,15 @@ const std::vector<std::string>& KnownMetrics() {
 
 void MetricsAccumulator::Stat::Add(double x) {
   sum_sq += x * x;
-  max = std::max(max, std::abs(x));
+  max_abs = std::max(max_abs, std::abs(x));
   ++n;
 }
 
-double MetricsAccumulator::Stat::Rms() const { return n ? std::sqrt(sum_sq / n) : 0.0; }
+std::optional<double> MetricsAccumulator::Stat::Rms() const {
+  return n ? std::optional(std::sqrt(sum_sq / static_cast<double>(n))) : std::nullopt;
+}
+
+std::optional<double> MetricsAccumulator::Stat::Max() const { return n ? std::optional(max_abs) : std::nullopt; }
 
 MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
     : settle_s_(config.metrics.settle_s), cycle_s_(1.0 / config.rates.vision_hz),
@@ -111,10 +125,18 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   sum_tracked_ += nav.features_tracked;
   if (nav.features_used == 0) no_feature_s_ += cycle_s_;
   const double horizontal_error_m = (nav.p_ne - truth.p_ned.head<2>()).norm();
-  est_horizontal_.Add(horizontal_error_m);
+  const double height_error_m = nav.height - (-truth.p_ned.z());
+  const double heading_error_deg = Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi));
+  EstimateErrors& errors = by_status_[static_cast<std::size_t>(nav.status)];
+  errors.horizontal.Add(horizontal_error_m);
+  errors.height.Add(height_error_m);
+  errors.heading_deg.Add(heading_error_deg);
   integrity_.OnEstimate(nav, horizontal_error_m, truth.skid_contacts == 0);
   if (nav.status != NavStatus::kLost) est_horizontal_not_lost_.Add(horizontal_error_m);
-  horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
+  if (nav.status == NavStatus::kTracking) {
+    horizontal_errors_.emplace_back(SecondsFromUs(nav.t_us), horizontal_error_m);
+    final_errors_ = {horizontal_error_m, std::abs(height_error_m), std::abs(heading_error_deg)};
+  }
   if (target_) {
     // The helicopter's position relative to the target, estimated and true, at the image time.
     const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, SecondsFromUs(nav.t_us)).p_ned;
@@ -127,11 +149,6 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
       ++target_fixes_;
     }
   }
-  last_horizontal_m_ = horizontal_error_m;
-  last_height_m_ = nav.height - (-truth.p_ned.z());
-  last_heading_deg_ = Deg(WrapPi(nav.psi - Euler321FromQuat(truth.q_body_to_ned).psi));
-  est_height_.Add(last_height_m_);
-  est_heading_deg_.Add(last_heading_deg_);
 }
 
 void MetricsAccumulator::Tally(const Ads33Box& box, double lon_m, double lat_m, double height_m, double heading_deg,
@@ -221,8 +238,8 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
 
 namespace {
 
-// RMS of the errors with image times in [from_s, to_s).
-double RmsBetween(const std::vector<std::pair<double, double>>& errors, double from_s, double to_s) {
+// RMS of the errors with image times in [from_s, to_s); none when there are none.
+std::optional<double> RmsBetween(const std::vector<std::pair<double, double>>& errors, double from_s, double to_s) {
   double sum_sq = 0;
   long n = 0;
   for (const auto& [t, e] : errors) {
@@ -230,35 +247,54 @@ double RmsBetween(const std::vector<std::pair<double, double>>& errors, double f
     sum_sq += e * e;
     ++n;
   }
-  return n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
+  return n ? std::optional(std::sqrt(sum_sq / static_cast<double>(n))) : std::nullopt;
 }
 
-// The least-squares slope of the errors against time from `from_s` on [per minute].
-double SlopePerMinute(const std::vector<std::pair<double, double>>& errors, double from_s) {
+// The least-squares slope of the errors against time from `from_s` on [per minute]; none with
+// fewer than two at different times.
+std::optional<double> SlopePerMinute(const std::vector<std::pair<double, double>>& errors, double from_s) {
   double n = 0, st = 0, se = 0, stt = 0, ste = 0;
   for (const auto& [t, e] : errors) {
     if (t < from_s) continue;
     n += 1, st += t, se += e, stt += t * t, ste += t * e;
   }
   const double denominator = n * stt - st * st;
-  return n >= 2 && denominator > 0 ? 60.0 * (n * ste - st * se) / denominator : 0.0;
+  if (n < 2 || denominator <= 0) return std::nullopt;
+  return 60.0 * (n * ste - st * se) / denominator;
 }
 
+// A share of the whole; none of nothing.
+std::optional<double> Share(long part, long whole) {
+  return whole ? std::optional(static_cast<double>(part) / static_cast<double>(whole)) : std::nullopt;
+}
+
+
 }  // namespace
+
+// The estimate metrics of one status: `infix` between the error's name and its statistic
+// ("" for the tracking estimates, the ones the on-board side offered as usable).
+void MetricsAccumulator::AddEstimateErrors(Metrics& m, const std::string& infix, const EstimateErrors& e) {
+  m["horizontal_estimate_error" + infix + "_rms_m"] = e.horizontal.Rms();
+  m["horizontal_estimate_error" + infix + "_max_m"] = e.horizontal.Max();
+  m["height_estimate_error" + infix + "_rms_m"] = e.height.Rms();
+  m["height_estimate_error" + infix + "_max_m"] = e.height.Max();
+  m["heading_estimate_error" + infix + "_rms_deg"] = e.heading_deg.Rms();
+  m["heading_estimate_error" + infix + "_max_deg"] = e.heading_deg.Max();
+}
 
 Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   Metrics m;
   // Drift: the first minute after capture against the last (they overlap in runs under 2 min).
   const double from_s = std::max(capture_s_, 0.0), end_s = SecondsFromUs(end_us);
-  const double first = RmsBetween(horizontal_errors_, from_s, from_s + 60.0);
-  const double last = RmsBetween(horizontal_errors_, end_s - 60.0, end_s + 1.0);
+  const std::optional<double> first = RmsBetween(horizontal_errors_, from_s, from_s + 60.0);
+  const std::optional<double> last = RmsBetween(horizontal_errors_, end_s - 60.0, end_s + 1.0);
   m["horizontal_estimate_error_rms_first_60s_m"] = first;
   m["horizontal_estimate_error_rms_last_60s_m"] = last;
-  m["horizontal_estimate_drift_ratio"] = first > 0 ? last / first : kUnmeasured;
-  m["horizontal_estimate_drift_rate_m_per_min"] = capture_s_ >= 0 ? SlopePerMinute(horizontal_errors_, from_s) : kUnmeasured;
-  m["horizontal_estimate_error_final_m"] = cycles_ ? last_horizontal_m_ : kUnmeasured;
-  m["height_estimate_error_final_m"] = cycles_ ? std::abs(last_height_m_) : kUnmeasured;
-  m["heading_estimate_error_final_deg"] = cycles_ ? std::abs(last_heading_deg_) : kUnmeasured;
+  m["horizontal_estimate_drift_ratio"] = first && last && *first > 0 ? std::optional(*last / *first) : std::nullopt;
+  m["horizontal_estimate_drift_rate_m_per_min"] = SlopePerMinute(horizontal_errors_, from_s);
+  m["horizontal_estimate_error_final_m"] = final_errors_ ? std::optional((*final_errors_)[0]) : std::nullopt;
+  m["height_estimate_error_final_m"] = final_errors_ ? std::optional((*final_errors_)[1]) : std::nullopt;
+  m["heading_estimate_error_final_deg"] = final_errors_ ? std::optional((*final_errors_)[2]) : std::nullopt;
   // ADS-33E verdicts: 1 met, 0 not met, -1 not judged (no stabilized hover of min_hover_s).
   auto verdict = [&](const Ads33Tally& tally) {
     return tally.longest_s + 1e-9 < ads33_.min_hover_s ? -1.0 : tally.inside ? 1.0 : 0.0;
@@ -267,29 +303,35 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   m["ads33_hover_adequate"] = verdict(ads33_adequate_);
   m["ads33_hover_judged_s"] = ads33_desired_.longest_s;
   const bool judged = ads33_desired_.longest_s > 0;
-  m["ads33_hover_position_max_m"] = judged ? ads33_desired_.position_max_m : kUnmeasured;
-  m["ads33_hover_height_max_m"] = judged ? ads33_desired_.height_max_m : kUnmeasured;
-  m["ads33_hover_heading_max_deg"] = judged ? ads33_desired_.heading_max_deg : kUnmeasured;
-  m["horizontal_estimate_error_rms_m"] = est_horizontal_.Rms();
-  m["horizontal_estimate_error_max_m"] = est_horizontal_.max;
-  m["horizontal_estimate_error_max_not_lost_m"] = est_horizontal_not_lost_.max;
-  m["height_estimate_error_rms_m"] = est_height_.Rms();
-  m["height_estimate_error_max_m"] = est_height_.max;
-  m["heading_estimate_error_rms_deg"] = est_heading_deg_.Rms();
-  m["heading_estimate_error_max_deg"] = est_heading_deg_.max;
+  const auto when_judged = [judged](double v) { return judged ? std::optional(v) : std::nullopt; };
+  m["ads33_hover_position_max_m"] = when_judged(ads33_desired_.position_max_m);
+  m["ads33_hover_height_max_m"] = when_judged(ads33_desired_.height_max_m);
+  m["ads33_hover_heading_max_deg"] = when_judged(ads33_desired_.heading_max_deg);
+  // The estimates the on-board side offered as usable (tracking); the coasted and lost apart.
+  AddEstimateErrors(m, "", by_status_[static_cast<std::size_t>(NavStatus::kTracking)]);
+  AddEstimateErrors(m, "_coasting", by_status_[static_cast<std::size_t>(NavStatus::kCoasting)]);
+  AddEstimateErrors(m, "_lost", by_status_[static_cast<std::size_t>(NavStatus::kLost)]);
+  for (const NavStatus status : {NavStatus::kTracking, NavStatus::kCoasting, NavStatus::kLost}) {
+    static constexpr const char* kNames[] = {"tracking", "coasting", "lost"};
+    const auto i = static_cast<std::size_t>(status);
+    m[std::string("estimate_") + kNames[i] + "_share"] = Share(by_status_[i].horizontal.n, cycles_);
+  }
+  m["horizontal_estimate_error_max_not_lost_m"] = est_horizontal_not_lost_.Max();
   m["hold_horizontal_error_rms_m"] = hold_horizontal_.Rms();
-  m["hold_horizontal_error_max_m"] = hold_horizontal_.max;
-  m["hold_height_error_max_m"] = hold_height_.max;
-  m["hold_heading_error_max_deg"] = hold_heading_deg_.max;
-  double stick_rate = 0;
-  for (const Stat& st : stick_rate_) stick_rate = std::max(stick_rate, st.Rms());
+  m["hold_horizontal_error_max_m"] = hold_horizontal_.Max();
+  m["hold_height_error_max_m"] = hold_height_.Max();
+  m["hold_heading_error_max_deg"] = hold_heading_deg_.Max();
+  std::optional<double> stick_rate;
+  for (const Stat& st : stick_rate_) {
+    if (const std::optional<double> rms = st.Rms()) stick_rate = std::max(stick_rate.value_or(0.0), *rms);
+  }
   m["stick_rate_rms_per_s"] = stick_rate;
   m["attitude_hold_s"] = attitude_hold_s_;
-  m["touchdown_speed_mps"] = touchdown_speed_mps_.value_or(kUnmeasured);
-  m["touchdown_hold_error_m"] = touchdown_hold_error_m_.value_or(kUnmeasured);
+  m["touchdown_speed_mps"] = touchdown_speed_mps_;
+  m["touchdown_hold_error_m"] = touchdown_hold_error_m_;
   m["landed"] = landed_ ? 1 : 0;
   const bool captured = capture_s_ >= 0;
-  m["capture_time_s"] = captured ? capture_s_ : SecondsFromUs(end_us);
+  m["capture_time_s"] = captured ? std::optional(capture_s_) : std::nullopt;
   m["min_features_tracked"] = captured ? min_tracked_ : 0;
   m["mean_features_tracked"] = cycles_ ? sum_tracked_ / cycles_ : 0;
   m["min_features_used"] = captured ? min_used_ : 0;
@@ -302,14 +344,15 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
       captured ? std::max({reacquisition_max_s_, in_outage_ ? end_s - reacquire_from_s_ : 0.0, 0.0}) : end_s;
   // A turn not settled by the end counts to the end.
   m["heading_settling_time_s"] =
-      heading_change_s_ ? std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_) : 0.0;
+      heading_change_s_ ? std::optional(std::max(heading_settling_max_s_, heading_last_off_s_ - *heading_change_s_))
+                        : std::nullopt;
   m["total_covers"] = total_covers_ + (in_outage_ && covered_in_outage_);
   m["reacquisitions"] = reacquisitions_;
-  m["target_relative_error_rms_m"] = target_fixes_ ? target_relative_.Rms() : kUnmeasured;
-  m["target_relative_error_max_m"] = target_fixes_ ? target_relative_.max : kUnmeasured;
-  m["target_hold_error_rms_m"] = target_hold_.n ? target_hold_.Rms() : kUnmeasured;
-  m["target_hold_error_max_m"] = target_hold_.n ? target_hold_.max : kUnmeasured;
-  m["target_tracked_share"] = cycles_ ? static_cast<double>(target_fixes_) / static_cast<double>(cycles_) : 0.0;
+  m["target_relative_error_rms_m"] = target_relative_.Rms();
+  m["target_relative_error_max_m"] = target_relative_.Max();
+  m["target_hold_error_rms_m"] = target_hold_.Rms();
+  m["target_hold_error_max_m"] = target_hold_.Max();
+  m["target_tracked_share"] = target_ ? Share(target_fixes_, cycles_) : std::nullopt;
   m["vision_cycles"] = static_cast<double>(cycles_);
   m["simulated_s"] = SecondsFromUs(end_us);
   m["diverged"] = diverged ? 1.0 : 0.0;
@@ -318,7 +361,7 @@ Metrics MetricsAccumulator::Finish(bool diverged, TimeUs end_us) const {
   if (target_) {
     target_integrity_.AddTo(m, end_s);
   } else {
-    for (const std::string& name : IntegrityTally::MetricNames(IntegrityTally::kTarget)) m[name] = kUnmeasured;
+    for (const std::string& name : IntegrityTally::MetricNames(IntegrityTally::kTarget)) m[name] = std::nullopt;
   }
   return m;
 }
@@ -342,10 +385,8 @@ std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics
     v.criterion = c;
     const auto it = metrics.find(c.metric);
     v.found = it != metrics.end();
-    if (v.found) {
-      v.value = it->second;
-      v.pass = (!c.max || v.value <= *c.max) && (!c.min || v.value >= *c.min);
-    }
+    if (v.found) v.value = it->second;
+    v.pass = v.value && (!c.max || *v.value <= *c.max) && (!c.min || *v.value >= *c.min);
     verdicts.push_back(v);
   }
   return verdicts;
@@ -354,7 +395,7 @@ std::vector<Verdict> Judge(const std::vector<Criterion>& criteria, const Metrics
 std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts, const RunEnding& ending) {
   nlohmann::ordered_json j;
   j["metrics"] = nlohmann::ordered_json::object();
-  for (const auto& [name, value] : metrics) j["metrics"][name] = value;
+  for (const auto& [name, value] : metrics) j["metrics"][name] = value ? nlohmann::ordered_json(*value) : nullptr;
   j["criteria"] = nlohmann::ordered_json::array();
   bool all = true;
   for (const Verdict& v : verdicts) {
@@ -362,7 +403,7 @@ std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verd
     c["metric"] = v.criterion.metric;
     if (v.criterion.max) c["max"] = *v.criterion.max;
     if (v.criterion.min) c["min"] = *v.criterion.min;
-    c["value"] = v.value;
+    c["value"] = v.value ? nlohmann::ordered_json(*v.value) : nullptr;
     c["pass"] = v.pass;
     all = all && v.pass;
     j["criteria"].push_back(c);
@@ -374,6 +415,27 @@ std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verd
     j["reason"] = ending.reason;
   }
   return j.dump(2) + "\n";
+}
+
+nlohmann::json ReadMetricsJson(const std::filesystem::path& run_dir) {
+  const std::filesystem::path path = run_dir / "metrics.json";
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error(path.string() + ": cannot be read");
+  nlohmann::json j = nlohmann::json::parse(file, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw std::runtime_error(path.string() + ": not valid JSON");
+  if (!j.is_object() || !j.contains("metrics") || !j["metrics"].is_object()) {
+    throw std::runtime_error(path.string() + ": has no \"metrics\" object");
+  }
+  return j;
+}
+
+Metrics MetricsFromJson(const nlohmann::json& metrics_object) {
+  Metrics m;
+  for (const auto& [name, value] : metrics_object.items()) {
+    if (!value.is_null() && !value.is_number()) throw std::runtime_error("metric " + name + ": neither a number nor null");
+    m[name] = value.is_null() ? std::nullopt : std::optional(value.get<double>());
+  }
+  return m;
 }
 
 }  // namespace heli::hil

@@ -1,8 +1,11 @@
 #pragma once
 // Metrics of a run, computed against the simulation's truth, and the criteria judged on them.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,12 +21,10 @@
 
 namespace heli::hil {
 
-/// The value of a metric that was never measured (never captured, nothing to compare with):
-/// one no "max" criterion passes.
-inline constexpr double kUnmeasured = 1e9;
-
-/// Metric name -> value, as written to metrics.json.
-using Metrics = std::map<std::string, double>;
+/// Metric name -> value, as written to metrics.json. None where the run could not measure it
+/// (no estimate offered as usable, no target, no touchdown, no heading change): `null` in
+/// metrics.json, and a criterion on it fails.
+using Metrics = std::map<std::string, std::optional<double>>;
 
 /// The nearest-rank percentile p (0..100] of `values`; 0 when there are none.
 template <class T>
@@ -67,13 +68,20 @@ class MetricsAccumulator {
   static void Tally(const Ads33Box& box, double lon_m, double lat_m, double height_m, double heading_deg,
                     double cycle_s, Ads33Tally& tally);
   struct Stat {
-    double sum_sq{0}, max{0};
+    double sum_sq{0}, max_abs{0};
     long n{0};
     void Add(double x);
-    double Rms() const;
+    std::optional<double> Rms() const;  ///< none without samples
+    std::optional<double> Max() const;  ///< of the magnitudes; none without samples
   };
+  /// The estimates' errors against the truth, apart for each status the on-board side gave
+  /// them: tracking (offered as usable: what the estimate metrics score), coasting and lost.
+  struct EstimateErrors {
+    Stat horizontal, height, heading_deg;
+  };
+  static void AddEstimateErrors(Metrics& m, const std::string& infix, const EstimateErrors& errors);
   double settle_s_;
-  Stat est_horizontal_, est_height_, est_heading_deg_;
+  std::array<EstimateErrors, 3> by_status_;  ///< NavStatus order
   Stat est_horizontal_not_lost_;  ///< while the sensor offers the estimate (tracking or coasting, not lost)
   Stat hold_horizontal_, hold_height_, hold_heading_deg_;
   Stat stick_rate_[4];               ///< collective, lon, lat, pedal [1/s], after settling
@@ -107,11 +115,13 @@ class MetricsAccumulator {
   static constexpr double kHeadingToleranceDeg = 2.0;
   std::optional<double> ref_psi_, heading_change_s_;
   double heading_last_off_s_{0}, heading_settling_max_s_{0};
-  std::vector<std::pair<double, double>> horizontal_errors_;  ///< (image time [s], error [m]): the drift
+  /// (image time [s], error [m]) of the tracking estimates: the drift
+  std::vector<std::pair<double, double>> horizontal_errors_;
   long target_fixes_{0};
   bool covered_in_outage_{false};
   int reacquisitions_{0};
-  double last_horizontal_m_{0}, last_height_m_{0}, last_heading_deg_{0};  ///< the latest estimate's errors
+  /// The latest tracking estimate's errors [m, m, deg], none before the first.
+  std::optional<std::array<double, 3>> final_errors_;
   Ads33Hover ads33_;
   Ads33Tally ads33_desired_, ads33_adequate_;
   std::optional<control::Reference> held_;  ///< the reference being held, and since when (flying)
@@ -125,9 +135,9 @@ class MetricsAccumulator {
 /// A criterion's verdict.
 struct Verdict {
   Criterion criterion;
-  double value{0};
-  bool found{false};
-  bool pass{false};
+  std::optional<double> value;  ///< none: not measured (or not a metric of this run)
+  bool found{false};            ///< the run has the metric (measured or not)
+  bool pass{false};             ///< measured and within its bounds
 };
 
 /// ConfigError naming `file` and each criterion whose metric is not one of KnownMetrics().
@@ -146,5 +156,12 @@ struct RunEnding {
 /// metrics.json: the metrics, the verdicts, and whether the run is complete ("complete"; when
 /// not, "ended" and "reason": its metrics are those of the part flown).
 std::string MetricsJson(const Metrics& metrics, const std::vector<Verdict>& verdicts, const RunEnding& ending = {});
+
+/// A run folder's metrics.json, parsed; std::runtime_error naming the file when it cannot be
+/// read or has no "metrics" object.
+nlohmann::json ReadMetricsJson(const std::filesystem::path& run_dir);
+/// The metrics of a metrics.json's "metrics" object (null: not measured); std::runtime_error on
+/// a value that is neither a number nor null.
+Metrics MetricsFromJson(const nlohmann::json& metrics_object);
 
 }  // namespace heli::hil

@@ -95,8 +95,9 @@ Metrics RealtimePacer::ToMetrics() const {
   const auto now = HostCpuTimes();
   const bool measured = cpu_at_start_ && now && (*now)[0] > (*cpu_at_start_)[0];
   m["realtime_host_steal_percent"] =
-      measured ? 100.0 * static_cast<double>((*now)[1] - (*cpu_at_start_)[1]) / static_cast<double>((*now)[0] - (*cpu_at_start_)[0])
-               : 0.0;
+      measured ? std::optional(100.0 * static_cast<double>((*now)[1] - (*cpu_at_start_)[1]) /
+                               static_cast<double>((*now)[0] - (*cpu_at_start_)[0]))
+               : std::nullopt;
   return m;
 }
 
@@ -123,7 +124,7 @@ std::string RealtimePacer::StagesJson() const {
 std::optional<double> HostStealExplainingFailures(const Metrics& metrics, const std::vector<Verdict>& verdicts) {
   constexpr double kStolenPercent = 10.0;
   const auto steal = metrics.find("realtime_host_steal_percent");
-  if (steal == metrics.end() || steal->second <= kStolenPercent) return std::nullopt;
+  if (steal == metrics.end() || !steal->second || *steal->second <= kStolenPercent) return std::nullopt;
   bool failed = false;
   for (const Verdict& v : verdicts) {
     if (v.pass) continue;
@@ -131,7 +132,7 @@ std::optional<double> HostStealExplainingFailures(const Metrics& metrics, const 
     if (m.rfind("realtime_", 0) != 0 && m.rfind("link_latency_", 0) != 0) return std::nullopt;  // the loop's own
     failed = true;
   }
-  return failed ? std::optional<double>(steal->second) : std::nullopt;
+  return failed ? steal->second : std::nullopt;
 }
 
 }  // namespace heli::hil

@@ -142,12 +142,12 @@ void FaultDetectionTally::OnFindings(TimeUs t_us, std::uint32_t bits, std::uint3
   }
 }
 
-void FaultDetectionTally::AddTo(std::map<std::string, double>& metrics, double end_s) const {
-  double worst_s = 0;
+void FaultDetectionTally::AddTo(std::map<std::string, std::optional<double>>& metrics, double end_s) const {
+  std::optional<double> worst_s;  // none: no fault a monitor looks for began
   int undetected = 0;
   for (size_t i = 0; i < faults_.size(); ++i) {
     if (!faults_[i].DetectedBy() || faults_[i].at_s >= end_s) continue;  // none looks for it; not yet begun
-    worst_s = std::max(worst_s, found_s_[i].value_or(end_s) - faults_[i].at_s);
+    worst_s = std::max(worst_s.value_or(0.0), found_s_[i].value_or(end_s) - faults_[i].at_s);
     undetected += found_s_[i] ? 0 : 1;
   }
   metrics["fault_detection_time_max_s"] = worst_s;

@@ -63,7 +63,7 @@ class FaultDetectionTally {
   void OnEstimate(const NavEstimate& nav) { OnFindings(nav.t_us, nav.sensor_faults, ~kServoTracking); }
   /// fault_detection_time_max_s (a fault never found counts to the end), faults_undetected,
   /// fault_false_alarms.
-  void AddTo(std::map<std::string, double>& metrics, double end_s) const;
+  void AddTo(std::map<std::string, std::optional<double>>& metrics, double end_s) const;  ///< hil::Metrics
 
   static constexpr double kExplainedAfterS = 5.0;  ///< a monitor's own time to clear, and more
 

@@ -1,5 +1,7 @@
 #include "report/run_report.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,7 +23,7 @@ using hil::ReadCsvColumns;
 using hil::EstimateRowsOf;
 using hil::WriteTextFile;
 using hil::PartialFolder;
-using hil::kUnmeasured;
+using hil::ReadMetricsJson;
 namespace {
 
 namespace fs = std::filesystem;
@@ -68,18 +70,32 @@ std::vector<Chart> IntegrityCharts(const Telemetry& t, const fs::path& run_dir) 
   return {StanfordDiagram(points, al, ""), std::move(in_time)};
 }
 
+// A metric of metrics.json's "metrics" (or a criterion's field); none where absent or null (not
+// measured).
+std::optional<double> Get(const nlohmann::json& m, const std::string& key) {
+  const auto it = m.find(key);
+  return it != m.end() && it->is_number() ? std::optional(it->get<double>()) : std::nullopt;
+}
+
+std::string Number(std::optional<double> v) {
+  if (!v) return "not measured";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", *v);
+  return b;
+}
+
 // The integrity metrics in a sentence: the ground position's, and in moving-target mode the
 // relative position's (metrics under `prefix`).
 std::string IntegrityLine(const nlohmann::json& m, const std::string& prefix, const char* what) {
-  if (!m.contains(prefix + "availability") || m.value(prefix + "availability", 0.0) >= kUnmeasured) return "";
-  const auto value = [&](const char* name) { return m.value(prefix + name, 0.0); };
+  if (!Get(m, prefix + "availability")) return "";
+  const auto value = [&](const char* name) { return Get(m, prefix + name).value_or(0.0); };
   char b[480];
   std::snprintf(b, sizeof b,
                 "<p>%s: available (usable or degraded) %.2f %% of the estimates in flight (%ld from capture on); "
                 "misleading %ld, hazardously misleading %ld; longest time to alert %.2f s; median HPL %.3f m.</p>\n",
                 what, 100.0 * value("availability"), static_cast<long>(value("estimates")),
                 static_cast<long>(value("misleading")), static_cast<long>(value("hazardous")),
-                value("time_to_alert_max_s"), value("hpl_median_m"));
+                value("time_to_alert_max_s"), value("hpl_median_m"));  // measured wherever availability is
   return b;
 }
 
@@ -167,13 +183,6 @@ std::string Escaped(const std::string& text) {
 
 namespace {
 
-std::string Number(double v) {
-  if (v >= kUnmeasured) return "not measured";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 // Json: nlohmann::ordered_json keeps the file's order (timing.json lists the stages in the
 // loop's order).
 template <class Json>
@@ -192,11 +201,11 @@ std::string CriteriaTable(const nlohmann::json& metrics) {
   const nlohmann::json criteria = metrics.value("criteria", nlohmann::json::array());
   for (const auto& c : criteria) {
     std::string bound;
-    if (c.contains("min")) bound += "&ge; " + Number(c["min"].get<double>());
-    if (c.contains("max")) bound += std::string(bound.empty() ? "" : ", ") + "&le; " + Number(c["max"].get<double>());
+    if (c.contains("min")) bound += "&ge; " + Number(Get(c, "min"));
+    if (c.contains("max")) bound += std::string(bound.empty() ? "" : ", ") + "&le; " + Number(Get(c, "max"));
     const bool pass = c.value("pass", false);
     html += "<tr><td>" + Escaped(c.value("metric", "")) + "</td><td>" + bound + "</td><td>" +
-            Number(c.value("value", 0.0)) + "</td><td class=\"" + (pass ? "pass\">PASS" : "fail\">FAIL") +
+            Number(Get(c, "value")) + "</td><td class=\"" + (pass ? "pass\">PASS" : "fail\">FAIL") +
             "</td></tr>\n";
   }
   return html + "</table>\n";
@@ -204,15 +213,15 @@ std::string CriteriaTable(const nlohmann::json& metrics) {
 
 std::string Ads33Line(const nlohmann::json& m) {
   auto verdict = [&](const char* key) {
-    const double v = m.value(key, -1.0);
+    const double v = Get(m, key).value_or(-1.0);
     return v > 0 ? std::string("<span class=\"pass\">met</span>")
                  : v == 0 ? std::string("<span class=\"fail\">not met</span>") : std::string("not judged");
   };
-  return "<p>ADS-33E hover (true position against the hold point, " + Number(m.value("ads33_hover_judged_s", 0.0)) +
+  return "<p>ADS-33E hover (true position against the hold point, " + Number(Get(m, "ads33_hover_judged_s")) +
          " s judged): desired " + verdict("ads33_hover_desired") + ", adequate " + verdict("ads33_hover_adequate") +
-         "; largest deviations " + Number(m.value("ads33_hover_position_max_m", kUnmeasured)) + " m horizontally, " +
-         Number(m.value("ads33_hover_height_max_m", kUnmeasured)) + " m in height, " +
-         Number(m.value("ads33_hover_heading_max_deg", kUnmeasured)) + " deg in heading.</p>\n";
+         "; largest deviations " + Number(Get(m, "ads33_hover_position_max_m")) + " m horizontally, " +
+         Number(Get(m, "ads33_hover_height_max_m")) + " m in height, " +
+         Number(Get(m, "ads33_hover_heading_max_deg")) + " deg in heading.</p>\n";
 }
 
 // Rows of stage, seconds and share of the total, each stage's name prefixed.
@@ -253,7 +262,8 @@ std::string TimingTable(const fs::path& run_dir) {
 std::string MetricsTable(const nlohmann::json& m) {
   std::string html = "<h2>Metrics</h2>\n<table>\n";
   for (const auto& [name, value] : m.items()) {
-    html += "<tr><td>" + Escaped(name) + "</td><td>" + Number(value.get<double>()) + "</td></tr>\n";
+    html += "<tr><td>" + Escaped(name) + "</td><td>" + Number(value.is_number() ? std::optional(value.get<double>()) : std::nullopt) +
+            "</td></tr>\n";
   }
   return html + "</table>\n";
 }
@@ -301,14 +311,6 @@ std::string IndexHtml(const fs::path& run_dir, const nlohmann::json& metrics) {
 }
 
 }  // namespace
-
-nlohmann::json ReadMetricsJson(const fs::path& run_dir) {
-  nlohmann::json j = ReadJson<nlohmann::json>(run_dir / "metrics.json");
-  if (!j.contains("metrics") || !j["metrics"].is_object()) {
-    throw std::runtime_error((run_dir / "metrics.json").string() + ": has no \"metrics\" object");
-  }
-  return j;
-}
 
 void WriteReport(const fs::path& run_dir) {
   const Telemetry telemetry(run_dir / "telemetry.csv");

@@ -6,16 +6,11 @@
 #include <filesystem>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 namespace heli::report {
 
 /// Writes figure5.png, estimate_errors.png and index.html into `run_dir`. Throws
 /// std::runtime_error naming the file when one cannot be read or written.
 void WriteReport(const std::filesystem::path& run_dir);
-
-/// A run folder's metrics.json (std::runtime_error naming it when absent or malformed).
-nlohmann::json ReadMetricsJson(const std::filesystem::path& run_dir);
 
 /// `text` safe inside HTML: <, > and & escaped.
 std::string Escaped(const std::string& text);

@@ -14,7 +14,9 @@ scene_params:
 initial: {altitude_m: 20, heading_deg: 0, north_m: 0, east_m: 0}
 metrics: {settle_s: 5}
 criteria:
-  - {metric: horizontal_estimate_error_max_m, max: 1.0}   # measured vs. true position, covers included
+  - {metric: horizontal_estimate_error_max_m, max: 1.0}   # measured vs. true position, the estimates offered as usable
+  - {metric: horizontal_estimate_error_coasting_max_m, max: 1.0}   # and through the covers: coasted ...
+  - {metric: horizontal_estimate_error_lost_max_m, max: 1.0}       # ... and lost
   - {metric: hold_horizontal_error_max_m, max: 1.0}       # true position within 1 m of the hold point after 5 s
   - {metric: reacquisition_time_max_s, max: 1.0}          # features in use within 1 s of the image opening
   - {metric: total_covers, min: 2}                        # both total losses happened

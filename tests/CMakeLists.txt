@@ -210,4 +210,12 @@ add_test(NAME example.python_onboard
          COMMAND heli-hil run "${CMAKE_SOURCE_DIR}/examples/python_onboard/hover.yaml" --quiet
                  --onboard-program "${CMAKE_SOURCE_DIR}/examples/python_onboard/onboard.py"
                  --out "${CMAKE_BINARY_DIR}/scenario_runs/example_python_onboard")
-set_tests_properties(example.python_onboard PROPERTIES LABELS scenario TIMEOUT 300)
+set_tests_properties(example.python_onboard PROPERTIES LABELS scenario TIMEOUT 300 FIXTURES_SETUP python_onboard_run)
+# Its estimates are all lost (it has no vision): judged by the hover's criteria, its estimate
+# criterion fails as not measured (an estimate never offered as usable is never scored).
+add_test(NAME example.python_onboard_fails_the_hovers_estimate_criterion
+         COMMAND heli-hil check "${CMAKE_BINARY_DIR}/scenario_runs/example_python_onboard"
+                 --criteria "${CMAKE_SOURCE_DIR}/scenarios/hover.yaml")
+set_tests_properties(example.python_onboard_fails_the_hovers_estimate_criterion PROPERTIES LABELS scenario
+                     FIXTURES_REQUIRED python_onboard_run
+                     PASS_REGULAR_EXPRESSION "FAIL horizontal_estimate_error_rms_m +not measured")

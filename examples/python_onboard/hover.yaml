@@ -23,4 +23,4 @@ criteria:
   - {metric: onboard_rejected, max: 0}             # ... nor anything it was sent
   - {metric: link_faults_lost, min: 1}             # the losses were there, and retried
   - {metric: onboard_exit_status, max: 0}
-  - {metric: integrity_availability, max: 0}       # it says it has no position, and it has none
+  - {metric: estimate_lost_share, min: 1}          # it says it has no position, and it has none

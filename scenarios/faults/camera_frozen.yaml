@@ -15,10 +15,13 @@ criteria:
   - {metric: fault_detection_time_max_s, max: 0.1}        # the first repeated field is refused
   - {metric: faults_undetected, max: 0}
   - {metric: fault_false_alarms, max: 0}
-  # Measured vs. true, throughout: 3 s coasted at the constant velocity the seed observer had
-  # (0.14 m/s, within its noise in hover) give 0.83 m; its covariance says so and the
+  # Measured vs. true: the estimates offered as usable (tracking), and apart those coasted and
+  # lost: 3 s coasted at the constant velocity the seed observer had (0.14 m/s, within its noise
+  # in hover) give 0.81 m, lost after the first second; its covariance says so and the
   # controller no longer holds position on it.
   - {metric: horizontal_estimate_error_max_m, max: 1.0}
+  - {metric: horizontal_estimate_error_coasting_max_m, max: 1.0}
+  - {metric: horizontal_estimate_error_lost_max_m, max: 1.0}
   - {metric: horizontal_estimate_error_final_m, max: 0.1}
   - {metric: hold_horizontal_error_max_m, max: 0.91}      # true position: ADS-33E desired
   - {metric: hold_height_error_max_m, max: 0.61}

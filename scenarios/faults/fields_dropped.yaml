@@ -16,7 +16,9 @@ criteria:
   - {metric: fault_detection_time_max_s, max: 1.5}        # 5 cycles without a field: 0.2 s when none comes
   - {metric: faults_undetected, max: 0}
   - {metric: fault_false_alarms, max: 0}
-  - {metric: horizontal_estimate_error_max_m, max: 0.5}   # measured vs. true, throughout
+  - {metric: horizontal_estimate_error_max_m, max: 0.5}   # measured vs. true, the estimates offered as usable
+  - {metric: horizontal_estimate_error_coasting_max_m, max: 0.5}   # and while the fields are gone: coasted ...
+  - {metric: horizontal_estimate_error_lost_max_m, max: 0.5}       # ... and lost
   - {metric: horizontal_estimate_error_final_m, max: 0.1}
   - {metric: hold_horizontal_error_max_m, max: 0.91}      # true position: ADS-33E desired
   - {metric: hold_height_error_max_m, max: 0.61}

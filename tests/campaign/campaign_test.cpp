@@ -33,7 +33,7 @@ class CampaignTest : public ::testing::Test {
   void SetUp() override {
     dir_ = TempDir("campaign");
     WriteText(dir_ / "hover.yaml",
-              ShortScenario(2.0, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.91}\n"));
+              ShortScenario(2.0, "metrics: {settle_s: 1}  # the hold judged over the last second\ncriteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.91}\n"));
     WriteText(dir_ / "dispersed.yaml", Campaign(""));
   }
   std::string Campaign(const std::string& extra_dispersion) const {
@@ -152,7 +152,7 @@ TEST_F(CampaignTest, AnotherCampaignInTheSameFolderIsRefused) {
 TEST_F(CampaignTest, SeveralScenariosFlyTheSameDrawsAndAreJudgedEachByItsOwnCriteria) {
   // GIVEN the hover and a copy of it with a tighter bound, two runs each
   WriteText(dir_ / "tight.yaml",
-            ShortScenario(2.0, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.5}\n"));
+            ShortScenario(2.0, "metrics: {settle_s: 1}  # the hold judged over the last second\ncriteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.5}\n"));
   std::string text = Campaign("");
   text.replace(text.find("scenario: hover.yaml"), 20, "scenarios: [hover.yaml, tight.yaml]");
   text.replace(text.find("runs: 3"), 7, "runs: 2");

@@ -33,16 +33,18 @@ TEST(EnvelopeTest, TheWindBlowsFromItsDirectionOffTheNose) {
   EXPECT_EQ(head[2], 0.0);
 }
 
-// A run's metrics as metrics.json has them (1e9: not measured).
-std::optional<nlohmann::json> RunWith(double desired, double adequate, double diverged = 0, double position_m = 1e9,
-                                  double height_m = 1e9) {
+// A run's metrics as metrics.json has them (null: not measured).
+std::optional<nlohmann::json> RunWith(double desired, double adequate, double diverged = 0,
+                                      std::optional<double> position_m = std::nullopt,
+                                      std::optional<double> height_m = std::nullopt) {
+  const auto value = [](std::optional<double> v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   nlohmann::json j;
   j["metrics"]["ads33_hover_desired"] = desired;
   j["metrics"]["ads33_hover_adequate"] = adequate;
   j["metrics"]["diverged"] = diverged;
-  j["metrics"]["ads33_hover_position_max_m"] = position_m;
-  j["metrics"]["ads33_hover_height_max_m"] = height_m;
-  j["metrics"]["ads33_hover_heading_max_deg"] = 1e9;
+  j["metrics"]["ads33_hover_position_max_m"] = value(position_m);
+  j["metrics"]["ads33_hover_height_max_m"] = value(height_m);
+  j["metrics"]["ads33_hover_heading_max_deg"] = nullptr;
   return j;
 }
 
@@ -64,8 +66,8 @@ TEST(EnvelopeTest, ACellIsItsWorstDirectionAndAmongEqualsTheFurthestOut) {
   EXPECT_EQ(JudgeDirections({RunWith(0, 0, 0, 3.0, 2.0), RunWith(1, 1, 1)}, desired).verdict, Verdict::kDiverged);
   EXPECT_EQ(JudgeDirections({RunWith(0, 1, 0, 1.2, 0.1), RunWith(-1, -1)}, desired).verdict, Verdict::kNotJudged);
   // ... and among equal verdicts the largest share of its box (0.5 of 0.61 m over 0.8 of 0.91 m);
-  // one not measured (1e9) counts as none
-  const CellVerdict j = JudgeDirections({RunWith(1, 1, 0, 0.8, 0.1), RunWith(1, 1, 0, 0.2, 0.58), RunWith(1, 1, 0, 1e9, 1e9)}, desired);
+  // one not measured (null) counts as none
+  const CellVerdict j = JudgeDirections({RunWith(1, 1, 0, 0.8, 0.1), RunWith(1, 1, 0, 0.2, 0.58), RunWith(1, 1, 0)}, desired);
   EXPECT_EQ(j.verdict, Verdict::kDesired);
   EXPECT_EQ(j.worst, 1);
 }

@@ -65,7 +65,7 @@ class SlurmBackendTest : public ::testing::Test {
     ASSERT_TRUE(setup_error_.empty()) << "the one-node cluster did not start:\n" << setup_error_;
     dir_ = TempDir("slurm_campaign");
     WriteText(dir_ / "hover.yaml",
-              ShortScenario(3.0, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.91}\n"));
+              ShortScenario(3.0, "metrics: {settle_s: 1}  # the hold judged after the first second\ncriteria:\n  - {metric: hold_horizontal_error_max_m, max: 0.91}\n"));
     WriteText(dir_ / "dispersed.yaml",
               "scenario: hover.yaml\nruns: 3\nseed: 8\ndispersions:\n"
               "  - {key: plant.environment.turbulence.w20_kt, uniform: {low: 0, high: 10}}\n"

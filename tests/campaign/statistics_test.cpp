@@ -53,9 +53,9 @@ TEST(ClopperPearsonTest, InTheMiddleItIsThePublishedIntervalAndSymmetric) {
 
 TEST(SummarizeTest, MeanDeviationNearestRankPercentilesAndWorstOnTheBoundedSide) {
   // GIVEN the values 1..20 (shuffled) and one unmeasured run, under a max and a min bound
-  std::vector<double> v;
+  std::vector<std::optional<double>> v;
   for (int i = 0; i < 20; ++i) v.push_back(static_cast<double>((i * 7) % 20 + 1));
-  v.push_back(hil::kUnmeasured);
+  v.push_back(std::nullopt);
   const MetricStatistics high = Summarize("hold_horizontal_error_max_m", v, hil::Criterion{"m", 15.0, std::nullopt});
   const MetricStatistics low = Summarize("min_features_tracked", v, hil::Criterion{"m", std::nullopt, 4.0});
   // THEN the high side: mean 10.5, sd sqrt(35) (n - 1: 20 * 21 / 12), p50 the 10th, p95 the
@@ -78,7 +78,7 @@ TEST(SummarizeTest, MeanDeviationNearestRankPercentilesAndWorstOnTheBoundedSide)
   EXPECT_EQ(low.worst, 1.0);
   EXPECT_EQ(low.passed, 17);
   // AND a metric no run measured has none of them
-  EXPECT_EQ(Summarize("m", {hil::kUnmeasured}, std::nullopt).runs, 0);
+  EXPECT_EQ(Summarize("m", {std::nullopt}, std::nullopt).runs, 0);
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ TEST(SweepTest, ThreeGainVariantsRunInParallelAndAreSummarized) {
   // with a trailing slash, as shells complete it)
   const auto dir = TempDir("sweep");
   const auto scenario = dir / "scenario.yaml";
-  WriteText(scenario, ShortScenario(2, "criteria:\n  - {metric: hold_horizontal_error_max_m, max: 1.0}\n"));
+  WriteText(scenario, ShortScenario(2, "metrics: {settle_s: 1}  # the hold judged over the last second\ncriteria:\n  - {metric: hold_horizontal_error_max_m, max: 1.0}\n"));
   const auto out = dir / "sweep";
   const CliResult r =
       RunCli("sweep " + scenario.string() + " --set control.position_gain=0.25,0.35,0.45 --jobs 3 --out " + out.string() + "/");

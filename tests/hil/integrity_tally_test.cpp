@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hil/metrics.h"
+
 namespace heli::hil {
 namespace {
 
@@ -25,26 +27,26 @@ TEST(IntegrityTallyTest, CountsMisleadingAndHazardousAgainstTheTruth) {
   tally.OnEstimate(Estimate(0.4, 0.8, Integrity::kUsable), 1.1, true);        // ... again
   tally.OnEstimate(Estimate(0.5, 2.0, Integrity::kUnusable), 1.2, true);      // alerted: 0.2 s after 0.3 s
   tally.OnEstimate(Estimate(0.6, 2.0, Integrity::kUnusable), 0.2, false);     // on the skids: not in the availability
-  std::map<std::string, double> m;
+  Metrics m;
   tally.AddTo(m, 1.0);
   // THEN each is counted where it belongs
   EXPECT_EQ(m["integrity_estimates"], 6);
   EXPECT_EQ(m["integrity_misleading"], 3);
   EXPECT_EQ(m["integrity_hazardous"], 2);
-  EXPECT_DOUBLE_EQ(m["integrity_misleading_share"], 0.5);
-  EXPECT_DOUBLE_EQ(m["integrity_availability"], 4.0 / 5.0);
-  EXPECT_NEAR(m["integrity_time_to_alert_max_s"], 0.2, 1e-9);
-  EXPECT_DOUBLE_EQ(m["integrity_misleading_error_max_m"], 1.1);
-  EXPECT_DOUBLE_EQ(m["integrity_hpl_max_m"], 0.8);
+  EXPECT_DOUBLE_EQ(m["integrity_misleading_share"].value(), 0.5);
+  EXPECT_DOUBLE_EQ(m["integrity_availability"].value(), 4.0 / 5.0);
+  EXPECT_NEAR(m["integrity_time_to_alert_max_s"].value(), 0.2, 1e-9);
+  EXPECT_DOUBLE_EQ(m["integrity_misleading_error_max_m"].value(), 1.1);
+  EXPECT_DOUBLE_EQ(m["integrity_hpl_max_m"].value(), 0.8);
   for (const std::string& name : IntegrityTally::MetricNames()) EXPECT_TRUE(m.count(name)) << name;
 }
 
 TEST(IntegrityTallyTest, AnErrorNeverAlertedCountsToTheEnd) {
   IntegrityTally tally(0.91);
   tally.OnEstimate(Estimate(1.0, 0.5, Integrity::kUsable), 2.0, true);
-  std::map<std::string, double> m;
+  Metrics m;
   tally.AddTo(m, 10.0);
-  EXPECT_NEAR(m["integrity_time_to_alert_max_s"], 9.0, 1e-9);
+  EXPECT_NEAR(m["integrity_time_to_alert_max_s"].value(), 9.0, 1e-9);
 }
 
 }  // namespace

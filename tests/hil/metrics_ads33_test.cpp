@@ -45,8 +45,8 @@ TEST(Ads33HoverTest, BoxIsPerAxisInTheHeldHeadingsAxes) {
   // THEN desired is met, the largest deviation is 0.85 m, and the hover judged 37 s
   EXPECT_EQ(m.at("ads33_hover_desired"), 1.0);
   EXPECT_EQ(m.at("ads33_hover_adequate"), 1.0);
-  EXPECT_NEAR(m.at("ads33_hover_position_max_m"), 0.85, 1e-9);
-  EXPECT_NEAR(m.at("ads33_hover_judged_s"), 37.0, 0.021);
+  EXPECT_NEAR(m.at("ads33_hover_position_max_m").value(), 0.85, 1e-9);
+  EXPECT_NEAR(m.at("ads33_hover_judged_s").value(), 37.0, 0.021);
 }
 
 TEST(Ads33HoverTest, OneExcursionAfterStabilizingFailsDesiredButNotAdequate) {
@@ -56,7 +56,7 @@ TEST(Ads33HoverTest, OneExcursionAfterStabilizingFailsDesiredButNotAdequate) {
   });
   EXPECT_EQ(m.at("ads33_hover_desired"), 0.0);
   EXPECT_EQ(m.at("ads33_hover_adequate"), 1.0);
-  EXPECT_NEAR(m.at("ads33_hover_height_max_m"), 0.7, 1e-9);
+  EXPECT_NEAR(m.at("ads33_hover_height_max_m").value(), 0.7, 1e-9);
 }
 
 TEST(Ads33HoverTest, DeviationsWhileStabilizingOrManoeuvringAreNotJudged) {
@@ -67,9 +67,9 @@ TEST(Ads33HoverTest, DeviationsWhileStabilizingOrManoeuvringAreNotJudged) {
       [](double t) { return t >= 10.0 && t < 11.0 ? 12.0 : 1.0; }, [](double t) { return t < 10.0 || t >= 11.0; });
   EXPECT_EQ(m.at("ads33_hover_desired"), 1.0);
   EXPECT_EQ(m.at("ads33_hover_adequate"), 1.0);
-  EXPECT_NEAR(m.at("ads33_hover_heading_max_deg"), 1.0, 1e-6);
+  EXPECT_NEAR(m.at("ads33_hover_heading_max_deg").value(), 1.0, 1e-6);
   // the longest stabilized hover: from the last cycle still manoeuvring (10.98 s) + 3 s to the end
-  EXPECT_NEAR(m.at("ads33_hover_judged_s"), 36.04, 0.011);
+  EXPECT_NEAR(m.at("ads33_hover_judged_s").value(), 36.04, 0.011);
 }
 
 TEST(Ads33HoverTest, AHoverShorterThanThirtySecondsIsNotJudged) {
@@ -84,6 +84,7 @@ TEST(EstimateMetricsTest, DriftRateIsTheErrorsSlopeAndFinalIsTheLastEstimates) {
   for (TimeUs t = 40000; t <= UsFromSeconds(20.0); t += 40000) {
     NavEstimate nav;
     nav.t_us = t;
+    nav.status = NavStatus::kTracking;
     nav.features_used = 5;
     nav.p_ne = Eigen::Vector2d(0.2 + 0.01 * SecondsFromUs(t), 0.0);
     nav.height = 19.9;
@@ -94,10 +95,10 @@ TEST(EstimateMetricsTest, DriftRateIsTheErrorsSlopeAndFinalIsTheLastEstimates) {
   }
   const Metrics m = metrics.Finish(false, UsFromSeconds(20.0));
   // THEN the drift rate is 0.6 m/min and the final errors those of the last estimate
-  EXPECT_NEAR(m.at("horizontal_estimate_drift_rate_m_per_min"), 0.6, 1e-9);
-  EXPECT_NEAR(m.at("horizontal_estimate_error_final_m"), 0.4, 1e-9);
-  EXPECT_NEAR(m.at("height_estimate_error_final_m"), 0.1, 1e-9);
-  EXPECT_NEAR(m.at("heading_estimate_error_final_deg"), 0.5, 1e-9);
+  EXPECT_NEAR(m.at("horizontal_estimate_drift_rate_m_per_min").value(), 0.6, 1e-9);
+  EXPECT_NEAR(m.at("horizontal_estimate_error_final_m").value(), 0.4, 1e-9);
+  EXPECT_NEAR(m.at("height_estimate_error_final_m").value(), 0.1, 1e-9);
+  EXPECT_NEAR(m.at("heading_estimate_error_final_deg").value(), 0.5, 1e-9);
 }
 
 }  // namespace

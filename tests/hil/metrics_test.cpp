@@ -6,6 +6,8 @@
 
 #include <algorithm>
 
+#include <nlohmann/json.hpp>
+
 #include "core/rotation.h"
 
 namespace heli::hil {
@@ -44,28 +46,86 @@ RunConfig WithTotalCover(double from_s, double to_s) {
 TEST(MetricsTest, ReacquisitionIsTimedFromTheEndOfATotalCover) {
   // wholly covered over [0.95, 1.55] s: the last covered image at 1.52 s, features back at 2.0 s
   const Metrics m = RunEstimates(WithTotalCover(0.95, 1.55), 1.0, 2.0, 3.0);
-  EXPECT_NEAR(m.at("longest_outage_s"), 1.0, 1e-9);
-  EXPECT_NEAR(m.at("reacquisition_time_max_s"), 2.0 - 1.56, 1e-9);
+  EXPECT_NEAR(m.at("longest_outage_s").value(), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("reacquisition_time_max_s").value(), 2.0 - 1.56, 1e-9);
   EXPECT_EQ(m.at("total_covers"), 1.0);
 }
 
 TEST(MetricsTest, ALossWithNothingCoveringIsTimedFromTheLoss) {
   const Metrics m = RunEstimates(RunConfig{}, 1.0, 1.4, 3.0);
-  EXPECT_NEAR(m.at("reacquisition_time_max_s"), 0.4, 1e-9);
+  EXPECT_NEAR(m.at("reacquisition_time_max_s").value(), 0.4, 1e-9);
   EXPECT_EQ(m.at("total_covers"), 0.0);
 }
 
 TEST(MetricsTest, AnOutageOpenAtTheEndCountsToTheEnd) {
   const Metrics m = RunEstimates(RunConfig{}, 2.0, 10.0, 3.0);
-  EXPECT_NEAR(m.at("longest_outage_s"), 1.0, 1e-9);
-  EXPECT_NEAR(m.at("reacquisition_time_max_s"), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("longest_outage_s").value(), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("reacquisition_time_max_s").value(), 1.0, 1e-9);
 }
 
 TEST(MetricsTest, ARunNeverCapturedPassesNoOutageOrDriftBound) {
   const Metrics m = RunEstimates(RunConfig{}, 0.0, 0.0, 3.0, /*ever_used=*/false);
   EXPECT_EQ(m.at("longest_outage_s"), 3.0);
   EXPECT_EQ(m.at("reacquisition_time_max_s"), 3.0);
-  EXPECT_GT(m.at("horizontal_estimate_drift_ratio"), 1e6);
+  EXPECT_FALSE(m.at("horizontal_estimate_drift_ratio").has_value());  // not measured ...
+  EXPECT_FALSE(m.at("capture_time_s").has_value());
+  EXPECT_FALSE(Judge({Criterion{"horizontal_estimate_drift_ratio", 2.0, std::nullopt}}, m).front().pass);  // ... so no bound passes
+}
+
+// Estimates at the origin's truth, `n` of them with `status` and a horizontal error of `error_m`.
+void Estimates(MetricsAccumulator& metrics, NavStatus status, double error_m, int n, TimeUs& t) {
+  const TruthState truth;
+  for (int i = 0; i < n; ++i, t += kCycleUs) {
+    NavEstimate nav;
+    nav.t_us = t;
+    nav.status = status;
+    nav.features_used = status == NavStatus::kTracking ? 5 : 0;
+    nav.p_ne = {error_m, 0.0};
+    metrics.OnEstimate(nav, truth);
+  }
+}
+
+TEST(MetricsTest, EstimateErrorsScoreWhatWasOfferedAsUsableAndTheCoastedAndLostApart) {
+  // GIVEN 10 tracking estimates 0.1 m off, then 5 coasted 1 m off and 5 lost 5 m off
+  MetricsAccumulator metrics{RunConfig{}};
+  TimeUs t = kCycleUs;
+  Estimates(metrics, NavStatus::kTracking, 0.1, 10, t);
+  Estimates(metrics, NavStatus::kCoasting, 1.0, 5, t);
+  Estimates(metrics, NavStatus::kLost, 5.0, 5, t);
+  const Metrics m = metrics.Finish(false, t);
+  // THEN the estimate metrics are the tracking ones'; the coasted and the lost have their own
+  EXPECT_NEAR(m.at("horizontal_estimate_error_rms_m").value(), 0.1, 1e-12);
+  EXPECT_NEAR(m.at("horizontal_estimate_error_max_m").value(), 0.1, 1e-12);
+  EXPECT_NEAR(m.at("horizontal_estimate_error_coasting_max_m").value(), 1.0, 1e-12);
+  EXPECT_NEAR(m.at("horizontal_estimate_error_lost_rms_m").value(), 5.0, 1e-12);
+  EXPECT_NEAR(m.at("horizontal_estimate_error_max_not_lost_m").value(), 1.0, 1e-12);
+  EXPECT_NEAR(m.at("horizontal_estimate_error_final_m").value(), 0.1, 1e-12);  // the last one offered
+  EXPECT_DOUBLE_EQ(m.at("estimate_tracking_share").value(), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("estimate_coasting_share").value(), 0.25);
+  EXPECT_DOUBLE_EQ(m.at("estimate_lost_share").value(), 0.25);
+}
+
+TEST(MetricsTest, ARunOfferingNoUsableEstimateFailsItsEstimateCriterionAndSaysNull) {
+  // GIVEN an on-board side whose every estimate is lost, near the truth all the same, no target
+  MetricsAccumulator metrics{RunConfig{}};
+  TimeUs t = kCycleUs;
+  Estimates(metrics, NavStatus::kLost, 0.05, 50, t);
+  const Metrics m = metrics.Finish(false, t);
+  // THEN its estimate errors are not measured, and the hover's estimate criterion fails
+  EXPECT_FALSE(m.at("horizontal_estimate_error_rms_m").has_value());
+  EXPECT_NEAR(m.at("horizontal_estimate_error_lost_max_m").value(), 0.05, 1e-12);
+  const std::vector<Verdict> verdicts = Judge({Criterion{"horizontal_estimate_error_rms_m", 0.3, std::nullopt}}, m);
+  EXPECT_TRUE(verdicts.front().found);
+  EXPECT_FALSE(verdicts.front().value.has_value());
+  EXPECT_FALSE(verdicts.front().pass);
+  // AND metrics.json says null for what was not measured, never a stand-in number
+  const std::string json = MetricsJson(m, verdicts);
+  EXPECT_NE(json.find("\"horizontal_estimate_error_rms_m\": null"), std::string::npos);
+  EXPECT_NE(json.find("\"target_integrity_availability\": null"), std::string::npos);
+  EXPECT_EQ(json.find("e+09"), std::string::npos);
+  EXPECT_EQ(json.find("1000000000"), std::string::npos);
+  // AND it reads back as it was written
+  EXPECT_EQ(MetricsFromJson(nlohmann::json::parse(json)["metrics"]), m);
 }
 
 TEST(MetricsTest, HeadingSettlingRunsFromTheCommandToTheLastCycleOutside2Deg) {
@@ -78,7 +138,7 @@ TEST(MetricsTest, HeadingSettlingRunsFromTheCommandToTheLastCycleOutside2Deg) {
     metrics.OnControl(t, truth, control::Reference{0, 0, 20, t_s < 1.0 ? 0.0 : Rad(90.0)});
   }
   // 88 deg is reached at 6.867 s: the last cycle outside is 6.86 s
-  EXPECT_NEAR(metrics.Finish(false, UsFromSeconds(10.0)).at("heading_settling_time_s"), 5.86, 1e-9);
+  EXPECT_NEAR(metrics.Finish(false, UsFromSeconds(10.0)).at("heading_settling_time_s").value(), 5.86, 1e-9);
 }
 
 TEST(MetricsTest, FollowingATargetStillJudgesHeightAndHeading) {
@@ -100,9 +160,9 @@ TEST(MetricsTest, FollowingATargetStillJudgesHeightAndHeading) {
   metrics.OnControl(20000, truth, follow);
   // THEN the offset from the target is judged horizontally, height and heading as ever
   const Metrics m = metrics.Finish(false, 20000);
-  EXPECT_NEAR(m.at("target_hold_error_max_m"), 1.0, 1e-9);
-  EXPECT_NEAR(m.at("hold_height_error_max_m"), 0.5, 1e-9);
-  EXPECT_NEAR(m.at("hold_heading_error_max_deg"), 3.0, 1e-9);
+  EXPECT_NEAR(m.at("target_hold_error_max_m").value(), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("hold_height_error_max_m").value(), 0.5, 1e-9);
+  EXPECT_NEAR(m.at("hold_heading_error_max_deg").value(), 3.0, 1e-9);
 }
 
 TEST(MetricsTest, StickRateAndAttitudeHoldTimeAfterSettling) {
@@ -122,8 +182,8 @@ TEST(MetricsTest, StickRateAndAttitudeHoldTimeAfterSettling) {
   }
   const Metrics m = metrics.Finish(false, UsFromSeconds(10.0));
   // THEN the largest stick's RMS rate is the lateral one's 1/s; 100 cycles in attitude hold
-  EXPECT_NEAR(m.at("stick_rate_rms_per_s"), 1.0, 1e-9);
-  EXPECT_NEAR(m.at("attitude_hold_s"), 2.0, 1e-9);
+  EXPECT_NEAR(m.at("stick_rate_rms_per_s").value(), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("attitude_hold_s").value(), 2.0, 1e-9);
 }
 
 }  // namespace

@@ -62,7 +62,7 @@ TEST(OnboardLinkTest, LockstepAcrossTwoProcessesGivesTheBytesOfTheRunInOne) {
 TEST(OnboardLinkTest, LockstepOverALinkThatLosesDoublesAndCorruptsStillGivesTheSameBytes) {
   // GIVEN the hover, and a link losing 10 %, doubling 5 %, corrupting 5 % with 3 ms of jitter
   const auto dir = TempDir("lockstep_faults");
-  const std::string common = "run " + kHover + " --quiet --set duration_s=4 --out ";
+  const std::string common = "run " + kHover + " --quiet --set duration_s=4 --set metrics.settle_s=1 --out ";
   ASSERT_EQ(RunCli(common + (dir / "in_process").string()).exit_code, 0);
   const CliResult faulty = RunCli(common + (dir / "lockstep").string() +
                                   " --onboard lockstep --set link.faults.loss_percent=10"
@@ -83,7 +83,7 @@ TEST(OnboardLinkTest, LockstepOverALinkThatLosesDoublesAndCorruptsStillGivesTheS
 TEST(RealtimeTest, PacedInOneProcessTheRunKeepsTheWallClockAndItsBitsAndReportsItsDeadlines) {
   // GIVEN the hover, 3 s of it
   const auto dir = TempDir("realtime_in_process");
-  const std::string common = "run " + kHover + " --quiet --set duration_s=3 --out ";
+  const std::string common = "run " + kHover + " --quiet --set duration_s=3 --set metrics.settle_s=1 --out ";
   // WHEN it runs as fast as it can, and paced to the wall clock
   ASSERT_EQ(RunCli(common + (dir / "fast").string()).exit_code, 0);
   const CliResult paced = RunCli(common + (dir / "paced").string() + " --realtime");
@@ -114,7 +114,7 @@ TEST(OnboardLinkTest, AnOnboardComputerStartedByHandConnectsToTheNamedAddress) {
   const std::string address = "127.0.0.1:" + std::to_string(port);
   CliResult run;
   std::thread sim([&] {
-    run = RunCli("run " + kHover + " --quiet --set duration_s=2 --onboard lockstep --external --listen " + address +
+    run = RunCli("run " + kHover + " --quiet --set duration_s=2 --set metrics.settle_s=1 --onboard lockstep --external --listen " + address +
                  " --out " + (dir / "run").string());
   });
   // WHEN heli-hil-onboard is started on its own and told where
@@ -172,7 +172,7 @@ long Rows(const std::filesystem::path& csv) {
 TEST(OnboardLinkTest, InRealTimeTheSimulationRunsOnWhenTheOnboardComputerDies) {
   // GIVEN a real-time run of 5 s whose on-board computer is killed after 2 s
   const auto dir = TempDir("onboard_dies_realtime");
-  const CliResult r = RunCli("run " + kHover + " --quiet --set duration_s=5 --onboard realtime --onboard-program " +
+  const CliResult r = RunCli("run " + kHover + " --quiet --set duration_s=5 --set metrics.settle_s=1 --onboard realtime --onboard-program " +
                              DyingOnboard(dir).string() + " --out " + (dir / "run").string());
   // THEN the simulation flies on to the end (the servos hold the last command): no link
   // error, every controller cycle recorded, and the metrics say what happened

@@ -29,7 +29,7 @@ TEST(HostStealTest, APacedRunMeasuresTheHostsStealBetweenZeroAndAHundredPercent)
   RealtimePacer pacer(1000);
   pacer.BeginTick(0);
   pacer.BeginTick(20);  // 20 ms later
-  const double steal = pacer.ToMetrics().at("realtime_host_steal_percent");
+  const double steal = pacer.ToMetrics().at("realtime_host_steal_percent").value();
   EXPECT_GE(steal, 0.0);
   EXPECT_LE(steal, 100.0);
 }
