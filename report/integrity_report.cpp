@@ -4,10 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <yaml-cpp/yaml.h>
-
+#include "core/config.h"
 #include "core/signals.h"
 #include "hil/telemetry.h"
+#include "vision/integrity.h"
 
 namespace heli::report {
 
@@ -28,13 +28,13 @@ const std::vector<double>& Column(const std::map<std::string, std::vector<double
 
 double AlertLimitOf(const fs::path& run_dir) {
   const fs::path config_path = run_dir / "config.yaml";
+  vision::IntegrityParams integrity;
   try {
-    const YAML::Node config = YAML::LoadFile(config_path.string());
-    return config["vision"]["integrity"]["alert_limit_m"].as<double>();
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(config_path.string() + ": vision.integrity.alert_limit_m cannot be read (" +
-                             std::string(e.what()) + ")");
+    config::Reader(config::Document::Load(config_path.string()), "vision.integrity").ReadRoot(integrity);
+  } catch (const config::ConfigError& e) {
+    throw std::runtime_error(config_path.string() + ": vision.integrity cannot be read (" + e.problems().front() + ")");
   }
+  return integrity.alert_limit_m;
 }
 
 RunIntegrity ReadRunIntegrity(const fs::path& run_dir) {
