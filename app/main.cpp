@@ -9,6 +9,7 @@
 #include "analysis/plant_tools.h"
 #include "analysis/step_tool.h"
 #include "analysis/validation_report.h"
+#include "app/config_reference.h"
 #include "app/render_command.h"
 #include "app/run_command.h"
 #include "app/run_tools.h"
@@ -214,6 +215,9 @@ int main(int argc, char** argv) {
   compare_cmd->add_option("run_a", compare.run_a, "run folder A")->required();
   compare_cmd->add_option("run_b", compare.run_b, "run folder B")->required();
   compare_cmd->add_option("--format", compare.format, "text or csv");
+  CLI::App* reference_cmd = app.add_subcommand(
+      "config-reference", "every configuration key with its type, default, unit, accepted values and meaning (Markdown: "
+                          "docs/configuration.md)");
   CLI11_PARSE(app, argc, argv);
   // The long-running commands stop cleanly on SIGINT and SIGTERM (hil/stop.h); the others end.
   for (const CLI::App* cmd : {run_cmd, scenario_sweep_cmd, envelope_cmd, campaign_cmd, montecarlo_cmd}) {
@@ -252,6 +256,7 @@ int main(int argc, char** argv) {
     if (check_cmd->parsed()) return heli::app::CheckCommand(check);
     if (report_cmd->parsed()) return heli::app::ReportCommand(report_dir);
     if (compare_cmd->parsed()) return heli::app::CompareCommand(compare);
+    if (reference_cmd->parsed()) return heli::app::ConfigReferenceCommand();
   } catch (const heli::config::ConfigError& e) {
     std::fprintf(stderr, "heli-hil: bad input:\n");
     for (const std::string& p : e.problems()) std::fprintf(stderr, "  %s\n", p.c_str());

@@ -84,6 +84,12 @@ foreach(stage vision control)
   endforeach()
 endforeach()
 
+# The configuration reference (docs/configuration.md) is what the program says of its keys.
+add_test(NAME docs.configuration_reference
+         COMMAND ${CMAKE_COMMAND} -DHELI_HIL=$<TARGET_FILE:heli-hil> -DREFERENCE=${CMAKE_SOURCE_DIR}/docs/configuration.md
+                 -DOUT=${CMAKE_BINARY_DIR}/configuration.md -P ${CMAKE_SOURCE_DIR}/cmake/ReferenceCurrent.cmake)
+set_tests_properties(docs.configuration_reference PROPERTIES LABELS unit)
+
 # No module includes one above it in the dependency graph's order; and the scan does catch one
 # (a fixture tree whose core includes sim).
 add_test(NAME boundary.module_order
