@@ -1,7 +1,5 @@
 #include "app/render_command.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +11,7 @@
 #include "core/rotation.h"
 #include "hil/run_config.h"
 #include "hil/simulation.h"
+#include "report/plot.h"
 #include "scenes/camera_sensor.h"
 #include "scenes/renderer.h"
 
@@ -84,7 +83,7 @@ int RenderCommand(const RenderToolOptions& o) {
     out = cv::Mat(even.height, even.width, CV_8UC1, const_cast<std::uint8_t*>(even.pixels.data()),
                   static_cast<size_t>(even.stride)).clone();
   }
-  if (!cv::imwrite(o.out, out)) throw std::runtime_error(o.out + ": cannot write the PNG");
+  report::WriteImage(o.out, out);
   std::printf("%s: %dx%d %s, %s\n", o.out.c_str(), out.cols, out.rows, o.frame ? "frame (both fields)" : "even field",
               renderer->gl_renderer().c_str());
   return 0;

@@ -133,6 +133,8 @@ void ObjectLogWriter::Write(TimeUs image_t_us, FieldParity parity, const std::ve
 }
 
 void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
+  std::error_code ec;  // the folder it names is made (a tool's --csv runs/trim.csv in a fresh clone)
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   std::ofstream out(path);
   out << text;
   if (!out) throw std::runtime_error(path.string() + ": cannot write");

@@ -6,10 +6,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
 namespace heli::report {
+
+void WriteImage(const std::string& path, const cv::Mat& image) {
+  std::error_code ec;  // the folder it names is made (--out runs/a.png in a fresh clone)
+  if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+  if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write the PNG");
+}
+
 namespace {
 
 const cv::Scalar kColors[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148}, {75, 86, 140}};
@@ -140,7 +148,7 @@ void WritePng(const std::vector<Chart>& charts, const std::string& path, int col
     const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
     DrawChart(canvas, cv::Rect(c * panel_width_px, r * panel_height_px, panel_width_px, panel_height_px), charts[i]);
   }
-  if (!cv::imwrite(path, canvas)) throw std::runtime_error(path + ": cannot write the PNG");
+  WriteImage(path, canvas);
 }
 
 void WriteCellPng(const CellChart& chart, const std::string& path) {
@@ -185,7 +193,7 @@ void WriteCellPng(const CellChart& chart, const std::string& path) {
     cv::putText(canvas, k.label, {x + 24, axis_y + 70}, kFont, kFontScale, kInk, 1, cv::LINE_AA);
     x += 24 + width_of(k.label) + 22;
   }
-  if (!cv::imwrite(path, canvas)) throw std::runtime_error(path + ": cannot write the PNG");
+  WriteImage(path, canvas);
 }
 
 }  // namespace heli::report

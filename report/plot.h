@@ -1,10 +1,14 @@
 #pragma once
 // Line charts as PNG (OpenCV drawing): the run folder's plots and the tools' figures.
 // Deterministic: same data, same bytes.
+#include <opencv2/core/mat.hpp>
 #include <string>
 #include <vector>
 
 namespace heli::report {
+
+/// Writes `image` as a PNG at `path`, making its folder; std::runtime_error naming it when it cannot.
+void WriteImage(const std::string& path, const cv::Mat& image);
 
 /// One line of a chart (or, with `markers`, its points alone: a scatter).
 struct Series {

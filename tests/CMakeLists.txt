@@ -90,6 +90,11 @@ add_test(NAME docs.configuration_reference
                  -DOUT=${CMAKE_BINARY_DIR}/configuration.md -P ${CMAKE_SOURCE_DIR}/cmake/ReferenceCurrent.cmake)
 set_tests_properties(docs.configuration_reference PROPERTIES LABELS unit)
 
+add_test(NAME docs.readme_short
+         COMMAND ${CMAKE_COMMAND} -DREADME=${CMAKE_SOURCE_DIR}/README.md -DMAX_LINES=250
+                 -P ${CMAKE_SOURCE_DIR}/cmake/ReadmeLength.cmake)
+set_tests_properties(docs.readme_short PROPERTIES LABELS unit)
+
 # No module includes one above it in the dependency graph's order; and the scan does catch one
 # (a fixture tree whose core includes sim).
 add_test(NAME boundary.module_order
@@ -225,3 +230,17 @@ add_test(NAME example.python_onboard_fails_the_hovers_estimate_criterion
 set_tests_properties(example.python_onboard_fails_the_hovers_estimate_criterion PROPERTIES LABELS scenario
                      FIXTURES_REQUIRED python_onboard_run
                      PASS_REGULAR_EXPRESSION "FAIL horizontal_estimate_error_rms_m +not measured")
+
+# Every heli-hil command of the README and the guide (docs/*.md), run as written, a short
+# flight where it flies (tests/docs/run_doc_commands.py): a page cannot say what the program no
+# longer does.
+file(GLOB_RECURSE doc_pages CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/docs/*.md")
+foreach(page IN ITEMS "${CMAKE_SOURCE_DIR}/README.md" ${doc_pages})
+  file(RELATIVE_PATH relative "${CMAKE_SOURCE_DIR}" "${page}")
+  string(REGEX REPLACE "^docs/|\\.md$" "" name "${relative}")
+  string(REPLACE "/" "." name "${name}")
+  add_test(NAME docs.commands.${name}
+           COMMAND "${CMAKE_SOURCE_DIR}/tests/docs/run_doc_commands.py" --source "${CMAKE_SOURCE_DIR}"
+                   --build "${CMAKE_BINARY_DIR}" --work "${CMAKE_BINARY_DIR}/doc_commands/${name}" "${relative}")
+  set_tests_properties(docs.commands.${name} PROPERTIES LABELS docs TIMEOUT 900)
+endforeach()
