@@ -268,7 +268,6 @@ std::optional<double> Share(long part, long whole) {
   return whole ? std::optional(static_cast<double>(part) / static_cast<double>(whole)) : std::nullopt;
 }
 
-
 }  // namespace
 
 // The estimate metrics of one status: `infix` between the error's name and its statistic

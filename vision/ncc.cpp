@@ -314,7 +314,8 @@ std::vector<std::string> NccParams::Validate() const {
             "must be in 3..255");
   p.Require(template_height_px >= 3 && template_height_px <= kMaxTemplateSide, "template_height_px",
             "must be in 3..255");
-  p.Require(template_width_px * template_height_px <= kMaxTemplatePixels, "template_height_px",
+  // In 64 bits: a side beyond its range must not overflow the product it is judged by.
+  p.Require(std::int64_t{template_width_px} * template_height_px <= kMaxTemplatePixels, "template_height_px",
             "template_width_px x template_height_px must be at most 32768 pixels");
   p.Require(window_width_px >= template_width_px, "window_width_px",
             "must be >= template_width_px");

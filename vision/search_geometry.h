@@ -32,5 +32,4 @@ inline Eigen::Vector2d MatchedCentre(const cv::Rect& window, const NccMatch& m, 
          Eigen::Vector2d(0.5 * (ncc.template_width_px - 1), 0.5 * (ncc.template_height_px - 1));
 }
 
-
 }  // namespace heli::vision
