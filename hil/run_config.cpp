@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
 
 #include "core/config.h"
 #include "scenes/ground_texture.h"
@@ -304,6 +307,36 @@ void ResolveGroundImage(const fs::path& scene_path, scenes::SceneParams& scene) 
   }
 }
 
+// The modules' parameter files loaded, each over the defaults in code. Loaded once for as long
+// as their text stays the same: a campaign loads every run's configuration before anything
+// flies (10,000 runs, each a LoadRunConfig), the fuzzer one per input, and parsing these five
+// files is most of each. The text is read every time, so an edited file is loaded again.
+RunConfig ModuleDefaults(const fs::path& data) {
+  static const char* const kFiles[] = {"hil/defaults.yaml", "sim/bo105.yaml", "scenes/camera.yaml",
+                                       "vision/vision.yaml", "control/control.yaml"};
+  std::vector<std::string> texts;
+  for (const char* file : kFiles) {
+    std::ifstream in(data / file, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    texts.push_back(text.str());
+  }
+  static std::mutex mutex;
+  static std::vector<std::string> cached_texts;
+  static RunConfig cached;
+  const std::lock_guard lock(mutex);
+  if (texts == cached_texts) return cached;
+  RunConfig rc;
+  config::Load(config::Document::Load((data / kFiles[0]).string()), rc);
+  config::Load(config::Document::Load((data / kFiles[1]).string()), rc.plant);
+  config::Load(config::Document::Load((data / kFiles[2]).string()), rc.camera);
+  config::Load(config::Document::Load((data / kFiles[3]).string()), rc.vision);
+  config::Load(config::Document::Load((data / kFiles[4]).string()), rc.control);
+  cached_texts = std::move(texts);
+  cached = rc;
+  return rc;
+}
+
 }  // namespace
 
 std::string DataDir() {
@@ -330,13 +363,7 @@ RunConfig LoadRunConfig(const std::string& scenario_path, const std::vector<std:
 
 RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_dir,
                         const std::vector<std::string>& overrides) {
-  RunConfig rc;
-  const fs::path data(DataDir());
-  config::Load(config::Document::Load((data / "hil/defaults.yaml").string()), rc);
-  config::Load(config::Document::Load((data / "sim/bo105.yaml").string()), rc.plant);
-  config::Load(config::Document::Load((data / "scenes/camera.yaml").string()), rc.camera);
-  config::Load(config::Document::Load((data / "vision/vision.yaml").string()), rc.vision);
-  config::Load(config::Document::Load((data / "control/control.yaml").string()), rc.control);
+  RunConfig rc = ModuleDefaults(fs::path(DataDir()));
 
   scenario.SetAll(overrides);
   // The scene file first: its ground style decides which sections of the scenario's inline

@@ -202,7 +202,9 @@ set_tests_properties(install.prefix_moved_and_run PROPERTIES LABELS unit TIMEOUT
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
 
 # The loaders' fuzzer (tests/fuzz/loader_fuzz.cpp): 10^5 inputs with every test run, 10^6 in
-# the long tier (label `long`: ./hil.sh test -L long).
+# the long tier (label `long`: ./hil.sh test -L long). Not in a sanitized build, whose tier runs
+# the unit tests alone (label `unit`): it would be built for nothing.
+if(sanitized EQUAL -1)
 add_executable(heli-fuzz "${CMAKE_SOURCE_DIR}/tests/fuzz/loader_fuzz.cpp")
 target_link_libraries(heli-fuzz PRIVATE heli_campaign CLI11::CLI11)
 heli_sees(heli-fuzz core sim scenes vision control link onboard hil report campaign)
@@ -213,6 +215,7 @@ add_test(NAME fuzz.loaders COMMAND heli-fuzz --inputs 100000 --seed 1 --work ${C
 set_tests_properties(fuzz.loaders PROPERTIES LABELS fuzz TIMEOUT 1800 COST 10000)
 add_test(NAME fuzz.loaders_long COMMAND heli-fuzz --inputs 1000000 --seed 2 --work ${CMAKE_BINARY_DIR}/fuzz/loaders_long)
 set_tests_properties(fuzz.loaders_long PROPERTIES LABELS long TIMEOUT 36000)
+endif()
 
 # An on-board computer written from docs/protocol.md alone (examples/python_onboard/): Python,
 # attitude, heading and height hold, flown in lockstep over a link that loses 10 % of its
