@@ -31,11 +31,14 @@ include(cmake/HeliModule.cmake)
 # links) only what the table allows. vision and control are the on-board half. The modules are
 # declared in the order of the dependency graph (HELI_MODULE_ORDER): a module sees only those
 # before it, and a test (boundary.module_order) fails on a source that includes one after it.
-set(HELI_MODULE_ORDER core sim scenes vision control link onboard hil report analysis campaign app)
+set(HELI_MODULE_ORDER core world sim scenes vision control link onboard hil report analysis campaign app)
 heli_module(core    SEES core               LINKS Eigen3::Eigen)
-heli_module(sim     SEES core sim           LINKS heli_core PkgConfig::ODE SUNDIALS::cvode SUNDIALS::kinsol
+# The world the helicopter flies in (the sea's waves, boats and their motion): the truth side's,
+# drawn by scenes and felt by sim's sensors, never seen by the on-board half.
+heli_module(world   SEES core world         LINKS heli_core)
+heli_module(sim     SEES core world sim     LINKS heli_core heli_world PkgConfig::ODE SUNDIALS::cvode SUNDIALS::kinsol
                                                   SUNDIALS::nvecserial)
-heli_module(scenes  SEES core scenes        LINKS heli_core PkgConfig::EGL PkgConfig::GLES
+heli_module(scenes  SEES core world scenes  LINKS heli_core heli_world PkgConfig::EGL PkgConfig::GLES
                                                   opencv_core opencv_imgproc opencv_imgcodecs)
 heli_module(vision  SEES core vision ONBOARD LINKS heli_core opencv_core opencv_imgproc)
 heli_module(control SEES core control ONBOARD LINKS heli_core)
@@ -46,20 +49,20 @@ heli_module(link    SEES core link ONBOARD LINKS heli_core ZLIB::ZLIB)
 heli_module(onboard SEES core vision control link onboard ONBOARD
                     LINKS heli_vision heli_control heli_link)
 # The loop and its run folder (scenario loading, telemetry, metrics, video).
-heli_module(hil     SEES core sim scenes vision control link onboard hil
+heli_module(hil     SEES core world sim scenes vision control link onboard hil
                     LINKS heli_sim heli_scenes heli_onboard nlohmann_json::nlohmann_json
                           opencv_videoio opencv_imgcodecs)
 # Plots and reports of what the loop wrote: a run folder's report, the Stanford diagram.
-heli_module(report  SEES core sim scenes vision control link onboard hil report  # hil's headers name them
+heli_module(report  SEES core world sim scenes vision control link onboard hil report  # hil's headers name them
                     LINKS heli_hil)
 # The tools that analyse the plant and the control laws: trim, linearize, margins, step.
-heli_module(analysis SEES core sim scenes vision control link onboard hil report analysis
+heli_module(analysis SEES core world sim scenes vision control link onboard hil report analysis
                     LINKS heli_report)
 # Many runs, each a `heli-hil run` process: sweeps, Monte Carlo and dispersed campaigns.
-heli_module(campaign SEES core sim scenes vision control link onboard hil report campaign
+heli_module(campaign SEES core world sim scenes vision control link onboard hil report campaign
                     LINKS heli_report)
 # The command line and the front ends of its commands: it includes every module, and none includes it.
-heli_module(app     SEES core sim scenes vision control link onboard hil report analysis campaign app
+heli_module(app     SEES core world sim scenes vision control link onboard hil report analysis campaign app
                     LINKS heli_analysis heli_campaign)
 target_link_libraries(heli_core PRIVATE yaml-cpp)
 

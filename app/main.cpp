@@ -7,6 +7,7 @@
 
 #include "analysis/margins.h"
 #include "analysis/plant_tools.h"
+#include "analysis/sea_motion.h"
 #include "analysis/step_tool.h"
 #include "analysis/validation_report.h"
 #include "app/config_reference.h"
@@ -186,6 +187,14 @@ int main(int argc, char** argv) {
                           "also the model with servo, flapping, inflow and engine states");
   linearize_cmd->add_flag("--parts", plant_options.parts,
                           "also each derivative's shares: main rotor, tail rotor, fuselage, tailplane, fin");
+  heli::analysis::SeaMotionOptions sea_motion;
+  CLI::App* sea_motion_cmd = app.add_subcommand(
+      "sea-motion", "a boat's roll, pitch and heave rate in each sea state of world/sea.yaml, beside the deck limits");
+  sea_motion_cmd->add_option("--boat", sea_motion.boat, "a boat of world/boats.yaml");
+  sea_motion_cmd->add_option("--seed", sea_motion.seed, "the seas' components");
+  sea_motion_cmd->add_option("--duration-s", sea_motion.duration_s, "each record's length [s]");
+  sea_motion_cmd->add_option("--sample-hz", sea_motion.sample_hz, "the records' sample rate [Hz]");
+  sea_motion_cmd->add_option("--format", sea_motion.format, "text or json");
   heli::analysis::ValidateOptions validate;
   CLI::App* validate_cmd = app.add_subcommand(
       "validate", "the plant against Helisim's BO 105 derivatives and modes (0-140 kt) and the flight-test trims: a report");
@@ -236,6 +245,7 @@ int main(int argc, char** argv) {
       return heli::campaign::EnvelopeCommand(envelope, SelfExecutable(argv[0]), ValidateVariant);
     }
     if (trim_cmd->parsed()) return heli::analysis::TrimCommand(plant_options);
+    if (sea_motion_cmd->parsed()) return heli::analysis::SeaMotionCommand(sea_motion);
     if (linearize_cmd->parsed()) return heli::analysis::LinearizeCommand(plant_options);
     if (sweep_cmd->parsed()) return heli::analysis::TrimSweepCommand(plant_options);
     if (render_cmd->parsed()) return heli::app::RenderCommand(render);

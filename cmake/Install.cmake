@@ -8,7 +8,7 @@ install(TARGETS heli-hil heli-hil-onboard RUNTIME DESTINATION ${CMAKE_INSTALL_BI
 
 set(heli_data_destination ${CMAKE_INSTALL_DATADIR}/heli-hil)
 # The parameter files every run starts from, and the reference data of `validate`.
-foreach(file hil/defaults.yaml sim/bo105.yaml scenes/camera.yaml vision/vision.yaml control/control.yaml)
+foreach(file hil/defaults.yaml world/sea.yaml world/boats.yaml sim/bo105.yaml scenes/camera.yaml vision/vision.yaml control/control.yaml)
   get_filename_component(folder "${file}" DIRECTORY)
   install(FILES "${CMAKE_SOURCE_DIR}/${file}" DESTINATION ${heli_data_destination}/${folder})
 endforeach()

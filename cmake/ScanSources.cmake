@@ -1,6 +1,6 @@
 # cmake -DSOURCE_DIR=... -P ScanSources.cmake
 # Source rules that the compiler cannot check:
-#  - the on-board stages (vision, control) include nothing of sim, scenes, hil or the truth,
+#  - the on-board stages (vision, control) include nothing of world, sim, scenes, hil or the truth,
 #    not even by a relative path;
 #  - simulation code uses none of the banned sources of nondeterminism (STYLE.md).
 set(problems "")
@@ -8,12 +8,12 @@ file(GLOB onboard "${SOURCE_DIR}/vision/*" "${SOURCE_DIR}/control/*")
 foreach(f IN LISTS onboard)
   file(STRINGS "${f}" includes REGEX "^[ \t]*#[ \t]*include")
   foreach(line IN LISTS includes)
-    if(line MATCHES "\\.\\./|\"(sim|scenes|hil)/|truth\\.h")
+    if(line MATCHES "\\.\\./|\"(world|sim|scenes|hil)/|truth\\.h")
       string(APPEND problems "${f}: on-board code includes '${line}'\n")
     endif()
   endforeach()
 endforeach()
-file(GLOB_RECURSE simulation "${SOURCE_DIR}/core/*" "${SOURCE_DIR}/sim/*" "${SOURCE_DIR}/scenes/*"
+file(GLOB_RECURSE simulation "${SOURCE_DIR}/core/*" "${SOURCE_DIR}/world/*" "${SOURCE_DIR}/sim/*" "${SOURCE_DIR}/scenes/*"
      "${SOURCE_DIR}/vision/*" "${SOURCE_DIR}/control/*")
 foreach(f IN LISTS simulation)
   if(NOT f MATCHES "\\.(h|cpp)$")

@@ -1,0 +1,147 @@
+#include "world/wave_spectrum.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/config.h"
+#include "core/rng.h"
+#include "core/rotation.h"
+
+namespace heli::world {
+
+std::vector<std::string> SeaSpectrumParams::Validate() const {
+  config::Problems p;
+  p.Require(std::isfinite(significant_height_m) && significant_height_m >= 0 && significant_height_m <= 20,
+            "significant_height_m", "must be in 0..20 m");
+  p.Require(std::isfinite(peak_period_s) && peak_period_s >= 1 && peak_period_s <= 30, "peak_period_s",
+            "must be in 1..30 s");
+  p.Require(std::isfinite(peak_enhancement) && peak_enhancement >= 1 && peak_enhancement <= 10, "peak_enhancement",
+            "must be in 1..10 (1: Pierson-Moskowitz; 3.3 the JONSWAP mean)");
+  p.Require(std::isfinite(direction_deg) && std::abs(direction_deg) <= 360, "direction_deg", "must be within +-360 deg");
+  p.Require(std::isfinite(spreading_exponent) && spreading_exponent >= 1 && spreading_exponent <= 100,
+            "spreading_exponent", "must be in 1..100");
+  p.Require(components >= 8 && components <= 1024, "components", "must be in 8..1024");
+  p.Require(std::isfinite(max_frequency_ratio) && max_frequency_ratio >= 2 && max_frequency_ratio <= 10,
+            "max_frequency_ratio", "must be in 2..10");
+  return p.Take();
+}
+
+double PiersonMoskowitzDensity(double omega, double hs_m, double tp_s) {
+  if (!(omega > 0)) return 0.0;
+  const double wp = 2.0 * kPi / tp_s;
+  const double r4 = std::pow(wp / omega, 4);
+  return 5.0 / 16.0 * hs_m * hs_m * r4 / omega * std::exp(-1.25 * r4);
+}
+
+namespace {
+
+// The peak enhancement factor gamma^exp(-(w - wp)^2 / (2 sigma^2 wp^2)) at w / wp = x.
+double PeakEnhancement(double x, double gamma) {
+  const double sigma = x <= 1.0 ? 0.07 : 0.09;
+  return std::pow(gamma, std::exp(-0.5 * std::pow((x - 1.0) / sigma, 2)));
+}
+
+// PM's share of m0 above w / wp = x (closed form: 1 - exp(-5/4 x^-4)).
+double PiersonMoskowitzTailShare(double x) { return -std::expm1(-1.25 / std::pow(x, 4)); }
+
+// The factor that makes PM times the enhancement hold Hs^2/16: the shape scales with Tp, so it
+// depends on gamma alone. Simpson over 0.3..20 wp (the enhancement is 1 beyond), PM's closed-form
+// tail above (below 0.3 wp, PM holds exp(-150) of m0).
+double JonswapNormalization(double gamma) {
+  thread_local double cached_gamma = -1.0, cached_factor = 1.0;
+  if (gamma == cached_gamma) return cached_factor;
+  constexpr double kLow = 0.3, kHigh = 20.0;
+  constexpr int kIntervals = 40000;  // even; the peak's sigma (0.07 wp) spans ~140 of them
+  const double h = (kHigh - kLow) / kIntervals;
+  double sum = 0.0;
+  for (int i = 0; i <= kIntervals; ++i) {
+    const double x = kLow + h * i;
+    const double f = PiersonMoskowitzDensity(x, 4.0, 2.0 * kPi) * PeakEnhancement(x, gamma);  // m0 = 1
+    sum += f * (i == 0 || i == kIntervals ? 1.0 : (i % 2 ? 4.0 : 2.0));
+  }
+  const double m0 = sum * h / 3.0 + PiersonMoskowitzTailShare(kHigh);
+  cached_gamma = gamma;
+  cached_factor = 1.0 / m0;
+  return cached_factor;
+}
+
+}  // namespace
+
+double JonswapDensity(double omega, double hs_m, double tp_s, double gamma) {
+  if (!(omega > 0)) return 0.0;
+  const double x = omega * tp_s / (2.0 * kPi);
+  return JonswapNormalization(gamma) * PiersonMoskowitzDensity(omega, hs_m, tp_s) * PeakEnhancement(x, gamma);
+}
+
+double SpreadingDensity(double relative_direction_rad, double s) {
+  const double c = std::exp(std::lgamma(s + 1.0) - std::lgamma(s + 0.5)) / (2.0 * std::sqrt(kPi));
+  return c * std::pow(std::cos(0.5 * std::remainder(relative_direction_rad, 2.0 * kPi)), 2.0 * s);
+}
+
+namespace {
+
+// The spectrum's cumulative energy on a grid of frequencies (trapezoids), for drawing
+// frequencies by its inverse.
+struct EnergyTable {
+  std::vector<double> omega, cumulative;
+};
+
+EnergyTable Tabulate(const SeaSpectrumParams& p) {
+  constexpr int kPoints = 8000;
+  const double wp = 2.0 * kPi / p.peak_period_s;
+  const double lo = 0.3 * wp, hi = p.max_frequency_ratio * wp;
+  EnergyTable t;
+  double previous = 0.0;
+  for (int i = 0; i < kPoints; ++i) {
+    const double w = lo + (hi - lo) * i / (kPoints - 1);
+    const double s = JonswapDensity(w, 1.0, p.peak_period_s, p.peak_enhancement);
+    const double area = i == 0 ? 0.0 : 0.5 * (s + previous) * (w - t.omega.back());
+    t.cumulative.push_back(i == 0 ? 0.0 : t.cumulative.back() + area);
+    t.omega.push_back(w);
+    previous = s;
+  }
+  return t;
+}
+
+// The frequency below which `share` of the table's energy lies (linear between grid points).
+double InverseEnergy(const EnergyTable& t, double share) {
+  const double target = share * t.cumulative.back();
+  const auto it = std::lower_bound(t.cumulative.begin(), t.cumulative.end(), target);
+  if (it == t.cumulative.begin()) return t.omega.front();
+  if (it == t.cumulative.end()) return t.omega.back();
+  const size_t i = static_cast<size_t>(it - t.cumulative.begin());
+  const double f = (target - t.cumulative[i - 1]) / (t.cumulative[i] - t.cumulative[i - 1]);
+  return t.omega[i - 1] + f * (t.omega[i] - t.omega[i - 1]);
+}
+
+// A direction relative to the mean drawn from cos^2s(d / 2) by rejection (accepts ~1/sqrt(pi s)).
+double DrawRelativeDirection(Rng& rng, double s) {
+  for (;;) {
+    const double d = kPi * (2.0 * rng.Uniform() - 1.0);
+    if (rng.Uniform() < std::pow(std::cos(0.5 * d), 2.0 * s)) return d;
+  }
+}
+
+}  // namespace
+
+std::vector<WaveComponent> SynthesizeComponents(const SeaSpectrumParams& p, std::uint64_t seed) {
+  std::vector<WaveComponent> out;
+  if (p.significant_height_m <= 0) return out;
+  Rng rng = Rng::ForStream(seed, "world.sea.components");
+  const EnergyTable table = Tabulate(p);
+  const double m0 = p.significant_height_m * p.significant_height_m / 16.0;
+  const double amplitude = std::sqrt(2.0 * m0 / p.components);  // equal energy in each band
+  for (int i = 0; i < p.components; ++i) {
+    WaveComponent c;
+    c.amplitude_m = amplitude;
+    c.omega_rad_s = InverseEnergy(table, (i + rng.Uniform()) / p.components);
+    c.direction_rad = Rad(p.direction_deg) + DrawRelativeDirection(rng, p.spreading_exponent);
+    c.phase_rad = 2.0 * kPi * rng.Uniform();
+    const double k = c.omega_rad_s * c.omega_rad_s / kGravity;
+    c.k_ne = k * Eigen::Vector2d(std::cos(c.direction_rad), std::sin(c.direction_rad));
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace heli::world
