@@ -12,6 +12,7 @@
 #include "core/config.h"
 #include "core/config_describe.h"
 #include "hil/run_config.h"
+#include "world/sea_state.h"
 
 namespace heli::app {
 namespace {
@@ -196,8 +197,17 @@ std::string ConfigReferenceMarkdown(const std::string& data_dir) {
                            "`heli-hil campaign FILE`: a scenario flown many times with its parameters dispersed.",
                            "", config::Describer::Describe(campaign, [&] { return campaign.Validate(); })};
 
+  world::SeaStateTable sea = world::LoadSeaStateTable((data / "world/sea.yaml").string());
+  world::BoatTable boats = world::LoadBoatTable((data / "world/boats.yaml").string());
+  Section sea_section{"The sea (`world/sea.yaml`)",
+                      "The wave spectrum's shape and summation, and the sea states by name (`heli-hil sea-motion`).", "",
+                      config::Describer::Describe(sea, [&] { return sea.Validate(); })};
+  Section boats_section{"Boats (`world/boats.yaml`)",
+                        "Each boat's seakeeping (world/boat_motion.h), and the deck limits it is judged by.", "",
+                        config::Describer::Describe(boats, [&] { return boats.Validate(); })};
+
   // The comments beside the keys in the files that set them (the first file that comments a key).
-  std::map<std::string, std::string> comments, campaign_comments;
+  std::map<std::string, std::string> comments, campaign_comments, sea_comments, boats_comments;
   const auto add = [](std::map<std::string, std::string>& into, const std::map<std::string, std::string>& from) {
     for (const auto& [path, text] : from) into.emplace(path, text);
   };
@@ -217,6 +227,8 @@ std::string ConfigReferenceMarkdown(const std::string& data_dir) {
   std::sort(campaigns.begin(), campaigns.end());
   for (const fs::path& p : scenes) add(comments, YamlKeyComments(ReadText(p), "scene_params."));
   for (const fs::path& p : campaigns) add(campaign_comments, YamlKeyComments(ReadText(p)));
+  add(sea_comments, YamlKeyComments(ReadText(data / "world/sea.yaml")));
+  add(boats_comments, YamlKeyComments(ReadText(data / "world/boats.yaml")));
 
   std::string md =
       "# Configuration reference\n\n"
@@ -232,6 +244,8 @@ std::string ConfigReferenceMarkdown(const std::string& data_dir) {
       "[scenes](scenes.md), [campaigns](campaigns.md), [the plant](plant.md), [integrity](integrity.md).\n\n";
   for (const Section& s : sections) md += Table(s, comments);
   md += Table(campaign_section, campaign_comments);
+  md += Table(sea_section, sea_comments);
+  md += Table(boats_section, boats_comments);
   return md;
 }
 

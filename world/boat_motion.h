@@ -26,13 +26,13 @@ struct BoatModeParams {
   std::vector<std::string> Validate() const;
 };
 
-/// A hull's seakeeping (world/boats.yaml).
+/// A hull's seakeeping (world/boats.yaml; the defaults are its lifeboat's).
 struct BoatSeakeepingParams {
   double waterline_length_m{7.0};
-  double waterline_beam_m{2.6};
-  BoatModeParams heave{2.5, 0.25};
-  BoatModeParams roll{3.5, 0.08};
-  BoatModeParams pitch{2.8, 0.25};
+  double waterline_beam_m{2.5};
+  BoatModeParams heave{2.1, 0.25};
+  BoatModeParams roll{3.0, 0.08};
+  BoatModeParams pitch{1.9, 0.25};
 
   template <class V>
   void Visit(V& v) {

@@ -1,6 +1,5 @@
 #include "world/wave_spectrum.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/config.h"
@@ -80,40 +79,6 @@ double SpreadingDensity(double relative_direction_rad, double s) {
 
 namespace {
 
-// The spectrum's cumulative energy on a grid of frequencies (trapezoids), for drawing
-// frequencies by its inverse.
-struct EnergyTable {
-  std::vector<double> omega, cumulative;
-};
-
-EnergyTable Tabulate(const SeaSpectrumParams& p) {
-  constexpr int kPoints = 8000;
-  const double wp = 2.0 * kPi / p.peak_period_s;
-  const double lo = 0.3 * wp, hi = p.max_frequency_ratio * wp;
-  EnergyTable t;
-  double previous = 0.0;
-  for (int i = 0; i < kPoints; ++i) {
-    const double w = lo + (hi - lo) * i / (kPoints - 1);
-    const double s = JonswapDensity(w, 1.0, p.peak_period_s, p.peak_enhancement);
-    const double area = i == 0 ? 0.0 : 0.5 * (s + previous) * (w - t.omega.back());
-    t.cumulative.push_back(i == 0 ? 0.0 : t.cumulative.back() + area);
-    t.omega.push_back(w);
-    previous = s;
-  }
-  return t;
-}
-
-// The frequency below which `share` of the table's energy lies (linear between grid points).
-double InverseEnergy(const EnergyTable& t, double share) {
-  const double target = share * t.cumulative.back();
-  const auto it = std::lower_bound(t.cumulative.begin(), t.cumulative.end(), target);
-  if (it == t.cumulative.begin()) return t.omega.front();
-  if (it == t.cumulative.end()) return t.omega.back();
-  const size_t i = static_cast<size_t>(it - t.cumulative.begin());
-  const double f = (target - t.cumulative[i - 1]) / (t.cumulative[i] - t.cumulative[i - 1]);
-  return t.omega[i - 1] + f * (t.omega[i] - t.omega[i - 1]);
-}
-
 // A direction relative to the mean drawn from cos^2s(d / 2) by rejection (accepts ~1/sqrt(pi s)).
 double DrawRelativeDirection(Rng& rng, double s) {
   for (;;) {
@@ -128,19 +93,28 @@ std::vector<WaveComponent> SynthesizeComponents(const SeaSpectrumParams& p, std:
   std::vector<WaveComponent> out;
   if (p.significant_height_m <= 0) return out;
   Rng rng = Rng::ForStream(seed, "world.sea.components");
-  const EnergyTable table = Tabulate(p);
-  const double m0 = p.significant_height_m * p.significant_height_m / 16.0;
-  const double amplitude = std::sqrt(2.0 * m0 / p.components);  // equal energy in each band
+  // Bands of equal width in log(omega) from 0.3 wp (below, exp(-150) of m0) to the top: 2.7 %
+  // of the frequency each at 96 components, so that the peak (sigma 7 % of wp) has a few and the
+  // tail, where a boat's roll and pitch resonate, as many per octave.
+  const double wp = 2.0 * kPi / p.peak_period_s;
+  const double log_lo = std::log(0.3 * wp), log_step = std::log(p.max_frequency_ratio / 0.3) / p.components;
+  double energy = 0.0;
   for (int i = 0; i < p.components; ++i) {
+    const double lo = std::exp(log_lo + log_step * i), hi = std::exp(log_lo + log_step * (i + 1));
     WaveComponent c;
-    c.amplitude_m = amplitude;
-    c.omega_rad_s = InverseEnergy(table, (i + rng.Uniform()) / p.components);
+    c.omega_rad_s = lo + (hi - lo) * rng.Uniform();
+    c.amplitude_m = std::sqrt(2.0 * JonswapDensity(c.omega_rad_s, p.significant_height_m, p.peak_period_s,
+                                                   p.peak_enhancement) * (hi - lo));
     c.direction_rad = Rad(p.direction_deg) + DrawRelativeDirection(rng, p.spreading_exponent);
     c.phase_rad = 2.0 * kPi * rng.Uniform();
     const double k = c.omega_rad_s * c.omega_rad_s / kGravity;
     c.k_ne = k * Eigen::Vector2d(std::cos(c.direction_rad), std::sin(c.direction_rad));
+    energy += 0.5 * c.amplitude_m * c.amplitude_m;
     out.push_back(c);
   }
+  // The sum's m0 is the state's exactly: the tail above the band and the draw's scatter shared out.
+  const double scale = std::sqrt(p.significant_height_m * p.significant_height_m / 16.0 / energy);
+  for (WaveComponent& c : out) c.amplitude_m *= scale;
   return out;
 }
 

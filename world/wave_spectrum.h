@@ -50,9 +50,9 @@ struct WaveComponent {
   Eigen::Vector2d k_ne{0, 0};    ///< wavenumber vector [rad/m]: omega^2 / g along the direction
 };
 
-/// The spectrum's components, seeded: frequencies stratified in bands of equal energy (one,
-/// placed at random, in each), directions drawn from the spreading, phases uniform. Their
-/// energy sum(a^2 / 2) is Hs^2/16 exactly (the tail beyond the highest frequency is shared out).
+/// The spectrum's components, seeded: one placed at random in each of `components` bands of
+/// equal width in log(omega), its amplitude sqrt(2 S(omega) d_omega); directions drawn from the
+/// spreading, phases uniform. Their energy sum(a^2 / 2) is Hs^2/16 exactly.
 std::vector<WaveComponent> SynthesizeComponents(const SeaSpectrumParams& params, std::uint64_t seed);
 
 }  // namespace heli::world

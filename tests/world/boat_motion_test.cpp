@@ -183,13 +183,13 @@ double SpectralRollVariance(const SeaSpectrumParams& p, const BoatSeakeepingPara
 
 TEST(BoatMotionTest, TheRollOfTheSummedSeaIsTheSpectrumsOnAverageOverSeeds) {
   // GIVEN SS4 beam on (waves travelling 90 deg across the boat). WHEN the roll variance of the
-  // summed components (sum of a^2 |G|^2 / 2, what a long record gives) is averaged over 24
+  // summed components (sum of a^2 |G|^2 / 2, what a long record gives) is averaged over 100
   // seeds. THEN it is the continuous spectrum's integral: the stratified draw is unbiased.
   const SeaSpectrumParams p = State(1.88, 8.8, 96);
   const BoatSeakeepingParams boat;
   const double heading = Rad(p.direction_deg) - 0.5 * kPi;
   double mean = 0;
-  constexpr int kSeeds = 24;
+  constexpr int kSeeds = 100;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     double v = 0;
     for (const WaveComponent& c : SynthesizeComponents(p, seed)) {
@@ -200,7 +200,9 @@ TEST(BoatMotionTest, TheRollOfTheSummedSeaIsTheSpectrumsOnAverageOverSeeds) {
     mean += v / kSeeds;
   }
   const double spectral = SpectralRollVariance(p, boat, heading);
-  constexpr double kSeedAverage = 0.06;  // 24 seeds of a ~15 % seed-to-seed spread in variance, 2 standard errors
+  // One seed's roll variance is 7 % off the mean (1 sigma, measured over 400 seeds); over 100
+  // the mean's standard error is 0.7 %: 4 of them.
+  constexpr double kSeedAverage = 0.03;
   EXPECT_NEAR(mean, spectral, kSeedAverage * spectral);
   EXPECT_GT(std::sqrt(spectral), Rad(1.0));  // SS4 beam on rolls a lifeboat by degrees
 }

@@ -40,19 +40,22 @@ BuoyRecord Measure(const SeaSurface& sea, const Eigen::Vector2d& p_ne, double du
   r.hs_m = 4.0 * std::sqrt(sum2 / n - (sum / n) * (sum / n));
   cv::Mat spectrum;
   cv::dft(series, spectrum, cv::DFT_COMPLEX_OUTPUT);
-  // Bands of 0.01 rad/s, smoothed over +-6 bands; the peak is the vertex of the least-squares
-  // parabola through the +-12 bands around the highest. A Pierson-Moskowitz peak is flat (its
-  // density 4 % down at 7 % off): a narrower fit chases the count of the few lines near it, and
-  // this one reads it ~2 % short (the parabola on a skewed peak; 300 seeds: at most 3.9 % off).
-  constexpr double kBand = 0.01;
-  constexpr int kHalfWidth = 6, kFitHalfWidth = 12;
+  // The periodogram's power in bands 0.01 wide in ln(omega), over omega (a density in omega),
+  // smoothed over +-12 bands; the peak is the vertex of the least-squares parabola in ln(omega)
+  // through the +-20 bands around the highest. The summed sea is lines, 2.7 % apart: the fit
+  // must span many. Its bias is the parabola's on a skewed peak: Pierson-Moskowitz's (flat, 4 %
+  // down at 7 % off) is read ~2 % short, JONSWAP's ~1 % (300 seeds: at most 4.5 % and 2.3 % off).
+  constexpr double kBand = 0.01, kLogLow = -3.0;  // ln(omega / (1 rad/s)) from omega = 0.05 rad/s
+  constexpr int kHalfWidth = 12, kFitHalfWidth = 20;
   const double resolution = 2 * kPi / duration_s;
-  std::vector<double> bands(400, 0.0);
+  std::vector<double> bands(450, 0.0);  // up to omega = 4.5 rad/s
   for (int j = 1; j < n / 2; ++j) {
-    const auto band = static_cast<size_t>(j * resolution / kBand);
+    const double x = std::log(j * resolution) - kLogLow;
+    if (x < 0) continue;
+    const auto band = static_cast<size_t>(x / kBand);
     if (band >= bands.size()) break;
-    const cv::Vec2d x = spectrum.at<cv::Vec2d>(j);
-    bands[band] += x[0] * x[0] + x[1] * x[1];
+    const cv::Vec2d f = spectrum.at<cv::Vec2d>(j);
+    bands[band] += (f[0] * f[0] + f[1] * f[1]) / std::exp(kLogLow + (band + 0.5) * kBand);
   }
   std::vector<double> smooth(bands.size(), 0.0);
   for (size_t b = kHalfWidth; b + kHalfWidth < bands.size(); ++b) {
@@ -66,7 +69,7 @@ BuoyRecord Measure(const SeaSurface& sea, const Eigen::Vector2d& p_ne, double du
     y(d + kFitHalfWidth) = smooth[static_cast<size_t>(peak + d)];
   }
   const Eigen::Vector3d c = a.colPivHouseholderQr().solve(y);
-  r.tp_s = 2 * kPi / ((peak + 0.5 - 0.5 * c(1) / c(2)) * kBand);
+  r.tp_s = 2 * kPi / std::exp(kLogLow + (peak + 0.5 - 0.5 * c(1) / c(2)) * kBand);
   return r;
 }
 
