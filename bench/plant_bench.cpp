@@ -46,12 +46,13 @@ void BM_PlantRealTimeFactor(benchmark::State& state) {
     heli::sim::ImuModel imu(params.imu, 1, 200);
     heli::sim::AhrsModel ahrs(params.ahrs, 1, 50);
     heli::sim::AltimeterModel altimeter(params.altimeter, 1);
+    const heli::world::SeaSurface flat_ground;
     const heli::Command command = plant.TrimCommand();
     state.ResumeTiming();
     for (long k = 0; k < kTicks; ++k) {
       if (k % 5 == 0) benchmark::DoNotOptimize(imu.Sample(plant.truth()));
       if (k % 20 == 0) benchmark::DoNotOptimize(ahrs.Sample(plant.truth()));
-      if (k % 40 == 0) benchmark::DoNotOptimize(altimeter.Sample(plant.truth()));
+      if (k % 40 == 0) benchmark::DoNotOptimize(altimeter.Sample(plant.truth(), flat_ground));
       plant.Step(command);
     }
   }

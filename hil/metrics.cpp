@@ -84,6 +84,7 @@ MetricsAccumulator::MetricsAccumulator(const RunConfig& config)
       field_height_px_(config.camera.geometry.frame_height_px / 2), ads33_(config.metrics.ads33_hover),
       faults_(config.faults), integrity_(config.vision.integrity.alert_limit_m),
       target_integrity_(config.vision.integrity.alert_limit_m, IntegrityTally::kTarget) {
+  sea_ = world::MakeSea(config.scene_params.waves, config.seed);
   if (!config.vision.target.enabled) return;
   for (const scenes::FlatObjectParams& o : config.scene_params.objects) {
     if (o.name == "target") target_ = o;
@@ -139,7 +140,7 @@ void MetricsAccumulator::OnEstimate(const NavEstimate& nav, const TruthState& tr
   }
   if (target_) {
     // The helicopter's position relative to the target, estimated and true, at the image time.
-    const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, SecondsFromUs(nav.t_us)).p_ned;
+    const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, sea_, SecondsFromUs(nav.t_us)).p_ned;
     const double error_m = (nav.target.p_ne_from_target - (truth.p_ned - target_ned).head<2>()).norm();
     const bool fix = nav.target.status == TargetStatus::kTracking;
     target_integrity_.OnEstimate(nav.t_us, nav.target.hpl_m, nav.target.integrity, fix, error_m,
@@ -227,7 +228,7 @@ void MetricsAccumulator::OnControl(TimeUs t_us, const TruthState& truth, const c
   if (t_s < settle_s_ || !airborne) return;
   if (ref.follow_target && target_ && target_fixes_ > 0) {
     // Horizontally the offset from the target is held, not the point over the ground.
-    const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, t_s).p_ned;
+    const Eigen::Vector3d target_ned = scenes::PoseAt(*target_, sea_, t_s).p_ned;
     target_hold_.Add(((truth.p_ned - target_ned).head<2>() - ref.offset_from_target_ne).norm());
   } else {
     hold_horizontal_.Add(std::hypot(truth.p_ned.x() - ref.north_m, truth.p_ned.y() - ref.east_m));

@@ -108,6 +108,7 @@ class MetricsAccumulator {
   double reacquisition_max_s_{0}, outage_max_s_{0}, outage_start_s_{0};
   int total_covers_{0};         ///< outages in which the image was wholly covered
   std::optional<scenes::FlatObjectParams> target_;  ///< moving-target mode: the scene's "target"
+  world::SeaSurface sea_;                          ///< the scene's: the target may ride it
   Stat target_relative_;
   Stat target_hold_;  ///< following: true position relative to the target against the offset held
   /// Heading settling: from each change of the heading reference to the last control cycle

@@ -307,6 +307,9 @@ void ResolveGroundImage(const fs::path& scene_path, scenes::SceneParams& scene) 
   }
 }
 
+// The world's tables (world/sea.yaml, world/boats.yaml).
+std::string WorldDir() { return (fs::path(DataDir()) / "world").string(); }
+
 // The modules' parameter files loaded, each over the defaults in code. Loaded once for as long
 // as their text stays the same: a campaign loads every run's configuration before anything
 // flies (10,000 runs, each a LoadRunConfig), the fuzzer one per input, and parsing these five
@@ -376,11 +379,24 @@ RunConfig LoadRunConfig(config::Document scenario, const std::string& scenario_d
       throw config::ConfigError({scenario.name() + ": scene: '" + *scene_file + "' (" + scene_path.string() +
                                  "): file not found (expected a YAML scene file)"});
     }
-    config::Load(config::Document::Load(scene_path.string()), rc.scene_params);
+    // Validated as the scene file (its problems named by it), its sea and boats resolved; the
+    // run's own scene is resolved once the scenario's keys are read over it (they may name another).
+    const config::Document scene_doc = config::Document::Load(scene_path.string());
+    config::Reader(scene_doc).ReadRoot(rc.scene_params);
+    scenes::SceneParams resolved = rc.scene_params;
+    config::ThrowIfAny(scene_doc.name(), scenes::ResolveWorld(resolved, WorldDir()));
+    config::ThrowIfAny(scene_doc.name(), resolved.Validate());
   }
   {
     config::Reader reader(scenario);
     reader.ReadRoot(rc);
+  }
+  // The scene's sea state and riding boats, from world/ (read only when a scene names them), so
+  // that the run's config.yaml says every figure it flew.
+  {
+    config::Problems world;
+    world.Nest("scene_params", scenes::ResolveWorld(rc.scene_params, WorldDir()));
+    config::ThrowIfAny(scenario.name(), world.Take());
   }
   if (!rc.scene.empty()) {
     ResolveGroundImage(scene_path, rc.scene_params);

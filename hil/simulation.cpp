@@ -138,6 +138,7 @@ class ClosedLoop {
         imu_(plant_.params().imu, c.seed, rates_.imu_hz),  // its lever arm from the flown CG
         ahrs_(c.plant.ahrs, c.seed, rates_.ahrs_hz),
         altimeter_(c.plant.altimeter, c.seed),
+        sea_(world::MakeSea(c.scene_params.waves, c.seed)),
         servo_sensor_(c.plant.actuators, c.seed),
         injector_(c.faults, c.seed),
         // The controller is designed around the model's trim at the start and its linearized
@@ -250,7 +251,7 @@ class ClosedLoop {
     // What the sensors deliver, with the scenario's faults (the on-board side is not told).
     if (Due(k, rates_.imu_hz)) onboard_->OnImu(injector_.Apply(imu_.Sample(truth)));
     if (Due(k, rates_.ahrs_hz)) onboard_->OnAhrs(last_ahrs_ = injector_.Apply(ahrs_.Sample(truth)));
-    if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = injector_.Apply(altimeter_.Sample(truth)));
+    if (Due(k, rates_.altimeter_hz)) onboard_->OnAltimeter(last_altimeter_ = injector_.Apply(altimeter_.Sample(truth, sea_)));
     if (Due(k, rates_.control_hz)) onboard_->OnServo(servo_sensor_.Sample(truth, command_, command_since_us_));
   }
 
@@ -285,8 +286,8 @@ class ClosedLoop {
     const FieldIntrinsics intrinsics = MakeFieldIntrinsics(c_.camera.geometry, parity);
     const CameraPose pose = CameraPoseOf(history_.At(mid_us), c_.camera.geometry);
     const double mid_s = SecondsFromUs(mid_us);
-    std::vector<scenes::VisibleObject> seen = scenes::VisibleBoxes(c_.scene_params.boxes, intrinsics, pose, mid_s);
-    for (scenes::VisibleObject& v : scenes::VisibleObjects(c_.scene_params.objects, intrinsics, pose, mid_s)) {
+    std::vector<scenes::VisibleObject> seen = scenes::VisibleBoxes(c_.scene_params.boxes, sea_, intrinsics, pose, mid_s);
+    for (scenes::VisibleObject& v : scenes::VisibleObjects(c_.scene_params.objects, sea_, intrinsics, pose, mid_s)) {
       seen.push_back(std::move(v));
     }
     object_log_.Write(mid_us, parity, seen);
@@ -423,6 +424,7 @@ class ClosedLoop {
   sim::ImuModel imu_;
   sim::AhrsModel ahrs_;
   sim::AltimeterModel altimeter_;
+  world::SeaSurface sea_;  ///< the scene's: the altimeter sees it, the boats ride it
   sim::ServoPositionModel servo_sensor_;
   SensorFaultInjector injector_;      ///< the scenario's sensor faults
   std::uint32_t reported_faults_{0};  ///< the vision sensor's findings as last logged

@@ -1,6 +1,7 @@
 # A lifeboat adrift on the open sea (the moving-target case at sea): the sea style of
-# scenes/sea.yaml with a boat drifting at 0.4 m/s, heaving and rocking on the swell, passing
-# under the start point at t = 0. Only `boxes` and `objects` differ from scenes/sea.yaml.
+# scenes/sea.yaml with a boat drifting at 0.4 m/s, riding the waves of sea state 3 (heave, roll
+# and pitch: world/boat_motion.h), passing under the start point at t = 0. Only `waves`, `boxes`
+# and `objects` differ from scenes/sea.yaml.
 ground:
   style: sea             # grass, airfield, sea, urban or image
   extent_m: 600.0        # ground square around the camera's nadir [m]
@@ -85,9 +86,7 @@ objects:
       centre_ne_m: [0.0, 0.0]      # where it is at t = 0
       heading_deg: 60.0
       velocity_ne_mps: [0.2, 0.35] # wind and current: ~0.4 m/s
-      bob_amplitude_m: 0.35        # heave on a 1.5 m swell
-      bob_period_s: 6.0
-      roll_amplitude_deg: 6.0
+      boat: lifeboat               # rides the waves as world/boats.yaml's lifeboat
 boxes:
   - name: lifeboat                 # the hull above the water line; length along its heading
     length_m: 7.5
@@ -95,3 +94,6 @@ boxes:
     height_m: 0.9                  # freeboard [m]
     albedo: 0.6                    # orange canopy and hull, in gray
     trajectory: *drift
+waves:                             # the sea's waves (world/sea.yaml): the boat rides them, the radar altimeter sees them
+  sea_state: SS3                   # Bales' North Atlantic mean: Hs 0.88 m, Tp 7.5 s
+  direction_deg: 30.0              # travelling towards the north-north-east, as the swell layer

@@ -21,13 +21,13 @@ constexpr double kLyingOnM = 0.1;
 // Flat objects below this height are markings on the ground: drawn before the boxes, no shadow.
 constexpr double kGroundLevelM = 0.05;
 
-bool LiesOnAnother(const std::vector<FlatObjectParams>& objects, const std::vector<BoxObjectParams>& boxes, size_t n,
-                   double t_s) {
+bool LiesOnAnother(const std::vector<FlatObjectParams>& objects, const std::vector<BoxObjectParams>& boxes,
+                   const world::SeaSurface& sea, size_t n, double t_s) {
   const FlatObjectParams& top = objects[n];
-  const Eigen::Vector3d centre = PoseAt(top, t_s).p_ned;
+  const Eigen::Vector3d centre = PoseAt(top, sea, t_s).p_ned;
   for (const BoxObjectParams& b : boxes) {
     if (std::abs(top.height_m - b.height_m) > kLyingOnM) continue;
-    const std::vector<Eigen::Vector3d> c = BoxCornersAt(b, t_s);
+    const std::vector<Eigen::Vector3d> c = BoxCornersAt(b, sea, t_s);
     const Eigen::Vector2d mid = 0.5 * (c[0] + c[2]).head<2>();
     const Eigen::Vector2d along = (c[0] - c[3]).head<2>().normalized(), across = (c[1] - c[0]).head<2>().normalized();
     const Eigen::Vector2d d = centre.head<2>() - mid;
@@ -36,7 +36,7 @@ bool LiesOnAnother(const std::vector<FlatObjectParams>& objects, const std::vect
   for (size_t m = 0; m < objects.size(); ++m) {
     const FlatObjectParams& below = objects[m];
     if (m == n || below.height_m > top.height_m || top.height_m - below.height_m > kLyingOnM) continue;
-    const ObjectPose p = PoseAt(below, t_s);
+    const ObjectPose p = PoseAt(below, sea, t_s);
     const Eigen::Vector2d d = Eigen::Rotation2Dd(-p.heading_rad) * (centre.head<2>() - p.p_ned.head<2>());
     if (std::abs(d.x()) <= 0.5 * below.length_m && std::abs(d.y()) <= 0.5 * below.width_m) return true;
   }
@@ -81,9 +81,13 @@ void main() {
 
 }  // namespace
 
-ObjectPass::ObjectPass(std::vector<FlatObjectParams> objects, std::vector<BoxObjectParams> boxes, double brightness,
-                       const LightingParams& lighting)
-    : objects_(std::move(objects)), boxes_(std::move(boxes)), brightness_(brightness), lighting_(lighting) {
+ObjectPass::ObjectPass(std::vector<FlatObjectParams> objects, std::vector<BoxObjectParams> boxes, world::SeaSurface sea,
+                       double brightness, const LightingParams& lighting)
+    : objects_(std::move(objects)),
+      boxes_(std::move(boxes)),
+      sea_(std::move(sea)),
+      brightness_(brightness),
+      lighting_(lighting) {
   std::stable_sort(objects_.begin(), objects_.end(),
                    [](const FlatObjectParams& a, const FlatObjectParams& b) { return a.height_m < b.height_m; });
   if (empty()) return;
@@ -155,7 +159,7 @@ std::vector<ObjectOutline> ObjectPass::Outlines(const CameraPose& pose, const Fi
   std::vector<ObjectOutline> out;
   if (empty()) return out;
   AddShadows(pose, k, t_s, out);
-  const std::vector<VisibleObject> visible = VisibleObjects(objects_, k, pose, t_s);  // in objects_' order
+  const std::vector<VisibleObject> visible = VisibleObjects(objects_, sea_, k, pose, t_s);  // in objects_' order
   const auto add_flats = [&](bool raised) {
     for (size_t n = 0; n < visible.size(); ++n) {
       const VisibleObject& v = visible[n];
@@ -248,10 +252,10 @@ void ObjectPass::AddShadows(const CameraPose& pose, const FieldIntrinsics& k, do
     return hulled;
   };
   for (size_t n = 0; n < objects_.size(); ++n) {
-    if (objects_[n].height_m <= kGroundLevelM || LiesOnAnother(objects_, boxes_, n, t_s)) continue;
-    Add(cast(CornersAt(objects_[n], t_s)), kAllSoft, true, 0.0f, out);
+    if (objects_[n].height_m <= kGroundLevelM || LiesOnAnother(objects_, boxes_, sea_, n, t_s)) continue;
+    Add(cast(CornersAt(objects_[n], sea_, t_s)), kAllSoft, true, 0.0f, out);
   }
-  for (const BoxObjectParams& b : boxes_) Add(cast(BoxCornersAt(b, t_s)), kAllSoft, true, 0.0f, out);
+  for (const BoxObjectParams& b : boxes_) Add(cast(BoxCornersAt(b, sea_, t_s)), kAllSoft, true, 0.0f, out);
 }
 
 void ObjectPass::AddBoxes(const CameraPose& pose, const FieldIntrinsics& k, double t_s,
@@ -259,7 +263,7 @@ void ObjectPass::AddBoxes(const CameraPose& pose, const FieldIntrinsics& k, doub
   // Far boxes first; within a convex box the faces that face the camera do not overlap.
   std::vector<std::pair<double, const BoxObjectParams*>> order;
   for (const BoxObjectParams& b : boxes_) {
-    const std::vector<Eigen::Vector3d> c = BoxCornersAt(b, t_s);
+    const std::vector<Eigen::Vector3d> c = BoxCornersAt(b, sea_, t_s);
     order.emplace_back(-(0.5 * (c[0] + c[6]) - pose.p_cam_ned).norm(), &b);
   }
   std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -269,7 +273,7 @@ void ObjectPass::AddBoxes(const CameraPose& pose, const FieldIntrinsics& k, doub
   static constexpr std::array<std::array<int, 4>, 5> kFaces = {
       {{4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
   for (const auto& [distance, box] : order) {
-    const std::vector<Eigen::Vector3d> c = BoxCornersAt(*box, t_s);
+    const std::vector<Eigen::Vector3d> c = BoxCornersAt(*box, sea_, t_s);
     const Eigen::Vector3d centre = 0.5 * (c[0] + c[6]);
     std::array<bool, kFaces.size()> shown{};
     std::array<Eigen::Vector3d, kFaces.size()> normals;

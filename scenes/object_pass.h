@@ -30,10 +30,10 @@ struct ObjectOutline {
 
 class ObjectPass {
  public:
-  /// Compiles the program (RenderError on failure). `brightness`: radiance of albedo 1;
-  /// `lighting`: the sun's direction and the ambient share for the objects' shadows.
-  ObjectPass(std::vector<FlatObjectParams> objects, std::vector<BoxObjectParams> boxes, double brightness,
-             const LightingParams& lighting);
+  /// Compiles the program (RenderError on failure). `sea`: what riding boats ride; `brightness`:
+  /// radiance of albedo 1; `lighting`: the sun's direction and the ambient share for the shadows.
+  ObjectPass(std::vector<FlatObjectParams> objects, std::vector<BoxObjectParams> boxes, world::SeaSurface sea,
+             double brightness, const LightingParams& lighting);
   ~ObjectPass();
   ObjectPass(const ObjectPass&) = delete;
   ObjectPass& operator=(const ObjectPass&) = delete;
@@ -55,6 +55,7 @@ class ObjectPass {
 
   std::vector<FlatObjectParams> objects_;  ///< sorted by height, lowest first
   std::vector<BoxObjectParams> boxes_;
+  world::SeaSurface sea_;
   double brightness_;
   LightingParams lighting_;
   GLuint program_{0};

@@ -9,22 +9,6 @@
 
 namespace heli::scenes {
 
-std::vector<std::string> TrajectoryParams::Validate() const {
-  config::Problems p;
-  p.Require(kind == "fixed" || kind == "circle" || kind == "drift", "kind",
-            "must be one of: fixed, circle, drift (got \"" + kind + "\")");
-  p.Require(centre_ne_m.allFinite(), "centre_ne_m", "must be finite");
-  p.Require(std::isfinite(radius_m) && radius_m > 0, "radius_m", "must be > 0");
-  p.Require(std::isfinite(speed_mps) && speed_mps >= 0 && speed_mps < 100, "speed_mps", "must be in 0..100 m/s");
-  p.Require(velocity_ne_mps.allFinite() && velocity_ne_mps.norm() < 100, "velocity_ne_mps", "must be below 100 m/s");
-  p.Require(std::isfinite(bob_amplitude_m) && bob_amplitude_m >= 0 && bob_amplitude_m < 10, "bob_amplitude_m",
-            "must be in 0..10 m");
-  p.Require(std::isfinite(bob_period_s) && bob_period_s > 0, "bob_period_s", "must be > 0");
-  p.Require(std::isfinite(roll_amplitude_deg) && std::abs(roll_amplitude_deg) < 45, "roll_amplitude_deg",
-            "must be within +-45 deg");
-  return p.Take();
-}
-
 std::vector<std::string> FlatObjectParams::Validate() const {
   config::Problems p;
   p.Require(!name.empty(), "name", "must not be empty");
@@ -36,35 +20,11 @@ std::vector<std::string> FlatObjectParams::Validate() const {
   return p.Take();
 }
 
-namespace {
-
-// A trajectory's pose at t_s for a surface `height_m` above the ground.
-ObjectPose TrajectoryPose(const TrajectoryParams& tr, double height_m, double t_s) {
-  ObjectPose pose;
-  Eigen::Vector2d ne = tr.centre_ne_m;
-  double down = -height_m;
-  if (tr.kind == "circle") {
-    // Bearing from the centre advances by speed / radius; the heading is along the path.
-    const double sign = tr.clockwise ? 1.0 : -1.0;
-    const double bearing = Rad(tr.phase_deg) + sign * tr.speed_mps / tr.radius_m * t_s;
-    ne += tr.radius_m * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
-    pose.heading_rad = bearing + sign * 0.5 * kPi;
-  } else {
-    pose.heading_rad = Rad(tr.heading_deg);
-    if (tr.kind == "drift") {
-      ne += tr.velocity_ne_mps * t_s;
-      const double phase = 2.0 * kPi * t_s / tr.bob_period_s;
-      down -= tr.bob_amplitude_m * std::sin(phase);
-      pose.roll_rad = Rad(tr.roll_amplitude_deg) * std::cos(phase);
-    }
-  }
-  pose.p_ned = Eigen::Vector3d(ne.x(), ne.y(), down);
+ObjectPose PoseAt(const FlatObjectParams& o, const world::SeaSurface& sea, double t_s) {
+  ObjectPose pose = world::TrajectoryPose(o.trajectory, sea, t_s);
+  pose.p_ned = pose.Point(Eigen::Vector3d(0.0, 0.0, -o.height_m));
   return pose;
 }
-
-}  // namespace
-
-ObjectPose PoseAt(const FlatObjectParams& o, double t_s) { return TrajectoryPose(o.trajectory, o.height_m, t_s); }
 
 std::vector<std::string> BoxObjectParams::Validate() const {
   config::Problems p;
@@ -77,27 +37,29 @@ std::vector<std::string> BoxObjectParams::Validate() const {
   return p.Take();
 }
 
-std::vector<Eigen::Vector3d> BoxCornersAt(const BoxObjectParams& box, double t_s) {
-  const ObjectPose base = TrajectoryPose(box.trajectory, 0.0, t_s);
-  const Eigen::Matrix3d r = QuatFromEuler321({base.heading_rad, 0.0, base.roll_rad}).toRotationMatrix();
-  const double l = 0.5 * box.length_m, w = 0.5 * box.width_m;
-  std::vector<Eigen::Vector3d> corners;
-  for (const double up : {0.0, box.height_m}) {
-    for (const Eigen::Vector2d& c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
-      corners.push_back(base.p_ned + r * Eigen::Vector3d(c.x(), c.y(), -up));
-    }
+namespace {
+
+// The rectangle's corners `up` above the pose's reference point, in the pose's axes.
+void AddCorners(const ObjectPose& pose, double length_m, double width_m, double up, std::vector<Eigen::Vector3d>& out) {
+  const double l = 0.5 * length_m, w = 0.5 * width_m;
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
+    out.push_back(pose.Point(Eigen::Vector3d(c.x(), c.y(), -up)));
   }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> BoxCornersAt(const BoxObjectParams& box, const world::SeaSurface& sea, double t_s) {
+  const ObjectPose base = world::TrajectoryPose(box.trajectory, sea, t_s);
+  std::vector<Eigen::Vector3d> corners;
+  AddCorners(base, box.length_m, box.width_m, 0.0, corners);
+  AddCorners(base, box.length_m, box.width_m, box.height_m, corners);
   return corners;
 }
 
-std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& o, double t_s) {
-  const ObjectPose pose = PoseAt(o, t_s);
-  const Eigen::Matrix3d r = QuatFromEuler321({pose.heading_rad, 0.0, pose.roll_rad}).toRotationMatrix();
-  const double l = 0.5 * o.length_m, w = 0.5 * o.width_m;
+std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& o, const world::SeaSurface& sea, double t_s) {
   std::vector<Eigen::Vector3d> corners;
-  for (const Eigen::Vector2d& c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
-    corners.push_back(pose.p_ned + r * Eigen::Vector3d(c.x(), c.y(), 0.0));
-  }
+  AddCorners(world::TrajectoryPose(o.trajectory, sea, t_s), o.length_m, o.width_m, o.height_m, corners);
   return corners;
 }
 
@@ -141,17 +103,17 @@ VisibleObject SeeCorners(const std::string& name, const std::vector<Eigen::Vecto
 
 }  // namespace
 
-std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& objects, const FieldIntrinsics& k,
-                                          const CameraPose& pose, double t_s) {
+std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& objects, const world::SeaSurface& sea,
+                                          const FieldIntrinsics& k, const CameraPose& pose, double t_s) {
   std::vector<VisibleObject> out;
-  for (const FlatObjectParams& o : objects) out.push_back(SeeCorners(o.name, CornersAt(o, t_s), k, pose, false));
+  for (const FlatObjectParams& o : objects) out.push_back(SeeCorners(o.name, CornersAt(o, sea, t_s), k, pose, false));
   return out;
 }
 
-std::vector<VisibleObject> VisibleBoxes(const std::vector<BoxObjectParams>& boxes, const FieldIntrinsics& k,
-                                        const CameraPose& pose, double t_s) {
+std::vector<VisibleObject> VisibleBoxes(const std::vector<BoxObjectParams>& boxes, const world::SeaSurface& sea,
+                                        const FieldIntrinsics& k, const CameraPose& pose, double t_s) {
   std::vector<VisibleObject> out;
-  for (const BoxObjectParams& b : boxes) out.push_back(SeeCorners(b.name, BoxCornersAt(b, t_s), k, pose, true));
+  for (const BoxObjectParams& b : boxes) out.push_back(SeeCorners(b.name, BoxCornersAt(b, sea, t_s), k, pose, true));
   return out;
 }
 

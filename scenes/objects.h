@@ -1,6 +1,7 @@
 #pragma once
 // Objects in the scene: flat rectangles at a height above the ground (a black square target on
-// a car's roof, the roof itself, markings, a lifeboat's deck), fixed or moving on a trajectory.
+// a car's roof, the roof itself, markings, a lifeboat's deck), fixed or moving on a trajectory
+// (world/trajectory.h: a boat rides the scene's waves).
 // Drawn by their own pass, tessellated and projected through the camera model on the CPU; what
 // each one looks like in the image is truth for the simulation's metrics, never for vision.
 #include <Eigen/Core>
@@ -9,32 +10,13 @@
 
 #include "core/camera_model.h"
 #include "core/signals.h"
+#include "world/sea_surface.h"
+#include "world/trajectory.h"
 
 namespace heli::scenes {
 
-/// Where an object is over time.
-struct TrajectoryParams {
-  std::string kind{"fixed"};             ///< fixed, circle (constant speed) or drift (constant velocity, bobbing)
-  Eigen::Vector2d centre_ne_m{0, 0};     ///< fixed: the position; circle: the centre; drift: the start [m]
-  double heading_deg{0};                 ///< fixed and drift: the object's heading (its length along it)
-  double radius_m{40};                   ///< circle
-  double speed_mps{15.0 / 3.6};          ///< circle: along the path (15 km/h)
-  double phase_deg{0};                   ///< circle: bearing from the centre at t = 0 (0: north)
-  bool clockwise{true};                  ///< circle: seen from above
-  Eigen::Vector2d velocity_ne_mps{0, 0}; ///< drift
-  double bob_amplitude_m{0};             ///< drift: heave on the waves
-  double bob_period_s{4};
-  double roll_amplitude_deg{0};          ///< drift: rocking about its length (tilts the deck)
-
-  template <class V>
-  void Visit(V& v) {
-    v("kind", kind); v("centre_ne_m", centre_ne_m); v("heading_deg", heading_deg); v("radius_m", radius_m);
-    v("speed_mps", speed_mps); v("phase_deg", phase_deg); v("clockwise", clockwise);
-    v("velocity_ne_mps", velocity_ne_mps); v("bob_amplitude_m", bob_amplitude_m); v("bob_period_s", bob_period_s);
-    v("roll_amplitude_deg", roll_amplitude_deg);
-  }
-  std::vector<std::string> Validate() const;
-};
+using world::ObjectPose;
+using world::TrajectoryParams;
 
 /// A flat rectangle, its length along its heading, at a height above the ground.
 struct FlatObjectParams {
@@ -71,22 +53,16 @@ struct BoxObjectParams {
   std::vector<std::string> Validate() const;
 };
 
-/// A box's eight corners at t_s: the four of its base (front left, front right, rear right, rear
-/// left) and then the four of its top in the same order.
-std::vector<Eigen::Vector3d> BoxCornersAt(const BoxObjectParams& box, double t_s);
+/// A box's eight corners at t_s on `sea`: the four of its base (front left, front right, rear
+/// right, rear left) and then the four of its top in the same order.
+std::vector<Eigen::Vector3d> BoxCornersAt(const BoxObjectParams& box, const world::SeaSurface& sea, double t_s);
 
-/// An object's pose: centre (down negative above the ground), heading and roll.
-struct ObjectPose {
-  Eigen::Vector3d p_ned{Eigen::Vector3d::Zero()};
-  double heading_rad{0};
-  double roll_rad{0};
-};
-
-/// The pose at time t_s.
-ObjectPose PoseAt(const FlatObjectParams& object, double t_s);
+/// The object's pose at t_s on `sea`: its centre (down negative above the ground), heading, roll
+/// and pitch (a boat's: rotated about its waterplane's centre, the object `height_m` above it).
+ObjectPose PoseAt(const FlatObjectParams& object, const world::SeaSurface& sea, double t_s);
 
 /// The rectangle's corners in NED at t_s (front left, front right, rear right, rear left).
-std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& object, double t_s);
+std::vector<Eigen::Vector3d> CornersAt(const FlatObjectParams& object, const world::SeaSurface& sea, double t_s);
 
 /// What the camera sees of an object: its corners' pixels and whether all are in the field.
 struct VisibleObject {
@@ -98,11 +74,11 @@ struct VisibleObject {
 };
 
 /// The truth of every object's image at t_s seen from `pose` through `k`.
-std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& objects, const FieldIntrinsics& k,
-                                          const CameraPose& pose, double t_s);
+std::vector<VisibleObject> VisibleObjects(const std::vector<FlatObjectParams>& objects, const world::SeaSurface& sea,
+                                          const FieldIntrinsics& k, const CameraPose& pose, double t_s);
 
 /// The same for boxes: corners_px is the convex hull of the eight corners' pixels.
-std::vector<VisibleObject> VisibleBoxes(const std::vector<BoxObjectParams>& boxes, const FieldIntrinsics& k,
-                                        const CameraPose& pose, double t_s);
+std::vector<VisibleObject> VisibleBoxes(const std::vector<BoxObjectParams>& boxes, const world::SeaSurface& sea,
+                                        const FieldIntrinsics& k, const CameraPose& pose, double t_s);
 
 }  // namespace heli::scenes

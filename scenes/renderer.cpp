@@ -23,6 +23,7 @@ namespace heli::scenes {
 
 struct Renderer::Impl {
   SceneParams scene;
+  world::SeaSurface sea;                       // what the boats ride
   std::array<FieldIntrinsics, 2> intrinsics;  // by parity
   bool exposes{false};                         // camera effects on
   // Declaration order is construction order: the context before anything GL.
@@ -111,13 +112,13 @@ double BlurLengthPx(const FieldIntrinsics& k, const ExposureMotion& m) {
 }
 
 // How far the objects' images move over the exposure (their own motion and the camera's) [px].
-double ObjectBlurLengthPx(const SceneParams& scene, const FieldIntrinsics& k, const ExposureMotion& m, double start_s,
-                          double end_s) {
+double ObjectBlurLengthPx(const SceneParams& scene, const world::SeaSurface& sea, const FieldIntrinsics& k,
+                          const ExposureMotion& m, double start_s, double end_s) {
   double longest = 0;
-  std::vector<VisibleObject> first = VisibleObjects(scene.objects, k, m.start, start_s);
-  std::vector<VisibleObject> last = VisibleObjects(scene.objects, k, m.end, end_s);
-  for (VisibleObject& v : VisibleBoxes(scene.boxes, k, m.start, start_s)) first.push_back(std::move(v));
-  for (VisibleObject& v : VisibleBoxes(scene.boxes, k, m.end, end_s)) last.push_back(std::move(v));
+  std::vector<VisibleObject> first = VisibleObjects(scene.objects, sea, k, m.start, start_s);
+  std::vector<VisibleObject> last = VisibleObjects(scene.objects, sea, k, m.end, end_s);
+  for (VisibleObject& v : VisibleBoxes(scene.boxes, sea, k, m.start, start_s)) first.push_back(std::move(v));
+  for (VisibleObject& v : VisibleBoxes(scene.boxes, sea, k, m.end, end_s)) last.push_back(std::move(v));
   for (size_t n = 0; n < first.size(); ++n) {
     if (!first[n].partly_in_view && !last[n].partly_in_view) continue;
     if (first[n].corners_px.size() != last[n].corners_px.size()) continue;
@@ -160,6 +161,7 @@ std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const Camer
   ThrowIfInvalid(scene, geometry, effects);
   auto impl = std::make_unique<Impl>();
   impl->scene = scene;
+  impl->sea = world::MakeSea(scene.waves, seed);
   impl->exposes = effects.has_value();
   for (const FieldParity parity : {FieldParity::kEven, FieldParity::kOdd}) {
     const auto i = static_cast<size_t>(parity);
@@ -169,7 +171,7 @@ std::unique_ptr<Renderer> Renderer::Create(const SceneParams& scene, const Camer
   impl->context = std::make_unique<EglContext>(backend);
   const FieldIntrinsics& k = impl->intrinsics[0];
   impl->target = std::make_unique<FieldTarget>(k.width_px, k.height_px, GL_R8);
-  impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.boxes, scene.brightness, scene.lighting);
+  impl->objects = std::make_unique<ObjectPass>(scene.objects, scene.boxes, impl->sea, scene.brightness, scene.lighting);
   if (!impl->objects->empty()) impl->object_layer = std::make_unique<FieldTarget>(k.width_px, k.height_px, GL_RGBA8);
   impl->field =
       std::make_unique<FieldPass>(scene, textures, seed, impl->intrinsics, effects, !impl->objects->empty());
@@ -226,7 +228,7 @@ void Renderer::DrawRects(const FieldExposure& field, const std::vector<PixelRect
   }
   // The sub-exposures depend on the whole field's motion, never on what is drawn of it.
   const double start_s = SecondsFromUs(exposure_start_us), end_s = SecondsFromUs(exposure_end_us);
-  const double blur_px = std::max(BlurLengthPx(k, motion), ObjectBlurLengthPx(impl_->scene, k, motion, start_s, end_s));
+  const double blur_px = std::max(BlurLengthPx(k, motion), ObjectBlurLengthPx(impl_->scene, impl_->sea, k, motion, start_s, end_s));
   const int count = std::clamp(static_cast<int>(std::ceil(blur_px / kMaxSubExposureStepPx)), 1, kMaxSubExposures);
   impl_->last_sub_exposures = count;
   if (rects.empty()) return;

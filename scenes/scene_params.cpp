@@ -216,6 +216,24 @@ std::vector<std::string> SceneParams::Validate() const {
   for (size_t i = 0; i < objects.size(); ++i) p.Nest("objects." + std::to_string(i), objects[i].Validate());
   for (size_t i = 0; i < boxes.size(); ++i) p.Nest("boxes." + std::to_string(i), boxes[i].Validate());
   p.Nest("lighting", lighting.Validate());
+  p.Nest("waves", waves.Validate());
+  p.Require(waves.calm() || ground.style == "sea", "waves", "are the sea's: the ground style must be sea (got \"" + ground.style + "\")");
+  return p.Take();
+}
+
+std::vector<std::string> ResolveWorld(SceneParams& scene, const std::string& world_dir) {
+  config::Problems p;
+  if (!scene.waves.calm()) {
+    p.Nest("waves", world::ResolveWaves(scene.waves, world::LoadSeaStateTable(world_dir + "/sea.yaml")));
+  }
+  std::optional<world::BoatTable> boats;
+  const auto resolve = [&](const std::string& key, world::TrajectoryParams& trajectory) {
+    if (trajectory.boat.empty() || trajectory.seakeeping) return;
+    if (!boats) boats = world::LoadBoatTable(world_dir + "/boats.yaml");
+    p.Nest(key + ".trajectory", world::ResolveBoat(trajectory, *boats));
+  };
+  for (size_t i = 0; i < scene.objects.size(); ++i) resolve("objects." + std::to_string(i), scene.objects[i].trajectory);
+  for (size_t i = 0; i < scene.boxes.size(); ++i) resolve("boxes." + std::to_string(i), scene.boxes[i].trajectory);
   return p.Take();
 }
 

@@ -9,6 +9,7 @@
 #include "scenes/lighting.h"
 #include "scenes/objects.h"
 #include "scenes/occluder.h"
+#include "world/sea_state.h"
 
 namespace heli::scenes {
 
@@ -306,6 +307,7 @@ struct SceneParams {
   std::vector<FlatObjectParams> objects;             ///< targets, roofs, markings, fixed or moving
   std::vector<BoxObjectParams> boxes;                ///< car bodies, buildings: 3-D, fixed or moving
   LightingParams lighting;                           ///< sun, sky, cloud shadows, brightness over time
+  world::SeaWavesParams waves;                       ///< the sea's waves (world/sea.yaml's states): boats ride them
 
   template <class V>
   void Visit(V& v) {
@@ -318,8 +320,14 @@ struct SceneParams {
     v("objects", objects);
     v("boxes", boxes);
     v("lighting", lighting);
+    v("waves", waves);
   }
   std::vector<std::string> Validate() const;  ///< every problem, empty when valid
 };
+
+/// Resolves the scene's sea state (world_dir/sea.yaml) and its riding boats' seakeeping
+/// (world_dir/boats.yaml), each table read only when the scene names one; the problems are keyed
+/// as in the scene ("waves.sea_state: ...").
+std::vector<std::string> ResolveWorld(SceneParams& scene, const std::string& world_dir);
 
 }  // namespace heli::scenes

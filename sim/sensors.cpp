@@ -118,8 +118,25 @@ double SlantRangeToGround(const TruthState& truth) {
   return height / down_axis_ned.z();
 }
 
-AltimeterSample AltimeterModel::Sample(const TruthState& truth) {
-  const double range = SlantRangeToGround(truth);
+double SlantRangeToSurface(const TruthState& truth, const world::SeaSurface& sea) {
+  const double flat = SlantRangeToGround(truth);
+  if (sea.calm() || !std::isfinite(flat)) return flat;
+  // Where the axis meets the surface: s = (height - elevation at the point s along) / cos(tilt),
+  // by fixed-point iteration from the mean surface. It contracts by the slope times tan(tilt)
+  // (a steep SS6 wave, 0.1, at 10 deg: 0.02): six steps leave ~1e-10 of the range.
+  constexpr int kIterations = 6;
+  const Eigen::Vector3d down_axis_ned = truth.q_body_to_ned * Eigen::Vector3d::UnitZ();
+  const double t_s = SecondsFromUs(truth.t_us), height = -truth.p_ned.z();
+  double range = flat;
+  for (int i = 0; i < kIterations; ++i) {
+    const Eigen::Vector3d p_ned = truth.p_ned + range * down_axis_ned;
+    range = (height - sea.Elevation(p_ned.head<2>(), t_s)) / down_axis_ned.z();
+  }
+  return range > 0 ? range : std::numeric_limits<double>::infinity();
+}
+
+AltimeterSample AltimeterModel::Sample(const TruthState& truth, const world::SeaSurface& sea) {
+  const double range = SlantRangeToSurface(truth, sea);
   const double noise = rng_.Gaussian();  // drawn every sample, so validity does not shift the stream
   const bool dropped = dropout_rng_.Uniform() < params_.dropout_probability;
   AltimeterSample s;

@@ -6,6 +6,7 @@
 #include "core/signals.h"
 #include "core/truth.h"
 #include "sim/params.h"
+#include "world/sea_surface.h"
 
 namespace heli::sim {
 
@@ -38,11 +39,12 @@ class AhrsModel {
   bool started_{false};
 };
 
-/// Radar altimeter over flat ground at down = 0.
+/// Radar altimeter: the range along the body's down axis to the ground at down = 0, or to the
+/// sea's surface where the scene has waves (world/sea_surface.h).
 class AltimeterModel {
  public:
   AltimeterModel(const AltimeterParams& params, std::uint64_t seed);
-  AltimeterSample Sample(const TruthState& truth);
+  AltimeterSample Sample(const TruthState& truth, const world::SeaSurface& sea);
 
  private:
   AltimeterParams params_;
@@ -65,5 +67,8 @@ class ServoPositionModel {
 /// Slant range along the body's down axis from the CG to the plane down = 0 (infinite when
 /// the axis does not point at the ground).
 double SlantRangeToGround(const TruthState& truth);
+
+/// The same to the sea's surface at the truth's time (the flat ground's where it is calm).
+double SlantRangeToSurface(const TruthState& truth, const world::SeaSurface& sea);
 
 }  // namespace heli::sim

@@ -80,6 +80,69 @@ const BoatEntry* BoatTable::Find(const std::string& name) const {
   return nullptr;
 }
 
+std::vector<std::string> SeaWavesParams::Validate() const {
+  config::Problems p;
+  p.Include(Spectrum().Validate());  // each figure given (the rest at harmless defaults)
+  if (calm()) return p.Take();
+  const bool resolved = significant_height_m && peak_period_s && peak_enhancement && direction_deg &&
+                        spreading_exponent && components && max_frequency_ratio;
+  p.Require(resolved, "sea_state",
+            "must name a sea state of world/sea.yaml, or significant_height_m and peak_period_s be given (the "
+            "rest is filled from the table when the scene is loaded)");
+  return p.Take();
+}
+
+SeaSpectrumParams SeaWavesParams::Spectrum() const {
+  SeaSpectrumParams s;
+  s.significant_height_m = significant_height_m.value_or(0.0);
+  s.peak_period_s = peak_period_s.value_or(s.peak_period_s);
+  s.peak_enhancement = peak_enhancement.value_or(s.peak_enhancement);
+  s.direction_deg = direction_deg.value_or(s.direction_deg);
+  s.spreading_exponent = spreading_exponent.value_or(s.spreading_exponent);
+  s.components = components.value_or(s.components);
+  s.max_frequency_ratio = max_frequency_ratio.value_or(s.max_frequency_ratio);
+  return s;
+}
+
+std::vector<std::string> ResolveWaves(SeaWavesParams& w, const SeaStateTable& table) {
+  config::Problems p;
+  if (w.calm()) return p.Take();
+  SeaSpectrumParams base = table.spectrum;
+  if (!w.sea_state.empty()) {
+    const std::optional<SeaSpectrumParams> named = table.Spectrum(w.sea_state);
+    std::string names;
+    for (const SeaStateRow& row : table.states) names += (names.empty() ? "" : ", ") + row.name;
+    p.Require(named.has_value(), "sea_state", "'" + w.sea_state + "' is not a sea state of world/sea.yaml (" + names + ")");
+    if (named) base = *named;
+  } else {
+    p.Require(w.peak_period_s.has_value(), "peak_period_s", "a sea given by its significant_height_m needs its peak_period_s");
+  }
+  if (!w.significant_height_m) w.significant_height_m = base.significant_height_m;
+  if (!w.peak_period_s) w.peak_period_s = base.peak_period_s;
+  if (!w.peak_enhancement) w.peak_enhancement = base.peak_enhancement;
+  if (!w.direction_deg) w.direction_deg = base.direction_deg;
+  if (!w.spreading_exponent) w.spreading_exponent = base.spreading_exponent;
+  if (!w.components) w.components = base.components;
+  if (!w.max_frequency_ratio) w.max_frequency_ratio = base.max_frequency_ratio;
+  return p.Take();
+}
+
+std::vector<std::string> ResolveBoat(TrajectoryParams& trajectory, const BoatTable& table) {
+  config::Problems p;
+  if (trajectory.boat.empty() || trajectory.seakeeping) return p.Take();
+  const BoatEntry* boat = table.Find(trajectory.boat);
+  std::string names;
+  for (const BoatEntry& b : table.boats) names += (names.empty() ? "" : ", ") + b.name;
+  p.Require(boat != nullptr, "boat", "'" + trajectory.boat + "' is not a boat of world/boats.yaml (" + names + ")");
+  if (boat) trajectory.seakeeping = boat->seakeeping;
+  return p.Take();
+}
+
+SeaSurface MakeSea(const SeaWavesParams& waves, std::uint64_t seed) {
+  if (waves.calm()) return SeaSurface();
+  return SeaSurface(waves.Spectrum(), seed);
+}
+
 SeaStateTable LoadSeaStateTable(const std::string& path) {
   SeaStateTable t;
   config::Load(config::Document::Load(path), t);

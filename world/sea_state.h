@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "world/boat_motion.h"
+#include "world/sea_surface.h"
+#include "world/trajectory.h"
 #include "world/wave_spectrum.h"
 
 namespace heli::world {
@@ -72,6 +74,38 @@ struct BoatTable {
 
   const BoatEntry* Find(const std::string& name) const;
 };
+
+/// A scene's waves: a sea state of world/sea.yaml by name, any of its figures given here instead.
+/// Resolved when the scene is loaded (ResolveWaves): every figure is then set, so a run's
+/// config.yaml says the sea it flew. Calm (no waves) when no state is named and no Hs given.
+struct SeaWavesParams {
+  std::string sea_state;  ///< a row of world/sea.yaml ("" none)
+  std::optional<double> significant_height_m, peak_period_s, peak_enhancement, direction_deg, spreading_exponent,
+      max_frequency_ratio;
+  std::optional<int> components;
+
+  template <class V>
+  void Visit(V& v) {
+    v("sea_state", sea_state); v("significant_height_m", significant_height_m); v("peak_period_s", peak_period_s);
+    v("peak_enhancement", peak_enhancement); v("direction_deg", direction_deg);
+    v("spreading_exponent", spreading_exponent); v("components", components);
+    v("max_frequency_ratio", max_frequency_ratio);
+  }
+  std::vector<std::string> Validate() const;
+
+  bool calm() const { return sea_state.empty() && !significant_height_m; }
+  /// The resolved spectrum (every figure set: a ConfigError-worthy bug otherwise; Validate says so).
+  SeaSpectrumParams Spectrum() const;
+};
+
+/// Fills what `waves` does not give from the table: its spectrum's shape, the named state's Hs and
+/// Tp. Problems (an unknown state, a custom sea without its Tp) are returned, keyed as in `waves`.
+std::vector<std::string> ResolveWaves(SeaWavesParams& waves, const SeaStateTable& table);
+/// The riding boat's seakeeping from the table unless given; problems keyed as in `trajectory`.
+std::vector<std::string> ResolveBoat(TrajectoryParams& trajectory, const BoatTable& table);
+
+/// The scene's sea for a run of `seed` (calm: no components).
+SeaSurface MakeSea(const SeaWavesParams& waves, std::uint64_t seed);
 
 /// The tables from their files (a ConfigError naming the file and key for any problem).
 SeaStateTable LoadSeaStateTable(const std::string& path);

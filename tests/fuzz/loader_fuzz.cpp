@@ -61,7 +61,7 @@ void WriteFile(const fs::path& path, const std::string& text) {
 // The data folder's files a user edits, copied into `work`, with the bad-input cases.
 std::vector<CorpusFile> MakeCorpus(const fs::path& data, const fs::path& source, const fs::path& work) {
   fs::remove_all(work);
-  for (const char* folder : {"hil", "sim", "vision", "control", "scenes", "scenarios", "campaigns"}) {
+  for (const char* folder : {"hil", "world", "sim", "vision", "control", "scenes", "scenarios", "campaigns"}) {
     fs::create_directories(work / folder);
     fs::copy(data / folder, work / folder, fs::copy_options::recursive);
   }

@@ -51,5 +51,34 @@ TEST(RunConfigTest, AnotherStylesSectionIsStillAnUnknownKey) {
   }
 }
 
+std::string LifeboatScenario() {
+  return "seed: 1\nduration_s: 1\nscene: " + std::string(HELI_SOURCE_DIR) + "/scenes/lifeboat.yaml\n";
+}
+
+TEST(RunConfigTest, TheScenesSeaStateAndRidingBoatAreResolvedFromWorldsTables) {
+  // GIVEN the lifeboat scene (waves: SS3; its hull and hatch ride as world/boats.yaml's lifeboat)
+  const auto dir = TempDir("run_config_sea");
+  WriteText(dir / "scenario.yaml", LifeboatScenario());
+  // WHEN loaded
+  const RunConfig c = LoadRunConfig((dir / "scenario.yaml").string(), {});
+  // THEN the sea has SS3's figures and the table's shape, the boat its seakeeping
+  const world::SeaSpectrumParams sea = c.scene_params.waves.Spectrum();
+  EXPECT_EQ(sea.significant_height_m, 0.88);
+  EXPECT_EQ(sea.peak_period_s, 7.5);
+  EXPECT_EQ(sea.peak_enhancement, 3.3);
+  EXPECT_EQ(sea.direction_deg, 30.0);  // the scene's own
+  ASSERT_TRUE(c.scene_params.boxes[0].trajectory.seakeeping);
+  EXPECT_EQ(c.scene_params.boxes[0].trajectory.seakeeping->roll.natural_period_s, 3.0);
+  // AND a figure given wins over the named state's; the resolved configuration reloads as itself
+  const RunConfig ss3_higher = LoadRunConfig((dir / "scenario.yaml").string(), {"scene_params.waves.significant_height_m=1.2"});
+  EXPECT_EQ(ss3_higher.scene_params.waves.Spectrum().significant_height_m, 1.2);
+  EXPECT_EQ(ss3_higher.scene_params.waves.Spectrum().peak_period_s, 7.5);
+  WriteText(dir / "config.yaml", ResolvedYaml(c));
+  EXPECT_EQ(ResolvedYaml(LoadRunConfig((dir / "config.yaml").string(), {})), ResolvedYaml(c));
+  // AND another state named by the scenario is that state's
+  const RunConfig ss5 = LoadRunConfig((dir / "scenario.yaml").string(), {"scene_params.waves.sea_state=SS5"});
+  EXPECT_EQ(ss5.scene_params.waves.Spectrum().significant_height_m, 3.25);
+}
+
 }  // namespace
 }  // namespace heli::hil

@@ -113,6 +113,7 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
   vision::VisionSensor sensor(params, camera, motion.p_ned(0).head<2>());
   sim::AhrsModel ahrs(sim::AhrsParams{}, kSeed, 1.0 / kVisionPeriodS);
   sim::AltimeterModel altimeter(sim::AltimeterParams{}, kSeed);
+  const world::SeaSurface sea = world::MakeSea(scene.waves, kSeed);
   constexpr double kImuPeriodS = 0.005;  // 200 Hz
   sim::ImuModel imu(sim::ImuParams{}, kSeed, 1.0 / kImuPeriodS);
   double next_imu_s = kImuPeriodS;
@@ -124,7 +125,7 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
     const TruthState start = TruthAt(motion, SecondsFromUs(start_us)), end = TruthAt(motion, t);
     const TruthState mid = TruthAt(motion, SecondsFromUs((start_us + end_us) / 2));
     sensor.OnAhrs(ahrs.Sample(mid));
-    sensor.OnAltimeter(altimeter.Sample(mid));
+    sensor.OnAltimeter(altimeter.Sample(mid, sea));
     const scenes::FieldExposure exposure{
         scenes::ExposureMotion{CameraPoseOf(start, camera), CameraPoseOf(end, camera)}, FieldParity::kEven, start_us,
         end_us};
@@ -147,8 +148,8 @@ OpenLoopRun RunOpenLoop(const Motion& motion, double duration_s, const scenes::S
     run.used.push_back(nav.features_used);
     run.target_fixes += nav.target.status == TargetStatus::kTracking;
     if (!scene.objects.empty()) {
-      const scenes::ObjectPose target = scenes::PoseAt(scene.objects.front(), SecondsFromUs(field.t_us()));
-      const scenes::ObjectPose later = scenes::PoseAt(scene.objects.front(), SecondsFromUs(field.t_us()) + 1e-3);
+      const scenes::ObjectPose target = scenes::PoseAt(scene.objects.front(), sea, SecondsFromUs(field.t_us()));
+      const scenes::ObjectPose later = scenes::PoseAt(scene.objects.front(), sea, SecondsFromUs(field.t_us()) + 1e-3);
       const Eigen::Vector2d v_true = (later.p_ned - target.p_ned).head<2>() / 1e-3;
       const bool seen = nav.target.status == TargetStatus::kTracking;
       run.target_error_m.push_back(seen ? (nav.target.p_ne_from_target - (mid.p_ned - target.p_ned).head<2>()).norm() : -1);

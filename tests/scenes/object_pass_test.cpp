@@ -32,7 +32,7 @@ class ObjectPassTest : public ::testing::Test {
     }
     context_->MakeCurrent();
     const SceneParams scene = test_util::LoadSceneFile("moving_target");
-    pass_ = std::make_unique<ObjectPass>(scene.objects, scene.boxes, scene.brightness, scene.lighting);
+    pass_ = std::make_unique<ObjectPass>(scene.objects, scene.boxes, world::SeaSurface(), scene.brightness, scene.lighting);
     target_ = std::make_unique<FieldTarget>(k_.width_px, k_.height_px, GL_RGBA8);
   }
   void TearDown() override {

@@ -13,6 +13,8 @@
 namespace heli::scenes {
 namespace {
 
+const world::SeaSurface kCalm;  // no waves: nothing rides
+
 FlatObjectParams CircleTarget() {
   FlatObjectParams o;
   o.name = "target";
@@ -30,12 +32,12 @@ FlatObjectParams CircleTarget() {
 TEST(TrajectoryTest, CircleKeepsItsRadiusSpeedAndTangentHeading) {
   // GIVEN the car's 40 m circle at 15 km/h, clockwise, through the origin at t = 0
   const FlatObjectParams o = CircleTarget();
-  const ObjectPose p0 = PoseAt(o, 0.0);
+  const ObjectPose p0 = PoseAt(o, kCalm, 0.0);
   EXPECT_LT((p0.p_ned - Eigen::Vector3d(0, 0, -1.5)).norm(), 1e-9);
   EXPECT_NEAR(std::remainder(p0.heading_rad, 2 * kPi), 0.0, 1e-12);  // heading north there
   // THEN after t it is on the circle, the arc speed t along, heading along the tangent
   constexpr double kT = 7.3;
-  const ObjectPose p = PoseAt(o, kT);
+  const ObjectPose p = PoseAt(o, kCalm, kT);
   const Eigen::Vector2d r = p.p_ned.head<2>() - o.trajectory.centre_ne_m;
   EXPECT_NEAR(r.norm(), 40.0, 1e-9);
   const double swept = std::acos(std::clamp(r.normalized().dot(Eigen::Vector2d(0, -1)), -1.0, 1.0));
@@ -43,21 +45,40 @@ TEST(TrajectoryTest, CircleKeepsItsRadiusSpeedAndTangentHeading) {
   const Eigen::Vector2d tangent(std::cos(p.heading_rad), std::sin(p.heading_rad));
   EXPECT_NEAR(tangent.dot(r.normalized()), 0.0, 1e-12);
   // AND clockwise seen from above: from west of the centre it moves north first
-  EXPECT_GT(PoseAt(o, 0.1).p_ned.x(), 0.0);
+  EXPECT_GT(PoseAt(o, kCalm, 0.1).p_ned.x(), 0.0);
 }
 
-TEST(TrajectoryTest, DriftMovesAtItsVelocityAndBobs) {
-  // GIVEN a lifeboat drifting at (0.3, -0.2) m/s, bobbing 0.4 m with a 5 s period
+TEST(TrajectoryTest, DriftMovesAtItsVelocityAndABoatRidesTheWaves) {
+  // GIVEN a hatch 0.9 m up on the lifeboat, drifting at (0.3, -0.2) m/s heading 60 deg in SS4
   FlatObjectParams o;
+  o.height_m = 0.9;
   o.trajectory.kind = "drift";
+  o.trajectory.heading_deg = 60.0;
   o.trajectory.velocity_ne_mps = Eigen::Vector2d(0.3, -0.2);
-  o.trajectory.bob_amplitude_m = 0.4;
-  o.trajectory.bob_period_s = 5.0;
-  // THEN position is start + v t and the deck heaves sinusoidally (up a quarter period in)
-  const ObjectPose p = PoseAt(o, 1.25);
-  EXPECT_NEAR(p.p_ned.x(), 0.375, 1e-12);
-  EXPECT_NEAR(p.p_ned.y(), -0.25, 1e-12);
-  EXPECT_NEAR(p.p_ned.z(), -0.4, 1e-12);
+  o.trajectory.boat = "lifeboat";
+  o.trajectory.seakeeping = world::BoatSeakeepingParams{};
+  world::SeaSpectrumParams ss4;
+  ss4.significant_height_m = 1.88;
+  ss4.peak_period_s = 8.8;
+  const world::SeaSurface sea(ss4, 2);
+  // THEN on a calm sea it is at start + v t, 0.9 m up, level
+  const ObjectPose calm = PoseAt(o, kCalm, 1.25);
+  EXPECT_NEAR(calm.p_ned.x(), 0.375, 1e-12);
+  EXPECT_NEAR(calm.p_ned.y(), -0.25, 1e-12);
+  EXPECT_NEAR(calm.p_ned.z(), -0.9, 1e-12);
+  EXPECT_EQ(calm.roll_rad, 0.0);
+  // AND on the waves the waterplane heaves, rolls and pitches as world::BoatResponse says, the
+  // hatch turning with it about the waterplane's centre (0.9 m along the boat's up axis)
+  const world::BoatMotion m =
+      world::BoatResponse(sea, *o.trajectory.seakeeping, {{0.375, -0.25}, Rad(60.0), {0.3, -0.2}}, 1.25);
+  const ObjectPose riding = PoseAt(o, sea, 1.25);
+  EXPECT_EQ(riding.roll_rad, m.roll_rad);
+  EXPECT_EQ(riding.pitch_rad, m.pitch_rad);
+  EXPECT_GT(std::abs(m.roll_rad), 1e-3);
+  const Eigen::Vector3d up_axis = riding.Rotation() * Eigen::Vector3d(0, 0, -1);
+  const Eigen::Vector3d waterplane(0.375, -0.25, -m.heave_m);
+  EXPECT_LT((riding.p_ned - (waterplane + 0.9 * up_axis)).norm(), 1e-12);
+  EXPECT_NEAR((CornersAt(o, sea, 1.25)[0] - riding.p_ned).dot(up_axis), 0.0, 1e-12);  // the deck's plane
 }
 
 TEST(TrajectoryTest, ValidateNamesTheKeys) {
@@ -94,7 +115,7 @@ TEST_F(ObjectRenderTest, RenderedTargetHasTheTrueOutlineToAFractionOfAPixel) {
   with.lighting.ambient_fraction = 1.0;  // no shadow: the darkening is the target's alone
   const auto renderer = Renderer::Create(with, CameraGeometry{}, test_util::kSeed, RenderBackend::kSoftware);
   constexpr double kT = 1.0;
-  const Eigen::Vector3d target = PoseAt(with.objects[0], kT).p_ned;
+  const Eigen::Vector3d target = PoseAt(with.objects[0], kCalm, kT).p_ned;
   const CameraPose pose = test_util::Pose({target.x() + 1.3, target.y() - 0.7, -20.0},
                                           test_util::DownwardCamera(0.5) * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()));
   const auto t_us = static_cast<TimeUs>(kT * 1e6);
@@ -116,7 +137,7 @@ TEST_F(ObjectRenderTest, RenderedTargetHasTheTrueOutlineToAFractionOfAPixel) {
     }
   }
   const FieldIntrinsics k = MakeFieldIntrinsics(CameraGeometry{}, FieldParity::kOdd);
-  const VisibleObject truth = VisibleObjects(with.objects, k, pose, kT)[0];
+  const VisibleObject truth = VisibleObjects(with.objects, kCalm, k, pose, kT)[0];
   ASSERT_TRUE(truth.fully_in_view);
   const auto [true_area, true_centroid] = AreaCentroid(truth.corners_px);
   ASSERT_GT(true_area, 500.0);  // ~36 x 18 field pixels
@@ -141,9 +162,9 @@ TEST_F(ObjectRenderTest, ShadowFallsWhereTheSunCastsTheOutlineAndKeepsTheAmbient
   const Image off = renderer_->RenderField(pose, FieldParity::kEven, 0, 2000);
   // WHEN the darkening away from the board is measured as the share of each pixel in shadow
   const FieldIntrinsics k = MakeFieldIntrinsics(CameraGeometry{}, FieldParity::kEven);
-  const VisibleObject board = VisibleObjects(with.objects, k, pose, 0.0)[0];
+  const VisibleObject board = VisibleObjects(with.objects, kCalm, k, pose, 0.0)[0];
   std::vector<Eigen::Vector2d> shadow;
-  for (const Eigen::Vector3d& c : CornersAt(o, 0.0)) {
+  for (const Eigen::Vector3d& c : CornersAt(o, kCalm, 0.0)) {
     const Eigen::Vector3d p(c.x(), c.y() - 3.0, 0.0);  // 3 m west
     shadow.push_back(*k.Project(pose.q_cam_to_ned.conjugate() * (p - pose.p_cam_ned)));
   }
@@ -198,7 +219,7 @@ TEST_F(ObjectRenderTest, BoxCoversTheHullOfItsCornersWithTheFacesItShows) {
   }
   // THEN it is the convex hull of its eight corners through the lens (the visible faces tile it)
   const FieldIntrinsics k = MakeFieldIntrinsics(CameraGeometry{}, FieldParity::kEven);
-  const VisibleObject truth = VisibleBoxes(with.boxes, k, pose, 0.0)[0];
+  const VisibleObject truth = VisibleBoxes(with.boxes, kCalm, k, pose, 0.0)[0];
   ASSERT_TRUE(truth.fully_in_view);
   ASSERT_EQ(truth.corners_px.size(), 6u);  // top and two sides: a hexagon
   const auto [true_area, true_centroid] = AreaCentroid(truth.corners_px);

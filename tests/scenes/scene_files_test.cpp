@@ -38,6 +38,8 @@ struct Perturb {
   template <class T>
   void operator()(const char*, std::vector<T>&) {}  // lists: empty by default, set or not by each file
   template <class T>
+  void operator()(const char*, std::optional<T>&) {}  // unset by default, set or not by each file
+  template <class T>
   void operator()(const char*, T& sub) {
     sub.Visit(*this);
   }
@@ -72,7 +74,10 @@ TEST(SceneFilesTest, EverySceneFileLoadsAndValidates) {
   for (const auto& entry : std::filesystem::directory_iterator(kSourceDir + "/scenes")) {
     if (entry.path().extension() != ".yaml" || entry.path().stem() == "camera") continue;
     SceneParams loaded;
-    EXPECT_NO_THROW(config::Load(config::Document::Load(entry.path().string()), loaded)) << entry.path();
+    config::Reader reader(config::Document::Load(entry.path().string()));
+    EXPECT_NO_THROW(reader.ReadRoot(loaded)) << entry.path();
+    EXPECT_EQ(ResolveWorld(loaded, kSourceDir + "/world"), std::vector<std::string>{}) << entry.path();
+    EXPECT_EQ(loaded.Validate(), std::vector<std::string>{}) << entry.path();
     ++scenes;
     if (entry.path().stem() == "moving_target" || entry.path().stem() == "lifeboat") {
       ASSERT_FALSE(loaded.objects.empty()) << entry.path();

@@ -35,12 +35,15 @@ inline CameraPose Pose(const Eigen::Vector3d& p_cam_ned, const Eigen::Quaternion
   return pose;
 }
 
-/// scenes/<name>.yaml loaded strictly and validated, its image (if any) named as heli-hil
-/// names it: relative to the scene file.
+/// scenes/<name>.yaml loaded strictly, its sea and boats resolved against world/ and validated,
+/// its image (if any) named as heli-hil names it: relative to the scene file.
 inline SceneParams LoadSceneFile(const std::string& name) {
   const std::filesystem::path path = std::filesystem::path(HELI_SOURCE_DIR) / "scenes" / (name + ".yaml");
+  const config::Document doc = config::Document::Load(path.string());
   SceneParams scene;
-  config::Load(config::Document::Load(path.string()), scene);
+  config::Reader(doc).ReadRoot(scene);
+  config::ThrowIfAny(doc.name(), ResolveWorld(scene, std::string(HELI_SOURCE_DIR) + "/world"));
+  config::ThrowIfAny(doc.name(), scene.Validate());
   if (scene.ground.style == "image") {
     scene.ground.image.image_path = (path.parent_path() / scene.ground.image.image_path).string();
   }

@@ -9,6 +9,8 @@
 namespace heli::sim {
 namespace {
 
+const world::SeaSurface kFlat;  // calm: the ground at down = 0
+
 TruthState Hovering(double height_m, double phi, double theta) {
   TruthState t;
   t.p_ned = Eigen::Vector3d(0, 0, -height_m);
@@ -25,6 +27,25 @@ TEST(AltimeterTest, SlantRangeAlongTheBodyDownAxis) {
   EXPECT_NEAR(SlantRangeToGround(t), 20.0 / (std::cos(Rad(10)) * std::cos(Rad(5))), kTol);
 }
 
+TEST(AltimeterTest, OverWavesTheRangeEndsOnTheSurface) {
+  // GIVEN 20 m above the mean sea surface of SS5, rolled 10 and pitched 5 deg, at t = 12.3 s
+  world::SeaSpectrumParams ss5;
+  ss5.significant_height_m = 3.25;
+  ss5.peak_period_s = 9.7;
+  const world::SeaSurface sea(ss5, 3);
+  TruthState t = Hovering(20.0, Rad(10), Rad(5));
+  t.t_us = 12'300'000;
+  // THEN the point the range reaches along body z is on the water (its down is minus the
+  // elevation there), and the range is not the flat sea's
+  const double range = SlantRangeToSurface(t, sea);
+  const Eigen::Vector3d p = t.p_ned + range * (t.q_body_to_ned * Eigen::Vector3d::UnitZ());
+  constexpr double kOnTheSurface = 1e-8;  // [m], the fixed point's residual
+  EXPECT_NEAR(p.z(), -sea.Elevation(p.head<2>(), 12.3), kOnTheSurface);
+  EXPECT_GT(std::abs(range - SlantRangeToGround(t)), 0.01);
+  // AND over a calm sea it is the flat ground's, bit for bit
+  EXPECT_EQ(SlantRangeToSurface(t, kFlat), SlantRangeToGround(t));
+}
+
 TEST(AltimeterTest, NoiseFollowsFloorPlusProportionalModel) {
   AltimeterParams params;
   params.noise_floor_m = 0.05;
@@ -34,7 +55,7 @@ TEST(AltimeterTest, NoiseFollowsFloorPlusProportionalModel) {
   double sum = 0, sum_sq = 0;
   constexpr int kN = 20000;
   for (int i = 0; i < kN; ++i) {
-    const double e = altimeter.Sample(t).range - 40.0;
+    const double e = altimeter.Sample(t, kFlat).range - 40.0;
     sum += e;
     sum_sq += e * e;
   }
@@ -49,11 +70,11 @@ TEST(AltimeterTest, DropoutsAndRangeLimitInvalidateSamples) {
   AltimeterModel altimeter(params, 4);
   int invalid = 0;
   constexpr int kN = 10000;
-  for (int i = 0; i < kN; ++i) invalid += !altimeter.Sample(Hovering(20, 0, 0)).valid;
+  for (int i = 0; i < kN; ++i) invalid += !altimeter.Sample(Hovering(20, 0, 0), kFlat).valid;
   constexpr double kRateTol = 0.02;  // 5 standard errors at 1e4 samples
   EXPECT_NEAR(invalid / static_cast<double>(kN), 0.2, kRateTol);
   AltimeterModel limited(AltimeterParams{}, 4);
-  EXPECT_FALSE(limited.Sample(Hovering(1000, 0, 0)).valid);
+  EXPECT_FALSE(limited.Sample(Hovering(1000, 0, 0), kFlat).valid);
 }
 
 TEST(ImuTest, AtRestMeasuresGravityReactionWithQuantizedOutput) {
@@ -146,7 +167,7 @@ TEST(SensorBiasTest, KnownBiasesAddToTheMeasurementsExactly) {
   // WHEN each samples the truth
   const ImuSample i = ImuModel(imu, 5, 200).Sample(t);
   const AhrsSample a = AhrsModel(ahrs, 5, 50).Sample(t);
-  const AltimeterSample r = AltimeterModel(altimeter, 5).Sample(t);
+  const AltimeterSample r = AltimeterModel(altimeter, 5).Sample(t, kFlat);
   // THEN each reads the truth plus its bias
   constexpr double kTol = 1e-12;
   EXPECT_TRUE(i.omega_body.isApprox(t.omega_body + imu.gyro_bias_rad_s, kTol));

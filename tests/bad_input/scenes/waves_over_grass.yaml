@@ -1,0 +1,3 @@
+# Waves on a grass field.
+ground: {style: grass}
+waves: {sea_state: SS3}
