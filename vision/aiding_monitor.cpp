@@ -144,9 +144,9 @@ bool AidingMonitor::SteadyYaw() const {
 
 bool AidingMonitor::AcceptHeight() const { return !altimeter_repeats_.Stuck(p_); }
 
-bool AidingMonitor::AcceptHeading(double nis) {
+bool AidingMonitor::AcceptHeading(double nis, bool gate) {
   if (heading_repeats_.Stuck(p_)) return false;
-  return heading_gate_.Judge(nis <= p_.gate_chi2, p_);
+  return !gate || heading_gate_.Judge(nis <= p_.gate_chi2, p_);
 }
 
 std::optional<bool> AidingMonitor::GyroBiased() const {

@@ -109,8 +109,9 @@ class AidingMonitor {
   /// seed observer's height lags a climb by more than its own sigma (0.6 m at 2 m/s in the
   /// takeoff), and a gate would then leave out the one sensor that is right.
   bool AcceptHeight() const;
-  /// Whether the latest AHRS heading may be used, given its normalized innovation.
-  bool AcceptHeading(double nis);
+  /// Whether the latest AHRS heading may be used, given its normalized innovation (judged
+  /// against the gate only with `gate`; not frozen in any case).
+  bool AcceptHeading(double nis, bool gate);
 
   /// Every vision cycle's field.
   void OnField(FieldArrival arrival);

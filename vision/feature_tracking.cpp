@@ -110,7 +110,9 @@ std::vector<VisionSensor::Match> VisionSensor::MatchTracks(const cv::Mat& image,
                                        params_.monitor.brightness_darkest_template_dn);
     ratios.push_back(track.brightness);
   }
-  if (static_cast<int>(ratios.size()) >= params_.monitor.brightness_min_matches) {
+  // Water's features brighten and darken with its glints: a moving scene's say nothing of the camera.
+  if (static_cast<int>(ratios.size()) >= params_.monitor.brightness_min_matches &&
+      !integrity_.SceneMovesAmongItself(observer_->time())) {
     std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
     monitor_.OnBrightnessRatio(ratios[ratios.size() / 2]);
   }

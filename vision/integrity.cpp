@@ -267,6 +267,10 @@ void IntegrityMonitor::JudgeScene(TimeUs t_us, const Eigen::Vector2d& p_ne, cons
   }
 }
 
+bool IntegrityMonitor::SceneMovesAmongItself(TimeUs t_us) const {
+  return latched_ && last_exclusion_us_ && t_us - *last_exclusion_us_ <= UsFromSeconds(p_.rigid_window_s);
+}
+
 std::optional<IntegrityMonitor::Reference> IntegrityMonitor::WindowReference(TimeUs t_us) const {
   const TimeUs window_us = UsFromSeconds(p_.inertial_window_s);
   const Fix* b = FixAtOrBefore(t_us - window_us);

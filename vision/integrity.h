@@ -176,6 +176,11 @@ class IntegrityMonitor {
   /// accelerometers may be trusted (not found biased).
   IntegrityFinding Judge(TimeUs t_us, const StateVector& x, const StateMatrix& p, const Eigen::Matrix2d& map_cov,
                          NavStatus status, const SnapshotCheck& snapshot, bool accelerometers_trusted);
+  /// Whether the scene is found moving at t_us, and not as one rigid body (a feature or an image
+  /// half left out within rigid_window_s: water, a boat rocking on it). The estimate's
+  /// differences from the inertial sensors and the AHRS heading are then the scene's, not
+  /// theirs: their monitors do not judge them by it.
+  bool SceneMovesAmongItself(TimeUs t_us) const;
 
  private:
   /// A tracked estimate's horizontal position, its filter's covariance and its map's.

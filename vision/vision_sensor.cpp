@@ -151,7 +151,10 @@ void VisionSensor::ApplyAidingMeasurements() {
     altimeter_fresh_ = false;
   }
   if (ahrs_fresh_) {
-    if (monitor_.AcceptHeading(observer_->HeadingNis(ahrs_.psi))) observer_->UpdateHeading(ahrs_.psi);
+    // Over a scene moving among itself the estimate's heading turns with the water: the AHRS's
+    // is then the only one, taken without its gate (a frozen one is still left out).
+    const bool gate = !integrity_.SceneMovesAmongItself(observer_->time());
+    if (monitor_.AcceptHeading(observer_->HeadingNis(ahrs_.psi), gate)) observer_->UpdateHeading(ahrs_.psi);
     ahrs_fresh_ = false;
   }
 }
@@ -201,8 +204,11 @@ NavEstimate VisionSensor::Coast(TimeUs t_us) {
 }
 
 NavEstimate VisionSensor::MonitoredEstimate(TimeUs t_us, int used, std::uint32_t unseen_reasons) {
-  monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
-  monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0);
+  // The gyros and accelerometers are judged against the estimate only where the scene holds
+  // still as one body: over water it moves with the scene, and so would their findings.
+  const bool scene_moves = integrity_.SceneMovesAmongItself(t_us);
+  if (!scene_moves) monitor_.OnHeadingEstimate(t_us, observer_->x()[kHeading]);
+  monitor_.OnVelocityEstimate(t_us, VelocityNed(), observer_->x()[kHeading], used > 0 && !scene_moves);
   NavEstimate nav = MakeEstimate(t_us, used);
   nav.sensor_faults = monitor_.Faults(t_us);
   const IntegrityFinding integrity = integrity_.Judge(t_us, observer_->x(), observer_->p(), map_cov_, nav.status,

@@ -93,22 +93,32 @@ TEST(AidingMonitorTest, AHeadingOutsideTheGateIsLeftOutAndInconsistentAfterFiveI
   const MonitorParams p;
   AidingMonitor m(p);
   // Four outside, then inside: each of the four left out, the sensor never inconsistent
-  for (int i = 0; i < 4; ++i) EXPECT_FALSE(m.AcceptHeading(100.0));
-  EXPECT_TRUE(m.AcceptHeading(1.0));
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(m.AcceptHeading(100.0, true));
+  EXPECT_TRUE(m.AcceptHeading(1.0, true));
   EXPECT_EQ(m.Faults(0) & kHeadingInconsistent, 0u);
   // Five outside in a row: inconsistent; then even samples inside are left out until 25 are
-  for (int i = 0; i < 5; ++i) EXPECT_FALSE(m.AcceptHeading(100.0));
+  for (int i = 0; i < 5; ++i) EXPECT_FALSE(m.AcceptHeading(100.0, true));
   EXPECT_NE(m.Faults(0) & kHeadingInconsistent, 0u);
-  for (int i = 0; i < 24; ++i) EXPECT_FALSE(m.AcceptHeading(1.0)) << i;
-  EXPECT_TRUE(m.AcceptHeading(1.0));
+  for (int i = 0; i < 24; ++i) EXPECT_FALSE(m.AcceptHeading(1.0, true)) << i;
+  EXPECT_TRUE(m.AcceptHeading(1.0, true));
   EXPECT_EQ(m.Faults(0) & kHeadingInconsistent, 0u);
+}
+
+TEST(AidingMonitorTest, AHeadingTakenWithoutItsGateIsUsedHoweverFarOutButNotWhenFrozen) {
+  // GIVEN a scene moving among itself (the estimate's heading turns with it): no gate
+  AidingMonitor m{MonitorParams{}};
+  for (int i = 0; i < 10; ++i) EXPECT_TRUE(m.AcceptHeading(100.0, false));
+  EXPECT_EQ(m.Faults(0) & kHeadingInconsistent, 0u);
+  // AND a frozen heading is still left out
+  for (int i = 0; i < 8; ++i) m.OnAhrs(Ahrs(i * kAhrsPeriodUs, Rad(1.0 + 0.01 * i), Rad(2.0), Rad(33.0)));
+  EXPECT_FALSE(m.AcceptHeading(0.0, false));
 }
 
 TEST(AidingMonitorTest, AHeadingRepeatedToTheBitIsFrozen) {
   AidingMonitor m{MonitorParams{}};
   for (int i = 0; i < 8; ++i) m.OnAhrs(Ahrs(i * kAhrsPeriodUs, Rad(1.0 + 0.01 * i), Rad(2.0), Rad(33.0)));
   EXPECT_NE(m.Faults(8 * kAhrsPeriodUs) & kHeadingFrozen, 0u);
-  EXPECT_FALSE(m.AcceptHeading(0.0));
+  EXPECT_FALSE(m.AcceptHeading(0.0, true));
 }
 
 TEST(AidingMonitorTest, PerfectSensorsInASteadyBankedTurnFlagNothing) {

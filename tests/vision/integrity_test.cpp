@@ -179,8 +179,10 @@ struct HoverRun {
   double drift_mps{0}, drift_from_s{1e9};
   double bias_mps2{0}, bias_from_s{1e9};
   double untrusted_from_s{1e9};  ///< the accelerometers' monitor finds them biased from then on
+  double exclusions_from_s{1e9};  ///< every 10th estimate has a feature excluded from then on (not rigid)
   double duration_s{30};
   std::vector<IntegrityFinding> findings;
+  std::vector<bool> moves_among_itself;  ///< SceneMovesAmongItself after each
   std::vector<double> errors_m;  ///< the estimate's true error at each
 };
 
@@ -209,7 +211,10 @@ void Fly(HoverRun& run) {
     x[kEast] = noise(rng);
     x[kHeight] = 20;
     const bool trusted = t_s < run.untrusted_from_s;
-    run.findings.push_back(monitor.Judge(t, x, p, Eigen::Matrix2d::Zero(), NavStatus::kTracking, {}, trusted));
+    SnapshotCheck snapshot;
+    if (t_s >= run.exclusions_from_s && (t / 40000) % 10 == 0) snapshot.reasons = kIntegrityFeatureExcluded;
+    run.findings.push_back(monitor.Judge(t, x, p, Eigen::Matrix2d::Zero(), NavStatus::kTracking, snapshot, trusted));
+    run.moves_among_itself.push_back(monitor.SceneMovesAmongItself(t));
     run.errors_m.push_back(std::hypot(x[kNorth], x[kEast]));
   }
 }
@@ -283,6 +288,29 @@ TEST(IntegrityMonitorTest, AnAccelerometerBiasFoundByItsMonitorClearsTheSceneFin
     ASSERT_EQ(run.findings[i].status, Integrity::kDegraded) << "estimate " << i;
     EXPECT_EQ(run.findings[i].reasons, kIntegrityNoInertialCheck);
   }
+}
+
+TEST(IntegrityMonitorTest, OnlyAMovingSceneThatIsNotRigidMovesAmongItself) {
+  // GIVEN water under the helicopter from 10 s (found moving), its features now and then
+  // excluded from 5 s on (not one rigid body): it moves among itself once found
+  HoverRun water;
+  water.drift_mps = 1.25, water.drift_from_s = 10.0, water.exclusions_from_s = 5.0;
+  Fly(water);
+  // AND the same drift with no exclusion (a rigid scene: one body moving) does not; nor a
+  // nominal hover with exclusions (a still scene with wrong matches)
+  HoverRun rigid;
+  rigid.drift_mps = 1.25, rigid.drift_from_s = 10.0;
+  Fly(rigid);
+  HoverRun still;
+  still.exclusions_from_s = 5.0;
+  Fly(still);
+  for (size_t i = 0; i < water.findings.size(); ++i) {
+    const bool found = (water.findings[i].reasons & kIntegritySceneMoves) != 0;
+    EXPECT_EQ(water.moves_among_itself[i], found) << "estimate " << i;
+    EXPECT_FALSE(rigid.moves_among_itself[i]) << "estimate " << i;
+    EXPECT_FALSE(still.moves_among_itself[i]) << "estimate " << i;
+  }
+  EXPECT_TRUE(water.moves_among_itself.back());
 }
 
 TEST(IntegrityMonitorTest, WithoutTrustedAccelerometersThereIsNoInertialCheck) {
