@@ -15,4 +15,5 @@ criteria:
   - {metric: integrity_misleading, max: 0}            # none beyond its protection level
   - {metric: integrity_time_to_alert_max_s, max: 0}   # unusable before the error reached the alert limit
   - {metric: hold_horizontal_error_max_m, max: 30}    # attitude hold's drift (following the water: 75 m)
+  - {metric: fault_false_alarms, max: 0}              # no sensor blamed for the scene's moving
   - {metric: diverged, max: 0}
