@@ -6,6 +6,29 @@
 #include "core/config.h"
 
 namespace heli::world {
+namespace {
+
+// A table's rows under `key`: at least one, each valid, no name twice.
+template <class Row>
+void RequireNamedRows(config::Problems& p, const std::string& key, const std::vector<Row>& rows) {
+  p.Require(!rows.empty(), key, "must list at least one");
+  std::set<std::string> names;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const std::string item = key + "." + std::to_string(i);
+    p.Nest(item, rows[i].Validate());
+    p.Require(names.insert(rows[i].name).second, item + ".name", "'" + rows[i].name + "' is named twice");
+  }
+}
+
+// The names of a table's rows, for a message.
+template <class Row>
+std::string NamesOf(const std::vector<Row>& rows) {
+  std::string names;
+  for (const Row& row : rows) names += (names.empty() ? "" : ", ") + row.name;
+  return names;
+}
+
+}  // namespace
 
 std::vector<std::string> SeaStateRow::Validate() const {
   SeaSpectrumParams probe;
@@ -21,13 +44,7 @@ std::vector<std::string> SeaStateTable::Validate() const {
   config::Problems p;
   p.Require(!source.empty(), "source", "must name where the table's figures come from");
   p.Nest("spectrum", spectrum.Validate());
-  p.Require(!states.empty(), "states", "must list at least one sea state");
-  std::set<std::string> names;
-  for (size_t i = 0; i < states.size(); ++i) {
-    p.Nest("states." + std::to_string(i), states[i].Validate());
-    p.Require(names.insert(states[i].name).second, "states." + std::to_string(i) + ".name",
-              "'" + states[i].name + "' is named twice");
-  }
+  RequireNamedRows(p, "states", states);
   return p.Take();
 }
 
@@ -63,13 +80,7 @@ std::vector<std::string> DeckMotionLimits::Validate() const {
 std::vector<std::string> BoatTable::Validate() const {
   config::Problems p;
   p.Nest("deck_limits", deck_limits.Validate());
-  p.Require(!boats.empty(), "boats", "must list at least one boat");
-  std::set<std::string> names;
-  for (size_t i = 0; i < boats.size(); ++i) {
-    p.Nest("boats." + std::to_string(i), boats[i].Validate());
-    p.Require(names.insert(boats[i].name).second, "boats." + std::to_string(i) + ".name",
-              "'" + boats[i].name + "' is named twice");
-  }
+  RequireNamedRows(p, "boats", boats);
   return p.Take();
 }
 
@@ -110,9 +121,8 @@ std::vector<std::string> ResolveWaves(SeaWavesParams& w, const SeaStateTable& ta
   SeaSpectrumParams base = table.spectrum;
   if (!w.sea_state.empty()) {
     const std::optional<SeaSpectrumParams> named = table.Spectrum(w.sea_state);
-    std::string names;
-    for (const SeaStateRow& row : table.states) names += (names.empty() ? "" : ", ") + row.name;
-    p.Require(named.has_value(), "sea_state", "'" + w.sea_state + "' is not a sea state of world/sea.yaml (" + names + ")");
+    p.Require(named.has_value(), "sea_state",
+              "'" + w.sea_state + "' is not a sea state of world/sea.yaml (" + NamesOf(table.states) + ")");
     if (named) base = *named;
   } else {
     p.Require(w.peak_period_s.has_value(), "peak_period_s", "a sea given by its significant_height_m needs its peak_period_s");
@@ -131,9 +141,8 @@ std::vector<std::string> ResolveBoat(TrajectoryParams& trajectory, const BoatTab
   config::Problems p;
   if (trajectory.boat.empty() || trajectory.seakeeping) return p.Take();
   const BoatEntry* boat = table.Find(trajectory.boat);
-  std::string names;
-  for (const BoatEntry& b : table.boats) names += (names.empty() ? "" : ", ") + b.name;
-  p.Require(boat != nullptr, "boat", "'" + trajectory.boat + "' is not a boat of world/boats.yaml (" + names + ")");
+  p.Require(boat != nullptr, "boat",
+            "'" + trajectory.boat + "' is not a boat of world/boats.yaml (" + NamesOf(table.boats) + ")");
   if (boat) trajectory.seakeeping = boat->seakeeping;
   return p.Take();
 }

@@ -7,17 +7,12 @@
 #include <cmath>
 
 #include "core/rotation.h"
+#include "sea_test_util.h"
 
 namespace heli::world {
 namespace {
 
-SeaSpectrumParams State(double hs_m, double tp_s, int components) {
-  SeaSpectrumParams p;
-  p.significant_height_m = hs_m;
-  p.peak_period_s = tp_s;
-  p.components = components;
-  return p;
-}
+using test_util::SeaState;
 
 TEST(BoatMotionTest, AModeFollowsLongWavesAndResonatesAtItsNaturalPeriod) {
   const BoatModeParams roll{3.0, 0.08};
@@ -105,7 +100,7 @@ TEST(BoatMotionTest, TheSteadyStateIsWhatTheModesIntegratedInTimeSettleTo) {
   // GIVEN SS4 (24 components) and the lifeboat drifting at 0.4 m/s, heading 60 deg.
   // WHEN its modes are integrated for 150 s from rest against the surface sampled over the waterplane.
   // THEN after 100 s (transients decay as exp(-zeta wn t): roll's in ~6 s) they are BoatResponse's.
-  const SeaSurface sea(State(1.88, 8.8, 24), 11);
+  const SeaSurface sea(SeaState(1.88, 8.8, 3.3, 24), 11);
   const BoatSeakeepingParams boat;
   const BoatPlacement at{{10.0, -5.0}, Rad(60.0), {0.2, 0.35}};
   const std::array<const BoatModeParams*, 3> modes{&boat.heave, &boat.roll, &boat.pitch};
@@ -185,7 +180,7 @@ TEST(BoatMotionTest, TheRollOfTheSummedSeaIsTheSpectrumsOnAverageOverSeeds) {
   // GIVEN SS4 beam on (waves travelling 90 deg across the boat). WHEN the roll variance of the
   // summed components (sum of a^2 |G|^2 / 2, what a long record gives) is averaged over 100
   // seeds. THEN it is the continuous spectrum's integral: the stratified draw is unbiased.
-  const SeaSpectrumParams p = State(1.88, 8.8, 96);
+  const SeaSpectrumParams p = SeaState(1.88, 8.8);
   const BoatSeakeepingParams boat;
   const double heading = Rad(p.direction_deg) - 0.5 * kPi;
   double mean = 0;

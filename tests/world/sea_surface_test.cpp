@@ -8,17 +8,12 @@
 #include <opencv2/core.hpp>
 
 #include "core/rotation.h"
+#include "sea_test_util.h"
 
 namespace heli::world {
 namespace {
 
-SeaSpectrumParams State(double hs_m, double tp_s, double gamma) {
-  SeaSpectrumParams p;
-  p.significant_height_m = hs_m;
-  p.peak_period_s = tp_s;
-  p.peak_enhancement = gamma;
-  return p;
-}
+using test_util::SeaState;
 
 // What a wave buoy would report from a record of the elevation at one point: Hs = 4 sigma, and
 // Tp from the peak of the record's spectrum (the periodogram, summed in bands and smoothed).
@@ -79,7 +74,7 @@ TEST(SeaSurfaceTest, ALongRecordGivesTheSpectrumsHsAndTp) {
   // GIVEN Bales' SS3 and SS5 (JONSWAP) and SS4 as Pierson-Moskowitz, each with three seeds.
   // WHEN a buoy at a point records 3 hours (sampled at 2 Hz).
   // THEN its Hs and Tp are the state's within 5 %.
-  for (const SeaSpectrumParams& p : {State(0.88, 7.5, 3.3), State(3.25, 9.7, 3.3), State(1.88, 8.8, 1.0)}) {
+  for (const SeaSpectrumParams& p : {SeaState(0.88, 7.5, 3.3), SeaState(3.25, 9.7, 3.3), SeaState(1.88, 8.8, 1.0)}) {
     for (const std::uint64_t seed : {1u, 2u, 3u}) {
       const BuoyRecord r = Measure(SeaSurface(p, seed), {37.0, -12.0}, 3 * 3600.0, 0.5);
       EXPECT_NEAR(r.hs_m, p.significant_height_m, kSeaStateTolerance * p.significant_height_m)
@@ -91,7 +86,7 @@ TEST(SeaSurfaceTest, ALongRecordGivesTheSpectrumsHsAndTp) {
 }
 
 TEST(SeaSurfaceTest, SlopeAndVerticalVelocityAreTheElevationsDerivatives) {
-  const SeaSurface sea(State(1.88, 8.8, 3.3), 4);
+  const SeaSurface sea(SeaState(1.88, 8.8, 3.3), 4);
   constexpr double kStep = 1e-4;        // central differences: truncation ~(k h)^2, rounding ~1e-12 / h
   constexpr double kAgreement = 1e-6;   // [m/m] and [m/s]
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(55.5, -21.0)}) {
