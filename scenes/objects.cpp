@@ -41,9 +41,10 @@ namespace {
 
 // The rectangle's corners `up` above the pose's reference point, in the pose's axes.
 void AddCorners(const ObjectPose& pose, double length_m, double width_m, double up, std::vector<Eigen::Vector3d>& out) {
+  const Eigen::Matrix3d r = pose.Rotation();  // once for the four (ObjectPose::Point turns one point)
   const double l = 0.5 * length_m, w = 0.5 * width_m;
   for (const Eigen::Vector2d& c : {Eigen::Vector2d(l, -w), Eigen::Vector2d(l, w), Eigen::Vector2d(-l, w), Eigen::Vector2d(-l, -w)}) {
-    out.push_back(pose.Point(Eigen::Vector3d(c.x(), c.y(), -up)));
+    out.push_back(pose.p_ned + r * Eigen::Vector3d(c.x(), c.y(), -up));
   }
 }
 
