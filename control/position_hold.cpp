@@ -24,11 +24,19 @@ Eigen::Vector2d LimitNorm(const Eigen::Vector2d& x, double limit) {
   return x.norm() > limit ? Eigen::Vector2d(x * (limit / x.norm())) : x;
 }
 
-// What the horizontal loops ask for: a ground speed and an acceleration fed forward.
+// What the horizontal loops ask for: a speed and an acceleration fed forward. The speed is
+// over the ground, or, following a target over a scene that moves among itself (a boat at sea:
+// no ground to measure a speed over), relative to the target.
 struct HorizontalDemand {
   Eigen::Vector2d v_ne{Eigen::Vector2d::Zero()};
   Eigen::Vector2d a_ne{Eigen::Vector2d::Zero()};
+  bool relative{false};
 };
+
+// Following over a moving scene: the estimate's ground velocity follows the water, and with it
+// the target's (the helicopter's less their relative rate), so the speed held is the relative
+// one, the target's velocity taken as steady over the smoothing's time constant.
+bool RelativeToTarget(const NavEstimate& nav) { return (nav.integrity_reasons & kIntegritySceneMoves) != 0; }
 
 // Holding a point over the ground, the point is flown to through a command model,
 // x'' = (limit(K (x_c - x)) - x') / tau, whose velocity and acceleration are fed forward and
@@ -53,9 +61,10 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
         nav.target.p_ne_from_target + nav.target.v_ne_from_target * SecondsFromUs(t_us - nav.t_us);
     s.followed_ne = p_ne;
     s.position_model_running = false;
-    return {nav.target.v_target_ne +
-                LimitNorm(k.position_gain * (ref.offset_from_target_ne - from_target), k.max_speed_mps),
-            Eigen::Vector2d::Zero()};
+    const Eigen::Vector2d correction =
+        LimitNorm(k.position_gain * (ref.offset_from_target_ne - from_target), k.max_speed_mps);
+    if (RelativeToTarget(nav)) return {correction, Eigen::Vector2d::Zero(), true};
+    return {nav.target.v_target_ne + correction, Eigen::Vector2d::Zero()};
   }
   // Target not seen: hold where it was last followed.
   const Eigen::Vector2d hold_ne =
@@ -86,9 +95,12 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
 // the velocity wrong too, stops it.
 bool UsableForPositionHold(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav) {
   constexpr int kNorthRate = 4, kEastRate = 5;
+  const double max_variance = k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
+  // Over a moving scene the relative estimate is all there is (its coast ends when it is lost).
+  if (Following(ref, nav) && RelativeToTarget(nav)) return true;
   if (nav.status == NavStatus::kLost || (nav.integrity_reasons & kIntegritySceneMoves)) return false;
   const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
-  if (nav.status == NavStatus::kCoasting && variance > k.max_velocity_sigma_mps * k.max_velocity_sigma_mps) return false;
+  if (nav.status == NavStatus::kCoasting && variance > max_variance) return false;
   if (Following(ref, nav)) return true;
   return !(nav.integrity_reasons & kIntegrityLost) && nav.hpl_m <= k.hold_alert_limit_m;
 }
@@ -158,21 +170,26 @@ void AdvancePhase(const PositionHoldParams& k, const Reference& ref, const Inner
 // observer's velocity is a constant-velocity filter's, steps at 25 Hz) stays out of the sticks
 // and its latency out of the loop's fast part. tau = 0, or the accelerometers found biased (a
 // bias would hold the helicopter off by tau times it over the velocity gain): the estimate's own.
-Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInputs& in, double psi, double dt,
-                                 PositionHoldState& s) {
+// `relative`: the velocity relative to the target instead (the smoothing starts afresh where
+// one turns into the other: they differ by the target's velocity).
+Eigen::Vector2d SmoothedVelocity(const PositionHoldParams& k, const ControlInputs& in, bool relative, double psi,
+                                 double dt, PositionHoldState& s) {
+  const Eigen::Vector2d v_estimate = relative ? in.nav.target.v_ne_from_target : in.nav.v_ne;
+  if (relative != s.smoothing_relative) s.smoothing_running = false;
+  s.smoothing_relative = relative;
   const bool accelerometers_biased = (in.nav.sensor_faults & kAccelBias) != 0;
   if (k.velocity_smoothing_s <= 0 || !in.imu.valid || !in.ahrs.valid || accelerometers_biased) {
     s.smoothing_running = false;  // resumes from the estimate
-    return in.nav.v_ne;
+    return v_estimate;
   }
   if (!s.smoothing_running) {
-    s.v_smoothed_ne = in.nav.v_ne;
+    s.v_smoothed_ne = v_estimate;
     s.smoothing_running = true;
   }
   const Eigen::Vector3d a_ned =
       QuatFromEuler321({psi, in.ahrs.theta, in.ahrs.phi}) * in.imu.f_body + Eigen::Vector3d(0, 0, kG);
   const Eigen::Vector2d v = s.v_smoothed_ne;
-  s.v_smoothed_ne += (a_ned.head<2>() + (in.nav.v_ne - v) / k.velocity_smoothing_s) * dt;
+  s.v_smoothed_ne += (a_ned.head<2>() + (v_estimate - v) / k.velocity_smoothing_s) * dt;
   return v;
 }
 
@@ -205,7 +222,7 @@ Eigen::Vector2d HorizontalAcceleration(const PositionHoldParams& k, const Refere
     return {accel_fwd, accel_right};
   }
   const HorizontalDemand demand = Demand(k, ref, in.nav, in.t_us, dt, s);
-  const Eigen::Vector2d ev_ne = demand.v_ne - SmoothedVelocity(k, in, psi, dt, s);
+  const Eigen::Vector2d ev_ne = demand.v_ne - SmoothedVelocity(k, in, demand.relative, psi, dt, s);
   const double ev_fwd = c * ev_ne.x() + sn * ev_ne.y();
   const double ev_right = -sn * ev_ne.x() + c * ev_ne.y();
   accel_fwd = accel_fwd + k.velocity_gain * ev_fwd + c * demand.a_ne.x() + sn * demand.a_ne.y();

@@ -150,6 +150,7 @@ struct PositionHoldState {
   bool position_model_running{false};  ///< false: it starts where the helicopter is
   Eigen::Vector2d v_smoothed_ne{Eigen::Vector2d::Zero()};  ///< the estimate's velocity and the IMU's [m/s]
   bool smoothing_running{false};
+  bool smoothing_relative{false};  ///< v_smoothed_ne is relative to the followed target, not over the ground
   ControlMode mode{ControlMode::kAttitudeHold};
   std::optional<FlightPhase> phase;  ///< set at the first cycle: flying, or on the ground if not asked to fly
   double max_collective{1.0};        ///< the collective's ramped upper limit

@@ -118,14 +118,15 @@ set_tests_properties(boundary.source_rules PROPERTIES LABELS unit)
 # exits non-zero when one fails. scenarios/*.yaml are the fast tier (label `scenario`),
 # scenarios/full/*.yaml the long runs (label `full`; `ctest -LE full` leaves them out).
 # The aircraft's own faults, scenarios/faults/*.yaml, are fast-tier runs too (`faults.*`), and
-# so are the integrity monitor's, scenarios/integrity/*.yaml (`integrity.*`), and the hover
-# envelope's corners, scenarios/envelope/*.yaml (`envelope.*`).
-foreach(tier IN ITEMS scenario full faults integrity envelope)
+# so are the integrity monitor's, scenarios/integrity/*.yaml (`integrity.*`), the hover
+# envelope's corners, scenarios/envelope/*.yaml (`envelope.*`), and the sea's,
+# scenarios/sea/*.yaml (`sea.*`).
+foreach(tier IN ITEMS scenario full faults integrity envelope sea)
   set(dir "${CMAKE_SOURCE_DIR}/scenarios")
   set(label ${tier})
   if(tier STREQUAL "full")
     set(dir "${dir}/full")
-  elseif(tier STREQUAL "faults" OR tier STREQUAL "integrity" OR tier STREQUAL "envelope")
+  elseif(tier STREQUAL "faults" OR tier STREQUAL "integrity" OR tier STREQUAL "envelope" OR tier STREQUAL "sea")
     set(dir "${dir}/${tier}")
     set(label scenario)
   endif()

@@ -157,7 +157,8 @@ std::vector<bool> VisionSensor::UpdateWithMatches(const std::vector<Match>& matc
   for (size_t i = 0; i < accepted.size(); ++i) {
     if (used[accepted_tracks[i]]) kept.push_back(accepted[i]);
   }
-  observer_->UpdateFeatures(kept);
+  observer_->UpdateFeatures(kept, integrity_.SceneMovesAmongItself(observer_->time()) ? FeatureScene::kMovesAmongItself
+                                                                                      : FeatureScene::kRigid);
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& track = tracks_[i];
     track.misses = used[i] ? 0 : track.misses + 1;

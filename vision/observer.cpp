@@ -229,11 +229,22 @@ void Observer::PredictSeed(double dt) {
 
 void Observer::Update(const Eigen::Ref<const Eigen::MatrixXd>& h8,
                       const Eigen::Ref<const Eigen::VectorXd>& innovation,
-                      const Eigen::Ref<const Eigen::MatrixXd>& r) {
+                      const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only) {
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(h8.rows(), kFilterStates);
   h.leftCols(h8.cols()) = h8;
   const Eigen::MatrixXd s = h * p_ * h.transpose() + r;
-  const Eigen::MatrixXd k = p_ * h.transpose() * s.inverse();
+  Eigen::MatrixXd k = p_ * h.transpose() * s.inverse();
+  if (horizontal_only) {
+    // Schmidt's consider update: the other states' uncertainty is in s, but they are not
+    // corrected (their rows of the gain zero). The Joseph form below holds for any gain.
+    k.row(kHeading).setZero();
+    k.row(kHeadingRate).setZero();
+    if (mode_ == ObserverMode::kExtended) {
+      k.row(kHeight).setZero();
+      k.row(kHeightRate).setZero();
+      k.bottomRows(kFilterStates - 8).setZero();  // the accelerometer's bias
+    }
+  }
   x_ += k * innovation;
   x_[kHeading] = WrapPi(x_[kHeading]);
   // Joseph form: stays symmetric positive definite under round-off.
@@ -290,10 +301,10 @@ Observer::FeatureRows Observer::StackFeatures(const std::vector<FeatureMeasureme
   return rows;
 }
 
-void Observer::UpdateFeatures(const std::vector<FeatureMeasurement>& measurements) {
+void Observer::UpdateFeatures(const std::vector<FeatureMeasurement>& measurements, FeatureScene scene) {
   if (measurements.empty()) return;
   const FeatureRows rows = StackFeatures(measurements);
-  Update(rows.h, rows.nu, rows.r);
+  Update(rows.h, rows.nu, rows.r, scene == FeatureScene::kMovesAmongItself);
 }
 
 HorizontalSolution Observer::SolveFeatures(const std::vector<FeatureMeasurement>& measurements) const {

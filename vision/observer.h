@@ -133,6 +133,10 @@ struct HorizontalSolution {
   Eigen::Matrix2d p_ne{Eigen::Matrix2d::Zero()};
 };
 
+/// What the features stand on: one rigid scene, or one that moves among itself (water; the
+/// integrity monitor's finding, IntegrityMonitor::SceneMovesAmongItself).
+enum class FeatureScene : std::uint8_t { kRigid, kMovesAmongItself };
+
 /// Extended Kalman filter over the 8 states (and, extended, the accelerometer bias).
 class Observer {
  public:
@@ -159,7 +163,15 @@ class Observer {
   Eigen::Matrix2d FeatureInnovationCovariance(const FeatureProjection& predicted) const;
   /// Applies the features of one image together. The AHRS tilt error is common to all of
   /// them, so their innovations are correlated: one batch update with the full covariance.
-  void UpdateFeatures(const std::vector<FeatureMeasurement>& measurements);
+  /// Over a scene that moves among itself (water) they correct only the horizontal position
+  /// and velocity, which are then over the water and unusable anyway, and in the extended mode
+  /// the height: the heading and its rate are left to the AHRS, and in the extended mode the
+  /// height, its rate and the bias to the radio altimeter and the IMU, not pulled along by
+  /// waves and drifting foam. The seed mode has no inertial vertical channel: without the
+  /// features its height would be the radio altimeter's through a constant-velocity filter,
+  /// too late for the height loop (integrity/sea_hover: 2.4 m at worst against 0.34 m), so
+  /// there they still correct it; fly the extended mode at sea.
+  void UpdateFeatures(const std::vector<FeatureMeasurement>& measurements, FeatureScene scene = FeatureScene::kRigid);
   /// What UpdateFeatures would make of these measurements, without making it: the horizontal
   /// position's change and its covariance after (the integrity monitor's sub-solutions, each
   /// from the same prediction). None: the prediction itself.
@@ -175,8 +187,9 @@ class Observer {
   void PredictSeed(double dt);
   void PredictExtended(double dt);
   /// h: rows over the 8 states (padded with zeros for the bias), or over all of them.
+  /// `horizontal_only`: only north, east and their rates corrected (UpdateFeatures's moving scene).
   void Update(const Eigen::Ref<const Eigen::MatrixXd>& h, const Eigen::Ref<const Eigen::VectorXd>& innovation,
-              const Eigen::Ref<const Eigen::MatrixXd>& r);
+              const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only = false);
   /// The features' stacked Jacobian (over the 8 states), innovations and their covariance.
   struct FeatureRows {
     Eigen::MatrixXd h;

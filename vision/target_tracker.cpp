@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -178,27 +179,40 @@ TargetTracker::TargetTracker(const TargetParams& params, const IntegrityParams& 
                              const CameraGeometry& camera)
     : params_(params), integrity_(integrity), camera_(camera) {}
 
-std::vector<cv::Point> TargetTracker::DarkSpots(const cv::Mat1b& image, double mu, double mv) const {
-  // The mean over the square inscribed in the target at any orientation: darkest where it is.
-  const double inner_m = (0.5 * params_.side_m - params_.guard_m) * std::numbers::sqrt2;
-  const cv::Size box(std::max(1, static_cast<int>(inner_m / mu)), std::max(1, static_cast<int>(inner_m / mv)));
-  cv::Mat1f mean;
-  cv::boxFilter(image, mean, CV_32F, box, cv::Point(-1, -1), true, cv::BORDER_REPLICATE);
-  const TernaryMask extent = MakeTernaryMask(params_, 0.25 * std::numbers::pi, mu, mv);
-  const int mx = extent.half_width_px + 2, my = extent.half_height_px + 2;
+std::vector<cv::Point> TargetTracker::AcquisitionSpots(const cv::Mat1b& image, double mu, double mv,
+                                                       int step_u, int step_v) const {
+  // The mask's own response on a grid a quarter of the square's inscribed side apart, at two
+  // orientations half the symmetry apart (a square turned up to 22.5 deg from either still
+  // darkens most of the -1 pixels and lights most of the +1): a spot is a dark square within a
+  // light ring, not merely dark (a boat's shadow, dark water and a car's windscreen are darker).
+  const std::array<TernaryMask, 2> masks{MakeTernaryMask(params_, 0.0, mu, mv),
+                                         MakeTernaryMask(params_, 0.25 * std::numbers::pi, mu, mv)};
+  const int mx = std::max(masks[0].half_width_px, masks[1].half_width_px);
+  const int my = std::max(masks[0].half_height_px, masks[1].half_height_px);
   std::vector<cv::Point> spots;
   if (image.cols <= 2 * mx || image.rows <= 2 * my) return spots;
-  cv::Mat1f inner = mean(cv::Rect(mx, my, image.cols - 2 * mx, image.rows - 2 * my));
-  for (int i = 0; i < params_.candidates; ++i) {
-    double lowest;
+  const RegionSums sums(image, cv::Rect(0, 0, image.cols, image.rows));
+  struct Scored {
+    double score;
     cv::Point at;
-    cv::minMaxLoc(inner, &lowest, nullptr, &at, nullptr);
-    if (lowest >= 1e9) break;
-    spots.emplace_back(at.x + mx, at.y + my);
-    // Suppress the rest of this spot (one target's extent) before the next.
-    const cv::Rect around(at.x - extent.half_width_px, at.y - extent.half_height_px, 2 * extent.half_width_px + 1,
-                          2 * extent.half_height_px + 1);
-    inner(around & cv::Rect(0, 0, inner.cols, inner.rows)).setTo(1e9);
+  };
+  std::vector<Scored> grid;
+  for (int v = my; v < image.rows - my; v += step_v) {
+    for (int u = mx; u < image.cols - mx; u += step_u) {
+      const double score = std::max(sums.Respond(masks[0], {u, v}).score, sums.Respond(masks[1], {u, v}).score);
+      grid.push_back({score, {u, v}});
+    }
+  }
+  // Best first (ties by position: the same spots on any machine), one target's extent apart.
+  std::sort(grid.begin(), grid.end(), [](const Scored& a, const Scored& b) {
+    return a.score != b.score ? a.score > b.score : (a.at.y != b.at.y ? a.at.y < b.at.y : a.at.x < b.at.x);
+  });
+  for (const Scored& g : grid) {
+    if (static_cast<int>(spots.size()) >= params_.candidates || g.score < 0.5 * params_.min_score) break;
+    const bool apart = std::none_of(spots.begin(), spots.end(), [&](const cv::Point& s) {
+      return std::abs(s.x - g.at.x) <= mx && std::abs(s.y - g.at.y) <= my;
+    });
+    if (apart) spots.push_back(g.at);
   }
   return spots;
 }
@@ -395,8 +409,11 @@ TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, co
     }
     for (int i = -2; i <= 2; ++i) orientations.push_back(orientation_rad_ + i * step);
   } else {
-    if (field) field->AskAll();  // acquiring: the darkest spots anywhere
-    starts = DarkSpots(image, mu, mv);
+    if (field) field->AskAll();  // acquiring: the best spots anywhere, each sought a grid step around
+    const double inner_m = (0.5 * params_.side_m - params_.guard_m) * std::numbers::sqrt2;
+    range_u = std::max(1, static_cast<int>(0.25 * inner_m / mu));
+    range_v = std::max(1, static_cast<int>(0.25 * inner_m / mv));
+    starts = AcquisitionSpots(image, mu, mv, range_u, range_v);
     for (int i = 0; i < params_.orientations; ++i) orientations.push_back(i * step);
   }
   detection_ = starts.empty() ? std::nullopt : Seek(image, field, starts, range_u, range_v, orientations, mu, mv);
@@ -423,7 +440,7 @@ TargetEstimate TargetTracker::Run(const cv::Mat1b& image, FieldPixels* field, co
     const TargetFixCheck check = CheckTargetFix(r.head<2>() - r_.head<2>(), p_.topLeftCorner<2, 2>(),
                                                 pu.topLeftCorner<2, 2>(), systematic_, params_.fault_probability,
                                                 integrity_);
-    if (check.wrong_detection.found) {  // left out: the filter coasts on its prediction
+      if (check.wrong_detection.found) {  // left out: the filter coasts on its prediction
       detection_.reset();
       return Estimate(x, false, true);
     }

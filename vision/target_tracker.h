@@ -28,7 +28,7 @@ struct TargetParams {
   double guard_m{0.06};         ///< half-width of the zero band along its edges (blur, perspective)
   double surround_m{0.25};      ///< width of the +1 ring outside it (stays on the roof)
   int orientations{12};         ///< mask orientations over 90 deg (the square's symmetry)
-  int candidates{4};            ///< darkest spots examined when acquiring
+  int candidates{4};            ///< best spots examined when acquiring (the masks' response on a grid)
   double min_score{4.0};        ///< (mean ring - mean square) / pooled std-dev to accept
   double min_contrast_dn{20.0}; ///< ... and at least this gray-value difference
   double track_search_m{0.4};   ///< tracking: the square is sought this far around its prediction
@@ -160,7 +160,8 @@ class TargetTracker {
   std::optional<SquareDetection> Seek(const cv::Mat1b& image, FieldPixels* field, const std::vector<cv::Point>& starts,
                                       int range_u, int range_v, const std::vector<double>& orientations, double mu,
                                       double mv) const;
-  std::vector<cv::Point> DarkSpots(const cv::Mat1b& image, double mu, double mv) const;
+  /// Acquiring: the `candidates` best spots for the square, on a grid `step_u`, `step_v` apart.
+  std::vector<cv::Point> AcquisitionSpots(const cv::Mat1b& image, double mu, double mv, int step_u, int step_v) const;
   void Predict(TimeUs t_us);
   /// The filter updated with a fix (not applied).
   std::pair<Eigen::Vector4d, Eigen::Matrix4d> Updated(const Eigen::Vector2d& p_ne_from_target) const;

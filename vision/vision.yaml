@@ -76,7 +76,7 @@ target:                      # moving-target mode (the paper's feasibility study
   guard_m: 0.06              # half-width of the masks' zero band along its edges (blur, perspective)
   surround_m: 0.25           # width of the +1 ring outside it (stays on the roof)
   orientations: 12           # mask orientations over 90 deg when acquiring (7.5 deg apart; refined between)
-  candidates: 4              # darkest spots examined when acquiring
+  candidates: 4              # best spots examined when acquiring (the masks' response on a grid over the field)
   min_score: 4.0             # accepted at (mean ring - mean square) / pooled std-dev at least this ...
   min_contrast_dn: 20.0      # ... and a gray-value difference at least this
   track_search_m: 0.4        # tracking: sought this far around its prediction (on its plane)

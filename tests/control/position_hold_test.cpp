@@ -229,6 +229,47 @@ TEST(PositionHoldTest, ATargetWhoseFixCannotBeTrustedIsNotFollowed) {
   EXPECT_LE(ModelAccel(state, kRoll, 0.02), 1e-9);
 }
 
+TEST(PositionHoldTest, OverAMovingSceneATargetIsFollowedOnItsRelativeVelocityAlone) {
+  const PositionHoldParams params;
+  Reference follow{0, 0, 20, 0};
+  follow.follow_target = true;
+  // GIVEN a boat 2 m east of the helicopter, both at rest, over water: the ground estimate found
+  // moving and unusable, its velocity (and so the target's over the ground) the water's
+  const auto at_sea = [](const Eigen::Vector2d& water_v_ne) {
+    ControlInputs in = AboveATargetMovingEast(-2.0);
+    in.nav.integrity = Integrity::kUnusable;
+    in.nav.integrity_reasons = kIntegritySceneMoves;
+    in.nav.status = NavStatus::kCoasting;
+    in.nav.covariance *= 1e4;  // its velocity not known either
+    in.nav.v_ne = water_v_ne;
+    in.nav.target.v_ne_from_target = Eigen::Vector2d::Zero();
+    in.nav.target.v_target_ne = -water_v_ne;
+    return in;
+  };
+  const auto two_cycles = [&](const Eigen::Vector2d& water_v_ne, PositionHoldState& state) {
+    ControlInputs in = at_sea(water_v_ne);
+    StepPositionHold(params, kDesign, follow, in, state);
+    in.t_us += 20'000;
+    return StepPositionHold(params, kDesign, follow, in, state);
+  };
+  PositionHoldState calm, drifting;
+  const Command c = two_cycles(Eigen::Vector2d::Zero(), calm);
+  const Command d = two_cycles(Eigen::Vector2d(1.5, -0.7), drifting);
+  // THEN it holds position on the relative estimate, rolling right towards the boat
+  EXPECT_EQ(calm.mode, ControlMode::kPositionHold);
+  EXPECT_GT(ModelAccel(calm, kRoll, 0.02), 0);
+  EXPECT_GT(c.lat_cyclic, kDesign.trim.lat_cyclic);
+  // AND whatever the water does, the same: nothing of the ground velocity reaches the sticks
+  EXPECT_EQ(d.lon_cyclic, c.lon_cyclic);
+  EXPECT_EQ(d.lat_cyclic, c.lat_cyclic);
+  // AND with the boat lost it holds attitude (no ground to hold a position over)
+  PositionHoldState lost_state;
+  ControlInputs lost = at_sea(Eigen::Vector2d::Zero());
+  lost.nav.target.status = TargetStatus::kNone;
+  StepPositionHold(params, kDesign, follow, lost, lost_state);
+  EXPECT_EQ(lost_state.mode, ControlMode::kAttitudeHold);
+}
+
 // Cycles of 20 ms at a given height and climb rate (the helicopter's, as measured).
 struct Cycles {
   const PositionHoldParams& params;

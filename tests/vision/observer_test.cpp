@@ -126,6 +126,49 @@ TEST(ObserverTest, HeightAndHeadingMeasurementsPullTheState) {
   EXPECT_NEAR(observer.x()[kHeading], x0[kHeading] + Rad(1.0), kTol);
 }
 
+TEST(ObserverTest, OverAMovingSceneTheFeaturesCorrectOnlyTheHorizontalStates) {
+  // GIVEN two extended observers with the same state, the features seen 0.8 px off their
+  // prediction (water moving under them), and the height, heading and bias correlated with the
+  // horizontal states by a prediction with the IMU
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
+  ObserverParams params;
+  params.mode = "extended";
+  Observer rigid(params, HoverState(), 0), moving(params, HoverState(), 0);
+  const ImuSample imu{20000, Eigen::Vector3d(0.3, -0.2, -9.7), Eigen::Vector3d(0.01, 0.02, 0.03), true};
+  for (Observer* o : {&rigid, &moving}) {
+    o->PredictWithImu(imu, kTilt);
+    o->Predict(40000);
+  }
+  std::vector<FeatureMeasurement> batch;
+  for (const Eigen::Vector3d& f : {Eigen::Vector3d(3, 2, 0), Eigen::Vector3d(-4, 3, 0), Eigen::Vector3d(5, -5, 0)}) {
+    const FeatureProjection predicted = *ProjectFeature(rigid.x(), kTilt, camera, k, f);
+    batch.push_back({predicted, predicted.uv_px + Eigen::Vector2d(0.8, -0.5)});
+  }
+  const StateVector before = moving.x();
+  const Eigen::Vector3d bias_before = moving.bias();
+  const HorizontalSolution solved = moving.SolveFeatures(batch);
+  // WHEN one takes them as over rigid ground and the other over a scene moving among itself
+  rigid.UpdateFeatures(batch, FeatureScene::kRigid);
+  moving.UpdateFeatures(batch, FeatureScene::kMovesAmongItself);
+  // THEN over the moving scene the height, heading, their rates and the bias are as predicted
+  for (const int i : {int{kHeight}, int{kHeading}, int{kHeightRate}, int{kHeadingRate}}) {
+    EXPECT_EQ(moving.x()[i], before[i]) << "state " << i;
+  }
+  EXPECT_EQ(moving.bias(), bias_before);
+  ASSERT_NE(rigid.x()[kHeight], before[kHeight]);  // (the rigid update does move the height)
+  // AND north, east and their rates and covariance are the full update's (Schmidt: the gain's
+  // rows of the corrected states unchanged), the position's change the closed-form solution's
+  constexpr double kTol = 1e-9;
+  for (const int i : {int{kNorth}, int{kEast}, int{kNorthRate}, int{kEastRate}}) {
+    EXPECT_NEAR(moving.x()[i], rigid.x()[i], kTol) << "state " << i;
+  }
+  EXPECT_NEAR((moving.x().head<2>() - before.head<2>() - solved.dp_ne).norm(), 0.0, kTol);
+  EXPECT_NEAR((moving.p().topLeftCorner<2, 2>() - solved.p_ne).norm(), 0.0, kTol);
+  // AND what it did not correct keeps at least its predicted uncertainty
+  EXPECT_GE(moving.p()(kHeight, kHeight), rigid.p()(kHeight, kHeight));
+}
+
 }  // namespace
 }  // namespace heli::vision
 

@@ -116,6 +116,28 @@ TEST(TargetTrackerTest, FindsASquareAnywhereAtAnyOrientation) {
   }
 }
 
+TEST(TargetTrackerTest, ASquareIsAcquiredBesideDarkerShapesWithoutALightRing) {
+  // GIVEN the square (gray 20) on a light deck, and four darker shapes on the field (gray 5):
+  // a long shadow strip and three blots, more of them than the spots examined when acquiring
+  const CameraGeometry camera;
+  const FieldIntrinsics k = MakeFieldIntrinsics(camera, FieldParity::kEven);
+  TargetParams p;
+  p.enabled = true;
+  const Eigen::Vector2d centre(471.4, 180.7);
+  cv::Mat1b image = DrawSquare(k, p, centre, Rad(17.0));
+  image(cv::Rect(40, 30, 300, 28)).setTo(5);
+  for (const cv::Point& blot : {cv::Point(120, 200), cv::Point(640, 60), cv::Point(300, 240)}) {
+    image(cv::Rect(blot.x, blot.y, 46, 26)).setTo(5);
+  }
+  ASSERT_EQ(p.candidates, 4);  // as many darker shapes as spots examined (the default)
+  // WHEN the field is searched for the square
+  TargetTracker tracker(p, IntegrityParams{}, camera);
+  const TargetEstimate e = tracker.Process(image, k, Hovering(), StateMatrix::Zero(), {}, 40000);
+  // THEN it is found where it is: a dark square in a light ring, not the darkest spot
+  ASSERT_EQ(e.status, TargetStatus::kTracking);
+  EXPECT_LT((tracker.last_detection()->uv_px - centre).norm(), 0.3);
+}
+
 TEST(TargetTrackerTest, APaleSquareIsNoTarget) {
   // contrast below min_contrast_dn: 10 DN between square and ground
   const CameraGeometry camera;
