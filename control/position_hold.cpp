@@ -25,18 +25,23 @@ Eigen::Vector2d LimitNorm(const Eigen::Vector2d& x, double limit) {
 }
 
 // What the horizontal loops ask for: a speed and an acceleration fed forward. The speed is
-// over the ground, or, following a target over a scene that moves among itself (a boat at sea:
-// no ground to measure a speed over), relative to the target.
+// over the ground, or, following a target where the ground velocity is not known (a boat at
+// sea), relative to the target.
 struct HorizontalDemand {
   Eigen::Vector2d v_ne{Eigen::Vector2d::Zero()};
   Eigen::Vector2d a_ne{Eigen::Vector2d::Zero()};
   bool relative{false};
 };
 
-// Following over a moving scene: the estimate's ground velocity follows the water, and with it
-// the target's (the helicopter's less their relative rate), so the speed held is the relative
-// one, the target's velocity taken as steady over the smoothing's time constant.
-bool RelativeToTarget(const NavEstimate& nav) { return (nav.integrity_reasons & kIntegritySceneMoves) != 0; }
+// The estimate's velocity over the ground is known: not lost, the scene not found moving (over
+// water it is the water's), and a coast still young enough. A coast that only extrapolates soon
+// is not, and chasing it would accelerate the helicopter away from where it thinks it is.
+bool GroundVelocityKnown(const PositionHoldParams& k, const NavEstimate& nav) {
+  constexpr int kNorthRate = 4, kEastRate = 5;
+  if (nav.status == NavStatus::kLost || (nav.integrity_reasons & kIntegritySceneMoves)) return false;
+  const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
+  return nav.status != NavStatus::kCoasting || variance <= k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
+}
 
 // Holding a point over the ground, the point is flown to through a command model,
 // x'' = (limit(K (x_c - x)) - x') / tau, whose velocity and acceleration are fed forward and
@@ -63,7 +68,10 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
     s.position_model_running = false;
     const Eigen::Vector2d correction =
         LimitNorm(k.position_gain * (ref.offset_from_target_ne - from_target), k.max_speed_mps);
-    if (RelativeToTarget(nav)) return {correction, Eigen::Vector2d::Zero(), true};
+    // Without a ground velocity the speed held is the relative one, the target's velocity taken
+    // as steady over the smoothing's time constant (the target's over the ground would be the
+    // helicopter's, unknown, less their relative rate).
+    if (!GroundVelocityKnown(k, nav)) return {correction, Eigen::Vector2d::Zero(), true};
     return {nav.target.v_target_ne + correction, Eigen::Vector2d::Zero()};
   }
   // Target not seen: hold where it was last followed.
@@ -84,25 +92,17 @@ HorizontalDemand Demand(const PositionHoldParams& k, const Reference& ref, const
   return d;
 }
 
-// The estimate may be flown on: not lost, the scene it stands on not found moving, and its
-// protection level within the hold's alert limit, then attitude and height hold, as in a total
-// occlusion. The limit is the hold's, not the integrity monitor's (the desired box): its
-// `unusable` for an HPL past that says desired is not assured, which at 120 m it is not, while
-// holding on it still keeps the helicopter within the adequate box where attitude hold drifts
-// away. Coasting, the constant-velocity prediction's velocity only grows worse, and chasing it
-// would too: held while it is still known. Following a target in view the position over the
-// ground is not flown on (the target's relative one is), so only a moving scene, which makes
-// the velocity wrong too, stops it.
+// The estimate may be flown on: its velocity over the ground known and its protection level
+// within the hold's alert limit, else attitude and height hold, as in a total occlusion. The
+// limit is the hold's, not the integrity monitor's (the desired box): its `unusable` for an HPL
+// past that says desired is not assured, which at 120 m it is not, while holding on it still
+// keeps the helicopter within the adequate box where attitude hold drifts away. Following a
+// target in view the position over the ground is not flown on (the target's relative one is),
+// and without a ground velocity the relative one is: it is held on as long as the target is
+// followed (its coast ends when it is lost).
 bool UsableForPositionHold(const PositionHoldParams& k, const Reference& ref, const NavEstimate& nav) {
-  constexpr int kNorthRate = 4, kEastRate = 5;
-  const double max_variance = k.max_velocity_sigma_mps * k.max_velocity_sigma_mps;
-  // Over a moving scene the relative estimate is all there is (its coast ends when it is lost).
-  if (Following(ref, nav) && RelativeToTarget(nav)) return true;
-  if (nav.status == NavStatus::kLost || (nav.integrity_reasons & kIntegritySceneMoves)) return false;
-  const double variance = std::max(nav.covariance(kNorthRate, kNorthRate), nav.covariance(kEastRate, kEastRate));
-  if (nav.status == NavStatus::kCoasting && variance > max_variance) return false;
   if (Following(ref, nav)) return true;
-  return !(nav.integrity_reasons & kIntegrityLost) && nav.hpl_m <= k.hold_alert_limit_m;
+  return GroundVelocityKnown(k, nav) && !(nav.integrity_reasons & kIntegrityLost) && nav.hpl_m <= k.hold_alert_limit_m;
 }
 
 // Takeoff and landing: on the ground the collective sits at flat pitch; asked to fly, it is

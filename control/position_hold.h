@@ -4,7 +4,8 @@
 // model-following inner loops (control/model_following.h), which also hold the commanded
 // heading and height. Inputs are sensor signals and the NavEstimate only. In moving-target
 // mode the position held is an offset from the tracked target, its velocity fed forward into
-// the ground-speed demand. Without a horizontal estimate it holds attitude and height.
+// the ground-speed demand, or, where the ground velocity is not known (over water), the speed
+// held is the relative one. Without a horizontal estimate it holds attitude and height.
 #include <Eigen/Core>
 #include <optional>
 #include <string>

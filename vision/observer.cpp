@@ -1,6 +1,7 @@
 #include "vision/observer.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "core/config.h"
 #include "core/rotation.h"
@@ -41,6 +42,10 @@ std::vector<std::string> ObserverParams::Validate() const {
   p.Require(imu_bias_walk >= 0, "imu_bias_walk", "must be >= 0");
   p.Require(initial_bias_sigma > 0, "initial_bias_sigma", "must be > 0");
   p.Require(imu_yaw_rate_noise_dps > 0, "imu_yaw_rate_noise_dps", "must be > 0");
+  p.Require(sea_elevation_sigma_m >= 0 && sea_elevation_sigma_m <= 5, "sea_elevation_sigma_m",
+            "must be in 0..5 m (0: over land)");
+  p.Require(sea_peak_period_s >= 1 && sea_peak_period_s <= 30, "sea_peak_period_s", "must be in 1..30 s");
+  p.Require(sea_damping > 0 && sea_damping < 1, "sea_damping", "must be in (0, 1)");
   return p.Take();
 }
 
@@ -147,6 +152,19 @@ std::optional<Eigen::Vector3d> GroundPointOfPixel(const StateVector& x, const Ti
   return p;
 }
 
+SurfaceTransition SeaSurfaceTransition(double sigma_m, double peak_period_s, double damping, double dt) {
+  const double w = 2 * std::numbers::pi / peak_period_s, zw = damping * w;
+  const double wd = w * std::sqrt(1 - damping * damping);
+  const double decay = std::exp(-zw * dt), c = std::cos(wd * dt), sn = std::sin(wd * dt);
+  SurfaceTransition t;
+  t.f << c + zw / wd * sn, sn / wd,  //
+      -w * w * sn / wd, c - zw / wd * sn;
+  t.f *= decay;
+  const Eigen::Matrix2d stationary = Eigen::Vector2d(sigma_m * sigma_m, w * w * sigma_m * sigma_m).asDiagonal();
+  t.q = stationary - t.f * stationary * t.f.transpose();
+  return t;
+}
+
 Observer::Observer(const ObserverParams& params, const StateVector& x0, TimeUs t0_us)
     : params_(params), mode_(params.Mode()), t_us_(t0_us) {
   x_.setZero();
@@ -160,6 +178,10 @@ Observer::Observer(const ObserverParams& params, const StateVector& x0, TimeUs t
   const double sb = mode_ == ObserverMode::kExtended ? params_.initial_bias_sigma : 0.0;
   p_.diagonal() << sp * sp, sp * sp, std::pow(params_.height_noise_m, 2), std::pow(Rad(params_.heading_noise_deg), 2),
       sv * sv, sv * sv, sv * sv, std::pow(Rad(1.0), 2), sb * sb, sb * sb, sb * sb;
+  // At sea the water under the beam starts anywhere the sea puts it: its stationary spread (the
+  // noise over a time long enough for the transition to have forgotten where it started).
+  if (AtSea()) p_ss_ = SeaSurfaceTransition(params_.sea_elevation_sigma_m, params_.sea_peak_period_s,
+                                            params_.sea_damping, 1e9).q;
 }
 
 void Observer::Predict(TimeUs t_us) {
@@ -198,6 +220,15 @@ void Observer::PredictExtended(double dt) {
   }
   for (int i = kBiasX; i <= kBiasZ; ++i) q(i, i) = std::pow(params_.imu_bias_walk, 2) * dt;
   p_ = f * p_ * f.transpose() + q;
+  if (AtSea()) PredictSurface(f, dt);
+}
+
+void Observer::PredictSurface(const FilterMatrix& f, double dt) {
+  const SurfaceTransition t =
+      SeaSurfaceTransition(params_.sea_elevation_sigma_m, params_.sea_peak_period_s, params_.sea_damping, dt);
+  surface_ = t.f * surface_;
+  p_ss_ = t.f * p_ss_ * t.f.transpose() + t.q;
+  p_xs_ = f * p_xs_ * t.f.transpose();
 }
 
 void Observer::UpdateHeadingRate(double psi_rate) {
@@ -225,26 +256,46 @@ void Observer::PredictSeed(double dt) {
   }
   x_.head<8>() = f * x_.head<8>();
   p_.topLeftCorner<8, 8>() = f * p_.topLeftCorner<8, 8>() * f.transpose() + q;
+  if (AtSea()) {
+    FilterMatrix whole = FilterMatrix::Identity();  // the seed mode's bias held
+    whole.topLeftCorner<8, 8>() = f;
+    PredictSurface(whole, dt);
+  }
 }
+
+namespace {
+
+// Schmidt's consider update: the states a moving scene's features say nothing of keep their
+// uncertainty in the innovation's covariance but are not corrected (their rows of the gain
+// zero; the Joseph form holds for any gain). Always the heading and its rate (the AHRS's); in
+// the extended mode also the height, its rate and the bias (the altimeter's and the IMU's).
+void ZeroConsideredRows(Eigen::MatrixXd& k, ObserverMode mode) {
+  k.row(kHeading).setZero();
+  k.row(kHeadingRate).setZero();
+  if (mode == ObserverMode::kExtended) {
+    k.row(kHeight).setZero();
+    k.row(kHeightRate).setZero();
+    k.middleRows(kBiasX, 3).setZero();
+  }
+}
+
+}  // namespace
 
 void Observer::Update(const Eigen::Ref<const Eigen::MatrixXd>& h8,
                       const Eigen::Ref<const Eigen::VectorXd>& innovation,
-                      const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only) {
+                      const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only,
+                      const Eigen::MatrixX2d* h_surface) {
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(h8.rows(), kFilterStates);
   h.leftCols(h8.cols()) = h8;
+  if (AtSea()) {
+    Eigen::MatrixXd ha(h.rows(), kFilterStates + 2);
+    ha << h, (h_surface ? Eigen::MatrixX2d(*h_surface) : Eigen::MatrixX2d::Zero(h.rows(), 2));
+    UpdateWithSurface(ha, innovation, r, horizontal_only);
+    return;
+  }
   const Eigen::MatrixXd s = h * p_ * h.transpose() + r;
   Eigen::MatrixXd k = p_ * h.transpose() * s.inverse();
-  if (horizontal_only) {
-    // Schmidt's consider update: the other states' uncertainty is in s, but they are not
-    // corrected (their rows of the gain zero). The Joseph form below holds for any gain.
-    k.row(kHeading).setZero();
-    k.row(kHeadingRate).setZero();
-    if (mode_ == ObserverMode::kExtended) {
-      k.row(kHeight).setZero();
-      k.row(kHeightRate).setZero();
-      k.bottomRows(kFilterStates - 8).setZero();  // the accelerometer's bias
-    }
-  }
+  if (horizontal_only) ZeroConsideredRows(k, mode_);
   x_ += k * innovation;
   x_[kHeading] = WrapPi(x_[kHeading]);
   // Joseph form: stays symmetric positive definite under round-off.
@@ -253,12 +304,40 @@ void Observer::Update(const Eigen::Ref<const Eigen::MatrixXd>& h8,
   p_ = 0.5 * (p_ + p_.transpose()).eval();
 }
 
+void Observer::UpdateWithSurface(const Eigen::MatrixXd& h, const Eigen::Ref<const Eigen::VectorXd>& innovation,
+                                 const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only) {
+  constexpr int kAll = kFilterStates + 2;
+  Eigen::Matrix<double, kAll, 1> x;
+  x << x_, surface_;
+  Eigen::Matrix<double, kAll, kAll> p;
+  p << p_, p_xs_, p_xs_.transpose(), p_ss_;
+  const Eigen::MatrixXd s = h * p * h.transpose() + r;
+  Eigen::MatrixXd k = p * h.transpose() * s.inverse();
+  if (horizontal_only) {
+    ZeroConsideredRows(k, mode_);
+    k.bottomRows<2>().setZero();  // the water under the altimeter: not the features'
+  }
+  x += k * innovation;
+  const Eigen::Matrix<double, kAll, kAll> i_kh = Eigen::Matrix<double, kAll, kAll>::Identity() - k * h;
+  p = i_kh * p * i_kh.transpose() + k * r * k.transpose();
+  p = 0.5 * (p + p.transpose()).eval();
+  x_ = x.head<kFilterStates>();
+  x_[kHeading] = WrapPi(x_[kHeading]);
+  surface_ = x.tail<2>();
+  p_ = p.topLeftCorner<kFilterStates, kFilterStates>();
+  p_xs_ = p.topRightCorner<kFilterStates, 2>();
+  p_ss_ = p.bottomRightCorner<2, 2>();
+}
+
 void Observer::UpdateHeight(double height_m) {
   Eigen::Matrix<double, 1, 8> h = Eigen::Matrix<double, 1, 8>::Zero();
   h(0, kHeight) = 1.0;
-  const Eigen::Matrix<double, 1, 1> innovation(height_m - x_[kHeight]);
+  // At sea the altimeter ranges to the water under it: the height above the mean surface less
+  // the elevation there.
+  const Eigen::MatrixX2d h_surface = Eigen::RowVector2d(-1.0, 0.0);
+  const Eigen::Matrix<double, 1, 1> innovation(height_m - (x_[kHeight] - surface_[0]));
   const Eigen::Matrix<double, 1, 1> r(params_.height_noise_m * params_.height_noise_m);
-  Update(h, innovation, r);
+  Update(h, innovation, r, false, &h_surface);
 }
 
 void Observer::UpdateHeading(double psi) {

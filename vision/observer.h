@@ -52,6 +52,13 @@ struct ObserverParams {
   double imu_bias_walk{0.002};             ///< extended: bias random walk [m/s^2/sqrt(s)]
   double initial_bias_sigma{0.1};          ///< extended: of each bias component at the start [m/s^2]
   double imu_yaw_rate_noise_dps{0.2};      ///< extended: 1-sigma of the gyros' heading rate per cycle [deg/s]
+  /// The sea under the radar altimeter, as the crew reports it (0: over land, no such states):
+  /// the elevation of the water under the beam becomes a pair of states, a second-order
+  /// resonator at the peak period (SeaSurfaceTransition), and the height is above the mean
+  /// surface, the altimeter measuring it less that elevation.
+  double sea_elevation_sigma_m{0.0};       ///< the elevation's standard deviation, Hs / 4 [m]
+  double sea_peak_period_s{7.5};           ///< the spectrum's peak period Tp [s]
+  double sea_damping{0.25};                ///< the resonator's damping ratio: its half-power band ~2 zeta / Tp wide
 
   ObserverMode Mode() const { return mode == "extended" ? ObserverMode::kExtended : ObserverMode::kSeed; }
 
@@ -66,6 +73,8 @@ struct ObserverParams {
     v("initial_velocity_sigma_mps", initial_velocity_sigma_mps);
     v("mode", mode); v("imu_accel_noise", imu_accel_noise); v("imu_bias_walk", imu_bias_walk);
     v("initial_bias_sigma", initial_bias_sigma); v("imu_yaw_rate_noise_dps", imu_yaw_rate_noise_dps);
+    v("sea_elevation_sigma_m", sea_elevation_sigma_m); v("sea_peak_period_s", sea_peak_period_s);
+    v("sea_damping", sea_damping);
   }
   std::vector<std::string> Validate() const;
 };
@@ -127,6 +136,16 @@ Eigen::Vector3d NedAcceleration(const Eigen::Vector3d& f_body, double psi, const
 /// The heading rate the body rates give at a tilt: (q sin phi + r cos phi) / cos theta.
 double HeadingRateOfBodyRates(const Eigen::Vector3d& omega_body, const TiltAngles& tilt);
 
+/// The sea surface's elevation under the beam and its rate over dt, modelled as a stationary
+/// damped oscillator x'' = -w^2 x - 2 zeta w x' + white noise (w = 2 pi / Tp) of standard
+/// deviation sigma: its exact transition exp(A dt) and, the process being stationary, its exact
+/// noise Q = P - F P F^T with P = diag(sigma^2, w^2 sigma^2) its stationary covariance.
+struct SurfaceTransition {
+  Eigen::Matrix2d f;
+  Eigen::Matrix2d q;
+};
+SurfaceTransition SeaSurfaceTransition(double sigma_m, double peak_period_s, double damping, double dt);
+
 /// A horizontal position solution: its change from the prediction and its covariance [m, m^2].
 struct HorizontalSolution {
   Eigen::Vector2d dp_ne{Eigen::Vector2d::Zero()};
@@ -150,7 +169,8 @@ class Observer {
   void PredictWithImu(const ImuSample& imu, const TiltAngles& tilt);
   /// Extended mode: the gyros' heading rate as a measurement of the heading rate.
   void UpdateHeadingRate(double psi_rate);
-  /// Radio height (already corrected for attitude) as a direct measurement of the height.
+  /// Radio height (already corrected for attitude) as a direct measurement of the height, or
+  /// at sea (sea_elevation_sigma_m > 0) of the height less the water's elevation under the beam.
   void UpdateHeight(double height_m);
   /// AHRS heading as a direct measurement of the heading.
   void UpdateHeading(double psi);
@@ -180,6 +200,9 @@ class Observer {
   StateVector x() const { return x_.head<8>(); }
   StateMatrix p() const { return p_.topLeftCorner<8, 8>(); }
   Eigen::Vector3d bias() const { return x_.tail<3>(); }  ///< accelerometer bias, body axes [m/s^2]
+  /// At sea: the water's elevation under the beam and its rate (up) [m, m/s]; zero over land.
+  Eigen::Vector2d surface() const { return surface_; }
+  Eigen::Matrix2d surface_covariance() const { return p_ss_; }
   TimeUs time() const { return t_us_; }
   ObserverMode mode() const { return mode_; }
 
@@ -188,8 +211,16 @@ class Observer {
   void PredictExtended(double dt);
   /// h: rows over the 8 states (padded with zeros for the bias), or over all of them.
   /// `horizontal_only`: only north, east and their rates corrected (UpdateFeatures's moving scene).
+  /// `h_surface`: the rows over the sea surface's states (none: zero), used at sea only.
   void Update(const Eigen::Ref<const Eigen::MatrixXd>& h, const Eigen::Ref<const Eigen::VectorXd>& innovation,
-              const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only = false);
+              const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only = false,
+              const Eigen::MatrixX2d* h_surface = nullptr);
+  /// The same at sea: over the filter's states and the surface's together.
+  void UpdateWithSurface(const Eigen::MatrixXd& h, const Eigen::Ref<const Eigen::VectorXd>& innovation,
+                         const Eigen::Ref<const Eigen::MatrixXd>& r, bool horizontal_only);
+  /// At sea: the surface's states over dt, `f` the filter's own transition over it.
+  void PredictSurface(const FilterMatrix& f, double dt);
+  bool AtSea() const { return params_.sea_elevation_sigma_m > 0; }
   /// The features' stacked Jacobian (over the 8 states), innovations and their covariance.
   struct FeatureRows {
     Eigen::MatrixXd h;
@@ -205,6 +236,10 @@ class Observer {
   TimeUs t_us_;
   Eigen::Vector3d f_body_{0.0, 0.0, -kStandardGravity};  ///< the last specific force (hover's until the first sample)
   TiltAngles tilt_;                             ///< the tilt that came with it
+  // At sea: the surface's elevation and rate, their covariance and that with the filter's states.
+  Eigen::Vector2d surface_{Eigen::Vector2d::Zero()};
+  Eigen::Matrix2d p_ss_{Eigen::Matrix2d::Zero()};
+  Eigen::Matrix<double, kFilterStates, 2> p_xs_{Eigen::Matrix<double, kFilterStates, 2>::Zero()};
 };
 
 }  // namespace heli::vision

@@ -42,6 +42,9 @@ observer:
   imu_bias_walk: 0.002          # extended: accelerometer bias random walk [m/s^2/sqrt(s)]
   initial_bias_sigma: 0.1       # extended: 1-sigma of each bias component at the start [m/s^2]
   imu_yaw_rate_noise_dps: 0.2   # extended: 1-sigma of the gyros' heading rate averaged over a cycle [deg/s]
+  sea_elevation_sigma_m: 0.0    # the sea under the radar altimeter as the crew reports it, Hs / 4 [m] (0: over land); the water's elevation under the beam becomes two states, the height is above the mean surface
+  sea_peak_period_s: 7.5        # ... its spectrum's peak period Tp [s]: the resonator's natural period
+  sea_damping: 0.25             # ... the resonator's damping ratio (JONSWAP's peak ~0.5 wp wide at half power)
 tracking:
   target_features: 8         # features placed while fewer are tracked
   min_peak: 0.8              # a match below this correlation is a miss

@@ -2,17 +2,16 @@
 # boat heaving, rolling and pitching on the waves, drifting at 0.4 m/s) in a 15 kt westerly with
 # Dryden turbulence. The helicopter starts 20 m up, 3 m north and 2 m west of the boat, and
 # follows the dark hatch on its canopy (the marker designation: vision.target's square, here
-# 1.2 m at 0.91 m above the water line) from t = 0. The ground estimate is over water and, found
-# moving, unusable: the hold flies on the relative estimate alone, its velocity relative to the
-# boat (control/position_hold.h), and the extended observer's height (the accelerometers with
-# the radio altimeter: the seed observer's, from the altimeter alone, lags and the height loop
-# oscillates). Not yet judged: the height over the mean sea (0.85 m at worst here against
-# ADS-33E's 0.61 m; the hold follows the radio altimeter over the waves, docs/sea.md).
+# 1.2 m at 0.91 m above the water line) from t = 0. The ground estimate is over water and
+# unusable: the hold flies on the relative estimate alone, its velocity relative to the boat
+# (control/position_hold.h). The height is held above the mean sea: the extended observer (the
+# accelerometers with the radio altimeter) told the sea state (Hs / 4, Tp), the water's
+# elevation under the beam two states of its own (vision/observer.h).
 seed: 3
 duration_s: 30
 scene: ../../scenes/lifeboat.yaml
 vision:
-  observer: {mode: extended}
+  observer: {mode: extended, sea_elevation_sigma_m: 0.22, sea_peak_period_s: 7.5}  # SS3 as reported
   target: {enabled: true, side_m: 1.2, height_m: 0.91}
 plant:
   environment:
@@ -27,6 +26,7 @@ criteria:
   - {metric: target_hold_error_max_m, max: 0.91}     # ADS-33E's desired +-3 ft, relative
   - {metric: target_relative_error_rms_m, max: 0.2}  # the relative estimate vs. the truth
   - {metric: target_tracked_share, min: 0.95}
+  - {metric: hold_height_error_max_m, max: 0.61}     # ADS-33E's desired +-2 ft, above the mean sea
   - {metric: target_integrity_misleading, max: 0}    # relative: no estimate offered past its HPL
   - {metric: integrity_misleading, max: 0}           # ground: the same
   - {metric: fault_false_alarms, max: 0}             # the waves and the boat raise no sensor fault

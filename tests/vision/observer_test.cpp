@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <random>
 
 #include "core/rotation.h"
@@ -251,6 +255,93 @@ TEST(ExtendedObserverTest, EstimatesTheAccelerometerBiasFromTheFeatures) {
   EXPECT_NEAR(observer.x()[kNorth], truth[kNorth], 0.02);
   EXPECT_NEAR(observer.x()[kEast], truth[kEast], 0.02);
   EXPECT_LT(observer.x().segment<3>(kNorthRate).norm(), 0.02);
+}
+
+}  // namespace
+}  // namespace heli::vision
+
+namespace heli::vision {
+namespace {
+
+TEST(SeaSurfaceStatesTest, TheTransitionIsTheResonatorsExponentialAndItsNoiseVanLoans) {
+  // GIVEN the resonator x'' = -w^2 x - 2 zeta w x' + n, n white of the intensity that makes its
+  // stationary standard deviation sigma (4 zeta w^3 sigma^2, from the Lyapunov equation)
+  constexpr double kSigma = 0.22, kTp = 7.5, kZeta = 0.25, kDt = 0.04;
+  const double w = 2 * std::numbers::pi / kTp;
+  Eigen::Matrix2d a;
+  a << 0, 1, -w * w, -2 * kZeta * w;
+  const double intensity = 4 * kZeta * w * w * w * kSigma * kSigma;
+  // WHEN its transition over dt is taken in closed form
+  const SurfaceTransition t = SeaSurfaceTransition(kSigma, kTp, kZeta, kDt);
+  // THEN F is exp(A dt), and Q is Van Loan's: exp of [[-A, G G^T], [0, A^T]] dt gives F^-1 Q
+  const Eigen::Matrix2d f = (a * kDt).exp();
+  EXPECT_LT((t.f - f).norm(), 1e-12);
+  Eigen::Matrix4d van_loan = Eigen::Matrix4d::Zero();
+  van_loan.topLeftCorner<2, 2>() = -a;
+  van_loan(1, 3) = intensity;
+  van_loan.bottomRightCorner<2, 2>() = a.transpose();
+  const Eigen::Matrix4d e = (van_loan * kDt).exp();
+  const Eigen::Matrix2d q = e.bottomRightCorner<2, 2>().transpose() * e.topRightCorner<2, 2>();
+  EXPECT_LT((t.q - q).norm(), 1e-10 * q.norm() + 1e-15);
+  // AND over a long time it forgets: the noise is the stationary covariance diag(sigma^2, w^2 sigma^2)
+  const SurfaceTransition forgotten = SeaSurfaceTransition(kSigma, kTp, kZeta, 1e3);
+  EXPECT_NEAR(forgotten.q(0, 0), kSigma * kSigma, 1e-12);
+  EXPECT_NEAR(forgotten.q(1, 1), w * w * kSigma * kSigma, 1e-12);
+  EXPECT_NEAR(forgotten.q(0, 1), 0.0, 1e-12);
+}
+
+// The extended observer hovering at 20 m above the mean sea with the IMU reading a still hover,
+// the radar altimeter ranging to a swell of standard deviation `swell_sigma_m` (three
+// components about Tp 7.5 s) with 0.1 m of noise at 10 Hz for 120 s: the height's RMS error
+// against the truth over the last 60 s.
+struct SwellRun {
+  double error_rms_m;  ///< the height's against the truth over the last 60 s
+  double sigma_m;      ///< the filter's own 1-sigma of it at the end
+};
+SwellRun HeightErrorOverASwell(double model_sigma_m, double swell_sigma_m) {
+  ObserverParams params;
+  params.mode = "extended";
+  params.sea_elevation_sigma_m = model_sigma_m;
+  StateVector x0 = HoverState();
+  Observer observer(params, x0, 0);
+  std::mt19937 gen(7);
+  std::normal_distribution<double> noise(0.0, 0.1);  // test data only, not simulation code
+  const double periods[3] = {6.5, 7.5, 8.7}, phases[3] = {0.3, 2.1, 4.4};
+  const double amplitude = swell_sigma_m * std::sqrt(2.0 / 3.0);  // three sines of equal share
+  const TiltAngles level{0.0, 0.0};
+  double sum_sq = 0;
+  int n = 0;
+  for (int i = 1; i <= 12000; ++i) {  // the IMU at 100 Hz, the altimeter at 10 Hz
+    const TimeUs t_us = i * 10'000;
+    const double t = SecondsFromUs(t_us);
+    observer.PredictWithImu(ImuSample{t_us, Eigen::Vector3d(0, 0, -kStandardGravity), Eigen::Vector3d::Zero(), true},
+                            level);
+    if (i % 10 != 0) continue;
+    double elevation = 0;
+    for (int c = 0; c < 3; ++c) elevation += amplitude * std::sin(2 * std::numbers::pi * t / periods[c] + phases[c]);
+    observer.UpdateHeight(x0[kHeight] - elevation + noise(gen));
+    if (t > 60) sum_sq += std::pow(observer.x()[kHeight] - x0[kHeight], 2), ++n;
+  }
+  return {std::sqrt(sum_sq / n), std::sqrt(observer.p()(kHeight, kHeight))};
+}
+
+TEST(SeaSurfaceStatesTest, OverASwellTheHeightIsAboveTheMeanSurfaceNotTheWaves) {
+  // GIVEN a swell of 0.22 m standard deviation (SS3) under the altimeter
+  // WHEN the observer knows the sea, and when it does not
+  const SwellRun with_sea = HeightErrorOverASwell(0.22, 0.22);
+  const SwellRun over_land = HeightErrorOverASwell(0.0, 0.22);
+  const SwellRun calm = HeightErrorOverASwell(0.22, 0.0);
+  std::printf("height error over a swell: with the sea %.4f m (filter's sigma %.4f), without %.4f m, calm %.4f m\n",
+              with_sea.error_rms_m, with_sea.sigma_m, over_land.error_rms_m, calm.error_rms_m);
+  // THEN without the sea's states the height follows the waves (their 0.22 m, and the bias
+  // they pull more), with them it stays nearer the mean surface: the error under half of that,
+  // and within the filter's own sigma (the IMU's noise over a wave period sets it: measured
+  // 0.11 m against 0.30 m, sigma 0.19 m)
+  EXPECT_GT(over_land.error_rms_m, 0.2);
+  EXPECT_LT(with_sea.error_rms_m, 0.5 * over_land.error_rms_m);
+  EXPECT_LT(with_sea.error_rms_m, with_sea.sigma_m);
+  // AND over a calm sea it is as good
+  EXPECT_LT(calm.error_rms_m, with_sea.sigma_m);
 }
 
 }  // namespace
