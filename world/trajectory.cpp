@@ -1,7 +1,10 @@
 #include "world/trajectory.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "core/config.h"
 #include "core/rotation.h"
@@ -10,14 +13,18 @@ namespace heli::world {
 
 std::vector<std::string> TrajectoryParams::Validate() const {
   config::Problems p;
-  p.Require(kind == "fixed" || kind == "circle" || kind == "drift", "kind",
-            "must be one of: fixed, circle, drift (got \"" + kind + "\")");
+  p.Require(kind == "fixed" || kind == "circle" || kind == "drift" || kind == "under_way", "kind",
+            "must be one of: fixed, circle, drift, under_way (got \"" + kind + "\")");
   p.Require(centre_ne_m.allFinite(), "centre_ne_m", "must be finite");
   p.Require(std::isfinite(radius_m) && radius_m > 0, "radius_m", "must be > 0");
   p.Require(std::isfinite(speed_mps) && speed_mps >= 0 && speed_mps < 100, "speed_mps", "must be in 0..100 m/s");
   p.Require(velocity_ne_mps.allFinite() && velocity_ne_mps.norm() < 100, "velocity_ne_mps", "must be below 100 m/s");
+  p.Require(std::isfinite(turn_start_s) && turn_start_s >= 0, "turn_start_s", "must be >= 0");
+  p.Require(std::isfinite(turn_deg) && std::abs(turn_deg) <= 360, "turn_deg", "must be in -360..360 deg");
+  p.Require(std::isfinite(turn_rate_dps) && turn_rate_dps > 0 && turn_rate_dps <= 30, "turn_rate_dps",
+            "must be in (0, 30] deg/s");
   p.Require((boat.empty() && !seakeeping) || kind != "circle", "boat",
-            "rides the waves adrift or moored (kind: drift or fixed), not on a circle");
+            "rides the waves moored, adrift or under way (kind: fixed, drift or under_way), not on a circle");
   p.Require(boat.empty() || seakeeping.has_value(), "boat",
             "must name a boat of world/boats.yaml (its seakeeping is filled from there when the scene is loaded)");
   if (seakeeping) p.Nest("seakeeping", seakeeping->Validate());
@@ -28,10 +35,44 @@ Eigen::Matrix3d ObjectPose::Rotation() const {
   return QuatFromEuler321({heading_rad, pitch_rad, roll_rad}).toRotationMatrix();
 }
 
+namespace {
+
+Eigen::Vector2d Along(double heading_rad) { return {std::cos(heading_rad), std::sin(heading_rad)}; }
+
+// Under way: the position and heading at t_s, in closed form over the straight legs and the arc
+// between them (on the arc the heading turns at the rate w and the position follows it:
+// d(ne)/dt = v (cos psi, sin psi), so ne gains (v / w) (sin psi - sin psi0, cos psi0 - cos psi)).
+std::pair<Eigen::Vector2d, double> UnderWay(const TrajectoryParams& tr, double t_s) {
+  const double psi0 = Rad(tr.heading_deg), v = tr.speed_mps;
+  const double w = std::copysign(Rad(tr.turn_rate_dps), tr.turn_deg);
+  const double turn_s = std::abs(tr.turn_deg) / tr.turn_rate_dps;
+  if (tr.turn_deg == 0 || t_s <= tr.turn_start_s) return {tr.centre_ne_m + v * t_s * Along(psi0), psi0};
+  const Eigen::Vector2d start = tr.centre_ne_m + v * tr.turn_start_s * Along(psi0);
+  const double on_arc_s = std::min(t_s - tr.turn_start_s, turn_s), psi = psi0 + w * on_arc_s;
+  const Eigen::Vector2d arc = (v / w) * Eigen::Vector2d(std::sin(psi) - std::sin(psi0), std::cos(psi0) - std::cos(psi));
+  const double after_s = std::max(t_s - tr.turn_start_s - turn_s, 0.0);
+  return {start + arc + v * after_s * Along(psi), psi};
+}
+
+}  // namespace
+
+Eigen::Vector2d TrajectoryVelocity(const TrajectoryParams& tr, double t_s) {
+  if (tr.kind == "drift") return tr.velocity_ne_mps;
+  if (tr.kind == "under_way") return tr.speed_mps * Along(UnderWay(tr, t_s).second);
+  if (tr.kind == "circle") {
+    const double sign = tr.clockwise ? 1.0 : -1.0;
+    const double bearing = Rad(tr.phase_deg) + sign * tr.speed_mps / tr.radius_m * t_s;
+    return tr.speed_mps * Along(bearing + sign * 0.5 * kPi);
+  }
+  return Eigen::Vector2d::Zero();
+}
+
 ObjectPose TrajectoryPose(const TrajectoryParams& tr, const SeaSurface& sea, double t_s) {
   ObjectPose pose;
   Eigen::Vector2d ne = tr.centre_ne_m;
-  if (tr.kind == "circle") {
+  if (tr.kind == "under_way") {
+    std::tie(ne, pose.heading_rad) = UnderWay(tr, t_s);
+  } else if (tr.kind == "circle") {
     // Bearing from the centre advances by speed / radius; the heading is along the path.
     const double sign = tr.clockwise ? 1.0 : -1.0;
     const double bearing = Rad(tr.phase_deg) + sign * tr.speed_mps / tr.radius_m * t_s;
@@ -43,8 +84,8 @@ ObjectPose TrajectoryPose(const TrajectoryParams& tr, const SeaSurface& sea, dou
   }
   pose.p_ned = Eigen::Vector3d(ne.x(), ne.y(), 0.0);
   if (tr.seakeeping) {
-    const Eigen::Vector2d v_ne = tr.kind == "drift" ? tr.velocity_ne_mps : Eigen::Vector2d::Zero();
-    const BoatMotion m = BoatResponse(sea, *tr.seakeeping, {ne, pose.heading_rad, v_ne}, t_s);
+    // Its response at the present heading and speed (steady state: a turn slow beside its periods).
+    const BoatMotion m = BoatResponse(sea, *tr.seakeeping, {ne, pose.heading_rad, TrajectoryVelocity(tr, t_s)}, t_s);
     pose.p_ned.z() = -m.heave_m;
     pose.roll_rad = m.roll_rad;
     pose.pitch_rad = m.pitch_rad;
