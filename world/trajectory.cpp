@@ -54,38 +54,43 @@ std::pair<Eigen::Vector2d, double> UnderWay(const TrajectoryParams& tr, double t
   return {start + arc + v * after_s * Along(psi), psi};
 }
 
+// Where the trajectory is at t_s and its heading (the object's length along it).
+std::pair<Eigen::Vector2d, double> Course(const TrajectoryParams& tr, double t_s) {
+  if (tr.kind == "under_way") return UnderWay(tr, t_s);
+  if (tr.kind == "circle") {
+    // Bearing from the centre advances by speed / radius; the heading is along the path.
+    const double sign = tr.clockwise ? 1.0 : -1.0;
+    const double bearing = Rad(tr.phase_deg) + sign * tr.speed_mps / tr.radius_m * t_s;
+    return {tr.centre_ne_m + tr.radius_m * Eigen::Vector2d(std::cos(bearing), std::sin(bearing)),
+            bearing + sign * 0.5 * kPi};
+  }
+  if (tr.kind == "drift") return {tr.centre_ne_m + tr.velocity_ne_mps * t_s, Rad(tr.heading_deg)};
+  return {tr.centre_ne_m, Rad(tr.heading_deg)};
+}
+
+// The velocity over the ground on a course at `heading_rad`: along the path for those that
+// follow one, the drift's own, none for a fixed object.
+Eigen::Vector2d VelocityOnCourse(const TrajectoryParams& tr, double heading_rad) {
+  if (tr.kind == "drift") return tr.velocity_ne_mps;
+  if (tr.kind == "under_way" || tr.kind == "circle") return tr.speed_mps * Along(heading_rad);
+  return Eigen::Vector2d::Zero();
+}
+
 }  // namespace
 
 Eigen::Vector2d TrajectoryVelocity(const TrajectoryParams& tr, double t_s) {
-  if (tr.kind == "drift") return tr.velocity_ne_mps;
-  if (tr.kind == "under_way") return tr.speed_mps * Along(UnderWay(tr, t_s).second);
-  if (tr.kind == "circle") {
-    const double sign = tr.clockwise ? 1.0 : -1.0;
-    const double bearing = Rad(tr.phase_deg) + sign * tr.speed_mps / tr.radius_m * t_s;
-    return tr.speed_mps * Along(bearing + sign * 0.5 * kPi);
-  }
-  return Eigen::Vector2d::Zero();
+  return VelocityOnCourse(tr, Course(tr, t_s).second);
 }
 
 ObjectPose TrajectoryPose(const TrajectoryParams& tr, const SeaSurface& sea, double t_s) {
   ObjectPose pose;
-  Eigen::Vector2d ne = tr.centre_ne_m;
-  if (tr.kind == "under_way") {
-    std::tie(ne, pose.heading_rad) = UnderWay(tr, t_s);
-  } else if (tr.kind == "circle") {
-    // Bearing from the centre advances by speed / radius; the heading is along the path.
-    const double sign = tr.clockwise ? 1.0 : -1.0;
-    const double bearing = Rad(tr.phase_deg) + sign * tr.speed_mps / tr.radius_m * t_s;
-    ne += tr.radius_m * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
-    pose.heading_rad = bearing + sign * 0.5 * kPi;
-  } else {
-    pose.heading_rad = Rad(tr.heading_deg);
-    if (tr.kind == "drift") ne += tr.velocity_ne_mps * t_s;
-  }
+  Eigen::Vector2d ne;
+  std::tie(ne, pose.heading_rad) = Course(tr, t_s);
   pose.p_ned = Eigen::Vector3d(ne.x(), ne.y(), 0.0);
   if (tr.seakeeping) {
     // Its response at the present heading and speed (steady state: a turn slow beside its periods).
-    const BoatMotion m = BoatResponse(sea, *tr.seakeeping, {ne, pose.heading_rad, TrajectoryVelocity(tr, t_s)}, t_s);
+    const BoatMotion m =
+        BoatResponse(sea, *tr.seakeeping, {ne, pose.heading_rad, VelocityOnCourse(tr, pose.heading_rad)}, t_s);
     pose.p_ned.z() = -m.heave_m;
     pose.roll_rad = m.roll_rad;
     pose.pitch_rad = m.pitch_rad;
